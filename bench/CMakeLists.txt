@@ -1,0 +1,11 @@
+# Micro-benchmarks (Google Benchmark) and the named scene runner.
+file(GLOB ICEDEM_MICRO_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/micro_*.cc")
+if(ICEDEM_MICRO_BENCH_SOURCES)
+  add_executable(icedem_micro_bench ${ICEDEM_MICRO_BENCH_SOURCES})
+  target_link_libraries(icedem_micro_bench PRIVATE icedem_core benchmark::benchmark_main
+                                                   icedem_options)
+endif()
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/scenes.cc")
+  add_executable(icedem_scenes scenes.cc)
+  target_link_libraries(icedem_scenes PRIVATE icedem_core icedem_options)
+endif()

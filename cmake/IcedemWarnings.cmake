@@ -1,0 +1,17 @@
+# Compile options every icedem target gets through icedem_options().
+add_library(icedem_options INTERFACE)
+target_compile_options(icedem_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
+  -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough
+  # Results must not depend on whether the compiler fuses a*b+c into an FMA.
+  -ffp-contract=off)
+if(ICEDEM_WERROR)
+  target_compile_options(icedem_options INTERFACE -Werror)
+endif()
+if(ICEDEM_SANITIZE)
+  target_compile_options(icedem_options INTERFACE
+    -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(icedem_options INTERFACE -fsanitize=address,undefined)
+endif()
+# Third-party headers are included as system headers so their warnings do not fail our build.

@@ -1,0 +1,65 @@
+// Broad phase: the candidate pairs whose bounding boxes overlap.
+//
+// Floes go into a uniform grid whose cell is at least as large as the largest floe
+// box, so overlapping boxes always sit in the same or adjacent cells and each floe
+// is compared only with its neighbours: cost grows linearly with the number of
+// floes at a fixed floe size and concentration (the ice fields we simulate). The
+// grid is rebuilt every step by a counting sort into reused arrays (no allocation
+// once warm); we prefer it to sort-and-sweep because a 1-D sweep over a wide field
+// still meets every floe in the same x-strip, and to a tree because the floes are
+// of similar size. The few large bodies (structures, walls) are tested against
+// every floe box directly: O(floes x large bodies).
+//
+// Thread safety: a BroadPhase is used by one thread at a time.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/polygon.h"
+
+namespace icedem {
+
+// A candidate pair of body indices, first < second.
+struct BodyPair {
+  uint32_t first;
+  uint32_t second;
+  friend bool operator==(BodyPair, BodyPair) = default;
+  // Order by (first, second): the pair list is sorted so that results do not depend
+  // on grid layout and so that contact history can be merged in one pass.
+  friend bool operator<(BodyPair a, BodyPair b) {
+    return a.first != b.first ? a.first < b.first : a.second < b.second;
+  }
+};
+
+
+class BroadPhase {
+ public:
+  // Finds every pair (i, j), i < j, whose boxes overlap, where at least one of the two
+  // is a small body (`is_large[k]` false). Large-large pairs (a structure against a
+  // wall, two walls) are never reported: they do not interact. Writes them sorted
+  // into `pairs` (cleared first).
+  // REQUIRES: boxes.size() == is_large.size(), every box finite with lo <= hi.
+  void find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t> is_large,
+                  std::vector<BodyPair>* pairs);
+
+  // Number of box-overlap tests the last find_pairs call performed (grid and large
+  // bodies together): a property of the algorithm that tests can bound.
+  uint64_t last_box_tests() const { return box_tests_; }
+
+ private:
+  std::vector<uint32_t> small_;        // indices of small bodies
+  std::vector<uint32_t> large_;        // indices of large bodies
+  std::vector<uint32_t> cell_of_;      // per small body (parallel to small_): its cell
+  std::vector<uint32_t> cell_start_;   // prefix sums: bodies of cell c at [start[c], start[c+1])
+  std::vector<uint32_t> sorted_;       // small body indices sorted by cell
+  std::vector<Aabb> sorted_boxes_;     // their boxes, parallel to sorted_ (cache locality)
+  uint64_t box_tests_ = 0;             // box tests in the last call
+};
+
+// Reference: every overlapping pair by the all-pairs test, sorted. For tests only.
+std::vector<BodyPair> find_pairs_brute_force(std::span<const Aabb> boxes,
+                                             std::span<const uint8_t> is_large);
+
+}  // namespace icedem

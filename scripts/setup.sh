@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs exactly the Debian 12 packages icedem needs to build, test and run.
+# Idempotent: does nothing (and needs no network) when everything is present.
+# Runs as root directly, through sudo otherwise.
+set -euo pipefail
+
+PACKAGES=(
+  g++ cmake make pkg-config git
+  libcpp-httplib-dev nlohmann-json3-dev libeigen3-dev libboost-dev
+  libsqlite3-dev libgtest-dev libgmock-dev libbenchmark-dev
+  python3 curl
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+if [ "$(id -u)" -eq 0 ]; then SUDO=(); else SUDO=(sudo); fi
+echo "setup: installing ${missing[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+"${SUDO[@]}" apt-get update -q
+"${SUDO[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"

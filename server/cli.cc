@@ -1,0 +1,171 @@
+#include "server/cli.h"
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <charconv>
+#include <optional>
+#include <thread>
+
+#include "icedem/version.h"
+#include "server/http_service.h"
+#include "storage/sqlite_database.h"
+
+namespace icedem::server {
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;
+constexpr int kExitUsage = 2;
+
+std::optional<int> parse_int(const std::string& s) {
+  int v = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc{} || end != s.data() + s.size()) return std::nullopt;
+  return v;
+}
+
+struct ServeArgs {
+  ServiceOptions service;
+  std::string db_path = "icedem.db";
+  int workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+};
+
+// Parses `serve` flags; on error writes the reason to err and returns nullopt.
+std::optional<ServeArgs> parse_serve(const std::vector<std::string>& args, std::ostream& err) {
+  ServeArgs a;
+  for (size_t i = 1; i < args.size(); ++i) {
+    const std::string& flag = args[i];
+    auto value = [&]() -> std::optional<std::string> {
+      if (i + 1 >= args.size()) {
+        err << "icedem serve: " << flag << " needs a value\n";
+        return std::nullopt;
+      }
+      return args[++i];
+    };
+    auto int_value = [&](int lo, int hi) -> std::optional<int> {
+      auto v = value();
+      if (!v) return std::nullopt;
+      auto n = parse_int(*v);
+      if (!n || *n < lo || *n > hi) {
+        err << "icedem serve: " << flag << " must be an integer in [" << lo << ", " << hi
+            << "], got '" << *v << "'\n";
+        return std::nullopt;
+      }
+      return n;
+    };
+    if (flag == "--port") {
+      auto v = int_value(0, 65535);
+      if (!v) return std::nullopt;
+      a.service.port = *v;
+    } else if (flag == "--workers") {
+      auto v = int_value(1, 256);
+      if (!v) return std::nullopt;
+      a.workers = *v;
+    } else if (flag == "--db") {
+      auto v = value();
+      if (!v) return std::nullopt;
+      a.db_path = *v;
+    } else if (flag == "--host") {
+      auto v = value();
+      if (!v) return std::nullopt;
+      a.service.host = *v;
+    } else if (flag == "--quiet") {
+      a.service.access_log = false;
+    } else {
+      err << "icedem serve: unknown option '" << flag << "' (see icedem --help)\n";
+      return std::nullopt;
+    }
+  }
+  return a;
+}
+
+int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::optional<ServeArgs> a = parse_serve(args, err);
+  if (!a) return kExitUsage;
+
+  auto db = storage::SqliteDatabase::Open(a->db_path, {});
+  if (!db.ok()) {
+    err << "icedem serve: " << db.status().message() << "\n";
+    return kExitFailure;
+  }
+
+  // Signals are taken by one thread with sigwait, so no handler runs inside httplib's
+  // threads; every thread created from here on inherits the blocked mask.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+
+  HttpService service(a->service, err);
+  if (Status s = service.bind(); !s.ok()) {
+    err << "icedem serve: " << s.message() << "\n";
+    return kExitFailure;
+  }
+  out << "icedem " << kVersion << " serving on http://" << a->service.host << ":"
+      << service.port() << " (store: sqlite " << a->db_path << ", workers: " << a->workers
+      << ")" << std::endl;
+
+  std::thread signal_thread([&service, &stop_signals, &err] {
+    int sig = 0;
+    sigwait(&stop_signals, &sig);
+    if (sig == SIGINT || sig == SIGTERM) {
+      err << "icedem serve: received " << (sig == SIGINT ? "SIGINT" : "SIGTERM")
+          << ", finishing in-flight requests" << std::endl;
+    }
+    service.stop();
+  });
+
+  const Status s = service.listen();
+  // listen() may also end without a signal (an error): wake the signal thread.
+  pthread_kill(signal_thread.native_handle(), SIGTERM);
+  signal_thread.join();
+  if (!s.ok()) {
+    err << "icedem serve: " << s.message() << "\n";
+    return kExitFailure;
+  }
+  out << "icedem serve: stopped" << std::endl;
+  return kExitOk;
+}
+
+}  // namespace
+
+std::string usage_text() {
+  return std::string("icedem ") + kVersion +
+         " - managed sea-ice loads on moored floating platforms (2-D DEM)\n"
+         "\n"
+         "Usage:\n"
+         "  icedem serve [--port N] [--db PATH] [--workers N] [--host ADDR] [--quiet]\n"
+         "      HTTP service (default 127.0.0.1:8080, SQLite store icedem.db,\n"
+         "      one worker per core). SIGINT/SIGTERM stop it cleanly.\n"
+         "  icedem run SCENARIO.json [--out DIR]\n"
+         "      Run one job locally; writes DIR/summary.json, series.csv, scenario.json.\n"
+         "  icedem presets [NAME]\n"
+         "      List the presets, or print one as a scenario.\n"
+         "  icedem --version\n"
+         "  icedem --help\n";
+}
+
+int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    (args.empty() ? err : out) << usage_text();
+    return args.empty() ? kExitUsage : kExitOk;
+  }
+  const std::string& command = args[0];
+  if (command == "--version" || command == "version") {
+    out << "icedem " << kVersion << "\n";
+    return kExitOk;
+  }
+  if (command == "serve") return serve(args, out, err);
+  if (command == "run" || command == "presets") {
+    err << "icedem " << command << ": not available in this build yet\n";
+    return kExitFailure;
+  }
+  err << "icedem: unknown command '" << command << "'\n\n" << usage_text();
+  return kExitUsage;
+}
+
+}  // namespace icedem::server

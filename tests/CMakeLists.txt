@@ -1,0 +1,24 @@
+include(GoogleTest)
+
+# One test executable per module; every *_test.cc in the module's folder is part of it.
+function(icedem_module_tests module)
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cc")
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${module}_tests ${sources})
+  target_link_libraries(${module}_tests PRIVATE ${ARGN} GTest::gtest GTest::gtest_main
+                                                GTest::gmock icedem_options)
+  target_include_directories(${module}_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "ICEDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+icedem_module_tests(core icedem_core)
+icedem_module_tests(api icedem_api)
+icedem_module_tests(storage icedem_storage)
+icedem_module_tests(server icedem_server_lib)
+
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt")
+  add_subdirectory(cli)
+endif()

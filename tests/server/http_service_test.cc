@@ -1,0 +1,150 @@
+// A real HttpService on a loopback port: health, problem+json errors, limits, and
+// repeated start/stop without leaking descriptors or threads.
+#include "server/http_service.h"
+
+#include <dirent.h>
+#include <httplib.h>
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "icedem/version.h"
+
+namespace icedem::server {
+namespace {
+
+// Number of entries in a /proc/self directory (open descriptors, threads).
+int count_entries(const char* dir) {
+  int n = 0;
+  if (DIR* d = opendir(dir)) {
+    while (readdir(d) != nullptr) ++n;
+    closedir(d);
+  }
+  return n;
+}
+
+class RunningService {
+ public:
+  explicit RunningService(ServiceOptions options = {}) {
+    options.port = 0;
+    options.access_log = true;
+    service_ = std::make_unique<HttpService>(options, log_);
+    EXPECT_TRUE(service_->bind().ok());
+    thread_ = std::thread([this] { listen_status_ = service_->listen(); });
+  }
+  ~RunningService() { stop(); }
+  void stop() {
+    if (!thread_.joinable()) return;
+    service_->stop();
+    thread_.join();
+  }
+  int port() const { return service_->port(); }
+  std::string log() const { return log_.str(); }
+  const Status& listen_status() const { return listen_status_; }
+
+ private:
+  std::ostringstream log_;
+  std::unique_ptr<HttpService> service_;
+  std::thread thread_;
+  Status listen_status_;
+};
+
+TEST(HttpService, HealthAnswersOkWithVersion) {
+  RunningService svc;
+  httplib::Client client("127.0.0.1", svc.port());
+  auto res = client.Get("/v1/health");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+  EXPECT_EQ(res->get_header_value("Content-Type"), "application/json");
+  const auto body = nlohmann::json::parse(res->body);
+  EXPECT_EQ(body.at("status"), "ok");
+  EXPECT_EQ(body.at("version"), kVersion);
+}
+
+TEST(HttpService, UnknownRouteIsProblemJson404) {
+  RunningService svc;
+  httplib::Client client("127.0.0.1", svc.port());
+  auto res = client.Get("/v1/no-such-thing");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 404);
+  EXPECT_EQ(res->get_header_value("Content-Type"), "application/problem+json");
+  const auto body = nlohmann::json::parse(res->body);
+  EXPECT_EQ(body.at("status"), 404);
+  EXPECT_EQ(body.at("type"), "/problems/not-found");
+  EXPECT_EQ(body.at("title"), "Not found");
+  EXPECT_NE(body.at("detail").get<std::string>().find("/v1/no-such-thing"), std::string::npos);
+}
+
+TEST(HttpService, OversizedBodyIs413Problem) {
+  ServiceOptions options;
+  options.max_body_bytes = 1024;
+  RunningService svc(options);
+  httplib::Client client("127.0.0.1", svc.port());
+  auto res = client.Post("/v1/health", std::string(4096, 'x'), "application/json");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 413);
+  EXPECT_EQ(res->get_header_value("Content-Type"), "application/problem+json");
+  EXPECT_EQ(nlohmann::json::parse(res->body).at("status"), 413);
+}
+
+TEST(HttpService, ChunkedBodyIsRefusedWith411) {
+  RunningService svc;
+  httplib::Client client("127.0.0.1", svc.port());
+  auto res = client.Post(
+      "/v1/health",
+      [](size_t offset, httplib::DataSink& sink) {
+        if (offset == 0) sink.write("{}", 2);
+        sink.done();
+        return true;
+      },
+      "application/json");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 411);
+  EXPECT_EQ(res->get_header_value("Content-Type"), "application/problem+json");
+}
+
+TEST(HttpService, AccessLogHasOneLinePerRequest) {
+  RunningService svc;
+  {
+    httplib::Client client("127.0.0.1", svc.port());
+    ASSERT_TRUE(client.Get("/v1/health"));
+    ASSERT_TRUE(client.Get("/missing"));
+  }
+  svc.stop();
+  const std::string log = svc.log();
+  EXPECT_NE(log.find("\"GET /v1/health\" 200"), std::string::npos) << log;
+  EXPECT_NE(log.find("\"GET /missing\" 404"), std::string::npos) << log;
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 2) << log;
+}
+
+TEST(HttpService, StopBeforeListenStartsDoesNotHang) {
+  for (int i = 0; i < 20; ++i) {
+    RunningService svc;  // destructor stops at once, racing listen()'s start
+  }
+  SUCCEED();
+}
+
+TEST(HttpService, StartStopTwentyTimesLeaksNoDescriptorOrThread) {
+  // Warm up once so that lazily created process-wide resources are not counted.
+  { RunningService warm; }
+  const int fds_before = count_entries("/proc/self/fd");
+  const int threads_before = count_entries("/proc/self/task");
+  for (int i = 0; i < 20; ++i) {
+    RunningService svc;
+    httplib::Client client("127.0.0.1", svc.port());
+    auto res = client.Get("/v1/health");
+    ASSERT_TRUE(res) << "cycle " << i;
+    EXPECT_EQ(res->status, 200);
+    client.stop();
+    svc.stop();
+    EXPECT_TRUE(svc.listen_status().ok()) << svc.listen_status().message();
+  }
+  EXPECT_EQ(count_entries("/proc/self/fd"), fds_before);
+  EXPECT_EQ(count_entries("/proc/self/task"), threads_before);
+}
+
+}  // namespace
+}  // namespace icedem::server
