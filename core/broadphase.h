@@ -33,7 +33,6 @@ struct BodyPair {
   }
 };
 
-
 class BroadPhase {
  public:
   // Finds every pair (i, j), i < j, whose boxes overlap, where at least one of the two
@@ -49,13 +48,16 @@ class BroadPhase {
   uint64_t last_box_tests() const { return box_tests_; }
 
  private:
-  std::vector<uint32_t> small_;        // indices of small bodies
-  std::vector<uint32_t> large_;        // indices of large bodies
-  std::vector<uint32_t> cell_of_;      // per small body (parallel to small_): its cell
-  std::vector<uint32_t> cell_start_;   // prefix sums: bodies of cell c at [start[c], start[c+1])
-  std::vector<uint32_t> sorted_;       // small body indices sorted by cell
-  std::vector<Aabb> sorted_boxes_;     // their boxes, parallel to sorted_ (cache locality)
-  uint64_t box_tests_ = 0;             // box tests in the last call
+  std::vector<uint32_t> small_;       // indices of small bodies
+  std::vector<uint32_t> large_;       // indices of large bodies
+  std::vector<uint32_t> cell_of_;     // per small body (parallel to small_): its cell
+  std::vector<uint32_t> cell_start_;  // prefix sums: bodies of cell c at [start[c], start[c+1])
+  std::vector<uint32_t> sorted_;      // small body indices sorted by cell
+  std::vector<Aabb> sorted_boxes_;    // their boxes, parallel to sorted_ (cache locality)
+  std::vector<BodyPair> found_;       // pairs in grid order (written branch-free)
+  std::vector<BodyPair> by_second_;   // found_ counting-sorted by second
+  std::vector<uint32_t> key_count_;   // counting-sort histogram over body indices
+  uint64_t box_tests_ = 0;            // box tests in the last call
 };
 
 // Reference: every overlapping pair by the all-pairs test, sorted. For tests only.

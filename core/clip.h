@@ -25,6 +25,16 @@ struct Overlap {
   int crossings = 0;
   // The two crossing points farthest apart (meaningful when crossings >= 2). The
   // contact chord is p2 - p1; its length is the contact length l_c.
+  // Orientation: going counter-clockwise round the overlap, p1 is where the outline
+  // passes from an edge of `a` to an edge of `b`, and p2 where it passes from `b` back
+  // to `a`. So perp(p2 - p1) (the chord turned +90 degrees) points out of `a` into `b`:
+  // `b` is on the left of the chord. Swapping the arguments swaps p1 and p2. If the two
+  // farthest crossings are of the same kind (only possible with 4 or more crossings)
+  // they are ordered so that perp(p2 - p1) has a non-negative component along the
+  // vector from the vertex mean of `a` to that of `b`.
+  // Degenerate contacts: when the overlap has no area (touching edges, a shared vertex,
+  // no contact) everything is zero. When one polygon contains the other (identical
+  // polygons included), area is the smaller polygon's and crossings is 0.
   Vec2 p1;
   Vec2 p2;
 };

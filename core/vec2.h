@@ -30,7 +30,9 @@ constexpr double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
 constexpr Vec2 cross(double w, Vec2 r) { return {-w * r.y, w * r.x}; }
 // The vector rotated +90 degrees.
 constexpr Vec2 perp(Vec2 a) { return {-a.y, a.x}; }
-inline double norm(Vec2 a) { return std::hypot(a.x, a.y); }
+// sqrt of the square, not std::hypot: hypot guards against overflow we cannot reach
+// (coordinates are metres) and costs several times more in the contact kernel.
+inline double norm(Vec2 a) { return std::sqrt(a.x * a.x + a.y * a.y); }
 constexpr double norm_squared(Vec2 a) { return a.x * a.x + a.y * a.y; }
 inline Vec2 rotate(Vec2 a, double cos_t, double sin_t) {
   return {cos_t * a.x - sin_t * a.y, sin_t * a.x + cos_t * a.y};

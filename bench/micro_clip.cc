@@ -1,0 +1,138 @@
+// Micro-benchmarks of intersect_convex, the contact kernel's hot path.
+//
+// Each benchmark cycles through a fixed set of pre-generated pairs (different shapes,
+// rotations and approach directions) so that the branch predictor cannot learn one
+// case. Typical contacts are slight: the penetration is ~1% of the floe size.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "core/clip.h"
+#include "core/polygon.h"
+#include "core/random.h"
+
+namespace icedem {
+namespace {
+
+constexpr int kPairs = 256;  // power of two: the index wraps with a mask
+
+struct Pair {
+  std::vector<Vec2> a;
+  std::vector<Vec2> b;
+};
+
+// A floe: an irregular convex n-gon of mean radius `r`, vertices at jittered angles.
+std::vector<Vec2> floe(Rng& rng, Vec2 center, double r, int n) {
+  std::vector<Vec2> p;
+  const double step = 2.0 * std::numbers::pi / n;
+  const double phase = rng.uniform(0.0, step);
+  for (int k = 0; k < n; ++k) {
+    const double t = phase + step * (k + rng.uniform(-0.25, 0.25));
+    p.push_back(center + Vec2{r * std::cos(t), r * std::sin(t)});
+  }
+  return p;
+}
+
+Vec2 direction(double t) {
+  return {std::cos(t), std::sin(t)};
+}
+
+// Pairs whose centres are `gap` apart along a random direction, gap chosen so that
+// the polygons overlap by `penetration` (a fraction of the radius, roughly).
+std::vector<Pair> floe_pairs(double penetration) {
+  Rng rng(1);
+  std::vector<Pair> pairs;
+  const Vec2 origin{4.0e3, -2.5e3};  // a typical distance from the domain origin
+  while (static_cast<int>(pairs.size()) < kPairs) {
+    const double r = rng.uniform(3.0, 8.0);
+    const Vec2 d = direction(rng.uniform(0.0, 2.0 * std::numbers::pi));
+    Pair p{floe(rng, origin, r, 8), floe(rng, origin + d * (2.0 * r * (1.0 - penetration)), r, 8)};
+    if (validate_convex_polygon(p.a).ok() && validate_convex_polygon(p.b).ok() &&
+        intersect_convex(p.a, p.b).area > 0.0) {
+      pairs.push_back(std::move(p));
+    }
+  }
+  return pairs;
+}
+
+std::vector<Pair> structure_pairs() {
+  Rng rng(2);
+  std::vector<Pair> pairs;
+  const Vec2 center{1.0e3, 1.0e3};
+  const double radius = 30.0;  // a 60 m circular structure as a 64-gon
+  const std::vector<Vec2> structure = circle_polygon(center, 2.0 * radius, 64);
+  while (static_cast<int>(pairs.size()) < kPairs) {
+    const double r = rng.uniform(3.0, 8.0);
+    const Vec2 d = direction(rng.uniform(0.0, 2.0 * std::numbers::pi));
+    Pair p{floe(rng, center + d * (radius + 0.98 * r), r, 8), structure};
+    if (validate_convex_polygon(p.a).ok() && intersect_convex(p.a, p.b).area > 0.0) {
+      pairs.push_back(std::move(p));
+    }
+  }
+  return pairs;
+}
+
+void run(benchmark::State& state, const std::vector<Pair>& pairs, bool swap) {
+  int i = 0;
+  for (auto _ : state) {
+    const Pair& p = pairs[static_cast<std::size_t>(i)];
+    const Overlap o = swap ? intersect_convex(p.b, p.a) : intersect_convex(p.a, p.b);
+    benchmark::DoNotOptimize(o);
+    i = (i + 1) & (kPairs - 1);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+// Two 8-gon floes in slight contact (the common case in a pack).
+void BM_Clip_Floe8_Floe8_Slight(benchmark::State& state) {
+  static const std::vector<Pair> pairs = floe_pairs(0.01);
+  run(state, pairs, false);
+}
+BENCHMARK(BM_Clip_Floe8_Floe8_Slight);
+
+// Two 8-gon floes overlapping deeply (a ridging event; rare).
+void BM_Clip_Floe8_Floe8_Deep(benchmark::State& state) {
+  static const std::vector<Pair> pairs = floe_pairs(0.5);
+  run(state, pairs, false);
+}
+BENCHMARK(BM_Clip_Floe8_Floe8_Deep);
+
+// A floe against a 64-gon structure, floe first (the floe is clipped by 64 lines).
+void BM_Clip_Floe8_Structure64(benchmark::State& state) {
+  static const std::vector<Pair> pairs = structure_pairs();
+  run(state, pairs, false);
+}
+BENCHMARK(BM_Clip_Floe8_Structure64);
+
+// The same pairs, structure first (the 64-gon is clipped by 8 lines).
+void BM_Clip_Structure64_Floe8(benchmark::State& state) {
+  static const std::vector<Pair> pairs = structure_pairs();
+  run(state, pairs, true);
+}
+BENCHMARK(BM_Clip_Structure64_Floe8);
+
+// Boxes overlap but the floes do not touch: a broad-phase candidate that is not a contact.
+void BM_Clip_Floe8_Floe8_Miss(benchmark::State& state) {
+  static const std::vector<Pair> pairs = [] {
+    Rng rng(3);
+    std::vector<Pair> out;
+    const Vec2 origin{4.0e3, -2.5e3};
+    while (static_cast<int>(out.size()) < kPairs) {
+      const double r = rng.uniform(3.0, 8.0);
+      // Along a diagonal the boxes of two round floes overlap while the floes miss.
+      const Vec2 d = direction(std::numbers::pi / 4.0 + rng.uniform(-0.1, 0.1));
+      Pair p{floe(rng, origin, r, 8), floe(rng, origin + d * (2.3 * r), r, 8)};
+      const Aabb ba = polygon_bounds(p.a);
+      const Aabb bb = polygon_bounds(p.b);
+      if (ba.overlaps(bb) && intersect_convex(p.a, p.b).area == 0.0) out.push_back(std::move(p));
+    }
+    return out;
+  }();
+  run(state, pairs, false);
+}
+BENCHMARK(BM_Clip_Floe8_Floe8_Miss);
+
+}  // namespace
+}  // namespace icedem

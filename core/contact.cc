@@ -1,0 +1,115 @@
+#include "core/contact.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace icedem {
+
+namespace {
+
+// The length scale l of Eq. 3 is floored at this fraction of the smaller body's size
+// (sqrt of its area): l -> 0 when the overlap centroid reaches a body's centroid, which
+// only happens in a pathological, deep overlap, and must not give an infinite force.
+constexpr double kMinLengthScaleFraction = 1e-3;
+
+Vec2 unit_or(Vec2 v, Vec2 fallback) {
+  const double len = norm(v);
+  return len > 0.0 ? v / len : fallback;
+}
+
+}  // namespace
+
+ContactResult evaluate_contact(const ContactBody& i, const ContactBody& j,
+                               const PairConstants& pair, const ContactLaw& law, double dt,
+                               ContactHistory* history) {
+  const ContactParams& params = law.params;
+  ContactResult r;
+  // The clipper is cheaper with the polygon of fewer vertices first (the floe against a
+  // 64-gon structure); the chord's orientation does not matter here, n is oriented below.
+  const Overlap o = i.outline.size() <= j.outline.size() ? intersect_convex(i.outline, j.outline)
+                                                         : intersect_convex(j.outline, i.outline);
+  if (!(o.area > 0.0)) {
+    *history = {};
+    return r;
+  }
+  r.touching = true;
+  r.area = o.area;
+  r.point = o.centroid;
+
+  // Normal and tangent (item 2). n points from i into j: we orient it with the smaller
+  // body's centroid, which lies close behind the overlap (a wall's centroid can be a
+  // kilometre away and says nothing about the side it was hit on).
+  const Vec2 centroid_line = unit_or(j.centroid - i.centroid, Vec2{1.0, 0.0});
+  const bool i_is_reference = !i.half_space && (j.half_space || i.area <= j.area);
+  const Vec2 side = i_is_reference ? o.centroid - i.centroid : j.centroid - o.centroid;
+  Vec2 n;
+  if (o.crossings >= 2 && o.p1 != o.p2) {
+    const Vec2 chord = o.p2 - o.p1;
+    r.contact_length = norm(chord);
+    n = perp(chord / r.contact_length);
+    const double s = dot(n, side);
+    if (s < 0.0 || (s == 0.0 && dot(n, centroid_line) < 0.0)) n = -n;
+  } else {
+    // One outline inside the other: no chord. Counted by the caller as invalid.
+    r.valid = false;
+    n = centroid_line;
+    r.contact_length = std::sqrt(o.area);
+  }
+  const Vec2 t{n.y, -n.x};
+  r.normal = n;
+  r.tangent = t;
+
+  // Length scale (item 3, Eq. 3); a half-space (wall) has r -> infinity, so l -> 4 r.
+  const double r1 = norm(o.centroid - i.centroid);
+  const double r2 = norm(o.centroid - j.centroid);
+  double l;
+  if (j.half_space) {
+    l = 4.0 * r1;
+  } else if (i.half_space) {
+    l = 4.0 * r2;
+  } else {
+    l = r1 + r2 > 0.0 ? 4.0 * r1 * r2 / (r1 + r2) : 0.0;
+  }
+  const double smaller_area = i.half_space ? j.area : j.half_space ? i.area : std::min(i.area, j.area);
+  l = std::max(l, kMinLengthScaleFraction * std::sqrt(smaller_area));
+
+  const double E = params.elastic_modulus_pa;
+  const double h = pair.thickness_m;
+  const double sqrt_ehm = std::sqrt(E * h * pair.reduced_mass_kg);
+
+  // Normal force (items 4-7).
+  const double f_spring = E * h * o.area / l;                                     // Eq. 2
+  const double f_damp = 2.0 * law.zeta_n * sqrt_ehm / l *
+                        (o.area - history->area_prev) / dt;                        // Eq. 4
+  double fn = std::max(f_spring + f_damp, 0.0);                                   // Eq. 1a
+  const double contact_area = h * r.contact_length;                               // A_c
+  if (params.pressure_cap && contact_area > 0.0) {
+    const double f_max = params.pressure_cp_pa * std::pow(contact_area, 1.0 + params.pressure_dp);
+    if (fn > f_max) {                                                             // Eq. 7
+      fn = f_max;
+      r.pressure_capped = true;
+    }
+  }
+  r.normal_force = fn;
+  r.pressure_pa = contact_area > 0.0 ? fn / contact_area : 0.0;
+
+  // Tangential force (items 8-10): relative sliding velocity of j on i at c.
+  const Vec2 vi = i.velocity + cross(i.yaw_rate, o.centroid - i.centroid);
+  const Vec2 vj = j.velocity + cross(j.yaw_rate, o.centroid - j.centroid);
+  const double vt = dot(vj - vi, t);
+  const double eta = params.stiffness_ratio;
+  const double limit = pair.friction * fn;
+  double f_ts = dot(history->tangential_spring, t) + eta * E * h * vt * dt;        // Eq. 5
+  f_ts = std::clamp(f_ts, -limit, limit);
+  const double f_td = 2.0 * law.zeta_t * law.sqrt_eta * sqrt_ehm * vt;            // Eq. 6
+  const double ft = std::clamp(f_ts + f_td, -limit, limit);                        // Eq. 1b
+  r.tangential_force = ft;
+
+  history->tangential_spring = f_ts * t;
+  history->area_prev = o.area;
+  // On j: pushed along n away from i, and dragged against its sliding along t.
+  r.force_on_j = fn * n - ft * t;
+  return r;
+}
+
+}  // namespace icedem

@@ -1,0 +1,81 @@
+// The contact law between two overlapping convex bodies (MODEL.md §2, Eqs. 1-7, 17).
+//
+// evaluate_contact() is a pure function: given the two bodies' current outlines,
+// centroids, velocities and the pair's history, it returns the force on body j (the
+// force on i is its negative) and the updated history. World calls it for every
+// overlapping pair; tests call it directly.
+//
+// Thread safety: pure function.
+#pragma once
+
+#include <cmath>
+#include <span>
+
+#include "core/clip.h"
+#include "core/params.h"
+#include "core/vec2.h"
+
+namespace icedem {
+
+// What a contact remembers from one step to the next (reset when the pair separates).
+struct ContactHistory {
+  Vec2 tangential_spring;  // F_ts as a vector, N (kept as a vector so that a flip of the
+                           // chord's orientation between steps cannot flip its sign)
+  double area_prev = 0.0;  // overlap area at the previous step, m^2
+};
+
+// One side of a contact.
+struct ContactBody {
+  std::span<const Vec2> outline;  // world-frame convex polygon, counter-clockwise
+  Vec2 centroid;                  // m
+  Vec2 velocity;                  // m/s (predicted)
+  double yaw_rate = 0.0;          // rad/s (predicted)
+  double area = 0.0;              // m^2, of the outline
+  bool half_space = false;        // a wall: its centroid is not a length scale (r -> infinity)
+};
+
+// Pair-specific constants the caller resolves once per pair type.
+struct PairConstants {
+  double thickness_m;     // h: the thinner floe's, or the floe's against a structure or wall
+  double reduced_mass_kg; // m*: m_i m_j / (m_i + m_j), or the floe's mass against an
+                          // immovable, fixed or driven body
+  double friction;        // mu of this pair type
+};
+
+struct ContactResult {
+  bool touching = false;  // overlap area > 0
+  bool valid = true;      // false: containment (no outline crossing), n from centroids
+  Vec2 point;             // c, the overlap centroid, where both forces act
+  Vec2 normal;            // n, unit, from i into j
+  Vec2 tangent;           // t, unit, the chord direction
+  double area = 0.0;      // overlap area A, m^2
+  double contact_length = 0.0;  // l_c = |p2 - p1|, m
+  double normal_force = 0.0;    // F_n >= 0, N (after the pressure cap)
+  double tangential_force = 0.0;  // F_t, N: friction on j is -F_t t; |F_t| <= mu F_n
+  bool pressure_capped = false;
+  double pressure_pa = 0.0;     // F_n / (h l_c)
+  Vec2 force_on_j;              // F_n n - F_t t, N (the force on i is -force_on_j)
+};
+
+// The contact parameters with the constants derived from them computed once (the
+// damping ratios of Eq. 17 cost a logarithm each).
+struct ContactLaw {
+  explicit ContactLaw(const ContactParams& p)
+      : params(p),
+        zeta_n(p.normal_damping_ratio()),
+        zeta_t(p.tangential_damping_ratio()),
+        sqrt_eta(std::sqrt(p.stiffness_ratio)) {}
+  ContactParams params;
+  double zeta_n;
+  double zeta_t;
+  double sqrt_eta;
+};
+
+// Evaluates the contact law for bodies i and j over one step of length dt (s),
+// updating `history` in place. When the bodies do not overlap the history is reset.
+// REQUIRES: dt > 0, outlines valid.
+ContactResult evaluate_contact(const ContactBody& i, const ContactBody& j,
+                               const PairConstants& pair, const ContactLaw& law, double dt,
+                               ContactHistory* history);
+
+}  // namespace icedem

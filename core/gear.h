@@ -1,0 +1,58 @@
+// Gear's fifth-order predictor-corrector for second-order equations, with six scaled
+// values per coordinate (Allen & Tildesley, Computer Simulation of Liquids, §3.2 and
+// appendix E): r[k] = dt^k / k! * d^k q / dt^k, k = 0..5.
+//
+// One step: predict() extrapolates every r[k] by its Taylor series (Pascal's
+// triangle); the caller evaluates the acceleration at the predicted position and
+// velocity; correct() moves every r[k] by c[k] times the difference between that
+// acceleration and the predicted one. Forces that depend on velocity are evaluated on
+// the predicted velocity r[1] / dt.
+//
+// Thread safety: plain values.
+#pragma once
+
+#include <array>
+
+namespace icedem {
+
+// Corrector coefficients for the six-value scheme. c0 = 3/16 rather than 3/20 because
+// our forces depend on velocity (drag, contact and mooring damping): Allen & Tildesley
+// recommend 3/16 for that case (after Gear 1971).
+inline constexpr std::array<double, 6> kGearCorrector = {3.0 / 16.0, 251.0 / 360.0, 1.0,
+                                                         11.0 / 18.0, 1.0 / 6.0, 1.0 / 60.0};
+
+struct Gear6 {
+  std::array<double, 6> r{};  // scaled derivatives; r[0] is the coordinate itself
+
+  void predict() {
+    r[0] += r[1] + r[2] + r[3] + r[4] + r[5];
+    r[1] += 2.0 * r[2] + 3.0 * r[3] + 4.0 * r[4] + 5.0 * r[5];
+    r[2] += 3.0 * r[3] + 6.0 * r[4] + 10.0 * r[5];
+    r[3] += 4.0 * r[4] + 10.0 * r[5];
+    r[4] += 5.0 * r[5];
+  }
+  // `acceleration` evaluated at the predicted state; REQUIRES: predict() just ran.
+  void correct(double acceleration, double dt) {
+    const double delta = 0.5 * dt * dt * acceleration - r[2];
+    for (int k = 0; k < 6; ++k) r[k] += kGearCorrector[k] * delta;
+  }
+  double position() const { return r[0]; }
+  double velocity(double dt) const { return r[1] / dt; }
+  double acceleration(double dt) const { return 2.0 * r[2] / (dt * dt); }
+
+  // Starts from position q and velocity v with all higher derivatives zero.
+  void reset(double q, double v, double dt) {
+    r = {q, v * dt, 0.0, 0.0, 0.0, 0.0};
+  }
+  // Re-expresses the scaled values for a new step (r[k] scales as dt^k).
+  void rescale(double dt_old, double dt_new) {
+    const double s = dt_new / dt_old;
+    double f = 1.0;
+    for (int k = 1; k < 6; ++k) {
+      f *= s;
+      r[k] *= f;
+    }
+  }
+};
+
+}  // namespace icedem

@@ -1,0 +1,465 @@
+#include "core/world.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <numbers>
+
+namespace icedem {
+
+World::World(const WorldParams& params) : params_(params), law_(params.contact) {}
+
+Result<BodyId> World::add_body(BodyKind kind, std::span<const Vec2> outline, double mass,
+                               double inertia, double thickness, Motion motion,
+                               const Twist& twist) {
+  if (Status s = validate_convex_polygon(outline); !s.ok()) return s;
+  const double area = polygon_area(outline);
+  const Vec2 c = polygon_centroid(outline);
+  const auto id = static_cast<BodyId>(kind_.size());
+  needs_prime_ = true;
+
+  kind_.push_back(kind);
+  motion_.push_back(motion);
+  mass_.push_back(mass);
+  inertia_.push_back(inertia);
+  const bool moves = kind != BodyKind::kWall;
+  inv_mass_.push_back(moves && std::isfinite(mass) ? 1.0 / mass : 0.0);
+  inv_inertia_.push_back(moves && std::isfinite(inertia) ? 1.0 / inertia : 0.0);
+  thickness_.push_back(thickness);
+  area_.push_back(area);
+  size_.push_back(polygon_mean_caliper_diameter(outline));
+  double radius = 0.0;
+  for (const Vec2& v : outline) radius = std::max(radius, norm(v - c));
+  radius_.push_back(radius);
+  linear_drag_.push_back(0.0);
+  spin_drag_.push_back(0.0);
+  Gear6 gx, gy, gyaw;
+  gx.reset(c.x, twist.velocity.x, gear_dt_);
+  gy.reset(c.y, twist.velocity.y, gear_dt_);
+  gyaw.reset(0.0, twist.yaw_rate, gear_dt_);
+  gx_.push_back(gx);
+  gy_.push_back(gy);
+  gyaw_.push_back(gyaw);
+  driven_twist_.push_back(motion == Motion::kDriven ? twist : Twist{});
+  external_.push_back(nullptr);
+  structure_drag_.push_back({});
+  vertex_begin_.push_back(static_cast<uint32_t>(local_vertices_.size()));
+  vertex_count_.push_back(static_cast<uint32_t>(outline.size()));
+  for (const Vec2& v : outline) {
+    local_vertices_.push_back(v - c);
+    world_vertices_.push_back(v);
+  }
+  boxes_.push_back(polygon_bounds(outline));
+  is_large_.push_back(kind == BodyKind::kFloe ? 0 : 1);
+  force_.push_back({});
+  moment_.push_back(0.0);
+  contact_force_.push_back({});
+  contact_moment_.push_back(0.0);
+  external_force_.push_back({});
+  external_moment_.push_back(0.0);
+  return id;
+}
+
+Result<BodyId> World::add_structure(const StructureSpec& spec) {
+  if (floe_count() > 0) return Status::FailedPrecondition("structures must be added before floes");
+  if (!(spec.mass_kg > 0.0) || !(spec.yaw_inertia_kg_m2 > 0.0)) {
+    return Status::InvalidArgument("structure mass and yaw inertia must be positive");
+  }
+  Result<BodyId> id = add_body(BodyKind::kStructure, spec.outline, spec.mass_kg,
+                               spec.yaw_inertia_kg_m2, spec.thickness_m, spec.motion, spec.twist);
+  if (!id.ok()) return id;
+  structure_drag_[*id] = spec.drag;
+  if (spec.drag.enabled && params_.water.drag) {
+    linear_drag_[*id] = 0.5 * spec.drag.form_drag * params_.water.density_kg_m3 *
+                        spec.drag.draft_m * spec.drag.width_m;  // Eq. 19
+  }
+  first_floe_ = kind_.size();
+  return id;
+}
+
+Result<BodyId> World::add_wall(Vec2 lo, Vec2 hi) {
+  if (floe_count() > 0) return Status::FailedPrecondition("walls must be added before floes");
+  if (!(hi.x > lo.x) || !(hi.y > lo.y)) {
+    return Status::InvalidArgument("a wall needs hi > lo in x and y");
+  }
+  const std::vector<Vec2> rect = rectangle_polygon(lo, hi);
+  const double inf = std::numeric_limits<double>::infinity();
+  Result<BodyId> id = add_body(BodyKind::kWall, rect, inf, inf, 0.0, Motion::kFixed, {});
+  if (id.ok()) first_floe_ = kind_.size();
+  return id;
+}
+
+Result<BodyId> World::add_floe(const FloeSpec& spec) {
+  if (!(spec.thickness_m > 0.0) || !(spec.density_kg_m3 > 0.0) || !(spec.added_mass >= 0.0)) {
+    return Status::InvalidArgument("floe thickness and density must be positive");
+  }
+  if (Status s = validate_convex_polygon(spec.outline); !s.ok()) return s;
+  const double area = polygon_area(spec.outline);
+  const Vec2 c = polygon_centroid(spec.outline);
+  const double areal_mass = spec.density_kg_m3 * spec.thickness_m * (1.0 + spec.added_mass);
+  const double mass = areal_mass * area;
+  const double inertia = areal_mass * polygon_polar_moment(spec.outline, c);
+  Result<BodyId> id = add_body(BodyKind::kFloe, spec.outline, mass, inertia, spec.thickness_m,
+                               Motion::kFree, spec.twist);
+  if (!id.ok()) return id;
+  const BodyId b = *id;
+  const WaterParams& w = params_.water;
+  if (w.drag) {
+    const double h = spec.thickness_m, D = size_[b];
+    // Sheltering factor S(c) of MODEL.md §4 (RECONSTRUCTED there); the bracket is
+    // clipped at 0 so that S stays in [0, 1] and falls monotonically with c.
+    double shelter = 1.0;
+    if (w.sheltering == Sheltering::kReconstructed) {
+      const double c_field = w.field_concentration;
+      if (c_field >= 1.0) {
+        shelter = 0.0;
+      } else if (c_field > 0.0) {
+        const double root = std::sqrt(c_field * h / ((1.0 - c_field) * D));
+        shelter = std::pow(std::max(0.0, 1.0 - root), 2);
+      }
+    }
+    linear_drag_[b] = w.density_kg_m3 * (0.5 * w.form_drag * h * D * shelter +
+                                         w.skin_drag * area);                  // Eq. 10
+    spin_drag_[b] = 0.5 * w.rotational_drag * w.density_kg_m3 * (h * D) * (D / 2.0) *
+                    (D / 2.0) * (D / 4.0);                                     // Eq. 11
+  }
+  return id;
+}
+
+Status World::set_external_load(BodyId id, ExternalLoad* load) {
+  if (id >= kind_.size() || kind_[id] != BodyKind::kStructure || motion_[id] != Motion::kFree) {
+    return Status::InvalidArgument("external loads act on free structures only");
+  }
+  external_[id] = load;
+  return Status::Ok();
+}
+
+Status World::set_driven_twist(BodyId id, const Twist& twist) {
+  if (id >= kind_.size() || motion_[id] != Motion::kDriven) {
+    return Status::InvalidArgument("body is not a driven structure");
+  }
+  driven_twist_[id] = twist;
+  return Status::Ok();
+}
+
+int World::remove_floes(std::span<const uint8_t> remove) {
+  assert(remove.size() == floe_count());
+  const size_t n = kind_.size();
+  std::vector<uint32_t> new_index(n);
+  size_t write = first_floe_;
+  for (size_t b = 0; b < first_floe_; ++b) new_index[b] = static_cast<uint32_t>(b);
+  std::vector<Vec2> local, world;
+  local.reserve(local_vertices_.size());
+  world.reserve(world_vertices_.size());
+  for (size_t b = 0; b < first_floe_; ++b) {
+    for (uint32_t k = 0; k < vertex_count_[b]; ++k) {
+      local.push_back(local_vertices_[vertex_begin_[b] + k]);
+      world.push_back(world_vertices_[vertex_begin_[b] + k]);
+    }
+  }
+  for (size_t b = first_floe_; b < n; ++b) {
+    if (remove[b - first_floe_]) {
+      new_index[b] = UINT32_MAX;
+      continue;
+    }
+    new_index[b] = static_cast<uint32_t>(write);
+    auto move = [&](auto& v) { v[write] = v[b]; };
+    move(kind_), move(motion_), move(mass_), move(inertia_), move(inv_mass_);
+    move(inv_inertia_), move(thickness_), move(area_), move(size_), move(radius_);
+    move(linear_drag_);
+    move(spin_drag_), move(gx_), move(gy_), move(gyaw_), move(driven_twist_), move(external_);
+    move(structure_drag_), move(boxes_), move(is_large_), move(force_), move(moment_);
+    move(contact_force_), move(contact_moment_), move(external_force_), move(external_moment_);
+    const uint32_t begin = vertex_begin_[b], count = vertex_count_[b];
+    vertex_begin_[write] = static_cast<uint32_t>(local.size());
+    vertex_count_[write] = count;
+    for (uint32_t k = 0; k < count; ++k) {
+      local.push_back(local_vertices_[begin + k]);
+      world.push_back(world_vertices_[begin + k]);
+    }
+    ++write;
+  }
+  const int removed = static_cast<int>(n - write);
+  auto shrink = [&](auto& v) { v.resize(write); };
+  shrink(kind_), shrink(motion_), shrink(mass_), shrink(inertia_), shrink(inv_mass_);
+  shrink(inv_inertia_), shrink(thickness_), shrink(area_), shrink(size_), shrink(radius_);
+  shrink(linear_drag_);
+  shrink(spin_drag_), shrink(gx_), shrink(gy_), shrink(gyaw_), shrink(driven_twist_);
+  shrink(external_), shrink(structure_drag_), shrink(boxes_), shrink(is_large_), shrink(force_);
+  shrink(moment_), shrink(contact_force_), shrink(contact_moment_), shrink(external_force_);
+  shrink(external_moment_), shrink(vertex_begin_), shrink(vertex_count_);
+  local_vertices_ = std::move(local);
+  world_vertices_ = std::move(world);
+
+  // The remap is monotonic, so the surviving history stays sorted.
+  size_t kept = 0;
+  for (size_t k = 0; k < history_pairs_.size(); ++k) {
+    const uint32_t a = new_index[history_pairs_[k].first];
+    const uint32_t c = new_index[history_pairs_[k].second];
+    if (a == UINT32_MAX || c == UINT32_MAX) continue;
+    history_pairs_[kept] = {a, c};
+    history_[kept] = history_[k];
+    ++kept;
+  }
+  history_pairs_.resize(kept);
+  history_.resize(kept);
+  contacts_.clear();
+  return removed;
+}
+
+double World::stable_time_step(double factor) const {
+  double min_ratio = std::numeric_limits<double>::infinity();
+  for (size_t b = first_floe_; b < kind_.size(); ++b) {
+    min_ratio = std::min(min_ratio, mass_[b] / (params_.contact.elastic_modulus_pa * thickness_[b]));
+  }
+  if (!std::isfinite(min_ratio)) return 0.0;
+  return factor * std::numbers::pi * std::sqrt(min_ratio);  // Eq. 15
+}
+
+Status World::set_time_step(double dt, double bound_factor, bool force) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) {
+    return Status::InvalidArgument("time step must be positive", "/numerics/time_step_s");
+  }
+  const double bound = stable_time_step(bound_factor);
+  if (!force && bound > 0.0 && dt > bound) {
+    return Status::InvalidArgument("time step " + std::to_string(dt) +
+                                       " s exceeds the stability bound " + std::to_string(bound) +
+                                       " s (factor " + std::to_string(bound_factor) +
+                                       " of the lightest floe's contact duration)",
+                                   "/numerics/time_step_s");
+  }
+  for (size_t b = 0; b < kind_.size(); ++b) {
+    gx_[b].rescale(gear_dt_, dt);
+    gy_[b].rescale(gear_dt_, dt);
+    gyaw_[b].rescale(gear_dt_, dt);
+  }
+  gear_dt_ = dt;
+  dt_ = dt;
+  return Status::Ok();
+}
+
+Pose World::pose(BodyId b) const { return {{gx_[b].r[0], gy_[b].r[0]}, gyaw_[b].r[0]}; }
+
+Twist World::twist(BodyId b) const {
+  return {{gx_[b].r[1] / gear_dt_, gy_[b].r[1] / gear_dt_}, gyaw_[b].r[1] / gear_dt_};
+}
+
+void World::set_state(BodyId b, const Pose& pose, const Twist& twist) {
+  assert(kind_[b] != BodyKind::kWall);
+  gx_[b].reset(pose.position.x, twist.velocity.x, gear_dt_);
+  gy_[b].reset(pose.position.y, twist.velocity.y, gear_dt_);
+  gyaw_[b].reset(pose.yaw, twist.yaw_rate, gear_dt_);
+  needs_prime_ = true;
+  if (motion_[b] == Motion::kDriven) driven_twist_[b] = twist;
+  const double cs = std::cos(pose.yaw), sn = std::sin(pose.yaw);
+  Aabb box{{INFINITY, INFINITY}, {-INFINITY, -INFINITY}};
+  for (uint32_t k = 0; k < vertex_count_[b]; ++k) {
+    const Vec2 v = pose.position + rotate(local_vertices_[vertex_begin_[b] + k], cs, sn);
+    world_vertices_[vertex_begin_[b] + k] = v;
+    box.lo = {std::min(box.lo.x, v.x), std::min(box.lo.y, v.y)};
+    box.hi = {std::max(box.hi.x, v.x), std::max(box.hi.y, v.y)};
+  }
+  boxes_[b] = box;
+}
+
+Vec2 World::water_drag_force(BodyId b) const {
+  const Vec2 u = params_.water.current_m_s - twist(b).velocity;
+  return linear_drag_[b] * norm(u) * u;
+}
+
+void World::predict() {
+  const size_t n = kind_.size();
+  for (size_t b = 0; b < n; ++b) {
+    switch (motion_[b]) {
+      case Motion::kFree:
+        gx_[b].predict();
+        gy_[b].predict();
+        gyaw_[b].predict();
+        break;
+      case Motion::kDriven: {
+        const Twist& tw = driven_twist_[b];
+        gx_[b].r = {gx_[b].r[0] + tw.velocity.x * dt_, tw.velocity.x * dt_, 0, 0, 0, 0};
+        gy_[b].r = {gy_[b].r[0] + tw.velocity.y * dt_, tw.velocity.y * dt_, 0, 0, 0, 0};
+        gyaw_[b].r = {gyaw_[b].r[0] + tw.yaw_rate * dt_, tw.yaw_rate * dt_, 0, 0, 0, 0};
+        break;
+      }
+      case Motion::kFixed:
+        break;
+    }
+  }
+}
+
+void World::update_geometry() {
+  const size_t n = kind_.size();
+  for (size_t b = 0; b < n; ++b) {
+    if (motion_[b] == Motion::kFixed) continue;  // walls and fixed structures never move
+    const double yaw = gyaw_[b].r[0];
+    const double cs = std::cos(yaw), sn = std::sin(yaw);
+    const Vec2 p{gx_[b].r[0], gy_[b].r[0]};
+    const Vec2* local = local_vertices_.data() + vertex_begin_[b];
+    Vec2* world = world_vertices_.data() + vertex_begin_[b];
+    double lox = INFINITY, loy = INFINITY, hix = -INFINITY, hiy = -INFINITY;
+    for (uint32_t k = 0; k < vertex_count_[b]; ++k) {
+      const Vec2 v{p.x + cs * local[k].x - sn * local[k].y, p.y + sn * local[k].x + cs * local[k].y};
+      world[k] = v;
+      lox = std::min(lox, v.x);
+      loy = std::min(loy, v.y);
+      hix = std::max(hix, v.x);
+      hiy = std::max(hiy, v.y);
+    }
+    boxes_[b] = {{lox, loy}, {hix, hiy}};
+  }
+}
+
+void World::compute_contact_forces() {
+  broad_phase_.find_pairs(boxes_, is_large_, &pairs_);
+  next_history_pairs_.clear();
+  next_history_.clear();
+  contacts_.clear();
+  stats_ = {};
+  const ContactParams& cp = params_.contact;
+  const double inv_dt = 1.0 / dt_;
+  size_t h = 0;
+  for (const BodyPair& pair : pairs_) {
+    while (h < history_pairs_.size() && history_pairs_[h] < pair) ++h;
+    ContactHistory history;
+    if (h < history_pairs_.size() && history_pairs_[h] == pair) history = history_[h];
+
+    const BodyId i = pair.first, j = pair.second;
+    // Boxes overlap but the bounding circles do not: no contact, and no clipping. In a
+    // dense pack this rejects a good part of the candidates for one distance test.
+    const Vec2 ci{gx_[i].r[0], gy_[i].r[0]}, cj{gx_[j].r[0], gy_[j].r[0]};
+    const double reach = radius_[i] + radius_[j];
+    if (kind_[i] != BodyKind::kWall && norm_squared(cj - ci) > reach * reach) continue;
+    // Pair constants: i < j and large bodies come first, so a floe is always j
+    // unless both are floes.
+    PairConstants pc;
+    if (kind_[i] == BodyKind::kFloe) {
+      pc = {std::min(thickness_[i], thickness_[j]), mass_[i] * mass_[j] / (mass_[i] + mass_[j]),
+            cp.friction_ice_ice};
+    } else if (kind_[i] == BodyKind::kStructure) {
+      const bool free = motion_[i] == Motion::kFree;
+      pc = {thickness_[i] > 0.0 ? thickness_[i] : thickness_[j],
+            free ? mass_[i] * mass_[j] / (mass_[i] + mass_[j]) : mass_[j],
+            cp.friction_ice_structure};
+    } else {
+      pc = {thickness_[j], mass_[j], cp.friction_ice_wall};
+    }
+    const ContactBody bi{outline(i), {gx_[i].r[0], gy_[i].r[0]},
+                         {gx_[i].r[1] * inv_dt, gy_[i].r[1] * inv_dt}, gyaw_[i].r[1] * inv_dt,
+                         area_[i], kind_[i] == BodyKind::kWall};
+    const ContactBody bj{outline(j), {gx_[j].r[0], gy_[j].r[0]},
+                         {gx_[j].r[1] * inv_dt, gy_[j].r[1] * inv_dt}, gyaw_[j].r[1] * inv_dt,
+                         area_[j], kind_[j] == BodyKind::kWall};
+    const ContactResult r = evaluate_contact(bi, bj, pc, law_, dt_, &history);
+    if (!r.touching) continue;
+
+    next_history_pairs_.push_back(pair);
+    next_history_.push_back(history);
+    contacts_.push_back({i, j, r});
+    ++stats_.contacts;
+    stats_.invalid_contacts += r.valid ? 0 : 1;
+    stats_.capped_contacts += r.pressure_capped ? 1 : 0;
+    stats_.max_pressure_pa = std::max(stats_.max_pressure_pa, r.pressure_pa);
+
+    const Vec2 f = r.force_on_j;
+    const double mi = -cross(r.point - bi.centroid, f);
+    const double mj = cross(r.point - bj.centroid, f);
+    force_[i] -= f;
+    moment_[i] += mi;
+    force_[j] += f;
+    moment_[j] += mj;
+    if (is_large_[i]) {
+      contact_force_[i] -= f;
+      contact_moment_[i] += mi;
+    }
+  }
+  history_pairs_.swap(next_history_pairs_);
+  history_.swap(next_history_);
+}
+
+void World::compute_water_forces() {
+  const Vec2 current = params_.water.current_m_s;
+  const double inv_dt = 1.0 / dt_;
+  const size_t n = kind_.size();
+  for (size_t b = 0; b < n; ++b) {
+    if (motion_[b] != Motion::kFree) continue;
+    if (linear_drag_[b] != 0.0) {
+      const Vec2 u = current - Vec2{gx_[b].r[1] * inv_dt, gy_[b].r[1] * inv_dt};
+      force_[b] += linear_drag_[b] * norm(u) * u;
+    }
+    if (spin_drag_[b] != 0.0) {
+      const double w = gyaw_[b].r[1] * inv_dt;
+      moment_[b] -= spin_drag_[b] * std::abs(w) * w;
+    }
+  }
+}
+
+void World::compute_external_loads() {
+  const double inv_dt = 1.0 / dt_;
+  for (size_t b = 0; b < first_floe_; ++b) {
+    external_force_[b] = {};
+    external_moment_[b] = 0.0;
+    if (external_[b] == nullptr) continue;
+    const Pose p{{gx_[b].r[0], gy_[b].r[0]}, gyaw_[b].r[0]};
+    const Twist t{{gx_[b].r[1] * inv_dt, gy_[b].r[1] * inv_dt}, gyaw_[b].r[1] * inv_dt};
+    const Wrench w = external_[b]->evaluate(time_ + dt_, p, t);
+    external_force_[b] = w.force;
+    external_moment_[b] = w.moment;
+    force_[b] += w.force;
+    moment_[b] += w.moment;
+  }
+}
+
+void World::correct() {
+  const size_t n = kind_.size();
+  for (size_t b = 0; b < n; ++b) {
+    if (motion_[b] != Motion::kFree) continue;
+    gx_[b].correct(force_[b].x * inv_mass_[b], dt_);
+    gy_[b].correct(force_[b].y * inv_mass_[b], dt_);
+    gyaw_[b].correct(moment_[b] * inv_inertia_[b], dt_);
+  }
+}
+
+void World::evaluate_forces() {
+  std::fill(force_.begin(), force_.end(), Vec2{});
+  std::fill(moment_.begin(), moment_.end(), 0.0);
+  for (size_t b = 0; b < first_floe_; ++b) {
+    contact_force_[b] = {};
+    contact_moment_[b] = 0.0;
+  }
+  compute_contact_forces();
+  compute_water_forces();
+  compute_external_loads();
+}
+
+// Gear's values start with zero acceleration; the first corrector would then spread
+// the whole initial acceleration over c_k and lose most of the first step's velocity
+// change. Evaluating the forces at the initial state and setting r[2] from them (as
+// Allen & Tildesley advise) removes that start-up error.
+void World::prime() {
+  update_geometry();
+  time_ -= dt_;  // external loads see the current time, not the next step's
+  evaluate_forces();
+  time_ += dt_;
+  for (size_t b = 0; b < kind_.size(); ++b) {
+    if (motion_[b] != Motion::kFree) continue;
+    gx_[b].r[2] = 0.5 * dt_ * dt_ * force_[b].x * inv_mass_[b];
+    gy_[b].r[2] = 0.5 * dt_ * dt_ * force_[b].y * inv_mass_[b];
+    gyaw_[b].r[2] = 0.5 * dt_ * dt_ * moment_[b] * inv_inertia_[b];
+  }
+  needs_prime_ = false;
+}
+
+void World::step() {
+  assert(dt_ > 0.0);
+  if (needs_prime_) prime();
+  predict();
+  update_geometry();
+  evaluate_forces();
+  correct();
+  time_ += dt_;
+  ++steps_;
+}
+
+}  // namespace icedem

@@ -1,0 +1,218 @@
+// World: the bodies of one simulation and their contacts, advanced by a pure step.
+//
+// step() does no I/O, reads no clock and starts no threads: the same world stepped the
+// same number of times gives the same bits. Bodies are stored as contiguous arrays
+// (structure of arrays); one step allocates nothing once its buffers have grown.
+//
+// Bodies and their indices. Structures and walls (the "large" bodies) are added first,
+// floes after them: a large body's index (the BodyId add_* returns) stays valid for
+// the world's life, while floe indices may change when floes are removed (removal
+// keeps the floes' relative order).
+//
+// Motion: a floe is always free (x, y, yaw integrated with Gear's predictor-corrector,
+// core/gear.h). A structure is free, fixed, or driven at a prescribed velocity. Walls
+// never move. A free structure may carry an ExternalLoad (mooring, towing lines).
+//
+// Thread safety: a World is used by one thread at a time.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/broadphase.h"
+#include "core/contact.h"
+#include "core/gear.h"
+#include "core/params.h"
+#include "core/polygon.h"
+#include "core/status.h"
+
+namespace icedem {
+
+using BodyId = uint32_t;
+
+enum class BodyKind : uint8_t { kFloe, kStructure, kWall };
+enum class Motion : uint8_t { kFree, kFixed, kDriven };
+
+struct Pose {
+  Vec2 position;      // of the centroid, m
+  double yaw = 0.0;   // rad, counter-clockwise
+};
+struct Twist {
+  Vec2 velocity;        // m/s
+  double yaw_rate = 0.0;  // rad/s
+};
+struct Wrench {
+  Vec2 force;           // N
+  double moment = 0.0;  // N m, about the body's centroid
+};
+
+// A force on a structure from outside the ice (mooring lines, towing legs).
+// evaluate() is called once per step with the predicted state and must be a pure
+// function of its arguments and the load's own parameters (determinism).
+class ExternalLoad {
+ public:
+  virtual ~ExternalLoad() = default;
+  virtual Wrench evaluate(double time_s, const Pose& pose, const Twist& twist) = 0;
+};
+
+struct FloeSpec {
+  std::vector<Vec2> outline;  // world frame, convex, counter-clockwise, m
+  double thickness_m = 1.0;   // > 0
+  double density_kg_m3 = kIceDensity;
+  double added_mass = kAddedMass;  // C_m: mass and inertia are multiplied by (1 + C_m)
+  Twist twist;                // initial velocity
+};
+
+struct StructureSpec {
+  std::vector<Vec2> outline;  // world frame, convex, counter-clockwise, m
+  double mass_kg = 1.0;       // > 0 (user-given, not derived from the shape)
+  double yaw_inertia_kg_m2 = 1.0;  // > 0
+  Motion motion = Motion::kFixed;
+  Twist twist;                // initial velocity; the prescribed one when driven
+  StructureDrag drag;         // water drag on the structure (off by default)
+  double thickness_m = 0.0;   // 0 = contacts use the floe's thickness (MODEL.md §2.4)
+};
+
+struct WorldParams {
+  ContactParams contact;
+  WaterParams water;
+};
+
+// Statistics of the last step.
+struct StepStats {
+  int contacts = 0;             // pairs with positive overlap area
+  int invalid_contacts = 0;     // of which containments (no outline crossing)
+  int capped_contacts = 0;      // of which limited by the pressure cap
+  double max_pressure_pa = 0.0; // largest F_n / (h l_c) over the contacts
+};
+
+// One contact of the last step, for tests, frames and diagnostics.
+struct ContactRecord {
+  BodyId i;
+  BodyId j;
+  ContactResult result;
+};
+
+class World {
+ public:
+  explicit World(const WorldParams& params);
+
+  // --- Building. REQUIRES for add_structure/add_wall: no floe added yet.
+  Result<BodyId> add_structure(const StructureSpec& spec);
+  Result<BodyId> add_wall(Vec2 lo, Vec2 hi);
+  Result<BodyId> add_floe(const FloeSpec& spec);
+  // The load stays owned by the caller and must outlive the world's use of it.
+  // REQUIRES: `id` is a free structure.
+  Status set_external_load(BodyId id, ExternalLoad* load);
+  // Prescribed velocity of a driven structure from the next step on.
+  Status set_driven_twist(BodyId id, const Twist& twist);
+
+  // Removes the floes for which remove[k - first_floe()] is non-zero (k a floe index).
+  // Contact history of the surviving pairs is kept. Returns the number removed.
+  // REQUIRES: remove.size() == floe_count().
+  int remove_floes(std::span<const uint8_t> remove);
+
+  // --- Time step (MODEL.md §7).
+  // dt = factor * pi * sqrt(min over floes of m / (E h)); 0 when there is no floe.
+  double stable_time_step(double factor) const;
+  // Sets dt (s). A dt larger than the bound stable_time_step(bound_factor) is refused
+  // (InvalidArgument naming /numerics/time_step_s) unless `force`. Changing dt keeps
+  // every body's state (the integrator's scaled derivatives are rescaled).
+  // REQUIRES: dt > 0 before the first step().
+  Status set_time_step(double dt, double bound_factor, bool force);
+  double time_step() const { return dt_; }
+
+  // --- Stepping. Advances every body by one time step. REQUIRES: time_step() > 0.
+  void step();
+  double time() const { return time_; }
+  int64_t steps() const { return steps_; }
+
+  // --- State.
+  size_t body_count() const { return kind_.size(); }
+  size_t floe_count() const { return kind_.size() - first_floe_; }
+  BodyId first_floe() const { return static_cast<BodyId>(first_floe_); }
+  BodyKind kind(BodyId b) const { return kind_[b]; }
+  Pose pose(BodyId b) const;
+  Twist twist(BodyId b) const;
+  double mass(BodyId b) const { return mass_[b]; }
+  double yaw_inertia(BodyId b) const { return inertia_[b]; }
+  double thickness(BodyId b) const { return thickness_[b]; }
+  double area(BodyId b) const { return area_[b]; }
+  // Mean caliper diameter D of the body's outline, m.
+  double size(BodyId b) const { return size_[b]; }
+  // World-frame outline at the last step's positions (predicted positions of that step).
+  std::span<const Vec2> outline(BodyId b) const {
+    return {world_vertices_.data() + vertex_begin_[b], vertex_count_[b]};
+  }
+  // Outline in the body frame (centroid at the origin, yaw 0).
+  std::span<const Vec2> local_outline(BodyId b) const {
+    return {local_vertices_.data() + vertex_begin_[b], vertex_count_[b]};
+  }
+  // Sets a body's pose and velocity directly (tests, scenario set-up). Resets its
+  // integrator history. REQUIRES: not a wall.
+  void set_state(BodyId b, const Pose& pose, const Twist& twist);
+
+  // Contact force and moment on a structure or wall from all its ice contacts in the
+  // last step (the ice load), and the external load applied to it.
+  Wrench contact_load(BodyId b) const { return {contact_force_[b], contact_moment_[b]}; }
+  Wrench external_load(BodyId b) const { return {external_force_[b], external_moment_[b]}; }
+  const StepStats& stats() const { return stats_; }
+  std::span<const ContactRecord> contacts() const { return contacts_; }
+  const WorldParams& params() const { return params_; }
+  Vec2 water_drag_force(BodyId b) const;
+
+ private:
+  Result<BodyId> add_body(BodyKind kind, std::span<const Vec2> outline, double mass,
+                          double inertia, double thickness, Motion motion, const Twist& twist);
+  void prime();
+  void evaluate_forces();
+  void predict();
+  void update_geometry();
+  void compute_contact_forces();
+  void compute_water_forces();
+  void compute_external_loads();
+  void correct();
+  double floe_drag_coefficient(BodyId b) const;
+
+  WorldParams params_;
+  ContactLaw law_;
+  double dt_ = 0.0;
+  double gear_dt_ = 1.0;  // the step the Gear values are scaled with (dt_ once set)
+  double time_ = 0.0;
+  int64_t steps_ = 0;
+  size_t first_floe_ = 0;
+  bool needs_prime_ = true;  // the Gear accelerations must be set from the forces
+
+  // Per body (index = BodyId).
+  std::vector<BodyKind> kind_;
+  std::vector<Motion> motion_;
+  std::vector<double> mass_, inertia_, inv_mass_, inv_inertia_, thickness_, area_, size_;
+  std::vector<double> radius_;       // largest centroid-to-vertex distance, m
+  std::vector<double> linear_drag_;  // k of F = k |u| u, kg/m (floes; structures with drag)
+  std::vector<double> spin_drag_;    // k of M = -k |w| w, kg m^2 (floes)
+  std::vector<Gear6> gx_, gy_, gyaw_;
+  std::vector<Twist> driven_twist_;
+  std::vector<ExternalLoad*> external_;
+  std::vector<uint32_t> vertex_begin_, vertex_count_;
+  std::vector<Vec2> local_vertices_, world_vertices_;
+  std::vector<Aabb> boxes_;
+  std::vector<uint8_t> is_large_;
+  std::vector<Vec2> force_;
+  std::vector<double> moment_;
+  std::vector<Vec2> contact_force_, external_force_;
+  std::vector<double> contact_moment_, external_moment_;
+  std::vector<StructureDrag> structure_drag_;
+
+  // Contacts: candidate pairs of this step and the history of the touching pairs,
+  // both sorted by pair, merged in one pass each step.
+  BroadPhase broad_phase_;
+  std::vector<BodyPair> pairs_;
+  std::vector<BodyPair> history_pairs_, next_history_pairs_;
+  std::vector<ContactHistory> history_, next_history_;
+  std::vector<ContactRecord> contacts_;
+  StepStats stats_;
+};
+
+}  // namespace icedem

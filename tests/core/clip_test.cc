@@ -1,0 +1,584 @@
+// Tests for core/clip.h: closed-form degenerate cases, and Boost.Geometry as the
+// reference on random convex pairs.
+#include "core/clip.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+// Boost.Geometry 1.74 by default snaps coordinates to an integer grid before
+// intersecting ("rescaling", off by default in later versions), which alone moves the
+// overlap area by ~1e-7 relative. The reference must be plain double precision.
+#define BOOST_GEOMETRY_NO_ROBUSTNESS
+#include <boost/geometry.hpp>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include "core/polygon.h"
+#include "core/random.h"
+
+namespace icedem {
+namespace {
+
+namespace bg = boost::geometry;
+using BPoint = bg::model::d2::point_xy<double>;
+using BPolygon = bg::model::polygon<BPoint, false, false>;  // counter-clockwise, open
+using BMulti = bg::model::multi_polygon<BPolygon>;
+
+constexpr double kPi = std::numbers::pi;
+
+using Poly = std::vector<Vec2>;
+
+BPolygon ToBoost(const Poly& p) {
+  BPolygon out;
+  for (const Vec2 v : p) bg::append(out.outer(), BPoint(v.x, v.y));
+  return out;
+}
+
+struct Reference {
+  double area = 0.0;
+  Vec2 centroid;
+};
+
+Reference BoostOverlap(const Poly& a, const Poly& b) {
+  BMulti out;
+  bg::intersection(ToBoost(a), ToBoost(b), out);
+  Reference r;
+  r.area = bg::area(out);
+  if (r.area > 0.0) {
+    BPoint c(0.0, 0.0);
+    bg::centroid(out, c);
+    r.centroid = {c.x(), c.y()};
+  }
+  return r;
+}
+
+// A second, independent reference: plain Sutherland-Hodgman in long double (64-bit
+// mantissa on x86-64, 113 on aarch64), in absolute coordinates. About 2000 times more
+// precise than double, it tells which of Boost and us is right when they differ.
+long double ExtendedArea(const Poly& a, const Poly& b) {
+  struct V {
+    long double x, y;
+  };
+  std::vector<V> cur;
+  for (const Vec2 v : a) cur.push_back({v.x, v.y});
+  for (std::size_t j = 0; j < b.size() && !cur.empty(); ++j) {
+    const V o{b[j].x, b[j].y};
+    const Vec2 e = b[(j + 1) % b.size()];
+    const V d{static_cast<long double>(e.x) - o.x, static_cast<long double>(e.y) - o.y};
+    const auto side = [&](V p) { return d.x * (p.y - o.y) - d.y * (p.x - o.x); };
+    std::vector<V> next;
+    for (std::size_t k = 0; k < cur.size(); ++k) {
+      const V p = cur[k];
+      const V q = cur[(k + 1) % cur.size()];
+      const long double sp = side(p);
+      const long double sq = side(q);
+      if (sp >= 0) next.push_back(p);
+      if ((sp >= 0) != (sq >= 0)) {
+        const long double t = sp / (sp - sq);
+        next.push_back({p.x + (q.x - p.x) * t, p.y + (q.y - p.y) * t});
+      }
+    }
+    cur = std::move(next);
+  }
+  long double area2 = 0;
+  for (std::size_t k = 0; k + 2 < cur.size(); ++k) {
+    const V p = cur[k + 1];
+    const V q = cur[k + 2];
+    area2 += (p.x - cur[0].x) * (q.y - cur[0].y) - (p.y - cur[0].y) * (q.x - cur[0].x);
+  }
+  return area2 / 2;
+}
+
+double SegmentDistance(Vec2 p, Vec2 s0, Vec2 s1) {
+  const Vec2 d = s1 - s0;
+  const double len2 = norm_squared(d);
+  double t = len2 > 0.0 ? dot(p - s0, d) / len2 : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  return norm(p - (s0 + d * t));
+}
+
+double BoundaryDistance(Vec2 p, const Poly& poly) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    best = std::min(best, SegmentDistance(p, poly[i], poly[(i + 1) % poly.size()]));
+  }
+  return best;
+}
+
+double Size(const Poly& p) {
+  const Aabb box = polygon_bounds(p);
+  return std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
+}
+
+Poly Translated(const Poly& p, Vec2 t) {
+  Poly out;
+  for (const Vec2 v : p) out.push_back(v + t);
+  return out;
+}
+
+// A random convex polygon: 3..16 sorted random angles on an ellipse of semi-axes
+// `scale` and 0.3..1 times it, rotated, centred on `center`. Points on an ellipse are
+// in strictly convex position; gaps under 0.01 rad are redrawn so no two vertices
+// nearly coincide.
+Poly RandomConvex(Rng& rng, Vec2 center, double scale, int min_n = 3, int max_n = 16) {
+  for (;;) {
+    const int n = min_n + static_cast<int>(rng.below(static_cast<uint64_t>(max_n - min_n + 1)));
+    std::vector<double> t(static_cast<std::size_t>(n));
+    for (double& x : t) x = rng.uniform(0.0, 2.0 * kPi);
+    std::sort(t.begin(), t.end());
+    bool ok = t.back() - t.front() < 2.0 * kPi - 0.01;
+    for (std::size_t i = 1; i < t.size(); ++i) ok = ok && t[i] - t[i - 1] > 0.01;
+    if (!ok) continue;
+    const double rx = scale;
+    const double ry = scale * rng.uniform(0.3, 1.0);
+    const double phi = rng.uniform(0.0, 2.0 * kPi);
+    const double cp = std::cos(phi);
+    const double sp = std::sin(phi);
+    Poly p;
+    for (const double x : t)
+      p.push_back(center + rotate({rx * std::cos(x), ry * std::sin(x)}, cp, sp));
+    if (validate_convex_polygon(p).ok()) return p;
+  }
+}
+
+// ----- closed-form cases ----------------------------------------------------------------
+
+// Tolerance for exactly representable configurations: rounding of a few operations on
+// coordinates of order 1.
+constexpr double kTight = 1e-14;
+
+TEST(Clip, PartialOverlapOfSquares) {
+  const Poly a = rectangle_polygon({0, 0}, {2, 2});
+  const Poly b = rectangle_polygon({1, 1}, {3, 3});
+  const Overlap o = intersect_convex(a, b);
+  EXPECT_NEAR(o.area, 1.0, kTight);
+  EXPECT_NEAR(o.centroid.x, 1.5, kTight);
+  EXPECT_NEAR(o.centroid.y, 1.5, kTight);
+  ASSERT_EQ(o.crossings, 2);
+  // Counter-clockwise round the overlap [1,2]^2: a's top edge runs into b's left edge at
+  // (1, 2) (p1); b's bottom edge runs into a's right edge at (2, 1) (p2).
+  EXPECT_NEAR(o.p1.x, 1.0, kTight);
+  EXPECT_NEAR(o.p1.y, 2.0, kTight);
+  EXPECT_NEAR(o.p2.x, 2.0, kTight);
+  EXPECT_NEAR(o.p2.y, 1.0, kTight);
+  // perp(p2 - p1) points from a towards b.
+  EXPECT_GT(dot(perp(o.p2 - o.p1), Vec2{1, 1}), 0.0);
+
+  // Swapping the arguments swaps the points.
+  const Overlap r = intersect_convex(b, a);
+  EXPECT_NEAR(r.area, 1.0, kTight);
+  ASSERT_EQ(r.crossings, 2);
+  EXPECT_NEAR(norm(r.p1 - o.p2), 0.0, kTight);
+  EXPECT_NEAR(norm(r.p2 - o.p1), 0.0, kTight);
+}
+
+TEST(Clip, ChordAcrossABar) {
+  // b is taller than a and cuts off its right half: the chord is b's left edge in a.
+  const Poly a = rectangle_polygon({0, 0}, {2, 2});
+  const Poly b = rectangle_polygon({1, -1}, {3, 3});
+  const Overlap o = intersect_convex(a, b);
+  EXPECT_NEAR(o.area, 2.0, kTight);
+  EXPECT_NEAR(o.centroid.x, 1.5, kTight);
+  EXPECT_NEAR(o.centroid.y, 1.0, kTight);
+  ASSERT_EQ(o.crossings, 2);
+  EXPECT_NEAR(norm(o.p1 - Vec2{1, 2}), 0.0, kTight);
+  EXPECT_NEAR(norm(o.p2 - Vec2{1, 0}), 0.0, kTight);
+}
+
+TEST(Clip, DiamondPokingIntoSquare) {
+  // A diamond centred at (4.5, 2), circumradius 1.5, whose left corner (3, 2) is in the
+  // square [0,4]^2. Its edges cross x = 4 at y = 3 and y = 1.
+  const Poly a = rectangle_polygon({0, 0}, {4, 4});
+  const Poly b = {{6, 2}, {4.5, 3.5}, {3, 2}, {4.5, 0.5}};
+  Overlap o;
+  Vec2 out[8];
+  const int n = intersect_convex_polygon(a, b, &o, out);
+  EXPECT_EQ(n, 3);
+  EXPECT_NEAR(o.area, 1.0, kTight);  // triangle (3,2), (4,1), (4,3)
+  EXPECT_NEAR(o.centroid.x, 11.0 / 3.0, kTight);
+  EXPECT_NEAR(o.centroid.y, 2.0, kTight);
+  ASSERT_EQ(o.crossings, 2);
+  EXPECT_NEAR(norm(o.p1 - Vec2{4, 3}), 0.0, kTight);
+  EXPECT_NEAR(norm(o.p2 - Vec2{4, 1}), 0.0, kTight);
+  EXPECT_NEAR(polygon_area(std::span<const Vec2>(out, static_cast<std::size_t>(n))), 1.0, kTight);
+}
+
+TEST(Clip, OutlinesCrossAtVertices) {
+  // b's left edge line x = 1 passes exactly through the vertices (1, 0) and (1, 2) of
+  // the diamond a, which is where the outlines cross: those vertices are the exit and
+  // entry points themselves.
+  const Poly a = {{1, 0}, {2, 1}, {1, 2}, {0, 1}};
+  const Poly b = rectangle_polygon({1, -1}, {3, 3});
+  for (const bool swap : {false, true}) {
+    Overlap o;
+    Vec2 out[8];
+    const int n =
+        swap ? intersect_convex_polygon(b, a, &o, out) : intersect_convex_polygon(a, b, &o, out);
+    EXPECT_EQ(n, 3);
+    EXPECT_NEAR(o.area, 1.0, kTight);
+    EXPECT_NEAR(o.centroid.x, 4.0 / 3.0, kTight);
+    EXPECT_NEAR(o.centroid.y, 1.0, kTight);
+    ASSERT_EQ(o.crossings, 2);
+    const Vec2 top{1, 2};
+    const Vec2 bottom{1, 0};
+    EXPECT_NEAR(norm(o.p1 - (swap ? bottom : top)), 0.0, kTight);
+    EXPECT_NEAR(norm(o.p2 - (swap ? top : bottom)), 0.0, kTight);
+  }
+}
+
+TEST(Clip, VertexOnAnEdgeWithinRounding) {
+  // A triangle inside a rotated square, far from the origin, with its apex on an edge
+  // of the square: the apex is on the edge line only to rounding, so it may land a hair
+  // outside. The near-coincident exit and entry points are merged: no spurious pair of
+  // crossings, and the area is the triangle's. Likewise a triangle outside touching the
+  // edge with its tip gives no overlap.
+  Rng rng(3);
+  for (int i = 0; i < 200; ++i) {
+    const double th = rng.uniform(0.0, 2.0 * kPi);
+    const Vec2 far{rng.uniform(-1e5, 1e5), rng.uniform(-1e5, 1e5)};
+    const Poly sq = regular_polygon(far, 10.0, 4, th);
+    const Vec2 e0 = sq[1];
+    const Vec2 e1 = sq[2];
+    const Vec2 apex = e0 + (e1 - e0) * rng.uniform(0.2, 0.8);
+    const Vec2 inward = (far - apex) / norm(far - apex);
+    const Vec2 along = (e1 - e0) / norm(e1 - e0);
+    const Poly inside = {apex, apex + inward * 5.0 + along * 2.0,
+                         apex + inward * 5.0 - along * 2.0};
+    ASSERT_TRUE(validate_convex_polygon(inside).ok());
+    const double tri_area = polygon_area(inside);
+    for (const bool swap : {false, true}) {
+      const Overlap o = swap ? intersect_convex(inside, sq) : intersect_convex(sq, inside);
+      EXPECT_NEAR(o.area, tri_area, 1e-9 * tri_area);
+      EXPECT_EQ(o.crossings, 0) << i;
+    }
+    const Poly outside = {apex, apex - inward * 5.0 - along * 2.0,
+                          apex - inward * 5.0 + along * 2.0};
+    ASSERT_TRUE(validate_convex_polygon(outside).ok());
+    for (const bool swap : {false, true}) {
+      const Overlap o = swap ? intersect_convex(outside, sq) : intersect_convex(sq, outside);
+      EXPECT_LE(o.area, 1e-9);  // ~ ulp(1e5) x 10 m at most
+      EXPECT_EQ(o.crossings, 0) << i;
+      EXPECT_FALSE(std::isnan(o.centroid.x) || std::isnan(o.centroid.y));
+    }
+  }
+}
+
+TEST(Clip, NoOverlap) {
+  const Poly a = rectangle_polygon({0, 0}, {1, 1});
+  // Boxes apart.
+  Overlap o = intersect_convex(a, rectangle_polygon({2, 0}, {3, 1}));
+  EXPECT_EQ(o.area, 0.0);
+  EXPECT_EQ(o.crossings, 0);
+  // Boxes overlap but the polygons do not: two triangles either side of a diagonal.
+  const Poly t1 = {{0, 0}, {1, 0}, {0, 1}};
+  const Poly t2 = {{1, 0.2}, {1, 1}, {0.2, 1}};
+  o = intersect_convex(t1, t2);
+  EXPECT_EQ(o.area, 0.0);
+  EXPECT_EQ(o.crossings, 0);
+  Vec2 out[6];
+  EXPECT_EQ(intersect_convex_polygon(t1, t2, &o, out), 0);
+}
+
+TEST(Clip, TouchingEdges) {
+  const Poly a = rectangle_polygon({0, 0}, {1, 1});
+  for (const Poly& b : {rectangle_polygon({1, 0}, {2, 1}), rectangle_polygon({1, 0.5}, {2, 1.5}),
+                        rectangle_polygon({-0.5, 1}, {0.5, 2})}) {
+    for (const bool swap : {false, true}) {
+      const Overlap o = swap ? intersect_convex(b, a) : intersect_convex(a, b);
+      EXPECT_EQ(o.area, 0.0);
+      EXPECT_EQ(o.crossings, 0);
+      EXPECT_FALSE(std::isnan(o.centroid.x) || std::isnan(o.centroid.y));
+    }
+  }
+  // Rotated and far from the origin: the touching is no longer exact in floating point,
+  // so the area is only zero to rounding (relative to the size squared).
+  const double c = std::cos(0.3);
+  const double s = std::sin(0.3);
+  const Vec2 far{7.3e4, -2.9e4};
+  Poly ra;
+  Poly rb;
+  for (const Vec2 v : rectangle_polygon({0, 0}, {10, 10})) ra.push_back(far + rotate(v, c, s));
+  for (const Vec2 v : rectangle_polygon({10, 0}, {20, 10})) rb.push_back(far + rotate(v, c, s));
+  const Overlap o = intersect_convex(ra, rb);
+  EXPECT_LE(o.area, 1e-9);  // 1e-11 relative to 10 m x 10 m, ~ ulp(7e4) x 10 m
+  EXPECT_FALSE(std::isnan(o.area) || std::isnan(o.centroid.x) || std::isnan(o.p1.x));
+}
+
+TEST(Clip, SharedVertex) {
+  const Poly a = rectangle_polygon({0, 0}, {1, 1});
+  const Poly b = rectangle_polygon({1, 1}, {2, 2});
+  EXPECT_EQ(intersect_convex(a, b).area, 0.0);
+  EXPECT_EQ(intersect_convex(b, a).area, 0.0);
+  // A vertex of b exactly on an edge of a, b outside.
+  const Poly tip = {{0.5, 1}, {1.5, 2}, {-0.5, 2}};
+  Overlap o = intersect_convex(a, tip);
+  EXPECT_EQ(o.area, 0.0);
+  EXPECT_EQ(o.crossings, 0);
+  o = intersect_convex(tip, a);
+  EXPECT_EQ(o.area, 0.0);
+  EXPECT_EQ(o.crossings, 0);
+}
+
+TEST(Clip, CollinearOverlappingEdges) {
+  const Poly a = rectangle_polygon({0, 0}, {2, 2});
+  // Same bottom and top edge lines, half overlapping.
+  for (const bool swap : {false, true}) {
+    const Poly b = rectangle_polygon({1, 0}, {3, 2});
+    const Overlap o = swap ? intersect_convex(b, a) : intersect_convex(a, b);
+    EXPECT_NEAR(o.area, 2.0, kTight);
+    EXPECT_NEAR(o.centroid.x, 1.5, kTight);
+    EXPECT_NEAR(o.centroid.y, 1.0, kTight);
+    EXPECT_EQ(o.crossings % 2, 0);
+    if (o.crossings >= 2) {
+      EXPECT_LE(BoundaryDistance(o.p1, a), kTight);
+      EXPECT_LE(BoundaryDistance(o.p1, b), kTight);
+      EXPECT_LE(BoundaryDistance(o.p2, a), kTight);
+      EXPECT_LE(BoundaryDistance(o.p2, b), kTight);
+    }
+  }
+  // Sharing only part of the bottom edge line.
+  const Poly b = rectangle_polygon({1, 0}, {3, 1});
+  const Overlap o = intersect_convex(a, b);
+  EXPECT_NEAR(o.area, 1.0, kTight);
+  EXPECT_NEAR(o.centroid.x, 1.5, kTight);
+  EXPECT_NEAR(o.centroid.y, 0.5, kTight);
+}
+
+TEST(Clip, Containment) {
+  const Poly big = regular_polygon({3, -2}, 10.0, 64);
+  const Poly small = regular_polygon({4, -1}, 2.0, 7, 0.4);
+  const double small_area = polygon_area(small);
+  const Vec2 small_c = polygon_centroid(small);
+  for (const bool swap : {false, true}) {
+    const Overlap o = swap ? intersect_convex(small, big) : intersect_convex(big, small);
+    EXPECT_NEAR(o.area, small_area, 1e-13 * small_area);
+    EXPECT_NEAR(norm(o.centroid - small_c), 0.0, 1e-13 * 10.0);
+    EXPECT_EQ(o.crossings, 0);
+  }
+  // Contained but sharing two edges (a corner of the big square).
+  const Poly sq = rectangle_polygon({0, 0}, {2, 2});
+  const Poly corner = rectangle_polygon({0, 0}, {1, 1});
+  for (const bool swap : {false, true}) {
+    const Overlap o = swap ? intersect_convex(corner, sq) : intersect_convex(sq, corner);
+    EXPECT_NEAR(o.area, 1.0, kTight);
+    EXPECT_NEAR(norm(o.centroid - Vec2{0.5, 0.5}), 0.0, kTight);
+  }
+}
+
+TEST(Clip, IdenticalPolygons) {
+  Rng rng(7);
+  for (int i = 0; i < 50; ++i) {
+    const Vec2 center{rng.uniform(-1e5, 1e5), rng.uniform(-1e5, 1e5)};
+    const Poly p = RandomConvex(rng, center, rng.log_uniform(0.5, 50.0));
+    const double area = polygon_area(p);
+    const Overlap o = intersect_convex(p, p);
+    EXPECT_NEAR(o.area, area, 1e-12 * area);
+    EXPECT_NEAR(norm(o.centroid - polygon_centroid(p)), 0.0, 1e-12 * Size(p) + 1e-10);
+    EXPECT_EQ(o.crossings, 0);
+  }
+}
+
+TEST(Clip, TinyOverlapFarFromOrigin) {
+  // Two 10 m squares at 1e5 m whose overlap is a 1e-7 m x 9.5 m sliver (~1e-6 m^2).
+  const Vec2 lo{1.0e5, 5.0e4};
+  const Poly a = rectangle_polygon(lo, lo + Vec2{10, 10});
+  const Poly b = rectangle_polygon(lo + Vec2{10.0 - 1e-7, 0.5}, lo + Vec2{20, 10.5});
+  // The exact overlap of the stored doubles (these subtractions are exact).
+  const double w = a[1].x - b[0].x;
+  const double h = a[2].y - b[0].y;
+  const Overlap o = intersect_convex(a, b);
+  EXPECT_NEAR(o.area, w * h, 1e-9 * w * h);
+  EXPECT_NEAR(o.centroid.x, b[0].x + 0.5 * w, 1e-9 * 10.0);
+  EXPECT_NEAR(o.centroid.y, b[0].y + 0.5 * h, 1e-9 * 10.0);
+  EXPECT_EQ(o.crossings, 2);
+}
+
+TEST(Clip, RejectsBadSizesWithoutCrashing) {
+  const Poly two = {{0, 0}, {1, 1}};
+  const Poly sq = rectangle_polygon({0, 0}, {1, 1});
+  EXPECT_EQ(intersect_convex(two, sq).area, 0.0);
+  EXPECT_EQ(intersect_convex(sq, two).area, 0.0);
+  const Poly too_many = regular_polygon({0, 0}, 1.0, kMaxPolygonVertices + 1);
+  EXPECT_EQ(intersect_convex(too_many, sq).area, 0.0);
+}
+
+TEST(Clip, LargestPolygonsFitTheBuffers) {
+  const Poly a = regular_polygon({0, 0}, 1.0, kMaxPolygonVertices);
+  const Poly b = regular_polygon({0, 0}, 1.0, kMaxPolygonVertices, kPi / kMaxPolygonVertices);
+  std::vector<Vec2> out(a.size() + b.size());
+  Overlap o;
+  const int n = intersect_convex_polygon(a, b, &o, out);
+  EXPECT_EQ(n, 2 * kMaxPolygonVertices);
+  EXPECT_EQ(o.crossings, 2 * kMaxPolygonVertices);
+  const Reference ref = BoostOverlap(a, b);
+  EXPECT_NEAR(o.area, ref.area, 1e-12 * ref.area);
+}
+
+// ----- against Boost.Geometry on random pairs ---------------------------------------------
+
+struct Stats {
+  int pairs = 0;
+  int overlapping = 0;
+  int partial = 0;
+  double worst_area_rel = 0.0;      // |dA| / A_overlap
+  double worst_area_rel_min = 0.0;  // |dA| / min(A_a, A_b)
+  double worst_centroid_rel = 0.0;  // |dc| / max(size)
+  double worst_crossing_rel = 0.0;  // distance of p1, p2 to either outline / max(size)
+  double worst_ext_rel = 0.0;       // |A - A_long_double| / A_overlap
+};
+
+// Relative agreement required with Boost.Geometry. Both are double-precision
+// computations of the same overlap; 1e-9 leaves room for the conditioning of thin
+// slivers while catching any real error (a misplaced vertex is an O(1) error).
+constexpr double kAgree = 1e-9;
+constexpr double kExtAgree = 1e-11;
+
+void CheckPair(const Poly& a, const Poly& b, Stats* st) {
+  ++st->pairs;
+  const Reference ref = BoostOverlap(a, b);
+  Overlap o;
+  std::vector<Vec2> out(a.size() + b.size());
+  const int n = intersect_convex_polygon(a, b, &o, out);
+  const double size = std::max(Size(a), Size(b));
+  const double min_area = std::min(polygon_area(a), polygon_area(b));
+
+  ASSERT_FALSE(std::isnan(o.area) || std::isnan(o.centroid.x) || std::isnan(o.centroid.y));
+  const double da = std::abs(o.area - ref.area);
+  st->worst_area_rel_min = std::max(st->worst_area_rel_min, da / min_area);
+  // Slivers below 1e-6 of the smaller polygon are compared relative to that polygon's
+  // area: their own area is known only to the rounding of the polygons' coordinates.
+  const double area_scale = std::max(ref.area, 1e-6 * min_area);
+  ASSERT_LE(da, kAgree * area_scale) << "area " << o.area << " vs " << ref.area;
+  if (ref.area > 0.0) st->worst_area_rel = std::max(st->worst_area_rel, da / ref.area);
+  if (std::numeric_limits<long double>::digits >= 64) {
+    // Against the extended-precision reference we must do much better than against
+    // Boost: 1e-11 of the overlap area (measured worst ~3e-13).
+    const double ext = static_cast<double>(ExtendedArea(a, b));
+    const double de = std::abs(o.area - ext);
+    ASSERT_LE(de, kExtAgree * std::max(ext, 1e-6 * min_area)) << "area vs long double " << ext;
+    if (ext > 0.0) st->worst_ext_rel = std::max(st->worst_ext_rel, de / ext);
+  }
+  if (ref.area <= 0.0) {
+    EXPECT_EQ(o.crossings, 0);
+    return;
+  }
+  ++st->overlapping;
+  EXPECT_GE(n, 3);
+  EXPECT_NEAR(polygon_area(std::span<const Vec2>(out.data(), static_cast<std::size_t>(n))), o.area,
+              kAgree * area_scale);
+  if (ref.area > 1e-6 * min_area) {
+    const double dc = norm(o.centroid - ref.centroid);
+    st->worst_centroid_rel = std::max(st->worst_centroid_rel, dc / size);
+    ASSERT_LE(dc, kAgree * size) << "centroid";
+  }
+  EXPECT_EQ(o.crossings % 2, 0);
+  if (ref.area < (1.0 - 1e-6) * min_area) {
+    // Neither contains the other: the outlines must cross.
+    ++st->partial;
+    EXPECT_GE(o.crossings, 2);
+  }
+  if (o.crossings >= 2) {
+    for (const Vec2 p : {o.p1, o.p2}) {
+      const double d = std::max(BoundaryDistance(p, a), BoundaryDistance(p, b));
+      st->worst_crossing_rel = std::max(st->worst_crossing_rel, d / size);
+      EXPECT_LE(d, kAgree * size) << "crossing point off an outline";
+    }
+  }
+  if (o.crossings == 2 && ref.area > 1e-6 * min_area) {
+    // Swapping the arguments gives the same overlap and swaps p1 and p2.
+    const Overlap r = intersect_convex(b, a);
+    EXPECT_NEAR(r.area, o.area, kAgree * area_scale);
+    ASSERT_EQ(r.crossings, 2);
+    EXPECT_LE(norm(r.p1 - o.p2), kAgree * size);
+    EXPECT_LE(norm(r.p2 - o.p1), kAgree * size);
+  }
+}
+
+void Report(const char* name, const Stats& st) {
+  std::printf(
+      "[%s] %d pairs (%d overlapping, %d partial): worst |dA|/A %.3g, |dA|/min(Aa,Ab) %.3g, "
+      "|dc|/size %.3g, crossing off outline/size %.3g; vs long double |dA|/A %.3g\n",
+      name, st.pairs, st.overlapping, st.partial, st.worst_area_rel, st.worst_area_rel_min,
+      st.worst_centroid_rel, st.worst_crossing_rel, st.worst_ext_rel);
+}
+
+TEST(ClipRandom, AgreesWithBoostGeometry) {
+  Rng rng(20240611);
+  Stats st;
+  for (int i = 0; i < 20000; ++i) {
+    const double sa = rng.log_uniform(0.5, 50.0);
+    const double sb = sa * rng.log_uniform(0.3, 3.0);
+    const Vec2 ca{rng.uniform(-1e3, 1e3), rng.uniform(-1e3, 1e3)};
+    const double ang = rng.uniform(0.0, 2.0 * kPi);
+    const double dist = rng.uniform(0.0, 0.9) * (sa + sb);
+    const Vec2 cb = ca + Vec2{std::cos(ang), std::sin(ang)} * dist;
+    const Poly a = RandomConvex(rng, ca, sa);
+    const Poly b = RandomConvex(rng, cb, sb);
+    CheckPair(a, b, &st);
+    if (HasFatalFailure()) return;
+  }
+  Report("random 3..16-gons", st);
+  EXPECT_GE(st.partial, 10000);  // the sample really exercises partial overlaps
+}
+
+TEST(ClipRandom, FloesAgainstStructure) {
+  // 8-gon floes against a 64-gon circular structure, both argument orders.
+  Rng rng(99);
+  Stats st;
+  const Poly structure = circle_polygon({250.0, -40.0}, 60.0, 64);
+  for (int i = 0; i < 3000; ++i) {
+    const double sf = rng.log_uniform(1.0, 20.0);
+    const double ang = rng.uniform(0.0, 2.0 * kPi);
+    const double dist = 30.0 + rng.uniform(-1.2, 1.0) * sf;
+    const Poly floe =
+        RandomConvex(rng, Vec2{250.0, -40.0} + Vec2{std::cos(ang), std::sin(ang)} * dist, sf, 8, 8);
+    CheckPair(floe, structure, &st);
+    CheckPair(structure, floe, &st);
+    if (HasFatalFailure()) return;
+  }
+  Report("8-gon vs 64-gon", st);
+}
+
+TEST(ClipRandom, FarFromOriginMatchesNearOrigin) {
+  // Coordinates on a 2^-20 m grid, so translating by multiples of 2^16 m is exact and
+  // the far problem is exactly the near one moved: the answers must agree to the
+  // rounding of the final coordinates (ulp(1e5) = 1.5e-11 m), and the near ones with
+  // Boost.
+  Rng rng(5);
+  const Vec2 shift{65536.0, -65536.0 / 2.0};
+  const auto quantise = [](Poly p) {
+    for (Vec2& v : p)
+      v = {std::ldexp(std::round(std::ldexp(v.x, 20)), -20),
+           std::ldexp(std::round(std::ldexp(v.y, 20)), -20)};
+    return p;
+  };
+  int compared = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const double sa = rng.log_uniform(0.5, 50.0);
+    const double sb = sa * rng.log_uniform(0.3, 3.0);
+    const Vec2 ca{rng.uniform(-10, 10), rng.uniform(-10, 10)};
+    const double ang = rng.uniform(0.0, 2.0 * kPi);
+    const Vec2 cb = ca + Vec2{std::cos(ang), std::sin(ang)} * (rng.uniform(0.0, 1.0) * (sa + sb));
+    const Poly a = quantise(RandomConvex(rng, ca, sa));
+    const Poly b = quantise(RandomConvex(rng, cb, sb));
+    if (!validate_convex_polygon(a).ok() || !validate_convex_polygon(b).ok()) continue;
+    const Overlap near = intersect_convex(a, b);
+    const Overlap far = intersect_convex(Translated(a, shift), Translated(b, shift));
+    const double size = std::max(Size(a), Size(b));
+    EXPECT_NEAR(far.area, near.area, 1e-13 * near.area);  // same local problem
+    EXPECT_EQ(far.crossings, near.crossings);
+    if (near.area > 0.0) {
+      EXPECT_LE(norm(far.centroid - shift - near.centroid), 1e-10);  // ~ulps of 6.5e4
+      const Reference ref = BoostOverlap(a, b);
+      EXPECT_NEAR(far.area, ref.area, kAgree * std::max(ref.area, 1e-6 * size * size));
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 1000);
+}
+
+}  // namespace
+}  // namespace icedem

@@ -1,0 +1,67 @@
+// Gear's six-value predictor-corrector on problems with known solutions.
+#include "core/gear.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace icedem {
+namespace {
+
+// Integrates x'' = -w^2 x from x = 1, v = 0 over `periods` periods with `steps_per_period`
+// steps and returns the largest position error against cos(w t).
+double oscillator_error(int steps_per_period, int periods) {
+  const double w = 2.0 * std::numbers::pi;  // period 1 s
+  const double dt = 1.0 / steps_per_period;
+  Gear6 g;
+  // Exact initial derivatives, so that only the method's own error is measured.
+  g.r = {1.0, 0.0, -w * w * dt * dt / 2.0, 0.0, std::pow(w * dt, 4) / 24.0, 0.0};
+  double worst = 0.0;
+  for (int n = 1; n <= steps_per_period * periods; ++n) {
+    g.predict();
+    g.correct(-w * w * g.position(), dt);
+    worst = std::max(worst, std::abs(g.position() - std::cos(w * n * dt)));
+  }
+  return worst;
+}
+
+TEST(Gear, HarmonicOscillatorConvergesAtLeastFourthOrder) {
+  // Halving dt must cut the error at least 16-fold (fourth order or better).
+  double previous = oscillator_error(25, 10);
+  for (int spp : {50, 100, 200}) {
+    const double e = oscillator_error(spp, 10);
+    EXPECT_GE(previous / e, 16.0) << "steps per period " << spp << ": " << previous << " -> "
+                                  << e;
+    previous = e;
+  }
+  EXPECT_LT(previous, 1e-6);
+}
+
+TEST(Gear, ConstantAccelerationIsExact) {
+  // q'' = g has the polynomial solution q = g t^2 / 2, which the scheme reproduces.
+  const double dt = 0.01, acc = 9.81;
+  Gear6 g;
+  g.reset(0.0, 0.0, dt);
+  g.r[2] = 0.5 * acc * dt * dt;
+  for (int n = 1; n <= 1000; ++n) {
+    g.predict();
+    g.correct(acc, dt);
+  }
+  const double t = 1000 * dt;
+  EXPECT_NEAR(g.position(), 0.5 * acc * t * t, 1e-9 * 0.5 * acc * t * t);
+  EXPECT_NEAR(g.velocity(dt), acc * t, 1e-9 * acc * t);
+}
+
+TEST(Gear, RescaleKeepsThePhysicalDerivatives) {
+  Gear6 g;
+  g.r = {1.0, 0.2, 0.03, 0.004, 0.0005, 0.00006};
+  const double v = g.velocity(0.1), a = g.acceleration(0.1);
+  g.rescale(0.1, 0.05);
+  EXPECT_DOUBLE_EQ(g.velocity(0.05), v);
+  EXPECT_DOUBLE_EQ(g.acceleration(0.05), a);
+  EXPECT_DOUBLE_EQ(g.r[5], 0.00006 / 32.0);
+}
+
+}  // namespace
+}  // namespace icedem

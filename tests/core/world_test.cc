@@ -1,0 +1,493 @@
+// Physics of the engine against theory: drift, spin-down, restitution, conservation,
+// the Coulomb limit and the pressure cap (MODEL.md §2, §4, §7).
+#include "core/world.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+#include "core/grid_field.h"
+#include "core/polygon.h"
+
+namespace icedem {
+namespace {
+
+std::vector<Vec2> square(Vec2 centre, double side) {
+  return rectangle_polygon(centre - Vec2{side / 2, side / 2}, centre + Vec2{side / 2, side / 2});
+}
+
+WorldParams still_water() {
+  WorldParams p;
+  p.water.drag = false;
+  return p;
+}
+
+// A floe released at rest in a current: m du/dt = -k u^2 with u = V - v, so
+// v(t) = V - V / (1 + k V t / m) and x(t) = V t - (m / k) ln(1 + k V t / m).
+TEST(WorldHydrodynamics, FreeDriftFollowsTheQuadraticDragSolution) {
+  WorldParams p;
+  p.water.current_m_s = {0.5, 0.0};
+  p.water.sheltering = Sheltering::kNone;
+  World world(p);
+  FloeSpec f;
+  f.outline = square({0, 0}, 20.0);
+  const BodyId b = *world.add_floe(f);
+  ASSERT_TRUE(world.set_time_step(world.stable_time_step(0.1), 0.1, false).ok());
+
+  const double V = 0.5, m = world.mass(b);
+  const double D = world.size(b), A = world.area(b), h = 1.0;
+  const double k = kWaterDensity * (0.5 * 1.0 * h * D + 0.002 * A);
+  EXPECT_NEAR(world.water_drag_force(b).x, k * V * V, 1e-9 * k * V * V);
+  int checked = 0;
+  while (world.time() < 300.0) {
+    world.step();
+    const double t = world.time();
+    if (t < 20.0) continue;
+    const double s = 1.0 + k * V * t / m;
+    const double v_exact = V - V / s;
+    const double x_exact = V * t - (m / k) * std::log(s);
+    // 1% of the exact value (MODEL.md §4 drift, issue acceptance).
+    ASSERT_NEAR(world.twist(b).velocity.x, v_exact, 0.01 * v_exact) << "t = " << t;
+    ASSERT_NEAR(world.pose(b).position.x, x_exact, 0.01 * x_exact) << "t = " << t;
+    EXPECT_NEAR(world.pose(b).position.y, 0.0, 1e-9);
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+}
+
+// A spinning floe in still water: J dw/dt = -k w^2 with k = C_r rho_w h D^5 / 32
+// (Eq. 11), so w(t) = w0 / (1 + k w0 t / J) and yaw(t) = (J / k) ln(1 + k w0 t / J).
+TEST(WorldHydrodynamics, SpinDownFollowsTheRotationalDragSolution) {
+  WorldParams p;
+  World world(p);
+  FloeSpec f;
+  f.outline = square({0, 0}, 30.0);
+  f.twist.yaw_rate = 0.2;
+  const BodyId b = *world.add_floe(f);
+  ASSERT_TRUE(world.set_time_step(world.stable_time_step(0.1), 0.1, false).ok());
+  const double J = world.yaw_inertia(b), D = world.size(b), w0 = 0.2;
+  const double k = 0.5 * 1.0 * kWaterDensity * (1.0 * D) * std::pow(D / 2, 2) * (D / 4);
+  int checked = 0;
+  while (world.time() < 600.0) {
+    world.step();
+    const double t = world.time();
+    if (t < 5.0) continue;
+    const double s = 1.0 + k * w0 * t / J;
+    ASSERT_NEAR(world.twist(b).yaw_rate, w0 / s, 0.01 * w0 / s) << "t = " << t;
+    ASSERT_NEAR(world.pose(b).yaw, (J / k) * std::log(s), 0.01 * (J / k) * std::log(s));
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_LT(world.twist(b).yaw_rate, 0.5 * w0);  // the test ran long enough to matter
+}
+
+// Restitution predicted by the law for an edge-on impact of a square (side a) on a
+// wall. With overlap depth d: A = a d, l = 4 r1 = 2 (a - d) ~ 2a, so F_ns ~ (E h / 2) d
+// and F_nd ~ zeta_n sqrt(E h m) d': a linear spring-dashpot with k = E h / 2 and
+// damping ratio zeta' = zeta_n / sqrt(2). With the no-attraction clamp the floe leaves
+// when k d + c d' first reaches 0, at speed |d'| there; e = |d'(t*)| / v0.
+double predicted_restitution(double zeta_n) {
+  const double z = zeta_n / std::sqrt(2.0);
+  const double wn = 1.0, wd = wn * std::sqrt(1.0 - z * z);
+  auto d = [&](double t) { return std::exp(-z * wn * t) * std::sin(wd * t) / wd; };
+  auto dd = [&](double t) {
+    return std::exp(-z * wn * t) * (std::cos(wd * t) - z * wn / wd * std::sin(wd * t));
+  };
+  auto force = [&](double t) { return wn * wn * d(t) + 2.0 * z * wn * dd(t); };
+  // The force is positive from t = 0+ and turns negative before t = pi / wd.
+  double lo = 1e-9, hi = std::numbers::pi / wd;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (force(mid) > 0.0 ? lo : hi) = mid;
+  }
+  return std::abs(dd(0.5 * (lo + hi)));
+}
+
+class Restitution : public ::testing::TestWithParam<double> {};
+
+TEST_P(Restitution, EdgeOnWallImpactMatchesTheSpringDashpotPrediction) {
+  WorldParams p = still_water();
+  p.contact.restitution = GetParam();
+  p.contact.pressure_cap = false;
+  p.contact.friction_ice_wall = 0.0;
+  World world(p);
+  ASSERT_TRUE(world.add_wall({100.0, -500.0}, {200.0, 500.0}).ok());
+  const double side = 10.0, v0 = 0.1;  // overlap stays below 0.5% of the side: linear
+  FloeSpec f;
+  f.outline = square({100.0 - side / 2 - 0.05, 0.0}, side);
+  f.added_mass = 0.0;
+  f.twist.velocity = {v0, 0.0};
+  const BodyId b = *world.add_floe(f);
+  // A small step so that the measured value is the law's, not the integrator's.
+  ASSERT_TRUE(world.set_time_step(world.stable_time_step(0.005), 0.1, false).ok());
+  bool touched = false;
+  for (int n = 0; n < 200000; ++n) {
+    world.step();
+    touched |= world.stats().contacts > 0;
+    if (touched && world.stats().contacts == 0) break;
+  }
+  ASSERT_TRUE(touched);
+  ASSERT_EQ(world.stats().contacts, 0);
+  const double e_measured = -world.twist(b).velocity.x / v0;
+  const double e_expected = predicted_restitution(p.contact.normal_damping_ratio());
+  RecordProperty("e_measured", std::to_string(e_measured));
+  RecordProperty("e_expected", std::to_string(e_expected));
+  EXPECT_NEAR(e_measured, e_expected, 0.05 * e_expected)
+      << "e input " << GetParam() << ", zeta_n " << p.contact.normal_damping_ratio();
+  EXPECT_NEAR(world.twist(b).velocity.y, 0.0, 1e-12);
+  EXPECT_NEAR(world.twist(b).yaw_rate, 0.0, 1e-12);
+}
+
+INSTANTIATE_TEST_SUITE_P(World, Restitution, ::testing::Values(0.1, 0.5, 0.9));
+
+struct Momenta {
+  Vec2 linear;
+  double angular = 0.0;  // about the origin
+  double kinetic = 0.0;
+};
+
+Momenta momenta(const World& w) {
+  Momenta m;
+  for (BodyId b = w.first_floe(); b < w.body_count(); ++b) {
+    const Pose p = w.pose(b);
+    const Twist t = w.twist(b);
+    m.linear += w.mass(b) * t.velocity;
+    m.angular += w.yaw_inertia(b) * t.yaw_rate + w.mass(b) * cross(p.position, t.velocity);
+    m.kinetic += 0.5 * w.mass(b) * norm_squared(t.velocity) +
+                 0.5 * w.yaw_inertia(b) * t.yaw_rate * t.yaw_rate;
+  }
+  return m;
+}
+
+// Oblique, off-centre floe-floe impacts without water: momentum is conserved and
+// kinetic energy does not grow over the contact.
+TEST(WorldContact, FloeFloeCollisionsConserveMomentumAndDissipateEnergy) {
+  Rng rng(5);
+  for (int trial = 0; trial < 6; ++trial) {
+    WorldParams p = still_water();
+    p.contact.restitution = trial % 2 ? 0.5 : 0.1;
+    World world(p);
+    FloeSpec a, c;
+    a.outline = regular_polygon({0, 0}, 12.0, 7, rng.uniform(0, 1));
+    c.outline = regular_polygon({30.0, rng.uniform(-10, 10)}, 8.0 + 4 * rng.uniform(), 6,
+                                rng.uniform(0, 1));
+    a.twist = {{0.3, 0.02}, 0.01};
+    c.twist = {{-0.4, 0.05}, -0.02};
+    c.thickness_m = 1.5;
+    world.add_floe(a).value();
+    world.add_floe(c).value();
+    // Gear conserves momentum exactly (sum of m r_k stays 0 for k >= 2) but angular
+    // momentum only to its truncation error, which the force jump at contact onset
+    // dominates: about 1e-7 relative at the default factor 0.1, below 1e-12 at 0.025.
+    ASSERT_TRUE(world.set_time_step(world.stable_time_step(0.025), 0.1, false).ok());
+    const Momenta before = momenta(world);
+    bool touched = false;
+    int steps = 0;
+    while (steps++ < 200000) {
+      world.step();
+      touched |= world.stats().contacts > 0;
+      if (touched && world.stats().contacts == 0) break;
+    }
+    ASSERT_TRUE(touched) << "trial " << trial;
+    const Momenta after = momenta(world);
+    const double p_scale = norm(before.linear) + world.mass(0) * 0.3;
+    EXPECT_NEAR(after.linear.x, before.linear.x, 1e-9 * p_scale) << "trial " << trial;
+    EXPECT_NEAR(after.linear.y, before.linear.y, 1e-9 * p_scale) << "trial " << trial;
+    EXPECT_NEAR(after.angular, before.angular, 1e-9 * std::abs(before.angular) + 1e-9 * p_scale)
+        << "trial " << trial;
+    EXPECT_LE(after.kinetic, before.kinetic) << "trial " << trial;
+    EXPECT_LT(after.kinetic, 0.999 * before.kinetic) << "the contact dissipated nothing";
+  }
+}
+
+// A floe pressed against a wall while sliding along it: the friction never exceeds
+// the Coulomb limit, and it reaches it while the floe slides.
+TEST(WorldContact, TangentialForceNeverExceedsTheCoulombLimit) {
+  WorldParams p = still_water();
+  p.contact.friction_ice_wall = 0.3;
+  World world(p);
+  ASSERT_TRUE(world.add_wall({100.0, -2000.0}, {200.0, 2000.0}).ok());
+  FloeSpec f;
+  f.outline = regular_polygon({100.0 - 10.5, 0.0}, 11.0, 8, 0.1);
+  f.twist.velocity = {0.2, 1.0};
+  world.add_floe(f).value();
+  ASSERT_TRUE(world.set_time_step(world.stable_time_step(0.05), 0.1, false).ok());
+  int contact_steps = 0, sliding_steps = 0;
+  for (int n = 0; n < 5000; ++n) {
+    world.step();
+    for (const ContactRecord& c : world.contacts()) {
+      ++contact_steps;
+      const double limit = 0.3 * c.result.normal_force;
+      ASSERT_LE(std::abs(c.result.tangential_force), limit * (1 + 1e-12)) << "step " << n;
+      if (limit > 0 && std::abs(c.result.tangential_force) >= limit * (1 - 1e-12)) {
+        ++sliding_steps;
+      }
+    }
+  }
+  EXPECT_GT(contact_steps, 20);
+  EXPECT_GT(sliding_steps, 0);
+}
+
+// Two deeply overlapping squares: the law's force is far above the ISO 19906 cap,
+// which must then bind exactly at C_P A_c^(1 + D_P), A_c = h l_c.
+TEST(ContactLaw, PressureCapBindsAtThePressureAreaCurve) {
+  const std::vector<Vec2> a = square({0, 0}, 10.0), b = square({9.0, 2.0}, 10.0);
+  ContactParams params;
+  params.elastic_modulus_pa = 1e9;  // a stiff contact, so that the cap matters
+  const PairConstants pair{2.0, 1e5, 0.3};
+  const ContactBody bi{a, {0, 0}, {0.5, 0}, 0.0, 100.0, false};
+  const ContactBody bj{b, {9.0, 2.0}, {-0.5, 0}, 0.0, 100.0, false};
+
+  ContactParams uncapped = params;
+  uncapped.pressure_cap = false;
+  ContactHistory h1, h2;
+  const ContactResult free_law = evaluate_contact(bi, bj, pair, ContactLaw(uncapped), 0.01, &h1);
+  const ContactResult capped = evaluate_contact(bi, bj, pair, ContactLaw(params), 0.01, &h2);
+  const double ac = pair.thickness_m * capped.contact_length;
+  const double cap = params.pressure_cp_pa * std::pow(ac, 1.0 + params.pressure_dp);
+  ASSERT_GT(free_law.normal_force, cap);
+  EXPECT_TRUE(capped.pressure_capped);
+  EXPECT_NEAR(capped.normal_force, cap, 1e-12 * cap);
+  EXPECT_NEAR(capped.pressure_pa, params.pressure_cp_pa * std::pow(ac, params.pressure_dp),
+              1e-9 * capped.pressure_pa);
+  // The 1 x 8 overlap's outlines cross at (5, -3) and (4, 5).
+  EXPECT_NEAR(capped.contact_length, std::sqrt(65.0), 1e-9);
+
+  // A soft contact stays below the cap and is untouched by it.
+  params.elastic_modulus_pa = 1e4;
+  ContactHistory h3;
+  const ContactResult soft = evaluate_contact(bi, bj, pair, ContactLaw(params), 0.01, &h3);
+  EXPECT_FALSE(soft.pressure_capped);
+  EXPECT_LT(soft.normal_force, cap);
+}
+
+// The spring force of Eq. 2 and its direction, checked by hand on a simple overlap.
+TEST(ContactLaw, NormalSpringIsEhAOverLAlongTheChordNormal) {
+  const std::vector<Vec2> a = square({0, 0}, 10.0), b = square({9.0, 0.0}, 10.0);
+  ContactParams params;
+  params.pressure_cap = false;
+  const PairConstants pair{1.0, 1e5, 0.3};
+  const ContactBody bi{a, {0, 0}, {}, 0.0, 100.0, false};
+  const ContactBody bj{b, {9.0, 0}, {}, 0.0, 100.0, false};
+  ContactHistory h;
+  h.area_prev = 10.0;  // no area change: no damping
+  const ContactResult r = evaluate_contact(bi, bj, pair, ContactLaw(params), 0.01, &h);
+  ASSERT_TRUE(r.touching);
+  ASSERT_TRUE(r.valid);
+  // Overlap 1 x 10 centred at x = 4.5: r1 = r2 = 4.5, l = 4 r1 r2 / (r1 + r2) = 9.
+  EXPECT_NEAR(r.area, 10.0, 1e-9);
+  EXPECT_NEAR(r.normal_force, 1e6 * 1.0 * 10.0 / 9.0, 1e-6);
+  EXPECT_NEAR(r.normal.x, 1.0, 1e-12);
+  EXPECT_NEAR(r.force_on_j.x, r.normal_force, 1e-9);
+  EXPECT_NEAR(r.tangential_force, 0.0, 1e-12);
+}
+
+TEST(ContactLaw, ContainmentIsReportedInvalidWithACentroidNormal) {
+  const std::vector<Vec2> big = square({0, 0}, 20.0), small = square({2.0, 1.0}, 4.0);
+  const ContactBody bi{big, {0, 0}, {}, 0.0, 400.0, false};
+  const ContactBody bj{small, {2.0, 1.0}, {}, 0.0, 16.0, false};
+  ContactHistory h;
+  const ContactResult r = evaluate_contact(bi, bj, {1.0, 1e4, 0.3}, ContactLaw(ContactParams{}), 0.01, &h);
+  ASSERT_TRUE(r.touching);
+  EXPECT_FALSE(r.valid);
+  EXPECT_NEAR(r.normal.x, 2.0 / std::sqrt(5.0), 1e-12);
+  EXPECT_NEAR(r.normal.y, 1.0 / std::sqrt(5.0), 1e-12);
+  EXPECT_TRUE(std::isfinite(r.normal_force));
+}
+
+TEST(World, TimeStepAboveTheBoundIsRefusedUnlessForced) {
+  World world(still_water());
+  FloeSpec f;
+  f.outline = square({0, 0}, 10.0);
+  world.add_floe(f).value();
+  const double bound = world.stable_time_step(0.1);
+  // dt = 0.1 pi sqrt(m / (E h)), m = 920 * 100 * 1 * 1.1.
+  EXPECT_NEAR(bound, 0.1 * std::numbers::pi * std::sqrt(920.0 * 100 * 1.1 / 1e6), 1e-12);
+  const Status refused = world.set_time_step(1.5 * bound, 0.1, false);
+  EXPECT_FALSE(refused.ok());
+  EXPECT_EQ(refused.path(), "/numerics/time_step_s");
+  EXPECT_TRUE(world.set_time_step(1.5 * bound, 0.1, true).ok());
+  EXPECT_TRUE(world.set_time_step(0.5 * bound, 0.1, false).ok());
+}
+
+TEST(World, StructuresAndWallsMustComeBeforeFloes) {
+  World world(still_water());
+  FloeSpec f;
+  f.outline = square({0, 0}, 10.0);
+  world.add_floe(f).value();
+  EXPECT_FALSE(world.add_wall({20, 20}, {30, 30}).ok());
+  StructureSpec s;
+  s.outline = circle_polygon({50, 0}, 10.0);
+  EXPECT_FALSE(world.add_structure(s).ok());
+}
+
+TEST(World, RemovingFloesKeepsOrderAndHistory) {
+  WorldParams p = still_water();
+  World world(p);
+  std::vector<Vec2> centres = {{0, 0}, {30, 0}, {60, 0}, {90, 0}};
+  for (Vec2 c : centres) {
+    FloeSpec f;
+    f.outline = square(c, 10.0);
+    world.add_floe(f).value();
+  }
+  ASSERT_TRUE(world.set_time_step(0.05, 0.1, false).ok());
+  const std::vector<uint8_t> remove = {0, 1, 0, 1};
+  EXPECT_EQ(world.remove_floes(remove), 2);
+  ASSERT_EQ(world.floe_count(), 2u);
+  EXPECT_NEAR(world.pose(0).position.x, 0.0, 1e-12);
+  EXPECT_NEAR(world.pose(1).position.x, 60.0, 1e-12);
+  world.step();
+  EXPECT_NEAR(world.outline(1)[0].x, 55.0, 1e-9);
+}
+
+// A structure with Eq. 19 drag released at rest in a current drifts like a floe, with
+// k = 0.5 C_f rho_w h D and no skin drag.
+TEST(WorldHydrodynamics, StructureDragFollowsEquation19) {
+  WorldParams p;
+  p.water.current_m_s = {0.0, 0.4};
+  World world(p);
+  StructureSpec s;
+  s.outline = circle_polygon({0, 0}, 76.0);
+  s.mass_kg = 1.0e8;
+  s.yaw_inertia_kg_m2 = 1.0e11;
+  s.motion = Motion::kFree;
+  s.drag = {true, 0.37, 26.0, 76.0};
+  const BodyId b = *world.add_structure(s);
+  ASSERT_TRUE(world.set_time_step(0.5, 0.1, false).ok());
+  const double k = 0.5 * 0.37 * kWaterDensity * 26.0 * 76.0, V = 0.4, m = 1.0e8;
+  while (world.time() < 2000.0) world.step();
+  const double t = world.time(), sc = 1.0 + k * V * t / m;
+  EXPECT_NEAR(world.twist(b).velocity.y, V - V / sc, 0.01 * (V - V / sc));
+  EXPECT_NEAR(world.pose(b).position.y, V * t - (m / k) * std::log(sc),
+              0.01 * (V * t - (m / k) * std::log(sc)));
+}
+
+TEST(WorldStructures, DrivenStructureMovesAtItsPrescribedVelocity) {
+  World world(still_water());
+  StructureSpec s;
+  s.outline = circle_polygon({0, 0}, 20.0);
+  s.mass_kg = 1e7;
+  s.yaw_inertia_kg_m2 = 1e9;
+  s.motion = Motion::kDriven;
+  s.twist = {{1.0, 0.0}, 0.0};
+  const BodyId b = *world.add_structure(s);
+  ASSERT_TRUE(world.set_time_step(0.1, 0.1, false).ok());
+  for (int n = 0; n < 100; ++n) world.step();
+  EXPECT_NEAR(world.pose(b).position.x, 10.0, 1e-9);
+  ASSERT_TRUE(world.set_driven_twist(b, {{0.0, -2.0}, 0.0}).ok());
+  for (int n = 0; n < 50; ++n) world.step();
+  EXPECT_NEAR(world.pose(b).position.x, 10.0, 1e-9);
+  EXPECT_NEAR(world.pose(b).position.y, -10.0, 1e-9);
+  EXPECT_NEAR(world.twist(b).velocity.y, -2.0, 1e-12);
+}
+
+// A linear spring through the ExternalLoad interface: the structure oscillates with
+// period 2 pi sqrt(m / k) and the load the world reports is the spring's.
+class Spring : public ExternalLoad {
+ public:
+  explicit Spring(double k) : k_(k) {}
+  Wrench evaluate(double, const Pose& pose, const Twist&) override {
+    return {-k_ * pose.position, 0.0};
+  }
+
+ private:
+  double k_;
+};
+
+TEST(WorldStructures, ExternalSpringGivesTheNaturalPeriod) {
+  World world(still_water());
+  StructureSpec s;
+  s.outline = circle_polygon({2.0, 0}, 70.0);
+  s.mass_kg = 2.8e7;
+  s.yaw_inertia_kg_m2 = 1.64e9;
+  s.motion = Motion::kFree;
+  const BodyId b = *world.add_structure(s);
+  Spring spring(3.13e6);
+  ASSERT_TRUE(world.set_external_load(b, &spring).ok());
+  const double period = 2 * std::numbers::pi * std::sqrt(2.8e7 / 3.13e6);  // 18.8 s
+  ASSERT_TRUE(world.set_time_step(period / 200, 0.1, false).ok());
+  std::vector<double> upward_zero_crossings;
+  double prev = world.pose(b).position.x;
+  while (world.time() < 10 * period) {
+    world.step();
+    const double x = world.pose(b).position.x;
+    if (prev < 0.0 && x >= 0.0) {
+      upward_zero_crossings.push_back(world.time() - world.time_step() * x / (x - prev));
+    }
+    prev = x;
+  }
+  ASSERT_GE(upward_zero_crossings.size(), 5u);
+  const double measured = (upward_zero_crossings.back() - upward_zero_crossings.front()) /
+                          static_cast<double>(upward_zero_crossings.size() - 1);
+  EXPECT_NEAR(measured, period, 1e-4 * period);
+  EXPECT_NEAR(world.external_load(b).force.x, -3.13e6 * world.pose(b).position.x,
+              1e-3 * 3.13e6 * 2.0);
+  EXPECT_FALSE(world.set_external_load(static_cast<BodyId>(world.body_count()), &spring).ok());
+}
+
+// FNV-1a over the bit patterns of every pose component.
+uint64_t hash_poses(const World& w) {
+  uint64_t h = 0xcbf29ce484222325ULL;
+  auto mix = [&](double v) {
+    uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    for (int k = 0; k < 8; ++k) {
+      h ^= (bits >> (8 * k)) & 0xff;
+      h *= 0x100000001b3ULL;
+    }
+  };
+  for (BodyId b = 0; b < w.body_count(); ++b) {
+    const Pose p = w.pose(b);
+    mix(p.position.x);
+    mix(p.position.y);
+    mix(p.yaw);
+  }
+  return h;
+}
+
+World golden_world() {
+  WorldParams p;
+  p.water.current_m_s = {0.5, 0.0};
+  p.water.field_concentration = 0.5;
+  World world(p);
+  StructureSpec s;
+  s.outline = circle_polygon({490, 200}, 70.0);
+  s.mass_kg = 2.8e7;
+  s.yaw_inertia_kg_m2 = 1.64e9;
+  world.add_structure(s).value();
+  world.add_wall({-10, -10}, {610, 0}).value();
+  world.add_wall({-10, 400}, {610, 410}).value();
+  world.add_wall({600, 0}, {610, 400}).value();
+  Rng rng(2024);
+  GridFieldSpec g{{0, 0}, {450, 400}, 300, 0.55, 5, 9};
+  for (auto& outline : grid_field(g, rng)) {
+    FloeSpec f;
+    f.outline = outline;
+    f.twist.velocity = {0.5, 0.0};
+    world.add_floe(f).value();
+  }
+  EXPECT_TRUE(world.set_time_step(world.stable_time_step(0.1), 0.1, false).ok());
+  return world;
+}
+
+// The same world stepped the same way gives the same bits, on every run of this
+// build: a change to any of these numbers is a change to the physics and must be
+// deliberate (update the constant in the same commit, saying why).
+TEST(World, GoldenDeterminismHash) {
+  World a = golden_world();
+  World b = golden_world();
+  int max_contacts = 0;
+  for (int n = 0; n < 600; ++n) {
+    a.step();
+    b.step();
+    max_contacts = std::max(max_contacts, a.stats().contacts);
+  }
+  EXPECT_EQ(hash_poses(a), hash_poses(b));
+  EXPECT_GT(max_contacts, 10);  // the scene exercises contacts, not just drift
+  EXPECT_EQ(hash_poses(a), 0xe53687228c3a2729ULL) << std::hex << hash_poses(a);
+}
+
+}  // namespace
+}  // namespace icedem
