@@ -1,0 +1,122 @@
+// Ice field generation (MODEL.md §3): a broken-ice field of convex floes in a
+// rectangular domain, at a target concentration and mean floe size.
+//
+// generate_ice_field() places n generators uniformly at random (our seeded Rng) in the
+// domain, computes their Voronoi tessellation clipped to the domain (Boost.Polygon's
+// voronoi gives the neighbours; each cell is the domain rectangle clipped by the
+// bisectors of its neighbours), relaxes it `tessellations - 1` times towards a
+// centroidal tessellation (each time the cells' area centroids are the new
+// generators), and scales every cell about its centroid by sqrt(c). The number of
+// generators is searched for so that the mean floe size meets the request within the
+// tolerance. explicit_ice_field() validates user-placed floes instead.
+// exclude_overlapping() then removes the floes that overlap structures or walls.
+//
+// Floe size everywhere here is polygon_mean_caliper_diameter (twice the mean
+// centroid-to-vertex distance), in metres. Coordinates are world-frame metres, x along
+// the drift. docs/model.md ("Ice field") records the choices made.
+//
+// Errors are returned as Status (never thrown), with the path of the offending input:
+// "/ice/concentration", "/ice/mean_floe_size_m", "/ice/tessellations",
+// "/ice/size_tolerance", "/ice/domain", "/ice/floes/<k>".
+//
+// Thread safety: pure functions of their arguments (no shared state); a call may run
+// on any thread concurrently with others.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/status.h"
+#include "core/vec2.h"
+
+namespace icedem {
+
+// Largest number of generators generate_ice_field() will use (a request that would
+// need more is refused on /ice/mean_floe_size_m): bounds memory and time.
+inline constexpr int kMaxIceFieldGenerators = 4'000'000;
+// Largest `tessellations` accepted (many relaxations make unnaturally round floes and
+// cost one Voronoi diagram each per trial).
+inline constexpr int kMaxTessellations = 100;
+
+struct IceFieldSpec {
+  Vec2 lo;  // domain rectangle, m; REQUIRES lo < hi component-wise, finite
+  Vec2 hi;
+  double concentration = 0.5;      // target area fraction, [0, 1); 0 = open water (no floes)
+  double mean_floe_size_m = 50.0;  // requested mean caliper diameter, > 0
+  int tessellations = 2;           // Voronoi tessellations, 1..kMaxTessellations (1 = plain)
+  uint64_t seed = 1;
+  double size_tolerance = 0.02;  // accepted |achieved / requested - 1| of the mean size, (0, 0.5]
+};
+
+// Floe size distribution: counts[k] floes have a size in [edges_m[k], edges_m[k+1])
+// (the last bin is closed on the right). 20 equal bins from the smallest to the largest
+// floe size; a single bin [size, size] when all floes have the same size; no bins
+// (both vectors empty) when there is no floe. edges_m.size() == counts.size() + 1
+// whenever there is a floe.
+struct FloeSizeHistogram {
+  std::vector<double> edges_m;
+  std::vector<int> counts;
+};
+inline constexpr int kFloeSizeHistogramBins = 20;
+
+struct IceFieldReport {
+  int floes = 0;
+  int generators = 0;          // Voronoi generators used (0 for an explicit field)
+  double concentration = 0.0;  // achieved now: total floe area / domain area
+  // Achieved before any exclude_overlapping() (equal to `concentration` until then).
+  double concentration_before_exclusion = 0.0;
+  double mean_floe_size_m = 0.0;  // over the floes; all three 0 when there is no floe
+  double min_floe_size_m = 0.0;
+  double max_floe_size_m = 0.0;
+  FloeSizeHistogram histogram;
+  int removed_floes = 0;  // removed by exclude_overlapping() (all calls together)
+};
+
+struct IceField {
+  Vec2 lo;  // the domain rectangle, m
+  Vec2 hi;
+  // Convex counter-clockwise outlines (world frame, m), each valid for
+  // validate_convex_polygon, inside the domain, no two overlapping.
+  std::vector<std::vector<Vec2>> floes;
+  IceFieldReport report;
+};
+
+// MODEL.md §3, steps 1-5 and 7. The result is a pure function of the spec (the same
+// spec gives the same floes, bit for bit, on the same build). Errors:
+// InvalidArgument with the path of the offending field for an invalid spec; on
+// /ice/mean_floe_size_m also when the domain is too small for floes of that size or
+// the size cannot be met within the tolerance.
+Result<IceField> generate_ice_field(const IceFieldSpec& spec);
+
+// User-placed floes. Each must be a valid convex counter-clockwise polygon
+// (validate_convex_polygon; path "/ice/floes/<k>"), lie inside the domain [lo, hi]
+// (touching its boundary is allowed), and overlap no other floe (an overlap area above
+// 1e-9 of the smaller floe's area is an error naming both indices, on the path of the
+// later one). Cost grows about linearly with the number of floes for floes of similar
+// size (a uniform grid over the floe boxes).
+Result<IceField> explicit_ice_field(std::vector<std::vector<Vec2>> floes, Vec2 lo, Vec2 hi);
+
+// MODEL.md §3.6: removes every floe whose overlap with any obstacle (structure or wall
+// outline) has positive area, keeping the others in order; adds the number removed to
+// report.removed_floes and recomputes the rest of the report (except `generators`
+// and `concentration_before_exclusion`). Returns the number removed.
+// REQUIRES: field != nullptr; every obstacle valid for validate_convex_polygon.
+int exclude_overlapping(IceField* field, std::span<const std::vector<Vec2>> obstacles);
+
+// The report of `floes` in the domain [lo, hi]: count, concentration (also stored as
+// concentration_before_exclusion), size statistics and histogram. generators and
+// removed_floes are left 0. REQUIRES: lo < hi; floes valid polygons.
+IceFieldReport describe_field(std::span<const std::vector<Vec2>> floes, Vec2 lo, Vec2 hi);
+
+// The Voronoi tessellation of `generators` clipped to the rectangle [lo, hi]: cells[i]
+// is the cell of generators[i] (counter-clockwise, consecutive near-duplicate and
+// near-collinear vertices removed), or empty when generators[i] repeats an earlier
+// generator after quantisation (the generators are snapped to an integer grid of
+// about 2^30 steps over the longer side of the domain, which Boost.Polygon requires;
+// the cells are those of the snapped points). Exposed for tests and reuse.
+// REQUIRES: lo < hi; every generator inside [lo, hi].
+std::vector<std::vector<Vec2>> clipped_voronoi_cells(std::span<const Vec2> generators, Vec2 lo,
+                                                     Vec2 hi);
+
+}  // namespace icedem
