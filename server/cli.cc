@@ -9,6 +9,7 @@
 
 #include "icedem/version.h"
 #include "server/http_service.h"
+#include "server/run_command.h"
 #include "storage/sqlite_database.h"
 
 namespace icedem::server {
@@ -142,7 +143,8 @@ std::string usage_text() {
          "      HTTP service (default 127.0.0.1:8080, SQLite store icedem.db,\n"
          "      one worker per core). SIGINT/SIGTERM stop it cleanly.\n"
          "  icedem run SCENARIO.json [--out DIR]\n"
-         "      Run one job locally; writes DIR/summary.json, series.csv, scenario.json.\n"
+         "      Run one job locally; writes DIR/summary.json, series.csv, scenario.json\n"
+         "      and frames/*.svg (DIR defaults to SCENARIO.out). '-' reads standard input.\n"
          "  icedem presets [NAME]\n"
          "      List the presets, or print one as a scenario.\n"
          "  icedem --version\n"
@@ -160,10 +162,8 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     return kExitOk;
   }
   if (command == "serve") return serve(args, out, err);
-  if (command == "run" || command == "presets") {
-    err << "icedem " << command << ": not available in this build yet\n";
-    return kExitFailure;
-  }
+  if (command == "run") return run_command(args, out, err);
+  if (command == "presets") return presets_command(args, out, err);
   err << "icedem: unknown command '" << command << "'\n\n" << usage_text();
   return kExitUsage;
 }

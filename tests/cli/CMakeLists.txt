@@ -4,3 +4,6 @@ add_test(NAME cli.serve_health_and_sigterm
 add_test(NAME cli.help_and_version
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/help_version_test.sh" $<TARGET_FILE:icedem>)
 set_tests_properties(cli.serve_health_and_sigterm cli.help_and_version PROPERTIES TIMEOUT 60)
+add_test(NAME cli.run_and_presets
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/run_test.sh" $<TARGET_FILE:icedem>)
+set_tests_properties(cli.run_and_presets PROPERTIES TIMEOUT 120)

@@ -1,0 +1,138 @@
+// Isolated floe impacts on a wall: the contact calibration of MODEL.md §6.1.
+//
+// Floes are cut from one Voronoi field; impact k takes floe k (cycling), rescales it
+// to a size drawn log-uniformly, gives it a thickness and a speed drawn log-uniformly
+// and a random heading, and drives it at speed v along +x into an immovable wall, with
+// no water and no added mass. The floe starts just clear of the wall; the run ends
+// when it has left the wall. Recorded: kinetic energy 0.5 m v^2 (GJ), the peak normal
+// force on the wall (MN), impact and rebound speed. The coefficient a of
+// F = a E^0.532 is fitted by least squares in log space with the exponent held.
+#include <cmath>
+#include <numbers>
+
+#include "core/polygon.h"
+#include "core/random.h"
+#include "core/run_internal.h"
+
+namespace icedem::internal {
+
+namespace {
+constexpr double kTimcoExponent = 0.532;
+// An impact that has not ended after this many contact durations is abandoned (it
+// cannot happen with a valid law: a guard, not physics).
+constexpr int kMaxStepsPerImpact = 200000;
+}  // namespace
+
+Result<RunResult> run_impact(const Scenario& s, RunObserver* observer) {
+  const ImpactSpec& im = s.impact;
+  // The parent field: enough floes of ~50 m to cut from; their shapes are what matters.
+  IceFieldSpec spec;
+  spec.lo = {0.0, 0.0};
+  spec.hi = {1000.0, 1000.0};
+  spec.concentration = 0.9;
+  spec.mean_floe_size_m = 50.0;
+  spec.tessellations = s.ice.tessellations;
+  spec.seed = s.seed;
+  Result<IceField> parent = generate_ice_field(spec);
+  if (!parent.ok()) return parent.status();
+  if (parent->floes.empty()) return Status::Internal("the parent field has no floes");
+
+  Rng rng(s.seed ^ 0x696d70616374ULL);  // "impact": a stream apart from the field's
+  WorldParams params;
+  params.contact = s.contact;
+  params.water.drag = false;  // §6.1: no drag and no added mass
+
+  RunResult result;
+  ImpactSummary summary;
+  double log_sum = 0.0;
+  for (int k = 0; k < im.count; ++k) {
+    const double size = rng.log_uniform(im.min_size_m, im.max_size_m);
+    const double thickness = rng.log_uniform(im.min_thickness_m, im.max_thickness_m);
+    const double speed = rng.log_uniform(im.min_speed_m_s, im.max_speed_m_s);
+    const double heading = rng.uniform(0.0, 2.0 * std::numbers::pi);
+
+    // Shape: the parent floe, centred, rotated, scaled to the drawn size.
+    const auto& source = parent->floes[static_cast<size_t>(k) % parent->floes.size()];
+    const std::vector<Vec2> centred = centred_on_centroid(source);
+    const double scale = size / polygon_mean_caliper_diameter(centred);
+    const double cs = std::cos(heading), sn = std::sin(heading);
+    std::vector<Vec2> outline;
+    double max_x = -INFINITY;
+    for (const Vec2& v : centred) {
+      outline.push_back(rotate(v * scale, cs, sn));
+      max_x = std::max(max_x, outline.back().x);
+    }
+    const double gap = 1e-3 * size;  // starts just clear of the wall at x = 0
+    for (Vec2& v : outline) v.x -= max_x + gap;
+
+    World world(params);
+    const double wall_extent = 10.0 * size;
+    if (!world.add_wall({0.0, -wall_extent}, {wall_extent, wall_extent}).ok()) {
+      return Status::Internal("cannot build the wall");
+    }
+    FloeSpec f;
+    f.outline = outline;
+    f.thickness_m = thickness;
+    f.density_kg_m3 = s.ice.density_kg_m3;
+    f.added_mass = 0.0;
+    f.twist.velocity = {speed, 0.0};
+    Result<BodyId> floe = world.add_floe(f);
+    if (!floe.ok()) return floe.status();
+    Status st = s.numerics.time_step_s
+                    ? world.set_time_step(*s.numerics.time_step_s, s.numerics.time_step_factor,
+                                          s.numerics.force_time_step)
+                    : world.set_time_step(world.stable_time_step(s.numerics.time_step_factor),
+                                          s.numerics.time_step_factor, false);
+    if (!st.ok()) return st;
+
+    double peak = 0.0;
+    bool touched = false;
+    int n = 0;
+    for (; n < kMaxStepsPerImpact; ++n) {
+      world.step();
+      const int contacts = world.stats().contacts;
+      peak = std::max(peak, norm(world.contact_load(0).force));
+      touched |= contacts > 0;
+      if (touched && contacts == 0) break;
+    }
+    result.summary.numerics.steps += n + 1;
+    result.summary.numerics.floe_steps += n + 1;
+    result.summary.numerics.invalid_contacts += world.stats().invalid_contacts;
+    if (!touched || n == kMaxStepsPerImpact) {
+      return Status::Internal("impact " + std::to_string(k) + " did not complete");
+    }
+    const double mass = world.mass(*floe);
+    ImpactRecord rec;
+    rec.kinetic_energy_gj = 0.5 * mass * speed * speed * 1e-9;
+    rec.peak_force_mn = peak * 1e-6;
+    rec.impact_speed_m_s = speed;
+    rec.rebound_speed_m_s = std::max(0.0, -world.twist(*floe).velocity.x);
+    rec.size_m = size;
+    rec.thickness_m = thickness;
+    summary.impacts.push_back(rec);
+    log_sum += std::log(rec.peak_force_mn) - kTimcoExponent * std::log(rec.kinetic_energy_gj);
+    result.summary.numerics.time_step_s = world.time_step();  // the last impact's
+    if ((k + 1) % 10 == 0 &&
+        !report_progress(observer, static_cast<double>(k + 1) / im.count, "impacts")) {
+      return Status::Cancelled("the run was cancelled");
+    }
+  }
+  summary.exponent = kTimcoExponent;
+  summary.coefficient = std::exp(log_sum / static_cast<double>(summary.impacts.size()));
+
+  // The impacts as a table: one row per impact.
+  Series& series = result.series;
+  series.channels = {"impact", "kinetic_energy_gj", "peak_force_mn", "impact_speed_m_s",
+                     "rebound_speed_m_s", "size_m", "thickness_m"};
+  series.columns.assign(series.channels.size(), {});
+  for (size_t k = 0; k < summary.impacts.size(); ++k) {
+    const ImpactRecord& r = summary.impacts[k];
+    const double row[] = {static_cast<double>(k), r.kinetic_energy_gj, r.peak_force_mn,
+                          r.impact_speed_m_s, r.rebound_speed_m_s, r.size_m, r.thickness_m};
+    for (size_t c = 0; c < series.channels.size(); ++c) series.columns[c].push_back(row[c]);
+  }
+  result.summary.impact = std::move(summary);
+  return result;
+}
+
+}  // namespace icedem::internal

@@ -1,0 +1,63 @@
+// Pieces shared by the three scenario runners (core/run_*.cc). Internal to core/.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/ice_field.h"
+#include "core/run.h"
+#include "core/world.h"
+
+namespace icedem::internal {
+
+// The world parameters of a scenario (contact law, water, sheltering concentration).
+WorldParams world_params(const Scenario& s);
+
+// Adds the floes of a field to the world, each moving at `velocity`.
+Status add_floes(World* world, const std::vector<std::vector<Vec2>>& floes, double thickness_m,
+                 double density_kg_m3, double added_mass, Vec2 velocity);
+
+// The generated or explicit ice field of a scenario over the rectangle [lo, hi].
+Result<IceField> make_field(const Scenario& s, Vec2 lo, Vec2 hi);
+
+IceFieldSummary field_summary(const IceFieldReport& report);
+
+// The time step: the user's (checked against the bound unless forced) or the
+// automatic one, never above `dt_cap` (the structure's own dynamics).
+Status choose_time_step(const Scenario& s, World* world, double dt_cap);
+
+// Samples channels at a fixed interval, keeps per-step statistics and takes frames.
+class Recorder {
+ public:
+  Recorder(std::vector<std::string> channels, double interval_s, int frames, double duration_s);
+  // Offer the values of the current step at time t; stored when a sample is due.
+  void offer(double t, const std::vector<double>& values);
+  bool frame_due(double t) const;
+  void add_frame(Frame frame);
+  Series take_series() { return std::move(series_); }
+  std::vector<Frame> take_frames() { return std::move(frames_); }
+
+ private:
+  Series series_;
+  double interval_;
+  double next_sample_ = 0.0;
+  std::vector<double> frame_times_;
+  size_t next_frame_ = 0;
+  std::vector<Frame> frames_;
+};
+
+// A frame of the world: floes, the large bodies, and the given lines.
+Frame snapshot(const World& world, double t, std::vector<std::pair<Vec2, Vec2>> lines);
+
+// Removes floes whose centroid lies beyond `limit` along `direction` (unit), or behind
+// `-back_limit`; returns how many left.
+int remove_outflow(World* world, Vec2 direction, double limit, double back_limit);
+
+// Calls the observer; false means cancel.
+bool report_progress(RunObserver* observer, double fraction, const std::string& message);
+
+Result<RunResult> run_moored(const Scenario& s, RunObserver* observer);
+Result<RunResult> run_towed(const Scenario& s, RunObserver* observer);
+Result<RunResult> run_impact(const Scenario& s, RunObserver* observer);
+
+}  // namespace icedem::internal

@@ -1,0 +1,198 @@
+// The moored floater in drifting ice (MODEL.md §5.1, §6.3).
+//
+// Layout: the floater's reference centroid is the origin; the drift is along +x. The
+// ice field (field_length x field_width) lies upstream, its downstream edge
+// upstream_gap_m clear of the floater, floes moving with the current. No walls: the
+// open water around the floater is wide enough (normalised width > 50) that they would
+// not confine the ice. Floes that pass outflow_distance_m beyond the floater leave.
+#include <cmath>
+#include <numbers>
+
+#include "core/catenary.h"
+#include "core/mooring.h"
+#include "core/polygon.h"
+#include "core/run_internal.h"
+
+namespace icedem::internal {
+
+namespace {
+
+Result<std::vector<MooringLine>> mooring_lines(const Scenario& s, double fairlead_radius) {
+  const MooringSpec& m = s.mooring;
+  if (m.lines.empty()) {
+    CatenaryLine line;
+    line.length_m = m.catenary.length_m;
+    line.ea_n = m.catenary.ea_n;
+    line.weight_n_m = m.catenary.wet_weight_n_m;
+    line.height_m = m.catenary.water_depth_m;
+    line.seabed_friction = m.catenary.seabed_friction;
+    return catenary_spread(m.catenary.count, fairlead_radius, m.catenary.first_heading_deg, line,
+                           m.catenary.pretension_n, {}, "/mooring/catenary");
+  }
+  std::vector<MooringLine> lines;
+  for (const MooringLineSpec& spec : m.lines) {
+    MooringLine line;
+    line.fairlead_m = spec.fairlead_m;
+    line.anchor_m = spec.anchor_m;
+    for (const Vec2& p : spec.curve) {
+      line.curve.offset_m.push_back(p.x);
+      line.curve.tension_n.push_back(p.y);
+    }
+    lines.push_back(std::move(line));
+  }
+  return lines;
+}
+
+}  // namespace
+
+Result<RunResult> run_moored(const Scenario& s, RunObserver* observer) {
+  const FloaterSpec& fs = s.floater;
+  // The floater's body-frame outline (centroid at the origin).
+  std::vector<Vec2> body = fs.polygon_m.empty()
+                               ? circle_polygon({0.0, 0.0}, fs.diameter_m, fs.vertices)
+                               : centred_on_centroid(fs.polygon_m);
+  if (Status st = validate_convex_polygon(body, "/floater/polygon_m"); !st.ok()) return st;
+  double upstream_extent = 0.0, radius = 0.0;
+  for (const Vec2& v : body) {
+    upstream_extent = std::max(upstream_extent, -v.x);
+    radius = std::max(radius, norm(v));
+  }
+  const double fairlead_radius =
+      fs.polygon_m.empty() ? 0.5 * fs.diameter_m : 0.5 * polygon_mean_caliper_diameter(body);
+
+  // Mooring (built in fixed mode too: its stiffness is always reported).
+  Result<std::vector<MooringLine>> lines = mooring_lines(s, fairlead_radius);
+  if (!lines.ok()) return lines.status();
+  MooringParams mp;
+  mp.lines = std::move(*lines);
+  mp.out_of_range = s.mooring.out_of_range == CurveRangePolicy::kExtrapolate ? OutOfRangePolicy::kExtrapolate
+                                                                       : OutOfRangePolicy::kError;
+  mp.stiffness_scale = s.mooring.stiffness_scale;
+  mp.damping_ratio = s.mooring.damping_ratio;
+  mp.mass_kg = fs.mass_kg;
+  mp.yaw_inertia_kg_m2 = fs.yaw_inertia_kg_m2;
+  mp.kx_n_m = s.mooring.kx_n_m;
+  mp.ky_n_m = s.mooring.ky_n_m;
+  mp.krot_nm_rad = s.mooring.krot_nm_rad;
+  Result<Mooring> mooring = Mooring::Create(std::move(mp), "/mooring");
+  if (!mooring.ok()) return mooring.status();
+  const bool moored = s.mooring.mode == MooringMode::kMoored;
+
+  World world(world_params(s));
+  StructureSpec floater;
+  for (const Vec2& v : body) floater.outline.push_back(v + fs.initial_offset_m);
+  floater.mass_kg = fs.mass_kg;
+  floater.yaw_inertia_kg_m2 = fs.yaw_inertia_kg_m2;
+  const bool driven = s.mooring.mode == MooringMode::kDriven;
+  floater.motion = moored ? Motion::kFree : driven ? Motion::kDriven : Motion::kFixed;
+  if (driven) floater.twist.velocity = fs.drive_velocity_m_s;
+  floater.drag = fs.drag;
+  Result<BodyId> floater_id = world.add_structure(floater);
+  if (!floater_id.ok()) return floater_id.status();
+  const BodyId f = *floater_id;
+  if (moored) {
+    if (Status st = world.set_external_load(f, &*mooring); !st.ok()) return st;
+  }
+
+  RunResult result;
+  // The ice field upstream.
+  const double field_hi_x = -upstream_extent - s.layout.upstream_gap_m;
+  const Vec2 field_lo{field_hi_x - s.ice.field_length_m, -0.5 * s.ice.field_width_m};
+  const Vec2 field_hi{field_hi_x, 0.5 * s.ice.field_width_m};
+  Result<IceField> field = make_field(s, field_lo, field_hi);
+  if (!field.ok()) return field.status();
+  const std::vector<std::vector<Vec2>> obstacles = {floater.outline};
+  exclude_overlapping(&*field, obstacles);
+  if (Status st = add_floes(&world, field->floes, s.ice.thickness_m, s.ice.density_kg_m3,
+                            s.added_mass, s.water.current_m_s);
+      !st.ok()) {
+    return st;
+  }
+  result.summary.ice_field = field_summary(field->report);
+
+  MooringSummary ms;
+  const MooringStiffness& lk = mooring->line_stiffness();
+  const MooringStiffness& dk = mooring->stiffness();
+  ms.kx_n_m = lk.kx_n_m;
+  ms.ky_n_m = lk.ky_n_m;
+  ms.krot_nm_rad = lk.krot_nm_rad;
+  ms.natural_period_s = lk.kx_n_m > 0.0 ? 2.0 * std::numbers::pi * std::sqrt(fs.mass_kg / lk.kx_n_m)
+                                        : 0.0;
+  ms.damping_kx_n_m = dk.kx_n_m;
+  ms.damping_ky_n_m = dk.ky_n_m;
+  ms.damping_krot_nm_rad = dk.krot_nm_rad;
+  result.summary.mooring = ms;
+
+  // The floater's own oscillation bounds the step (50 steps a period at least).
+  const double dt_cap = ms.natural_period_s > 0.0 ? ms.natural_period_s / 50.0 : 1.0;
+  if (Status st = choose_time_step(s, &world, dt_cap); !st.ok()) return st;
+  const double dt = world.time_step();
+  const auto steps = static_cast<int64_t>(std::ceil(s.duration_s / dt - 1e-9));
+
+  Recorder rec({"t_s", "ice_fx_n", "ice_fy_n", "ice_mz_nm", "ice_global_n", "mooring_fx_n",
+                "mooring_fy_n", "mooring_mz_nm", "mooring_global_n", "offset_x_m", "offset_y_m",
+                "yaw_rad"},
+               s.output.interval_s, s.output.frames, s.duration_s);
+  SampleStats ice_stats, mooring_stats;
+  OffsetSummary offset;
+  NumericsSummary& num = result.summary.numerics;
+  num.time_step_s = dt;
+  auto lines_now = [&] {
+    std::vector<std::pair<Vec2, Vec2>> out;
+    const Pose p = world.pose(f);
+    const double cs = std::cos(p.yaw), sn = std::sin(p.yaw);
+    for (const MooringLine& line : mooring->params().lines) {
+      out.push_back({p.position + rotate(line.fairlead_m, cs, sn), line.anchor_m});
+    }
+    return out;
+  };
+  if (rec.frame_due(0.0)) rec.add_frame(snapshot(world, 0.0, lines_now()));
+  const double ice_extent = s.ice.field_length_m + s.layout.upstream_gap_m + radius;
+  std::vector<double> row(12);
+  for (int64_t n = 0; n < steps; ++n) {
+    world.step();
+    const double t = world.time();
+    const Wrench ice = world.contact_load(f);
+    // The mooring's load: what the floater exerts on its mooring (the reaction of the
+    // restoring force); held fixed or driven, the support carries the ice load.
+    const Wrench moor = moored ? Wrench{-world.external_load(f).force, -world.external_load(f).moment}
+                               : ice;
+    const Pose p = world.pose(f);
+    const double ice_global = norm(ice.force), moor_global = norm(moor.force);
+    ice_stats.add(ice_global);
+    mooring_stats.add(moor_global);
+    const Vec2 d = p.position;
+    offset.max_m = std::max(offset.max_m, norm(d));
+    offset.max_x_m = std::max(offset.max_x_m, d.x);
+    offset.min_x_m = std::min(offset.min_x_m, d.x);
+    offset.max_y_m = std::max(offset.max_y_m, d.y);
+    offset.min_y_m = std::min(offset.min_y_m, d.y);
+    offset.max_abs_yaw_rad = std::max(offset.max_abs_yaw_rad, std::abs(p.yaw));
+    num.floe_steps += static_cast<double>(world.floe_count());
+    num.invalid_contacts += world.stats().invalid_contacts;
+    num.capped_contacts += world.stats().capped_contacts;
+    num.max_pressure_pa = std::max(num.max_pressure_pa, world.stats().max_pressure_pa);
+    row = {t, ice.force.x, ice.force.y, ice.moment, ice_global, moor.force.x, moor.force.y,
+           moor.moment, moor_global, d.x, d.y, p.yaw};
+    rec.offer(t, row);
+    if (rec.frame_due(t)) rec.add_frame(snapshot(world, t, lines_now()));
+    if ((n + 1) % 200 == 0 || n + 1 == steps) {
+      if (moored && mooring->range_violations() > 0) return mooring->range_status();
+      num.outflow_floes +=
+          remove_outflow(&world, {1.0, 0.0}, radius + s.layout.outflow_distance_m, ice_extent + 500.0);
+      if (!report_progress(observer, static_cast<double>(n + 1) / static_cast<double>(steps),
+                           "moored floater")) {
+        return Status::Cancelled("the run was cancelled");
+      }
+    }
+  }
+  num.steps = steps;
+  result.summary.ice_load = ice_stats.summarize();
+  result.summary.mooring_load = mooring_stats.summarize();
+  result.summary.offset = offset;
+  result.series = rec.take_series();
+  result.frames = rec.take_frames();
+  return result;
+}
+
+}  // namespace icedem::internal

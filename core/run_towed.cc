@@ -1,0 +1,138 @@
+// The towed structure in an ice basin (MODEL.md §5.2, §6.2).
+//
+// Layout: the basin runs along +x from x = 0 with side walls at y = +-W/2 (its ends
+// are open: floes pushed out of them leave the run). The iceberg starts at rest near
+// x = 0 with the legs just taut; the ice field fills the basin ahead of it, at rest
+// (V_w = 0). The carriage starts at the legs' unstretched reach and follows the speed
+// schedule.
+#include <cmath>
+#include <numbers>
+
+#include "core/polygon.h"
+#include "core/run_internal.h"
+#include "core/tow.h"
+
+namespace icedem::internal {
+
+Result<RunResult> run_towed(const Scenario& s, RunObserver* observer) {
+  const TowSpec& tw = s.tow;
+  const double radius = 0.5 * tw.iceberg_diameter_m;
+  const double half_width = 0.5 * tw.basin_width_m;
+  const double wall = 20.0;
+  const Vec2 start{radius + 10.0, 0.0};
+
+  World world(world_params(s));
+  StructureSpec berg;
+  berg.outline = circle_polygon(start, tw.iceberg_diameter_m);
+  const double area = std::numbers::pi * radius * radius;
+  berg.mass_kg = tw.iceberg_density_kg_m3 * area * tw.iceberg_thickness_m;
+  berg.yaw_inertia_kg_m2 = 0.5 * berg.mass_kg * radius * radius;  // a uniform disc
+  berg.motion = Motion::kFree;
+  berg.drag = {s.water.drag, tw.form_drag, tw.iceberg_thickness_m, tw.iceberg_diameter_m};
+  Result<BodyId> berg_id = world.add_structure(berg);
+  if (!berg_id.ok()) return berg_id.status();
+  const BodyId b = *berg_id;
+  const double basin_end = tw.basin_length_m;
+  if (!world.add_wall({-wall - radius, half_width}, {basin_end + wall, half_width + wall}).ok() ||
+      !world.add_wall({-wall - radius, -half_width - wall}, {basin_end + wall, -half_width}).ok()) {
+    return Status::Internal("cannot build the basin walls");
+  }
+
+  // Legs: attached at the iceberg's sides, each at leg_angle from the lateral axis,
+  // splaying outward toward the carriage.
+  const double angle = tw.leg_angle_deg * std::numbers::pi / 180.0;
+  const Vec2 reach{tw.line_length_m * std::sin(angle), tw.line_length_m * std::cos(angle)};
+  const double carriage_x0 = start.x + reach.x;
+  std::array<TowLeg, 2> legs = {
+      TowLeg{{0.0, radius}, {0.0, radius + reach.y}, tw.line_stiffness_n_m, tw.line_length_m},
+      TowLeg{{0.0, -radius}, {0.0, -radius - reach.y}, tw.line_stiffness_n_m,
+             tw.line_length_m}};
+  Result<Tow> tow = Tow::Create(tw.speed_schedule, carriage_x0, legs);
+  if (!tow.ok()) return tow.status();
+  if (Status st = world.set_external_load(b, &*tow); !st.ok()) return st;
+
+  // The ice: the basin ahead of the iceberg.
+  const Vec2 field_lo{start.x + radius + 5.0, -half_width};
+  const Vec2 field_hi{basin_end, half_width};
+  RunResult result;
+  if (field_hi.x <= field_lo.x) {
+    return Status::InvalidArgument("the basin is too short for the iceberg", "/tow/basin_length_m");
+  }
+  Result<IceField> field = make_field(s, field_lo, field_hi);
+  if (!field.ok()) return field.status();
+  Status added = add_floes(&world, field->floes, s.ice.thickness_m, s.ice.density_kg_m3,
+                           s.added_mass, {0.0, 0.0});
+  if (!added.ok()) return added;
+  result.summary.ice_field = field_summary(field->report);
+  result.summary.ice_field->floes = static_cast<int>(world.floe_count());
+
+  // The legs' own dynamics (k_tow on the iceberg's mass) bound the step.
+  const double leg_period = 2.0 * std::numbers::pi * std::sqrt(berg.mass_kg / (2.0 * tw.line_stiffness_n_m));
+  if (Status st = choose_time_step(s, &world, leg_period / 50.0); !st.ok()) return st;
+  const double dt = world.time_step();
+  const auto steps = static_cast<int64_t>(std::ceil(s.duration_s / dt - 1e-9));
+
+  Recorder rec({"t_s", "ice_fx_n", "ice_fy_n", "ice_mz_nm", "ice_global_n", "mooring_fx_n",
+                "mooring_fy_n", "mooring_mz_nm", "mooring_global_n", "offset_x_m", "offset_y_m",
+                "yaw_rad", "tow_force_n", "carriage_x_m"},
+               s.output.interval_s, s.output.frames, s.duration_s);
+  SampleStats ice_stats, tow_stats;
+  OffsetSummary offset;
+  NumericsSummary& num = result.summary.numerics;
+  num.time_step_s = dt;
+  auto lines_now = [&](double t) {
+    std::vector<std::pair<Vec2, Vec2>> lines;
+    const Pose p = world.pose(b);
+    const double cs = std::cos(p.yaw), sn = std::sin(p.yaw);
+    for (const TowLeg& leg : tow->legs()) {
+      lines.push_back({p.position + rotate(leg.body_point_m, cs, sn),
+                       Vec2{tow->carriage_x(t), 0.0} + leg.carriage_point_m});
+    }
+    return lines;
+  };
+  if (rec.frame_due(0.0)) rec.add_frame(snapshot(world, 0.0, lines_now(0.0)));
+  std::vector<double> row(14);
+  for (int64_t n = 0; n < steps; ++n) {
+    world.step();
+    const double t = world.time();
+    const Wrench ice = world.contact_load(b);
+    const Wrench line = world.external_load(b);
+    const Pose p = world.pose(b);
+    const double ice_global = norm(ice.force);
+    const double tow_global = norm(line.force);
+    ice_stats.add(ice_global);
+    tow_stats.add(tow_global);
+    const Vec2 d = p.position - start;
+    offset.max_m = std::max(offset.max_m, norm(d));
+    offset.max_x_m = std::max(offset.max_x_m, d.x);
+    offset.min_x_m = std::min(offset.min_x_m, d.x);
+    offset.max_y_m = std::max(offset.max_y_m, d.y);
+    offset.min_y_m = std::min(offset.min_y_m, d.y);
+    offset.max_abs_yaw_rad = std::max(offset.max_abs_yaw_rad, std::abs(p.yaw));
+    num.floe_steps += static_cast<double>(world.floe_count());
+    num.invalid_contacts += world.stats().invalid_contacts;
+    num.capped_contacts += world.stats().capped_contacts;
+    num.max_pressure_pa = std::max(num.max_pressure_pa, world.stats().max_pressure_pa);
+    // The towing system's load: the force the iceberg exerts on the legs.
+    row = {t, ice.force.x, ice.force.y, ice.moment, ice_global, -line.force.x, -line.force.y,
+           -line.moment, tow_global, d.x, d.y, p.yaw, tow_global, tow->carriage_x(t)};
+    rec.offer(t, row);
+    if (rec.frame_due(t)) rec.add_frame(snapshot(world, t, lines_now(t)));
+    if ((n + 1) % 200 == 0) {
+      num.outflow_floes += remove_outflow(&world, {1.0, 0.0}, basin_end + 200.0, radius + 200.0);
+      if (!report_progress(observer, static_cast<double>(n + 1) / static_cast<double>(steps),
+                           "towing")) {
+        return Status::Cancelled("the run was cancelled");
+      }
+    }
+  }
+  num.steps = steps;
+  result.summary.ice_load = ice_stats.summarize();
+  result.summary.tow_load = tow_stats.summarize();
+  result.summary.offset = offset;
+  result.series = rec.take_series();
+  result.frames = rec.take_frames();
+  return result;
+}
+
+}  // namespace icedem::internal

@@ -1,0 +1,185 @@
+#include "server/run_command.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "api/presets.h"
+#include "api/result_json.h"
+#include "api/scenario_json.h"
+#include "core/run.h"
+
+namespace icedem::server {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Progress on stderr: a bar with an ETA on a terminal, plain percentage lines otherwise.
+class ProgressPrinter : public RunObserver {
+ public:
+  ProgressPrinter(std::ostream& err, bool terminal) : err_(err), terminal_(terminal) {}
+  bool on_progress(double fraction, const std::string& message) override {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (terminal_) {
+      const int width = 40;
+      const int filled = static_cast<int>(fraction * width);
+      std::ostringstream line;
+      line << "\r[" << std::string(static_cast<size_t>(filled), '#')
+           << std::string(static_cast<size_t>(width - filled), '.') << "] " << std::setw(3)
+           << static_cast<int>(fraction * 100) << "% " << message;
+      if (fraction > 0.0) {
+        line << "  ETA " << static_cast<int>(std::round(elapsed * (1.0 - fraction) / fraction))
+             << " s   ";
+      }
+      err_ << line.str() << std::flush;
+    } else {
+      const int percent = static_cast<int>(fraction * 100);
+      if (percent >= next_percent_) {
+        err_ << "progress " << percent << "% (" << message << ", " << std::fixed
+             << std::setprecision(1) << elapsed << " s)" << std::endl;
+        next_percent_ = percent - percent % 10 + 10;
+      }
+    }
+    return true;
+  }
+  void done() {
+    if (terminal_) err_ << "\n";
+  }
+
+ private:
+  std::ostream& err_;
+  bool terminal_;
+  int next_percent_ = 0;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+bool write_file(const fs::path& path, const std::string& content, std::ostream& err) {
+  std::ofstream f(path, std::ios::binary);
+  f << content;
+  f.close();
+  if (!f) {
+    err << "icedem run: cannot write " << path.string() << "\n";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int run_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::string scenario_path;
+  std::string out_dir;
+  for (size_t i = 1; i < args.size(); ++i) {
+    if (args[i] == "--out") {
+      if (i + 1 >= args.size()) {
+        err << "icedem run: --out needs a directory\n";
+        return 2;
+      }
+      out_dir = args[++i];
+    } else if (scenario_path.empty() && (args[i] == "-" || args[i].rfind("--", 0) != 0)) {
+      scenario_path = args[i];
+    } else {
+      err << "icedem run: unexpected argument '" << args[i] << "' (see icedem --help)\n";
+      return 2;
+    }
+  }
+  if (scenario_path.empty()) {
+    err << "icedem run: give a scenario file (or - for standard input)\n";
+    return 2;
+  }
+  std::string text;
+  if (scenario_path == "-") {
+    std::ostringstream s;
+    s << std::cin.rdbuf();
+    text = s.str();
+  } else {
+    std::ifstream f(scenario_path, std::ios::binary);
+    if (!f) {
+      err << "icedem run: cannot read " << scenario_path << "\n";
+      return 2;
+    }
+    std::ostringstream s;
+    s << f.rdbuf();
+    text = s.str();
+  }
+  if (out_dir.empty()) {
+    out_dir = scenario_path == "-" ? "icedem-run" : fs::path(scenario_path).stem().string() + ".out";
+  }
+
+  const api::ParsedScenario parsed = api::parse_scenario_text(text);
+  if (!parsed.ok()) {
+    err << api::invalid_scenario_problem(parsed.errors).to_string() << "\n";
+    return 2;
+  }
+
+  std::error_code ec;
+  fs::create_directories(fs::path(out_dir) / "frames", ec);
+  if (ec) {
+    err << "icedem run: cannot create " << out_dir << ": " << ec.message() << "\n";
+    return 1;
+  }
+  if (!write_file(fs::path(out_dir) / "scenario.json", parsed.resolved.dump(2) + "\n", err)) {
+    return 1;
+  }
+
+  ProgressPrinter progress(err, isatty(STDERR_FILENO) == 1);
+  const auto start = std::chrono::steady_clock::now();
+  Result<RunResult> result = run_scenario(parsed.scenario, &progress);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  progress.done();
+  if (!result.ok()) {
+    err << api::from_status(result.status()).to_string() << "\n";
+    return 1;
+  }
+  const nlohmann::json summary = api::summary_to_json(result->summary, parsed.scenario.type, wall);
+  const api::SeriesQuery all;
+  const auto channels = api::select_channels(result->series, all);
+  const auto rows = api::select_rows(result->series, all);
+  bool ok = write_file(fs::path(out_dir) / "summary.json", summary.dump(2) + "\n", err) &&
+            write_file(fs::path(out_dir) / "series.csv",
+                       api::series_to_csv(result->series, *channels, *rows), err);
+  for (size_t k = 0; ok && k < result->frames.size(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%03zu.svg", k);
+    ok = write_file(fs::path(out_dir) / "frames" / name, api::frame_to_svg(result->frames[k]), err);
+  }
+  if (!ok) return 1;
+  for (const auto& w : result->warnings) err << "icedem run: warning: " << w << "\n";
+  out << "wrote " << out_dir << "/{summary.json,series.csv,scenario.json,frames/} in "
+      << std::fixed << std::setprecision(2) << wall << " s\n";
+  return 0;
+}
+
+int presets_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (args.size() <= 1) {
+    for (const auto& p : api::preset_list()) {
+      out << std::left << std::setw(8) << p.name << " " << std::setw(7) << p.type << " "
+          << p.description << "\n";
+    }
+    return 0;
+  }
+  const std::string& name = args[1];
+  const nlohmann::json* doc = api::find_preset(name);
+  if (doc == nullptr) {
+    err << "icedem presets: no preset named '" << name << "' (see icedem presets)\n";
+    return 2;
+  }
+  const api::ParsedScenario parsed =
+      api::parse_scenario({{"type", (*doc)["type"]}, {"preset", name}});
+  if (!parsed.ok()) {
+    err << api::invalid_scenario_problem(parsed.errors).to_string() << "\n";
+    return 1;
+  }
+  out << parsed.resolved.dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace icedem::server

@@ -1,0 +1,203 @@
+// The three scenario types end to end through run_scenario() (MODEL.md §5, §6).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "core/run.h"
+
+namespace icedem {
+namespace {
+
+// A moored floater with four linear lines at 0, 90, 180 and 270 degrees: the two
+// lines along x give 2 k, and the two across give their pretension's geometric
+// stiffness T0 / D each (their direction turns as the floater moves).
+Scenario open_water_decay() {
+  Scenario s;
+  s.type = ScenarioType::kMoored;
+  s.ice.concentration = 0.0;
+  s.duration_s = 200.0;
+  s.output.interval_s = 0.05;
+  s.output.frames = 0;
+  s.floater.initial_offset_m = {2.0, 0.0};
+  const double k = 1.5e6, t0 = 5.0e6, D = 500.0, r = 35.0;
+  for (int q = 0; q < 4; ++q) {
+    const double a = q * std::numbers::pi / 2;
+    const Vec2 u{std::cos(a), std::sin(a)};
+    s.mooring.lines.push_back({r * u, (r + D) * u, {{-3.0, t0 - 3.0 * k}, {3.0, t0 + 3.0 * k}}});
+  }
+  s.mooring.kx_n_m.reset();
+  s.mooring.ky_n_m.reset();
+  s.mooring.krot_nm_rad.reset();
+  s.numerics.time_step_s = 0.05;
+  return s;
+}
+
+TEST(ScenarioMoored, FreeDecayInOpenWaterHasTheNaturalPeriodAndDamping) {
+  const Scenario s = open_water_decay();
+  Result<RunResult> r = run_scenario(s, nullptr);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  const Series& series = r->series;
+  const auto& t = series.columns[static_cast<size_t>(series.index_of("t_s"))];
+  const auto& x = series.columns[static_cast<size_t>(series.index_of("offset_x_m"))];
+  // Positive peaks (local maxima above zero) of the sampled offset, refined by a
+  // parabola through the three samples around each.
+  std::vector<double> peak_t, peak_x;
+  for (size_t k = 1; k + 1 < x.size(); ++k) {
+    if (x[k] > 0.0 && x[k] >= x[k - 1] && x[k] > x[k + 1]) {
+      const double a = 0.5 * (x[k - 1] + x[k + 1]) - x[k], b = 0.5 * (x[k + 1] - x[k - 1]);
+      const double shift = -b / (2 * a);
+      peak_t.push_back(t[k] + shift * (t[k + 1] - t[k]));
+      peak_x.push_back(x[k] - b * b / (4 * a));
+    }
+  }
+  ASSERT_GE(peak_t.size(), 5u);
+  const double kx = r->summary.mooring->kx_n_m, m = s.floater.mass_kg;
+  const double period = 2 * std::numbers::pi * std::sqrt(m / kx);
+  EXPECT_NEAR(r->summary.mooring->natural_period_s, period, 1e-9 * period);
+  const double measured_period =
+      (peak_t.back() - peak_t.front()) / static_cast<double>(peak_t.size() - 1);
+  // The damped period differs from 2 pi sqrt(m / K) by 1 / sqrt(1 - zeta^2) = 1.0008.
+  EXPECT_NEAR(measured_period, period, 0.01 * period);
+  const double zeta = s.mooring.damping_ratio;
+  const double expected_ratio = std::exp(-2 * std::numbers::pi * zeta / std::sqrt(1 - zeta * zeta));
+  for (size_t k = 1; k < 4; ++k) {
+    EXPECT_NEAR(peak_x[k] / peak_x[k - 1], expected_ratio, 0.02 * expected_ratio) << "peak " << k;
+  }
+  // Four lines of stiffness k, two along x: K_x = 2 k + 2 T0 / (D + 0) from the
+  // pretension of the cross lines (their direction turns with the offset).
+  EXPECT_NEAR(kx, 2 * 1.5e6 + 2 * 5.0e6 / 500.0, 0.005 * kx);
+}
+
+TEST(ScenarioMoored, FixedModeMooringLoadEqualsIceLoadAtEveryStep) {
+  Scenario s;
+  s.type = ScenarioType::kMoored;
+  s.mooring.mode = MooringMode::kFixed;
+  s.ice.concentration = 0.6;
+  s.ice.mean_floe_size_m = 40.0;
+  s.ice.field_length_m = 300.0;
+  s.ice.field_width_m = 300.0;
+  s.duration_s = 120.0;
+  s.output.frames = 0;
+  Result<RunResult> r = run_scenario(s, nullptr);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  const Series& se = r->series;
+  const auto& ice = se.columns[static_cast<size_t>(se.index_of("ice_global_n"))];
+  const auto& moor = se.columns[static_cast<size_t>(se.index_of("mooring_global_n"))];
+  const auto& ice_x = se.columns[static_cast<size_t>(se.index_of("ice_fx_n"))];
+  const auto& moor_x = se.columns[static_cast<size_t>(se.index_of("mooring_fx_n"))];
+  double peak = 0.0;
+  for (size_t k = 0; k < ice.size(); ++k) {
+    ASSERT_EQ(ice[k], moor[k]) << "sample " << k;
+    ASSERT_EQ(ice_x[k], moor_x[k]) << "sample " << k;
+    peak = std::max(peak, ice[k]);
+  }
+  EXPECT_GT(peak, 0.0);  // the ice reached the floater
+  // Over every step, not only the samples.
+  EXPECT_EQ(r->summary.ice_load->max, r->summary.mooring_load->max);
+  EXPECT_EQ(r->summary.ice_load->mean, r->summary.mooring_load->mean);
+  EXPECT_LT(r->summary.offset->max_m, 1e-9);  // held fixed (centroid rounding only)
+}
+
+TEST(ScenarioMoored, ShortKullukRunHasLoadsAndOffsetsAndRepeatsExactly) {
+  Scenario s;  // the Kulluk defaults, at 50%, on a reduced field and duration
+  s.ice.field_length_m = 400.0;
+  s.ice.field_width_m = 400.0;
+  s.duration_s = 150.0;
+  s.output.frames = 2;
+  Result<RunResult> a = run_scenario(s, nullptr);
+  ASSERT_TRUE(a.ok()) << a.status().ToString();
+  EXPECT_GT(a->summary.ice_load->max, 0.0);
+  EXPECT_GT(a->summary.mooring_load->max, 0.0);
+  EXPECT_GT(a->summary.offset->max_m, 0.0);
+  EXPECT_GT(a->summary.ice_field->floes, 30);
+  EXPECT_EQ(a->frames.size(), 2u);
+  Result<RunResult> b = run_scenario(s, nullptr);
+  ASSERT_TRUE(b.ok());
+  EXPECT_EQ(a->summary.ice_load->max, b->summary.ice_load->max);
+  EXPECT_EQ(a->summary.mooring_load->p99, b->summary.mooring_load->p99);
+  EXPECT_EQ(a->summary.offset->max_x_m, b->summary.offset->max_x_m);
+  ASSERT_EQ(a->series.samples(), b->series.samples());
+  for (size_t c = 0; c < a->series.columns.size(); ++c) {
+    EXPECT_EQ(a->series.columns[c], b->series.columns[c]) << a->series.channels[c];
+  }
+}
+
+TEST(ScenarioMoored, DrivenModeMovesTheFloaterAtItsPrescribedVelocity) {
+  Scenario s;
+  s.mooring.mode = MooringMode::kDriven;
+  s.floater.drive_velocity_m_s = {1.5, -0.5};
+  s.ice.concentration = 0.0;
+  s.duration_s = 100.0;
+  s.output.frames = 0;
+  Result<RunResult> r = run_scenario(s, nullptr);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  const Series& se = r->series;
+  const double t = se.columns[0].back();
+  EXPECT_NEAR(se.columns[static_cast<size_t>(se.index_of("offset_x_m"))].back(), 1.5 * t, 1e-9 * t);
+  EXPECT_NEAR(se.columns[static_cast<size_t>(se.index_of("offset_y_m"))].back(), -0.5 * t, 1e-9 * t);
+}
+
+// Open water, carriage at a constant speed: at steady state the tow force balances the
+// iceberg's drag 0.5 C_f rho_w h D V^2 (Eq. 19).
+TEST(ScenarioTowed, SteadyTowForceEqualsDragInOpenWater) {
+  Scenario s;
+  s.type = ScenarioType::kTowed;
+  s.water.current_m_s = {0.0, 0.0};  // the basin's still water
+  s.ice.concentration = 0.0;
+  s.tow.speed_schedule = {{0.0, 0.0}, {200.0, 0.7}};
+  s.duration_s = 1500.0;
+  s.output.interval_s = 1.0;
+  s.output.frames = 0;
+  s.tow.basin_length_m = 2000.0;
+  Result<RunResult> r = run_scenario(s, nullptr);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  const Series& se = r->series;
+  const auto& t = se.columns[static_cast<size_t>(se.index_of("t_s"))];
+  const auto& tow = se.columns[static_cast<size_t>(se.index_of("tow_force_n"))];
+  // Mean over the last 300 s (the legs' residual oscillation averages out).
+  double sum = 0.0;
+  int n = 0;
+  for (size_t k = 0; k < t.size(); ++k) {
+    if (t[k] >= 1200.0) {
+      sum += tow[k];
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 100);
+  const double drag = 0.5 * 0.37 * kWaterDensity * 26.0 * 76.0 * 0.7 * 0.7;
+  EXPECT_NEAR(sum / n, drag, 0.01 * drag);
+  EXPECT_GT(r->summary.tow_load->max, 0.0);
+  // The carriage follows the integral of its schedule: 0.7 (t - 100) after the ramp.
+  const auto& cx = se.columns[static_cast<size_t>(se.index_of("carriage_x_m"))];
+  const double travelled = cx.back() - cx.front();
+  const double expected = 0.7 * (t.back() - 100.0) - 0.5 * (0.7 / 200.0) * t.front() * t.front();
+  EXPECT_NEAR(travelled, expected, 1e-9 * expected);
+}
+
+TEST(ScenarioImpact, RecordsEveryImpactAndFitsTheCoefficient) {
+  Scenario s;
+  s.type = ScenarioType::kImpact;
+  s.impact.count = 40;
+  Result<RunResult> r = run_scenario(s, nullptr);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  const ImpactSummary& im = *r->summary.impact;
+  ASSERT_EQ(im.impacts.size(), 40u);
+  double log_sum = 0.0, e_min = INFINITY, e_max = 0.0;
+  for (const ImpactRecord& rec : im.impacts) {
+    EXPECT_GT(rec.peak_force_mn, 0.0);
+    EXPECT_GE(rec.rebound_speed_m_s, 0.0);
+    EXPECT_LT(rec.rebound_speed_m_s, rec.impact_speed_m_s);  // the contact dissipates
+    log_sum += std::log(rec.peak_force_mn) - 0.532 * std::log(rec.kinetic_energy_gj);
+    e_min = std::min(e_min, rec.kinetic_energy_gj);
+    e_max = std::max(e_max, rec.kinetic_energy_gj);
+  }
+  // The least-squares fit in log space with the exponent held is the geometric mean.
+  EXPECT_NEAR(im.coefficient, std::exp(log_sum / 40.0), 1e-9 * im.coefficient);
+  EXPECT_EQ(im.exponent, 0.532);
+  EXPECT_LT(e_min, 1e-6);  // energies spread over many decades
+  EXPECT_GT(e_max, 1e-3);
+}
+
+}  // namespace
+}  // namespace icedem
