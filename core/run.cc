@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "core/polygon.h"
 #include "core/run_internal.h"
@@ -151,4 +152,34 @@ bool report_progress(RunObserver* observer, double fraction, const std::string& 
 }
 
 }  // namespace internal
+}  // namespace icedem
+
+namespace icedem {
+
+// A rough count of floe-steps: floes from the field's area, concentration and floe
+// size (a Voronoi floe of size D has an area of about D^2 / 1.85), steps from the
+// duration and the automatic time step of a floe a quarter of the mean area.
+Result<double> estimate_cost(const Scenario& s) {
+  if (s.type == ScenarioType::kImpact) return static_cast<double>(s.impact.count) * 300.0;
+  const double field_area = s.type == ScenarioType::kTowed
+                                ? s.tow.basin_length_m * s.tow.basin_width_m
+                                : s.ice.field_length_m * s.ice.field_width_m;
+  const double size = s.ice.mean_floe_size_m;
+  const double floe_area = size * size / 1.85;
+  double floes = s.ice.floes_m.empty() ? s.ice.concentration * field_area / floe_area
+                                       : static_cast<double>(s.ice.floes_m.size());
+  floes = std::max(floes, 1.0);
+  double dt = 0.0;
+  if (s.numerics.time_step_s) {
+    dt = *s.numerics.time_step_s;
+  } else {
+    const double light = s.ice.density_kg_m3 * 0.25 * floe_area * s.ice.thickness_m *
+                         (1.0 + s.added_mass);
+    dt = s.numerics.time_step_factor * std::numbers::pi *
+         std::sqrt(light / (s.contact.elastic_modulus_pa * s.ice.thickness_m));
+  }
+  if (!(dt > 0.0)) return Status::InvalidArgument("no time step", "/numerics/time_step_s");
+  return floes * s.duration_s / dt;
+}
+
 }  // namespace icedem

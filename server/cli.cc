@@ -10,7 +10,9 @@
 #include "icedem/version.h"
 #include "server/http_service.h"
 #include "server/run_command.h"
-#include "storage/sqlite_database.h"
+#include "server/api_routes.h"
+#include "server/job_service.h"
+#include "storage/sqlite_job_store.h"
 
 namespace icedem::server {
 
@@ -31,6 +33,8 @@ struct ServeArgs {
   ServiceOptions service;
   std::string db_path = "icedem.db";
   int workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  double max_cost = JobServiceOptions{}.max_cost;
+  int max_queue = JobServiceOptions{}.max_queue;
 };
 
 // Parses `serve` flags; on error writes the reason to err and returns nullopt.
@@ -72,6 +76,26 @@ std::optional<ServeArgs> parse_serve(const std::vector<std::string>& args, std::
       auto v = value();
       if (!v) return std::nullopt;
       a.service.host = *v;
+    } else if (flag == "--max-cost") {
+      auto v = value();
+      if (!v) return std::nullopt;
+      try {
+        a.max_cost = std::stod(*v);
+      } catch (...) {
+        a.max_cost = -1.0;
+      }
+      if (!(a.max_cost > 0.0)) {
+        err << "icedem serve: --max-cost must be a positive number of floe-steps\n";
+        return std::nullopt;
+      }
+    } else if (flag == "--max-queue") {
+      auto v = int_value(1, 1000000);
+      if (!v) return std::nullopt;
+      a.max_queue = *v;
+    } else if (flag == "--max-body-bytes") {
+      auto v = int_value(1024, 1 << 30);
+      if (!v) return std::nullopt;
+      a.service.max_body_bytes = static_cast<size_t>(*v);
     } else if (flag == "--quiet") {
       a.service.access_log = false;
     } else {
@@ -86,9 +110,9 @@ int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   std::optional<ServeArgs> a = parse_serve(args, err);
   if (!a) return kExitUsage;
 
-  auto db = storage::SqliteDatabase::Open(a->db_path, {});
-  if (!db.ok()) {
-    err << "icedem serve: " << db.status().message() << "\n";
+  auto store = storage::SqliteJobStore::Open(a->db_path);
+  if (!store.ok()) {
+    err << "icedem serve: " << store.status().message() << "\n";
     return kExitFailure;
   }
 
@@ -101,7 +125,14 @@ int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   signal(SIGPIPE, SIG_IGN);
 
+  RealClock clock;
+  JobServiceOptions job_options;
+  job_options.workers = a->workers;
+  job_options.max_cost = a->max_cost;
+  job_options.max_queue = a->max_queue;
+  JobService jobs(store->get(), &clock, job_options);
   HttpService service(a->service, err);
+  install_api_routes(service, jobs);
   if (Status s = service.bind(); !s.ok()) {
     err << "icedem serve: " << s.message() << "\n";
     return kExitFailure;
@@ -110,6 +141,10 @@ int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream&
       << service.port() << " (store: sqlite " << a->db_path << ", workers: " << a->workers
       << ")" << std::endl;
 
+  if (Status s = jobs.start(); !s.ok()) {
+    err << "icedem serve: " << s.message() << "\n";
+    return kExitFailure;
+  }
   std::thread signal_thread([&service, &stop_signals, &err] {
     int sig = 0;
     sigwait(&stop_signals, &sig);
@@ -124,6 +159,9 @@ int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   // listen() may also end without a signal (an error): wake the signal thread.
   pthread_kill(signal_thread.native_handle(), SIGTERM);
   signal_thread.join();
+  // Running simulations are cancelled; they stay "running" in the store and the next
+  // start runs them again.
+  jobs.stop();
   if (!s.ok()) {
     err << "icedem serve: " << s.message() << "\n";
     return kExitFailure;
@@ -140,8 +178,10 @@ std::string usage_text() {
          "\n"
          "Usage:\n"
          "  icedem serve [--port N] [--db PATH] [--workers N] [--host ADDR] [--quiet]\n"
+         "               [--max-cost FLOE_STEPS] [--max-queue N] [--max-body-bytes N]\n"
          "      HTTP service (default 127.0.0.1:8080, SQLite store icedem.db,\n"
-         "      one worker per core). SIGINT/SIGTERM stop it cleanly.\n"
+         "      one worker per core). SIGINT/SIGTERM stop it cleanly; jobs that were\n"
+         "      running run again at the next start.\n"
          "  icedem run SCENARIO.json [--out DIR]\n"
          "      Run one job locally; writes DIR/summary.json, series.csv, scenario.json\n"
          "      and frames/*.svg (DIR defaults to SCENARIO.out). '-' reads standard input.\n"

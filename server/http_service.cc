@@ -131,8 +131,13 @@ void HttpService::install_guards() {
         send_problem(res, api::internal_error("the server failed while handling the request"));
       });
 
-  if (options_.access_log) {
-    server_->set_logger([this](const httplib::Request& req, const httplib::Response& res) {
+  server_->set_logger([this](const httplib::Request& req, const httplib::Response& res) {
+    {
+      std::lock_guard<std::mutex> lock(counts_mutex_);
+      ++request_counts_[{route_label(req.path), res.status}];
+    }
+    if (!options_.access_log) return;
+    {
       std::ostringstream line;
       line << utc_timestamp() << " " << req.remote_addr << " \"" << req.method << " "
            << req.target << "\" " << res.status << " " << res.body.size();
@@ -145,8 +150,41 @@ void HttpService::install_guards() {
       static std::mutex log_mutex;
       std::lock_guard<std::mutex> lock(log_mutex);
       log_ << line.str() << std::endl;
-    });
+    }
+  });
+}
+
+std::map<std::pair<std::string, int>, int64_t> HttpService::request_counts() const {
+  std::lock_guard<std::mutex> lock(counts_mutex_);
+  return request_counts_;
+}
+
+std::string HttpService::route_label(const std::string& path) {
+  // Known shapes only, so that a client cannot blow up the label set with odd paths.
+  std::string out;
+  size_t start = 1;
+  int segments = 0;
+  while (start <= path.size()) {
+    size_t end = path.find('/', start);
+    if (end == std::string::npos) end = path.size();
+    std::string seg = path.substr(start, end - start);
+    if (!seg.empty() && seg.find_first_not_of("0123456789") == std::string::npos) {
+      seg = "{id}";
+    } else if (seg.size() > 4 && seg.compare(seg.size() - 4, 4, ".svg") == 0) {
+      seg = "{k}.svg";
+    }
+    out += "/" + seg;
+    if (++segments > 6) return "other";
+    start = end + 1;
   }
+  static const char* const kKnown[] = {"/v1/health", "/v1/jobs", "/v1/jobs/{id}",
+                                       "/v1/jobs/{id}/summary", "/v1/jobs/{id}/series",
+                                       "/v1/jobs/{id}/frames/{k}.svg", "/v1/openapi.json",
+                                       "/metrics", "/", "/v1/presets", "/v1/presets/{name}"};
+  for (const char* k : kKnown) {
+    if (out == k) return out;
+  }
+  return "other";
 }
 
 void HttpService::install_routes() {

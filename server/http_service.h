@@ -14,7 +14,9 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <ostream>
 #include <string>
 
@@ -55,6 +57,15 @@ class HttpService {
   void stop();
   int port() const { return port_; }
 
+  // The underlying server, for route installers (server/api_routes.h). Routes must be
+  // installed before bind().
+  httplib::Server& raw() { return *server_; }
+
+  // Requests served so far, by route pattern (ids replaced by {id}) and status code.
+  std::map<std::pair<std::string, int>, int64_t> request_counts() const;
+  // The route label of a path: numeric segments become {id}, frame files {k}.svg.
+  static std::string route_label(const std::string& path);
+
  private:
   void install_routes();
   void install_guards();
@@ -63,6 +74,8 @@ class HttpService {
   std::ostream& log_;
   std::unique_ptr<httplib::Server> server_;
   int port_ = 0;
+  mutable std::mutex counts_mutex_;
+  std::map<std::pair<std::string, int>, int64_t> request_counts_;
   std::atomic<bool> stop_requested_{false};
   std::atomic<bool> listening_{false};
 };

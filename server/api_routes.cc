@@ -1,0 +1,436 @@
+#include "server/api_routes.h"
+
+#include <httplib.h>
+
+#include <charconv>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "api/presets.h"
+#include "api/result_json.h"
+#include "api/scenario_json.h"
+#include "icedem/version.h"
+
+namespace icedem::server {
+
+namespace {
+
+using nlohmann::json;
+
+void send_problem(httplib::Response& res, const api::Problem& p) {
+  res.status = p.status;
+  res.set_content(p.to_json().dump(), api::kProblemContentType);
+}
+
+void send_json(httplib::Response& res, const json& body, int status = 200) {
+  res.status = status;
+  res.set_content(body.dump(), "application/json");
+}
+
+std::optional<int64_t> parse_id(const std::string& s) {
+  int64_t v = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc{} || end != s.data() + s.size() || v <= 0) return std::nullopt;
+  return v;
+}
+
+std::string job_href(int64_t id) { return "/v1/jobs/" + std::to_string(id); }
+
+json job_json(const storage::JobRecord& j, bool with_scenario) {
+  auto stamp = [](const std::string& s) { return s.empty() ? json(nullptr) : json(s); };
+  json out = {{"id", std::to_string(j.id)},
+              {"status", j.status},
+              {"progress", j.progress},
+              {"created", stamp(j.created)},
+              {"started", stamp(j.started)},
+              {"finished", stamp(j.finished)},
+              {"message", j.message},
+              {"attempts", j.attempts}};
+  if (with_scenario) {
+    json scenario = json::parse(j.scenario_json, nullptr, false);
+    out["scenario"] = scenario.is_discarded() ? json(nullptr) : scenario;
+  }
+  if (!j.problem_json.empty()) {
+    json problem = json::parse(j.problem_json, nullptr, false);
+    if (!problem.is_discarded()) out["problem"] = problem;
+  }
+  const std::string self = job_href(j.id);
+  json links = json::array({{{"rel", "self"}, {"href", self}}});
+  if (j.status == storage::kSuccessful) {
+    links.push_back({{"rel", "summary"}, {"href", self + "/summary"}});
+    links.push_back({{"rel", "series"}, {"href", self + "/series"}});
+    links.push_back({{"rel", "series-csv"}, {"href", self + "/series?format=csv"}});
+    links.push_back({{"rel", "frame"}, {"href", self + "/frames/0.svg"}});
+  }
+  out["links"] = links;
+  return out;
+}
+
+// 404 for an unknown job; otherwise the record.
+std::optional<storage::JobRecord> find_job(JobService& jobs, const httplib::Request& req,
+                                           httplib::Response& res) {
+  const auto id = parse_id(req.matches[1]);
+  if (!id) {
+    send_problem(res, api::not_found("no job " + std::string(req.matches[1])));
+    return std::nullopt;
+  }
+  Result<storage::JobRecord> job = jobs.store()->get(*id);
+  if (!job.ok()) {
+    send_problem(res, job.status().code() == StatusCode::kNotFound
+                          ? api::not_found("no job " + std::to_string(*id))
+                          : api::from_status(job.status()));
+    return std::nullopt;
+  }
+  return *job;
+}
+
+// The problem for a result asked of a job that has none.
+api::Problem no_result(const storage::JobRecord& j) {
+  if (j.status == storage::kAccepted || j.status == storage::kRunning) {
+    return api::Problem{404, "result-not-ready", "Result not ready",
+                        "job " + std::to_string(j.id) + " is " + j.status + " (progress " +
+                            std::to_string(static_cast<int>(j.progress * 100)) + "%)",
+                        {}};
+  }
+  return api::Problem{404, "no-result", "No result",
+                      "job " + std::to_string(j.id) + " is " + j.status + " and has no result",
+                      {}};
+}
+
+bool is_json_content_type(const std::string& ct) {
+  const std::string base = ct.substr(0, ct.find(';'));
+  return base == "application/json" || base == "application/problem+json" ||
+         (base.size() > 5 && base.compare(base.size() - 5, 5, "+json") == 0);
+}
+
+std::optional<double> parse_double(const std::string& s) {
+  try {
+    size_t used = 0;
+    const double v = std::stod(s, &used);
+    if (used != s.size() || !std::isfinite(v)) return std::nullopt;
+    return v;
+  } catch (...) {
+    return std::nullopt;
+  }
+}
+
+std::string encode_cursor(int64_t before) { return "b" + std::to_string(before); }
+std::optional<int64_t> decode_cursor(const std::string& c) {
+  if (c.size() < 2 || c[0] != 'b') return std::nullopt;
+  return parse_id(c.substr(1));
+}
+
+void handle_submit(JobService& jobs, const httplib::Request& req, httplib::Response& res) {
+  if (!is_json_content_type(req.get_header_value("Content-Type"))) {
+    send_problem(res, api::unsupported_media_type(
+                          "send the scenario as application/json (got '" +
+                          req.get_header_value("Content-Type") +
+                          "'); with curl use -H 'Content-Type: application/json'"));
+    return;
+  }
+  const SubmitResult r = jobs.submit(req.body, req.get_header_value("Idempotency-Key"));
+  if (r.problem) {
+    if (r.retry_after_s > 0) res.set_header("Retry-After", std::to_string(r.retry_after_s));
+    send_problem(res, *r.problem);
+    return;
+  }
+  res.set_header("Location", job_href(r.job->id));
+  if (r.replayed) res.set_header("Idempotent-Replayed", "true");
+  send_json(res, job_json(*r.job, true), 201);
+}
+
+void handle_list(JobService& jobs, const httplib::Request& req, httplib::Response& res) {
+  storage::ListQuery q;
+  std::vector<api::FieldError> errors;
+  if (req.has_param("status")) {
+    q.status = req.get_param_value("status");
+    static const std::set<std::string> kStatuses = {"accepted", "running", "successful",
+                                                    "failed", "dismissed"};
+    if (!kStatuses.count(q.status)) {
+      errors.push_back({"status", "must be one of accepted, running, successful, failed, dismissed"});
+    }
+  }
+  if (req.has_param("limit")) {
+    const auto v = parse_id(req.get_param_value("limit"));
+    if (!v || *v > 1000) {
+      errors.push_back({"limit", "must be an integer in [1, 1000]"});
+    } else {
+      q.limit = static_cast<int>(*v);
+    }
+  }
+  if (req.has_param("cursor")) {
+    const auto v = decode_cursor(req.get_param_value("cursor"));
+    if (!v) {
+      errors.push_back({"cursor", "is not a cursor this service gave out"});
+    } else {
+      q.before_id = *v;
+    }
+  }
+  if (!errors.empty()) {
+    send_problem(res, api::Problem{400, "invalid-query", "Invalid query parameters",
+                                   errors[0].path + " " + errors[0].message, errors});
+    return;
+  }
+  Result<storage::ListPage> page = jobs.store()->list(q);
+  if (!page.ok()) {
+    send_problem(res, api::from_status(page.status()));
+    return;
+  }
+  json list = json::array();
+  for (const auto& j : page->jobs) list.push_back(job_json(j, false));
+  auto href = [&](int64_t before) {
+    std::string h = "/v1/jobs?limit=" + std::to_string(q.limit);
+    if (!q.status.empty()) h += "&status=" + q.status;
+    if (before > 0) h += "&cursor=" + encode_cursor(before);
+    return h;
+  };
+  json links = json::array({{{"rel", "self"}, {"href", href(q.before_id)}}});
+  if (page->next_before_id > 0) links.push_back({{"rel", "next"}, {"href", href(page->next_before_id)}});
+  send_json(res, {{"jobs", list}, {"links", links}});
+}
+
+void handle_series(JobService& jobs, const httplib::Request& req, httplib::Response& res) {
+  const auto job = find_job(jobs, req, res);
+  if (!job) return;
+  if (job->status != storage::kSuccessful) {
+    send_problem(res, no_result(*job));
+    return;
+  }
+  Result<std::vector<storage::StoredChannel>> stored = jobs.store()->series(job->id);
+  if (!stored.ok()) {
+    send_problem(res, api::from_status(stored.status()));
+    return;
+  }
+  auto series = std::make_shared<Series>();
+  for (auto& ch : *stored) {
+    series->channels.push_back(ch.name);
+    series->columns.push_back(std::move(ch.values));
+  }
+  api::SeriesQuery q;
+  std::vector<api::FieldError> errors;
+  if (req.has_param("channels")) {
+    std::stringstream list(req.get_param_value("channels"));
+    for (std::string name; std::getline(list, name, ',');) {
+      if (!name.empty()) q.channels.push_back(name);
+    }
+  }
+  auto number_param = [&](const char* name, double* out) {
+    if (!req.has_param(name)) return;
+    const auto v = parse_double(req.get_param_value(name));
+    if (!v) {
+      errors.push_back({name, "must be a number"});
+    } else {
+      *out = *v;
+    }
+  };
+  number_param("from_s", &q.from_s);
+  number_param("to_s", &q.to_s);
+  if (req.has_param("every")) {
+    const auto v = parse_id(req.get_param_value("every"));
+    if (!v || *v > 1000000) {
+      errors.push_back({"every", "must be an integer >= 1"});
+    } else {
+      q.every = static_cast<int>(*v);
+    }
+  }
+  std::string format = req.has_param("format") ? req.get_param_value("format") : "";
+  if (format.empty()) {
+    format = req.get_header_value("Accept").find("text/csv") != std::string::npos ? "csv" : "json";
+  }
+  if (format != "csv" && format != "json") errors.push_back({"format", "must be csv or json"});
+  Result<std::vector<int>> channels = api::select_channels(*series, q);
+  if (!channels.ok()) errors.push_back({"channels", channels.status().message()});
+  Result<std::vector<size_t>> rows = api::select_rows(*series, q);
+  if (!rows.ok()) errors.push_back({rows.status().path(), rows.status().message()});
+  if (!errors.empty()) {
+    send_problem(res, api::Problem{400, "invalid-query", "Invalid query parameters",
+                                   errors[0].path + " " + errors[0].message, errors});
+    return;
+  }
+  // Streamed in chunks of rows, so that a long series never sits whole in a string.
+  auto ch = std::make_shared<std::vector<int>>(std::move(*channels));
+  auto rw = std::make_shared<std::vector<size_t>>(std::move(*rows));
+  constexpr size_t kRowsPerChunk = 2000;
+  if (format == "csv") {
+    res.set_chunked_content_provider(
+        "text/csv", [series, ch, rw, done = size_t{0}, header = false](
+                        size_t, httplib::DataSink& sink) mutable {
+          std::string chunk;
+          if (!header) {
+            chunk = api::series_to_csv(*series, *ch, {});
+            header = true;
+          }
+          const size_t end = std::min(rw->size(), done + kRowsPerChunk);
+          std::vector<size_t> part(rw->begin() + static_cast<long>(done), rw->begin() + static_cast<long>(end));
+          std::string body = api::series_to_csv(*series, *ch, part);
+          chunk += body.substr(body.find('\n') + 1);  // rows without the header line
+          done = end;
+          if (!sink.write(chunk.data(), chunk.size())) return false;
+          if (done >= rw->size()) sink.done();
+          return true;
+        });
+  } else {
+    res.set_chunked_content_provider(
+        "application/json",
+        [series, ch, rw, next = size_t{0}](size_t, httplib::DataSink& sink) mutable {
+          std::string chunk;
+          if (next == 0) {
+            json head = json::array(), units = json::object();
+            for (int c : *ch) {
+              head.push_back(series->channels[static_cast<size_t>(c)]);
+              units[series->channels[static_cast<size_t>(c)]] =
+                  api::channel_unit(series->channels[static_cast<size_t>(c)]);
+            }
+            chunk = "{\"channels\":" + head.dump() + ",\"units\":" + units.dump() +
+                    ",\"samples\":" + std::to_string(rw->size()) + ",\"data\":{";
+          }
+          if (next < ch->size()) {
+            const size_t c = static_cast<size_t>((*ch)[next]);
+            chunk += (next ? "," : "") + json(series->channels[c]).dump() + ":[";
+            const auto& col = series->columns[c];
+            for (size_t k = 0; k < rw->size(); ++k) {
+              if (k) chunk += ",";
+              chunk += api::format_number(col[(*rw)[k]]);
+            }
+            chunk += "]";
+            ++next;
+          }
+          if (next >= ch->size()) chunk += "}}";
+          if (!sink.write(chunk.data(), chunk.size())) return false;
+          if (next >= ch->size()) sink.done();
+          return true;
+        });
+  }
+}
+
+void handle_metrics(HttpService& http, JobService& jobs, httplib::Response& res) {
+  std::ostringstream out;
+  out << "# HELP icedem_jobs Jobs in the store by state.\n# TYPE icedem_jobs gauge\n";
+  for (const char* s : {storage::kAccepted, storage::kRunning, storage::kSuccessful,
+                        storage::kFailed, storage::kDismissed}) {
+    Result<int64_t> n = jobs.store()->count(s);
+    out << "icedem_jobs{state=\"" << s << "\"} " << (n.ok() ? *n : 0) << "\n";
+  }
+  const JobMetrics m = jobs.metrics();
+  out << "# HELP icedem_job_run_seconds Wall time of finished job runs.\n"
+         "# TYPE icedem_job_run_seconds histogram\n";
+  for (size_t b = 0; b < m.run_seconds_bounds.size(); ++b) {
+    out << "icedem_job_run_seconds_bucket{le=\"" << m.run_seconds_bounds[b] << "\"} "
+        << m.run_seconds_buckets[b] << "\n";
+  }
+  out << "icedem_job_run_seconds_bucket{le=\"+Inf\"} " << m.run_seconds_count << "\n"
+      << "icedem_job_run_seconds_sum " << m.run_seconds_sum << "\n"
+      << "icedem_job_run_seconds_count " << m.run_seconds_count << "\n";
+  out << "# HELP icedem_job_runs_total Job runs by outcome.\n# TYPE icedem_job_runs_total counter\n"
+      << "icedem_job_runs_total{outcome=\"successful\"} " << m.completed << "\n"
+      << "icedem_job_runs_total{outcome=\"failed\"} " << m.failed << "\n"
+      << "icedem_job_runs_total{outcome=\"cancelled\"} " << m.cancelled << "\n";
+  out << "# HELP icedem_http_requests_total HTTP requests by route and status code.\n"
+         "# TYPE icedem_http_requests_total counter\n";
+  for (const auto& [key, n] : http.request_counts()) {
+    out << "icedem_http_requests_total{route=\"" << key.first << "\",code=\"" << key.second
+        << "\"} " << n << "\n";
+  }
+  out << "# HELP icedem_workers Simulation worker threads.\n# TYPE icedem_workers gauge\n"
+      << "icedem_workers " << jobs.workers() << "\n";
+  res.set_content(out.str(), "text/plain; version=0.0.4");
+}
+
+}  // namespace
+
+void install_api_routes(HttpService& http, JobService& jobs) {
+  httplib::Server& s = http.raw();
+  s.Post("/v1/jobs", [&jobs](const httplib::Request& req, httplib::Response& res) {
+    handle_submit(jobs, req, res);
+  });
+  s.Get("/v1/jobs", [&jobs](const httplib::Request& req, httplib::Response& res) {
+    handle_list(jobs, req, res);
+  });
+  s.Get(R"(/v1/jobs/([^/]+))", [&jobs](const httplib::Request& req, httplib::Response& res) {
+    if (const auto job = find_job(jobs, req, res)) send_json(res, job_json(*job, true));
+  });
+  s.Delete(R"(/v1/jobs/([^/]+))", [&jobs](const httplib::Request& req, httplib::Response& res) {
+    const auto job = find_job(jobs, req, res);
+    if (!job) return;
+    if (job->status != storage::kAccepted && job->status != storage::kRunning) {
+      send_problem(res, api::Problem{409, "job-finished", "Job already finished",
+                                     "job " + std::to_string(job->id) + " is " + job->status +
+                                         "; only accepted or running jobs can be dismissed",
+                                     {}});
+      return;
+    }
+    Result<storage::JobRecord> dismissed = jobs.cancel(job->id);
+    if (!dismissed.ok()) {
+      send_problem(res, api::from_status(dismissed.status()));
+      return;
+    }
+    send_json(res, job_json(*dismissed, true));
+  });
+  s.Get(R"(/v1/jobs/([^/]+)/summary)", [&jobs](const httplib::Request& req, httplib::Response& res) {
+    const auto job = find_job(jobs, req, res);
+    if (!job) return;
+    if (job->status != storage::kSuccessful) {
+      send_problem(res, no_result(*job));
+      return;
+    }
+    Result<std::string> summary = jobs.store()->summary(job->id);
+    if (!summary.ok()) {
+      send_problem(res, api::from_status(summary.status()));
+      return;
+    }
+    res.set_content(*summary, "application/json");
+  });
+  s.Get(R"(/v1/jobs/([^/]+)/series)", [&jobs](const httplib::Request& req, httplib::Response& res) {
+    handle_series(jobs, req, res);
+  });
+  s.Get(R"(/v1/jobs/([^/]+)/frames/(\d+)\.svg)",
+        [&jobs](const httplib::Request& req, httplib::Response& res) {
+          const auto job = find_job(jobs, req, res);
+          if (!job) return;
+          if (job->status != storage::kSuccessful) {
+            send_problem(res, no_result(*job));
+            return;
+          }
+          const std::string digits = req.matches[2];
+          int k = -1;
+          const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), k);
+          if (ec != std::errc{} || end != digits.data() + digits.size()) k = -1;
+          Result<std::string> svg = jobs.store()->frame(job->id, k);
+          if (!svg.ok()) {
+            Result<int> n = jobs.store()->frame_count(job->id);
+            send_problem(res, api::not_found("job " + std::to_string(job->id) + " has " +
+                                             std::to_string(n.ok() ? *n : 0) + " frames (0-based)"));
+            return;
+          }
+          res.set_content(*svg, "image/svg+xml");
+        });
+  s.Get("/v1/presets", [](const httplib::Request&, httplib::Response& res) {
+    json list = json::array();
+    for (const auto& p : api::preset_list()) {
+      list.push_back({{"name", p.name}, {"type", p.type}, {"description", p.description},
+                      {"href", "/v1/presets/" + p.name}});
+    }
+    send_json(res, {{"presets", list}});
+  });
+  s.Get(R"(/v1/presets/([a-z0-9_-]+))", [](const httplib::Request& req, httplib::Response& res) {
+    const std::string name = req.matches[1];
+    const json* doc = api::find_preset(name);
+    if (doc == nullptr) {
+      send_problem(res, api::not_found("no preset named " + name));
+      return;
+    }
+    const api::ParsedScenario parsed = api::parse_scenario({{"type", (*doc)["type"]}, {"preset", name}});
+    send_json(res, parsed.resolved);
+  });
+  s.Get("/v1/openapi.json", [](const httplib::Request&, httplib::Response& res) {
+    res.set_content(openapi_document(), "application/json");
+  });
+  s.Get("/metrics", [&http, &jobs](const httplib::Request&, httplib::Response& res) {
+    handle_metrics(http, jobs, res);
+  });
+}
+
+}  // namespace icedem::server

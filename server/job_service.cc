@@ -1,0 +1,240 @@
+#include "server/job_service.h"
+
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "api/result_json.h"
+#include "api/scenario_json.h"
+#include "core/run.h"
+
+namespace icedem::server {
+
+namespace {
+
+// FNV-1a over the canonical JSON text: the same request, however formatted, hashes alike.
+std::string request_hash(const nlohmann::json& body) {
+  uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : body.dump()) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// Forwards progress to the store at most every `interval` seconds (renewing the lease)
+// and turns a dismissal or a lost lease into a cancellation.
+class StoreObserver : public RunObserver {
+ public:
+  StoreObserver(storage::JobStore* store, Clock* clock, int64_t id, std::string owner,
+                double interval, double lease_s, std::shared_ptr<std::atomic<bool>> cancel)
+      : store_(store), clock_(clock), id_(id), owner_(std::move(owner)), interval_(interval),
+        lease_s_(lease_s), cancel_(std::move(cancel)) {}
+  bool on_progress(double fraction, const std::string& message) override {
+    if (cancel_->load()) return false;
+    const double now = clock_->monotonic_s();
+    if (now - last_ < interval_) return true;
+    last_ = now;
+    const auto expiry = clock_->now() + std::chrono::milliseconds(static_cast<int64_t>(lease_s_ * 1000));
+    const Status s = store_->update_progress(id_, owner_, fraction, message, iso8601(expiry));
+    if (s.code() == StatusCode::kFailedPrecondition) return false;  // dismissed, or lease lost
+    return !cancel_->load();
+  }
+
+ private:
+  storage::JobStore* store_;
+  Clock* clock_;
+  int64_t id_;
+  std::string owner_;
+  double interval_, lease_s_;
+  double last_ = -1e300;
+  std::shared_ptr<std::atomic<bool>> cancel_;
+};
+
+}  // namespace
+
+JobService::JobService(storage::JobStore* store, Clock* clock, JobServiceOptions options)
+    : store_(store), clock_(clock), options_(std::move(options)) {
+  if (options_.owner.empty()) {
+    options_.owner = "icedem-" + std::to_string(clock_->now().time_since_epoch().count());
+  }
+}
+
+JobService::~JobService() { stop(); }
+
+std::string JobService::stamp(double offset_s) {
+  return iso8601(clock_->now() + std::chrono::milliseconds(static_cast<int64_t>(offset_s * 1000)));
+}
+
+Status JobService::start() {
+  Result<int> requeued = store_->requeue_abandoned(options_.owner, stamp());
+  if (!requeued.ok()) return requeued.status();
+  for (int k = 0; k < options_.workers; ++k) threads_.emplace_back([this] { worker_loop(); });
+  return Status::Ok();
+}
+
+void JobService::stop() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (stopping_ && threads_.empty()) return;
+    stopping_ = true;
+    for (auto& [id, flag] : running_) flag->store(true);
+  }
+  wake_.notify_all();
+  for (auto& t : threads_) t.join();
+  threads_.clear();
+}
+
+SubmitResult JobService::submit(const std::string& body, const std::string& idempotency_key) {
+  SubmitResult out;
+  nlohmann::json request = nlohmann::json::parse(body, nullptr, false);
+  if (request.is_discarded()) {
+    api::ParsedScenario parsed = api::parse_scenario_text(body);  // for the error position
+    out.problem = api::bad_request(parsed.errors.empty() ? "malformed JSON"
+                                                         : parsed.errors[0].message);
+    out.problem->slug = "malformed-json";
+    out.problem->title = "Malformed JSON";
+    return out;
+  }
+  api::ParsedScenario parsed = api::parse_scenario(request);
+  if (!parsed.ok()) {
+    out.problem = api::invalid_scenario_problem(parsed.errors);
+    return out;
+  }
+  Result<double> cost = estimate_cost(parsed.scenario);
+  if (cost.ok() && *cost > options_.max_cost) {
+    std::ostringstream detail;
+    detail << "the job's estimated cost is " << *cost << " floe-steps, above this service's limit of "
+           << options_.max_cost << " (reduce duration_s, the field or its concentration, or "
+           << "raise the floe size)";
+    out.problem = api::Problem{422, "too-costly", "Job too costly", detail.str(), {}};
+    return out;
+  }
+  Result<int64_t> queued = store_->count(storage::kAccepted);
+  if (queued.ok() && *queued >= options_.max_queue) {
+    out.problem = api::Problem{503, "queue-full", "Queue full",
+                               "the queue holds " + std::to_string(*queued) +
+                                   " jobs; try again later",
+                               {}};
+    out.retry_after_s = 30;
+    return out;
+  }
+  storage::NewJob job;
+  job.scenario_json = parsed.resolved.dump();
+  job.idempotency_key = idempotency_key;
+  job.request_hash = request_hash(request);
+  job.created = stamp();
+  Result<storage::CreateOutcome> created = store_->create(job);
+  if (!created.ok()) {
+    if (created.status().code() == StatusCode::kFailedPrecondition) {
+      out.problem = api::Problem{422, "idempotency-key-reused", "Idempotency key reused",
+                                 created.status().message(), {}};
+    } else {
+      out.problem = api::from_status(created.status());
+    }
+    return out;
+  }
+  out.job = created->job;
+  out.replayed = created->replayed;
+  wake_.notify_one();
+  return out;
+}
+
+Result<storage::JobRecord> JobService::cancel(int64_t id) {
+  Result<storage::JobRecord> job = store_->dismiss(id, stamp());
+  if (!job.ok()) return job;
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = running_.find(id);
+  if (it != running_.end()) it->second->store(true);
+  return job;
+}
+
+JobMetrics JobService::metrics() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return metrics_;
+}
+
+void JobService::worker_loop() {
+  while (true) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (stopping_) return;
+    }
+    const std::string expiry = stamp(options_.lease_s);
+    Result<std::optional<storage::JobRecord>> claimed =
+        store_->claim(options_.owner, stamp(), expiry);
+    if (claimed.ok() && claimed->has_value()) {
+      run_job(**claimed);
+      continue;
+    }
+    // Nothing to do (or the store is busy): sleep until woken, or poll again in 1 s
+    // for jobs another process may have queued.
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (stopping_) return;
+    wake_.wait_for(lock, std::chrono::seconds(1));
+  }
+}
+
+void JobService::run_job(const storage::JobRecord& job) {
+  auto cancel = std::make_shared<std::atomic<bool>>(false);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (stopping_) return;  // stays running under our owner: requeued at the next start
+    running_[job.id] = cancel;
+  }
+  const double start = clock_->monotonic_s();
+  auto finish = [&](bool ok, bool cancelled) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    running_.erase(job.id);
+    if (cancelled) {
+      ++metrics_.cancelled;
+      return;
+    }
+    const double seconds = clock_->monotonic_s() - start;
+    (ok ? metrics_.completed : metrics_.failed) += 1;
+    metrics_.run_seconds_sum += seconds;
+    ++metrics_.run_seconds_count;
+    for (size_t b = 0; b < metrics_.run_seconds_bounds.size(); ++b) {
+      if (seconds <= metrics_.run_seconds_bounds[b]) ++metrics_.run_seconds_buckets[b];
+    }
+  };
+
+  const api::ParsedScenario parsed = api::parse_scenario_text(job.scenario_json);
+  if (!parsed.ok()) {
+    const api::Problem p = api::invalid_scenario_problem(parsed.errors);
+    (void)store_->fail(job.id, options_.owner, p.to_json().dump(), p.detail, stamp());
+    finish(false, false);
+    return;
+  }
+  StoreObserver observer(store_, clock_, job.id, options_.owner, options_.progress_interval_s,
+                         options_.lease_s, cancel);
+  Result<RunResult> result = run_scenario(parsed.scenario, &observer);
+  const double wall = clock_->monotonic_s() - start;
+  if (!result.ok()) {
+    if (result.status().code() == StatusCode::kCancelled) {
+      finish(false, true);  // dismissed (the store says so) or stopping (requeued later)
+      return;
+    }
+    api::Problem p = api::from_status(result.status());
+    p.slug = "run-failed";
+    p.title = "The simulation failed";
+    (void)store_->fail(job.id, options_.owner, p.to_json().dump(), result.status().ToString(),
+                       stamp());
+    finish(false, false);
+    return;
+  }
+  storage::JobResult stored;
+  stored.summary_json = api::summary_to_json(result->summary, parsed.scenario.type, wall).dump();
+  for (size_t c = 0; c < result->series.channels.size(); ++c) {
+    stored.series.push_back({result->series.channels[c], std::move(result->series.columns[c])});
+  }
+  for (const Frame& f : result->frames) stored.frames_svg.push_back(api::frame_to_svg(f));
+  const Status s = store_->complete(job.id, options_.owner, stored, stamp());
+  finish(s.ok(), !s.ok() && s.code() == StatusCode::kFailedPrecondition);
+}
+
+}  // namespace icedem::server

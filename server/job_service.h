@@ -1,0 +1,93 @@
+// JobService: accepts jobs into the store and runs them on a bounded pool of worker
+// threads, in submission order.
+//
+// A worker claims the oldest accepted job with a lease, runs it (core/run.h) while
+// reporting progress to the store (which renews the lease) and checking a cancel flag,
+// and writes the results with the final status in one transaction. DELETE dismisses a
+// job in the store and raises its flag, so a running simulation stops within a few
+// hundred steps. At start, jobs a dead process left running go back to the queue
+// (they run again from the start; runs are deterministic, so the result is the same).
+//
+// Thread safety: all public methods may be called from any thread.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "api/problem.h"
+#include "server/clock.h"
+#include "storage/job_store.h"
+
+namespace icedem::server {
+
+struct JobServiceOptions {
+  int workers = 2;                 // simulation threads, >= 1
+  double lease_s = 120.0;          // a claimed job's lease, renewed with every progress write
+  double progress_interval_s = 0.5;  // how often progress goes to the store
+  double max_cost = 2.0e10;        // refuse jobs above this estimate (floes x steps)
+  int max_queue = 1000;            // accepted jobs waiting; beyond: 503
+  std::string owner;               // this process's lease owner name (unique per start)
+};
+
+// Counters for /metrics.
+struct JobMetrics {
+  int64_t completed = 0, failed = 0, cancelled = 0;
+  double run_seconds_sum = 0.0;
+  std::vector<double> run_seconds_bounds{0.1, 0.5, 1, 5, 10, 30, 60, 300, 1800, 7200};
+  std::vector<int64_t> run_seconds_buckets = std::vector<int64_t>(10, 0);  // cumulative
+  int64_t run_seconds_count = 0;
+};
+
+// The outcome of a submission: the job, or the problem to answer with.
+struct SubmitResult {
+  std::optional<storage::JobRecord> job;
+  bool replayed = false;
+  std::optional<api::Problem> problem;
+  int retry_after_s = 0;  // with a 503
+};
+
+class JobService {
+ public:
+  JobService(storage::JobStore* store, Clock* clock, JobServiceOptions options);
+  ~JobService();
+  JobService(const JobService&) = delete;
+  JobService& operator=(const JobService&) = delete;
+
+  // Requeues abandoned jobs and starts the workers.
+  Status start();
+  // Stops the workers: running simulations are cancelled and stay "running" in the
+  // store under this owner, so the next start runs them again. Idempotent.
+  void stop();
+
+  // Validates `body` (JSON text) and stores the job. `idempotency_key` may be "".
+  SubmitResult submit(const std::string& body, const std::string& idempotency_key);
+  // Dismisses an accepted or running job (stopping its run).
+  Result<storage::JobRecord> cancel(int64_t id);
+
+  storage::JobStore* store() { return store_; }
+  JobMetrics metrics();
+  int workers() const { return options_.workers; }
+
+ private:
+  void worker_loop();
+  void run_job(const storage::JobRecord& job);
+  std::string stamp(double offset_s = 0.0);
+
+  storage::JobStore* store_;
+  Clock* clock_;
+  JobServiceOptions options_;
+  std::vector<std::thread> threads_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stopping_ = false;
+  std::map<int64_t, std::shared_ptr<std::atomic<bool>>> running_;  // cancel flags
+  JobMetrics metrics_;
+};
+
+}  // namespace icedem::server

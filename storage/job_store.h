@@ -1,0 +1,124 @@
+// JobStore: where jobs, their status and their results live. The interface every
+// backend implements (SQLite now: storage/sqlite_job_store.h; a server database later).
+//
+// The queue contract (../shared/notes/service-field-notes.md):
+// - create() stores an accepted job durably before it returns (an accepted job is
+//   never lost), honouring an idempotency key.
+// - claim() hands the oldest accepted job to one worker, atomically, with a lease
+//   (owner + expiry). Execution is at least once: a job whose lease expired, or that
+//   was left running by a dead process, goes back to the queue (requeue_*).
+// - complete() writes the results and the final status in one transaction, guarded by
+//   the lease: a worker that lost its lease cannot overwrite anything, and no reader
+//   ever sees half a result.
+//
+// Times are UTC ISO 8601 strings ("2026-12-13T06:02:33.123Z") made by the caller's
+// Clock, so that tests control them. Thread safety: every method may be called from
+// any thread concurrently.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/status.h"
+
+namespace icedem::storage {
+
+// Status values as in OGC API - Processes.
+inline constexpr const char* kAccepted = "accepted";
+inline constexpr const char* kRunning = "running";
+inline constexpr const char* kSuccessful = "successful";
+inline constexpr const char* kFailed = "failed";
+inline constexpr const char* kDismissed = "dismissed";
+
+struct JobRecord {
+  int64_t id = 0;
+  std::string status;          // one of the k* values above
+  double progress = 0.0;       // 0..1
+  std::string message;         // last progress or error message
+  std::string created, started, finished;  // "" when not yet
+  std::string scenario_json;   // the resolved scenario
+  std::string problem_json;    // for failed jobs: the problem+json of the failure ("" else)
+  int attempts = 0;            // how many times a worker claimed it
+  std::string lease_owner;     // while running
+};
+
+struct NewJob {
+  std::string scenario_json;     // resolved scenario
+  std::string idempotency_key;   // "" = none
+  std::string request_hash;      // hash of the request body (for the key's conflict check)
+  std::string created;           // time stamp
+};
+
+struct CreateOutcome {
+  JobRecord job;
+  bool replayed = false;  // the key was seen before with the same request: the old job
+};
+
+// One stored series channel: name and values (stored as a binary array of doubles).
+struct StoredChannel {
+  std::string name;
+  std::vector<double> values;
+};
+
+struct JobResult {
+  std::string summary_json;
+  std::vector<StoredChannel> series;
+  std::vector<std::string> frames_svg;
+};
+
+struct ListQuery {
+  std::string status;         // "" = any
+  int limit = 20;             // 1..1000
+  int64_t before_id = 0;      // 0 = from the newest; otherwise only ids < before_id
+};
+
+struct ListPage {
+  std::vector<JobRecord> jobs;  // newest first
+  int64_t next_before_id = 0;   // 0 when this is the last page
+};
+
+class JobStore {
+ public:
+  virtual ~JobStore() = default;
+
+  // Stores a new accepted job. With a key already used: the same request_hash gives
+  // the existing job back (replayed = true); another hash is FailedPrecondition.
+  virtual Result<CreateOutcome> create(const NewJob& job) = 0;
+  virtual Result<JobRecord> get(int64_t id) = 0;  // NotFound when absent
+  virtual Result<ListPage> list(const ListQuery& query) = 0;
+  virtual Result<int64_t> count(const std::string& status) = 0;
+
+  // Claims the oldest accepted job for `owner` until `lease_expiry` (a time stamp).
+  // nullopt when the queue is empty.
+  virtual Result<std::optional<JobRecord>> claim(const std::string& owner,
+                                                 const std::string& now,
+                                                 const std::string& lease_expiry) = 0;
+  // Progress of a running job, renewing the lease. FailedPrecondition when `owner` no
+  // longer holds it (the job was dismissed or requeued).
+  virtual Status update_progress(int64_t id, const std::string& owner, double progress,
+                                 const std::string& message,
+                                 const std::string& lease_expiry) = 0;
+  // Results and status "successful" in one transaction, if `owner` holds the lease.
+  virtual Status complete(int64_t id, const std::string& owner, const JobResult& result,
+                          const std::string& now) = 0;
+  // Status "failed" with a problem+json body, if `owner` holds the lease.
+  virtual Status fail(int64_t id, const std::string& owner, const std::string& problem_json,
+                      const std::string& message, const std::string& now) = 0;
+  // Cancels an accepted or running job ("dismissed"). Returns the job after the
+  // change; a finished job is returned unchanged. NotFound when absent.
+  virtual Result<JobRecord> dismiss(int64_t id, const std::string& now) = 0;
+
+  // Jobs left running by a process that died (lease owner other than `live_owner`, or
+  // lease expired before `now`) go back to "accepted". Returns how many.
+  virtual Result<int> requeue_abandoned(const std::string& live_owner, const std::string& now) = 0;
+
+  // Results. NotFound when the job has none (not finished, failed or dismissed).
+  virtual Result<std::string> summary(int64_t id) = 0;
+  virtual Result<std::vector<StoredChannel>> series(int64_t id) = 0;
+  virtual Result<std::string> frame(int64_t id, int index) = 0;
+  virtual Result<int> frame_count(int64_t id) = 0;
+};
+
+}  // namespace icedem::storage

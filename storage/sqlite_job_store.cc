@@ -1,0 +1,645 @@
+#include "storage/sqlite_job_store.h"
+
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <utility>
+
+namespace icedem::storage {
+
+namespace {
+
+// The schema, one entry per version: entry k takes the file from user_version k to
+// k + 1 (SqliteDatabase::Open runs each in its own BEGIN IMMEDIATE transaction). A
+// released entry is never edited; a change of schema is a new entry appended here and
+// described in docs/storage.md.
+const std::vector<std::string>& migrations() {
+  static const std::vector<std::string> kMigrations = {
+      // 1: jobs, their results, the queue index.
+      R"sql(
+CREATE TABLE jobs (
+  id              INTEGER PRIMARY KEY AUTOINCREMENT,
+  status          TEXT    NOT NULL
+                  CHECK (status IN ('accepted', 'running', 'successful', 'failed', 'dismissed')),
+  progress        REAL    NOT NULL DEFAULT 0 CHECK (progress >= 0 AND progress <= 1),
+  message         TEXT    NOT NULL DEFAULT '',
+  created         TEXT    NOT NULL,
+  started         TEXT,
+  finished        TEXT,
+  scenario_json   TEXT    NOT NULL,
+  problem_json    TEXT,
+  attempts        INTEGER NOT NULL DEFAULT 0,
+  lease_owner     TEXT,
+  lease_expiry    TEXT,
+  idempotency_key TEXT UNIQUE,
+  request_hash    TEXT,
+  CHECK ((status = 'running') = (lease_owner IS NOT NULL AND lease_expiry IS NOT NULL))
+);
+CREATE INDEX jobs_status_id ON jobs (status, id);
+CREATE TABLE job_summaries (
+  job_id       INTEGER PRIMARY KEY REFERENCES jobs (id) ON DELETE CASCADE,
+  summary_json TEXT NOT NULL
+);
+CREATE TABLE job_series (
+  job_id        INTEGER NOT NULL REFERENCES jobs (id) ON DELETE CASCADE,
+  channel_index INTEGER NOT NULL,
+  name          TEXT    NOT NULL,
+  data          BLOB    NOT NULL CHECK (length(data) % 8 = 0),
+  PRIMARY KEY (job_id, channel_index)
+);
+CREATE TABLE job_frames (
+  job_id      INTEGER NOT NULL REFERENCES jobs (id) ON DELETE CASCADE,
+  frame_index INTEGER NOT NULL,
+  svg         TEXT    NOT NULL,
+  PRIMARY KEY (job_id, frame_index)
+)
+)sql",
+  };
+  return kMigrations;
+}
+
+// The columns of a JobRecord, in the order read_job() expects.
+#define ICEDEM_JOB_COLUMNS                                                                  \
+  "id, status, progress, message, created, started, finished, scenario_json, problem_json, " \
+  "attempts, lease_owner"
+
+constexpr const char* kJobStatuses[] = {kAccepted, kRunning, kSuccessful, kFailed, kDismissed};
+
+bool known_status(const std::string& s) {
+  return std::any_of(std::begin(kJobStatuses), std::end(kJobStatuses),
+                     [&](const char* k) { return s == k; });
+}
+
+// A failed SQLite call as a Status: environment trouble (busy, I/O, full disk, ...) is
+// Unavailable and worth retrying; a violated constraint or a misused API is our bug.
+Status sqlite_status(sqlite3* db, int rc, const std::string& what) {
+  std::string msg = what + ": " + sqlite3_errmsg(db) + " (" + sqlite3_errstr(rc) + ")";
+  switch (rc & 0xff) {
+    case SQLITE_CONSTRAINT:
+    case SQLITE_MISUSE:
+    case SQLITE_RANGE:
+    case SQLITE_ERROR:
+    case SQLITE_MISMATCH:
+      return Status::Internal(std::move(msg));
+    case SQLITE_TOOBIG:
+      return Status::InvalidArgument(std::move(msg));
+    default:
+      return Status::Unavailable(std::move(msg));
+  }
+}
+
+// One prepared statement. Bound strings and blobs are not copied (SQLITE_STATIC): they
+// must outlive the last step(), which every caller below guarantees by binding only
+// parameters and locals of the calling function.
+class Stmt {
+ public:
+  Stmt(sqlite3* db, const char* sql) : db_(db) {
+    rc_ = sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr);
+  }
+  ~Stmt() { sqlite3_finalize(stmt_); }
+  Stmt(const Stmt&) = delete;
+  Stmt& operator=(const Stmt&) = delete;
+
+  Stmt& bind(int i, int64_t v) { return note(sqlite3_bind_int64(stmt_, i, v)); }
+  Stmt& bind(int i, double v) { return note(sqlite3_bind_double(stmt_, i, v)); }
+  Stmt& bind(int i, const std::string& v) {
+    return note(sqlite3_bind_text64(stmt_, i, v.data(), v.size(), nullptr, SQLITE_UTF8));
+  }
+  // "" binds NULL (absent idempotency key, absent time stamp).
+  Stmt& bind_or_null(int i, const std::string& v) {
+    return v.empty() ? note(sqlite3_bind_null(stmt_, i)) : bind(i, v);
+  }
+  Stmt& bind_blob(int i, const std::vector<unsigned char>& v) {
+    // A null pointer would bind NULL, not an empty blob.
+    if (v.empty()) return note(sqlite3_bind_zeroblob(stmt_, i, 0));
+    return note(sqlite3_bind_blob64(stmt_, i, v.data(), v.size(), nullptr));
+  }
+
+  // SQLITE_ROW, SQLITE_DONE, or the error of preparing, binding or stepping.
+  int step() {
+    if (rc_ != SQLITE_OK) return rc_;
+    return sqlite3_step(stmt_);
+  }
+  // For reuse in a loop: keeps the statement, forgets the bindings.
+  void reset() {
+    sqlite3_reset(stmt_);
+    sqlite3_clear_bindings(stmt_);
+  }
+  // Steps a statement that returns no rows.
+  Status run(const std::string& what) {
+    const int rc = step();
+    if (rc != SQLITE_DONE) return sqlite_status(db_, rc, what);
+    return Status::Ok();
+  }
+
+  int64_t int64(int col) const { return sqlite3_column_int64(stmt_, col); }
+  double real(int col) const { return sqlite3_column_double(stmt_, col); }
+  std::string text(int col) const {  // "" for NULL
+    const unsigned char* p = sqlite3_column_text(stmt_, col);
+    if (!p) return {};
+    return std::string(reinterpret_cast<const char*>(p),
+                       static_cast<size_t>(sqlite3_column_bytes(stmt_, col)));
+  }
+  // The bytes of a blob column (nullptr when empty) and their number.
+  std::pair<const unsigned char*, size_t> blob(int col) const {
+    const void* p = sqlite3_column_blob(stmt_, col);
+    const auto n = static_cast<size_t>(sqlite3_column_bytes(stmt_, col));
+    return {static_cast<const unsigned char*>(p), n};
+  }
+
+ private:
+  Stmt& note(int rc) {
+    if (rc_ == SQLITE_OK) rc_ = rc;
+    return *this;
+  }
+  sqlite3* db_;
+  sqlite3_stmt* stmt_ = nullptr;
+  int rc_ = SQLITE_OK;
+};
+
+// BEGIN IMMEDIATE ... COMMIT; rolls back when destroyed before commit(). IMMEDIATE
+// takes the write lock up front, so a transaction that reads and then writes waits
+// for other writers (busy_timeout) instead of failing with SQLITE_BUSY half way.
+class WriteTxn {
+ public:
+  explicit WriteTxn(sqlite3* db) : db_(db) {}
+  ~WriteTxn() {
+    // Some errors (I/O, full disk, ...) already rolled the transaction back.
+    if (active_ && !sqlite3_get_autocommit(db_)) {
+      sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    }
+  }
+  WriteTxn(const WriteTxn&) = delete;
+  WriteTxn& operator=(const WriteTxn&) = delete;
+
+  Status begin() {
+    const int rc = sqlite3_exec(db_, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr);
+    if (rc != SQLITE_OK) return sqlite_status(db_, rc, "cannot start a write transaction");
+    active_ = true;
+    return Status::Ok();
+  }
+  Status commit() {
+    const int rc = sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr);
+    if (rc != SQLITE_OK) return sqlite_status(db_, rc, "cannot commit");
+    active_ = false;
+    return Status::Ok();
+  }
+
+ private:
+  sqlite3* db_;
+  bool active_ = false;
+};
+
+JobRecord read_job(const Stmt& s) {
+  JobRecord j;
+  j.id = s.int64(0);
+  j.status = s.text(1);
+  j.progress = s.real(2);
+  j.message = s.text(3);
+  j.created = s.text(4);
+  j.started = s.text(5);
+  j.finished = s.text(6);
+  j.scenario_json = s.text(7);
+  j.problem_json = s.text(8);
+  j.attempts = static_cast<int>(s.int64(9));
+  j.lease_owner = s.text(10);
+  return j;
+}
+
+// Series data: little-endian IEEE 754 binary64, 8 bytes per value, whatever the host.
+std::vector<unsigned char> encode_doubles(const std::vector<double>& values) {
+  std::vector<unsigned char> out(values.size() * 8);
+  if constexpr (std::endian::native == std::endian::little) {
+    if (!values.empty()) std::memcpy(out.data(), values.data(), out.size());
+  } else {
+    for (size_t i = 0; i < values.size(); ++i) {
+      const auto bits = std::bit_cast<uint64_t>(values[i]);
+      for (size_t b = 0; b < 8; ++b) out[8 * i + b] = static_cast<unsigned char>(bits >> (8 * b));
+    }
+  }
+  return out;
+}
+
+std::vector<double> decode_doubles(const unsigned char* p, size_t n) {
+  std::vector<double> out(n / 8);
+  if (out.empty()) return out;
+  if constexpr (std::endian::native == std::endian::little) {
+    std::memcpy(out.data(), p, out.size() * 8);
+  } else {
+    for (size_t i = 0; i < out.size(); ++i) {
+      uint64_t bits = 0;
+      for (size_t b = 0; b < 8; ++b) bits |= static_cast<uint64_t>(p[8 * i + b]) << (8 * b);
+      out[i] = std::bit_cast<double>(bits);
+    }
+  }
+  return out;
+}
+
+std::string job_name(int64_t id) { return "job " + std::to_string(id); }
+
+}  // namespace
+
+int SqliteJobStore::schema_version() { return static_cast<int>(migrations().size()); }
+
+Result<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(const std::string& path) {
+  return Open(path, SqliteJobStoreOptions{});
+}
+
+Result<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(
+    const std::string& path, const SqliteJobStoreOptions& options) {
+  if (options.busy_timeout_ms < 0) {
+    return Status::InvalidArgument("busy_timeout_ms must not be negative");
+  }
+  Result<std::unique_ptr<SqliteDatabase>> db = SqliteDatabase::Open(path, migrations());
+  if (!db.ok()) return db.status();
+  if (const int rc = sqlite3_busy_timeout((*db)->handle(), options.busy_timeout_ms);
+      rc != SQLITE_OK) {
+    return sqlite_status((*db)->handle(), rc, "cannot set the busy timeout");
+  }
+  return std::unique_ptr<SqliteJobStore>(new SqliteJobStore(std::move(*db)));
+}
+
+SqliteJobStore::~SqliteJobStore() = default;
+
+// ---- helpers (mutex_ held) ----
+
+Result<std::optional<JobRecord>> SqliteJobStore::load_locked(int64_t id) {
+  sqlite3* db = db_->handle();
+  Stmt s(db, "SELECT " ICEDEM_JOB_COLUMNS " FROM jobs WHERE id = ?1");
+  s.bind(1, id);
+  const int rc = s.step();
+  if (rc == SQLITE_ROW) return std::optional<JobRecord>(read_job(s));
+  if (rc == SQLITE_DONE) return std::optional<JobRecord>();
+  return sqlite_status(db, rc, "cannot read " + job_name(id));
+}
+
+// Why an UPDATE guarded by the lease changed nothing.
+Status SqliteJobStore::lease_lost_locked(int64_t id, const std::string& owner) {
+  Result<std::optional<JobRecord>> job = load_locked(id);
+  if (!job.ok()) return job.status();
+  if (!job->has_value()) return Status::NotFound(job_name(id) + " not found");
+  const JobRecord& j = **job;
+  if (j.status != kRunning) {
+    return Status::FailedPrecondition(job_name(id) + " is " + j.status +
+                                      ", not running: the lease of '" + owner + "' is gone");
+  }
+  return Status::FailedPrecondition(job_name(id) + " is leased to '" + j.lease_owner +
+                                    "', not to '" + owner + "'");
+}
+
+// OK when the job has results; NotFound (unknown job, or no result) otherwise.
+Status SqliteJobStore::require_result_locked(int64_t id) {
+  sqlite3* db = db_->handle();
+  Stmt s(db, "SELECT 1 FROM job_summaries WHERE job_id = ?1");
+  s.bind(1, id);
+  const int rc = s.step();
+  if (rc == SQLITE_ROW) return Status::Ok();
+  if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot read the result of " + job_name(id));
+  Result<std::optional<JobRecord>> job = load_locked(id);
+  if (!job.ok()) return job.status();
+  if (!job->has_value()) return Status::NotFound(job_name(id) + " not found");
+  return Status::NotFound(job_name(id) + " has no result (it is " + (*job)->status + ")");
+}
+
+Status SqliteJobStore::write_results_locked(int64_t id, const JobResult& result) {
+  sqlite3* db = db_->handle();
+  {
+    Stmt s(db, "INSERT INTO job_summaries (job_id, summary_json) VALUES (?1, ?2)");
+    s.bind(1, id).bind(2, result.summary_json);
+    if (Status st = s.run("cannot store the summary of " + job_name(id)); !st.ok()) return st;
+  }
+  {
+    Stmt s(db, "INSERT INTO job_series (job_id, channel_index, name, data) VALUES (?1, ?2, ?3, ?4)");
+    for (size_t c = 0; c < result.series.size(); ++c) {
+      const std::vector<unsigned char> data = encode_doubles(result.series[c].values);
+      s.bind(1, id).bind(2, static_cast<int64_t>(c)).bind(3, result.series[c].name).bind_blob(4, data);
+      if (Status st = s.run("cannot store series channel '" + result.series[c].name + "' of " +
+                            job_name(id));
+          !st.ok()) {
+        return st;
+      }
+      s.reset();
+    }
+  }
+  {
+    Stmt s(db, "INSERT INTO job_frames (job_id, frame_index, svg) VALUES (?1, ?2, ?3)");
+    for (size_t k = 0; k < result.frames_svg.size(); ++k) {
+      s.bind(1, id).bind(2, static_cast<int64_t>(k)).bind(3, result.frames_svg[k]);
+      if (Status st = s.run("cannot store frame " + std::to_string(k) + " of " + job_name(id));
+          !st.ok()) {
+        return st;
+      }
+      s.reset();
+    }
+  }
+  return Status::Ok();
+}
+
+// ---- JobStore ----
+
+Result<CreateOutcome> SqliteJobStore::create(const NewJob& job) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  sqlite3* db = db_->handle();
+  WriteTxn txn(db);
+  if (Status s = txn.begin(); !s.ok()) return s;
+
+  CreateOutcome out;
+  int64_t id = 0;
+  {
+    // A NULL key never conflicts; a used key inserts nothing (the UNIQUE constraint
+    // decides, inside the write lock, so two racing requests cannot both insert).
+    Stmt s(db,
+           "INSERT INTO jobs (status, created, scenario_json, idempotency_key, request_hash) "
+           "VALUES ('accepted', ?1, ?2, ?3, ?4) ON CONFLICT (idempotency_key) DO NOTHING");
+    s.bind(1, job.created).bind(2, job.scenario_json).bind_or_null(3, job.idempotency_key);
+    s.bind(4, job.request_hash);
+    if (Status st = s.run("cannot store the job"); !st.ok()) return st;
+    if (sqlite3_changes(db) == 1) id = sqlite3_last_insert_rowid(db);
+  }
+  if (id == 0) {
+    Stmt s(db, "SELECT id, request_hash FROM jobs WHERE idempotency_key = ?1");
+    s.bind(1, job.idempotency_key);
+    const int rc = s.step();
+    if (rc != SQLITE_ROW) {
+      if (rc == SQLITE_DONE) return Status::Internal("idempotency key conflict without a job");
+      return sqlite_status(db, rc, "cannot look up the idempotency key");
+    }
+    id = s.int64(0);
+    if (s.text(1) != job.request_hash) {
+      return Status::FailedPrecondition("the idempotency key '" + job.idempotency_key +
+                                        "' was already used with another request (" +
+                                        job_name(id) + ")");
+    }
+    out.replayed = true;
+  }
+  Result<std::optional<JobRecord>> stored = load_locked(id);
+  if (!stored.ok()) return stored.status();
+  if (!stored->has_value()) return Status::Internal(job_name(id) + " vanished while created");
+  out.job = std::move(**stored);
+  if (Status s = txn.commit(); !s.ok()) return s;
+  return out;
+}
+
+Result<JobRecord> SqliteJobStore::get(int64_t id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Result<std::optional<JobRecord>> job = load_locked(id);
+  if (!job.ok()) return job.status();
+  if (!job->has_value()) return Status::NotFound(job_name(id) + " not found");
+  return std::move(**job);
+}
+
+Result<ListPage> SqliteJobStore::list(const ListQuery& query) {
+  if (query.limit < 1 || query.limit > 1000) {
+    return Status::InvalidArgument("limit must be 1..1000, not " + std::to_string(query.limit));
+  }
+  if (query.before_id < 0) return Status::InvalidArgument("before_id must not be negative");
+  if (!query.status.empty() && !known_status(query.status)) {
+    return Status::InvalidArgument("unknown job status '" + query.status + "'");
+  }
+  // Four fixed statements (filter or not, cursor or not), so that each can use its
+  // index: the primary key for all jobs, (status, id) for one status.
+  const bool by_status = !query.status.empty();
+  const bool cursor = query.before_id > 0;
+  const char* sql =
+      by_status ? (cursor ? "SELECT " ICEDEM_JOB_COLUMNS
+                            " FROM jobs WHERE status = ?1 AND id < ?2 ORDER BY id DESC LIMIT ?3"
+                          : "SELECT " ICEDEM_JOB_COLUMNS
+                            " FROM jobs WHERE status = ?1 ORDER BY id DESC LIMIT ?3")
+                : (cursor ? "SELECT " ICEDEM_JOB_COLUMNS
+                            " FROM jobs WHERE id < ?2 ORDER BY id DESC LIMIT ?3"
+                          : "SELECT " ICEDEM_JOB_COLUMNS " FROM jobs ORDER BY id DESC LIMIT ?3");
+
+  std::lock_guard<std::mutex> lock(mutex_);
+  sqlite3* db = db_->handle();
+  Stmt s(db, sql);
+  if (by_status) s.bind(1, query.status);
+  if (cursor) s.bind(2, query.before_id);
+  s.bind(3, static_cast<int64_t>(query.limit) + 1);  // one more: is there a next page?
+  ListPage page;
+  int rc;
+  while ((rc = s.step()) == SQLITE_ROW) page.jobs.push_back(read_job(s));
+  if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot list jobs");
+  if (page.jobs.size() > static_cast<size_t>(query.limit)) {
+    page.jobs.pop_back();
+    page.next_before_id = page.jobs.back().id;
+  }
+  return page;
+}
+
+Result<int64_t> SqliteJobStore::count(const std::string& status) {
+  if (!status.empty() && !known_status(status)) {
+    return Status::InvalidArgument("unknown job status '" + status + "'");
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  sqlite3* db = db_->handle();
+  Stmt s(db, status.empty() ? "SELECT count(*) FROM jobs"
+                            : "SELECT count(*) FROM jobs WHERE status = ?1");
+  if (!status.empty()) s.bind(1, status);
+  const int rc = s.step();
+  if (rc != SQLITE_ROW) return sqlite_status(db, rc, "cannot count jobs");
+  return s.int64(0);
+}
+
+Result<std::optional<JobRecord>> SqliteJobStore::claim(const std::string& owner,
+                                                       const std::string& now,
+                                                       const std::string& lease_expiry) {
+  if (owner.empty()) return Status::InvalidArgument("the lease owner must not be empty");
+  if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
+  std::lock_guard<std::mutex> lock(mutex_);
+  sqlite3* db = db_->handle();
+  WriteTxn txn(db);
+  if (Status st = txn.begin(); !st.ok()) return st;
+  std::optional<JobRecord> claimed;
+  {
+    // One statement picks the oldest accepted job and leases it.
+    Stmt s(db,
+           "UPDATE jobs SET status = 'running', started = coalesce(started, ?1), "
+           "attempts = attempts + 1, lease_owner = ?2, lease_expiry = ?3 "
+           "WHERE id = (SELECT id FROM jobs WHERE status = 'accepted' ORDER BY id LIMIT 1) "
+           "RETURNING " ICEDEM_JOB_COLUMNS);
+    s.bind_or_null(1, now).bind(2, owner).bind(3, lease_expiry);
+    int rc = s.step();
+    if (rc == SQLITE_ROW) {
+      claimed = read_job(s);
+      rc = s.step();
+    }
+    if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot claim a job");
+  }
+  if (Status st = txn.commit(); !st.ok()) return st;
+  return claimed;
+}
+
+Status SqliteJobStore::update_progress(int64_t id, const std::string& owner, double progress,
+                                       const std::string& message,
+                                       const std::string& lease_expiry) {
+  if (std::isnan(progress)) return Status::InvalidArgument("progress is NaN");
+  if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
+  progress = std::clamp(progress, 0.0, 1.0);
+  std::lock_guard<std::mutex> lock(mutex_);
+  sqlite3* db = db_->handle();
+  WriteTxn txn(db);
+  if (Status st = txn.begin(); !st.ok()) return st;
+  {
+    Stmt s(db,
+           "UPDATE jobs SET progress = ?1, message = ?2, lease_expiry = ?3 "
+           "WHERE id = ?4 AND status = 'running' AND lease_owner = ?5");
+    s.bind(1, progress).bind(2, message).bind(3, lease_expiry).bind(4, id).bind(5, owner);
+    if (Status st = s.run("cannot update the progress of " + job_name(id)); !st.ok()) return st;
+  }
+  if (sqlite3_changes(db) == 0) return lease_lost_locked(id, owner);
+  return txn.commit();
+}
+
+Status SqliteJobStore::complete(int64_t id, const std::string& owner, const JobResult& result,
+                                const std::string& now) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  sqlite3* db = db_->handle();
+  WriteTxn txn(db);
+  if (Status st = txn.begin(); !st.ok()) return st;
+  {
+    Stmt s(db,
+           "UPDATE jobs SET status = 'successful', progress = 1, finished = ?1, "
+           "lease_owner = NULL, lease_expiry = NULL "
+           "WHERE id = ?2 AND status = 'running' AND lease_owner = ?3");
+    s.bind_or_null(1, now).bind(2, id).bind(3, owner);
+    if (Status st = s.run("cannot complete " + job_name(id)); !st.ok()) return st;
+  }
+  if (sqlite3_changes(db) == 0) return lease_lost_locked(id, owner);
+  // Any failure from here on returns before commit(): txn rolls back the status too.
+  if (Status st = write_results_locked(id, result); !st.ok()) return st;
+  return txn.commit();
+}
+
+Status SqliteJobStore::fail(int64_t id, const std::string& owner, const std::string& problem_json,
+                            const std::string& message, const std::string& now) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  sqlite3* db = db_->handle();
+  WriteTxn txn(db);
+  if (Status st = txn.begin(); !st.ok()) return st;
+  {
+    Stmt s(db,
+           "UPDATE jobs SET status = 'failed', problem_json = ?1, message = ?2, finished = ?3, "
+           "lease_owner = NULL, lease_expiry = NULL "
+           "WHERE id = ?4 AND status = 'running' AND lease_owner = ?5");
+    s.bind_or_null(1, problem_json).bind(2, message).bind_or_null(3, now).bind(4, id);
+    s.bind(5, owner);
+    if (Status st = s.run("cannot mark " + job_name(id) + " failed"); !st.ok()) return st;
+  }
+  if (sqlite3_changes(db) == 0) return lease_lost_locked(id, owner);
+  return txn.commit();
+}
+
+Result<JobRecord> SqliteJobStore::dismiss(int64_t id, const std::string& now) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  sqlite3* db = db_->handle();
+  WriteTxn txn(db);
+  if (Status st = txn.begin(); !st.ok()) return st;
+  {
+    Stmt s(db,
+           "UPDATE jobs SET status = 'dismissed', finished = ?1, message = 'dismissed', "
+           "lease_owner = NULL, lease_expiry = NULL "
+           "WHERE id = ?2 AND status IN ('accepted', 'running')");
+    s.bind_or_null(1, now).bind(2, id);
+    if (Status st = s.run("cannot dismiss " + job_name(id)); !st.ok()) return st;
+  }
+  Result<std::optional<JobRecord>> job = load_locked(id);
+  if (!job.ok()) return job.status();
+  if (!job->has_value()) return Status::NotFound(job_name(id) + " not found");
+  if (Status st = txn.commit(); !st.ok()) return st;
+  return std::move(**job);
+}
+
+Result<int> SqliteJobStore::requeue_abandoned(const std::string& live_owner,
+                                              const std::string& now) {
+  if (now.empty()) return Status::InvalidArgument("the time stamp must not be empty");
+  std::lock_guard<std::mutex> lock(mutex_);
+  sqlite3* db = db_->handle();
+  WriteTxn txn(db);
+  if (Status st = txn.begin(); !st.ok()) return st;
+  {
+    // Time stamps are fixed-width UTC ISO 8601 ("...T06:02:33.123Z"): text order is
+    // time order.
+    Stmt s(db,
+           "UPDATE jobs SET status = 'accepted', progress = 0, "
+           "message = 'requeued: the previous worker''s lease ended', "
+           "lease_owner = NULL, lease_expiry = NULL "
+           "WHERE status = 'running' AND (lease_owner IS NOT ?1 OR lease_expiry < ?2)");
+    s.bind(1, live_owner).bind(2, now);
+    if (Status st = s.run("cannot requeue abandoned jobs"); !st.ok()) return st;
+  }
+  const int requeued = sqlite3_changes(db);
+  if (Status st = txn.commit(); !st.ok()) return st;
+  return requeued;
+}
+
+Result<std::string> SqliteJobStore::summary(int64_t id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  sqlite3* db = db_->handle();
+  Stmt s(db, "SELECT summary_json FROM job_summaries WHERE job_id = ?1");
+  s.bind(1, id);
+  const int rc = s.step();
+  if (rc == SQLITE_ROW) return s.text(0);
+  if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot read the summary of " + job_name(id));
+  // No summary: say why. (Results are never deleted, so this cannot turn OK.)
+  if (Status st = require_result_locked(id); !st.ok()) return st;
+  return Status::Internal("the summary of " + job_name(id) + " vanished");
+}
+
+Result<std::vector<StoredChannel>> SqliteJobStore::series(int64_t id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (Status st = require_result_locked(id); !st.ok()) return st;
+  sqlite3* db = db_->handle();
+  Stmt s(db, "SELECT name, data FROM job_series WHERE job_id = ?1 ORDER BY channel_index");
+  s.bind(1, id);
+  std::vector<StoredChannel> out;
+  int rc;
+  while ((rc = s.step()) == SQLITE_ROW) {
+    StoredChannel c;
+    c.name = s.text(0);
+    const auto [bytes, n] = s.blob(1);
+    if (n % 8 != 0) {
+      return Status::Internal("series channel '" + c.name + "' of " + job_name(id) + " has " +
+                              std::to_string(n) + " bytes, not a whole number of doubles");
+    }
+    c.values = decode_doubles(bytes, n);
+    out.push_back(std::move(c));
+  }
+  if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot read the series of " + job_name(id));
+  return out;
+}
+
+Result<std::string> SqliteJobStore::frame(int64_t id, int index) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  sqlite3* db = db_->handle();
+  {
+    Stmt s(db, "SELECT svg FROM job_frames WHERE job_id = ?1 AND frame_index = ?2");
+    s.bind(1, id).bind(2, static_cast<int64_t>(index));
+    const int rc = s.step();
+    if (rc == SQLITE_ROW) return s.text(0);
+    if (rc != SQLITE_DONE) {
+      return sqlite_status(db, rc, "cannot read frame " + std::to_string(index) + " of " +
+                                       job_name(id));
+    }
+  }
+  if (Status st = require_result_locked(id); !st.ok()) return st;
+  return Status::NotFound(job_name(id) + " has no frame " + std::to_string(index));
+}
+
+Result<int> SqliteJobStore::frame_count(int64_t id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (Status st = require_result_locked(id); !st.ok()) return st;
+  sqlite3* db = db_->handle();
+  Stmt s(db, "SELECT count(*) FROM job_frames WHERE job_id = ?1");
+  s.bind(1, id);
+  const int rc = s.step();
+  if (rc != SQLITE_ROW) return sqlite_status(db, rc, "cannot count the frames of " + job_name(id));
+  return static_cast<int>(s.int64(0));
+}
+
+#undef ICEDEM_JOB_COLUMNS
+
+}  // namespace icedem::storage

@@ -1,0 +1,361 @@
+// The job API against a real server on a loopback port: every endpoint on its happy
+// path and its errors, idempotency, guard rails, paging, and 50 concurrent jobs.
+#include <httplib.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "server/api_routes.h"
+#include "server/http_service.h"
+#include "server/job_service.h"
+#include "storage/sqlite_job_store.h"
+
+namespace icedem::server {
+namespace {
+
+using nlohmann::json;
+
+const char* const kSmallJob =
+    R"({"type": "moored", "duration_s": 30, "output": {"interval_s": 1.0, "frames": 2},
+        "ice": {"field_length_m": 200, "field_width_m": 200}})";
+// Minutes of work: stays running long enough to be seen running and cancelled.
+const char* const kLongJob = R"({"type": "moored", "duration_s": 20000})";
+
+class ApiServer {
+ public:
+  explicit ApiServer(JobServiceOptions options = {}, ServiceOptions http_options = {}) {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("icedem-api-" + std::to_string(getpid()) + "-" + std::to_string(counter_++));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    auto store = storage::SqliteJobStore::Open((dir_ / "jobs.db").string());
+    EXPECT_TRUE(store.ok()) << store.status().message();
+    store_ = std::move(*store);
+    if (options.workers <= 0) options.workers = 2;
+    jobs_ = std::make_unique<JobService>(store_.get(), &clock_, options);
+    http_options.port = 0;
+    http_options.access_log = false;
+    http_ = std::make_unique<HttpService>(http_options, log_);
+    install_api_routes(*http_, *jobs_);
+    EXPECT_TRUE(http_->bind().ok());
+    EXPECT_TRUE(jobs_->start().ok());
+    thread_ = std::thread([this] { (void)http_->listen(); });
+  }
+  ~ApiServer() {
+    http_->stop();
+    thread_.join();
+    jobs_->stop();
+    jobs_.reset();
+    store_.reset();
+    std::filesystem::remove_all(dir_);
+  }
+  httplib::Client client() {
+    httplib::Client c("127.0.0.1", http_->port());
+    c.set_read_timeout(30, 0);
+    return c;
+  }
+  JobService& jobs() { return *jobs_; }
+
+ private:
+  static inline std::atomic<int> counter_{0};
+  std::filesystem::path dir_;
+  RealClock clock_;
+  std::ostringstream log_;
+  std::unique_ptr<storage::SqliteJobStore> store_;
+  std::unique_ptr<JobService> jobs_;
+  std::unique_ptr<HttpService> http_;
+  std::thread thread_;
+};
+
+httplib::Result post_job(httplib::Client& c, const std::string& body,
+                         const std::string& key = "") {
+  httplib::Headers h;
+  if (!key.empty()) h.emplace("Idempotency-Key", key);
+  return c.Post("/v1/jobs", h, body, "application/json");
+}
+
+json wait_for(httplib::Client& c, const std::string& id, const std::set<std::string>& states,
+              double timeout_s = 60.0) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  json job;
+  while (std::chrono::steady_clock::now() < deadline) {
+    auto r = c.Get(("/v1/jobs/" + id).c_str());
+    if (r && r->status == 200) {
+      job = json::parse(r->body);
+      if (states.count(job["status"].get<std::string>())) return job;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ADD_FAILURE() << "job " << id << " did not reach the expected state: " << job.dump();
+  return job;
+}
+
+void expect_problem(const httplib::Result& r, int status, const std::string& type) {
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, status) << r->body;
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/problem+json") << r->body;
+  const json p = json::parse(r->body, nullptr, false);
+  ASSERT_FALSE(p.is_discarded()) << r->body;
+  EXPECT_EQ(p["status"], status);
+  EXPECT_EQ(p["type"], "/problems/" + type) << r->body;
+  EXPECT_TRUE(p.contains("title") && p.contains("detail"));
+}
+
+TEST(JobApi, SubmitRunAndReadEveryResult) {
+  ApiServer server;
+  auto c = server.client();
+  auto r = post_job(c, kSmallJob);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  const json job = json::parse(r->body);
+  const std::string id = job["id"];
+  EXPECT_EQ(r->get_header_value("Location"), "/v1/jobs/" + id);
+  EXPECT_EQ(job["status"], "accepted");
+  EXPECT_EQ(job["scenario"]["floater"]["mass_kg"], 2.8e7);  // resolved: defaults filled in
+
+  const json done = wait_for(c, id, {"successful", "failed"});
+  ASSERT_EQ(done["status"], "successful") << done.dump();
+  EXPECT_EQ(done["progress"], 1.0);
+  EXPECT_FALSE(done["finished"].is_null());
+
+  auto summary = c.Get(("/v1/jobs/" + id + "/summary").c_str());
+  ASSERT_TRUE(summary && summary->status == 200);
+  const json s = json::parse(summary->body);
+  for (const char* k : {"ice_load", "mooring_load", "offset", "mooring", "ice_field", "numerics"}) {
+    EXPECT_TRUE(s.contains(k)) << k;
+  }
+
+  auto series = c.Get(("/v1/jobs/" + id + "/series?channels=t_s,ice_global_n&from_s=5&to_s=20").c_str());
+  ASSERT_TRUE(series && series->status == 200) << (series ? series->body : "");
+  const json sj = json::parse(series->body);
+  EXPECT_EQ(sj["channels"], json::array({"t_s", "ice_global_n"}));
+  EXPECT_EQ(sj["units"]["ice_global_n"], "N");
+  ASSERT_GT(sj["samples"].get<int>(), 10);
+  for (double t : sj["data"]["t_s"]) {
+    EXPECT_GE(t, 5.0);
+    EXPECT_LE(t, 20.0);
+  }
+
+  httplib::Headers csv_accept = {{"Accept", "text/csv"}};
+  auto csv = c.Get(("/v1/jobs/" + id + "/series?every=5").c_str(), csv_accept);
+  ASSERT_TRUE(csv && csv->status == 200);
+  EXPECT_EQ(csv->get_header_value("Content-Type"), "text/csv");
+  EXPECT_EQ(csv->body.rfind("t_s,ice_fx_n,", 0), 0u) << csv->body.substr(0, 80);
+  auto csv2 = c.Get(("/v1/jobs/" + id + "/series?format=csv&every=5").c_str());
+  ASSERT_TRUE(csv2);
+  EXPECT_EQ(csv2->body, csv->body);
+
+  auto frame = c.Get(("/v1/jobs/" + id + "/frames/1.svg").c_str());
+  ASSERT_TRUE(frame && frame->status == 200);
+  EXPECT_EQ(frame->get_header_value("Content-Type"), "image/svg+xml");
+  EXPECT_EQ(frame->body.rfind("<svg", 0), 0u);
+  expect_problem(c.Get(("/v1/jobs/" + id + "/frames/7.svg").c_str()), 404, "not-found");
+  expect_problem(c.Get(("/v1/jobs/" + id + "/series?channels=nope").c_str()), 400, "invalid-query");
+  expect_problem(c.Get(("/v1/jobs/" + id + "/series?every=0").c_str()), 400, "invalid-query");
+  // A finished job cannot be dismissed.
+  expect_problem(c.Delete(("/v1/jobs/" + id).c_str()), 409, "job-finished");
+}
+
+TEST(JobApi, BadRequestsGetTheRightProblem) {
+  ServiceOptions http;
+  http.max_body_bytes = 64 * 1024;
+  ApiServer server({}, http);
+  auto c = server.client();
+  expect_problem(c.Post("/v1/jobs", "{\"type\": \"moored\",", "application/json"), 400,
+                 "malformed-json");
+  expect_problem(c.Post("/v1/jobs", "type=moored", "application/x-www-form-urlencoded"), 415,
+                 "unsupported-media-type");
+  expect_problem(c.Post("/v1/jobs", std::string(100 * 1024, ' '), "application/json"), 413,
+                 "payload-too-large");
+  auto invalid = post_job(c, R"({"type": "moored", "ice": {"concentration": 3, "colour": "white"},
+                                  "floater": {"mass_kg": -1}})");
+  expect_problem(invalid, 422, "invalid-scenario");
+  const json p = json::parse(invalid->body);
+  std::set<std::string> paths;
+  for (const auto& e : p["errors"]) paths.insert(e["path"].get<std::string>());
+  EXPECT_EQ(paths, (std::set<std::string>{"/ice/concentration", "/ice/colour", "/floater/mass_kg"}));
+  expect_problem(c.Get("/v1/jobs/999"), 404, "not-found");
+  expect_problem(c.Get("/v1/jobs/abc"), 404, "not-found");
+  expect_problem(c.Get("/v1/jobs/999/summary"), 404, "not-found");
+  expect_problem(c.Delete("/v1/jobs/999"), 404, "not-found");
+  expect_problem(c.Get("/v1/jobs?limit=0"), 400, "invalid-query");
+  expect_problem(c.Get("/v1/jobs?status=finished"), 400, "invalid-query");
+  expect_problem(c.Get("/v1/jobs?cursor=zzz"), 400, "invalid-query");
+}
+
+TEST(JobApi, SummaryIsNotReadyUntilDoneAndCancelDismisses) {
+  JobServiceOptions options;
+  options.workers = 1;
+  ApiServer server(options);
+  auto c = server.client();
+  auto r = post_job(c, kLongJob);
+  ASSERT_TRUE(r && r->status == 201) << (r ? r->body : "");
+  const std::string id = json::parse(r->body)["id"];
+  expect_problem(c.Get(("/v1/jobs/" + id + "/summary").c_str()), 404, "result-not-ready");
+  expect_problem(c.Get(("/v1/jobs/" + id + "/series").c_str()), 404, "result-not-ready");
+  const json running = wait_for(c, id, {"running"});
+  EXPECT_EQ(running["attempts"], 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto del = c.Delete(("/v1/jobs/" + id).c_str());
+  ASSERT_TRUE(del && del->status == 200) << (del ? del->body : "");
+  EXPECT_EQ(json::parse(del->body)["status"], "dismissed");
+  // The worker notices promptly and takes the next job.
+  auto next = post_job(c, kSmallJob);
+  ASSERT_TRUE(next && next->status == 201);
+  const json done = wait_for(c, json::parse(next->body)["id"], {"successful"}, 30.0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
+  EXPECT_EQ(json::parse(c.Get(("/v1/jobs/" + id).c_str())->body)["status"], "dismissed");
+  expect_problem(c.Get(("/v1/jobs/" + id + "/summary").c_str()), 404, "no-result");
+}
+
+TEST(JobApi, IdempotencyKeyReplaysOrConflicts) {
+  ApiServer server;
+  auto c = server.client();
+  auto first = post_job(c, kSmallJob, "key-1");
+  ASSERT_TRUE(first && first->status == 201);
+  // The same request in another layout is the same request.
+  const std::string reformatted = json::parse(kSmallJob).dump(4);
+  auto again = post_job(c, reformatted, "key-1");
+  ASSERT_TRUE(again && again->status == 201);
+  EXPECT_EQ(again->get_header_value("Idempotent-Replayed"), "true");
+  EXPECT_EQ(json::parse(again->body)["id"], json::parse(first->body)["id"]);
+  auto other = post_job(c, R"({"type": "moored", "duration_s": 31})", "key-1");
+  expect_problem(other, 422, "idempotency-key-reused");
+  auto fresh = post_job(c, kSmallJob, "key-2");
+  ASSERT_TRUE(fresh && fresh->status == 201);
+  EXPECT_NE(json::parse(fresh->body)["id"], json::parse(first->body)["id"]);
+}
+
+TEST(JobApi, CostCeilingAndQueueBoundAreEnforced) {
+  JobServiceOptions options;
+  options.workers = 1;
+  options.max_cost = 1e8;  // the 100,000 s job is ~7e8 floe-steps, the 2000 s one ~1.5e7
+  options.max_queue = 2;
+  ApiServer server(options);
+  auto c = server.client();
+  auto costly = post_job(c, R"({"type": "moored", "duration_s": 100000})");
+  expect_problem(costly, 422, "too-costly");
+  EXPECT_NE(json::parse(costly->body)["detail"].get<std::string>().find("floe-steps"),
+            std::string::npos);
+  // One long job runs; two wait; the next is refused with Retry-After.
+  const std::string medium = R"({"type": "moored", "duration_s": 2000})";
+  auto a = post_job(c, medium);
+  ASSERT_TRUE(a && a->status == 201) << (a ? a->body : "");
+  wait_for(c, json::parse(a->body)["id"], {"running"});
+  ASSERT_EQ(post_job(c, medium)->status, 201);
+  ASSERT_EQ(post_job(c, medium)->status, 201);
+  auto full = post_job(c, medium);
+  expect_problem(full, 503, "queue-full");
+  EXPECT_FALSE(full->get_header_value("Retry-After").empty());
+}
+
+TEST(JobApi, ListingPagesNewestFirstWithStatusFilter) {
+  JobServiceOptions options;
+  options.workers = 1;
+  ApiServer server(options);
+  auto c = server.client();
+  std::vector<std::string> ids;
+  for (int k = 0; k < 7; ++k) {
+    auto r = post_job(c, kSmallJob, "list-" + std::to_string(k));
+    ASSERT_TRUE(r && r->status == 201);
+    ids.push_back(json::parse(r->body)["id"]);
+  }
+  for (const auto& id : ids) wait_for(c, id, {"successful"});
+  std::vector<std::string> seen;
+  std::string next = "/v1/jobs?limit=3&status=successful";
+  int pages = 0;
+  while (!next.empty() && pages++ < 10) {
+    auto r = c.Get(next.c_str());
+    ASSERT_TRUE(r && r->status == 200) << next;
+    const json page = json::parse(r->body);
+    for (const auto& j : page["jobs"]) {
+      EXPECT_EQ(j["status"], "successful");
+      EXPECT_FALSE(j.contains("scenario"));  // listings stay small
+      seen.push_back(j["id"]);
+    }
+    next.clear();
+    bool has_self = false;
+    for (const auto& l : page["links"]) {
+      if (l["rel"] == "next") next = l["href"];
+      has_self |= l["rel"] == "self";
+    }
+    EXPECT_TRUE(has_self);
+  }
+  EXPECT_EQ(pages, 3);
+  const std::vector<std::string> expected(ids.rbegin(), ids.rend());
+  EXPECT_EQ(seen, expected);
+}
+
+TEST(JobApi, FiftyConcurrentJobsFromEightClientsEachRunOnce) {
+  JobServiceOptions options;
+  options.workers = 2;
+  ApiServer server(options);
+  std::mutex mutex;
+  std::vector<std::string> ids;
+  std::vector<std::thread> clients;
+  std::atomic<int> failures{0};
+  for (int t = 0; t < 8; ++t) {
+    clients.emplace_back([&, t] {
+      auto c = server.client();
+      for (int k = t; k < 50; k += 8) {
+        const std::string body = R"({"type": "moored", "duration_s": 10, "seed": )" +
+                                 std::to_string(k + 1) +
+                                 R"(, "output": {"frames": 1}, "ice": {"field_length_m": 300, "field_width_m": 300}})";
+        auto r = post_job(c, body);
+        if (!r || r->status != 201) {
+          ++failures;
+          continue;
+        }
+        std::lock_guard<std::mutex> lock(mutex);
+        ids.push_back(json::parse(r->body)["id"]);
+      }
+    });
+  }
+  for (auto& t : clients) t.join();
+  ASSERT_EQ(failures.load(), 0);
+  ASSERT_EQ(ids.size(), 50u);
+  EXPECT_EQ(std::set<std::string>(ids.begin(), ids.end()).size(), 50u);
+  auto c = server.client();
+  for (const auto& id : ids) {
+    const json j = wait_for(c, id, {"successful", "failed"}, 120.0);
+    EXPECT_EQ(j["status"], "successful") << j.dump();
+    EXPECT_EQ(j["attempts"], 1) << "job " << id << " ran more than once";
+  }
+  const JobMetrics m = server.jobs().metrics();
+  EXPECT_EQ(m.completed, 50);
+}
+
+TEST(JobApi, MetricsOpenApiPresetsAndHealth) {
+  ApiServer server;
+  auto c = server.client();
+  ASSERT_EQ(c.Get("/v1/health")->status, 200);
+  auto metrics = c.Get("/metrics");
+  ASSERT_TRUE(metrics && metrics->status == 200);
+  for (const char* name : {"icedem_jobs{state=\"accepted\"}", "icedem_job_run_seconds_count",
+                           "icedem_http_requests_total{route=\"/v1/health\",code=\"200\"}"}) {
+    EXPECT_NE(metrics->body.find(name), std::string::npos) << name;
+  }
+  auto openapi = c.Get("/v1/openapi.json");
+  ASSERT_TRUE(openapi && openapi->status == 200);
+  const json doc = json::parse(openapi->body);
+  EXPECT_EQ(doc["openapi"].get<std::string>().rfind("3.", 0), 0u);
+  auto presets = c.Get("/v1/presets");
+  ASSERT_TRUE(presets && presets->status == 200);
+  EXPECT_EQ(json::parse(presets->body)["presets"].size(), 3u);
+  auto kulluk = c.Get("/v1/presets/kulluk");
+  ASSERT_TRUE(kulluk && kulluk->status == 200);
+  EXPECT_EQ(json::parse(kulluk->body)["floater"]["diameter_m"], 70.0);
+  expect_problem(c.Get("/v1/presets/nope"), 404, "not-found");
+}
+
+}  // namespace
+}  // namespace icedem::server

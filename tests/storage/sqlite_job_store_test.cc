@@ -1,0 +1,779 @@
+#include "storage/sqlite_job_store.h"
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace icedem::storage {
+namespace {
+
+// A time stamp `s` seconds after a fixed instant, in the store's fixed-width format.
+std::string at(int s) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "2026-12-13T%02d:%02d:%02d.000Z", s / 3600 % 24, s / 60 % 60,
+                s % 60);
+  return buf;
+}
+
+NewJob new_job(const std::string& scenario, const std::string& key = "",
+               const std::string& hash = "") {
+  NewJob j;
+  j.scenario_json = scenario;
+  j.idempotency_key = key;
+  j.request_hash = hash;
+  j.created = at(0);
+  return j;
+}
+
+JobResult small_result() {
+  JobResult r;
+  r.summary_json = R"({"peak_load_N":12.5})";
+  r.series = {{"t_s", {0.0, 0.5, 1.0}}, {"load_N", {1.0, -2.0, 3.25}}};
+  r.frames_svg = {"<svg>0</svg>", "<svg>1</svg>"};
+  return r;
+}
+
+// A second, raw connection to the store's file: what another process would do.
+class RawDb {
+ public:
+  explicit RawDb(const std::string& path) {
+    if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK) ADD_FAILURE() << sqlite3_errmsg(db_);
+  }
+  ~RawDb() { sqlite3_close(db_); }
+  RawDb(const RawDb&) = delete;
+  RawDb& operator=(const RawDb&) = delete;
+  void exec(const std::string& sql) {
+    char* err = nullptr;
+    if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+      ADD_FAILURE() << sql << ": " << (err ? err : "?");
+    }
+    sqlite3_free(err);
+  }
+  std::string text(const std::string& sql) {
+    sqlite3_stmt* s = nullptr;
+    std::string out;
+    if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &s, nullptr) == SQLITE_OK &&
+        sqlite3_step(s) == SQLITE_ROW && sqlite3_column_text(s, 0)) {
+      out = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+    }
+    sqlite3_finalize(s);
+    return out;
+  }
+
+ private:
+  sqlite3* db_ = nullptr;
+};
+
+uint64_t bits(double v) { return std::bit_cast<uint64_t>(v); }
+
+class SqliteJobStoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("icedem-jobstore-test-" + std::to_string(getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    store_ = open();
+    ASSERT_NE(store_, nullptr);
+  }
+  void TearDown() override {
+    store_.reset();
+    std::filesystem::remove_all(dir_);
+  }
+  std::string path() const { return (dir_ / "jobs.db").string(); }
+  std::unique_ptr<SqliteJobStore> open(const SqliteJobStoreOptions& options = {}) {
+    auto s = SqliteJobStore::Open(path(), options);
+    EXPECT_TRUE(s.ok()) << s.status().message();
+    return s.ok() ? std::move(*s) : nullptr;
+  }
+  int64_t create(const std::string& scenario = "{}") {
+    auto c = store_->create(new_job(scenario));
+    EXPECT_TRUE(c.ok()) << c.status().message();
+    return c.ok() ? c->job.id : 0;
+  }
+  JobRecord claim(const std::string& owner, const std::string& expiry = at(3000)) {
+    auto c = store_->claim(owner, at(10), expiry);
+    EXPECT_TRUE(c.ok()) << c.status().message();
+    EXPECT_TRUE(c.ok() && c->has_value());
+    return c.ok() && c->has_value() ? **c : JobRecord{};
+  }
+  JobRecord get(int64_t id) {
+    auto j = store_->get(id);
+    EXPECT_TRUE(j.ok()) << j.status().message();
+    return j.ok() ? *j : JobRecord{};
+  }
+  int64_t count(const std::string& status) {
+    auto n = store_->count(status);
+    EXPECT_TRUE(n.ok()) << n.status().message();
+    return n.ok() ? *n : -1;
+  }
+
+  std::filesystem::path dir_;
+  std::unique_ptr<SqliteJobStore> store_;
+};
+
+// ---- create, get, list, count ----
+
+TEST_F(SqliteJobStoreTest, CreateAndGetRoundTrip) {
+  NewJob j = new_job(R"({"type":"moored"})");
+  j.created = at(5);
+  auto c = store_->create(j);
+  ASSERT_TRUE(c.ok()) << c.status().message();
+  EXPECT_FALSE(c->replayed);
+  EXPECT_GT(c->job.id, 0);
+  EXPECT_EQ(c->job.status, kAccepted);
+
+  const JobRecord r = get(c->job.id);
+  EXPECT_EQ(r.id, c->job.id);
+  EXPECT_EQ(r.status, kAccepted);
+  EXPECT_EQ(r.progress, 0.0);
+  EXPECT_EQ(r.message, "");
+  EXPECT_EQ(r.created, at(5));
+  EXPECT_EQ(r.started, "");
+  EXPECT_EQ(r.finished, "");
+  EXPECT_EQ(r.scenario_json, R"({"type":"moored"})");
+  EXPECT_EQ(r.problem_json, "");
+  EXPECT_EQ(r.attempts, 0);
+  EXPECT_EQ(r.lease_owner, "");
+
+  const int64_t second = create();
+  const int64_t third = create();
+  EXPECT_GT(second, c->job.id);
+  EXPECT_GT(third, second);
+
+  auto missing = store_->get(third + 100);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.status().code(), StatusCode::kNotFound);
+}
+
+TEST_F(SqliteJobStoreTest, ListsNewestFirstWithLimitCursorAndStatusFilter) {
+  std::vector<int64_t> ids;
+  for (int k = 0; k < 25; ++k) ids.push_back(create("{\"n\":" + std::to_string(k) + "}"));
+  std::vector<int64_t> newest_first(ids.rbegin(), ids.rend());
+
+  // Pages of 10, 10, 5 over all jobs.
+  std::vector<int64_t> seen;
+  std::vector<size_t> sizes;
+  ListQuery q;
+  q.limit = 10;
+  for (int page = 0; page < 10; ++page) {
+    auto p = store_->list(q);
+    ASSERT_TRUE(p.ok()) << p.status().message();
+    sizes.push_back(p->jobs.size());
+    for (const JobRecord& j : p->jobs) seen.push_back(j.id);
+    if (p->next_before_id == 0) break;
+    EXPECT_EQ(p->next_before_id, p->jobs.back().id);
+    q.before_id = p->next_before_id;
+  }
+  EXPECT_EQ(sizes, (std::vector<size_t>{10, 10, 5}));
+  EXPECT_EQ(seen, newest_first);
+
+  // Claim the 5 oldest: they are running, the other 20 accepted.
+  for (int k = 0; k < 5; ++k) claim("w");
+  EXPECT_EQ(count(""), 25);
+  EXPECT_EQ(count(kRunning), 5);
+  EXPECT_EQ(count(kAccepted), 20);
+  EXPECT_EQ(count(kSuccessful), 0);
+
+  ListQuery running;
+  running.status = kRunning;
+  running.limit = 5;  // exactly the number of rows: no next page
+  auto r = store_->list(running);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  ASSERT_EQ(r->jobs.size(), 5u);
+  for (size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(r->jobs[k].id, ids[4 - k]);
+    EXPECT_EQ(r->jobs[k].status, kRunning);
+  }
+  EXPECT_EQ(r->next_before_id, 0);
+
+  ListQuery accepted;
+  accepted.status = kAccepted;
+  accepted.limit = 3;
+  accepted.before_id = ids[10];  // only ids[5..9] qualify
+  auto a = store_->list(accepted);
+  ASSERT_TRUE(a.ok()) << a.status().message();
+  ASSERT_EQ(a->jobs.size(), 3u);
+  EXPECT_EQ(a->jobs[0].id, ids[9]);
+  EXPECT_EQ(a->jobs[2].id, ids[7]);
+  EXPECT_EQ(a->next_before_id, ids[7]);
+  accepted.before_id = a->next_before_id;
+  a = store_->list(accepted);
+  ASSERT_TRUE(a.ok());
+  ASSERT_EQ(a->jobs.size(), 2u);
+  EXPECT_EQ(a->jobs[1].id, ids[5]);
+  EXPECT_EQ(a->next_before_id, 0);
+}
+
+TEST_F(SqliteJobStoreTest, ListAndCountRejectBadArguments) {
+  ListQuery q;
+  q.limit = 0;
+  EXPECT_EQ(store_->list(q).status().code(), StatusCode::kInvalidArgument);
+  q.limit = 1001;
+  EXPECT_EQ(store_->list(q).status().code(), StatusCode::kInvalidArgument);
+  q.limit = 1000;
+  EXPECT_TRUE(store_->list(q).ok());
+  q.status = "finished";
+  EXPECT_EQ(store_->list(q).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(store_->count("bogus").status().code(), StatusCode::kInvalidArgument);
+  // A status with SQL in it is a value, not SQL.
+  EXPECT_EQ(store_->count("accepted' OR '1'='1").status().code(), StatusCode::kInvalidArgument);
+}
+
+// ---- idempotency ----
+
+TEST_F(SqliteJobStoreTest, IdempotencyKeyReplaysOrConflicts) {
+  auto first = store_->create(new_job("{\"a\":1}", "key-1", "hash-a"));
+  ASSERT_TRUE(first.ok()) << first.status().message();
+  EXPECT_FALSE(first->replayed);
+
+  auto again = store_->create(new_job("{\"a\":1}", "key-1", "hash-a"));
+  ASSERT_TRUE(again.ok()) << again.status().message();
+  EXPECT_TRUE(again->replayed);
+  EXPECT_EQ(again->job.id, first->job.id);
+  EXPECT_EQ(again->job.scenario_json, "{\"a\":1}");
+
+  auto other = store_->create(new_job("{\"a\":2}", "key-1", "hash-b"));
+  ASSERT_FALSE(other.ok());
+  EXPECT_EQ(other.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(other.status().message().find("already used with another request"),
+            std::string::npos)
+      << other.status().message();
+
+  // A replay after the job moved on returns it as it is now.
+  claim("w");
+  auto later = store_->create(new_job("{\"a\":1}", "key-1", "hash-a"));
+  ASSERT_TRUE(later.ok());
+  EXPECT_TRUE(later->replayed);
+  EXPECT_EQ(later->job.status, kRunning);
+
+  auto other_key = store_->create(new_job("{\"a\":1}", "key-2", "hash-a"));
+  ASSERT_TRUE(other_key.ok());
+  EXPECT_FALSE(other_key->replayed);
+  EXPECT_NE(other_key->job.id, first->job.id);
+
+  // Without a key every request is a new job.
+  std::set<int64_t> unkeyed;
+  for (int k = 0; k < 3; ++k) {
+    auto c = store_->create(new_job("{\"a\":1}", "", "hash-a"));
+    ASSERT_TRUE(c.ok()) << c.status().message();
+    EXPECT_FALSE(c->replayed);
+    unkeyed.insert(c->job.id);
+  }
+  EXPECT_EQ(unkeyed.size(), 3u);
+  EXPECT_EQ(count(""), 5);
+}
+
+TEST_F(SqliteJobStoreTest, ConcurrentCreatesWithOneKeyMakeOneJob) {
+  constexpr int kThreads = 8;
+  std::vector<int64_t> ids(kThreads, 0);
+  std::atomic<int> fresh{0}, errors{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      auto c = store_->create(new_job("{}", "same-key", "same-hash"));
+      if (!c.ok()) {
+        ++errors;
+        return;
+      }
+      ids[static_cast<size_t>(t)] = c->job.id;
+      if (!c->replayed) ++fresh;
+    });
+  }
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(errors.load(), 0);
+  EXPECT_EQ(fresh.load(), 1);
+  EXPECT_EQ(std::set<int64_t>(ids.begin(), ids.end()).size(), 1u);
+  EXPECT_EQ(count(""), 1);
+}
+
+// ---- claim ----
+
+TEST_F(SqliteJobStoreTest, ClaimIsFifoWithLeaseAndNulloptWhenEmpty) {
+  const int64_t a = create(), b = create(), c = create();
+  auto first = store_->claim("worker-1", at(10), at(130));
+  ASSERT_TRUE(first.ok() && first->has_value());
+  EXPECT_EQ((*first)->id, a);
+  EXPECT_EQ((*first)->status, kRunning);
+  EXPECT_EQ((*first)->attempts, 1);
+  EXPECT_EQ((*first)->lease_owner, "worker-1");
+  EXPECT_EQ((*first)->started, at(10));
+  EXPECT_EQ(get(a).status, kRunning);
+
+  EXPECT_EQ(claim("worker-2").id, b);
+  EXPECT_EQ(claim("worker-1").id, c);
+  auto empty = store_->claim("worker-1", at(11), at(131));
+  ASSERT_TRUE(empty.ok()) << empty.status().message();
+  EXPECT_FALSE(empty->has_value());
+
+  EXPECT_EQ(store_->claim("", at(11), at(131)).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST_F(SqliteJobStoreTest, ConcurrentClaimsHandEachJobOutExactlyOnce) {
+  constexpr int kJobs = 200;
+  constexpr int kThreads = 8;
+  std::set<int64_t> created;
+  for (int k = 0; k < kJobs; ++k) created.insert(create());
+
+  std::mutex mu;
+  std::vector<int64_t> claimed;
+  std::atomic<int> errors{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      const std::string owner = std::to_string(t) + "-worker";
+      while (true) {
+        auto c = store_->claim(owner, at(1), at(100));
+        if (!c.ok()) {
+          ++errors;
+          return;
+        }
+        if (!c->has_value()) return;
+        if ((*c)->lease_owner != owner || (*c)->attempts != 1) ++errors;
+        std::lock_guard<std::mutex> lock(mu);
+        claimed.push_back((*c)->id);
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(errors.load(), 0);
+  EXPECT_EQ(claimed.size(), static_cast<size_t>(kJobs));  // no duplicates...
+  EXPECT_EQ(std::set<int64_t>(claimed.begin(), claimed.end()), created);  // ...none missing
+  EXPECT_EQ(count(kRunning), kJobs);
+  EXPECT_EQ(count(kAccepted), 0);
+}
+
+// ---- the lease guard ----
+
+TEST_F(SqliteJobStoreTest, OnlyTheLeaseOwnerCanReportOrFinish) {
+  const int64_t id = create();
+  claim("owner");
+  const JobRecord before = get(id);
+
+  const Status progress = store_->update_progress(id, "intruder", 0.5, "half", at(500));
+  EXPECT_EQ(progress.code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(progress.message().find("leased to 'owner'"), std::string::npos) << progress.message();
+  EXPECT_EQ(store_->complete(id, "intruder", small_result(), at(20)).code(),
+            StatusCode::kFailedPrecondition);
+  EXPECT_EQ(store_->fail(id, "intruder", "{}", "boom", at(20)).code(),
+            StatusCode::kFailedPrecondition);
+
+  const JobRecord after = get(id);
+  EXPECT_EQ(after.status, kRunning);
+  EXPECT_EQ(after.progress, before.progress);
+  EXPECT_EQ(after.message, before.message);
+  EXPECT_EQ(after.lease_owner, "owner");
+  EXPECT_EQ(after.finished, "");
+  EXPECT_EQ(after.problem_json, "");
+  EXPECT_EQ(store_->summary(id).status().code(), StatusCode::kNotFound);
+
+  // The owner can; progress is clamped to 0..1, NaN refused.
+  ASSERT_TRUE(store_->update_progress(id, "owner", 0.25, "quarter", at(500)).ok());
+  EXPECT_EQ(get(id).progress, 0.25);
+  EXPECT_EQ(get(id).message, "quarter");
+  ASSERT_TRUE(store_->update_progress(id, "owner", 1.5, "over", at(500)).ok());
+  EXPECT_EQ(get(id).progress, 1.0);
+  EXPECT_EQ(store_->update_progress(id, "owner", std::nan(""), "nan", at(500)).code(),
+            StatusCode::kInvalidArgument);
+
+  EXPECT_EQ(store_->update_progress(id + 100, "owner", 0.5, "", at(500)).code(),
+            StatusCode::kNotFound);
+
+  const std::string problem = R"({"type":"run-failed","status":500})";
+  ASSERT_TRUE(store_->fail(id, "owner", problem, "diverged", at(30)).ok());
+  const JobRecord failed = get(id);
+  EXPECT_EQ(failed.status, kFailed);
+  EXPECT_EQ(failed.problem_json, problem);
+  EXPECT_EQ(failed.message, "diverged");
+  EXPECT_EQ(failed.finished, at(30));
+  EXPECT_EQ(failed.lease_owner, "");
+  // Finished: even the former owner can change nothing now.
+  EXPECT_EQ(store_->complete(id, "owner", small_result(), at(31)).code(),
+            StatusCode::kFailedPrecondition);
+  EXPECT_EQ(get(id).status, kFailed);
+  EXPECT_EQ(store_->summary(id).status().code(), StatusCode::kNotFound);
+}
+
+TEST_F(SqliteJobStoreTest, DismissWinsOverTheWorker) {
+  const int64_t running = create();
+  const int64_t queued = create();
+  claim("worker");
+
+  auto d = store_->dismiss(running, at(40));
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  EXPECT_EQ(d->status, kDismissed);
+  EXPECT_EQ(d->finished, at(40));
+  EXPECT_EQ(d->lease_owner, "");
+
+  const Status progress = store_->update_progress(running, "worker", 0.9, "", at(500));
+  EXPECT_EQ(progress.code(), StatusCode::kFailedPrecondition);
+  const Status done = store_->complete(running, "worker", small_result(), at(41));
+  EXPECT_EQ(done.code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(done.message().find("dismissed"), std::string::npos) << done.message();
+  EXPECT_EQ(get(running).status, kDismissed);
+  EXPECT_EQ(store_->summary(running).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(store_->series(running).status().code(), StatusCode::kNotFound);
+
+  // A dismissed accepted job leaves the queue.
+  auto dq = store_->dismiss(queued, at(42));
+  ASSERT_TRUE(dq.ok());
+  EXPECT_EQ(dq->status, kDismissed);
+  EXPECT_EQ(dq->started, "");
+  auto none = store_->claim("worker", at(43), at(500));
+  ASSERT_TRUE(none.ok());
+  EXPECT_FALSE(none->has_value());
+
+  // A finished job comes back unchanged.
+  const int64_t finished = create();
+  claim("worker");
+  ASSERT_TRUE(store_->complete(finished, "worker", small_result(), at(50)).ok());
+  auto df = store_->dismiss(finished, at(60));
+  ASSERT_TRUE(df.ok());
+  EXPECT_EQ(df->status, kSuccessful);
+  EXPECT_EQ(df->finished, at(50));
+  auto dd = store_->dismiss(running, at(61));  // already dismissed: unchanged too
+  ASSERT_TRUE(dd.ok());
+  EXPECT_EQ(dd->finished, at(40));
+
+  EXPECT_EQ(store_->dismiss(finished + 100, at(62)).status().code(), StatusCode::kNotFound);
+}
+
+// ---- results ----
+
+TEST_F(SqliteJobStoreTest, ResultsAppearTogetherWithSuccessAndRoundTripBitExactly) {
+  const int64_t id = create();
+  claim("w");
+  EXPECT_EQ(store_->summary(id).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(store_->series(id).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(store_->frame_count(id).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(store_->frame(id, 0).status().code(), StatusCode::kNotFound);
+
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<double> special = {
+      0.0, -0.0, 1e-300, -1e-300, std::numeric_limits<double>::denorm_min(),
+      std::numeric_limits<double>::max(), std::numeric_limits<double>::lowest(), inf, -inf,
+      std::numeric_limits<double>::quiet_NaN(),
+      std::bit_cast<double>(uint64_t{0x7ff0000000000123}),  // signalling NaN with a payload
+      std::bit_cast<double>(uint64_t{0xfff8000000000abc}),  // negative quiet NaN, payload
+      0.1, -1.0 / 3.0};
+  std::vector<double> large(100000);
+  uint64_t x = 0x9e3779b97f4a7c15ULL;
+  for (double& v : large) {
+    x ^= x << 13;
+    x ^= x >> 7;
+    x ^= x << 17;
+    v = std::bit_cast<double>(x);  // arbitrary bit patterns, NaNs and all
+  }
+  JobResult result;
+  result.summary_json = R"({"max_load_N":1.5e6,"note":"ü"})";
+  result.series = {{"special", special}, {"large", large}, {"empty", {}}, {"t_s", {0.0, 0.1}}};
+  result.frames_svg = {"<svg id='0'/>", "<svg id='1'>\xc3\xbc</svg>", std::string(50000, 'x')};
+
+  ASSERT_TRUE(store_->complete(id, "w", result, at(70)).ok());
+  const JobRecord done = get(id);
+  EXPECT_EQ(done.status, kSuccessful);
+  EXPECT_EQ(done.progress, 1.0);
+  EXPECT_EQ(done.finished, at(70));
+  EXPECT_EQ(done.lease_owner, "");
+
+  auto summary = store_->summary(id);
+  ASSERT_TRUE(summary.ok()) << summary.status().message();
+  EXPECT_EQ(*summary, result.summary_json);
+
+  auto series = store_->series(id);
+  ASSERT_TRUE(series.ok()) << series.status().message();
+  ASSERT_EQ(series->size(), result.series.size());
+  for (size_t c = 0; c < series->size(); ++c) {
+    const StoredChannel& got = (*series)[c];
+    const StoredChannel& want = result.series[c];
+    EXPECT_EQ(got.name, want.name);
+    ASSERT_EQ(got.values.size(), want.values.size()) << want.name;
+    size_t mismatches = 0;
+    for (size_t i = 0; i < got.values.size(); ++i) {
+      if (bits(got.values[i]) != bits(want.values[i])) ++mismatches;
+    }
+    EXPECT_EQ(mismatches, 0u) << want.name;
+  }
+  EXPECT_TRUE(std::signbit((*series)[0].values[1]));  // -0.0 stays negative
+
+  auto n = store_->frame_count(id);
+  ASSERT_TRUE(n.ok()) << n.status().message();
+  EXPECT_EQ(*n, 3);
+  for (int k = 0; k < 3; ++k) {
+    auto f = store_->frame(id, k);
+    ASSERT_TRUE(f.ok()) << f.status().message();
+    EXPECT_EQ(*f, result.frames_svg[static_cast<size_t>(k)]);
+  }
+  EXPECT_EQ(store_->frame(id, 3).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(store_->frame(id, -1).status().code(), StatusCode::kNotFound);
+
+  // The series blob is the documented format: 8 little-endian bytes per value.
+  RawDb raw(path());
+  EXPECT_EQ(raw.text("SELECT length(data) FROM job_series WHERE channel_index = 1"), "800000");
+  EXPECT_EQ(raw.text("SELECT hex(data) FROM job_series WHERE channel_index = 3"),
+            "0000000000000000" "9A9999999999B93F");  // 0.0, 0.1
+}
+
+TEST_F(SqliteJobStoreTest, SuccessfulJobWithoutSeriesOrFramesHasEmptyResults) {
+  const int64_t id = create();
+  claim("w");
+  JobResult r;
+  r.summary_json = "{}";
+  ASSERT_TRUE(store_->complete(id, "w", r, at(70)).ok());
+  auto series = store_->series(id);
+  ASSERT_TRUE(series.ok());
+  EXPECT_TRUE(series->empty());
+  auto n = store_->frame_count(id);
+  ASSERT_TRUE(n.ok());
+  EXPECT_EQ(*n, 0);
+  EXPECT_EQ(store_->frame(id, 0).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(store_->summary(id + 100).status().code(), StatusCode::kNotFound);
+}
+
+TEST_F(SqliteJobStoreTest, CompleteRollsBackEverythingWhenAWriteFails) {
+  const int64_t id = create();
+  claim("w");
+  {
+    // Make the third frame's insert fail, after the status, summary, series and two
+    // frames were written in the same transaction.
+    RawDb raw(path());
+    raw.exec("CREATE TRIGGER inject_failure BEFORE INSERT ON job_frames "
+             "WHEN NEW.svg = 'boom' BEGIN SELECT RAISE(ABORT, 'injected failure'); END");
+  }
+  JobResult bad = small_result();
+  bad.frames_svg.push_back("boom");
+  const Status s = store_->complete(id, "w", bad, at(70));
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("injected failure"), std::string::npos) << s.message();
+
+  const JobRecord j = get(id);
+  EXPECT_EQ(j.status, kRunning);
+  EXPECT_EQ(j.lease_owner, "w");
+  EXPECT_EQ(j.finished, "");
+  EXPECT_EQ(store_->summary(id).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(store_->series(id).status().code(), StatusCode::kNotFound);
+  RawDb raw(path());
+  EXPECT_EQ(raw.text("SELECT count(*) FROM job_series"), "0");
+  EXPECT_EQ(raw.text("SELECT count(*) FROM job_frames"), "0");
+
+  // The store is usable afterwards and the owner can still complete.
+  ASSERT_TRUE(store_->complete(id, "w", small_result(), at(71)).ok());
+  EXPECT_EQ(get(id).status, kSuccessful);
+  auto n = store_->frame_count(id);
+  ASSERT_TRUE(n.ok());
+  EXPECT_EQ(*n, 2);
+}
+
+// ---- requeue ----
+
+TEST_F(SqliteJobStoreTest, RequeuesJobsOfDeadOwnersAndExpiredLeases) {
+  const int64_t dead = create(), live = create(), expired = create(), idle = create();
+  claim("old-process", at(3000));
+  claim("this-process", at(3000));
+  claim("this-process", at(50));  // expires before "now" below
+  ASSERT_TRUE(store_->update_progress(dead, "old-process", 0.6, "step 60", at(3000)).ok());
+
+  auto n = store_->requeue_abandoned("this-process", at(100));
+  ASSERT_TRUE(n.ok()) << n.status().message();
+  EXPECT_EQ(*n, 2);
+
+  const JobRecord d = get(dead);
+  EXPECT_EQ(d.status, kAccepted);
+  EXPECT_EQ(d.progress, 0.0);
+  EXPECT_EQ(d.lease_owner, "");
+  EXPECT_EQ(d.attempts, 1);
+  EXPECT_EQ(d.started, at(10));
+  EXPECT_EQ(get(expired).status, kAccepted);
+  EXPECT_EQ(get(live).status, kRunning);
+  EXPECT_EQ(get(live).lease_owner, "this-process");
+  EXPECT_EQ(get(idle).status, kAccepted);
+
+  // The old owner lost the job: its late completion is refused.
+  EXPECT_EQ(store_->complete(dead, "old-process", small_result(), at(101)).code(),
+            StatusCode::kFailedPrecondition);
+
+  // Requeued jobs are claimed again, oldest first, with one more attempt.
+  auto again = store_->claim("this-process", at(200), at(3000));
+  ASSERT_TRUE(again.ok() && again->has_value());
+  EXPECT_EQ((*again)->id, dead);
+  EXPECT_EQ((*again)->attempts, 2);
+  EXPECT_EQ((*again)->started, at(10));  // first start kept
+  EXPECT_EQ(claim("this-process").id, expired);
+  EXPECT_EQ(get(expired).attempts, 2);
+  EXPECT_EQ(claim("this-process").id, idle);
+
+  // Nothing more to requeue while every lease is live and ours.
+  auto none = store_->requeue_abandoned("this-process", at(200));
+  ASSERT_TRUE(none.ok());
+  EXPECT_EQ(*none, 0);
+}
+
+// ---- durability, schema ----
+
+TEST_F(SqliteJobStoreTest, EverythingSurvivesReopening) {
+  const int64_t done = create("{\"k\":\"done\"}");
+  const int64_t failed = create();
+  const int64_t dismissed = create();
+  const int64_t running = create();
+  const int64_t queued = create();
+  claim("w");
+  claim("w");
+  claim("w");
+  claim("w");
+  ASSERT_TRUE(store_->complete(done, "w", small_result(), at(20)).ok());
+  ASSERT_TRUE(store_->fail(failed, "w", "{\"status\":500}", "bad", at(21)).ok());
+  ASSERT_TRUE(store_->dismiss(dismissed, at(22)).ok());
+  ASSERT_TRUE(store_->create(new_job("{}", "key", "hash")).ok());
+
+  store_.reset();
+  store_ = open();
+  ASSERT_NE(store_, nullptr);
+
+  EXPECT_EQ(get(done).status, kSuccessful);
+  EXPECT_EQ(get(done).scenario_json, "{\"k\":\"done\"}");
+  EXPECT_EQ(get(failed).status, kFailed);
+  EXPECT_EQ(get(failed).problem_json, "{\"status\":500}");
+  EXPECT_EQ(get(dismissed).status, kDismissed);
+  EXPECT_EQ(get(running).status, kRunning);
+  EXPECT_EQ(get(running).lease_owner, "w");
+  EXPECT_EQ(get(queued).status, kAccepted);
+  auto summary = store_->summary(done);
+  ASSERT_TRUE(summary.ok());
+  EXPECT_EQ(*summary, small_result().summary_json);
+  auto series = store_->series(done);
+  ASSERT_TRUE(series.ok());
+  ASSERT_EQ(series->size(), 2u);
+  EXPECT_EQ((*series)[1].name, "load_N");
+  EXPECT_EQ((*series)[1].values, (std::vector<double>{1.0, -2.0, 3.25}));
+  auto frame = store_->frame(done, 1);
+  ASSERT_TRUE(frame.ok());
+  EXPECT_EQ(*frame, "<svg>1</svg>");
+
+  // The idempotency key is remembered, and ids keep increasing.
+  auto replay = store_->create(new_job("{}", "key", "hash"));
+  ASSERT_TRUE(replay.ok());
+  EXPECT_TRUE(replay->replayed);
+  EXPECT_GT(create(), replay->job.id);
+
+  RawDb raw(path());
+  EXPECT_EQ(raw.text("PRAGMA user_version"), std::to_string(SqliteJobStore::schema_version()));
+  EXPECT_EQ(SqliteJobStore::schema_version(), 1);
+  EXPECT_EQ(raw.text("PRAGMA journal_mode"), "wal");
+}
+
+TEST_F(SqliteJobStoreTest, RefusesAFileWithANewerSchema) {
+  store_.reset();
+  {
+    RawDb raw(path());
+    raw.exec("PRAGMA user_version = 99");
+  }
+  auto s = SqliteJobStore::Open(path());
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.status().code(), StatusCode::kFailedPrecondition);
+}
+
+TEST_F(SqliteJobStoreTest, BusyBeyondTheTimeoutIsUnavailableAndRecoverable) {
+  store_ = open(SqliteJobStoreOptions{.busy_timeout_ms = 50});
+  ASSERT_NE(store_, nullptr);
+  const int64_t id = create();
+  {
+    RawDb other(path());  // another process holding the write lock
+    other.exec("BEGIN IMMEDIATE");
+    auto c = store_->create(new_job("{}"));
+    ASSERT_FALSE(c.ok());
+    EXPECT_EQ(c.status().code(), StatusCode::kUnavailable);
+    EXPECT_NE(c.status().message().find("locked"), std::string::npos) << c.status().message();
+    EXPECT_EQ(store_->claim("w", at(1), at(100)).status().code(), StatusCode::kUnavailable);
+    EXPECT_EQ(get(id).status, kAccepted);  // reads go on (WAL)
+    other.exec("COMMIT");
+  }
+  EXPECT_EQ(claim("w").id, id);
+  EXPECT_GT(create(), id);
+}
+
+// ---- concurrency ----
+
+TEST_F(SqliteJobStoreTest, WritersAndWorkersTogetherStayConsistent) {
+  constexpr int kWriters = 4, kWorkers = 4, kJobsPerWriter = 25;
+  constexpr int kJobs = kWriters * kJobsPerWriter;
+  std::atomic<int> errors{0}, writers_left{kWriters};
+  std::mutex mu;
+  std::vector<int64_t> completed;
+  std::vector<std::thread> threads;
+  for (int w = 0; w < kWriters; ++w) {
+    threads.emplace_back([&, w] {
+      for (int k = 0; k < kJobsPerWriter; ++k) {
+        // Two jobs in three carry a key and are sent twice (a client's retry).
+        const std::string key =
+            k % 3 == 0 ? std::string() : std::to_string(w) + "-" + std::to_string(k);
+        auto c = store_->create(new_job("{}", key, "h"));
+        if (!c.ok() || c->replayed) {
+          ++errors;
+          continue;
+        }
+        if (!key.empty()) {
+          auto r = store_->create(new_job("{}", key, "h"));
+          if (!r.ok() || !r->replayed || r->job.id != c->job.id) ++errors;
+        }
+      }
+      --writers_left;
+    });
+  }
+  for (int t = 0; t < kWorkers; ++t) {
+    threads.emplace_back([&, t] {
+      const std::string owner = std::to_string(t) + "-worker";
+      while (true) {
+        const bool writers_done = writers_left.load() == 0;
+        auto c = store_->claim(owner, at(1), at(3000));
+        if (!c.ok()) {
+          ++errors;
+          return;
+        }
+        if (!c->has_value()) {
+          if (writers_done) return;
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+          continue;
+        }
+        const int64_t id = (*c)->id;
+        if (!store_->update_progress(id, owner, 0.5, "half", at(3000)).ok()) ++errors;
+        if (!store_->complete(id, owner, small_result(), at(2)).ok()) ++errors;
+        (void)store_->list(ListQuery{});
+        std::lock_guard<std::mutex> lock(mu);
+        completed.push_back(id);
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(errors.load(), 0);
+  EXPECT_EQ(completed.size(), static_cast<size_t>(kJobs));
+  EXPECT_EQ(std::set<int64_t>(completed.begin(), completed.end()).size(),
+            static_cast<size_t>(kJobs));
+  EXPECT_EQ(count(""), kJobs);
+  EXPECT_EQ(count(kSuccessful), kJobs);
+  EXPECT_EQ(count(kAccepted), 0);
+  EXPECT_EQ(count(kRunning), 0);
+  for (int64_t id : completed) {
+    auto n = store_->frame_count(id);
+    if (!n.ok() || *n != 2) ++errors;
+  }
+  EXPECT_EQ(errors.load(), 0);
+}
+
+}  // namespace
+}  // namespace icedem::storage
