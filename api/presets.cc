@@ -62,8 +62,9 @@ const char* const kTimco = R"({
               "friction_ice_ice": 0.3, "friction_ice_structure": 0.05,
               "friction_ice_wall": 0.05, "pressure_cp_pa": 3.0e6, "pressure_dp": -0.4},
   "ice": {"density_kg_m3": 920, "tessellations": 2},
-  "impact": {"count": 530, "min_size_m": 1, "max_size_m": 200, "min_thickness_m": 0.1,
-             "max_thickness_m": 5, "min_speed_m_s": 0.01, "max_speed_m_s": 3},
+  "impact": {"count": 530, "orientation": "edge", "min_energy_gj": 1e-12, "max_energy_gj": 1.0,
+             "min_size_m": 0.05, "max_size_m": 1000, "min_thickness_m": 0.1, "max_thickness_m": 5,
+             "min_speed_m_s": 0.05, "max_speed_m_s": 5},
   "numerics": {"time_step_s": null, "time_step_factor": 0.05, "force_time_step": false}
 })";
 

@@ -396,12 +396,18 @@ void read_tow(Reader r, TowSpec* t) {
 
 void read_impact(Reader r, ImpactSpec* im) {
   r.integer("count", &im->count, 1, 100000);
+  std::string orientation = im->orientation == ImpactOrientation::kEdge ? "edge" : "random";
+  r.string_choice("orientation", &orientation, {"random", "edge"});
+  im->orientation = orientation == "edge" ? ImpactOrientation::kEdge : ImpactOrientation::kRandom;
+  r.number("min_energy_gj", &im->min_energy_gj, kPositive);
+  r.number("max_energy_gj", &im->max_energy_gj, kPositive);
   r.number("min_size_m", &im->min_size_m, kPositive);
   r.number("max_size_m", &im->max_size_m, kPositive);
   r.number("min_thickness_m", &im->min_thickness_m, kPositive);
   r.number("max_thickness_m", &im->max_thickness_m, kPositive);
   r.number("min_speed_m_s", &im->min_speed_m_s, kPositive);
   r.number("max_speed_m_s", &im->max_speed_m_s, kPositive);
+  if (im->max_energy_gj < im->min_energy_gj) r.error("max_energy_gj", "must be >= min_energy_gj");
   if (im->max_size_m < im->min_size_m) r.error("max_size_m", "must be >= min_size_m");
   if (im->max_thickness_m < im->min_thickness_m) {
     r.error("max_thickness_m", "must be >= min_thickness_m");
@@ -677,6 +683,9 @@ json scenario_to_json(const Scenario& s) {
   if (s.type == ScenarioType::kImpact) {
     const ImpactSpec& im = s.impact;
     j["impact"] = {{"count", im.count},
+                   {"orientation", im.orientation == ImpactOrientation::kEdge ? "edge" : "random"},
+                   {"min_energy_gj", im.min_energy_gj},
+                   {"max_energy_gj", im.max_energy_gj},
                    {"min_size_m", im.min_size_m},
                    {"max_size_m", im.max_size_m},
                    {"min_thickness_m", im.min_thickness_m},

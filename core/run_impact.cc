@@ -1,12 +1,14 @@
 // Isolated floe impacts on a wall: the contact calibration of MODEL.md §6.1.
 //
-// Floes are cut from one Voronoi field; impact k takes floe k (cycling), rescales it
-// to a size drawn log-uniformly, gives it a thickness and a speed drawn log-uniformly
-// and a random heading, and drives it at speed v along +x into an immovable wall, with
-// no water and no added mass. The floe starts just clear of the wall; the run ends
+// Floes are cut from one Voronoi field; impact k takes floe k (cycling), draws a
+// kinetic energy, a thickness and a speed log-uniformly, scales the floe to the size
+// whose mass carries that energy at that speed (clamped to the size range), turns it
+// (its longest edge to the wall, or at random), and drives it at speed v along +x into
+// an immovable wall, with no water and no added mass. The floe starts just clear of the wall; the run ends
 // when it has left the wall. Recorded: kinetic energy 0.5 m v^2 (GJ), the peak normal
 // force on the wall (MN), impact and rebound speed. The coefficient a of
 // F = a E^0.532 is fitted by least squares in log space with the exponent held.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -46,15 +48,35 @@ Result<RunResult> run_impact(const Scenario& s, RunObserver* observer) {
   ImpactSummary summary;
   double log_sum = 0.0;
   for (int k = 0; k < im.count; ++k) {
-    const double size = rng.log_uniform(im.min_size_m, im.max_size_m);
+    const double energy_j = 1e9 * rng.log_uniform(im.min_energy_gj, im.max_energy_gj);
     const double thickness = rng.log_uniform(im.min_thickness_m, im.max_thickness_m);
     const double speed = rng.log_uniform(im.min_speed_m_s, im.max_speed_m_s);
-    const double heading = rng.uniform(0.0, 2.0 * std::numbers::pi);
+    double heading = rng.uniform(0.0, 2.0 * std::numbers::pi);
 
     // Shape: the parent floe, centred, rotated, scaled to the drawn size.
     const auto& source = parent->floes[static_cast<size_t>(k) % parent->floes.size()];
     const std::vector<Vec2> centred = centred_on_centroid(source);
-    const double scale = size / polygon_mean_caliper_diameter(centred);
+    // The size whose mass carries the drawn energy at the drawn speed: area scales with
+    // the square of the size for a given shape.
+    const double unit_size = polygon_mean_caliper_diameter(centred);
+    const double unit_area = polygon_area(centred);
+    const double mass_needed = 2.0 * energy_j / (speed * speed);
+    const double area_needed = mass_needed / (s.ice.density_kg_m3 * thickness);
+    const double size = std::clamp(unit_size * std::sqrt(area_needed / unit_area), im.min_size_m,
+                                   im.max_size_m);
+    if (im.orientation == ImpactOrientation::kEdge) {
+      // Turn the floe so that its longest edge faces the wall (outward normal along +x).
+      size_t best = 0;
+      double best_len = 0.0;
+      for (size_t e = 0; e < centred.size(); ++e) {
+        const double len = norm(centred[(e + 1) % centred.size()] - centred[e]);
+        if (len > best_len) best_len = len, best = e;
+      }
+      const Vec2 edge = centred[(best + 1) % centred.size()] - centred[best];
+      const Vec2 outward{edge.y, -edge.x};  // counter-clockwise outline: right of the edge
+      heading = -std::atan2(outward.y, outward.x);
+    }
+    const double scale = size / unit_size;
     const double cs = std::cos(heading), sn = std::sin(heading);
     std::vector<Vec2> outline;
     double max_x = -INFINITY;

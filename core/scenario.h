@@ -90,11 +90,20 @@ struct TowSpec {
   double basin_length_m = 3120.0;
 };
 
+// How an impacting floe meets the wall: at a random heading, or with its longest edge
+// flat against it (the stiffest, most loaded case).
+enum class ImpactOrientation { kRandom, kEdge };
+
 struct ImpactSpec {
   int count = 530;
-  double min_size_m = 1.0, max_size_m = 200.0;           // floe mean caliper diameter
+  ImpactOrientation orientation = ImpactOrientation::kEdge;
+  // Kinetic energy is drawn log-uniformly over this range (GJ, MODEL.md §6.1), the
+  // speed and thickness log-uniformly over theirs; the floe's size then follows from
+  // the mass the energy needs, clamped to the size range (the energy is recomputed).
+  double min_energy_gj = 1e-12, max_energy_gj = 1.0;
+  double min_size_m = 0.05, max_size_m = 1000.0;         // floe mean caliper diameter
   double min_thickness_m = 0.1, max_thickness_m = 5.0;
-  double min_speed_m_s = 0.01, max_speed_m_s = 3.0;
+  double min_speed_m_s = 0.05, max_speed_m_s = 5.0;
 };
 
 struct NumericsSpec {

@@ -170,6 +170,8 @@ std::string HttpService::route_label(const std::string& path) {
     std::string seg = path.substr(start, end - start);
     if (!seg.empty() && seg.find_first_not_of("0123456789") == std::string::npos) {
       seg = "{id}";
+    } else if (segments == 2 && out == "/v1/presets") {
+      seg = "{name}";
     } else if (seg.size() > 4 && seg.compare(seg.size() - 4, 4, ".svg") == 0) {
       seg = "{k}.svg";
     }

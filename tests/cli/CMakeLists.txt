@@ -7,3 +7,11 @@ set_tests_properties(cli.serve_health_and_sigterm cli.help_and_version PROPERTIE
 add_test(NAME cli.run_and_presets
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/run_test.sh" $<TARGET_FILE:icedem>)
 set_tests_properties(cli.run_and_presets PROPERTIES TIMEOUT 120)
+add_test(NAME cli.kill9_restart_same_results
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/restart_test.py" $<TARGET_FILE:icedem>)
+set_tests_properties(cli.kill9_restart_same_results PROPERTIES TIMEOUT 300)
+# The Python client (clients/python) and clients/curl/submit-and-wait.sh against a
+# real `icedem serve` on a loopback port in 18100-18999.
+add_test(NAME clients.python_client_and_curl_script
+         COMMAND python3 "${PROJECT_SOURCE_DIR}/tests/clients/test_python_client.py" $<TARGET_FILE:icedem>)
+set_tests_properties(clients.python_client_and_curl_script PROPERTIES TIMEOUT 120)

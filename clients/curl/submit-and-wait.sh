@@ -1,0 +1,157 @@
+#!/usr/bin/env bash
+# Submit one icedem job, follow its progress, download its series as CSV and print
+# the summary's maxima. Needs only curl and python3.
+#
+#   clients/curl/submit-and-wait.sh                 # a small built-in moored job (seconds)
+#   clients/curl/submit-and-wait.sh my-job.json     # your scenario (see docs/api.md)
+#   clients/curl/submit-and-wait.sh - < my-job.json # from standard input
+#
+# Environment:
+#   ICEDEM_URL   the service (default http://127.0.0.1:8080)
+#   OUT_DIR      where the CSV series and summary JSON go (default: .)
+#   TIMEOUT_S    give up waiting after this many seconds (default 3600)
+#
+# Exit status: 0 when the job succeeded; 1 with the service's problem text on any
+# error (invalid scenario, failed or dismissed job, unreachable service); 2 on usage.
+set -euo pipefail
+
+URL=${ICEDEM_URL:-http://127.0.0.1:8080}
+URL=${URL%/}
+OUT_DIR=${OUT_DIR:-.}
+TIMEOUT_S=${TIMEOUT_S:-3600}
+
+if [ $# -gt 1 ] || [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then
+  awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"
+  exit 2
+fi
+
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+# A moored job on the Kulluk-like floater in a 400 m x 400 m field, 5 minutes of drift.
+if [ $# -eq 0 ]; then
+  cat >"$work/scenario.json" <<'JSON'
+{
+  "type": "moored",
+  "duration_s": 300,
+  "ice": {"concentration": 0.6, "field_length_m": 400, "field_width_m": 400},
+  "output": {"interval_s": 1.0, "frames": 3}
+}
+JSON
+elif [ "$1" = "-" ]; then
+  cat >"$work/scenario.json"
+else
+  [ -r "$1" ] || { echo "submit-and-wait: cannot read $1" >&2; exit 2; }
+  cp "$1" "$work/scenario.json"
+fi
+
+# Prints a problem+json body (or any other error body) readably on stderr.
+show_problem() {
+  python3 - "$1" >&2 <<'PY' || cat "$1" >&2
+import json, sys
+raw = open(sys.argv[1], encoding="utf-8", errors="replace").read()
+try:
+    p = json.loads(raw)
+except ValueError:
+    print(raw.strip() or "(empty answer)")
+    sys.exit(0)
+if not isinstance(p, dict):
+    print(raw.strip()); sys.exit(0)
+p = p.get("problem", p)  # a failed job carries its problem
+print("%s %s (%s): %s" % (p.get("status", ""), p.get("title", ""), p.get("type", ""), p.get("detail", "")))
+for e in p.get("errors", []):
+    print("  %s: %s" % (e.get("path"), e.get("message")))
+PY
+}
+
+# request METHOD PATH OUTFILE [curl args...]: prints the HTTP status code; on a
+# transport failure explains and exits 1.
+request() {
+  local method=$1 path=$2 out=$3
+  shift 3
+  local code
+  if ! code=$(curl -sS -X "$method" -o "$out" -w '%{http_code}' "$@" "$URL$path" 2>"$work/curl.err"); then
+    echo "submit-and-wait: cannot reach $URL ($(tr -d '\n' <"$work/curl.err")); is 'icedem serve' running?" >&2
+    exit 1
+  fi
+  echo "$code"
+}
+
+# json FILE EXPR: evaluates a Python expression on the JSON document `d`.
+json() { python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); print(eval(sys.argv[2]))' "$1" "$2"; }
+
+code=$(request POST /v1/jobs "$work/job.json" -H 'Content-Type: application/json' \
+         --data-binary @"$work/scenario.json")
+if [ "$code" != 201 ]; then
+  echo "submit-and-wait: the service refused the job (HTTP $code):" >&2
+  show_problem "$work/job.json"
+  exit 1
+fi
+id=$(json "$work/job.json" 'd["id"]')
+echo "submitted job $id: $URL/v1/jobs/$id"
+
+tty=0
+[ -t 2 ] && tty=1
+start=$SECONDS
+last=""
+while true; do
+  code=$(request GET "/v1/jobs/$id" "$work/job.json")
+  if [ "$code" != 200 ]; then
+    echo "submit-and-wait: polling job $id gave HTTP $code:" >&2
+    show_problem "$work/job.json"
+    exit 1
+  fi
+  read -r status percent < <(json "$work/job.json" '"%s %d" % (d["status"], int(100 * d["progress"]))')
+  line="job $id: $status $percent% ($((SECONDS - start)) s)"
+  if [ "$tty" = 1 ]; then
+    printf '\r%-60s' "$line" >&2
+  elif [ "$status $((percent / 10))" != "$last" ]; then
+    echo "$line" >&2  # without a terminal: a line per status change or 10%
+  fi
+  last="$status $((percent / 10))"
+  case "$status" in
+    successful | failed | dismissed) break ;;
+  esac
+  if [ $((SECONDS - start)) -ge "$TIMEOUT_S" ]; then
+    [ "$tty" = 1 ] && echo >&2
+    echo "submit-and-wait: job $id still $status after $TIMEOUT_S s; it goes on (DELETE $URL/v1/jobs/$id to cancel)" >&2
+    exit 1
+  fi
+  sleep 0.5
+done
+[ "$tty" = 1 ] && echo >&2
+
+if [ "$status" != successful ]; then
+  if [ "$(json "$work/job.json" '"problem" in d')" = True ]; then
+    echo "submit-and-wait: job $id is $status:" >&2
+    show_problem "$work/job.json"
+  else
+    echo "submit-and-wait: job $id is $status ($(json "$work/job.json" 'd["message"]')); it has no result" >&2
+  fi
+  exit 1
+fi
+
+mkdir -p "$OUT_DIR"
+csv="$OUT_DIR/icedem-job-$id-series.csv"
+summary="$OUT_DIR/icedem-job-$id-summary.json"
+code=$(request GET "/v1/jobs/$id/series" "$csv" -H 'Accept: text/csv')
+[ "$code" = 200 ] || { echo "submit-and-wait: series gave HTTP $code:" >&2; show_problem "$csv"; rm -f "$csv"; exit 1; }
+code=$(request GET "/v1/jobs/$id/summary" "$summary")
+[ "$code" = 200 ] || { echo "submit-and-wait: summary gave HTTP $code:" >&2; show_problem "$summary"; exit 1; }
+
+echo "series:  $csv ($(($(wc -l <"$csv") - 1)) rows)"
+echo "summary: $summary"
+python3 - "$summary" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+def load(name, label):
+    if name in s:
+        print("%-18s %14.0f N  (mean %.0f N, p99 %.0f N)" % (label, s[name]["max_n"], s[name]["mean_n"], s[name]["p99_n"]))
+load("ice_load", "max ice load:")
+load("mooring_load", "max mooring load:")
+load("tow_load", "max tow load:")
+if "offset" in s:
+    print("%-18s %14.3f m" % ("max offset:", s["offset"]["max_m"]))
+if "impact" in s:
+    print("impacts: %d, F = %.4g E^%.3f (MN, GJ)" % (len(s["impact"]["impacts"]), s["impact"]["coefficient"], s["impact"]["exponent"]))
+PY
