@@ -147,6 +147,20 @@ int remove_outflow(World* world, Vec2 direction, double limit, double back_limit
   return any ? world->remove_floes(remove) : 0;
 }
 
+void record_step(const World& world, Vec2 d, double yaw, OffsetSummary* offset,
+                 NumericsSummary* num) {
+  offset->max_m = std::max(offset->max_m, norm(d));
+  offset->max_x_m = std::max(offset->max_x_m, d.x);
+  offset->min_x_m = std::min(offset->min_x_m, d.x);
+  offset->max_y_m = std::max(offset->max_y_m, d.y);
+  offset->min_y_m = std::min(offset->min_y_m, d.y);
+  offset->max_abs_yaw_rad = std::max(offset->max_abs_yaw_rad, std::abs(yaw));
+  num->floe_steps += static_cast<double>(world.floe_count());
+  num->invalid_contacts += world.stats().invalid_contacts;
+  num->capped_contacts += world.stats().capped_contacts;
+  num->max_pressure_pa = std::max(num->max_pressure_pa, world.stats().max_pressure_pa);
+}
+
 bool report_progress(RunObserver* observer, double fraction, const std::string& message) {
   return observer == nullptr || observer->on_progress(std::clamp(fraction, 0.0, 1.0), message);
 }

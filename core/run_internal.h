@@ -53,6 +53,11 @@ Frame snapshot(const World& world, double t, std::vector<std::pair<Vec2, Vec2>> 
 // `-back_limit`; returns how many left.
 int remove_outflow(World* world, Vec2 direction, double limit, double back_limit);
 
+// Per-step bookkeeping of the structure runs: the offset extremes of the structure
+// (its displacement d and yaw) and the world's contact statistics.
+void record_step(const World& world, Vec2 d, double yaw, OffsetSummary* offset,
+                 NumericsSummary* numerics);
+
 // Calls the observer; false means cancel.
 bool report_progress(RunObserver* observer, double fraction, const std::string& message);
 

@@ -162,16 +162,7 @@ Result<RunResult> run_moored(const Scenario& s, RunObserver* observer) {
     ice_stats.add(ice_global);
     mooring_stats.add(moor_global);
     const Vec2 d = p.position;
-    offset.max_m = std::max(offset.max_m, norm(d));
-    offset.max_x_m = std::max(offset.max_x_m, d.x);
-    offset.min_x_m = std::min(offset.min_x_m, d.x);
-    offset.max_y_m = std::max(offset.max_y_m, d.y);
-    offset.min_y_m = std::min(offset.min_y_m, d.y);
-    offset.max_abs_yaw_rad = std::max(offset.max_abs_yaw_rad, std::abs(p.yaw));
-    num.floe_steps += static_cast<double>(world.floe_count());
-    num.invalid_contacts += world.stats().invalid_contacts;
-    num.capped_contacts += world.stats().capped_contacts;
-    num.max_pressure_pa = std::max(num.max_pressure_pa, world.stats().max_pressure_pa);
+    record_step(world, d, p.yaw, &offset, &num);
     row = {t, ice.force.x, ice.force.y, ice.moment, ice_global, moor.force.x, moor.force.y,
            moor.moment, moor_global, d.x, d.y, p.yaw};
     rec.offer(t, row);
