@@ -10,6 +10,7 @@
 #include "icedem/version.h"
 #include "server/http_service.h"
 #include "server/run_command.h"
+#include "server/validate_command.h"
 #include "server/api_routes.h"
 #include "server/job_service.h"
 #include "storage/sqlite_job_store.h"
@@ -187,6 +188,10 @@ std::string usage_text() {
          "      and frames/*.svg (DIR defaults to SCENARIO.out). '-' reads standard input.\n"
          "  icedem presets [NAME]\n"
          "      List the presets, or print one as a scenario.\n"
+         "  icedem validate [--quick] [--out DIR]\n"
+         "      Run the reference cases of MODEL.md 6 (impact calibration, towed iceberg,\n"
+         "      moored floater) and write DIR/report.md, report.json and SVG plots\n"
+         "      (DIR defaults to validation-report). Exits 1 when a check fails.\n"
          "  icedem --version\n"
          "  icedem --help\n";
 }
@@ -204,6 +209,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   if (command == "serve") return serve(args, out, err);
   if (command == "run") return run_command(args, out, err);
   if (command == "presets") return presets_command(args, out, err);
+  if (command == "validate") return validate_command(args, out, err);
   err << "icedem: unknown command '" << command << "'\n\n" << usage_text();
   return kExitUsage;
 }

@@ -15,3 +15,8 @@ set_tests_properties(cli.kill9_restart_same_results PROPERTIES TIMEOUT 300)
 add_test(NAME clients.python_client_and_curl_script
          COMMAND python3 "${PROJECT_SOURCE_DIR}/tests/clients/test_python_client.py" $<TARGET_FILE:icedem>)
 set_tests_properties(clients.python_client_and_curl_script PROPERTIES TIMEOUT 120)
+# `icedem validate --quick`: the reference cases of MODEL.md §6 meet their checks
+# (a few seconds in a release build; the timeout allows for sanitizer builds).
+add_test(NAME cli.validate_quick
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/validate_test.sh" $<TARGET_FILE:icedem>)
+set_tests_properties(cli.validate_quick PROPERTIES TIMEOUT 600)
