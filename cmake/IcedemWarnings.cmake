@@ -10,8 +10,11 @@ if(ICEDEM_WERROR)
   target_compile_options(icedem_options INTERFACE -Werror)
 endif()
 if(ICEDEM_SANITIZE)
+  # GCC 12's -Wmaybe-uninitialized reports false positives inside libstdc++ (std::regex,
+  # std::function) once the sanitizers instrument it; the release build keeps the check.
   target_compile_options(icedem_options INTERFACE
-    -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+    -Wno-maybe-uninitialized)
   target_link_options(icedem_options INTERFACE -fsanitize=address,undefined)
 endif()
 # Third-party headers are included as system headers so their warnings do not fail our build.
