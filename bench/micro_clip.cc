@@ -5,6 +5,7 @@
 // case. Typical contacts are slight: the penetration is ~1% of the floe size.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -85,12 +86,61 @@ void run(benchmark::State& state, const std::vector<Pair>& pairs, bool swap) {
   state.SetItemsProcessed(state.iterations());
 }
 
+// A polygon as the engine holds it: bounding box and body frame (clip.h), so that the
+// clipper can take its fast path.
+struct Framed {
+  std::vector<Vec2> local;
+  std::vector<double> nx, ny, offset, inverse_length;  // one element of padding each
+  Aabb box;
+  PolygonFrame frame;
+};
+
+Framed framed(const std::vector<Vec2>& outline) {
+  Framed f;
+  const Vec2 c = polygon_centroid(outline);
+  for (const Vec2 v : outline) {
+    f.local.push_back(v - c);
+    f.frame.radius = std::max(f.frame.radius, norm(v - c));
+  }
+  for (auto* v : {&f.nx, &f.ny, &f.offset, &f.inverse_length}) v->resize(outline.size() + 1);
+  f.frame.max_inverse_length = polygon_frame_edges(f.local, f.nx.data(), f.ny.data(),
+                                                   f.offset.data(), f.inverse_length.data());
+  f.frame.origin = c;
+  f.frame.normal_x = f.nx.data();
+  f.frame.normal_y = f.ny.data();
+  f.frame.offset = f.offset.data();
+  f.frame.inverse_length = f.inverse_length.data();
+  f.box = polygon_bounds(outline);
+  return f;
+}
+
+void run_framed(benchmark::State& state, const std::vector<Pair>& pairs) {
+  std::vector<std::pair<Framed, Framed>> framed_pairs;
+  for (const Pair& p : pairs) framed_pairs.emplace_back(framed(p.a), framed(p.b));
+  int i = 0;
+  for (auto _ : state) {
+    const Pair& p = pairs[static_cast<std::size_t>(i)];
+    const auto& [fa, fb] = framed_pairs[static_cast<std::size_t>(i)];
+    const Overlap o = intersect_convex(p.a, p.b, fa.box, fb.box, fa.frame, fb.frame);
+    benchmark::DoNotOptimize(o);
+    i = (i + 1) & (kPairs - 1);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
 // Two 8-gon floes in slight contact (the common case in a pack).
 void BM_Clip_Floe8_Floe8_Slight(benchmark::State& state) {
   static const std::vector<Pair> pairs = floe_pairs(0.01);
   run(state, pairs, false);
 }
 BENCHMARK(BM_Clip_Floe8_Floe8_Slight);
+
+// The same pairs as the engine clips them: with boxes and frames.
+void BM_Clip_Floe8_Floe8_Slight_Framed(benchmark::State& state) {
+  static const std::vector<Pair> pairs = floe_pairs(0.01);
+  run_framed(state, pairs);
+}
+BENCHMARK(BM_Clip_Floe8_Floe8_Slight_Framed);
 
 // Two 8-gon floes overlapping deeply (a ridging event; rare).
 void BM_Clip_Floe8_Floe8_Deep(benchmark::State& state) {
@@ -105,6 +155,13 @@ void BM_Clip_Floe8_Structure64(benchmark::State& state) {
   run(state, pairs, false);
 }
 BENCHMARK(BM_Clip_Floe8_Structure64);
+
+// The same pairs as the engine clips them: with boxes and frames.
+void BM_Clip_Floe8_Structure64_Framed(benchmark::State& state) {
+  static const std::vector<Pair> pairs = structure_pairs();
+  run_framed(state, pairs);
+}
+BENCHMARK(BM_Clip_Floe8_Structure64_Framed);
 
 // The same pairs, structure first (the 64-gon is clipped by 8 lines).
 void BM_Clip_Structure64_Floe8(benchmark::State& state) {

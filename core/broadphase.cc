@@ -4,7 +4,13 @@
 #include <cassert>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <limits>
+#include <type_traits>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace icedem {
 namespace {
@@ -21,16 +27,35 @@ constexpr double kAbsoluteMargin = 1e-9;
 constexpr double kMaxCellsPerBody = 4.0;
 constexpr double kMaxCellsConstant = 64.0;
 
+// Without a branch: the order of two neighbours in the grid is close to random, and a
+// branch on it would often be mispredicted.
 BodyPair ordered_pair(uint32_t a, uint32_t b) {
-  return a < b ? BodyPair{a, b} : BodyPair{b, a};
+  const uint32_t lo = b < a ? b : a;
+  return {lo, a ^ b ^ lo};
 }
 
-// Aabb::overlaps (touching counts) without short-circuit evaluation, so that the
-// compiler evaluates all four comparisons and no branch depends on the outcome.
+// Two doubles processed together (a GNU vector extension: SSE2 on x86-64). Each lane
+// does what the scalar code would, so the results are the same bits.
+using V2 = double __attribute__((vector_size(16)));
+
+inline V2 load2(const Vec2& p) {
+  V2 v;
+  std::memcpy(&v, &p, sizeof v);
+  return v;
+}
+
+// Aabb::overlaps (touching counts) without short-circuit evaluation, so that all four
+// comparisons are made (two at a time with SSE2) and no branch depends on the outcome.
 inline std::size_t overlap_flag(const Aabb& a, const Aabb& b) {
+#if defined(__SSE2__)
+  const __m128d m = _mm_and_pd(_mm_cmple_pd(_mm_loadu_pd(&a.lo.x), _mm_loadu_pd(&b.hi.x)),
+                               _mm_cmple_pd(_mm_loadu_pd(&b.lo.x), _mm_loadu_pd(&a.hi.x)));
+  return _mm_movemask_pd(m) == 3 ? 1 : 0;
+#else
   return static_cast<std::size_t>(
       static_cast<unsigned>(a.lo.x <= b.hi.x) & static_cast<unsigned>(b.lo.x <= a.hi.x) &
       static_cast<unsigned>(a.lo.y <= b.hi.y) & static_cast<unsigned>(b.lo.y <= a.hi.y));
+#endif
 }
 
 }  // namespace
@@ -51,23 +76,30 @@ void BroadPhase::find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t
   if (m == 0) return;  // only large bodies (or none): large-large pairs are never reported
 
   // Extent of the small bodies: largest box side, range of box centres, largest
-  // coordinate magnitude.
-  double max_extent = 0.0;
-  double scale = 0.0;
+  // coordinate magnitude. Each is a running max or min, x and y side by side in the two
+  // lanes (taking the first of equal values, as std::min and std::max do).
+  V2 extent2{0.0, 0.0};
+  V2 scale2{0.0, 0.0};
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  double cx_min = kInf, cx_max = -kInf, cy_min = kInf, cy_max = -kInf;
+  V2 c_min{kInf, kInf};
+  V2 c_max{-kInf, -kInf};
+  const V2 half{0.5, 0.5};
   for (const uint32_t b : small_) {
-    const Aabb& box = boxes[b];
-    max_extent = std::max({max_extent, box.hi.x - box.lo.x, box.hi.y - box.lo.y});
-    scale = std::max(
-        {scale, std::abs(box.lo.x), std::abs(box.hi.x), std::abs(box.lo.y), std::abs(box.hi.y)});
-    const double cx = 0.5 * (box.lo.x + box.hi.x);
-    const double cy = 0.5 * (box.lo.y + box.hi.y);
-    cx_min = std::min(cx_min, cx);
-    cx_max = std::max(cx_max, cx);
-    cy_min = std::min(cy_min, cy);
-    cy_max = std::max(cy_max, cy);
+    const V2 lo = load2(boxes[b].lo);
+    const V2 hi = load2(boxes[b].hi);
+    const V2 ext = hi - lo;
+    extent2 = extent2 < ext ? ext : extent2;
+    const V2 abs_lo = lo < 0.0 ? -lo : lo;
+    const V2 abs_hi = hi < 0.0 ? -hi : hi;
+    scale2 = scale2 < abs_lo ? abs_lo : scale2;
+    scale2 = scale2 < abs_hi ? abs_hi : scale2;
+    const V2 c = half * (lo + hi);
+    c_min = c < c_min ? c : c_min;
+    c_max = c_max < c ? c : c_max;
   }
+  const double max_extent = std::max(extent2[0], extent2[1]);
+  const double scale = std::max(scale2[0], scale2[1]);
+  const double cx_min = c_min[0], cy_min = c_min[1], cx_max = c_max[0], cy_max = c_max[1];
   const double span_x = cx_max - cx_min;
   const double span_y = cy_max - cy_min;
 
@@ -89,7 +121,8 @@ void BroadPhase::find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t
 
   // Counting sort of the small bodies by the cell of their box centre.
   cell_of_.resize(m);
-  cell_start_.assign(num_cells + 1, 0);
+  cell_start_.resize(num_cells + 1);
+  std::memset(cell_start_.data(), 0, cell_start_.size() * sizeof(uint32_t));
   for (std::size_t k = 0; k < m; ++k) {
     const Aabb& box = boxes[small_[k]];
     const double cx = 0.5 * (box.lo.x + box.hi.x);
@@ -162,33 +195,64 @@ void BroadPhase::find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t
     }
   }
 
-  // Large bodies against every small body.
-  for (const uint32_t big : large_) {
+  // Large bodies against every small body. Here a branch on the outcome is cheaper: a
+  // wall or a structure touches few of the floes, so it is well predicted, and comparing
+  // first along the large box's shorter side rejects most floes at once.
+  const auto test_large = [&](const uint32_t big, auto along_x_first) {
     const Aabb box = boxes[big];
-    make_room(m);
-    BodyPair* const out = found_.data();
+    const Aabb* const small_boxes = sorted_boxes_.data();
     for (std::size_t k = 0; k < m; ++k) {
-      out[found] = ordered_pair(big, sorted_[k]);
-      found += overlap_flag(box, sorted_boxes_[k]);
+      const Aabb& b = small_boxes[k];
+      const bool x = box.lo.x <= b.hi.x && b.lo.x <= box.hi.x;
+      const bool y = box.lo.y <= b.hi.y && b.lo.y <= box.hi.y;
+      if (along_x_first ? (x && y) : (y && x)) {
+        make_room(1);
+        found_[found++] = ordered_pair(big, sorted_[k]);
+      }
+    }
+  };
+  for (const uint32_t big : large_) {
+    const Aabb& box = boxes[big];
+    if (box.hi.x - box.lo.x <= box.hi.y - box.lo.y) {
+      test_large(big, std::true_type{});
+    } else {
+      test_large(big, std::false_type{});
     }
   }
   tests += uint64_t{large_.size()} * m;
   box_tests_ = tests;
 
-  // Sort by (first, second): stable counting sort by second, then by first. O(pairs +
-  // bodies), where a comparison sort of the pairs would cost about as much as the
-  // whole grid pass.
-  const auto counting_sort = [&](std::span<const BodyPair> in, BodyPair* out, auto key) {
-    key_count_.assign(n + 1, 0);
-    for (const BodyPair& q : in) ++key_count_[key(q) + 1];
-    for (std::size_t i = 1; i < n; ++i) key_count_[i] += key_count_[i - 1];
-    for (const BodyPair& q : in) out[key_count_[key(q)]++] = q;
-  };
-  by_second_.resize(found);
+  // Sort by (first, second): a counting sort by first, then a sort by second of each
+  // run of equal first: an insertion sort, a body having only a few neighbours, or
+  // std::sort for the long runs (a large body touching many floes). O(pairs + bodies)
+  // in a floe field, where a comparison sort of all the pairs would cost about as much
+  // as the whole grid pass.
+  key_count_.resize(n + 1);
+  std::memset(key_count_.data(), 0, key_count_.size() * sizeof(uint32_t));
+  uint32_t* const start = key_count_.data();
+  for (std::size_t k = 0; k < found; ++k) ++start[found_[k].first + 1];
+  for (std::size_t i = 1; i <= n; ++i) start[i] += start[i - 1];
   pairs->resize(found);
-  counting_sort(std::span<const BodyPair>(found_.data(), found), by_second_.data(),
-                [](BodyPair q) { return q.second; });
-  counting_sort(by_second_, pairs->data(), [](BodyPair q) { return q.first; });
+  BodyPair* const out = pairs->data();
+  // start[b] is where the run of first == b begins; advancing it while placing leaves
+  // it at the run's end, which is the next run's beginning.
+  for (std::size_t k = 0; k < found; ++k) out[start[found_[k].first]++] = found_[k];
+  std::size_t begin = 0;
+  for (std::size_t b = 0; b < n; ++b) {
+    const std::size_t end = start[b];
+    if (end - begin > 64) {
+      std::sort(out + begin, out + end, [](BodyPair p, BodyPair q) { return p.second < q.second; });
+      begin = end;
+      continue;
+    }
+    for (std::size_t k = begin + 1; k < end; ++k) {
+      const BodyPair q = out[k];
+      std::size_t l = k;
+      for (; l > begin && q.second < out[l - 1].second; --l) out[l] = out[l - 1];
+      out[l] = q;
+    }
+    begin = end;
+  }
 }
 
 std::vector<BodyPair> find_pairs_brute_force(std::span<const Aabb> boxes,

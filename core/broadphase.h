@@ -55,8 +55,7 @@ class BroadPhase {
   std::vector<uint32_t> sorted_;      // small body indices sorted by cell
   std::vector<Aabb> sorted_boxes_;    // their boxes, parallel to sorted_ (cache locality)
   std::vector<BodyPair> found_;       // pairs in grid order (written branch-free)
-  std::vector<BodyPair> by_second_;   // found_ counting-sorted by second
-  std::vector<uint32_t> key_count_;   // counting-sort histogram over body indices
+  std::vector<uint32_t> key_count_;   // counting-sort run starts over body indices
   uint64_t box_tests_ = 0;            // box tests in the last call
 };
 

@@ -17,10 +17,16 @@
 #include "core/clip.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "core/polygon.h"
 
@@ -42,47 +48,61 @@ constexpr double kMergeTolerance = 1e-13;
 constexpr double kMergeUlps = 8.0;
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 
+// Two doubles processed together (SSE2 on x86-64, NEON on AArch64; the compiler lowers
+// these GNU vector extensions to plain scalar code elsewhere). Each lane does exactly
+// the operations the scalar code would, in the same order, so the results are the
+// same bits: this is only about doing two vertices or two edges per instruction.
+using V2 = double __attribute__((vector_size(16)));
+using M2 = int64_t __attribute__((vector_size(16)));
+
+inline V2 load2(const double* p) {
+  V2 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store2(double* p, V2 v) {
+  std::memcpy(p, &v, sizeof v);
+}
+// Bit k set when lane k of a comparison result is true.
+inline unsigned lane_bits(M2 m) {
+#if defined(__SSE2__)
+  return static_cast<unsigned>(_mm_movemask_pd(std::bit_cast<__m128d>(m)));
+#else
+  return static_cast<unsigned>((m[0] & 1) | (m[1] & 2));
+#endif
+}
+inline V2 splat(double d) {
+  return V2{d, d};
+}
+
 // A point stored without Vec2's default member initialisers, so that the stack
 // buffers below are not zeroed on every call (that alone doubled the cost of a
 // floe-floe contact).
 struct RawPoint {
   double x;
   double y;
-  Vec2 get() const { return {x, y}; }
-  void set(Vec2 p) {
-    x = p.x;
-    y = p.y;
-  }
 };
 
 // A working polygon: vertices and, for the edge from v[k] to v[k+1], whether it lies
 // on an edge line of b (1) or on an edge of a (0). Deliberately left uninitialised:
-// only the first n entries are ever read.
+// only the first n entries are read, and v[n], kept equal to v[0], so that the loops
+// need no wrap-around index and the side values can be computed in pairs. A vertex is
+// always written whole (one 16-byte store) and read whole or by coordinate: reading
+// two coordinates written by separate stores would stall the processor's store
+// forwarding, which costs more than the arithmetic here.
 struct Working {
   int n;
-  RawPoint v[kCapacity];
+  RawPoint v[kCapacity + 2];
   uint8_t on_b[kCapacity];
 
-  Vec2 at(int k) const { return v[k].get(); }
-  void push(Vec2 p, uint8_t tag) {
-    // A valid convex input gains at most one vertex per clip, so n_a + n_b <= kCapacity
-    // vertices suffice; the guard only protects memory against numerically degenerate
-    // input (long runs of collinear vertices along a clip line).
-    if (n < kCapacity) {
-      v[n].set(p);
-      on_b[n] = tag;
-      ++n;
-    }
-  }
+  Vec2 at(int k) const { return {v[k].x, v[k].y}; }
+  V2 at2(int k) const { return load2(&v[k].x); }
+  void set(int k, V2 p) { store2(&v[k].x, p); }
+  void close() { set(n, at2(0)); }
 };
 
-struct Box {
-  Vec2 lo;
-  Vec2 hi;
-};
-
-Box bounds_of(std::span<const Vec2> poly) {
-  Box box{poly[0], poly[0]};
+Aabb bounds_of(std::span<const Vec2> poly) {
+  Aabb box{poly[0], poly[0]};
   for (const Vec2 p : poly) {
     box.lo.x = std::min(box.lo.x, p.x);
     box.lo.y = std::min(box.lo.y, p.y);
@@ -101,19 +121,104 @@ Vec2 crossing_point(Vec2 p, Vec2 q, double sp, double sq) {
   return q + (p - q) * (sq / (sq - sp));
 }
 
+// One Sutherland-Hodgman pass: clips `in` (n vertices, closed, side values s[0..n] with
+// s[n] == s[0]) by the half-plane s >= 0 into `out` and returns the vertex count.
+// A valid convex input gains at most one vertex per pass, so n_a + n_b <= kCapacity
+// vertices suffice. kChecked guards memory against numerically degenerate input (long
+// runs of collinear vertices along a clip line): the unchecked pass is only used when
+// even two output vertices per input vertex would fit.
+template <bool kChecked>
+[[gnu::always_inline]] inline int clip_pass(const Working& in, int n, const double* s,
+                                            Working* out) {
+  const uint8_t* tag = in.on_b;
+  uint8_t* ot = out->on_b;
+  int m = 0;
+  const auto push = [&](V2 p, uint8_t t) {
+    if (!kChecked || m < kCapacity) {
+      out->set(m, p);
+      ot[m] = t;
+      ++m;
+    }
+  };
+  const auto cross_at = [&](int k, double sp, double sq) {
+    const Vec2 c = crossing_point(in.at(k), in.at(k + 1), sp, sq);
+    return V2{c.x, c.y};
+  };
+  for (int k = 0; k < n; ++k) {
+    const double sp = s[k];
+    const double sq = s[k + 1];
+    const V2 p = in.at2(k);
+    if (sp >= 0.0) {
+      if (sq >= 0.0) {
+        push(p, tag[k]);
+      } else if (sp > 0.0) {
+        // Leaves the half-plane between p and q: p, then the exit point, from which the
+        // outline runs along this edge line of b.
+        push(p, tag[k]);
+        push(cross_at(k, sp, sq), 1);
+      } else {
+        push(p, 1);  // leaves exactly at p
+      }
+    } else if (sq > 0.0) {
+      // Enters between p and q (when sq == 0 it enters exactly at q, pushed next).
+      push(cross_at(k, sp, sq), tag[k]);
+    }
+  }
+  return m;
+}
+
+// Clips the working polygon `*cur` by the edge line of b through `base` along `dir`
+// (coordinates relative to the pair's origin), swapping `cur` and `next` when the line
+// cuts it. `s` is scratch space for the side values. Returns false when nothing is
+// left of the polygon: the overlap is empty.
+[[gnu::always_inline]] inline bool clip_by_line(Working*& cur, Working*& next, double* s, Vec2 base,
+                                                Vec2 dir) {
+  // s = cross(dir, p - base): s > 0 strictly inside (left of) the edge line of b,
+  // s < 0 outside. Two vertices at a time: v[n] = v[0], so s[n] = s[0] either way.
+  // (p - base) * (-dir.y, dir.x) holds the two products of the cross product, the
+  // first negated (exactly), and their sum is the cross product to the bit.
+  const int n = cur->n;
+  const V2 zero = splat(0.0);
+  const V2 base2{base.x, base.y};
+  const V2 normal2{-dir.y, dir.x};
+  // The least and the greatest side value, NaN left out (sk < lo is false for a NaN):
+  // a NaN is neither inside nor outside, and the polygon is dropped below.
+  V2 lo = splat(std::numeric_limits<double>::infinity());
+  V2 hi = -lo;
+  for (int k = 0; k < n; k += 2) {
+    const V2 d0 = (cur->at2(k) - base2) * normal2;
+    const V2 d1 = (cur->at2(k + 1) - base2) * normal2;
+    const V2 sk = V2{d0[1], d1[1]} + V2{d0[0], d1[0]};
+    store2(s + k, sk);
+    lo = sk < lo ? sk : lo;
+    hi = sk > hi ? sk : hi;
+  }
+  s[n] = s[0];
+  // The lane past the last vertex (n odd) is vertex 0 again: it changes neither bound.
+  if (lane_bits(hi >= zero) == 0) return false;  // a wholly outside this line: no overlap
+  if (lane_bits(lo < zero) == 0) return true;    // this line does not cut the polygon
+  const int m =
+      2 * n <= kCapacity ? clip_pass<false>(*cur, n, s, next) : clip_pass<true>(*cur, n, s, next);
+  next->n = m;
+  if (m == 0) return false;
+  next->close();
+  std::swap(cur, next);
+  return true;
+}
+
 // The core: clips a by b using the two buffers `buf`, fills `*result`, and returns the
 // buffer that holds the overlap polygon in coordinates relative to `*origin`, or
-// nullptr when the overlap has no area.
-const Working* clip_convex(std::span<const Vec2> a, std::span<const Vec2> b, Overlap* result,
-                           Working (&buf)[2], Vec2* origin) {
+// nullptr when the overlap has no area. box_a and box_b are the polygons' bounds;
+// frame_a and frame_b their frames, or both null.
+[[gnu::always_inline]] inline const Working* clip_convex(
+    std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a, const Aabb& box_b,
+    const PolygonFrame* frame_a, const PolygonFrame* frame_b, Overlap* result, Working (&buf)[2],
+    Vec2* origin) {
   *result = Overlap{};
   const int na = static_cast<int>(a.size());
   const int nb = static_cast<int>(b.size());
-  if (na < 3 || nb < 3 || na > kMaxPolygonVertices || nb > kMaxPolygonVertices) return nullptr;
 
   // Quick rejection on the bounding boxes.
-  const Box box_a = bounds_of(a);
-  const Box box_b = bounds_of(b);
   if (!(box_a.lo.x <= box_b.hi.x && box_b.lo.x <= box_a.hi.x && box_a.lo.y <= box_b.hi.y &&
         box_b.lo.y <= box_a.hi.y)) {
     return nullptr;
@@ -128,97 +233,153 @@ const Working* clip_convex(std::span<const Vec2> a, std::span<const Vec2> b, Ove
       {std::abs(box_a.lo.x), std::abs(box_a.lo.y), std::abs(box_a.hi.x), std::abs(box_a.hi.y),
        std::abs(box_b.lo.x), std::abs(box_b.lo.y), std::abs(box_b.hi.x), std::abs(box_b.hi.y)});
 
-  buf[0].n = 0;
   Working* cur = &buf[0];
   Working* next = &buf[1];
-  for (int k = 0; k < na; ++k) cur->push(a[k] - o, 0);
+  const V2 o2{o.x, o.y};
+  double s[kCapacity + 2];
 
-  // The working polygon always lies inside a, so inside the disk of a's box centre and
-  // the farthest vertex from it. An edge line of b that has the whole disk on its inner
-  // side cannot cut the working polygon and is skipped for the price of one cross
-  // product: most of the 64 edges of a structure, about half those of a floe. The
-  // margin (far above rounding) only makes the skip test conservative.
-  const Vec2 disk_c = (box_a.lo + box_a.hi) * 0.5 - o;
-  double disk_r2 = 0.0;
-  for (int k = 0; k < na; ++k) disk_r2 = std::max(disk_r2, norm_squared(cur->at(k) - disk_c));
-  const double disk_r = std::sqrt(disk_r2) * (1.0 + 1e-9) + 1e-12 * size;
-  const double disk_rm2 = disk_r * disk_r;
-
-  double s[kCapacity];
-  for (int j = 0; j < nb; ++j) {
-    const Vec2 base = b[j] - o;
-    const Vec2 dir = (b[j + 1 == nb ? 0 : j + 1] - o) - base;
-    const double sc = cross(dir, disk_c - base);
-    if (sc > 0.0 && sc * sc > disk_rm2 * norm_squared(dir)) continue;
-    // s > 0: strictly inside (left of) the edge line of b; s < 0: outside.
-    bool any_out = false;
-    bool any_in = false;
-    const int n = cur->n;
-    for (int k = 0; k < n; ++k) {
-      s[k] = cross(dir, cur->at(k) - base);
-      if (s[k] < 0.0) {
-        any_out = true;
-      } else if (s[k] >= 0.0) {
-        any_in = true;
-      }  // NaN is neither: the polygon is dropped below.
+  // An edge line of b that has all of a strictly on its inner side cannot cut the
+  // working polygon (which always lies inside a) and is skipped. Both tests below are
+  // conservative by a margin far above rounding, so that they only skip lines that
+  // would have left every vertex inside: the result does not depend on which is used.
+  // Frames are used when b has no edge shorter than 4 delta (below, a few ulps of the
+  // coordinates): the direction of such an edge is not known well enough.
+  constexpr double kUlps = 16.0 * kEpsilon;
+  const double delta = frame_b != nullptr ? kUlps * (magnitude + size + frame_b->radius) : 0.0;
+  if (frame_a != nullptr && frame_b != nullptr && delta * frame_b->max_inverse_length < 0.25) {
+    // a lies in the disk of its frame's radius about its frame's origin. The distance
+    // from that centre to each edge line of b is computed in b's frame, where the edge
+    // normals and offsets are constants: a rotation per pair and two multiplications
+    // per edge. The margin covers the rounding of everything computed here and of the
+    // vertices: each vertex of b (relative to o) is within delta of where the frame puts
+    // it, which moves its edge line by up to delta (1 + 4 r / length) at a distance r
+    // from the vertex (the direction of the edge turns by up to 4 delta / length).
+    // The test is made for 64 edges at a time, two at a time: bit j - j0 of `todo` is
+    // set when edge j (from b[j] to b[j + 1]) is to be clipped by.
+    const PolygonFrame& fa = *frame_a;
+    const PolygonFrame& fb = *frame_b;
+    for (int k = 0; k < na; ++k) {
+      cur->set(k, load2(&a[k].x) - o2);  // a[k] - o
+      cur->on_b[k] = 0;
     }
-    if (!any_in) return nullptr;  // a lies wholly outside this edge line: no overlap
-    if (!any_out) continue;       // this edge line does not cut the working polygon
-
-    next->n = 0;
-    for (int k = 0; k < n; ++k) {
-      const int k1 = k + 1 == n ? 0 : k + 1;
-      const double sp = s[k];
-      const double sq = s[k1];
-      const Vec2 p = cur->at(k);
-      if (sp >= 0.0) {
-        if (sq >= 0.0) {
-          next->push(p, cur->on_b[k]);
-        } else if (sp > 0.0) {
-          // Leaves the half-plane between p and q: p, then the exit point, from which the
-          // outline runs along this edge line of b.
-          next->push(p, cur->on_b[k]);
-          next->push(crossing_point(p, cur->at(k1), sp, sq), 1);
-        } else {
-          next->push(p, 1);  // leaves exactly at p
-        }
-      } else if (sq > 0.0) {
-        // Enters between p and q (when sq == 0 it enters exactly at q, pushed next).
-        next->push(crossing_point(p, cur->at(k1), sp, sq), cur->on_b[k]);
+    cur->n = na;
+    cur->close();
+    const Vec2 d = fa.origin - fb.origin;
+    const double cx = fb.cos_yaw * d.x + fb.sin_yaw * d.y;  // a's centre in b's frame
+    const double cy = fb.cos_yaw * d.y - fb.sin_yaw * d.x;
+    // Bounds the distance from a's centre to any vertex of b.
+    const double reach = std::abs(d.x) + std::abs(d.y) + fb.radius;
+    const double clear = fa.radius * (1.0 + 1e-9) + 1e-12 * size + delta +
+                         kUlps * (magnitude + size + reach + fa.radius + fb.radius);
+    const V2 cx2 = splat(cx);
+    const V2 cy2 = splat(cy);
+    const V2 clear2 = splat(clear);
+    const V2 tilt2 = splat(4.0 * delta * reach);
+    for (int j0 = 0; j0 < nb; j0 += 64) {
+      const int j1 = std::min(nb, j0 + 64);
+      uint64_t todo = 0;
+      for (int j = j0; j < j1; j += 2) {
+        const V2 inv_len = load2(fb.inverse_length + j);
+        const V2 dist =
+            cx2 * load2(fb.normal_x + j) + cy2 * load2(fb.normal_y + j) - load2(fb.offset + j);
+        todo |= uint64_t{~lane_bits(dist - clear2 > tilt2 * inv_len) & 3u} << (j - j0);
+      }
+      if (j1 - j0 < 64) todo &= (uint64_t{1} << (j1 - j0)) - 1;
+      for (; todo != 0; todo &= todo - 1) {
+        const int j = j0 + std::countr_zero(todo);
+        const V2 base = load2(&b[j].x) - o2;                                // b[j] - o
+        const V2 dir = (load2(&b[j + 1 == nb ? 0 : j + 1].x) - o2) - base;  // (b[j + 1] - o) - base
+        if (!clip_by_line(cur, next, s, {base[0], base[1]}, {dir[0], dir[1]})) return nullptr;
       }
     }
-    std::swap(cur, next);
-    if (cur->n == 0) return nullptr;
+  } else {
+    // a lies in the disk of its box centre and its farthest vertex from it. An edge
+    // line of b that has the whole disk on its inner side is skipped for the price of
+    // one cross product: most of the 64 edges of a structure, about half those of a
+    // floe.
+    const Vec2 disk_c = (box_a.lo + box_a.hi) * 0.5 - o;
+    double disk_r2 = 0.0;
+    const V2 c2{disk_c.x, disk_c.y};
+    for (int k = 0; k < na; ++k) {
+      const V2 p = load2(&a[k].x) - o2;  // a[k] - o
+      cur->set(k, p);
+      cur->on_b[k] = 0;
+      const V2 dd = p - c2;
+      const V2 d2 = dd * dd;
+      disk_r2 = std::max(disk_r2, d2[0] + d2[1]);  // norm_squared(p - disk_c)
+    }
+    cur->n = na;
+    cur->close();
+    const double disk_r = std::sqrt(disk_r2) * (1.0 + 1e-9) + 1e-12 * size;
+    const double disk_rm2 = disk_r * disk_r;
+
+    const Vec2 b0 = b[0] - o;
+    Vec2 base = b0;  // b[j] - o
+    for (int j = 0; j < nb; ++j) {
+      const Vec2 q = j + 1 == nb ? b0 : b[j + 1] - o;
+      const Vec2 dir = q - base;
+      const double sc = cross(dir, disk_c - base);
+      if (!(sc > 0.0 && sc * sc > disk_rm2 * norm_squared(dir)) &&
+          !clip_by_line(cur, next, s, base, dir)) {
+        return nullptr;
+      }
+      base = q;
+    }
   }
 
   // Merge near-coincident consecutive vertices: drop v[k] when the edge from it is
   // degenerate. The kept v[k+1] keeps its outgoing tag; its incoming edge becomes the
   // one that came into v[k], so the tags stay consistent.
+  uint8_t* on_b = cur->on_b;
+  int n = cur->n;
   {
     const double tol = kMergeTolerance * size + kMergeUlps * kEpsilon * magnitude;
     const double tol2 = tol * tol;
-    const int n = cur->n;
-    const Vec2 first = cur->at(0);
-    int m = 0;
-    for (int k = 0; k < n; ++k) {
-      const Vec2 q = k + 1 == n ? first : cur->at(k + 1);
-      if (norm_squared(q - cur->at(k)) <= tol2) continue;
-      cur->v[m] = cur->v[k];
-      cur->on_b[m] = cur->on_b[k];
-      ++m;
+    // Usually no edge is that short: find out two edges at a time first (v[n + 1] =
+    // v[1] makes the lane past the last edge edge 0 again; a NaN length is never short).
+    cur->set(n + 1, cur->at2(1));
+    V2 shortest = splat(std::numeric_limits<double>::infinity());
+    for (int k = 0; k < n; k += 2) {
+      const V2 p1 = cur->at2(k + 1);
+      const V2 e0 = p1 - cur->at2(k);
+      const V2 e1 = cur->at2(k + 2) - p1;
+      const V2 sq0 = e0 * e0;
+      const V2 sq1 = e1 * e1;
+      const V2 d2 = V2{sq0[0], sq1[0]} + V2{sq0[1], sq1[1]};  // norm_squared of the edges
+      shortest = d2 < shortest ? d2 : shortest;
     }
-    cur->n = m;
+    if (lane_bits(shortest <= splat(tol2)) != 0) {
+      int m = 0;
+      for (int k = 0; k < n; ++k) {
+        // v[n] = v[0]: the last edge closes the polygon (and v[k + 1] is not written yet).
+        if (norm_squared(cur->at(k + 1) - cur->at(k)) <= tol2) continue;
+        cur->set(m, cur->at2(k));
+        on_b[m] = on_b[k];
+        ++m;
+      }
+      cur->n = m;
+      n = m;
+    }
   }
-  const int n = cur->n;
   if (n < 3) return nullptr;
 
-  // Area and centroid relative to the first vertex of the overlap.
+  // Area and centroid relative to the first vertex of the overlap, and in the same
+  // pass the crossing points: vertices where an edge of a meets an edge line of b.
   const Vec2 r0 = cur->at(0);
   double area2 = 0.0;
   Vec2 moment6;
   Vec2 lo = r0;
   Vec2 hi = r0;
   Vec2 prev = cur->at(1) - r0;
+  int idx[kCapacity];
+  int crossings = 0;
+  uint8_t in_tag = on_b[n - 1];
+  const auto find_crossing = [&](int k) {
+    idx[crossings] = k;
+    crossings += in_tag != on_b[k] ? 1 : 0;
+    in_tag = on_b[k];
+  };
+  find_crossing(0);
   for (int k = 1; k < n; ++k) {
     const Vec2 vk = cur->at(k);
     lo = {std::min(lo.x, vk.x), std::min(lo.y, vk.y)};
@@ -230,6 +391,7 @@ const Working* clip_convex(std::span<const Vec2> a, std::span<const Vec2> b, Ove
       moment6 += (prev + r) * c;
       prev = r;
     }
+    find_crossing(k);
   }
   // Touching only, or the rounding of a zero-area contact (or NaN input).
   if (!(area2 > 0.0)) return nullptr;
@@ -240,29 +402,27 @@ const Working* clip_convex(std::span<const Vec2> a, std::span<const Vec2> b, Ove
   result->area = 0.5 * area2;
   result->centroid = o + c;
 
-  // Crossing points: vertices where an edge of a meets an edge line of b.
   int first_kind = -1;  // on_b of the outgoing edge at the first crossing of a pair
-  int crossings = 0;
   int best_i = -1;
   int best_j = -1;
   {
-    int idx[kCapacity];
-    for (int k = 0; k < n; ++k) {
-      const uint8_t in_tag = cur->on_b[k == 0 ? n - 1 : k - 1];
-      if (in_tag != cur->on_b[k]) idx[crossings++] = k;
-    }
-    double best = -1.0;
-    for (int i = 0; i < crossings; ++i) {
-      for (int j = i + 1; j < crossings; ++j) {
-        const double d2 = norm_squared(cur->at(idx[j]) - cur->at(idx[i]));
-        if (d2 > best) {
-          best = d2;
-          best_i = idx[i];
-          best_j = idx[j];
+    if (crossings == 2) {
+      best_i = idx[0];
+      best_j = idx[1];
+    } else {
+      double best = -1.0;
+      for (int i = 0; i < crossings; ++i) {
+        for (int j = i + 1; j < crossings; ++j) {
+          const double d2 = norm_squared(cur->at(idx[j]) - cur->at(idx[i]));
+          if (d2 > best) {
+            best = d2;
+            best_i = idx[i];
+            best_j = idx[j];
+          }
         }
       }
     }
-    if (best_i >= 0) first_kind = cur->on_b[best_i];
+    if (best_i >= 0) first_kind = on_b[best_i];
   }
   result->crossings = crossings;
   if (crossings >= 2) {
@@ -270,7 +430,7 @@ const Working* clip_convex(std::span<const Vec2> a, std::span<const Vec2> b, Ove
     // edge of b; p2: where it passes from b back to a.
     Vec2 p1 = cur->at(best_i);
     Vec2 p2 = cur->at(best_j);
-    const int second_kind = cur->on_b[best_j];
+    const int second_kind = on_b[best_j];
     bool swap_points = false;
     if (first_kind != second_kind) {
       swap_points = first_kind == 0;  // best_i is a b-to-a crossing: it is p2
@@ -292,22 +452,71 @@ const Working* clip_convex(std::span<const Vec2> a, std::span<const Vec2> b, Ove
   return cur;
 }
 
+bool valid_sizes(std::span<const Vec2> a, std::span<const Vec2> b) {
+  return a.size() >= 3 && b.size() >= 3 && a.size() <= kMaxPolygonVertices &&
+         b.size() <= kMaxPolygonVertices;
+}
+
 }  // namespace
 
 Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b) {
   Overlap result;
+  if (!valid_sizes(a, b)) return result;
   Working buf[2];
   Vec2 origin;
-  clip_convex(a, b, &result, buf, &origin);
+  clip_convex(a, b, bounds_of(a), bounds_of(b), nullptr, nullptr, &result, buf, &origin);
   return result;
+}
+
+Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a,
+                         const Aabb& box_b) {
+  Overlap result;
+  if (!valid_sizes(a, b)) return result;
+  Working buf[2];
+  Vec2 origin;
+  clip_convex(a, b, box_a, box_b, nullptr, nullptr, &result, buf, &origin);
+  return result;
+}
+
+Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a,
+                         const Aabb& box_b, const PolygonFrame& frame_a,
+                         const PolygonFrame& frame_b) {
+  Overlap result;
+  if (!valid_sizes(a, b)) return result;
+  Working buf[2];
+  Vec2 origin;
+  clip_convex(a, b, box_a, box_b, &frame_a, &frame_b, &result, buf, &origin);
+  return result;
+}
+
+double polygon_frame_edges(std::span<const Vec2> local, double* normal_x, double* normal_y,
+                           double* offset, double* inverse_length) {
+  double largest = 0.0;
+  const std::size_t n = local.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 p = local[k];
+    const Vec2 d = local[k + 1 == n ? 0 : k + 1] - p;
+    const double length = norm(d);
+    normal_x[k] = -d.y / length;
+    normal_y[k] = d.x / length;
+    offset[k] = normal_x[k] * p.x + normal_y[k] * p.y;
+    inverse_length[k] = 1.0 / length;
+    largest = std::max(largest, inverse_length[k]);
+  }
+  return largest;
 }
 
 int intersect_convex_polygon(std::span<const Vec2> a, std::span<const Vec2> b, Overlap* overlap,
                              std::span<Vec2> out) {
   Overlap result;
+  if (!valid_sizes(a, b)) {
+    if (overlap != nullptr) *overlap = result;
+    return 0;
+  }
   Working buf[2];
   Vec2 origin;
-  const Working* poly = clip_convex(a, b, &result, buf, &origin);
+  const Working* poly =
+      clip_convex(a, b, bounds_of(a), bounds_of(b), nullptr, nullptr, &result, buf, &origin);
   if (overlap != nullptr) *overlap = result;
   if (poly == nullptr) return 0;
   const int n = std::min(poly->n, static_cast<int>(out.size()));

@@ -13,6 +13,7 @@
 
 #include <span>
 
+#include "core/polygon.h"
 #include "core/vec2.h"
 
 namespace icedem {
@@ -42,6 +43,46 @@ struct Overlap {
 // Intersects convex counter-clockwise polygons `a` and `b`.
 // REQUIRES: both valid (see validate_convex_polygon), each at most kMaxPolygonVertices.
 Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b);
+
+// The same, given the polygons' bounding boxes (polygon_bounds of each, or boxes
+// equal to them: the result is then bit for bit that of the overload above). The
+// engine keeps every body's box up to date, and computing them is a good part of
+// the cost of a small pair.
+Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a,
+                         const Aabb& box_b);
+
+// A polygon described in a body frame, as the engine keeps its bodies: a frame origin
+// and rotation, and constants of the outline in that frame. With it the clipper rejects
+// the edges that cannot cut the other polygon from a few multiplications each, instead
+// of computing them in the pair's coordinates. It only ever rejects edges that would
+// not have changed the overlap, so the result is bit for bit that of the overloads above.
+struct PolygonFrame {
+  Vec2 origin;           // the frame's origin in the world, m
+  double cos_yaw = 1.0;  // the frame's rotation: world vertex k is
+  double sin_yaw = 0.0;  //   origin + rotate(local vertex k, cos_yaw, sin_yaw)
+  double radius = 0.0;   // largest |local vertex|, m
+  // Per edge k, from local vertex k to k + 1 (to 0 for the last): the unit inward
+  // normal, normal . (local vertex k), and 1 / |edge|. Each array is readable one
+  // element past the last edge (the value there is not used).
+  const double* normal_x = nullptr;
+  const double* normal_y = nullptr;
+  const double* offset = nullptr;
+  const double* inverse_length = nullptr;
+  double max_inverse_length = 0.0;  // of all edges (1 / the shortest edge's length)
+};
+
+// Fills the per-edge arrays of a PolygonFrame (each of local.size() elements) for the
+// outline `local` given in the frame, and returns their max_inverse_length.
+// REQUIRES: `local` valid (validate_convex_polygon).
+double polygon_frame_edges(std::span<const Vec2> local, double* normal_x, double* normal_y,
+                           double* offset, double* inverse_length);
+
+// intersect_convex with the polygons' frames. REQUIRES: each world outline is its frame
+// applied to its local outline, up to a rounding of a few ulps of the coordinates (as
+// the engine computes them), and box_a, box_b are their bounds as above.
+Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a,
+                         const Aabb& box_b, const PolygonFrame& frame_a,
+                         const PolygonFrame& frame_b);
 
 // As intersect_convex, and also writes the overlap polygon (counter-clockwise) into
 // `out`, returning its vertex count. REQUIRES: out.size() >= a.size() + b.size().

@@ -23,41 +23,52 @@ ContactResult evaluate_contact(const ContactBody& i, const ContactBody& j,
                                const PairConstants& pair, const ContactLaw& law, double dt,
                                ContactHistory* history) {
   const ContactParams& params = law.params;
-  ContactResult r;
-  // The clipper is cheaper with the polygon of fewer vertices first (the floe against a
-  // 64-gon structure); the chord's orientation does not matter here, n is oriented below.
-  const Overlap o = i.outline.size() <= j.outline.size() ? intersect_convex(i.outline, j.outline)
-                                                         : intersect_convex(j.outline, i.outline);
+  // The clipper clips the first polygon by the edge lines of the second, skipping the
+  // lines that cannot cut it: it is cheaper with the polygon of fewer vertices first
+  // (the floe against a 64-gon structure). Putting a wall second whatever the counts
+  // would save a little more (2% on drift-field) but changes wall contacts at the
+  // rounding level, and with them every trajectory of a chaotic pack: not worth the
+  // published numbers. The chord's orientation does not matter here, n is oriented below.
+  const bool i_first = i.outline.size() <= j.outline.size();
+  const ContactBody& first = i_first ? i : j;
+  const ContactBody& second = i_first ? j : i;
+  Overlap o;
+  if (first.box == nullptr || second.box == nullptr) {
+    o = intersect_convex(first.outline, second.outline);
+  } else if (first.frame == nullptr || second.frame == nullptr) {
+    o = intersect_convex(first.outline, second.outline, *first.box, *second.box);
+  } else {
+    o = intersect_convex(first.outline, second.outline, *first.box, *second.box, *first.frame,
+                         *second.frame);
+  }
   if (!(o.area > 0.0)) {
     *history = {};
-    return r;
+    return {};
   }
-  r.touching = true;
-  r.area = o.area;
-  r.point = o.centroid;
 
   // Normal and tangent (item 2). n points from i into j: we orient it with the smaller
   // body's centroid, which lies close behind the overlap (a wall's centroid can be a
   // kilometre away and says nothing about the side it was hit on).
-  const Vec2 centroid_line = unit_or(j.centroid - i.centroid, Vec2{1.0, 0.0});
+  // The unit vector from i's centroid to j's: only needed for a tie or a containment.
+  const auto centroid_line = [&] { return unit_or(j.centroid - i.centroid, Vec2{1.0, 0.0}); };
   const bool i_is_reference = !i.half_space && (j.half_space || i.area <= j.area);
   const Vec2 side = i_is_reference ? o.centroid - i.centroid : j.centroid - o.centroid;
   Vec2 n;
+  bool valid = true;
+  double contact_length;
   if (o.crossings >= 2 && o.p1 != o.p2) {
     const Vec2 chord = o.p2 - o.p1;
-    r.contact_length = norm(chord);
-    n = perp(chord / r.contact_length);
+    contact_length = norm(chord);
+    n = perp(chord / contact_length);
     const double s = dot(n, side);
-    if (s < 0.0 || (s == 0.0 && dot(n, centroid_line) < 0.0)) n = -n;
+    if (s < 0.0 || (s == 0.0 && dot(n, centroid_line()) < 0.0)) n = -n;
   } else {
     // One outline inside the other: no chord. Counted by the caller as invalid.
-    r.valid = false;
-    n = centroid_line;
-    r.contact_length = std::sqrt(o.area);
+    valid = false;
+    n = centroid_line();
+    contact_length = std::sqrt(o.area);
   }
   const Vec2 t{n.y, -n.x};
-  r.normal = n;
-  r.tangent = t;
 
   // Length scale (item 3, Eq. 3); a half-space (wall) has r -> infinity, so l -> 4 r.
   const double r1 = norm(o.centroid - i.centroid);
@@ -82,20 +93,19 @@ ContactResult evaluate_contact(const ContactBody& i, const ContactBody& j,
   const double f_damp = 2.0 * law.zeta_n * sqrt_ehm / l *
                         (o.area - history->area_prev) / dt;                        // Eq. 4
   double fn = std::max(f_spring + f_damp, 0.0);                                   // Eq. 1a
-  const double contact_area = h * r.contact_length;                               // A_c
+  const double contact_area = h * contact_length;                                 // A_c
   // With 1 + D_P in (0, 1], A_c >= 1 m^2 implies a cap of at least C_P: the pow()
   // is only needed below that, or for forces above C_P (rare at E = 1 MPa).
   const bool cap_possible = contact_area < 1.0 || fn > params.pressure_cp_pa ||
                             !(params.pressure_dp <= 0.0 && params.pressure_dp > -1.0);
+  bool capped = false;
   if (params.pressure_cap && contact_area > 0.0 && cap_possible) {
     const double f_max = params.pressure_cp_pa * std::pow(contact_area, 1.0 + params.pressure_dp);
     if (fn > f_max) {                                                             // Eq. 7
       fn = f_max;
-      r.pressure_capped = true;
+      capped = true;
     }
   }
-  r.normal_force = fn;
-  r.pressure_pa = contact_area > 0.0 ? fn / contact_area : 0.0;
 
   // Tangential force (items 8-10): relative sliding velocity of j on i at c.
   const Vec2 vi = i.velocity + cross(i.yaw_rate, o.centroid - i.centroid);
@@ -107,13 +117,23 @@ ContactResult evaluate_contact(const ContactBody& i, const ContactBody& j,
   f_ts = std::clamp(f_ts, -limit, limit);
   const double f_td = 2.0 * law.zeta_t * law.sqrt_eta * sqrt_ehm * vt;            // Eq. 6
   const double ft = std::clamp(f_ts + f_td, -limit, limit);                        // Eq. 1b
-  r.tangential_force = ft;
 
   history->tangential_spring = f_ts * t;
   history->area_prev = o.area;
-  // On j: pushed along n away from i, and dragged against its sliding along t.
-  r.force_on_j = fn * n - ft * t;
-  return r;
+  // Every field written once, straight into the caller's result (no zeroing first).
+  return {.touching = true,
+          .valid = valid,
+          .point = o.centroid,
+          .normal = n,
+          .tangent = t,
+          .area = o.area,
+          .contact_length = contact_length,
+          .normal_force = fn,
+          .tangential_force = ft,
+          .pressure_capped = capped,
+          .pressure_pa = contact_area > 0.0 ? fn / contact_area : 0.0,
+          // On j: pushed along n away from i, and dragged against its sliding along t.
+          .force_on_j = fn * n - ft * t};
 }
 
 }  // namespace icedem

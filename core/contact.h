@@ -32,6 +32,12 @@ struct ContactBody {
   double yaw_rate = 0.0;          // rad/s (predicted)
   double area = 0.0;              // m^2, of the outline
   bool half_space = false;        // a wall: its centroid is not a length scale (r -> infinity)
+  // Optional: the outline's bounding box (polygon_bounds of it), when the caller keeps
+  // it anyway; it saves the clipper computing it. Results are the same either way.
+  const Aabb* box = nullptr;
+  // Optional, with box: the outline's frame (clip.h), when the caller keeps its bodies
+  // in one. Again the results are the same; it only makes the clipping cheaper.
+  const PolygonFrame* frame = nullptr;
 };
 
 // Pair-specific constants the caller resolves once per pair type.

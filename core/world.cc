@@ -3,9 +3,18 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <new>
 #include <numbers>
 
 namespace icedem {
+
+namespace {
+
+// Two doubles processed together (a GNU vector extension: SSE2 on x86-64). Each lane
+// does what the scalar code would, so the results are the same bits.
+using V2 = double __attribute__((vector_size(16)));
+
+}  // namespace
 
 World::World(const WorldParams& params) : params_(params), law_(params.contact) {}
 
@@ -49,6 +58,12 @@ Result<BodyId> World::add_body(BodyKind kind, std::span<const Vec2> outline, dou
     local_vertices_.push_back(v - c);
     world_vertices_.push_back(v);
   }
+  PolygonFrame frame;
+  frame.origin = c;
+  frame.radius = radius;
+  frame.max_inverse_length =
+      append_frame_edges({local_vertices_.data() + vertex_begin_.back(), outline.size()});
+  frames_.push_back(frame);
   boxes_.push_back(polygon_bounds(outline));
   is_large_.push_back(kind == BodyKind::kFloe ? 0 : 1);
   force_.push_back({});
@@ -58,6 +73,20 @@ Result<BodyId> World::add_body(BodyKind kind, std::span<const Vec2> outline, dou
   external_force_.push_back({});
   external_moment_.push_back(0.0);
   return id;
+}
+
+double World::append_frame_edges(std::span<const Vec2> local) {
+  // Keep one element of padding past the last edge (the clipper reads edges in pairs).
+  for (auto* v : {&edge_nx_, &edge_ny_, &edge_offset_, &edge_inverse_length_}) {
+    if (!v->empty()) v->pop_back();
+    v->resize(v->size() + local.size());
+  }
+  const size_t at = edge_nx_.size() - local.size();
+  const double max_inverse_length =
+      polygon_frame_edges(local, edge_nx_.data() + at, edge_ny_.data() + at,
+                          edge_offset_.data() + at, edge_inverse_length_.data() + at);
+  for (auto* v : {&edge_nx_, &edge_ny_, &edge_offset_, &edge_inverse_length_}) v->push_back(0.0);
+  return max_inverse_length;
 }
 
 Result<BodyId> World::add_structure(const StructureSpec& spec) {
@@ -168,7 +197,8 @@ int World::remove_floes(std::span<const uint8_t> remove) {
     move(inv_inertia_), move(thickness_), move(area_), move(size_), move(radius_);
     move(linear_drag_);
     move(spin_drag_), move(gx_), move(gy_), move(gyaw_), move(driven_twist_), move(external_);
-    move(structure_drag_), move(boxes_), move(is_large_), move(force_), move(moment_);
+    move(structure_drag_), move(boxes_), move(frames_), move(is_large_), move(force_);
+    move(moment_);
     move(contact_force_), move(contact_moment_), move(external_force_), move(external_moment_);
     const uint32_t begin = vertex_begin_[b], count = vertex_count_[b];
     vertex_begin_[write] = static_cast<uint32_t>(local.size());
@@ -185,25 +215,31 @@ int World::remove_floes(std::span<const uint8_t> remove) {
   shrink(inv_inertia_), shrink(thickness_), shrink(area_), shrink(size_), shrink(radius_);
   shrink(linear_drag_);
   shrink(spin_drag_), shrink(gx_), shrink(gy_), shrink(gyaw_), shrink(driven_twist_);
-  shrink(external_), shrink(structure_drag_), shrink(boxes_), shrink(is_large_), shrink(force_);
+  shrink(external_), shrink(structure_drag_), shrink(boxes_), shrink(frames_), shrink(is_large_);
+  shrink(force_);
   shrink(moment_), shrink(contact_force_), shrink(contact_moment_), shrink(external_force_);
   shrink(external_moment_), shrink(vertex_begin_), shrink(vertex_count_);
   local_vertices_ = std::move(local);
   world_vertices_ = std::move(world);
+  for (auto* v : {&edge_nx_, &edge_ny_, &edge_offset_, &edge_inverse_length_}) v->clear();
+  for (size_t b = 0; b < write; ++b) {
+    append_frame_edges({local_vertices_.data() + vertex_begin_[b], vertex_count_[b]});
+  }
 
   // The remap is monotonic, so the surviving history stays sorted.
   size_t kept = 0;
-  for (size_t k = 0; k < history_pairs_.size(); ++k) {
-    const uint32_t a = new_index[history_pairs_[k].first];
-    const uint32_t c = new_index[history_pairs_[k].second];
+  for (size_t k = 0; k < history_keys_.size(); ++k) {
+    const uint32_t a = new_index[history_keys_[k] >> 32];
+    const uint32_t c = new_index[history_keys_[k] & UINT32_MAX];
     if (a == UINT32_MAX || c == UINT32_MAX) continue;
-    history_pairs_[kept] = {a, c};
+    history_keys_[kept] = pair_key({a, c});
     history_[kept] = history_[k];
     ++kept;
   }
-  history_pairs_.resize(kept);
+  history_keys_.resize(kept);
   history_.resize(kept);
   contacts_.clear();
+  contact_count_ = 0;
   return removed;
 }
 
@@ -252,6 +288,9 @@ void World::set_state(BodyId b, const Pose& pose, const Twist& twist) {
   needs_prime_ = true;
   if (motion_[b] == Motion::kDriven) driven_twist_[b] = twist;
   const double cs = std::cos(pose.yaw), sn = std::sin(pose.yaw);
+  frames_[b].origin = pose.position;
+  frames_[b].cos_yaw = cs;
+  frames_[b].sin_yaw = sn;
   Aabb box{{INFINITY, INFINITY}, {-INFINITY, -INFINITY}};
   for (uint32_t k = 0; k < vertex_count_[b]; ++k) {
     const Vec2 v = pose.position + rotate(local_vertices_[vertex_begin_[b] + k], cs, sn);
@@ -295,42 +334,90 @@ void World::update_geometry() {
     if (motion_[b] == Motion::kFixed) continue;  // walls and fixed structures never move
     const double yaw = gyaw_[b].r[0];
     const double cs = std::cos(yaw), sn = std::sin(yaw);
-    const Vec2 p{gx_[b].r[0], gy_[b].r[0]};
     const Vec2* local = local_vertices_.data() + vertex_begin_[b];
     Vec2* world = world_vertices_.data() + vertex_begin_[b];
-    double lox = INFINITY, loy = INFINITY, hix = -INFINITY, hiy = -INFINITY;
-    for (uint32_t k = 0; k < vertex_count_[b]; ++k) {
-      const Vec2 v{p.x + cs * local[k].x - sn * local[k].y, p.y + sn * local[k].x + cs * local[k].y};
-      world[k] = v;
-      lox = std::min(lox, v.x);
-      loy = std::min(loy, v.y);
-      hix = std::max(hix, v.x);
-      hiy = std::max(hiy, v.y);
+    // Both coordinates at once: x = p.x + cs lx - sn ly and y = p.y + sn lx - (-cs) ly,
+    // the same operations in the same order (and y the same bits, a - (-b) being a + b)
+    // as the scalar p + rotate(l, cs, sn); the box takes the first of equal values, as
+    // std::min and std::max do.
+    const V2 p{gx_[b].r[0], gy_[b].r[0]};
+    frames_[b].origin = {p[0], p[1]};
+    frames_[b].cos_yaw = cs;
+    frames_[b].sin_yaw = sn;
+    const V2 cs_sn{cs, sn};
+    const V2 sn_mcs{sn, -cs};
+    V2 lo{INFINITY, INFINITY};
+    V2 hi{-INFINITY, -INFINITY};
+    const uint32_t count = vertex_count_[b];
+    for (uint32_t k = 0; k < count; ++k) {
+      const V2 lx{local[k].x, local[k].x};
+      const V2 ly{local[k].y, local[k].y};
+      const V2 v = (p + cs_sn * lx) - sn_mcs * ly;
+      world[k] = {v[0], v[1]};
+      lo = v < lo ? v : lo;
+      hi = hi < v ? v : hi;
     }
-    boxes_[b] = {{lox, loy}, {hix, hiy}};
+    boxes_[b] = {{lo[0], lo[1]}, {hi[0], hi[1]}};
   }
 }
 
 void World::compute_contact_forces() {
   broad_phase_.find_pairs(boxes_, is_large_, &pairs_);
-  next_history_pairs_.clear();
-  next_history_.clear();
-  contacts_.clear();
+  // Room for every candidate to be a contact: records and histories are written in
+  // place, and the slot of a pair that turns out not to touch is reused by the next.
+  const size_t candidates = pairs_.size();
+  if (contacts_.size() < candidates) contacts_.resize(candidates);
+  next_history_keys_.resize(candidates);
+  next_history_.resize(candidates);
   stats_ = {};
   const ContactParams& cp = params_.contact;
   const double inv_dt = 1.0 / dt_;
+  // Each body's side of a contact, once per body rather than once per pair. What only
+  // changes with the arrays (outline, box, frame, ...) is set again when they may have
+  // moved: after bodies were added or removed, or in a copy of the World.
+  const size_t bodies = kind_.size();
+  if (contact_bodies_.size() != bodies || contact_bodies_vertices_ != world_vertices_.data()) {
+    contact_bodies_.resize(bodies);
+    for (size_t b = 0; b < bodies; ++b) {
+      const uint32_t k = vertex_begin_[b];
+      frames_[b].normal_x = edge_nx_.data() + k;
+      frames_[b].normal_y = edge_ny_.data() + k;
+      frames_[b].offset = edge_offset_.data() + k;
+      frames_[b].inverse_length = edge_inverse_length_.data() + k;
+      ContactBody& body = contact_bodies_[b];
+      body.outline = outline(static_cast<BodyId>(b));
+      body.area = area_[b];
+      body.half_space = kind_[b] == BodyKind::kWall;
+      body.box = &boxes_[b];
+      body.frame = &frames_[b];
+    }
+    contact_bodies_vertices_ = world_vertices_.data();
+  }
+  for (size_t b = 0; b < bodies; ++b) {
+    ContactBody& body = contact_bodies_[b];
+    body.centroid = {gx_[b].r[0], gy_[b].r[0]};
+    body.velocity = {gx_[b].r[1] * inv_dt, gy_[b].r[1] * inv_dt};
+    body.yaw_rate = gyaw_[b].r[1] * inv_dt;
+  }
+  const uint64_t* const old_keys = history_keys_.data();
+  const size_t old_count = history_keys_.size();
   size_t h = 0;
+  size_t count = 0;
   for (const BodyPair& pair : pairs_) {
-    while (h < history_pairs_.size() && history_pairs_[h] < pair) ++h;
-    ContactHistory history;
-    if (h < history_pairs_.size() && history_pairs_[h] == pair) history = history_[h];
-
     const BodyId i = pair.first, j = pair.second;
     // Boxes overlap but the bounding circles do not: no contact, and no clipping. In a
     // dense pack this rejects a good part of the candidates for one distance test.
-    const Vec2 ci{gx_[i].r[0], gy_[i].r[0]}, cj{gx_[j].r[0], gy_[j].r[0]};
+    const ContactBody& bi = contact_bodies_[i];
+    const ContactBody& bj = contact_bodies_[j];
+    const Vec2 ci = bi.centroid, cj = bj.centroid;
     const double reach = radius_[i] + radius_[j];
     if (kind_[i] != BodyKind::kWall && norm_squared(cj - ci) > reach * reach) continue;
+
+    const uint64_t key = pair_key(pair);
+    while (h < old_count && old_keys[h] < key) ++h;
+    ContactHistory* const history = &next_history_[count];
+    *history = h < old_count && old_keys[h] == key ? history_[h] : ContactHistory{};
+
     // Pair constants: i < j and large bodies come first, so a floe is always j
     // unless both are floes.
     PairConstants pc;
@@ -345,26 +432,22 @@ void World::compute_contact_forces() {
     } else {
       pc = {thickness_[j], mass_[j], cp.friction_ice_wall};
     }
-    const ContactBody bi{outline(i), {gx_[i].r[0], gy_[i].r[0]},
-                         {gx_[i].r[1] * inv_dt, gy_[i].r[1] * inv_dt}, gyaw_[i].r[1] * inv_dt,
-                         area_[i], kind_[i] == BodyKind::kWall};
-    const ContactBody bj{outline(j), {gx_[j].r[0], gy_[j].r[0]},
-                         {gx_[j].r[1] * inv_dt, gy_[j].r[1] * inv_dt}, gyaw_[j].r[1] * inv_dt,
-                         area_[j], kind_[j] == BodyKind::kWall};
-    const ContactResult r = evaluate_contact(bi, bj, pc, law_, dt_, &history);
+    // Constructed in place: the result is written straight into the record.
+    ContactRecord* const record = ::new (&contacts_[count])
+        ContactRecord{i, j, evaluate_contact(bi, bj, pc, law_, dt_, history)};
+    const ContactResult& r = record->result;
     if (!r.touching) continue;
 
-    next_history_pairs_.push_back(pair);
-    next_history_.push_back(history);
-    contacts_.push_back({i, j, r});
+    next_history_keys_[count] = key;
+    ++count;
     ++stats_.contacts;
     stats_.invalid_contacts += r.valid ? 0 : 1;
     stats_.capped_contacts += r.pressure_capped ? 1 : 0;
     stats_.max_pressure_pa = std::max(stats_.max_pressure_pa, r.pressure_pa);
 
     const Vec2 f = r.force_on_j;
-    const double mi = -cross(r.point - bi.centroid, f);
-    const double mj = cross(r.point - bj.centroid, f);
+    const double mi = -cross(r.point - ci, f);
+    const double mj = cross(r.point - cj, f);
     force_[i] -= f;
     moment_[i] += mi;
     force_[j] += f;
@@ -374,7 +457,10 @@ void World::compute_contact_forces() {
       contact_moment_[i] += mi;
     }
   }
-  history_pairs_.swap(next_history_pairs_);
+  contact_count_ = count;
+  next_history_keys_.resize(count);
+  next_history_.resize(count);
+  history_keys_.swap(next_history_keys_);
   history_.swap(next_history_);
 }
 

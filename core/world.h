@@ -159,7 +159,7 @@ class World {
   Wrench contact_load(BodyId b) const { return {contact_force_[b], contact_moment_[b]}; }
   Wrench external_load(BodyId b) const { return {external_force_[b], external_moment_[b]}; }
   const StepStats& stats() const { return stats_; }
-  std::span<const ContactRecord> contacts() const { return contacts_; }
+  std::span<const ContactRecord> contacts() const { return {contacts_.data(), contact_count_}; }
   const WorldParams& params() const { return params_; }
   Vec2 water_drag_force(BodyId b) const;
 
@@ -198,6 +198,12 @@ class World {
   std::vector<uint32_t> vertex_begin_, vertex_count_;
   std::vector<Vec2> local_vertices_, world_vertices_;
   std::vector<Aabb> boxes_;
+  // The body frames the clipper uses (clip.h): pose and radius per body, and per vertex
+  // the constants of the edge from it in the body frame (with one element of padding
+  // at the end). The frames' pointers into the edge arrays are set before each use.
+  std::vector<PolygonFrame> frames_;
+  std::vector<double> edge_nx_, edge_ny_, edge_offset_, edge_inverse_length_;
+  double append_frame_edges(std::span<const Vec2> local);  // returns max_inverse_length
   std::vector<uint8_t> is_large_;
   std::vector<Vec2> force_;
   std::vector<double> moment_;
@@ -209,9 +215,16 @@ class World {
   // both sorted by pair, merged in one pass each step.
   BroadPhase broad_phase_;
   std::vector<BodyPair> pairs_;
-  std::vector<BodyPair> history_pairs_, next_history_pairs_;
+  // A pair as one sortable key: first in the high half, second in the low half.
+  static uint64_t pair_key(BodyPair p) { return uint64_t{p.first} << 32 | p.second; }
+  std::vector<uint64_t> history_keys_, next_history_keys_;
   std::vector<ContactHistory> history_, next_history_;
+  // The contacts of the last step are the first contact_count_ records; the vector only
+  // grows, so that the records are written in place (no copy per contact).
   std::vector<ContactRecord> contacts_;
+  size_t contact_count_ = 0;
+  std::vector<ContactBody> contact_bodies_;  // per body, updated every step
+  const Vec2* contact_bodies_vertices_ = nullptr;  // world_vertices_.data() they were set for
   StepStats stats_;
 };
 

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 // Boost.Geometry 1.74 by default snaps coordinates to an integer grid before
 // intersecting ("rescaling", off by default in later versions), which alone moves the
 // overlap area by ~1e-7 relative. The reference must be plain double precision.
@@ -578,6 +580,105 @@ TEST(ClipRandom, FarFromOriginMatchesNearOrigin) {
     }
   }
   EXPECT_GT(compared, 1000);
+}
+
+
+// ----- the engine's overloads (boxes, body frames) -------------------------------------
+
+// A body as the engine keeps it: an outline about its own origin, and a pose.
+struct FramedBody {
+  Poly local;
+  Poly world;
+  Aabb box;
+  PolygonFrame frame;
+  std::vector<double> nx, ny, offset, inverse_length;  // one element of padding each
+};
+
+// World vertices computed the way World::update_geometry does it (p + rotate(l)).
+FramedBody Frame(const Poly& local, Vec2 origin, double yaw) {
+  FramedBody f;
+  f.local = local;
+  const double cs = std::cos(yaw), sn = std::sin(yaw);
+  for (const Vec2 l : local) f.world.push_back(origin + rotate(l, cs, sn));
+  f.box = polygon_bounds(f.world);
+  const std::size_t n = local.size();
+  for (auto* v : {&f.nx, &f.ny, &f.offset, &f.inverse_length}) v->assign(n + 1, 0.0);
+  f.frame.origin = origin;
+  f.frame.cos_yaw = cs;
+  f.frame.sin_yaw = sn;
+  for (const Vec2 l : local) f.frame.radius = std::max(f.frame.radius, norm(l));
+  f.frame.max_inverse_length =
+      polygon_frame_edges(local, f.nx.data(), f.ny.data(), f.offset.data(), f.inverse_length.data());
+  f.frame.normal_x = f.nx.data();
+  f.frame.normal_y = f.ny.data();
+  f.frame.offset = f.offset.data();
+  f.frame.inverse_length = f.inverse_length.data();
+  return f;
+}
+
+bool SameBits(double x, double y) {
+  return std::bit_cast<uint64_t>(x) == std::bit_cast<uint64_t>(y);
+}
+
+// The overloads promise the plain clipper's result bit for bit: they only skip work
+// whose outcome is known.
+void ExpectSameBits(const Overlap& want, const Overlap& got) {
+  EXPECT_TRUE(SameBits(want.area, got.area)) << want.area << " vs " << got.area;
+  EXPECT_TRUE(SameBits(want.centroid.x, got.centroid.x) && SameBits(want.centroid.y, got.centroid.y));
+  EXPECT_EQ(want.crossings, got.crossings);
+  EXPECT_TRUE(SameBits(want.p1.x, got.p1.x) && SameBits(want.p1.y, got.p1.y));
+  EXPECT_TRUE(SameBits(want.p2.x, got.p2.x) && SameBits(want.p2.y, got.p2.y));
+}
+
+TEST(ClipOverloads, BoxesAndFramesGiveThePlainResultBitForBit) {
+  Rng rng(77);
+  int overlapping = 0, skipped_by_boxes = 0;
+  for (int i = 0; i < 20000; ++i) {
+    // Floe-like and structure-like outlines, poses from near the origin to 1e5 m out,
+    // a few with very short edges (the frame test must then fall back).
+    const bool structure = rng.below(8) == 0;
+    const double sa = rng.log_uniform(0.5, 50.0);
+    const double sb = sa * rng.log_uniform(0.3, 3.0);
+    const Poly la = RandomConvex(rng, {0.0, 0.0}, sa, 3, 16);
+    const Poly lb = structure ? circle_polygon({0.0, 0.0}, sb, 64)
+                              : RandomConvex(rng, {rng.uniform(-0.1, 0.1) * sb, 0.0}, sb, 3, 16);
+    const double far = rng.below(4) == 0 ? 1e5 : 1e3;
+    const Vec2 ca{rng.uniform(-far, far), rng.uniform(-far, far)};
+    const double ang = rng.uniform(0.0, 2.0 * kPi);
+    const Vec2 cb = ca + Vec2{std::cos(ang), std::sin(ang)} * (rng.uniform(0.0, 1.1) * (sa + sb));
+    const FramedBody a = Frame(la, ca, rng.uniform(-4.0 * kPi, 4.0 * kPi));
+    const FramedBody b = Frame(lb, cb, rng.uniform(-4.0 * kPi, 4.0 * kPi));
+    for (const bool swap : {false, true}) {
+      const FramedBody& p = swap ? b : a;
+      const FramedBody& q = swap ? a : b;
+      const Overlap plain = intersect_convex(p.world, q.world);
+      ExpectSameBits(plain, intersect_convex(p.world, q.world, p.box, q.box));
+      ExpectSameBits(plain, intersect_convex(p.world, q.world, p.box, q.box, p.frame, q.frame));
+      overlapping += plain.area > 0.0 ? 1 : 0;
+      skipped_by_boxes += p.box.overlaps(q.box) ? 0 : 1;
+      if (HasFailure()) return;
+    }
+  }
+  EXPECT_GT(overlapping, 20000);  // most pairs overlap: the clipping itself is compared
+  EXPECT_GT(skipped_by_boxes, 100);
+}
+
+TEST(ClipOverloads, TouchingAndNearlyTouchingFramedBodies) {
+  // Squares side by side, the gap swept through zero in steps of an ulp or so: the
+  // frame test's margins must never skip an edge line that cuts.
+  const Poly square{{-1.0, -1.0}, {1.0, -1.0}, {1.0, 1.0}, {-1.0, 1.0}};
+  for (const double x0 : {0.0, 3.0e4}) {
+    for (int k = -40; k <= 40; ++k) {
+      const double gap = k * 1e-12 * (1.0 + x0);
+      const FramedBody a = Frame(square, {x0, 0.0}, 0.0);
+      const FramedBody b = Frame(square, {x0 + 2.0 + gap, 0.3}, 1e-13 * k);
+      const Overlap plain = intersect_convex(a.world, b.world);
+      ExpectSameBits(plain, intersect_convex(a.world, b.world, a.box, b.box, a.frame, b.frame));
+      ExpectSameBits(intersect_convex(b.world, a.world),
+                     intersect_convex(b.world, a.world, b.box, a.box, b.frame, a.frame));
+      if (HasFailure()) return;
+    }
+  }
 }
 
 }  // namespace
