@@ -111,7 +111,9 @@ int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   std::optional<ServeArgs> a = parse_serve(args, err);
   if (!a) return kExitUsage;
 
-  auto store = storage::SqliteJobStore::Open(a->db_path);
+  storage::SqliteJobStoreOptions store_options;
+  store_options.exclusive = true;
+  auto store = storage::SqliteJobStore::Open(a->db_path, store_options);
   if (!store.ok()) {
     err << "icedem serve: " << store.status().message() << "\n";
     return kExitFailure;

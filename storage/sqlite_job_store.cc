@@ -1,12 +1,17 @@
 #include "storage/sqlite_job_store.h"
 
+#include <fcntl.h>
 #include <sqlite3.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cerrno>
 #include <cstring>
+#include <string>
 #include <utility>
 
 namespace icedem::storage {
@@ -249,21 +254,73 @@ Result<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(const std::string& 
   return Open(path, SqliteJobStoreOptions{});
 }
 
+namespace {
+
+// Takes the advisory lock of SqliteJobStoreOptions::exclusive and writes this process's
+// pid into the lock file (for the error message of the next one). Returns its fd.
+Result<int> lock_store_file(const std::string& path) {
+  const std::string lock_path = path + ".lock";
+  const int fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    return Status::Unavailable("cannot open the lock file " + lock_path + ": " +
+                               std::strerror(errno));
+  }
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    char pid[32] = {};
+    const ssize_t n = ::pread(fd, pid, sizeof pid - 1, 0);
+    ::close(fd);
+    if (error != EWOULDBLOCK) {
+      return Status::Unavailable("cannot lock " + lock_path + ": " + std::strerror(error));
+    }
+    std::string holder(pid, n > 0 ? static_cast<size_t>(n) : 0);
+    while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+    return Status::FailedPrecondition(
+        "the job store " + path + " is in use by another process" +
+        (holder.empty() ? std::string() : " (pid " + holder + ")") +
+        "; one server per store file (stop it, or give this one another --db)");
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd, 0) != 0 ||
+      ::pwrite(fd, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+    // The lock is held all the same; only the next process's message loses the pid.
+  }
+  return fd;
+}
+
+}  // namespace
+
 Result<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(
     const std::string& path, const SqliteJobStoreOptions& options) {
   if (options.busy_timeout_ms < 0) {
     return Status::InvalidArgument("busy_timeout_ms must not be negative");
   }
+  int lock_fd = -1;
+  if (options.exclusive && path != ":memory:") {
+    Result<int> locked = lock_store_file(path);
+    if (!locked.ok()) return locked.status();
+    lock_fd = *locked;
+  }
+  const auto release = [&] {
+    if (lock_fd >= 0) ::close(lock_fd);
+  };
   Result<std::unique_ptr<SqliteDatabase>> db = SqliteDatabase::Open(path, migrations());
-  if (!db.ok()) return db.status();
+  if (!db.ok()) {
+    release();
+    return db.status();
+  }
   if (const int rc = sqlite3_busy_timeout((*db)->handle(), options.busy_timeout_ms);
       rc != SQLITE_OK) {
+    release();
     return sqlite_status((*db)->handle(), rc, "cannot set the busy timeout");
   }
-  return std::unique_ptr<SqliteJobStore>(new SqliteJobStore(std::move(*db)));
+  return std::unique_ptr<SqliteJobStore>(new SqliteJobStore(std::move(*db), lock_fd));
 }
 
-SqliteJobStore::~SqliteJobStore() = default;
+SqliteJobStore::~SqliteJobStore() {
+  db_.reset();  // close the database before letting the next process in
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+}
 
 // ---- helpers (mutex_ held) ----
 

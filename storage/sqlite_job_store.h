@@ -39,6 +39,14 @@ struct SqliteJobStoreOptions {
   // How long a write waits for another process's transaction before the call fails
   // with Unavailable.
   int busy_timeout_ms = 5000;
+  // Makes this store the file's only live user among exclusive openers: an advisory
+  // lock (flock) on "<path>.lock", held for the store's lifetime and released by the
+  // kernel when the process dies in any way (kill -9 included). A second exclusive
+  // Open, from another process or this one, fails with FailedPrecondition naming the
+  // holder's pid. The server opens its store so, because at start it requeues every
+  // running job of another owner (requeue_abandoned): with two live servers on one
+  // file, each would redo the other's work. Ignored for ":memory:".
+  bool exclusive = false;
 };
 
 class SqliteJobStore : public JobStore {
@@ -89,7 +97,8 @@ class SqliteJobStore : public JobStore {
   Result<int> frame_count(int64_t id) override;
 
  private:
-  explicit SqliteJobStore(std::unique_ptr<SqliteDatabase> db) : db_(std::move(db)) {}
+  SqliteJobStore(std::unique_ptr<SqliteDatabase> db, int lock_fd)
+      : db_(std::move(db)), lock_fd_(lock_fd) {}
 
   // Helpers; the caller holds mutex_.
   Result<std::optional<JobRecord>> load_locked(int64_t id);
@@ -99,6 +108,7 @@ class SqliteJobStore : public JobStore {
 
   std::mutex mutex_;
   std::unique_ptr<SqliteDatabase> db_;
+  int lock_fd_ = -1;  // the exclusive lock's file descriptor, or -1
 };
 
 }  // namespace icedem::storage

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `icedem serve` on a free port answers /v1/health, writes an access-log line, and on
-# SIGTERM (then again for SIGINT) exits 0 within a few seconds.
+# SIGTERM (then again for SIGINT) exits 0 within a few seconds; a second server on the
+# same store file is refused while the first runs, and welcome once it has stopped.
 set -euo pipefail
 icedem=$1
 work=$(mktemp -d)
@@ -20,6 +21,12 @@ for sig in TERM INT; do
   code=$(curl -s -o "$work/nf" -w '%{http_code}' "http://127.0.0.1:$port/nope")
   [ "$code" = 404 ] || { echo "FAIL: unknown route gave $code"; exit 1; }
   grep -q '"type":"/problems/not-found"' "$work/nf" || { echo "FAIL: 404 body"; cat "$work/nf"; exit 1; }
+  # A second server on the same store file is refused at once, naming the first one.
+  rc=0; timeout 10 "$icedem" serve --port "$(free_port)" --db "$work/test.db" --workers 1 \
+    >"$work/out2" 2>"$work/err2" || rc=$?
+  [ "$rc" = 1 ] || { echo "FAIL: second server on one store exited $rc"; cat "$work/err2"; exit 1; }
+  grep -q "in use by another process (pid $pid)" "$work/err2" ||
+    { echo "FAIL: second server's message"; cat "$work/err2"; exit 1; }
   start=$(date +%s.%N)
   kill -s "$sig" "$pid"
   rc=0; wait "$pid" || rc=$?

@@ -582,6 +582,33 @@ TEST_F(SqliteJobStoreTest, CompleteRollsBackEverythingWhenAWriteFails) {
 
 // ---- requeue ----
 
+TEST_F(SqliteJobStoreTest, ExclusiveOpenKeepsASecondServerOut) {
+  SqliteJobStoreOptions exclusive;
+  exclusive.exclusive = true;
+  auto first = SqliteJobStore::Open(path(), exclusive);
+  ASSERT_TRUE(first.ok()) << first.status().message();
+  // flock locks belong to open file descriptions, so a second exclusive Open in this
+  // process is refused just as another process's would be.
+  auto second = SqliteJobStore::Open(path(), exclusive);
+  ASSERT_FALSE(second.ok());
+  EXPECT_EQ(second.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(second.status().message().find("in use by another process (pid " +
+                                           std::to_string(getpid()) + ")"),
+            std::string::npos)
+      << second.status().message();
+  // Non-exclusive users (tools, the fixture's store_) are not affected.
+  EXPECT_NE(open(), nullptr);
+  // The lock goes with the store.
+  first->reset();
+  auto third = SqliteJobStore::Open(path(), exclusive);
+  EXPECT_TRUE(third.ok()) << third.status().message();
+  // An unusable lock location is an error, not a silent skip.
+  auto nowhere = SqliteJobStore::Open((dir_ / "missing" / "jobs.db").string(), exclusive);
+  ASSERT_FALSE(nowhere.ok());
+  EXPECT_EQ(nowhere.status().code(), StatusCode::kUnavailable);
+  EXPECT_NE(nowhere.status().message().find("jobs.db.lock"), std::string::npos);
+}
+
 TEST_F(SqliteJobStoreTest, RequeuesJobsOfDeadOwnersAndExpiredLeases) {
   const int64_t dead = create(), live = create(), expired = create(), idle = create();
   claim("old-process", at(3000));
