@@ -342,17 +342,17 @@ void handle_metrics(HttpService& http, JobService& jobs, httplib::Response& res)
 }  // namespace
 
 void install_api_routes(HttpService& http, JobService& jobs) {
-  httplib::Server& s = http.raw();
-  s.Post("/v1/jobs", [&jobs](const httplib::Request& req, httplib::Response& res) {
+  HttpService& s = http;
+  s.route("POST", "/v1/jobs", [&jobs](const httplib::Request& req, httplib::Response& res) {
     handle_submit(jobs, req, res);
   });
-  s.Get("/v1/jobs", [&jobs](const httplib::Request& req, httplib::Response& res) {
+  s.route("GET", "/v1/jobs", [&jobs](const httplib::Request& req, httplib::Response& res) {
     handle_list(jobs, req, res);
   });
-  s.Get(R"(/v1/jobs/([^/]+))", [&jobs](const httplib::Request& req, httplib::Response& res) {
+  s.route("GET", R"(/v1/jobs/([^/]+))", [&jobs](const httplib::Request& req, httplib::Response& res) {
     if (const auto job = find_job(jobs, req, res)) send_json(res, job_json(*job, true));
   });
-  s.Delete(R"(/v1/jobs/([^/]+))", [&jobs](const httplib::Request& req, httplib::Response& res) {
+  s.route("DELETE", R"(/v1/jobs/([^/]+))", [&jobs](const httplib::Request& req, httplib::Response& res) {
     const auto job = find_job(jobs, req, res);
     if (!job) return;
     if (job->status != storage::kAccepted && job->status != storage::kRunning) {
@@ -369,7 +369,7 @@ void install_api_routes(HttpService& http, JobService& jobs) {
     }
     send_json(res, job_json(*dismissed, true));
   });
-  s.Get(R"(/v1/jobs/([^/]+)/summary)", [&jobs](const httplib::Request& req, httplib::Response& res) {
+  s.route("GET", R"(/v1/jobs/([^/]+)/summary)", [&jobs](const httplib::Request& req, httplib::Response& res) {
     const auto job = find_job(jobs, req, res);
     if (!job) return;
     if (job->status != storage::kSuccessful) {
@@ -383,10 +383,10 @@ void install_api_routes(HttpService& http, JobService& jobs) {
     }
     res.set_content(*summary, "application/json");
   });
-  s.Get(R"(/v1/jobs/([^/]+)/series)", [&jobs](const httplib::Request& req, httplib::Response& res) {
+  s.route("GET", R"(/v1/jobs/([^/]+)/series)", [&jobs](const httplib::Request& req, httplib::Response& res) {
     handle_series(jobs, req, res);
   });
-  s.Get(R"(/v1/jobs/([^/]+)/frames/(\d+)\.svg)",
+  s.route("GET", R"(/v1/jobs/([^/]+)/frames/(\d+)\.svg)",
         [&jobs](const httplib::Request& req, httplib::Response& res) {
           const auto job = find_job(jobs, req, res);
           if (!job) return;
@@ -407,7 +407,7 @@ void install_api_routes(HttpService& http, JobService& jobs) {
           }
           res.set_content(*svg, "image/svg+xml");
         });
-  s.Get("/v1/presets", [](const httplib::Request&, httplib::Response& res) {
+  s.route("GET", "/v1/presets", [](const httplib::Request&, httplib::Response& res) {
     json list = json::array();
     for (const auto& p : api::preset_list()) {
       list.push_back({{"name", p.name}, {"type", p.type}, {"description", p.description},
@@ -415,7 +415,7 @@ void install_api_routes(HttpService& http, JobService& jobs) {
     }
     send_json(res, {{"presets", list}});
   });
-  s.Get(R"(/v1/presets/([a-z0-9_-]+))", [](const httplib::Request& req, httplib::Response& res) {
+  s.route("GET", R"(/v1/presets/([a-z0-9_-]+))", [](const httplib::Request& req, httplib::Response& res) {
     const std::string name = req.matches[1];
     const json* doc = api::find_preset(name);
     if (doc == nullptr) {
@@ -425,10 +425,10 @@ void install_api_routes(HttpService& http, JobService& jobs) {
     const api::ParsedScenario parsed = api::parse_scenario({{"type", (*doc)["type"]}, {"preset", name}});
     send_json(res, parsed.resolved);
   });
-  s.Get("/v1/openapi.json", [](const httplib::Request&, httplib::Response& res) {
+  s.route("GET", "/v1/openapi.json", [](const httplib::Request&, httplib::Response& res) {
     res.set_content(openapi_document(), "application/json");
   });
-  s.Get("/metrics", [&http, &jobs](const httplib::Request&, httplib::Response& res) {
+  s.route("GET", "/metrics", [&http, &jobs](const httplib::Request&, httplib::Response& res) {
     handle_metrics(http, jobs, res);
   });
 }

@@ -2,7 +2,9 @@
 
 #include <httplib.h>
 
+#include <algorithm>
 #include <charconv>
+#include <stdexcept>
 #include <chrono>
 #include <thread>
 #include <ctime>
@@ -103,6 +105,23 @@ void HttpService::install_guards() {
         return httplib::Server::HandlerResponse::Handled;
       }
     }
+    // A known path with a method none of its routes serves: 405 rather than 404, and
+    // OPTIONS answered here (httplib would route it to no handler).
+    const std::string allow = allowed_methods(req.path);
+    if (!allow.empty()) {
+      const bool served = (", " + allow + ",").find(", " + req.method + ",") != std::string::npos;
+      if (req.method == "OPTIONS") {
+        res.status = 204;
+        res.set_header("Allow", allow);
+        return httplib::Server::HandlerResponse::Handled;
+      }
+      if (!served) {
+        res.set_header("Allow", allow);
+        send_problem(res, api::method_not_allowed(req.method + " is not served on " + req.path +
+                                                  "; allowed: " + allow));
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
     return httplib::Server::HandlerResponse::Unhandled;
   });
 
@@ -190,10 +209,44 @@ std::string HttpService::route_label(const std::string& path) {
 }
 
 void HttpService::install_routes() {
-  server_->Get("/v1/health", [](const httplib::Request&, httplib::Response& res) {
+  route("GET", "/v1/health", [](const httplib::Request&, httplib::Response& res) {
     const nlohmann::json body = {{"status", "ok"}, {"version", kVersion}};
     res.set_content(body.dump(), "application/json");
   });
+}
+
+void HttpService::route(const std::string& method, const std::string& pattern, Handler handler) {
+  if (method == "GET") {
+    server_->Get(pattern, std::move(handler));
+  } else if (method == "POST") {
+    server_->Post(pattern, std::move(handler));
+  } else if (method == "DELETE") {
+    server_->Delete(pattern, std::move(handler));
+  } else {
+    throw std::invalid_argument("HttpService::route: unsupported method " + method);
+  }
+  auto it = std::find_if(routes_.begin(), routes_.end(),
+                         [&](const RouteMethods& r) { return r.pattern == pattern; });
+  if (it == routes_.end()) {
+    routes_.push_back({pattern, std::regex(pattern), {}});
+    it = routes_.end() - 1;
+  }
+  it->methods.push_back(method);
+  if (method == "GET") it->methods.push_back("HEAD");
+}
+
+std::string HttpService::allowed_methods(const std::string& path) const {
+  std::vector<std::string> methods;
+  for (const RouteMethods& r : routes_) {
+    if (!std::regex_match(path, r.regex)) continue;
+    for (const std::string& m : r.methods) {
+      if (std::find(methods.begin(), methods.end(), m) == methods.end()) methods.push_back(m);
+    }
+  }
+  if (methods.empty()) return {};
+  std::string out;
+  for (const std::string& m : methods) out += m + ", ";
+  return out + "OPTIONS";
 }
 
 Status HttpService::bind() {

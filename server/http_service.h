@@ -3,7 +3,8 @@
 // Owns the httplib::Server and every limit we set on it explicitly (the Debian
 // build's defaults are an unlimited payload, 5 s timeouts, 5 keep-alive requests):
 // see ServiceOptions. Every error leaves as application/problem+json; an unmatched
-// route is a 404 problem; an exception in a handler becomes a 500 problem that does
+// route is a 404 problem; a known path asked with a method it does not serve is a 405
+// problem with an Allow header, and OPTIONS on it a 204 with Allow; an exception in a handler becomes a 500 problem that does
 // not leak e.what() into headers. One access-log line per request goes to `log`.
 //
 // Lifecycle: construct, bind() (port 0 picks a free one), then listen() blocks on the
@@ -18,12 +19,16 @@
 #include <memory>
 #include <mutex>
 #include <ostream>
+#include <regex>
 #include <string>
+#include <vector>
 
 #include "core/status.h"
 
 namespace httplib {
 class Server;
+struct Request;
+struct Response;
 }
 
 namespace icedem::server {
@@ -57,9 +62,16 @@ class HttpService {
   void stop();
   int port() const { return port_; }
 
-  // The underlying server, for route installers (server/api_routes.h). Routes must be
-  // installed before bind().
-  httplib::Server& raw() { return *server_; }
+  using Handler = std::function<void(const httplib::Request&, httplib::Response&)>;
+  // Installs `handler` for `method` ("GET", "POST" or "DELETE"; GET also answers HEAD)
+  // on the paths that `pattern` (an httplib route regex) matches whole, and records
+  // the pair so that other methods on those paths get 405 and OPTIONS its Allow list.
+  // REQUIRES: before bind().
+  void route(const std::string& method, const std::string& pattern, Handler handler);
+
+  // The methods the installed routes serve for `path`, "GET, HEAD, POST, OPTIONS"
+  // style, or "" when no route matches it.
+  std::string allowed_methods(const std::string& path) const;
 
   // Requests served so far, by route pattern (ids replaced by {id}) and status code.
   std::map<std::pair<std::string, int>, int64_t> request_counts() const;
@@ -69,6 +81,13 @@ class HttpService {
  private:
   void install_routes();
   void install_guards();
+
+  struct RouteMethods {
+    std::string pattern;
+    std::regex regex;
+    std::vector<std::string> methods;  // in the order installed
+  };
+  std::vector<RouteMethods> routes_;  // written before bind(), read-only afterwards
 
   ServiceOptions options_;
   std::ostream& log_;

@@ -334,6 +334,30 @@ TEST(JobApi, FiftyConcurrentJobsFromEightClientsEachRunOnce) {
   EXPECT_EQ(m.completed, 50);
 }
 
+TEST(JobApi, WrongMethodsOnJobPathsAre405WithTheirAllowList) {
+  ApiServer server;
+  auto c = server.client();
+  const auto expect_405 = [](const httplib::Result& r, const std::string& allow) {
+    expect_problem(r, 405, "method-not-allowed");
+    if (r) {
+      EXPECT_EQ(r->get_header_value("Allow"), allow);
+    }
+  };
+  expect_405(c.Delete("/v1/jobs"), "POST, GET, HEAD, OPTIONS");
+  expect_405(c.Put("/v1/jobs", kSmallJob, "application/json"), "POST, GET, HEAD, OPTIONS");
+  expect_405(c.Patch("/v1/jobs/1", "{}", "application/json"), "GET, HEAD, DELETE, OPTIONS");
+  expect_405(c.Post("/v1/jobs/1/summary", "{}", "application/json"), "GET, HEAD, OPTIONS");
+  expect_405(c.Delete("/v1/jobs/1/series"), "GET, HEAD, OPTIONS");
+  expect_405(c.Post("/v1/presets", "{}", "application/json"), "GET, HEAD, OPTIONS");
+  auto options = c.Options("/v1/jobs/7");
+  ASSERT_TRUE(options);
+  EXPECT_EQ(options->status, 204);
+  EXPECT_EQ(options->get_header_value("Allow"), "GET, HEAD, DELETE, OPTIONS");
+  // Served methods are untouched: the job does not exist, so GET and DELETE are 404s.
+  expect_problem(c.Get("/v1/jobs/7"), 404, "not-found");
+  expect_problem(c.Delete("/v1/jobs/7"), 404, "not-found");
+}
+
 TEST(JobApi, MetricsOpenApiPresetsAndHealth) {
   ApiServer server;
   auto c = server.client();

@@ -78,6 +78,42 @@ TEST(HttpService, UnknownRouteIsProblemJson404) {
   EXPECT_NE(body.at("detail").get<std::string>().find("/v1/no-such-thing"), std::string::npos);
 }
 
+TEST(HttpService, KnownPathWithAnotherMethodIs405WithAllow) {
+  RunningService svc;
+  httplib::Client client("127.0.0.1", svc.port());
+  const auto expect_405 = [](const httplib::Result& res, const std::string& method) {
+    ASSERT_TRUE(res) << method;
+    EXPECT_EQ(res->status, 405) << method;
+    EXPECT_EQ(res->get_header_value("Allow"), "GET, HEAD, OPTIONS") << method;
+    EXPECT_EQ(res->get_header_value("Content-Type"), "application/problem+json") << method;
+    const auto body = nlohmann::json::parse(res->body);
+    EXPECT_EQ(body.at("type"), "/problems/method-not-allowed");
+    EXPECT_NE(body.at("detail").get<std::string>().find(method + " is not served on /v1/health"),
+              std::string::npos)
+        << body.dump();
+  };
+  expect_405(client.Post("/v1/health", "{}", "application/json"), "POST");
+  expect_405(client.Put("/v1/health", "{}", "application/json"), "PUT");
+  expect_405(client.Patch("/v1/health", "{}", "application/json"), "PATCH");
+  expect_405(client.Delete("/v1/health"), "DELETE");
+
+  auto options = client.Options("/v1/health");
+  ASSERT_TRUE(options);
+  EXPECT_EQ(options->status, 204);
+  EXPECT_EQ(options->get_header_value("Allow"), "GET, HEAD, OPTIONS");
+  EXPECT_TRUE(options->body.empty());
+
+  auto head = client.Head("/v1/health");
+  ASSERT_TRUE(head);
+  EXPECT_EQ(head->status, 200);
+  EXPECT_TRUE(head->body.empty());
+
+  // An unknown path stays 404 whatever the method.
+  auto unknown = client.Put("/v1/no-such-thing", "{}", "application/json");
+  ASSERT_TRUE(unknown);
+  EXPECT_EQ(unknown->status, 404);
+}
+
 TEST(HttpService, OversizedBodyIs413Problem) {
   ServiceOptions options;
   options.max_body_bytes = 1024;
