@@ -1,5 +1,8 @@
 #!/usr/bin/env bash
 # Installs exactly the Debian 12 packages icedem needs to build, test and run.
+#   scripts/setup.sh          what building and serving need
+#   scripts/setup.sh --test   and what the test suite needs besides (a headless browser
+#                             for the web page's test)
 # Idempotent: does nothing (and needs no network) when everything is present.
 # Runs as root directly, through sudo otherwise.
 set -euo pipefail
@@ -10,6 +13,13 @@ PACKAGES=(
   libsqlite3-dev libgtest-dev libgmock-dev libbenchmark-dev
   python3 curl
 )
+TEST_PACKAGES=(chromium)
+
+case "${1:-}" in
+  "") ;;
+  --test) PACKAGES+=("${TEST_PACKAGES[@]}") ;;
+  *) echo "usage: scripts/setup.sh [--test]" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${PACKAGES[@]}"; do

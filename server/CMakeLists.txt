@@ -1,6 +1,28 @@
 # icedem_server_lib: HTTP routes, job queue, workers, CLI; `icedem` is main.cc on top.
 file(GLOB ICEDEM_SERVER_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cc")
 list(REMOVE_ITEM ICEDEM_SERVER_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/main.cc")
+# clients/web/index.html becomes a C++ raw string literal; CMake re-runs (and rebuilds
+# the one file) when the page changes, and leaves it alone otherwise.
+set(ICEDEM_WEB_PAGE "${PROJECT_SOURCE_DIR}/clients/web/index.html")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${ICEDEM_WEB_PAGE}")
+file(READ "${ICEDEM_WEB_PAGE}" ICEDEM_WEB_PAGE_HTML)
+string(FIND "${ICEDEM_WEB_PAGE_HTML}" ")icedem_page\"" ICEDEM_WEB_PAGE_CLASH)
+if(NOT ICEDEM_WEB_PAGE_CLASH EQUAL -1)
+  message(FATAL_ERROR "clients/web/index.html contains the raw string delimiter )icedem_page\"")
+endif()
+file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/web_page_data.cc.new"
+     "// Generated from clients/web/index.html by server/CMakeLists.txt. Do not edit.\n"
+     "#include \"server/web_page.h\"\n\n"
+     "namespace icedem::server {\n\n"
+     "std::string_view web_page_html() {\n"
+     "  static constexpr char kPage[] = R\"icedem_page(${ICEDEM_WEB_PAGE_HTML})icedem_page\";\n"
+     "  return {kPage, sizeof kPage - 1};\n"
+     "}\n\n"
+     "}  // namespace icedem::server\n")
+configure_file("${CMAKE_CURRENT_BINARY_DIR}/web_page_data.cc.new"
+               "${CMAKE_CURRENT_BINARY_DIR}/web_page_data.cc" COPYONLY)
+list(APPEND ICEDEM_SERVER_SOURCES "${CMAKE_CURRENT_BINARY_DIR}/web_page_data.cc")
+
 add_library(icedem_server_lib STATIC ${ICEDEM_SERVER_SOURCES})
 target_link_libraries(icedem_server_lib PUBLIC icedem_api icedem_storage PkgConfig::HTTPLIB
                                                Threads::Threads icedem_options)

@@ -13,6 +13,7 @@
 #include "api/result_json.h"
 #include "api/scenario_json.h"
 #include "icedem/version.h"
+#include "server/web_page.h"
 
 namespace icedem::server {
 
@@ -424,6 +425,11 @@ void install_api_routes(HttpService& http, JobService& jobs) {
     }
     const api::ParsedScenario parsed = api::parse_scenario({{"type", (*doc)["type"]}, {"preset", name}});
     send_json(res, parsed.resolved);
+  });
+  s.route("GET", "/", [](const httplib::Request&, httplib::Response& res) {
+    const std::string_view page = web_page_html();
+    res.set_header("Cache-Control", "no-cache");
+    res.set_content(page.data(), page.size(), "text/html; charset=utf-8");
   });
   s.route("GET", "/v1/openapi.json", [](const httplib::Request&, httplib::Response& res) {
     res.set_content(openapi_document(), "application/json");

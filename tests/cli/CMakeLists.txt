@@ -20,3 +20,15 @@ set_tests_properties(clients.python_client_and_curl_script PROPERTIES TIMEOUT 12
 add_test(NAME cli.validate_quick
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/validate_test.sh" $<TARGET_FILE:icedem>)
 set_tests_properties(cli.validate_quick PROPERTIES TIMEOUT 600)
+# The web page in headless Chromium (scripts/setup.sh --test installs it; without it
+# the test is not registered, and configuring says so).
+find_program(ICEDEM_CHROMIUM NAMES chromium chromium-browser)
+if(ICEDEM_CHROMIUM)
+  add_test(NAME clients.web_page_in_chromium
+           COMMAND python3 "${PROJECT_SOURCE_DIR}/tests/clients/test_web_page.py"
+                   $<TARGET_FILE:icedem> "${ICEDEM_CHROMIUM}")
+  set_tests_properties(clients.web_page_in_chromium PROPERTIES TIMEOUT 300)
+else()
+  message(STATUS "chromium not found: the web page's browser test is not registered "
+                 "(scripts/setup.sh --test installs it)")
+endif()
