@@ -29,3 +29,13 @@ target_link_libraries(icedem_server_lib PUBLIC icedem_api icedem_storage PkgConf
 
 add_executable(icedem main.cc)
 target_link_libraries(icedem PRIVATE icedem_server_lib icedem_options)
+
+# `cmake --install build/release --prefix /usr/local`: the executable (the web page is
+# inside it), the user documentation and the systemd unit (deploy/README.md).
+include(GNUInstallDirs)
+install(TARGETS icedem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs/api.md
+              ${PROJECT_SOURCE_DIR}/docs/scenarios.md ${PROJECT_SOURCE_DIR}/docs/units.md
+        DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/deploy/icedem.service
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/icedem)

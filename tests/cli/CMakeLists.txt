@@ -32,3 +32,6 @@ else()
   message(STATUS "chromium not found: the web page's browser test is not registered "
                  "(scripts/setup.sh --test installs it)")
 endif()
+add_test(NAME cli.install_and_systemd_unit
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh" "${CMAKE_BINARY_DIR}")
+set_tests_properties(cli.install_and_systemd_unit PROPERTIES TIMEOUT 120)
