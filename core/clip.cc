@@ -101,17 +101,6 @@ struct Working {
   void close() { set(n, at2(0)); }
 };
 
-Aabb bounds_of(std::span<const Vec2> poly) {
-  Aabb box{poly[0], poly[0]};
-  for (const Vec2 p : poly) {
-    box.lo.x = std::min(box.lo.x, p.x);
-    box.lo.y = std::min(box.lo.y, p.y);
-    box.hi.x = std::max(box.hi.x, p.x);
-    box.hi.y = std::max(box.hi.y, p.y);
-  }
-  return box;
-}
-
 // Where the segment p-q crosses the clip line, given the side values sp, sq of strictly
 // opposite signs (so the division is safe). Interpolating from the endpoint nearer the
 // line keeps the rounding proportional to that (short) distance: it matters for the
@@ -464,7 +453,7 @@ Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b) {
   if (!valid_sizes(a, b)) return result;
   Working buf[2];
   Vec2 origin;
-  clip_convex(a, b, bounds_of(a), bounds_of(b), nullptr, nullptr, &result, buf, &origin);
+  clip_convex(a, b, polygon_bounds(a), polygon_bounds(b), nullptr, nullptr, &result, buf, &origin);
   return result;
 }
 
@@ -516,7 +505,7 @@ int intersect_convex_polygon(std::span<const Vec2> a, std::span<const Vec2> b, O
   Working buf[2];
   Vec2 origin;
   const Working* poly =
-      clip_convex(a, b, bounds_of(a), bounds_of(b), nullptr, nullptr, &result, buf, &origin);
+      clip_convex(a, b, polygon_bounds(a), polygon_bounds(b), nullptr, nullptr, &result, buf, &origin);
   if (overlap != nullptr) *overlap = result;
   if (poly == nullptr) return 0;
   const int n = std::min(poly->n, static_cast<int>(out.size()));

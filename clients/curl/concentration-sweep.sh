@@ -21,8 +21,11 @@
 # Exit status: 0 when every job succeeded; 1 with the problem text otherwise.
 set -euo pipefail
 
-URL=${ICEDEM_URL:-http://127.0.0.1:8080}
-URL=${URL%/}
+ICEDEM_SCRIPT=concentration-sweep
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+# shellcheck source=clients/curl/lib.sh
+. "$(dirname "$0")/lib.sh"
 FULL=${FULL:-0}
 OUT=${OUT:-concentration-sweep.tsv}
 SWEEP_TAG=${SWEEP_TAG:-}
@@ -30,42 +33,9 @@ TIMEOUT_S=${TIMEOUT_S:-7200}
 CONCENTRATIONS="0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9"
 
 if [ $# -gt 0 ]; then
-  awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"
+  usage
   exit 2
 fi
-
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-
-show_problem() {
-  python3 - "$1" >&2 <<'PY' || cat "$1" >&2
-import json, sys
-raw = open(sys.argv[1], encoding="utf-8", errors="replace").read()
-try:
-    p = json.loads(raw)
-except ValueError:
-    print(raw.strip() or "(empty answer)"); sys.exit(0)
-if not isinstance(p, dict):
-    print(raw.strip()); sys.exit(0)
-p = p.get("problem", p)
-print("%s %s (%s): %s" % (p.get("status", ""), p.get("title", ""), p.get("type", ""), p.get("detail", "")))
-for e in p.get("errors", []):
-    print("  %s: %s" % (e.get("path"), e.get("message")))
-PY
-}
-
-request() {
-  local method=$1 path=$2 out=$3
-  shift 3
-  local code
-  if ! code=$(curl -sS -X "$method" -o "$out" -w '%{http_code}' "$@" "$URL$path" 2>"$work/curl.err"); then
-    echo "concentration-sweep: cannot reach $URL ($(tr -d '\n' <"$work/curl.err")); is 'icedem serve' running?" >&2
-    exit 1
-  fi
-  echo "$code"
-}
-
-json() { python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); print(eval(sys.argv[2]))' "$1" "$2"; }
 
 # One scenario per concentration, and an Idempotency-Key from its content.
 python3 - "$FULL" "$SWEEP_TAG" "$work" $CONCENTRATIONS <<'PY'

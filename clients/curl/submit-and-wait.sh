@@ -15,18 +15,18 @@
 # error (invalid scenario, failed or dismissed job, unreachable service); 2 on usage.
 set -euo pipefail
 
-URL=${ICEDEM_URL:-http://127.0.0.1:8080}
-URL=${URL%/}
+ICEDEM_SCRIPT=submit-and-wait
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+# shellcheck source=clients/curl/lib.sh
+. "$(dirname "$0")/lib.sh"
 OUT_DIR=${OUT_DIR:-.}
 TIMEOUT_S=${TIMEOUT_S:-3600}
 
 if [ $# -gt 1 ] || [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then
-  awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"
+  usage
   exit 2
 fi
-
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
 
 # A moored job on the Kulluk-like floater in a 400 m x 400 m field, 5 minutes of drift.
 if [ $# -eq 0 ]; then
@@ -44,41 +44,6 @@ else
   [ -r "$1" ] || { echo "submit-and-wait: cannot read $1" >&2; exit 2; }
   cp "$1" "$work/scenario.json"
 fi
-
-# Prints a problem+json body (or any other error body) readably on stderr.
-show_problem() {
-  python3 - "$1" >&2 <<'PY' || cat "$1" >&2
-import json, sys
-raw = open(sys.argv[1], encoding="utf-8", errors="replace").read()
-try:
-    p = json.loads(raw)
-except ValueError:
-    print(raw.strip() or "(empty answer)")
-    sys.exit(0)
-if not isinstance(p, dict):
-    print(raw.strip()); sys.exit(0)
-p = p.get("problem", p)  # a failed job carries its problem
-print("%s %s (%s): %s" % (p.get("status", ""), p.get("title", ""), p.get("type", ""), p.get("detail", "")))
-for e in p.get("errors", []):
-    print("  %s: %s" % (e.get("path"), e.get("message")))
-PY
-}
-
-# request METHOD PATH OUTFILE [curl args...]: prints the HTTP status code; on a
-# transport failure explains and exits 1.
-request() {
-  local method=$1 path=$2 out=$3
-  shift 3
-  local code
-  if ! code=$(curl -sS -X "$method" -o "$out" -w '%{http_code}' "$@" "$URL$path" 2>"$work/curl.err"); then
-    echo "submit-and-wait: cannot reach $URL ($(tr -d '\n' <"$work/curl.err")); is 'icedem serve' running?" >&2
-    exit 1
-  fi
-  echo "$code"
-}
-
-# json FILE EXPR: evaluates a Python expression on the JSON document `d`.
-json() { python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); print(eval(sys.argv[2]))' "$1" "$2"; }
 
 code=$(request POST /v1/jobs "$work/job.json" -H 'Content-Type: application/json' \
          --data-binary @"$work/scenario.json")

@@ -1,0 +1,46 @@
+# Shared by the curl scripts in this folder: source it after setting ICEDEM_SCRIPT
+# (the script's name, for messages) and `work` (a scratch directory). Needs curl and
+# python3. Reads ICEDEM_URL (default http://127.0.0.1:8080).
+
+URL=${ICEDEM_URL:-http://127.0.0.1:8080}
+URL=${URL%/}
+
+# show_problem FILE: prints a problem+json body (or a failed job's problem, or any
+# other error body) readably on stderr.
+show_problem() {
+  python3 - "$1" >&2 <<'PY' || cat "$1" >&2
+import json, sys
+raw = open(sys.argv[1], encoding="utf-8", errors="replace").read()
+try:
+    p = json.loads(raw)
+except ValueError:
+    print(raw.strip() or "(empty answer)")
+    sys.exit(0)
+if not isinstance(p, dict):
+    print(raw.strip()); sys.exit(0)
+p = p.get("problem", p)  # a failed job carries its problem
+print("%s %s (%s): %s" % (p.get("status", ""), p.get("title", ""), p.get("type", ""), p.get("detail", "")))
+for e in p.get("errors", []):
+    print("  %s: %s" % (e.get("path"), e.get("message")))
+PY
+}
+
+# request METHOD PATH OUTFILE [curl args...]: prints the HTTP status code; on a
+# transport failure explains and exits 1.
+request() {
+  local method=$1 path=$2 out=$3
+  shift 3
+  local code
+  if ! code=$(curl -sS -X "$method" -o "$out" -w '%{http_code}' "$@" "$URL$path" 2>"$work/curl.err"); then
+    echo "$ICEDEM_SCRIPT: cannot reach $URL ($(tr -d '\n' <"$work/curl.err")); is 'icedem serve' running?" >&2
+    exit 1
+  fi
+  echo "$code"
+}
+
+# json FILE EXPR: evaluates a Python expression on the JSON document `d`.
+json() { python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); print(eval(sys.argv[2]))' "$1" "$2"; }
+
+# usage: prints the calling script's header comment (from its second line to the
+# first line that is not a comment).
+usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }
