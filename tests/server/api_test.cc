@@ -330,8 +330,13 @@ TEST(JobApi, FiftyConcurrentJobsFromEightClientsEachRunOnce) {
     EXPECT_EQ(j["status"], "successful") << j.dump();
     EXPECT_EQ(j["attempts"], 1) << "job " << id << " ran more than once";
   }
-  const JobMetrics m = server.jobs().metrics();
-  EXPECT_EQ(m.completed, 50);
+  // The counters move just after the store's commit that made the job successful, so
+  // a reader can see the last job done a moment before it is counted.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (server.jobs().metrics().completed < 50 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_EQ(server.jobs().metrics().completed, 50);
 }
 
 TEST(JobApi, WrongMethodsOnJobPathsAre405WithTheirAllowList) {
