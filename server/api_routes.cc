@@ -329,6 +329,9 @@ void handle_metrics(HttpService& http, JobService& jobs, httplib::Response& res)
       << "icedem_job_runs_total{outcome=\"successful\"} " << m.completed << "\n"
       << "icedem_job_runs_total{outcome=\"failed\"} " << m.failed << "\n"
       << "icedem_job_runs_total{outcome=\"cancelled\"} " << m.cancelled << "\n";
+  out << "# HELP icedem_jobs_purged_total Finished jobs deleted by retention (--retain-days).\n"
+         "# TYPE icedem_jobs_purged_total counter\n"
+      << "icedem_jobs_purged_total " << m.purged << "\n";
   out << "# HELP icedem_http_requests_total HTTP requests by route and status code.\n"
          "# TYPE icedem_http_requests_total counter\n";
   for (const auto& [key, n] : http.request_counts()) {

@@ -36,6 +36,7 @@ struct ServeArgs {
   int workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   double max_cost = JobServiceOptions{}.max_cost;
   int max_queue = JobServiceOptions{}.max_queue;
+  double retain_s = 0.0;  // 0: keep finished jobs forever
 };
 
 // Parses `serve` flags; on error writes the reason to err and returns nullopt.
@@ -89,6 +90,23 @@ std::optional<ServeArgs> parse_serve(const std::vector<std::string>& args, std::
         err << "icedem serve: --max-cost must be a positive number of floe-steps\n";
         return std::nullopt;
       }
+    } else if (flag == "--retain-days") {
+      auto v = value();
+      if (!v) return std::nullopt;
+      double days = -1.0;
+      try {
+        size_t used = 0;
+        days = std::stod(*v, &used);
+        if (used != v->size()) days = -1.0;
+      } catch (...) {
+        days = -1.0;
+      }
+      if (!(days > 0.0) || days > 1e5) {
+        err << "icedem serve: --retain-days must be a number of days in (0, 100000], got '" << *v
+            << "'\n";
+        return std::nullopt;
+      }
+      a.retain_s = days * 86400.0;
     } else if (flag == "--max-queue") {
       auto v = int_value(1, 1000000);
       if (!v) return std::nullopt;
@@ -133,6 +151,7 @@ int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   job_options.workers = a->workers;
   job_options.max_cost = a->max_cost;
   job_options.max_queue = a->max_queue;
+  job_options.retain_s = a->retain_s;
   JobService jobs(store->get(), &clock, job_options);
   HttpService service(a->service, err);
   install_api_routes(service, jobs);
@@ -182,9 +201,12 @@ std::string usage_text() {
          "Usage:\n"
          "  icedem serve [--port N] [--db PATH] [--workers N] [--host ADDR] [--quiet]\n"
          "               [--max-cost FLOE_STEPS] [--max-queue N] [--max-body-bytes N]\n"
+         "               [--retain-days DAYS]\n"
          "      HTTP service (default 127.0.0.1:8080, SQLite store icedem.db,\n"
          "      one worker per core). SIGINT/SIGTERM stop it cleanly; jobs that were\n"
-         "      running run again at the next start.\n"
+         "      running run again at the next start. --retain-days deletes finished\n"
+         "      jobs and their results that many days after they finished (default:\n"
+         "      keep everything).\n"
          "  icedem run SCENARIO.json [--out DIR]\n"
          "      Run one job locally; writes DIR/summary.json, series.csv, scenario.json\n"
          "      and frames/*.svg (DIR defaults to SCENARIO.out). '-' reads standard input.\n"

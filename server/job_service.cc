@@ -1,5 +1,7 @@
 #include "server/job_service.h"
 
+#include <algorithm>
+
 #include <chrono>
 #include <cstdio>
 #include <sstream>
@@ -74,6 +76,7 @@ Status JobService::start() {
   Result<int> requeued = store_->requeue_abandoned(options_.owner, stamp());
   if (!requeued.ok()) return requeued.status();
   for (int k = 0; k < options_.workers; ++k) threads_.emplace_back([this] { worker_loop(); });
+  if (options_.retain_s > 0.0) threads_.emplace_back([this] { retention_loop(); });
   return Status::Ok();
 }
 
@@ -85,6 +88,7 @@ void JobService::stop() {
     for (auto& [id, flag] : running_) flag->store(true);
   }
   wake_.notify_all();
+  retention_wake_.notify_all();
   for (auto& t : threads_) t.join();
   threads_.clear();
 }
@@ -176,6 +180,29 @@ void JobService::worker_loop() {
     std::unique_lock<std::mutex> lock(mutex_);
     if (stopping_) return;
     wake_.wait_for(lock, std::chrono::seconds(1));
+  }
+}
+
+void JobService::retention_loop() {
+  const double interval_s = std::clamp(options_.retain_s / 20.0, 0.05, 600.0);
+  constexpr int kBatch = 500;  // jobs per transaction: the write lock is held briefly
+  while (true) {
+    // Purge in batches until a batch comes back short (or the store fails: it is
+    // tried again at the next sweep; the workers report the store's health anyway).
+    while (true) {
+      Result<int> purged = store_->purge_finished(stamp(-options_.retain_s), kBatch);
+      if (!purged.ok() || *purged == 0) break;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        metrics_.purged += *purged;
+        if (stopping_) return;
+      }
+      if (*purged < kBatch) break;
+    }
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (stopping_) return;
+    retention_wake_.wait_for(lock, std::chrono::duration<double>(interval_s));
+    if (stopping_) return;
   }
 }
 

@@ -8,6 +8,9 @@
 // hundred steps. At start, jobs a dead process left running go back to the queue
 // (they run again from the start; runs are deterministic, so the result is the same).
 //
+// With JobServiceOptions::retain_s, one more thread deletes finished jobs once they
+// are older than that.
+//
 // Thread safety: all public methods may be called from any thread.
 #pragma once
 
@@ -33,11 +36,16 @@ struct JobServiceOptions {
   double max_cost = 2.0e10;        // refuse jobs above this estimate (floes x steps)
   int max_queue = 1000;            // accepted jobs waiting; beyond: 503
   std::string owner;               // this process's lease owner name (unique per start)
+  // Retention: a job that finished (successful, failed or dismissed) is deleted with
+  // its results this long after it finished, s; 0 keeps every job forever. A sweep
+  // runs at start and then every retain_s / 20 (between 0.05 s and 10 min).
+  double retain_s = 0.0;
 };
 
 // Counters for /metrics.
 struct JobMetrics {
   int64_t completed = 0, failed = 0, cancelled = 0;
+  int64_t purged = 0;  // finished jobs deleted by retention
   double run_seconds_sum = 0.0;
   std::vector<double> run_seconds_bounds{0.1, 0.5, 1, 5, 10, 30, 60, 300, 1800, 7200};
   std::vector<int64_t> run_seconds_buckets = std::vector<int64_t>(10, 0);  // cumulative
@@ -76,6 +84,7 @@ class JobService {
 
  private:
   void worker_loop();
+  void retention_loop();
   void run_job(const storage::JobRecord& job);
   std::string stamp(double offset_s = 0.0);
 
@@ -84,7 +93,8 @@ class JobService {
   JobServiceOptions options_;
   std::vector<std::thread> threads_;
   std::mutex mutex_;
-  std::condition_variable wake_;
+  std::condition_variable wake_;            // workers: a job was queued, or stop
+  std::condition_variable retention_wake_;  // the retention thread: stop
   bool stopping_ = false;
   std::map<int64_t, std::shared_ptr<std::atomic<bool>>> running_;  // cancel flags
   JobMetrics metrics_;

@@ -114,6 +114,13 @@ class JobStore {
   // lease expired before `now`) go back to "accepted". Returns how many.
   virtual Result<int> requeue_abandoned(const std::string& live_owner, const std::string& now) = 0;
 
+  // Retention: deletes up to `limit` (1..10000) jobs that finished (successful, failed
+  // or dismissed) before the time stamp `finished_before`, oldest first, with all their
+  // results, in one transaction. Returns how many. Accepted and running jobs are never
+  // deleted. A deleted job is NotFound afterwards; its id is never reused; its
+  // idempotency key is free again.
+  virtual Result<int> purge_finished(const std::string& finished_before, int limit) = 0;
+
   // Results. NotFound when the job has none (not finished, failed or dismissed).
   virtual Result<std::string> summary(int64_t id) = 0;
   virtual Result<std::vector<StoredChannel>> series(int64_t id) = 0;

@@ -63,6 +63,10 @@ CREATE TABLE job_frames (
   PRIMARY KEY (job_id, frame_index)
 )
 )sql",
+      // 2: retention (purge_finished) finds the oldest finished jobs by this index.
+      R"sql(
+CREATE INDEX jobs_status_finished ON jobs (status, finished)
+)sql",
   };
   return kMigrations;
 }
@@ -633,6 +637,28 @@ Result<int> SqliteJobStore::requeue_abandoned(const std::string& live_owner,
   return requeued;
 }
 
+Result<int> SqliteJobStore::purge_finished(const std::string& finished_before, int limit) {
+  if (finished_before.empty()) return Status::InvalidArgument("the time stamp must not be empty");
+  if (limit < 1 || limit > 10000) return Status::InvalidArgument("limit must be in 1..10000");
+  std::lock_guard<std::mutex> lock(mutex_);
+  sqlite3* db = db_->handle();
+  WriteTxn txn(db);
+  if (Status st = txn.begin(); !st.ok()) return st;
+  {
+    // The results go with the job (ON DELETE CASCADE). Bounded per call so that one
+    // purge never holds the write lock for long.
+    Stmt s(db,
+           "DELETE FROM jobs WHERE id IN (SELECT id FROM jobs "
+           "WHERE status IN ('successful', 'failed', 'dismissed') AND finished < ?1 "
+           "ORDER BY finished LIMIT ?2)");
+    s.bind(1, finished_before).bind(2, static_cast<int64_t>(limit));
+    if (Status st = s.run("cannot purge finished jobs"); !st.ok()) return st;
+  }
+  const int purged = sqlite3_changes(db);
+  if (Status st = txn.commit(); !st.ok()) return st;
+  return purged;
+}
+
 Result<std::string> SqliteJobStore::summary(int64_t id) {
   std::lock_guard<std::mutex> lock(mutex_);
   sqlite3* db = db_->handle();
@@ -641,7 +667,7 @@ Result<std::string> SqliteJobStore::summary(int64_t id) {
   const int rc = s.step();
   if (rc == SQLITE_ROW) return s.text(0);
   if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot read the summary of " + job_name(id));
-  // No summary: say why. (Results are never deleted, so this cannot turn OK.)
+  // No summary: say why (results go only with their job, so this cannot turn OK).
   if (Status st = require_result_locked(id); !st.ok()) return st;
   return Status::Internal("the summary of " + job_name(id) + " vanished");
 }

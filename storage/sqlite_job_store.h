@@ -87,6 +87,7 @@ class SqliteJobStore : public JobStore {
   // Requeued jobs get progress 0, no lease and the message "requeued: ..."; their
   // `started` and `attempts` are kept (the next claim counts one more attempt).
   Result<int> requeue_abandoned(const std::string& live_owner, const std::string& now) override;
+  Result<int> purge_finished(const std::string& finished_before, int limit) override;
 
   // Results exist only for successful jobs. Series values come back bit for bit as
   // stored (NaN payloads, infinities and -0.0 included).

@@ -363,6 +363,54 @@ TEST(JobApi, WrongMethodsOnJobPathsAre405WithTheirAllowList) {
   expect_problem(c.Delete("/v1/jobs/7"), 404, "not-found");
 }
 
+TEST(JobApi, RetentionDeletesFinishedJobsAfterTheirTime) {
+  JobServiceOptions options;
+  options.retain_s = 1.0;  // sweeps every 0.05 s
+  ApiServer server(options);
+  auto c = server.client();
+  auto r = post_job(c, kSmallJob);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  const std::string id = json::parse(r->body)["id"];
+  auto long_run = post_job(c, kLongJob);
+  ASSERT_TRUE(long_run);
+  ASSERT_EQ(long_run->status, 201) << long_run->body;
+  const std::string long_id = json::parse(long_run->body)["id"];
+  const json done = wait_for(c, id, {"successful", "failed"});
+  ASSERT_EQ(done["status"], "successful") << done.dump();
+  const auto finished = std::chrono::steady_clock::now();
+  // Gone (with its results) within the retention time plus a few sweeps.
+  int status = 200;
+  while (status == 200 && std::chrono::steady_clock::now() - finished < std::chrono::seconds(20)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    auto g = c.Get(("/v1/jobs/" + id).c_str());
+    ASSERT_TRUE(g);
+    status = g->status;
+  }
+  const double waited_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - finished).count();
+  EXPECT_EQ(status, 404);
+  // Not before its time: 1 s after `finished`, less the lag of seeing it finished.
+  EXPECT_GE(waited_s, 0.5);
+  expect_problem(c.Get(("/v1/jobs/" + id + "/summary").c_str()), 404, "not-found");
+  EXPECT_GE(server.jobs().metrics().purged, 1);
+  // The long job runs on, untouched; cancelled, it too goes after its time.
+  const json running = wait_for(c, long_id, {"running"});
+  EXPECT_EQ(running["status"], "running");
+  ASSERT_TRUE(c.Delete(("/v1/jobs/" + long_id).c_str()));
+  status = 200;
+  const auto dismissed = std::chrono::steady_clock::now();
+  while (status == 200 && std::chrono::steady_clock::now() - dismissed < std::chrono::seconds(20)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    auto g = c.Get(("/v1/jobs/" + long_id).c_str());
+    status = g ? g->status : -1;
+  }
+  EXPECT_EQ(status, 404);
+  auto metrics = c.Get("/metrics");
+  ASSERT_TRUE(metrics);
+  EXPECT_NE(metrics->body.find("icedem_jobs_purged_total 2"), std::string::npos) << metrics->body;
+}
+
 TEST(JobApi, MetricsOpenApiPresetsAndHealth) {
   ApiServer server;
   auto c = server.client();

@@ -700,8 +700,73 @@ TEST_F(SqliteJobStoreTest, EverythingSurvivesReopening) {
 
   RawDb raw(path());
   EXPECT_EQ(raw.text("PRAGMA user_version"), std::to_string(SqliteJobStore::schema_version()));
-  EXPECT_EQ(SqliteJobStore::schema_version(), 1);
+  EXPECT_EQ(SqliteJobStore::schema_version(), 2);
   EXPECT_EQ(raw.text("PRAGMA journal_mode"), "wal");
+}
+
+TEST_F(SqliteJobStoreTest, PurgeDeletesOnlyOldFinishedJobsWithTheirResults) {
+  // Finished at t = 20 (successful, with results), 30 (failed), 40 (dismissed); one
+  // running and one accepted job that are never touched however old.
+  const int64_t done = create();
+  const int64_t failed = create();
+  const int64_t dismissed = store_->create(new_job("{}", "the-key", "h1"))->job.id;
+  const int64_t running = create();
+  const int64_t queued = create();
+  ASSERT_EQ(claim("w").id, done);
+  ASSERT_TRUE(store_->complete(done, "w", small_result(), at(20)).ok());
+  ASSERT_EQ(claim("w").id, failed);
+  ASSERT_TRUE(store_->fail(failed, "w", R"({"status":500})", "boom", at(30)).ok());
+  ASSERT_TRUE(store_->dismiss(dismissed, at(40)).ok());
+  ASSERT_EQ(claim("w").id, running);
+
+  // Nothing finished before t = 20.
+  auto none = store_->purge_finished(at(20), 100);
+  ASSERT_TRUE(none.ok()) << none.status().message();
+  EXPECT_EQ(*none, 0);
+  // Oldest first, bounded by the limit.
+  auto first = store_->purge_finished(at(50), 1);
+  ASSERT_TRUE(first.ok());
+  EXPECT_EQ(*first, 1);
+  EXPECT_EQ(store_->get(done).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(store_->summary(done).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(store_->series(done).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(store_->frame(done, 0).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(get(failed).status, kFailed);
+  auto rest = store_->purge_finished(at(50), 100);
+  ASSERT_TRUE(rest.ok());
+  EXPECT_EQ(*rest, 2);
+  EXPECT_EQ(count(""), 2);
+  EXPECT_EQ(get(running).status, kRunning);
+  EXPECT_EQ(get(queued).status, kAccepted);
+  // No orphaned results, and the freed key makes a new job (ids still grow).
+  RawDb raw(path());
+  EXPECT_EQ(raw.text("SELECT count(*) FROM job_series"), "0");
+  EXPECT_EQ(raw.text("SELECT count(*) FROM job_frames"), "0");
+  EXPECT_EQ(raw.text("SELECT count(*) FROM job_summaries"), "0");
+  auto again = store_->create(new_job("{}", "the-key", "h2"));
+  ASSERT_TRUE(again.ok());
+  EXPECT_FALSE(again->replayed);
+  EXPECT_GT(again->job.id, queued);
+
+  EXPECT_EQ(store_->purge_finished("", 10).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(store_->purge_finished(at(50), 0).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST_F(SqliteJobStoreTest, AVersionOneFileIsMigratedWithItsJobs) {
+  const int64_t id = create(R"({"type":"moored"})");
+  store_.reset();
+  {
+    RawDb raw(path());
+    raw.exec("DROP INDEX jobs_status_finished");
+    raw.exec("PRAGMA user_version = 1");
+  }
+  store_ = open();
+  ASSERT_NE(store_, nullptr);
+  EXPECT_EQ(get(id).scenario_json, R"({"type":"moored"})");
+  RawDb raw(path());
+  EXPECT_EQ(raw.text("PRAGMA user_version"), "2");
+  EXPECT_EQ(raw.text("SELECT name FROM sqlite_master WHERE name = 'jobs_status_finished'"),
+            "jobs_status_finished");
 }
 
 TEST_F(SqliteJobStoreTest, RefusesAFileWithANewerSchema) {
