@@ -235,6 +235,12 @@ void HttpService::route(const std::string& method, const std::string& pattern, H
   if (method == "GET") it->methods.push_back("HEAD");
 }
 
+std::vector<std::pair<std::string, std::vector<std::string>>> HttpService::routes() const {
+  std::vector<std::pair<std::string, std::vector<std::string>>> out;
+  for (const RouteMethods& r : routes_) out.emplace_back(r.pattern, r.methods);
+  return out;
+}
+
 std::string HttpService::allowed_methods(const std::string& path) const {
   std::vector<std::string> methods;
   for (const RouteMethods& r : routes_) {

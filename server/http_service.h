@@ -72,6 +72,8 @@ class HttpService {
   // The methods the installed routes serve for `path`, "GET, HEAD, POST, OPTIONS"
   // style, or "" when no route matches it.
   std::string allowed_methods(const std::string& path) const;
+  // The installed routes: pattern and methods (HEAD after every GET), in install order.
+  std::vector<std::pair<std::string, std::vector<std::string>>> routes() const;
 
   // Requests served so far, by route pattern (ids replaced by {id}) and status code.
   std::map<std::pair<std::string, int>, int64_t> request_counts() const;

@@ -37,6 +37,17 @@ const char* const kHead = R"JSON({
     {"name": "results", "description": "Summary, series and frames of a successful job"}
   ],
   "paths": {
+    "/": {
+      "get": {
+        "tags": ["service"],
+        "operationId": "getWebPage",
+        "summary": "The web page",
+        "description": "A self-contained HTML page (clients/web/index.html, built into the server) that submits scenarios, lists the queue and shows a job's summary, series plots and frames, through this API.",
+        "responses": {
+          "200": {"description": "The page.", "content": {"text/html": {"schema": {"type": "string"}}}}
+        }
+      }
+    },
     "/v1/health": {
       "get": {
         "tags": ["service"],

@@ -5,9 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <filesystem>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -409,6 +412,44 @@ TEST(JobApi, RetentionDeletesFinishedJobsAfterTheirTime) {
   auto metrics = c.Get("/metrics");
   ASSERT_TRUE(metrics);
   EXPECT_NE(metrics->body.find("icedem_jobs_purged_total 2"), std::string::npos) << metrics->body;
+}
+
+TEST(JobApi, OpenApiDocumentsExactlyTheRoutesServed) {
+  // Both ways: every documented operation is served, and every served route and method
+  // is documented (a documented path is instantiated with "1" for each parameter).
+  ServiceOptions http_options;
+  std::ostringstream log;
+  HttpService http(http_options, log);
+  RealClock clock;
+  JobService jobs(nullptr, &clock, {});
+  install_api_routes(http, jobs);
+  const json doc = json::parse(openapi_document());
+  std::set<std::pair<std::string, std::string>> documented;  // (instantiated path, METHOD)
+  for (const auto& [path, item] : doc["paths"].items()) {
+    const std::string concrete = std::regex_replace(path, std::regex(R"(\{[^}]+\})"), "1");
+    for (const auto& [method, operation] : item.items()) {
+      static const std::set<std::string> kHttpMethods = {"get",     "put",  "post",  "delete",
+                                                         "options", "head", "patch", "trace"};
+      if (!kHttpMethods.count(method)) continue;  // "parameters", "summary", ...
+      std::string upper = method;
+      for (char& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+      documented.insert({concrete, upper});
+      const std::string allowed = http.allowed_methods(concrete);
+      EXPECT_NE((", " + allowed + ",").find(", " + upper + ","), std::string::npos)
+          << upper << " " << path << " is documented but not served (served: " << allowed << ")";
+    }
+  }
+  for (const auto& [pattern, methods] : http.routes()) {
+    const std::regex route(pattern);
+    for (const std::string& method : methods) {
+      if (method == "HEAD") continue;  // implied by GET, not an OpenAPI operation
+      const bool found = std::any_of(documented.begin(), documented.end(), [&](const auto& d) {
+        return d.second == method && std::regex_match(d.first, route);
+      });
+      EXPECT_TRUE(found) << method << " " << pattern << " is served but not documented";
+    }
+  }
+  EXPECT_GE(documented.size(), 13u);
 }
 
 TEST(JobApi, MetricsOpenApiPresetsAndHealth) {
