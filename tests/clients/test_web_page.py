@@ -6,9 +6,12 @@
 Starts `icedem serve` on a free loopback port, runs one small job to the end through
 the HTTP API, then loads the page in headless Chromium and checks the DOM the page's
 script built: the job list, the job's title, summary tables, the plotted series (one
-SVG path per default channel, with as many points as samples) and the frames. Also
-checks that every API path the script calls exists in the OpenAPI document, and the
-page's view of a job that does not exist. Plain unittest; exits non-zero on failure.
+SVG path per default channel, with as many points as samples) and the frames. Then
+drives the page over the DevTools protocol: submits a typed scenario by clicking
+(and finds it run, with that scenario), shows a 422's field paths and a JSON syntax
+error, and cancels a long job with its button. Also checks that every API path the
+script calls exists in the OpenAPI document, and the page's view of a job that does
+not exist. Plain unittest; exits non-zero on failure.
 """
 
 import json
@@ -42,6 +45,92 @@ def post_json(url, doc):
                                  headers={"Content-Type": "application/json"})
     with urllib.request.urlopen(req, timeout=30) as r:
         return json.loads(r.read())
+
+
+class Browser:
+    """Headless Chromium driven over the DevTools protocol on a pipe
+    (--remote-debugging-pipe: JSON messages separated by NUL bytes, commands on the
+    child's fd 3, answers and events on its fd 4), so that the test can click."""
+
+    def __init__(self, profile_dir):
+        to_child_r, self._to_child = os.pipe()
+        self._from_child, from_child_w = os.pipe()
+
+        def wire():  # in the child: the pipe ends become fds 3 and 4
+            os.dup2(to_child_r, 3)
+            os.dup2(from_child_w, 4)
+
+        self.proc = subprocess.Popen(
+            [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+             "--remote-debugging-pipe", "--user-data-dir=" + profile_dir, "about:blank"],
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, close_fds=False,
+            preexec_fn=wire)
+        os.close(to_child_r)
+        os.close(from_child_w)
+        self._buffer = b""
+        self._next_id = 0
+        self.session = None
+
+    def command(self, method, params=None, session=True, timeout_s=30):
+        self._next_id += 1
+        message = {"id": self._next_id, "method": method, "params": params or {}}
+        if session and self.session:
+            message["sessionId"] = self.session
+        os.write(self._to_child, json.dumps(message).encode() + b"\0")
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            while b"\0" not in self._buffer:
+                chunk = os.read(self._from_child, 1 << 16)
+                if not chunk:
+                    raise RuntimeError("chromium closed its DevTools pipe")
+                self._buffer += chunk
+            raw, self._buffer = self._buffer.split(b"\0", 1)
+            answer = json.loads(raw)
+            if answer.get("id") == self._next_id:  # events and other answers are skipped
+                if "error" in answer:
+                    raise RuntimeError("%s: %s" % (method, answer["error"]))
+                return answer["result"]
+        raise TimeoutError(method)
+
+    def open(self, url):
+        target = self.command("Target.createTarget", {"url": url}, session=False)["targetId"]
+        self.session = self.command("Target.attachToTarget",
+                                    {"targetId": target, "flatten": True}, session=False)["sessionId"]
+
+    def eval(self, expression):
+        result = self.command("Runtime.evaluate", {"expression": expression, "returnByValue": True,
+                                                   "awaitPromise": True})
+        if "exceptionDetails" in result:
+            raise RuntimeError("%s: %s" % (expression, result["exceptionDetails"]))
+        return result["result"].get("value")
+
+    def wait_for(self, expression, timeout_s=60):
+        """Polls a JavaScript expression until it is truthy (an exception counts as not
+        yet: the page may still be loading); returns its value."""
+        deadline = time.monotonic() + timeout_s
+        last_error = None
+        while time.monotonic() < deadline:
+            try:
+                value = self.eval(expression)
+                if value:
+                    return value
+            except RuntimeError as e:
+                last_error = e
+            time.sleep(0.1)
+        raise TimeoutError("%s (last error: %s)" % (expression, last_error))
+
+    def close(self):
+        try:
+            self.command("Browser.close", session=False, timeout_s=10)
+        except (RuntimeError, TimeoutError, OSError):
+            pass
+        try:
+            self.proc.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait()
+        os.close(self._to_child)
+        os.close(self._from_child)
 
 
 class WebPageTest(unittest.TestCase):
@@ -121,6 +210,57 @@ class WebPageTest(unittest.TestCase):
         # Frames: a slider over output.frames and the first frame's image.
         self.assertIn('max="2"', dom)
         self.assertIn('src="/v1/jobs/%s/frames/0.svg"' % self.job_id, dom)
+
+    def test_submit_errors_and_cancel_by_clicking(self):
+        browser = Browser(os.path.join(self.tmp.name, "chromium-driven"))
+        try:
+            browser.open(self.url + "/")
+            # The editor starts with the first preset, resolved.
+            text = browser.wait_for("document.getElementById('scenario').value")
+            self.assertEqual(json.loads(text)["preset"], "kulluk")
+            # Submit a scenario typed into the editor: the page opens the new job and
+            # shows it successful, and the service has exactly that scenario.
+            typed = dict(SMALL, seed=7)
+            browser.eval("document.getElementById('scenario').value = %s; "
+                         "document.getElementById('submit').click(); true" % json.dumps(json.dumps(typed)))
+            title = browser.wait_for(
+                "(t => t.includes('(successful)') && t)(document.getElementById('job-title').textContent)")
+            job_id = re.match(r"Job (\d+):", title).group(1)
+            self.assertEqual(browser.eval("location.hash"), "#job=" + job_id)
+            _, _, body = get(self.url + "/v1/jobs/" + job_id)
+            self.assertEqual(json.loads(body)["scenario"]["seed"], 7)
+            browser.wait_for("document.querySelectorAll('#plot path').length == 2")
+            # An invalid scenario: the problem, with every field's JSON Pointer.
+            browser.eval("document.getElementById('scenario').value = "
+                         "'{\"type\": \"moored\", \"bogus\": 1, \"ice\": {\"concentration\": 2}}'; "
+                         "document.getElementById('submit').click(); true")
+            problem = browser.wait_for(
+                "(e => e && e.textContent)(document.querySelector('#submit-result .problem'))")
+            self.assertIn("Invalid scenario", problem)
+            self.assertIn("/bogus", problem)
+            self.assertIn("/ice/concentration", problem)
+            # Not JSON at all is caught in the page, before any request.
+            browser.eval("document.getElementById('scenario').value = '{oops'; "
+                         "document.getElementById('submit').click(); true")
+            self.assertIn("Not JSON", browser.wait_for(
+                "(e => e && e.textContent)(document.querySelector('#submit-result .problem'))"))
+            # A long job, cancelled with its button in the list.
+            long_job = post_json(self.url + "/v1/jobs", {"type": "moored", "duration_s": 900000})
+            browser.eval("refreshJobs().then(() => true)")
+            browser.eval("document.querySelector('tr[data-id=\"%s\"] button').click(); true" % long_job["id"])
+            deadline = time.monotonic() + 30
+            status = None
+            while time.monotonic() < deadline:
+                _, _, body = get(self.url + "/v1/jobs/" + long_job["id"])
+                status = json.loads(body)["status"]
+                if status == "dismissed":
+                    break
+                time.sleep(0.1)
+            self.assertEqual(status, "dismissed")
+            browser.wait_for("(r => r && r.textContent.includes('dismissed'))"
+                             "(document.querySelector('tr[data-id=\"%s\"]'))" % long_job["id"])
+        finally:
+            browser.close()
 
     def test_an_unknown_job_shows_the_problem(self):
         dom = self.dom("job=999")
