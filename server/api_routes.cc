@@ -332,6 +332,10 @@ void handle_metrics(HttpService& http, JobService& jobs, httplib::Response& res)
   out << "# HELP icedem_jobs_purged_total Finished jobs deleted by retention (--retain-days).\n"
          "# TYPE icedem_jobs_purged_total counter\n"
       << "icedem_jobs_purged_total " << m.purged << "\n";
+  out << "# HELP icedem_jobs_requeued_total Running jobs requeued because their lease "
+         "expired (a result that could not be written, or a stalled worker).\n"
+         "# TYPE icedem_jobs_requeued_total counter\n"
+      << "icedem_jobs_requeued_total " << m.requeued << "\n";
   out << "# HELP icedem_http_requests_total HTTP requests by route and status code.\n"
          "# TYPE icedem_http_requests_total counter\n";
   for (const auto& [key, n] : http.request_counts()) {

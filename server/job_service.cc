@@ -76,7 +76,7 @@ Status JobService::start() {
   Result<int> requeued = store_->requeue_abandoned(options_.owner, stamp());
   if (!requeued.ok()) return requeued.status();
   for (int k = 0; k < options_.workers; ++k) threads_.emplace_back([this] { worker_loop(); });
-  if (options_.retain_s > 0.0) threads_.emplace_back([this] { retention_loop(); });
+  threads_.emplace_back([this] { maintenance_loop(); });
   return Status::Ok();
 }
 
@@ -88,7 +88,7 @@ void JobService::stop() {
     for (auto& [id, flag] : running_) flag->store(true);
   }
   wake_.notify_all();
-  retention_wake_.notify_all();
+  maintenance_wake_.notify_all();
   for (auto& t : threads_) t.join();
   threads_.clear();
 }
@@ -183,13 +183,22 @@ void JobService::worker_loop() {
   }
 }
 
-void JobService::retention_loop() {
-  const double interval_s = std::clamp(options_.retain_s / 20.0, 0.05, 600.0);
-  constexpr int kBatch = 500;  // jobs per transaction: the write lock is held briefly
+void JobService::maintenance_loop() {
+  double interval_s = options_.lease_s / 4.0;
+  if (options_.retain_s > 0.0) interval_s = std::min(interval_s, options_.retain_s / 20.0);
+  interval_s = std::clamp(interval_s, 0.05, 600.0);
+  constexpr int kBatch = 500;  // jobs per purge transaction: the write lock is held briefly
   while (true) {
-    // Purge in batches until a batch comes back short (or the store fails: it is
-    // tried again at the next sweep; the workers report the store's health anyway).
-    while (true) {
+    // A failing store call is tried again at the next sweep; the workers meet the
+    // store's health anyway.
+    if (Result<int> requeued = store_->requeue_expired(stamp()); requeued.ok() && *requeued > 0) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        metrics_.requeued += *requeued;
+      }
+      wake_.notify_all();
+    }
+    while (options_.retain_s > 0.0) {
       Result<int> purged = store_->purge_finished(stamp(-options_.retain_s), kBatch);
       if (!purged.ok() || *purged == 0) break;
       {
@@ -201,9 +210,26 @@ void JobService::retention_loop() {
     }
     std::unique_lock<std::mutex> lock(mutex_);
     if (stopping_) return;
-    retention_wake_.wait_for(lock, std::chrono::duration<double>(interval_s));
+    maintenance_wake_.wait_for(lock, std::chrono::duration<double>(interval_s));
     if (stopping_) return;
   }
+}
+
+Status JobService::write_with_retries(const std::function<Status()>& write) {
+  Status s = write();
+  double wait_s = 0.25;
+  for (int k = 0; k < options_.write_retries && !s.ok(); ++k) {
+    if (s.code() == StatusCode::kFailedPrecondition) break;  // lease lost: not ours to write
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      // Stopping cuts the wait short; the write is still tried once more.
+      maintenance_wake_.wait_for(lock, std::chrono::duration<double>(wait_s),
+                                 [this] { return stopping_; });
+    }
+    wait_s *= 2.0;
+    s = write();
+  }
+  return s;
 }
 
 void JobService::run_job(const storage::JobRecord& job) {
@@ -233,7 +259,8 @@ void JobService::run_job(const storage::JobRecord& job) {
   const api::ParsedScenario parsed = api::parse_scenario_text(job.scenario_json);
   if (!parsed.ok()) {
     const api::Problem p = api::invalid_scenario_problem(parsed.errors);
-    (void)store_->fail(job.id, options_.owner, p.to_json().dump(), p.detail, stamp());
+    (void)write_with_retries(
+        [&] { return store_->fail(job.id, options_.owner, p.to_json().dump(), p.detail, stamp()); });
     finish(false, false);
     return;
   }
@@ -249,8 +276,10 @@ void JobService::run_job(const storage::JobRecord& job) {
     api::Problem p = api::from_status(result.status());
     p.slug = "run-failed";
     p.title = "The simulation failed";
-    (void)store_->fail(job.id, options_.owner, p.to_json().dump(), result.status().ToString(),
-                       stamp());
+    (void)write_with_retries([&] {
+      return store_->fail(job.id, options_.owner, p.to_json().dump(), result.status().ToString(),
+                          stamp());
+    });
     finish(false, false);
     return;
   }
@@ -260,7 +289,10 @@ void JobService::run_job(const storage::JobRecord& job) {
     stored.series.push_back({result->series.channels[c], std::move(result->series.columns[c])});
   }
   for (const Frame& f : result->frames) stored.frames_svg.push_back(api::frame_to_svg(f));
-  const Status s = store_->complete(job.id, options_.owner, stored, stamp());
+  // If every try fails the job stays running under its lease, and the maintenance
+  // sweep requeues it once the lease has expired: it runs again (at least once).
+  const Status s =
+      write_with_retries([&] { return store_->complete(job.id, options_.owner, stored, stamp()); });
   finish(s.ok(), !s.ok() && s.code() == StatusCode::kFailedPrecondition);
 }
 

@@ -8,14 +8,18 @@
 // hundred steps. At start, jobs a dead process left running go back to the queue
 // (they run again from the start; runs are deterministic, so the result is the same).
 //
-// With JobServiceOptions::retain_s, one more thread deletes finished jobs once they
-// are older than that.
+// One more thread does the maintenance, at start and then every lease_s / 4 (or
+// retain_s / 20 if shorter; between 0.05 s and 10 min). It requeues running jobs whose
+// lease expired, so a job whose result could not be written runs again rather than
+// staying "running" until the next start. With JobServiceOptions::retain_s it also
+// deletes finished jobs once they are older than that.
 //
 // Thread safety: all public methods may be called from any thread.
 #pragma once
 
 #include <atomic>
 #include <condition_variable>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -37,15 +41,19 @@ struct JobServiceOptions {
   int max_queue = 1000;            // accepted jobs waiting; beyond: 503
   std::string owner;               // this process's lease owner name (unique per start)
   // Retention: a job that finished (successful, failed or dismissed) is deleted with
-  // its results this long after it finished, s; 0 keeps every job forever. A sweep
-  // runs at start and then every retain_s / 20 (between 0.05 s and 10 min).
+  // its results this long after it finished, s; 0 keeps every job forever.
   double retain_s = 0.0;
+  // Writing a result that fails (disk full, store busy) is tried this many more
+  // times, waiting 0.25 s, then twice as long each time. If it still fails, the job
+  // stays running until its lease expires, and the maintenance sweep then requeues it.
+  int write_retries = 3;
 };
 
 // Counters for /metrics.
 struct JobMetrics {
   int64_t completed = 0, failed = 0, cancelled = 0;
-  int64_t purged = 0;  // finished jobs deleted by retention
+  int64_t purged = 0;    // finished jobs deleted by retention
+  int64_t requeued = 0;  // running jobs requeued at runtime because their lease expired
   double run_seconds_sum = 0.0;
   std::vector<double> run_seconds_bounds{0.1, 0.5, 1, 5, 10, 30, 60, 300, 1800, 7200};
   std::vector<int64_t> run_seconds_buckets = std::vector<int64_t>(10, 0);  // cumulative
@@ -84,7 +92,10 @@ class JobService {
 
  private:
   void worker_loop();
-  void retention_loop();
+  void maintenance_loop();
+  // Calls `write` until it succeeds, the lease is lost (FailedPrecondition) or the
+  // retries are used up; returns the last status.
+  Status write_with_retries(const std::function<Status()>& write);
   void run_job(const storage::JobRecord& job);
   std::string stamp(double offset_s = 0.0);
 
@@ -94,7 +105,7 @@ class JobService {
   std::vector<std::thread> threads_;
   std::mutex mutex_;
   std::condition_variable wake_;            // workers: a job was queued, or stop
-  std::condition_variable retention_wake_;  // the retention thread: stop
+  std::condition_variable maintenance_wake_;  // the maintenance thread: stop
   bool stopping_ = false;
   std::map<int64_t, std::shared_ptr<std::atomic<bool>>> running_;  // cancel flags
   JobMetrics metrics_;

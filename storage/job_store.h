@@ -6,7 +6,8 @@
 //   never lost), honouring an idempotency key.
 // - claim() hands the oldest accepted job to one worker, atomically, with a lease
 //   (owner + expiry). Execution is at least once: a job whose lease expired, or that
-//   was left running by a dead process, goes back to the queue (requeue_*).
+//   was left running by a dead process, goes back to the queue (requeue_abandoned at
+//   start, requeue_expired while running).
 // - complete() writes the results and the final status in one transaction, guarded by
 //   the lease: a worker that lost its lease cannot overwrite anything, and no reader
 //   ever sees half a result.
@@ -113,6 +114,10 @@ class JobStore {
   // Jobs left running by a process that died (lease owner other than `live_owner`, or
   // lease expired before `now`) go back to "accepted". Returns how many.
   virtual Result<int> requeue_abandoned(const std::string& live_owner, const std::string& now) = 0;
+  // Running jobs whose lease expired before `now`, whoever holds it, go back to
+  // "accepted": a worker that could not write its result (or stalled) within its
+  // lease. Returns how many.
+  virtual Result<int> requeue_expired(const std::string& now) = 0;
 
   // Retention: deletes up to `limit` (1..10000) jobs that finished (successful, failed
   // or dismissed) before the time stamp `finished_before`, oldest first, with all their

@@ -616,6 +616,15 @@ Result<JobRecord> SqliteJobStore::dismiss(int64_t id, const std::string& now) {
 
 Result<int> SqliteJobStore::requeue_abandoned(const std::string& live_owner,
                                               const std::string& now) {
+  return requeue_where("lease_owner IS NOT ?1 OR lease_expiry < ?2", live_owner, now);
+}
+
+Result<int> SqliteJobStore::requeue_expired(const std::string& now) {
+  return requeue_where("lease_expiry < ?2", "", now);
+}
+
+Result<int> SqliteJobStore::requeue_where(const char* condition, const std::string& owner,
+                                          const std::string& now) {
   if (now.empty()) return Status::InvalidArgument("the time stamp must not be empty");
   std::lock_guard<std::mutex> lock(mutex_);
   sqlite3* db = db_->handle();
@@ -624,12 +633,14 @@ Result<int> SqliteJobStore::requeue_abandoned(const std::string& live_owner,
   {
     // Time stamps are fixed-width UTC ISO 8601 ("...T06:02:33.123Z"): text order is
     // time order.
-    Stmt s(db,
-           "UPDATE jobs SET status = 'accepted', progress = 0, "
-           "message = 'requeued: the previous worker''s lease ended', "
-           "lease_owner = NULL, lease_expiry = NULL "
-           "WHERE status = 'running' AND (lease_owner IS NOT ?1 OR lease_expiry < ?2)");
-    s.bind(1, live_owner).bind(2, now);
+    const std::string sql =
+        std::string("UPDATE jobs SET status = 'accepted', progress = 0, "
+                    "message = 'requeued: the previous worker''s lease ended', "
+                    "lease_owner = NULL, lease_expiry = NULL "
+                    "WHERE status = 'running' AND (") +
+        condition + ")";
+    Stmt s(db, sql.c_str());
+    s.bind(1, owner).bind(2, now);
     if (Status st = s.run("cannot requeue abandoned jobs"); !st.ok()) return st;
   }
   const int requeued = sqlite3_changes(db);

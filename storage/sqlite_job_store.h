@@ -87,6 +87,7 @@ class SqliteJobStore : public JobStore {
   // Requeued jobs get progress 0, no lease and the message "requeued: ..."; their
   // `started` and `attempts` are kept (the next claim counts one more attempt).
   Result<int> requeue_abandoned(const std::string& live_owner, const std::string& now) override;
+  Result<int> requeue_expired(const std::string& now) override;
   Result<int> purge_finished(const std::string& finished_before, int limit) override;
 
   // Results exist only for successful jobs. Series values come back bit for bit as
@@ -106,6 +107,9 @@ class SqliteJobStore : public JobStore {
   Status lease_lost_locked(int64_t id, const std::string& owner);
   Status require_result_locked(int64_t id);
   Status write_results_locked(int64_t id, const JobResult& result);
+  // requeue_*: running jobs matching `condition` (SQL over ?1 = owner, ?2 = now).
+  Result<int> requeue_where(const char* condition, const std::string& owner,
+                            const std::string& now);
 
   std::mutex mutex_;
   std::unique_ptr<SqliteDatabase> db_;

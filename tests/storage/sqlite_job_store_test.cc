@@ -609,6 +609,27 @@ TEST_F(SqliteJobStoreTest, ExclusiveOpenKeepsASecondServerOut) {
   EXPECT_NE(nowhere.status().message().find("jobs.db.lock"), std::string::npos);
 }
 
+TEST_F(SqliteJobStoreTest, RequeueExpiredTakesOnlyExpiredLeasesWhoeverHoldsThem) {
+  const int64_t early = create();
+  const int64_t late = create();
+  ASSERT_EQ(claim("this-process", at(100)).id, early);
+  ASSERT_EQ(claim("this-process", at(300)).id, late);
+  auto none = store_->requeue_expired(at(100));  // expiry 100 is not before 100
+  ASSERT_TRUE(none.ok()) << none.status().message();
+  EXPECT_EQ(*none, 0);
+  auto one = store_->requeue_expired(at(200));
+  ASSERT_TRUE(one.ok());
+  EXPECT_EQ(*one, 1);
+  EXPECT_EQ(get(early).status, kAccepted);
+  EXPECT_EQ(get(early).message, "requeued: the previous worker's lease ended");
+  EXPECT_EQ(get(late).status, kRunning);
+  // The requeued job is claimed again, first (it is the oldest), one attempt more.
+  const JobRecord again = claim("this-process");
+  EXPECT_EQ(again.id, early);
+  EXPECT_EQ(again.attempts, 2);
+  EXPECT_EQ(store_->requeue_expired("").status().code(), StatusCode::kInvalidArgument);
+}
+
 TEST_F(SqliteJobStoreTest, RequeuesJobsOfDeadOwnersAndExpiredLeases) {
   const int64_t dead = create(), live = create(), expired = create(), idle = create();
   claim("old-process", at(3000));
