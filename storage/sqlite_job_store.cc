@@ -203,6 +203,23 @@ class WriteTxn {
   bool active_ = false;
 };
 
+// Runs one statement in its own write transaction and returns how many rows it
+// changed; `bind` binds its parameters. The caller holds the store's mutex.
+template <typename Bind>
+Result<int> changes_in_write_txn(sqlite3* db, const std::string& sql, Bind bind,
+                                 const std::string& what) {
+  WriteTxn txn(db);
+  if (Status st = txn.begin(); !st.ok()) return st;
+  {
+    Stmt s(db, sql.c_str());
+    bind(s);
+    if (Status st = s.run(what); !st.ok()) return st;
+  }
+  const int changed = sqlite3_changes(db);
+  if (Status st = txn.commit(); !st.ok()) return st;
+  return changed;
+}
+
 JobRecord read_job(const Stmt& s) {
   JobRecord j;
   j.id = s.int64(0);
@@ -627,47 +644,31 @@ Result<int> SqliteJobStore::requeue_where(const char* condition, const std::stri
                                           const std::string& now) {
   if (now.empty()) return Status::InvalidArgument("the time stamp must not be empty");
   std::lock_guard<std::mutex> lock(mutex_);
-  sqlite3* db = db_->handle();
-  WriteTxn txn(db);
-  if (Status st = txn.begin(); !st.ok()) return st;
-  {
-    // Time stamps are fixed-width UTC ISO 8601 ("...T06:02:33.123Z"): text order is
-    // time order.
-    const std::string sql =
-        std::string("UPDATE jobs SET status = 'accepted', progress = 0, "
-                    "message = 'requeued: the previous worker''s lease ended', "
-                    "lease_owner = NULL, lease_expiry = NULL "
-                    "WHERE status = 'running' AND (") +
-        condition + ")";
-    Stmt s(db, sql.c_str());
-    s.bind(1, owner).bind(2, now);
-    if (Status st = s.run("cannot requeue abandoned jobs"); !st.ok()) return st;
-  }
-  const int requeued = sqlite3_changes(db);
-  if (Status st = txn.commit(); !st.ok()) return st;
-  return requeued;
+  // Time stamps are fixed-width UTC ISO 8601 ("...T06:02:33.123Z"): text order is
+  // time order.
+  return changes_in_write_txn(
+      db_->handle(),
+      std::string("UPDATE jobs SET status = 'accepted', progress = 0, "
+                  "message = 'requeued: the previous worker''s lease ended', "
+                  "lease_owner = NULL, lease_expiry = NULL "
+                  "WHERE status = 'running' AND (") +
+          condition + ")",
+      [&](Stmt& s) { s.bind(1, owner).bind(2, now); }, "cannot requeue abandoned jobs");
 }
 
 Result<int> SqliteJobStore::purge_finished(const std::string& finished_before, int limit) {
   if (finished_before.empty()) return Status::InvalidArgument("the time stamp must not be empty");
   if (limit < 1 || limit > 10000) return Status::InvalidArgument("limit must be in 1..10000");
   std::lock_guard<std::mutex> lock(mutex_);
-  sqlite3* db = db_->handle();
-  WriteTxn txn(db);
-  if (Status st = txn.begin(); !st.ok()) return st;
-  {
-    // The results go with the job (ON DELETE CASCADE). Bounded per call so that one
-    // purge never holds the write lock for long.
-    Stmt s(db,
-           "DELETE FROM jobs WHERE id IN (SELECT id FROM jobs "
-           "WHERE status IN ('successful', 'failed', 'dismissed') AND finished < ?1 "
-           "ORDER BY finished LIMIT ?2)");
-    s.bind(1, finished_before).bind(2, static_cast<int64_t>(limit));
-    if (Status st = s.run("cannot purge finished jobs"); !st.ok()) return st;
-  }
-  const int purged = sqlite3_changes(db);
-  if (Status st = txn.commit(); !st.ok()) return st;
-  return purged;
+  // The results go with the job (ON DELETE CASCADE). Bounded per call so that one
+  // purge never holds the write lock for long.
+  return changes_in_write_txn(
+      db_->handle(),
+      "DELETE FROM jobs WHERE id IN (SELECT id FROM jobs "
+      "WHERE status IN ('successful', 'failed', 'dismissed') AND finished < ?1 "
+      "ORDER BY finished LIMIT ?2)",
+      [&](Stmt& s) { s.bind(1, finished_before).bind(2, static_cast<int64_t>(limit)); },
+      "cannot purge finished jobs");
 }
 
 Result<std::string> SqliteJobStore::summary(int64_t id) {
