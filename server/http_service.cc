@@ -29,12 +29,13 @@ void send_problem(httplib::Response& res, const api::Problem& problem) {
 }
 
 // The problem for a status that a route or httplib itself set without a body of ours.
-api::Problem problem_for_status(const httplib::Request& req, int status) {
+api::Problem problem_for_status(const httplib::Request& req, int status, size_t max_body_bytes) {
   switch (status) {
     case 404:
       return api::not_found("no route for " + req.method + " " + req.path);
     case 413:
-      return api::payload_too_large("the request body exceeds the service's limit");
+      return api::payload_too_large("the request body exceeds " + std::to_string(max_body_bytes) +
+                                    " bytes");
     case 400:
       return api::bad_request("the request could not be parsed");
     default: {
@@ -98,40 +99,34 @@ void HttpService::install_guards() {
         send_problem(res, api::bad_request("Content-Length is not a number"));
         return httplib::Server::HandlerResponse::Handled;
       }
-      if (bytes > options_.max_body_bytes) {
-        send_problem(res, api::payload_too_large("the request body exceeds " +
-                                                 std::to_string(options_.max_body_bytes) +
-                                                 " bytes"));
-        return httplib::Server::HandlerResponse::Handled;
-      }
+      // A body over the limit is left to httplib (set_payload_max_length), which reads
+      // and discards it before answering 413: answering here, before the body is read,
+      // would leave it in the connection to be parsed as the next request.
+      (void)bytes;
     }
-    // A known path with a method none of its routes serves: 405 rather than 404, and
-    // OPTIONS answered here (httplib would route it to no handler).
-    const std::string allow = allowed_methods(req.path);
-    if (!allow.empty()) {
-      const bool served = (", " + allow + ",").find(", " + req.method + ",") != std::string::npos;
-      if (req.method == "OPTIONS") {
-        res.status = 204;
-        res.set_header("Allow", allow);
-        return httplib::Server::HandlerResponse::Handled;
-      }
-      if (!served) {
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+
+  server_->set_error_handler(httplib::Server::HandlerWithResponse(
+      [this](const httplib::Request& req, httplib::Response& res) {
+    // Bodies we already wrote as problems stay as they are.
+    if (res.get_header_value("Content-Type") == api::kProblemContentType) {
+      return httplib::Server::HandlerResponse::Unhandled;
+    }
+    // No route took it (httplib says 404, or 400 for a method it has no handlers for
+    // at all, such as TRACE), but the path is a known one: 405 with Allow. This runs
+    // after routing, so httplib has already read the body of a POST, PUT or PATCH and
+    // the connection stays in step.
+    if (res.status == 404 || res.status == 400) {
+      const std::string allow = allowed_methods(req.path);
+      if (!allow.empty() && (", " + allow + ",").find(", " + req.method + ",") == std::string::npos) {
         res.set_header("Allow", allow);
         send_problem(res, api::method_not_allowed(req.method + " is not served on " + req.path +
                                                   "; allowed: " + allow));
         return httplib::Server::HandlerResponse::Handled;
       }
     }
-    return httplib::Server::HandlerResponse::Unhandled;
-  });
-
-  server_->set_error_handler(httplib::Server::HandlerWithResponse(
-      [](const httplib::Request& req, httplib::Response& res) {
-    // Bodies we already wrote as problems stay as they are.
-    if (res.get_header_value("Content-Type") == api::kProblemContentType) {
-      return httplib::Server::HandlerResponse::Unhandled;
-    }
-    send_problem(res, problem_for_status(req, res.status));
+    send_problem(res, problem_for_status(req, res.status, options_.max_body_bytes));
     return httplib::Server::HandlerResponse::Handled;
   }));
 
@@ -230,6 +225,12 @@ void HttpService::route(const std::string& method, const std::string& pattern, H
   if (it == routes_.end()) {
     routes_.push_back({pattern, std::regex(pattern), {}});
     it = routes_.end() - 1;
+    // OPTIONS on the path: its Allow list (of every route matching it, read at request
+    // time, when all routes are installed).
+    server_->Options(pattern, [this](const httplib::Request& req, httplib::Response& res) {
+      res.status = 204;
+      res.set_header("Allow", allowed_methods(req.path));
+    });
   }
   it->methods.push_back(method);
   if (method == "GET") it->methods.push_back("HEAD");

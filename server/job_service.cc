@@ -191,6 +191,15 @@ void JobService::maintenance_loop() {
   while (true) {
     // A failing store call is tried again at the next sweep; the workers meet the
     // store's health anyway.
+    // Heartbeat first: the leases of this process's runs are renewed here whatever
+    // their progress writes do (a big field's set-up, or 200 slow steps, can take
+    // longer than a lease), so only a run whose worker gave up can expire.
+    std::vector<int64_t> live;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (const auto& [id, flag] : running_) live.push_back(id);
+    }
+    for (const int64_t id : live) (void)store_->renew_lease(id, options_.owner, stamp(options_.lease_s));
     if (Result<int> requeued = store_->requeue_expired(stamp()); requeued.ok() && *requeued > 0) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -218,13 +227,17 @@ void JobService::maintenance_loop() {
 Status JobService::write_with_retries(const std::function<Status()>& write) {
   Status s = write();
   double wait_s = 0.25;
-  for (int k = 0; k < options_.write_retries && !s.ok(); ++k) {
-    if (s.code() == StatusCode::kFailedPrecondition) break;  // lease lost: not ours to write
+  // Only Unavailable (disk full, I/O error, busy beyond the timeout) may pass; a lost
+  // lease, a missing job or an internal error will not change by waiting.
+  for (int k = 0; k < options_.write_retries && s.code() == StatusCode::kUnavailable; ++k) {
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      // Stopping cuts the wait short; the write is still tried once more.
-      maintenance_wake_.wait_for(lock, std::chrono::duration<double>(wait_s),
-                                 [this] { return stopping_; });
+      // When stopping, give up at once: the job stays running under our lease and
+      // the next start requeues it.
+      if (maintenance_wake_.wait_for(lock, std::chrono::duration<double>(wait_s),
+                                     [this] { return stopping_; })) {
+        break;
+      }
     }
     wait_s *= 2.0;
     s = write();
@@ -240,13 +253,21 @@ void JobService::run_job(const storage::JobRecord& job) {
     running_[job.id] = cancel;
   }
   const double start = clock_->monotonic_s();
-  auto finish = [&](bool ok, bool cancelled) {
+  // How the run ended, for the counters: `written` false means its final status could
+  // not be stored (the job stays running and is requeued when its lease expires, so
+  // the rerun is what counts); `cancelled` means dismissed, or stopping.
+  auto finish = [&](bool ok, bool cancelled, bool written = true) {
     std::lock_guard<std::mutex> lock(mutex_);
-    running_.erase(job.id);
+    // Only our own entry: should the job ever have been requeued and claimed by another
+    // worker meanwhile, its flag is that worker's.
+    if (const auto it = running_.find(job.id); it != running_.end() && it->second == cancel) {
+      running_.erase(it);
+    }
     if (cancelled) {
       ++metrics_.cancelled;
       return;
     }
+    if (!written) return;
     const double seconds = clock_->monotonic_s() - start;
     (ok ? metrics_.completed : metrics_.failed) += 1;
     metrics_.run_seconds_sum += seconds;
@@ -259,9 +280,9 @@ void JobService::run_job(const storage::JobRecord& job) {
   const api::ParsedScenario parsed = api::parse_scenario_text(job.scenario_json);
   if (!parsed.ok()) {
     const api::Problem p = api::invalid_scenario_problem(parsed.errors);
-    (void)write_with_retries(
+    const Status written = write_with_retries(
         [&] { return store_->fail(job.id, options_.owner, p.to_json().dump(), p.detail, stamp()); });
-    finish(false, false);
+    finish(false, written.code() == StatusCode::kFailedPrecondition, written.ok());
     return;
   }
   StoreObserver observer(store_, clock_, job.id, options_.owner, options_.progress_interval_s,
@@ -276,11 +297,11 @@ void JobService::run_job(const storage::JobRecord& job) {
     api::Problem p = api::from_status(result.status());
     p.slug = "run-failed";
     p.title = "The simulation failed";
-    (void)write_with_retries([&] {
+    const Status written = write_with_retries([&] {
       return store_->fail(job.id, options_.owner, p.to_json().dump(), result.status().ToString(),
                           stamp());
     });
-    finish(false, false);
+    finish(false, written.code() == StatusCode::kFailedPrecondition, written.ok());
     return;
   }
   storage::JobResult stored;
@@ -293,7 +314,8 @@ void JobService::run_job(const storage::JobRecord& job) {
   // sweep requeues it once the lease has expired: it runs again (at least once).
   const Status s =
       write_with_retries([&] { return store_->complete(job.id, options_.owner, stored, stamp()); });
-  finish(s.ok(), !s.ok() && s.code() == StatusCode::kFailedPrecondition);
+  finish(s.ok(), s.code() == StatusCode::kFailedPrecondition,
+         s.ok() || s.code() == StatusCode::kFailedPrecondition);
 }
 
 }  // namespace icedem::server

@@ -9,9 +9,10 @@
 // (they run again from the start; runs are deterministic, so the result is the same).
 //
 // One more thread does the maintenance, at start and then every lease_s / 4 (or
-// retain_s / 20 if shorter; between 0.05 s and 10 min). It requeues running jobs whose
-// lease expired, so a job whose result could not be written runs again rather than
-// staying "running" until the next start. With JobServiceOptions::retain_s it also
+// retain_s / 20 if shorter; between 0.05 s and 10 min). It renews the leases of this
+// process's runs (a heartbeat), then requeues running jobs whose lease expired: a job
+// whose result could not be written runs again rather than staying "running" until
+// the next start. With JobServiceOptions::retain_s it also
 // deletes finished jobs once they are older than that.
 //
 // Thread safety: all public methods may be called from any thread.

@@ -101,6 +101,10 @@ class JobStore {
   virtual Status update_progress(int64_t id, const std::string& owner, double progress,
                                  const std::string& message,
                                  const std::string& lease_expiry) = 0;
+  // Renews the lease only (a heartbeat, for runs whose progress writes are far apart).
+  // FailedPrecondition when `owner` no longer holds it.
+  virtual Status renew_lease(int64_t id, const std::string& owner,
+                             const std::string& lease_expiry) = 0;
   // Results and status "successful" in one transaction, if `owner` holds the lease.
   virtual Status complete(int64_t id, const std::string& owner, const JobResult& result,
                           const std::string& now) = 0;

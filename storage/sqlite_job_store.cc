@@ -63,9 +63,11 @@ CREATE TABLE job_frames (
   PRIMARY KEY (job_id, frame_index)
 )
 )sql",
-      // 2: retention (purge_finished) finds the oldest finished jobs by this index.
+      // 2: retention (purge_finished) takes the oldest finished jobs straight off this
+      // partial index, in order, without sorting the whole backlog for every batch.
       R"sql(
-CREATE INDEX jobs_status_finished ON jobs (status, finished)
+CREATE INDEX jobs_finished ON jobs (finished)
+  WHERE status IN ('successful', 'failed', 'dismissed')
 )sql",
   };
   return kMigrations;
@@ -572,6 +574,20 @@ Status SqliteJobStore::update_progress(int64_t id, const std::string& owner, dou
   return txn.commit();
 }
 
+Status SqliteJobStore::renew_lease(int64_t id, const std::string& owner,
+                                   const std::string& lease_expiry) {
+  if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
+  std::lock_guard<std::mutex> lock(mutex_);
+  Result<int> changed = changes_in_write_txn(
+      db_->handle(),
+      "UPDATE jobs SET lease_expiry = ?1 WHERE id = ?2 AND status = 'running' AND lease_owner = ?3",
+      [&](Stmt& s) { s.bind(1, lease_expiry).bind(2, id).bind(3, owner); },
+      "cannot renew the lease of " + job_name(id));
+  if (!changed.ok()) return changed.status();
+  if (*changed == 0) return lease_lost_locked(id, owner);
+  return Status::Ok();
+}
+
 Status SqliteJobStore::complete(int64_t id, const std::string& owner, const JobResult& result,
                                 const std::string& now) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -664,7 +680,9 @@ Result<int> SqliteJobStore::purge_finished(const std::string& finished_before, i
   // purge never holds the write lock for long.
   return changes_in_write_txn(
       db_->handle(),
-      "DELETE FROM jobs WHERE id IN (SELECT id FROM jobs "
+      // INDEXED BY: the planner would rather use the status index, then sort every
+      // finished job for each batch; with the partial index the rows come in order.
+      "DELETE FROM jobs WHERE id IN (SELECT id FROM jobs INDEXED BY jobs_finished "
       "WHERE status IN ('successful', 'failed', 'dismissed') AND finished < ?1 "
       "ORDER BY finished LIMIT ?2)",
       [&](Stmt& s) { s.bind(1, finished_before).bind(2, static_cast<int64_t>(limit)); },

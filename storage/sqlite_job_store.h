@@ -77,6 +77,7 @@ class SqliteJobStore : public JobStore {
   // `progress` is clamped to 0..1 (NaN is InvalidArgument).
   Status update_progress(int64_t id, const std::string& owner, double progress,
                          const std::string& message, const std::string& lease_expiry) override;
+  Status renew_lease(int64_t id, const std::string& owner, const std::string& lease_expiry) override;
   // Sets progress 1, `finished`, clears the lease; results and status in one transaction.
   Status complete(int64_t id, const std::string& owner, const JobResult& result,
                   const std::string& now) override;

@@ -390,13 +390,18 @@ TEST(JobApi, RetentionDeletesFinishedJobsAfterTheirTime) {
     ASSERT_TRUE(g);
     status = g->status;
   }
-  const double waited_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - finished).count();
+  // (That it is not deleted before its time is the store's cutoff, tested there.)
   EXPECT_EQ(status, 404);
-  // Not before its time: 1 s after `finished`, less the lag of seeing it finished.
-  EXPECT_GE(waited_s, 0.5);
   expect_problem(c.Get(("/v1/jobs/" + id + "/summary").c_str()), 404, "not-found");
-  EXPECT_GE(server.jobs().metrics().purged, 1);
+  // The counter moves just after the purge's commit.
+  const auto wait_purged = [&](int64_t n) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (server.jobs().metrics().purged < n && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return server.jobs().metrics().purged;
+  };
+  EXPECT_EQ(wait_purged(1), 1);
   // The long job runs on, untouched; cancelled, it too goes after its time.
   const json running = wait_for(c, long_id, {"running"});
   EXPECT_EQ(running["status"], "running");
@@ -409,9 +414,10 @@ TEST(JobApi, RetentionDeletesFinishedJobsAfterTheirTime) {
     status = g ? g->status : -1;
   }
   EXPECT_EQ(status, 404);
+  EXPECT_EQ(wait_purged(2), 2);
   auto metrics = c.Get("/metrics");
   ASSERT_TRUE(metrics);
-  EXPECT_NE(metrics->body.find("icedem_jobs_purged_total 2"), std::string::npos) << metrics->body;
+  EXPECT_NE(metrics->body.find("\nicedem_jobs_purged_total 2\n"), std::string::npos) << metrics->body;
 }
 
 TEST(JobApi, OpenApiDocumentsExactlyTheRoutesServed) {

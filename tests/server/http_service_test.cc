@@ -2,12 +2,20 @@
 // repeated start/stop without leaking descriptors or threads.
 #include "server/http_service.h"
 
+#include <arpa/inet.h>
 #include <dirent.h>
 #include <httplib.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/time.h>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+#include <cstdlib>
 #include <sstream>
 #include <thread>
 
@@ -112,6 +120,87 @@ TEST(HttpService, KnownPathWithAnotherMethodIs405WithAllow) {
   auto unknown = client.Put("/v1/no-such-thing", "{}", "application/json");
   ASSERT_TRUE(unknown);
   EXPECT_EQ(unknown->status, 404);
+}
+
+// One keep-alive connection driven by hand, to see exactly what the server reads.
+class RawConnection {
+ public:
+  explicit RawConnection(int port) : fd_(socket(AF_INET, SOCK_STREAM, 0)) {
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(port));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    timeval timeout{10, 0};
+    setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+    connected_ = connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+    EXPECT_TRUE(connected_) << "cannot connect to port " << port;
+  }
+  ~RawConnection() { close(fd_); }
+  RawConnection(const RawConnection&) = delete;
+  RawConnection& operator=(const RawConnection&) = delete;
+
+  void send_all(const std::string& data) {
+    for (size_t sent = 0; connected_ && sent < data.size();) {
+      const ssize_t n = send(fd_, data.data() + sent, data.size() - sent, MSG_NOSIGNAL);
+      if (n <= 0) return;
+      sent += static_cast<size_t>(n);
+    }
+  }
+  // The status code of the next response (its body read by Content-Length), or -1
+  // when the connection closed or went quiet for 10 s.
+  int read_status() {
+    while (buffer_.find("\r\n\r\n") == std::string::npos) {
+      if (!fill()) return -1;
+    }
+    const size_t end = buffer_.find("\r\n\r\n") + 4;
+    const std::string head = buffer_.substr(0, end);
+    size_t length = 0;
+    if (const size_t at = head.find("Content-Length: "); at != std::string::npos) {
+      length = std::strtoul(head.c_str() + at + 16, nullptr, 10);
+    }
+    while (buffer_.size() < end + length) {
+      if (!fill()) return -1;
+    }
+    buffer_.erase(0, end + length);
+    return head.rfind("HTTP/1.1 ", 0) == 0 ? std::atoi(head.c_str() + 9) : -1;
+  }
+
+ private:
+  bool fill() {
+    char buf[4096];
+    const ssize_t n = connected_ ? recv(fd_, buf, sizeof buf, 0) : -1;
+    if (n <= 0) return false;
+    buffer_.append(buf, static_cast<size_t>(n));
+    return true;
+  }
+  int fd_;
+  bool connected_ = false;
+  std::string buffer_;
+};
+
+TEST(HttpService, RefusedBodiesAreReadSoTheConnectionStaysInStep) {
+  // A request refused for its method or its size must still have its body consumed:
+  // a body left unread would be parsed as the next request on the connection (a
+  // request smuggled past whatever sits in front of the service). The body is sent
+  // after the headers, as a slow client or a proxy would, so that an answer given
+  // before reading it really leaves it in the connection.
+  ServiceOptions options;
+  options.max_body_bytes = 1024;
+  RunningService svc(options);
+  const std::string smuggled = "GET /v1/smuggled HTTP/1.1\r\nHost: x\r\n\r\n";
+  for (const auto& [body, refused] :
+       {std::pair<std::string, int>{smuggled, 405}, {smuggled + std::string(2000, ' '), 413}}) {
+    RawConnection c(svc.port());
+    c.send_all("POST /v1/health HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+               "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n");
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    c.send_all(body);
+    EXPECT_EQ(c.read_status(), refused);
+    c.send_all("GET /v1/health HTTP/1.1\r\nHost: x\r\n\r\n");
+    EXPECT_EQ(c.read_status(), 200) << "the refused body was read as a request";
+  }
+  svc.stop();
+  EXPECT_EQ(svc.log().find("/v1/smuggled"), std::string::npos) << svc.log();
 }
 
 TEST(HttpService, OversizedBodyIs413Problem) {

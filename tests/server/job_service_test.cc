@@ -45,6 +45,9 @@ class FaultyStore : public storage::JobStore {
                          const std::string& message, const std::string& expiry) override {
     return real_->update_progress(id, owner, progress, message, expiry);
   }
+  Status renew_lease(int64_t id, const std::string& owner, const std::string& expiry) override {
+    return real_->renew_lease(id, owner, expiry);
+  }
   Status complete(int64_t id, const std::string& owner, const storage::JobResult& result,
                   const std::string& now) override {
     ++complete_calls;
@@ -147,17 +150,19 @@ TEST_F(JobServiceFaults, AResultThatCannotBeWrittenRunsAgainAfterItsLease) {
   EXPECT_EQ(jobs.metrics().requeued, 1);
 }
 
-TEST_F(JobServiceFaults, ARunningJobWithALiveLeaseIsNotRequeued) {
-  // A long job renews its lease with every progress write, so the sweep (every
-  // 0.25 s here) leaves it alone for many lease lengths.
+TEST_F(JobServiceFaults, ARunningJobIsKeptByTheHeartbeatAloneAndNotRequeued) {
+  // Progress writes are switched off after the first, so only the maintenance
+  // thread's heartbeat (every 0.5 s) renews the 2 s lease; the job must stay ours for
+  // many lease lengths.
   JobServiceOptions options;
   options.workers = 1;
-  options.lease_s = 1.0;
+  options.lease_s = 2.0;
+  options.progress_interval_s = 1e9;
   JobService jobs(faulty_.get(), &clock_, options);
   ASSERT_TRUE(jobs.start().ok());
   SubmitResult submitted = jobs.submit(R"({"type": "moored", "duration_s": 900000})", "");
   ASSERT_TRUE(submitted.job.has_value());
-  std::this_thread::sleep_for(std::chrono::seconds(3));
+  std::this_thread::sleep_for(std::chrono::seconds(6));
   Result<storage::JobRecord> j = real_->get(submitted.job->id);
   ASSERT_TRUE(j.ok());
   EXPECT_EQ(j->status, storage::kRunning);

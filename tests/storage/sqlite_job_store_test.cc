@@ -64,12 +64,13 @@ class RawDb {
     }
     sqlite3_free(err);
   }
-  std::string text(const std::string& sql) {
+  // Column `column` of the first row, as text.
+  std::string text(const std::string& sql, int column = 0) {
     sqlite3_stmt* s = nullptr;
     std::string out;
     if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &s, nullptr) == SQLITE_OK &&
-        sqlite3_step(s) == SQLITE_ROW && sqlite3_column_text(s, 0)) {
-      out = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+        sqlite3_step(s) == SQLITE_ROW && sqlite3_column_text(s, column)) {
+      out = reinterpret_cast<const char*>(sqlite3_column_text(s, column));
     }
     sqlite3_finalize(s);
     return out;
@@ -778,7 +779,7 @@ TEST_F(SqliteJobStoreTest, AVersionOneFileIsMigratedWithItsJobs) {
   store_.reset();
   {
     RawDb raw(path());
-    raw.exec("DROP INDEX jobs_status_finished");
+    raw.exec("DROP INDEX jobs_finished");
     raw.exec("PRAGMA user_version = 1");
   }
   store_ = open();
@@ -786,8 +787,9 @@ TEST_F(SqliteJobStoreTest, AVersionOneFileIsMigratedWithItsJobs) {
   EXPECT_EQ(get(id).scenario_json, R"({"type":"moored"})");
   RawDb raw(path());
   EXPECT_EQ(raw.text("PRAGMA user_version"), "2");
-  EXPECT_EQ(raw.text("SELECT name FROM sqlite_master WHERE name = 'jobs_status_finished'"),
-            "jobs_status_finished");
+  EXPECT_EQ(raw.text("SELECT name FROM sqlite_master WHERE name = 'jobs_finished'"),
+            "jobs_finished");
+  // (purge_finished names it with INDEXED BY, so without it every purge test fails.)
 }
 
 TEST_F(SqliteJobStoreTest, RefusesAFileWithANewerSchema) {
