@@ -17,6 +17,7 @@ not exist. Plain unittest; exits non-zero on failure.
 import json
 import os
 import re
+import select
 import subprocess
 import sys
 import tempfile
@@ -57,8 +58,13 @@ class Browser:
         self._from_child, from_child_w = os.pipe()
 
         def wire():  # in the child: the pipe ends become fds 3 and 4
-            os.dup2(to_child_r, 3)
-            os.dup2(from_child_w, 4)
+            # Copied above 10 first, so that neither end can be overwritten by the
+            # other's dup2 (either may itself be fd 3 or 4); dup2 makes them inheritable.
+            import fcntl
+            read_end = fcntl.fcntl(to_child_r, fcntl.F_DUPFD, 10)
+            write_end = fcntl.fcntl(from_child_w, fcntl.F_DUPFD, 10)
+            os.dup2(read_end, 3)
+            os.dup2(write_end, 4)
 
         self.proc = subprocess.Popen(
             [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
@@ -80,6 +86,10 @@ class Browser:
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:
             while b"\0" not in self._buffer:
+                ready, _, _ = select.select([self._from_child], [], [],
+                                            max(0.0, deadline - time.monotonic()))
+                if not ready:
+                    raise TimeoutError(method)
                 chunk = os.read(self._from_child, 1 << 16)
                 if not chunk:
                     raise RuntimeError("chromium closed its DevTools pipe")

@@ -462,7 +462,15 @@ TEST(JobApi, MetricsOpenApiPresetsAndHealth) {
   ApiServer server;
   auto c = server.client();
   ASSERT_EQ(c.Get("/v1/health")->status, 200);
-  auto metrics = c.Get("/metrics");
+  // Requests are counted by httplib's logger, which runs just after the response has
+  // been written: the health request can be answered before it is counted.
+  httplib::Result metrics = c.Get("/metrics");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (metrics && metrics->body.find("route=\"/v1/health\",code=\"200\"") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    metrics = c.Get("/metrics");
+  }
   ASSERT_TRUE(metrics && metrics->status == 200);
   for (const char* name : {"icedem_jobs{state=\"accepted\"}", "icedem_job_run_seconds_count",
                            "icedem_http_requests_total{route=\"/v1/health\",code=\"200\"}"}) {
