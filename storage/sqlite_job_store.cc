@@ -560,18 +560,17 @@ Status SqliteJobStore::update_progress(int64_t id, const std::string& owner, dou
   if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
   progress = std::clamp(progress, 0.0, 1.0);
   std::lock_guard<std::mutex> lock(mutex_);
-  sqlite3* db = db_->handle();
-  WriteTxn txn(db);
-  if (Status st = txn.begin(); !st.ok()) return st;
-  {
-    Stmt s(db,
-           "UPDATE jobs SET progress = ?1, message = ?2, lease_expiry = ?3 "
-           "WHERE id = ?4 AND status = 'running' AND lease_owner = ?5");
-    s.bind(1, progress).bind(2, message).bind(3, lease_expiry).bind(4, id).bind(5, owner);
-    if (Status st = s.run("cannot update the progress of " + job_name(id)); !st.ok()) return st;
-  }
-  if (sqlite3_changes(db) == 0) return lease_lost_locked(id, owner);
-  return txn.commit();
+  Result<int> changed = changes_in_write_txn(
+      db_->handle(),
+      "UPDATE jobs SET progress = ?1, message = ?2, lease_expiry = ?3 "
+      "WHERE id = ?4 AND status = 'running' AND lease_owner = ?5",
+      [&](Stmt& s) {
+        s.bind(1, progress).bind(2, message).bind(3, lease_expiry).bind(4, id).bind(5, owner);
+      },
+      "cannot update the progress of " + job_name(id));
+  if (!changed.ok()) return changed.status();
+  if (*changed == 0) return lease_lost_locked(id, owner);
+  return Status::Ok();
 }
 
 Status SqliteJobStore::renew_lease(int64_t id, const std::string& owner,
@@ -611,20 +610,19 @@ Status SqliteJobStore::complete(int64_t id, const std::string& owner, const JobR
 Status SqliteJobStore::fail(int64_t id, const std::string& owner, const std::string& problem_json,
                             const std::string& message, const std::string& now) {
   std::lock_guard<std::mutex> lock(mutex_);
-  sqlite3* db = db_->handle();
-  WriteTxn txn(db);
-  if (Status st = txn.begin(); !st.ok()) return st;
-  {
-    Stmt s(db,
-           "UPDATE jobs SET status = 'failed', problem_json = ?1, message = ?2, finished = ?3, "
-           "lease_owner = NULL, lease_expiry = NULL "
-           "WHERE id = ?4 AND status = 'running' AND lease_owner = ?5");
-    s.bind_or_null(1, problem_json).bind(2, message).bind_or_null(3, now).bind(4, id);
-    s.bind(5, owner);
-    if (Status st = s.run("cannot mark " + job_name(id) + " failed"); !st.ok()) return st;
-  }
-  if (sqlite3_changes(db) == 0) return lease_lost_locked(id, owner);
-  return txn.commit();
+  Result<int> changed = changes_in_write_txn(
+      db_->handle(),
+      "UPDATE jobs SET status = 'failed', problem_json = ?1, message = ?2, finished = ?3, "
+      "lease_owner = NULL, lease_expiry = NULL "
+      "WHERE id = ?4 AND status = 'running' AND lease_owner = ?5",
+      [&](Stmt& s) {
+        s.bind_or_null(1, problem_json).bind(2, message).bind_or_null(3, now).bind(4, id);
+        s.bind(5, owner);
+      },
+      "cannot mark " + job_name(id) + " failed");
+  if (!changed.ok()) return changed.status();
+  if (*changed == 0) return lease_lost_locked(id, owner);
+  return Status::Ok();
 }
 
 Result<JobRecord> SqliteJobStore::dismiss(int64_t id, const std::string& now) {
