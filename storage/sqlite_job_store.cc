@@ -358,6 +358,13 @@ Result<std::optional<JobRecord>> SqliteJobStore::load_locked(int64_t id) {
 }
 
 // Why an UPDATE guarded by the lease changed nothing.
+Status SqliteJobStore::lease_guarded_locked(int64_t id, const std::string& owner,
+                                            const Result<int>& changed) {
+  if (!changed.ok()) return changed.status();
+  if (*changed == 0) return lease_lost_locked(id, owner);
+  return Status::Ok();
+}
+
 Status SqliteJobStore::lease_lost_locked(int64_t id, const std::string& owner) {
   Result<std::optional<JobRecord>> job = load_locked(id);
   if (!job.ok()) return job.status();
@@ -560,31 +567,25 @@ Status SqliteJobStore::update_progress(int64_t id, const std::string& owner, dou
   if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
   progress = std::clamp(progress, 0.0, 1.0);
   std::lock_guard<std::mutex> lock(mutex_);
-  Result<int> changed = changes_in_write_txn(
+  return lease_guarded_locked(id, owner, changes_in_write_txn(
       db_->handle(),
       "UPDATE jobs SET progress = ?1, message = ?2, lease_expiry = ?3 "
       "WHERE id = ?4 AND status = 'running' AND lease_owner = ?5",
       [&](Stmt& s) {
         s.bind(1, progress).bind(2, message).bind(3, lease_expiry).bind(4, id).bind(5, owner);
       },
-      "cannot update the progress of " + job_name(id));
-  if (!changed.ok()) return changed.status();
-  if (*changed == 0) return lease_lost_locked(id, owner);
-  return Status::Ok();
+      "cannot update the progress of " + job_name(id)));
 }
 
 Status SqliteJobStore::renew_lease(int64_t id, const std::string& owner,
                                    const std::string& lease_expiry) {
   if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
   std::lock_guard<std::mutex> lock(mutex_);
-  Result<int> changed = changes_in_write_txn(
+  return lease_guarded_locked(id, owner, changes_in_write_txn(
       db_->handle(),
       "UPDATE jobs SET lease_expiry = ?1 WHERE id = ?2 AND status = 'running' AND lease_owner = ?3",
       [&](Stmt& s) { s.bind(1, lease_expiry).bind(2, id).bind(3, owner); },
-      "cannot renew the lease of " + job_name(id));
-  if (!changed.ok()) return changed.status();
-  if (*changed == 0) return lease_lost_locked(id, owner);
-  return Status::Ok();
+      "cannot renew the lease of " + job_name(id)));
 }
 
 Status SqliteJobStore::complete(int64_t id, const std::string& owner, const JobResult& result,
@@ -610,7 +611,7 @@ Status SqliteJobStore::complete(int64_t id, const std::string& owner, const JobR
 Status SqliteJobStore::fail(int64_t id, const std::string& owner, const std::string& problem_json,
                             const std::string& message, const std::string& now) {
   std::lock_guard<std::mutex> lock(mutex_);
-  Result<int> changed = changes_in_write_txn(
+  return lease_guarded_locked(id, owner, changes_in_write_txn(
       db_->handle(),
       "UPDATE jobs SET status = 'failed', problem_json = ?1, message = ?2, finished = ?3, "
       "lease_owner = NULL, lease_expiry = NULL "
@@ -619,10 +620,7 @@ Status SqliteJobStore::fail(int64_t id, const std::string& owner, const std::str
         s.bind_or_null(1, problem_json).bind(2, message).bind_or_null(3, now).bind(4, id);
         s.bind(5, owner);
       },
-      "cannot mark " + job_name(id) + " failed");
-  if (!changed.ok()) return changed.status();
-  if (*changed == 0) return lease_lost_locked(id, owner);
-  return Status::Ok();
+      "cannot mark " + job_name(id) + " failed"));
 }
 
 Result<JobRecord> SqliteJobStore::dismiss(int64_t id, const std::string& now) {

@@ -106,6 +106,9 @@ class SqliteJobStore : public JobStore {
   // Helpers; the caller holds mutex_.
   Result<std::optional<JobRecord>> load_locked(int64_t id);
   Status lease_lost_locked(int64_t id, const std::string& owner);
+  // The outcome of a write guarded by `owner`'s lease that changed `changed` rows:
+  // OK for one, the reason the lease is gone for none, the error of a failed write.
+  Status lease_guarded_locked(int64_t id, const std::string& owner, const Result<int>& changed);
   Status require_result_locked(int64_t id);
   Status write_results_locked(int64_t id, const JobResult& result);
   // requeue_*: running jobs matching `condition` (SQL over ?1 = owner, ?2 = now).

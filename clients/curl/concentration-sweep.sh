@@ -62,13 +62,9 @@ else
 fi
 
 for c in $CONCENTRATIONS; do
-  code=$(request POST /v1/jobs "$work/submit-$c.json" -H 'Content-Type: application/json' \
-           -H "Idempotency-Key: $(cat "$work/key-$c")" --data-binary @"$work/job-$c.json")
-  if [ "$code" != 201 ]; then
-    echo "concentration-sweep: the service refused the job for c = $c (HTTP $code):" >&2
-    show_problem "$work/submit-$c.json"
-    exit 1
-  fi
+  fetch 201 POST /v1/jobs "$work/submit-$c.json" "submitting the job for c = $c" \
+    -H 'Content-Type: application/json' -H "Idempotency-Key: $(cat "$work/key-$c")" \
+    --data-binary @"$work/job-$c.json"
 done
 # The job ids, in the order of $CONCENTRATIONS.
 read -r -a ids < <(python3 - "$work" $CONCENTRATIONS <<'PY'
@@ -90,12 +86,7 @@ while true; do
     id=${ids[$k]}
     k=$((k + 1))
     [ -f "$work/done-$id" ] && continue
-    code=$(request GET "/v1/jobs/$id" "$work/job-$id.json")
-    if [ "$code" != 200 ]; then
-      echo "concentration-sweep: job $id gave HTTP $code:" >&2
-      show_problem "$work/job-$id.json"
-      exit 1
-    fi
+    fetch 200 GET "/v1/jobs/$id" "$work/job-$id.json" "polling job $id"
   done
   python3 - "$work" "$CONCENTRATIONS" "${ids[@]}" >"$work/status" <<'PY'
 import json, sys
@@ -145,12 +136,7 @@ for c in $CONCENTRATIONS; do
     failed=1
     continue
   fi
-  code=$(request GET "/v1/jobs/$id/summary" "$work/summary-$id.json")
-  if [ "$code" != 200 ]; then
-    echo "concentration-sweep: the summary of job $id gave HTTP $code:" >&2
-    show_problem "$work/summary-$id.json"
-    exit 1
-  fi
+  fetch 200 GET "/v1/jobs/$id/summary" "$work/summary-$id.json" "the summary of job $id"
 done
 python3 - "$work" "$OUT" "$CONCENTRATIONS" "${ids[@]}" <<'PY'
 import json, os, sys

@@ -38,6 +38,20 @@ request() {
   echo "$code"
 }
 
+# fetch WANT METHOD PATH OUTFILE WHAT [curl args...]: request(), and when the status
+# is not WANT, says "WHAT gave HTTP <code>" with the service's problem and exits 1.
+fetch() {
+  local want=$1 method=$2 path=$3 out=$4 what=$5
+  shift 5
+  local code
+  code=$(request "$method" "$path" "$out" "$@")
+  if [ "$code" != "$want" ]; then
+    echo "$ICEDEM_SCRIPT: $what gave HTTP $code:" >&2
+    show_problem "$out"
+    exit 1
+  fi
+}
+
 # json FILE EXPR: evaluates a Python expression on the JSON document `d`.
 json() { python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); print(eval(sys.argv[2]))' "$1" "$2"; }
 

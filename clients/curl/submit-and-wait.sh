@@ -45,13 +45,8 @@ else
   cp "$1" "$work/scenario.json"
 fi
 
-code=$(request POST /v1/jobs "$work/job.json" -H 'Content-Type: application/json' \
-         --data-binary @"$work/scenario.json")
-if [ "$code" != 201 ]; then
-  echo "submit-and-wait: the service refused the job (HTTP $code):" >&2
-  show_problem "$work/job.json"
-  exit 1
-fi
+fetch 201 POST /v1/jobs "$work/job.json" "submitting the job" \
+  -H 'Content-Type: application/json' --data-binary @"$work/scenario.json"
 id=$(json "$work/job.json" 'd["id"]')
 echo "submitted job $id: $URL/v1/jobs/$id"
 
@@ -60,12 +55,7 @@ tty=0
 start=$SECONDS
 last=""
 while true; do
-  code=$(request GET "/v1/jobs/$id" "$work/job.json")
-  if [ "$code" != 200 ]; then
-    echo "submit-and-wait: polling job $id gave HTTP $code:" >&2
-    show_problem "$work/job.json"
-    exit 1
-  fi
+  fetch 200 GET "/v1/jobs/$id" "$work/job.json" "polling job $id"
   read -r status percent < <(json "$work/job.json" '"%s %d" % (d["status"], int(100 * d["progress"]))')
   line="job $id: $status $percent% ($((SECONDS - start)) s)"
   if [ "$tty" = 1 ]; then
@@ -99,10 +89,9 @@ fi
 mkdir -p "$OUT_DIR"
 csv="$OUT_DIR/icedem-job-$id-series.csv"
 summary="$OUT_DIR/icedem-job-$id-summary.json"
-code=$(request GET "/v1/jobs/$id/series" "$csv" -H 'Accept: text/csv')
-[ "$code" = 200 ] || { echo "submit-and-wait: series gave HTTP $code:" >&2; show_problem "$csv"; rm -f "$csv"; exit 1; }
-code=$(request GET "/v1/jobs/$id/summary" "$summary")
-[ "$code" = 200 ] || { echo "submit-and-wait: summary gave HTTP $code:" >&2; show_problem "$summary"; exit 1; }
+fetch 200 GET "/v1/jobs/$id/series" "$work/series.csv" "the series" -H 'Accept: text/csv'
+mv "$work/series.csv" "$csv"  # only a complete answer becomes the CSV
+fetch 200 GET "/v1/jobs/$id/summary" "$summary" "the summary"
 
 echo "series:  $csv ($(($(wc -l <"$csv") - 1)) rows)"
 echo "summary: $summary"
