@@ -100,6 +100,21 @@ Status choose_time_step(const Scenario& s, World* world, double dt_cap) {
   return world->set_time_step(dt, s.numerics.time_step_factor, false);
 }
 
+Status start_world(World* world, RunObserver* observer) {
+  const double none = 0.0;
+  if (!world->prepare(keep_going_within_step(observer, &none, "starting the run")) ||
+      !report_progress(observer, 0.0, "starting the run")) {
+    return Status::Cancelled("the run was cancelled");
+  }
+  return Status::Ok();
+}
+
+World::KeepGoing keep_going_within_step(RunObserver* observer, const double* fraction,
+                                        const char* message) {
+  if (observer == nullptr) return {};
+  return [observer, fraction, message] { return report_progress(observer, *fraction, message); };
+}
+
 double automatic_time_step(double stable_dt, double dt_cap) {
   return stable_dt <= 0.0 || stable_dt > dt_cap ? dt_cap : stable_dt;
 }

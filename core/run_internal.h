@@ -27,6 +27,14 @@ IceFieldSummary field_summary(const IceFieldReport& report);
 // The time step: the user's (checked against the bound unless forced) or the
 // automatic one, never above `dt_cap` (the structure's own dynamics).
 Status choose_time_step(const Scenario& s, World* world, double dt_cap);
+// Starts the integrator (World::prepare, one force evaluation) and then polls the
+// observer, so that a dense field's first step is not two force evaluations without a
+// poll between them. Same bits as leaving it to the first step.
+Status start_world(World* world, RunObserver* observer);
+// What an interruptible World::step asks between batches of contacts: the observer,
+// with the fraction done so far (read through `fraction` at each call).
+World::KeepGoing keep_going_within_step(RunObserver* observer, const double* fraction,
+                                        const char* message);
 // The automatic rule itself: the floes' stable step `stable_dt` (0 = no floe), capped
 // at `dt_cap`. Shared by choose_time_step() and estimate_cost().
 double automatic_time_step(double stable_dt, double dt_cap);

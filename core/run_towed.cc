@@ -101,9 +101,13 @@ Result<RunResult> run_towed(const Scenario& s, RunObserver* observer) {
   };
   if (rec.frame_due(0.0)) rec.add_frame(snapshot(world, 0.0, lines_now(0.0)));
   std::vector<double> row(14);
+  if (Status st = start_world(&world, observer); !st.ok()) return st;
   WorkPoll poll;
+  double done = 0.0;  // the fraction the observer is shown from inside a step
+  const World::KeepGoing keep_going = keep_going_within_step(observer, &done, "towing");
   for (int64_t n = 0; n < steps; ++n) {
-    world.step();
+    done = static_cast<double>(n) / static_cast<double>(steps);
+    if (!world.step(keep_going)) return Status::Cancelled("the run was cancelled");
     const double t = world.time();
     const Wrench ice = world.contact_load(b);
     const Wrench line = world.external_load(b);

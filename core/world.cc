@@ -405,58 +405,69 @@ void World::compute_contact_forces() {
   const size_t old_count = history_keys_.size();
   size_t h = 0;
   size_t count = 0;
-  for (const BodyPair& pair : pairs_) {
-    const BodyId i = pair.first, j = pair.second;
-    // Boxes overlap but the bounding circles do not: no contact, and no clipping. In a
-    // dense pack this rejects a good part of the candidates for one distance test.
-    const ContactBody& bi = contact_bodies_[i];
-    const ContactBody& bj = contact_bodies_[j];
-    const Vec2 ci = bi.centroid, cj = bj.centroid;
-    const double reach = radius_[i] + radius_[j];
-    if (kind_[i] != BodyKind::kWall && norm_squared(cj - ci) > reach * reach) continue;
-
-    const uint64_t key = pair_key(pair);
-    while (h < old_count && old_keys[h] < key) ++h;
-    ContactHistory* const history = &next_history_[count];
-    *history = h < old_count && old_keys[h] == key ? history_[h] : ContactHistory{};
-
-    // Pair constants: i < j and large bodies come first, so a floe is always j
-    // unless both are floes.
-    PairConstants pc;
-    if (kind_[i] == BodyKind::kFloe) {
-      pc = {std::min(thickness_[i], thickness_[j]), mass_[i] * mass_[j] / (mass_[i] + mass_[j]),
-            cp.friction_ice_ice};
-    } else if (kind_[i] == BodyKind::kStructure) {
-      const bool free = motion_[i] == Motion::kFree;
-      pc = {thickness_[i] > 0.0 ? thickness_[i] : thickness_[j],
-            free ? mass_[i] * mass_[j] / (mass_[i] + mass_[j]) : mass_[j],
-            cp.friction_ice_structure};
-    } else {
-      pc = {thickness_[j], mass_[j], cp.friction_ice_wall};
+  // In batches, so that an interruptible step asks its caller between two batches; the
+  // order of the pairs, and so every sum, is the plain loop's.
+  const size_t pair_count = pairs_.size();
+  for (size_t begin = 0; begin < pair_count; begin += kInterruptPairs) {
+    if (begin > 0 && keep_going_ != nullptr && !(*keep_going_)()) {
+      abandoned_ = true;
+      return;
     }
-    // Constructed in place: the result is written straight into the record.
-    ContactRecord* const record = ::new (&contacts_[count])
-        ContactRecord{i, j, evaluate_contact(bi, bj, pc, law_, dt_, history)};
-    const ContactResult& r = record->result;
-    if (!r.touching) continue;
+    const size_t end = std::min(pair_count, begin + kInterruptPairs);
+    for (size_t p = begin; p < end; ++p) {
+      const BodyPair& pair = pairs_[p];
+      const BodyId i = pair.first, j = pair.second;
+      // Boxes overlap but the bounding circles do not: no contact, and no clipping. In a
+      // dense pack this rejects a good part of the candidates for one distance test.
+      const ContactBody& bi = contact_bodies_[i];
+      const ContactBody& bj = contact_bodies_[j];
+      const Vec2 ci = bi.centroid, cj = bj.centroid;
+      const double reach = radius_[i] + radius_[j];
+      if (kind_[i] != BodyKind::kWall && norm_squared(cj - ci) > reach * reach) continue;
 
-    next_history_keys_[count] = key;
-    ++count;
-    ++stats_.contacts;
-    stats_.invalid_contacts += r.valid ? 0 : 1;
-    stats_.capped_contacts += r.pressure_capped ? 1 : 0;
-    stats_.max_pressure_pa = std::max(stats_.max_pressure_pa, r.pressure_pa);
+      const uint64_t key = pair_key(pair);
+      while (h < old_count && old_keys[h] < key) ++h;
+      ContactHistory* const history = &next_history_[count];
+      *history = h < old_count && old_keys[h] == key ? history_[h] : ContactHistory{};
 
-    const Vec2 f = r.force_on_j;
-    const double mi = -cross(r.point - ci, f);
-    const double mj = cross(r.point - cj, f);
-    force_[i] -= f;
-    moment_[i] += mi;
-    force_[j] += f;
-    moment_[j] += mj;
-    if (is_large_[i]) {
-      contact_force_[i] -= f;
-      contact_moment_[i] += mi;
+      // Pair constants: i < j and large bodies come first, so a floe is always j
+      // unless both are floes.
+      PairConstants pc;
+      if (kind_[i] == BodyKind::kFloe) {
+        pc = {std::min(thickness_[i], thickness_[j]), mass_[i] * mass_[j] / (mass_[i] + mass_[j]),
+              cp.friction_ice_ice};
+      } else if (kind_[i] == BodyKind::kStructure) {
+        const bool free = motion_[i] == Motion::kFree;
+        pc = {thickness_[i] > 0.0 ? thickness_[i] : thickness_[j],
+              free ? mass_[i] * mass_[j] / (mass_[i] + mass_[j]) : mass_[j],
+              cp.friction_ice_structure};
+      } else {
+        pc = {thickness_[j], mass_[j], cp.friction_ice_wall};
+      }
+      // Constructed in place: the result is written straight into the record.
+      ContactRecord* const record = ::new (&contacts_[count])
+          ContactRecord{i, j, evaluate_contact(bi, bj, pc, law_, dt_, history)};
+      const ContactResult& r = record->result;
+      if (!r.touching) continue;
+
+      next_history_keys_[count] = key;
+      ++count;
+      ++stats_.contacts;
+      stats_.invalid_contacts += r.valid ? 0 : 1;
+      stats_.capped_contacts += r.pressure_capped ? 1 : 0;
+      stats_.max_pressure_pa = std::max(stats_.max_pressure_pa, r.pressure_pa);
+
+      const Vec2 f = r.force_on_j;
+      const double mi = -cross(r.point - ci, f);
+      const double mj = cross(r.point - cj, f);
+      force_[i] -= f;
+      moment_[i] += mi;
+      force_[j] += f;
+      moment_[j] += mj;
+      if (is_large_[i]) {
+        contact_force_[i] -= f;
+        contact_moment_[i] += mi;
+      }
     }
   }
   contact_count_ = count;
@@ -517,6 +528,7 @@ void World::evaluate_forces() {
     contact_moment_[b] = 0.0;
   }
   compute_contact_forces();
+  if (abandoned_) return;
   compute_water_forces();
   compute_external_loads();
 }
@@ -539,15 +551,39 @@ void World::prime() {
   needs_prime_ = false;
 }
 
+void World::prepare() {
+  prepare(KeepGoing{});
+}
+
 void World::step() {
+  step(KeepGoing{});
+}
+
+bool World::prepare(const KeepGoing& keep_going) {
   assert(dt_ > 0.0);
+  if (abandoned_) return false;
+  keep_going_ = keep_going ? &keep_going : nullptr;
   if (needs_prime_) prime();
-  predict();
-  update_geometry();
-  evaluate_forces();
+  keep_going_ = nullptr;
+  return !abandoned_;
+}
+
+bool World::step(const KeepGoing& keep_going) {
+  assert(dt_ > 0.0);
+  if (abandoned_) return false;
+  keep_going_ = keep_going ? &keep_going : nullptr;
+  if (needs_prime_) prime();
+  if (!abandoned_) {
+    predict();
+    update_geometry();
+    evaluate_forces();
+  }
+  keep_going_ = nullptr;
+  if (abandoned_) return false;
   correct();
   time_ += dt_;
   ++steps_;
+  return true;
 }
 
 }  // namespace icedem

@@ -18,6 +18,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <numbers>
 #include <span>
 #include <string>
@@ -136,6 +137,26 @@ class World {
 
   // --- Stepping. Advances every body by one time step. REQUIRES: time_step() > 0.
   void step();
+  // Evaluates the forces at the current state to start the integrator, which the first
+  // step() after building or set_state() otherwise does itself (so that step costs two
+  // force evaluations). Calling it first changes no bit of any later step: it lets a
+  // caller poll for cancellation between the two halves of that first step. Does
+  // nothing when the integrator is already started. REQUIRES: time_step() > 0.
+  void prepare();
+
+  // Interruptible forms, for runs that must stop within a fraction of a second even
+  // when one step of a dense field of a quarter of a million floes takes about a second.
+  // `keep_going` is asked between batches of kInterruptPairs contact candidates (never
+  // inside a contact); when it answers false the step is abandoned part way, the call
+  // returns false and the world is left between two states: the caller must drop it
+  // (every later step or prepare returns false at once). A call that runs to its end
+  // returns true and gives the same bits as the plain form; `keep_going` sees nothing
+  // of the world, so the result cannot depend on it.
+  using KeepGoing = std::function<bool()>;
+  static constexpr size_t kInterruptPairs = 8192;
+  bool step(const KeepGoing& keep_going);
+  bool prepare(const KeepGoing& keep_going);
+  bool abandoned() const { return abandoned_; }
   double time() const { return time_; }
   int64_t steps() const { return steps_; }
 
@@ -193,7 +214,9 @@ class World {
   double time_ = 0.0;
   int64_t steps_ = 0;
   size_t first_floe_ = 0;
-  bool needs_prime_ = true;  // the Gear accelerations must be set from the forces
+  bool needs_prime_ = true;                // the Gear accelerations must be set from the forces
+  bool abandoned_ = false;                 // a step was interrupted part way: the state is unusable
+  const KeepGoing* keep_going_ = nullptr;  // during an interruptible call, else null
 
   // Per body (index = BodyId).
   std::vector<BodyKind> kind_;

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "core/grid_field.h"
+#include "core/ice_field.h"
 #include "core/polygon.h"
 
 namespace icedem {
@@ -488,6 +489,77 @@ TEST(World, GoldenDeterminismHash) {
   EXPECT_EQ(hash_poses(a), hash_poses(b));
   EXPECT_GT(max_contacts, 10);  // the scene exercises contacts, not just drift
   EXPECT_EQ(hash_poses(a), 0xe53687228c3a2729ULL) << std::hex << hash_poses(a);
+}
+
+// prepare() is the first half of the first step(), split off so that a run can poll
+// for cancellation between the two force evaluations: it must change no bit.
+TEST(World, PrepareBeforeTheFirstStepChangesNoBit) {
+  World plain = golden_world();
+  World prepared = golden_world();
+  prepared.prepare();
+  prepared.prepare();  // a second call does nothing
+  for (int n = 0; n < 50; ++n) {
+    plain.step();
+    prepared.step();
+  }
+  EXPECT_EQ(hash_poses(plain), hash_poses(prepared));
+  EXPECT_EQ(plain.contact_load(0).force.x, prepared.contact_load(0).force.x);
+}
+
+// A dense generated pack with more contact candidates than one batch of an
+// interruptible step (World::kInterruptPairs), so that the caller is asked inside it.
+World dense_pack() {
+  WorldParams p;
+  p.water.current_m_s = {0.5, 0.0};
+  p.water.field_concentration = 0.9;
+  World world(p);
+  IceFieldSpec spec;
+  spec.lo = {0.0, 0.0};
+  spec.hi = {1600.0, 200.0};
+  spec.concentration = 0.9;
+  spec.mean_floe_size_m = 5.0;
+  spec.seed = 7;
+  const IceField field = generate_ice_field(spec).value();
+  for (const auto& outline : field.floes) {
+    FloeSpec f;
+    f.outline = outline;
+    f.twist.velocity = {0.5, 0.0};
+    world.add_floe(f).value();
+  }
+  EXPECT_TRUE(world.set_time_step(world.stable_time_step(0.1), 0.1, false).ok());
+  return world;
+}
+
+// An interruptible step that is never told to stop is the plain step, bit for bit,
+// and it asks its caller about once per batch of candidates; told to stop, it stops
+// at the first question and the world refuses every later step.
+TEST(World, InterruptibleStepsAskBetweenBatchesAndOtherwiseChangeNoBit) {
+  World plain = dense_pack();
+  World asked = dense_pack();
+  ASSERT_GT(plain.floe_count(), 10'000u);
+  int calls = 0;
+  const World::KeepGoing yes = [&] { return ++calls > 0; };
+  EXPECT_TRUE(asked.prepare(yes));
+  const int prepare_calls = calls;
+  EXPECT_GE(prepare_calls, 1);  // the pack has more than one batch of candidates
+  for (int n = 0; n < 3; ++n) {
+    plain.step();
+    EXPECT_TRUE(asked.step(yes));
+  }
+  EXPECT_GE(calls, 4 * prepare_calls - 3);
+  EXPECT_EQ(hash_poses(plain), hash_poses(asked));
+  EXPECT_EQ(plain.stats().contacts, asked.stats().contacts);
+
+  World stopped = dense_pack();
+  int stop_calls = 0;
+  const World::KeepGoing no = [&] { return ++stop_calls == 0; };
+  EXPECT_FALSE(stopped.step(no));  // inside the integrator's start-up evaluation
+  EXPECT_EQ(stop_calls, 1);
+  EXPECT_TRUE(stopped.abandoned());
+  EXPECT_EQ(stopped.steps(), 0);
+  EXPECT_FALSE(stopped.step(yes));
+  EXPECT_FALSE(stopped.prepare(yes));
+  EXPECT_EQ(stop_calls, 1);
 }
 
 }  // namespace
