@@ -104,31 +104,68 @@ double automatic_time_step(double stable_dt, double dt_cap) {
   return stable_dt <= 0.0 || stable_dt > dt_cap ? dt_cap : stable_dt;
 }
 
-Recorder::Recorder(std::vector<std::string> channels, double interval_s, int frames,
-                   double duration_s)
-    : interval_(interval_s) {
-  series_.channels = std::move(channels);
+double series_sample_count(double duration_s, double interval_s) {
+  const double q = duration_s / interval_s;
+  double last = std::floor(q);
+  // A quotient a hair below its integer is that integer (a few ulps of q, or 1e-9 of an
+  // interval): at most one row more, and none for a huge q (inf - inf is NaN: no).
+  const double slack = std::max(1e-9, 8.0 * std::numeric_limits<double>::epsilon() * q);
+  if (last + 1.0 - q <= slack) last += 1.0;
+  return last + 1.0;
+}
+
+Result<size_t> series_rows(const Scenario& s) {
+  const double n = series_sample_count(s.duration_s, s.output.interval_s);
+  if (!(n <= kMaxSeriesSamples)) {
+    return Status::InvalidArgument(
+        "the series would have more than 2^53 rows (duration_s / interval_s): raise the interval",
+        "/output/interval_s");
+  }
+  return static_cast<size_t>(n);
+}
+
+Recorder::Recorder(const std::vector<std::string>& channels, double interval_s, size_t samples,
+                   int frames, double duration_s)
+    : interval_(interval_s), samples_(samples) {
+  series_.channels = {"t_s"};
+  series_.channels.insert(series_.channels.end(), channels.begin(), channels.end());
   series_.columns.assign(series_.channels.size(), {});
   for (int k = 0; k < frames; ++k) {
     frame_times_.push_back(frames == 1 ? 0.0 : duration_s * k / (frames - 1));
   }
 }
 
-void Recorder::offer(double t, const std::vector<double>& values) {
-  // Half a step's rounding must not skip a sample: compare with a small slack.
-  if (t + 1e-9 * interval_ < next_sample_) return;
-  for (size_t c = 0; c < values.size() && c < series_.columns.size(); ++c) {
-    series_.columns[c].push_back(values[c]);
+void Recorder::write_row(double t_k, double w, const std::vector<double>& values) {
+  series_.columns[0].push_back(t_k);
+  for (size_t c = 0; c < values.size() && c + 1 < series_.columns.size(); ++c) {
+    // a + w (b - a) rather than (1 - w) a + w b: a channel that did not change between
+    // the steps (a zero load, a fixed floater) keeps its exact value. w = 1 is the new
+    // state's own bits.
+    const double b = values[c];
+    series_.columns[c + 1].push_back(w == 1.0 ? b : previous_[c] + w * (b - previous_[c]));
   }
-  // The next due time is computed from its index, never by adding the interval in a
-  // loop: an interval below the resolution of t (1e-20 s at t = 1 s) would not move
-  // the sum, and the loop would spin for ever. When the index or the time it gives
-  // cannot get past t, the next step is due (a sample every step, at most).
-  next_index_ = std::max(next_index_ + 1.0, std::floor(t / interval_) + 1.0);
-  const double next = next_index_ * interval_;
-  next_sample_ = std::isfinite(next) && next > t
-                     ? next
-                     : std::nextafter(t, std::numeric_limits<double>::infinity());
+}
+
+void Recorder::offer(double t, const std::vector<double>& values) {
+  for (; next_ < samples_; ++next_) {
+    // From the index, never by adding the interval: a sum drifts, and the k-th row
+    // must be at k * interval.
+    const double t_k = static_cast<double>(next_) * interval_;
+    if (t_k > t) break;
+    // The first state (t = 0) is written as it is; later rows lie in (previous t, t].
+    const double w =
+        have_previous_ && t > previous_t_ ? (t_k - previous_t_) / (t - previous_t_) : 1.0;
+    write_row(t_k, w, values);
+  }
+  previous_ = values;
+  previous_t_ = t;
+  have_previous_ = true;
+}
+
+void Recorder::finish() {
+  for (; next_ < samples_ && have_previous_; ++next_) {
+    write_row(static_cast<double>(next_) * interval_, 1.0, previous_);
+  }
 }
 
 bool Recorder::frame_due(double t) const {
@@ -304,8 +341,12 @@ Result<CostEstimate> estimate_cost(const Scenario& s) {
     }
     e.time_step_s = dt;
     e.steps = std::ceil(s.duration_s / dt - 1e-9);
-    // A sample at most every step (core/run.cc, Recorder::offer), one per interval.
-    e.series_samples = std::min(e.steps, std::floor(s.duration_s / s.output.interval_s) + 1.0);
+    // A row at t = 0 and one every interval after it, however long the step
+    // (Recorder: interpolated between steps).
+    e.series_samples = internal::series_sample_count(s.duration_s, s.output.interval_s);
+    if (!std::isfinite(e.series_samples)) {
+      return cannot("the series would have no finite number of rows", "/output/interval_s");
+    }
     e.frames = static_cast<int>(std::min<double>(s.output.frames, e.steps + 1.0));
   }
   e.floe_steps = s.type == ScenarioType::kImpact ? e.steps : e.floes * e.steps;

@@ -58,22 +58,52 @@ class WorkPoll {
   int steps_ = 0;
 };
 
-// Samples channels at a fixed interval, keeps per-step statistics and takes frames.
+// The rows of a series of `duration_s` sampled every `interval_s`: k = 0 .. floor(duration /
+// interval), so t = 0 and t = duration when the interval divides it. Rounding may
+// leave the quotient a hair below its integer (0.3 / 0.1 = 2.9999999999999996: t = 0.3
+// was asked for), and that is the integer. Infinite or huge for a vanishing interval;
+// shared by the runners and estimate_cost(), so the estimate is the count a run writes.
+double series_sample_count(double duration_s, double interval_s);
+// The most rows a run writes: beyond 2^53 the index k, and so t_k = k interval, is no
+// longer exact in a double. The service's cost limit is far below.
+inline constexpr double kMaxSeriesSamples = 9007199254740992.0;
+// series_sample_count() of the scenario, refused (naming /output/interval_s) beyond
+// kMaxSeriesSamples.
+Result<size_t> series_rows(const Scenario& s);
+
+// The series and the frames of a run (docs/model.md §7, "Outputs"). Row k is at
+// t_k = k * interval exactly (from its index, never accumulated), whatever the step:
+// the state at the step at or before t_k and the one after it, linearly interpolated
+// in time (the state itself when a step ends at t_k). Row 0 is the initial state.
+// Several rows fall between two steps when the step is longer than the interval. The
+// summary's statistics are the runners', over every step, not over these rows.
 class Recorder {
  public:
-  Recorder(std::vector<std::string> channels, double interval_s, int frames, double duration_s);
-  // Offer the values of the current step at time t; stored when a sample is due.
+  // `channels` without the time: the series has "t_s" (t_k) first, then these.
+  Recorder(const std::vector<std::string>& channels, double interval_s, size_t samples, int frames,
+           double duration_s);
+  // The state at time t, one value per channel: first the initial one (t = 0), then
+  // each step's with t increasing. Writes the rows with t_k in (previous t, t].
   void offer(double t, const std::vector<double>& values);
+  // After the last step: rows still due (t_k past the last step's time by the rounding
+  // of the step count or of the accumulated time) hold the last state.
+  void finish();
   bool frame_due(double t) const;
   void add_frame(Frame frame);
   Series take_series() { return std::move(series_); }
   std::vector<Frame> take_frames() { return std::move(frames_); }
 
  private:
+  // Appends row t_k: the previous state weighted 1 - w, the new one w.
+  void write_row(double t_k, double w, const std::vector<double>& values);
+
   Series series_;
   double interval_;
-  double next_sample_ = 0.0;  // the time the next sample is due, s
-  double next_index_ = 0.0;   // its index: next_sample_ = next_index_ * interval_
+  size_t samples_;
+  size_t next_ = 0;  // the index of the next row due
+  bool have_previous_ = false;
+  double previous_t_ = 0.0;
+  std::vector<double> previous_;  // the state offered last
   std::vector<double> frame_times_;
   size_t next_frame_ = 0;
   std::vector<Frame> frames_;

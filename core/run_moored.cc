@@ -95,6 +95,9 @@ Result<double> moored_time_step_cap(const Scenario& s) {
 }
 
 Result<RunResult> run_moored(const Scenario& s, RunObserver* observer) {
+  // Before any work: a series the run could not index is refused at once.
+  Result<size_t> rows = series_rows(s);
+  if (!rows.ok()) return rows.status();
   const FloaterSpec& fs = s.floater;
   Result<std::vector<Vec2>> body_or = floater_body(fs);
   if (!body_or.ok()) return body_or.status();
@@ -159,10 +162,9 @@ Result<RunResult> run_moored(const Scenario& s, RunObserver* observer) {
   const double dt = world.time_step();
   const auto steps = static_cast<int64_t>(std::ceil(s.duration_s / dt - 1e-9));
 
-  Recorder rec(
-      {"t_s", "ice_fx_n", "ice_fy_n", "ice_mz_nm", "ice_global_n", "mooring_fx_n", "mooring_fy_n",
-       "mooring_mz_nm", "mooring_global_n", "offset_x_m", "offset_y_m", "yaw_rad"},
-      s.output.interval_s, s.output.frames, s.duration_s);
+  Recorder rec({"ice_fx_n", "ice_fy_n", "ice_mz_nm", "ice_global_n", "mooring_fx_n", "mooring_fy_n",
+                "mooring_mz_nm", "mooring_global_n", "offset_x_m", "offset_y_m", "yaw_rad"},
+               s.output.interval_s, *rows, s.output.frames, s.duration_s);
   SampleStats ice_stats, mooring_stats;
   OffsetSummary offset;
   NumericsSummary& num = result.summary.numerics;
@@ -178,25 +180,34 @@ Result<RunResult> run_moored(const Scenario& s, RunObserver* observer) {
   };
   if (rec.frame_due(0.0)) rec.add_frame(snapshot(world, 0.0, lines_now()));
   const double ice_extent = s.ice.field_length_m + s.layout.upstream_gap_m + radius;
-  std::vector<double> row(12);
+  std::vector<double> row(11);
+  Wrench ice, moor;
+  Pose pose;
+  // The loads and pose the world reports now, into `row`.
+  auto read_state = [&] {
+    ice = world.contact_load(f);
+    // The mooring's load: what the floater exerts on its mooring (the reaction of the
+    // restoring force); held fixed or driven, the support carries the ice load.
+    moor = moored ? Wrench{-world.external_load(f).force, -world.external_load(f).moment} : ice;
+    pose = world.pose(f);
+    row = {ice.force.x,     ice.force.y,     ice.moment,  norm(ice.force),
+           moor.force.x,    moor.force.y,    moor.moment, norm(moor.force),
+           pose.position.x, pose.position.y, pose.yaw};
+  };
+  // Row 0, the initial configuration: the loads of the forces evaluated at t = 0 (the
+  // same evaluation the first step starts from; after the frame, which shows the
+  // outlines as given).
+  world.prime_loads();
+  read_state();
+  rec.offer(0.0, row);
   WorkPoll poll;
   for (int64_t n = 0; n < steps; ++n) {
     world.step();
     const double t = world.time();
-    const Wrench ice = world.contact_load(f);
-    // The mooring's load: what the floater exerts on its mooring (the reaction of the
-    // restoring force); held fixed or driven, the support carries the ice load.
-    const Wrench moor =
-        moored ? Wrench{-world.external_load(f).force, -world.external_load(f).moment} : ice;
-    const Pose p = world.pose(f);
-    const double ice_global = norm(ice.force), moor_global = norm(moor.force);
-    ice_stats.add(ice_global);
-    mooring_stats.add(moor_global);
-    const Vec2 d = p.position;
-    record_step(world, d, p.yaw, &offset, &num);
-    row = {t,           ice.force.x,  ice.force.y,  ice.moment,
-           ice_global,  moor.force.x, moor.force.y, moor.moment,
-           moor_global, d.x,          d.y,          p.yaw};
+    read_state();
+    ice_stats.add(norm(ice.force));
+    mooring_stats.add(norm(moor.force));
+    record_step(world, pose.position, pose.yaw, &offset, &num);
     rec.offer(t, row);
     if (rec.frame_due(t)) rec.add_frame(snapshot(world, t, lines_now()));
     const bool poll_now = poll.step(world.floe_count());
@@ -213,6 +224,7 @@ Result<RunResult> run_moored(const Scenario& s, RunObserver* observer) {
     }
   }
   num.steps = steps;
+  rec.finish();
   result.summary.ice_load = ice_stats.summarize();
   result.summary.mooring_load = mooring_stats.summarize();
   result.summary.offset = offset;

@@ -28,6 +28,9 @@ double towed_time_step_cap(const Scenario& s) {
 }
 
 Result<RunResult> run_towed(const Scenario& s, RunObserver* observer) {
+  // Before any work: a series the run could not index is refused at once.
+  Result<size_t> rows = series_rows(s);
+  if (!rows.ok()) return rows.status();
   const TowSpec& tw = s.tow;
   const double radius = 0.5 * tw.iceberg_diameter_m;
   const double half_width = 0.5 * tw.basin_width_m;
@@ -81,10 +84,10 @@ Result<RunResult> run_towed(const Scenario& s, RunObserver* observer) {
   const double dt = world.time_step();
   const auto steps = static_cast<int64_t>(std::ceil(s.duration_s / dt - 1e-9));
 
-  Recorder rec({"t_s", "ice_fx_n", "ice_fy_n", "ice_mz_nm", "ice_global_n", "mooring_fx_n",
-                "mooring_fy_n", "mooring_mz_nm", "mooring_global_n", "offset_x_m", "offset_y_m",
-                "yaw_rad", "tow_force_n", "carriage_x_m"},
-               s.output.interval_s, s.output.frames, s.duration_s);
+  Recorder rec({"ice_fx_n", "ice_fy_n", "ice_mz_nm", "ice_global_n", "mooring_fx_n", "mooring_fy_n",
+                "mooring_mz_nm", "mooring_global_n", "offset_x_m", "offset_y_m", "yaw_rad",
+                "tow_force_n", "carriage_x_m"},
+               s.output.interval_s, *rows, s.output.frames, s.duration_s);
   SampleStats ice_stats, tow_stats;
   OffsetSummary offset;
   NumericsSummary& num = result.summary.numerics;
@@ -100,35 +103,46 @@ Result<RunResult> run_towed(const Scenario& s, RunObserver* observer) {
     return lines;
   };
   if (rec.frame_due(0.0)) rec.add_frame(snapshot(world, 0.0, lines_now(0.0)));
-  std::vector<double> row(14);
-  WorkPoll poll;
-  for (int64_t n = 0; n < steps; ++n) {
-    world.step();
-    const double t = world.time();
-    const Wrench ice = world.contact_load(b);
-    const Wrench line = world.external_load(b);
-    const Pose p = world.pose(b);
-    const double ice_global = norm(ice.force);
+  std::vector<double> row(13);
+  Wrench ice, line;
+  Pose pose;
+  Vec2 d;
+  // The loads and pose the world reports now (time t), into `row`.
+  auto read_state = [&](double t) {
+    ice = world.contact_load(b);
+    line = world.external_load(b);
+    pose = world.pose(b);
+    d = pose.position - start;
     const double tow_global = norm(line.force);
-    ice_stats.add(ice_global);
-    tow_stats.add(tow_global);
-    const Vec2 d = p.position - start;
-    record_step(world, d, p.yaw, &offset, &num);
     // The towing system's load: the force the iceberg exerts on the legs.
-    row = {t,
-           ice.force.x,
+    row = {ice.force.x,
            ice.force.y,
            ice.moment,
-           ice_global,
+           norm(ice.force),
            -line.force.x,
            -line.force.y,
            -line.moment,
            tow_global,
            d.x,
            d.y,
-           p.yaw,
+           pose.yaw,
            tow_global,
            tow->carriage_x(t)};
+  };
+  // Row 0, the initial configuration: the loads of the forces evaluated at t = 0 (the
+  // same evaluation the first step starts from; after the frame, which shows the
+  // outlines as given).
+  world.prime_loads();
+  read_state(0.0);
+  rec.offer(0.0, row);
+  WorkPoll poll;
+  for (int64_t n = 0; n < steps; ++n) {
+    world.step();
+    const double t = world.time();
+    read_state(t);
+    ice_stats.add(norm(ice.force));
+    tow_stats.add(norm(line.force));
+    record_step(world, d, pose.yaw, &offset, &num);
     rec.offer(t, row);
     if (rec.frame_due(t)) rec.add_frame(snapshot(world, t, lines_now(t)));
     const bool poll_now = poll.step(world.floe_count());
@@ -143,6 +157,7 @@ Result<RunResult> run_towed(const Scenario& s, RunObserver* observer) {
     }
   }
   num.steps = steps;
+  rec.finish();
   result.summary.ice_load = ice_stats.summarize();
   result.summary.tow_load = tow_stats.summarize();
   result.summary.offset = offset;

@@ -539,6 +539,11 @@ void World::prime() {
   needs_prime_ = false;
 }
 
+void World::prime_loads() {
+  assert(dt_ > 0.0);
+  if (needs_prime_) prime();
+}
+
 void World::step() {
   assert(dt_ > 0.0);
   if (needs_prime_) prime();

@@ -136,6 +136,12 @@ class World {
 
   // --- Stepping. Advances every body by one time step. REQUIRES: time_step() > 0.
   void step();
+  // Evaluates the forces of the current state now instead of at the next step() (which
+  // then does not repeat it), so that contact_load() and external_load() report the
+  // loads of the initial configuration before any step: a series' row at t = 0. It is
+  // the evaluation step() would do first, so nothing the run computes changes. Does
+  // nothing once done (until bodies are added or set). REQUIRES: time_step() > 0.
+  void prime_loads();
   double time() const { return time_; }
   int64_t steps() const { return steps_; }
 

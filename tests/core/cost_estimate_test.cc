@@ -42,7 +42,7 @@ TEST(CostEstimate, BoundsTheStepsAndFloesOfTheRunsItEstimates) {
     EXPECT_LE(e->time_step_s, n.time_step_s);
     EXPECT_GE(e->steps, static_cast<double>(n.steps));
     EXPECT_GE(e->floe_steps, n.floe_steps);
-    EXPECT_GE(e->series_samples, static_cast<double>(r->series.samples()));
+    EXPECT_EQ(e->series_samples, static_cast<double>(r->series.samples()));
     EXPECT_EQ(e->series_channels, static_cast<int>(r->series.channels.size()));
     EXPECT_EQ(e->frames, static_cast<int>(r->frames.size()));
     EXPECT_NEAR(e->floes, r->summary.ice_field->floes, 0.3 * e->floes);
@@ -107,18 +107,21 @@ TEST(CostEstimate, TheFieldSizeAndTheFramesAndTheSeriesCountInMemory) {
   EXPECT_EQ(f->frames, 1000);
   EXPECT_GT(f->frame_bytes, 5e9);
   EXPECT_GT(f->memory_bytes, 5.4e9);
-  // A long run's series: one sample per interval, never more than one per step.
+  // A long run's series: a row at t = 0 and one per interval, however long the step.
   Scenario longer = s;
   longer.duration_s = 1e6;
   Result<CostEstimate> l = estimate_cost(longer);
   ASSERT_TRUE(l.ok());
-  EXPECT_DOUBLE_EQ(l->series_samples, std::floor(1e6 / s.output.interval_s) + 1.0);
+  EXPECT_EQ(l->series_samples, 1e6 / 0.5 + 1.0);
   EXPECT_DOUBLE_EQ(l->series_bytes, 8.0 * 12 * l->series_samples);
+  // An interval far below the step still asks for a row every interval (interpolated):
+  // 2e21 rows, which the service's series limit refuses.
   Scenario dense = s;
   dense.output.interval_s = 1e-20;
   Result<CostEstimate> d = estimate_cost(dense);
   ASSERT_TRUE(d.ok());
-  EXPECT_DOUBLE_EQ(d->series_samples, d->steps);
+  EXPECT_GT(d->series_samples, 1e3 * d->steps);
+  EXPECT_DOUBLE_EQ(d->series_samples, 20.0 / 1e-20);
 }
 
 TEST(CostEstimate, FailsWhenNoStepCanBeFound) {
@@ -129,28 +132,27 @@ TEST(CostEstimate, FailsWhenNoStepCanBeFound) {
   EXPECT_EQ(e.status().code(), StatusCode::kInvalidArgument);
 }
 
-// An interval far below the step's resolution used to spin the sampling
-// loop for ever; now the series has one sample per step, at most.
-TEST(CostEstimate, AVanishingSamplingIntervalSamplesEveryStep) {
-  for (const double interval : {1e-20, 1e-12, 5e-324}) {
+// An interval far below the step's resolution used to spin the sampling loop for
+// ever; now a series beyond 2^53 rows is refused before any work (tests/core/
+// sampling_test.cc checks the rows themselves).
+TEST(CostEstimate, AVanishingSamplingIntervalIsRefusedBeforeAnyWork) {
+  for (const double interval : {1e-20, 5e-324}) {
     Scenario s = small_moored();
     s.output.interval_s = interval;
     Result<RunResult> r = run_scenario(s, nullptr);
-    ASSERT_TRUE(r.ok()) << r.status().ToString();
-    EXPECT_EQ(static_cast<int64_t>(r->series.samples()), r->summary.numerics.steps) << interval;
+    ASSERT_FALSE(r.ok()) << interval;
+    EXPECT_EQ(r.status().path(), "/output/interval_s") << interval;
   }
 }
 
-TEST(CostEstimate, SamplingStillTakesOneSamplePerInterval) {
+TEST(CostEstimate, SamplingTakesOneRowPerInterval) {
   Scenario s = small_moored();
   s.output.interval_s = 0.5;
   Result<RunResult> r = run_scenario(s, nullptr);
   ASSERT_TRUE(r.ok());
   const auto& t = r->series.columns[0];
-  ASSERT_GE(t.size(), 40u);
-  for (size_t k = 1; k < t.size(); ++k) {
-    EXPECT_NEAR(t[k] - t[k - 1], 0.5, r->summary.numerics.time_step_s + 1e-9) << k;
-  }
+  ASSERT_EQ(t.size(), 41u);  // 0, 0.5, .. 20 s
+  for (size_t k = 0; k < t.size(); ++k) EXPECT_EQ(t[k], 0.5 * static_cast<double>(k)) << k;
 }
 
 // Says stop on the n-th call; counts the calls.
