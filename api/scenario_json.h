@@ -58,11 +58,11 @@ inline constexpr std::size_t kMaxSpeedSchedulePoints = 1'000;
 inline constexpr std::size_t kMaxReportedErrors = 100;
 // Request bodies: nesting depth of arrays and objects (a scenario needs 6).
 inline constexpr std::size_t kMaxJsonDepth = 64;
-// output.interval_s, s: the shortest sampling interval taken. The series holds at most
-// one sample per time step, so an interval below the step only asks for every step;
+// output.interval_s, s: the shortest sampling interval taken. The series has a row
+// every interval (interpolated between steps), so a tiny interval is a huge series;
 // values far below any step a run could take (1e-20, 5e-324) are refused as mistakes
-// rather than read as "every step" (the smallest automatic step, a 5 cm floe at the
-// default modulus, is about 1.6e-4 s).
+// (the smallest automatic step, a 5 cm floe at the default modulus, is about
+// 1.6e-4 s), and the service's series limit refuses what is merely long.
 inline constexpr double kMinOutputIntervalS = 1e-6;
 }  // namespace limits
 

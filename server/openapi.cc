@@ -216,7 +216,7 @@ const char* const kResultPaths = R"JSON({
       "tags": ["results"],
       "operationId": "getSeries",
       "summary": "The time series of a successful job, as JSON columns or CSV",
-      "description": "Sampled every `output.interval_s` of the scenario. Rows are chosen by time window (`from_s`, `to_s`, on the `t_s` channel; an impact job's series has no `t_s` and ignores the window) and then decimated (`every`). CSV is chosen by `format=csv` or, without `format`, by an Accept header containing `text/csv`.",
+      "description": "Row k at t_s = k * `output.interval_s` exactly, from t_s = 0 (the initial state) to the duration, interpolated linearly between the time steps around it (also when the step is longer than the interval). Rows are chosen by time window (`from_s`, `to_s`, on the `t_s` channel; an impact job's series has no `t_s` and ignores the window) and then decimated (`every`). CSV is chosen by `format=csv` or, without `format`, by an Accept header containing `text/csv`.",
       "parameters": [
         {"name": "channels", "in": "query", "required": false, "style": "form", "explode": false,
          "description": "Comma-separated channel names, in the order wanted (default: every channel). Moored: t_s, ice_fx_n, ice_fy_n, ice_mz_nm, ice_global_n, mooring_fx_n, mooring_fy_n, mooring_mz_nm, mooring_global_n, offset_x_m, offset_y_m, yaw_rad; towed adds tow_force_n, carriage_x_m; impact: impact, kinetic_energy_gj, peak_force_mn, impact_speed_m_s, rebound_speed_m_s, size_m, thickness_m.",
@@ -655,7 +655,7 @@ const char* const kScenarioSchemas = R"JSON({
     "type": "object",
     "additionalProperties": false,
     "properties": {
-      "interval_s": {"type": "number", "minimum": 0.000001, "maximum": 1000000, "default": 0.5, "description": "Series sampling interval, s, in [1e-6, 1e6]; the series holds at most one sample per time step, so an interval below the step gives every step. Summary statistics use every step regardless."},
+      "interval_s": {"type": "number", "minimum": 0.000001, "maximum": 1000000, "default": 0.5, "description": "Series sampling interval, s, in [1e-6, 1e6]: a row at t = 0 and one every interval after it, interpolated between time steps, also when the step is longer than the interval (the step is never shortened for the output). Summary statistics use every step regardless."},
       "frames": {"type": "integer", "minimum": 0, "maximum": 1000, "default": 10, "description": "SVG snapshots evenly spaced over the run (the first at t = 0), 0..1000."}
     }
   },

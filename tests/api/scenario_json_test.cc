@@ -84,7 +84,8 @@ TEST(ScenarioJson, EveryInvalidFieldIsReportedWithItsPath) {
 }
 
 // Intervals far below any time step (they used to spin the sampler) are
-// refused at the field; the floor itself, below every step, means "every step".
+// refused at the field; the floor itself is taken (a row every 1e-6 s, which the
+// service's series limit then weighs).
 TEST(ScenarioJson, SamplingIntervalHasAFloor) {
   for (const double bad : {1e-20, 1e-12, 5e-324, 9.99e-7}) {
     const ParsedScenario p =

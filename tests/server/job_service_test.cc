@@ -198,10 +198,11 @@ TEST_F(JobServiceFaults, SubmitRefusesJobsOverEachCostLimitWithTheFigureAndTheLi
       {R"({"type":"towed","tow":{"iceberg_density_kg_m3":1e-12}})", "cost"},
       {R"({"type":"moored","duration_s":1e6,"ice":{"field_length_m":300,"field_width_m":300}})",
        "series length"},
-      // An interval below the step asks for a sample every step (below
-      // 1e-6 s it is refused by the validator instead).
-      {R"({"type":"moored","duration_s":20000,"ice":{"field_length_m":300,"field_width_m":300},
-           "output":{"interval_s":1e-5}})",
+      // An interval below the step still asks for a row every interval (interpolated):
+      // 200,001 rows from 2000 s at 0.01 s with a step of about 0.1 s (below 1e-6 s
+      // the validator refuses the interval instead).
+      {R"({"type":"moored","duration_s":2000,"ice":{"field_length_m":300,"field_width_m":300},
+           "output":{"interval_s":0.01}})",
        "series length"},
   };
   for (const Case& c : cases) {
