@@ -139,9 +139,11 @@ class World {
   void step();
   // Evaluates the forces at the current state to start the integrator, which the first
   // step() after building or set_state() otherwise does itself (so that step costs two
-  // force evaluations). Calling it first changes no bit of any later step: it lets a
-  // caller poll for cancellation between the two halves of that first step. Does
-  // nothing when the integrator is already started. REQUIRES: time_step() > 0.
+  // force evaluations). Calling it first changes no bit of any later step. It lets a
+  // caller poll for cancellation between the two halves of that first step, and makes
+  // contact_load() and external_load() report the loads of the initial configuration
+  // before any step (a series' row at t = 0). Does nothing when the integrator is
+  // already started. REQUIRES: time_step() > 0.
   void prepare();
 
   // Interruptible forms, for runs that must stop within a fraction of a second even
