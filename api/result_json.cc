@@ -37,6 +37,18 @@ json summary_to_json(const Summary& s, ScenarioType type, double wall_time_s) {
                     {"damping_kx_n_m", m.damping_kx_n_m},
                     {"damping_ky_n_m", m.damping_ky_n_m},
                     {"damping_krot_nm_rad", m.damping_krot_nm_rad}};
+    if (!m.lines.empty()) {
+      json lines = json::array();
+      for (const LineSummary& l : m.lines) {
+        lines.push_back(
+            {{"heading_deg", l.heading_deg},
+             {"max_tension_n", l.max_tension_n},
+             {"max_anchor_horizontal_n", l.max_anchor_horizontal_n},
+             {"max_anchor_vertical_n", l.max_anchor_vertical_n},
+             {"safety_factor", l.safety_factor ? json(*l.safety_factor) : json(nullptr)}});
+      }
+      j["mooring"]["lines"] = std::move(lines);
+    }
   }
   if (s.ice_field) {
     const IceFieldSummary& f = *s.ice_field;

@@ -436,6 +436,7 @@ void read_mooring(Reader r, MooringSpec* m) {
         lr.vec2("fairlead_m", &line.fairlead_m);
         lr.vec2("anchor_m", &line.anchor_m);
         lr.points("curve", &line.curve, 2, limits::kMaxCurvePoints);
+        lr.optional_number("mbl_n", &line.mbl_n, kPositive);
         if (!lr.has("fairlead_m")) lr.error("fairlead_m", "is required");
         if (!lr.has("anchor_m")) lr.error("anchor_m", "is required");
         if (!lr.has("curve")) lr.error("curve", "is required");
@@ -465,6 +466,7 @@ void read_mooring(Reader r, MooringSpec* m) {
     c.number("pretension_n", &cat.pretension_n, kPositive);
     c.number("first_heading_deg", &cat.first_heading_deg, {-360.0, 360.0});
     c.number("seabed_friction", &cat.seabed_friction, kNonNegative);
+    c.optional_number("mbl_n", &cat.mbl_n, kPositive);
     if (cat.length_m <= cat.water_depth_m) {
       c.error("length_m", "must exceed water_depth_m (the line must reach the seabed)");
     }
@@ -620,6 +622,11 @@ ParsedScenario parse_scenario(const json& request) {
     Reader o = top.child("output");
     o.number("interval_s", &s.output.interval_s, {limits::kMinOutputIntervalS, 1e6});
     o.integer("frames", &s.output.frames, 0, 1000);
+    o.boolean("line_tensions", &s.output.line_tensions);
+    if (s.type == ScenarioType::kTowed && s.output.line_tensions) {
+      o.error("line_tensions",
+              "applies only to moored jobs (a towed job's legs are in tow_force_n)");
+    }
     o.finish();
   }
   read_ice(top.child("ice"), s.type, &s.ice);
@@ -863,6 +870,7 @@ json scenario_to_json(const Scenario& s) {
   if (s.type != ScenarioType::kImpact) {
     j["duration_s"] = s.duration_s;
     j["output"] = {{"interval_s", s.output.interval_s}, {"frames", s.output.frames}};
+    if (s.type == ScenarioType::kMoored) j["output"]["line_tensions"] = s.output.line_tensions;
     ice["concentration"] = s.ice.concentration;
     ice["thickness_m"] = s.ice.thickness_m;
     ice["mean_floe_size_m"] = s.ice.mean_floe_size_m;
@@ -923,13 +931,15 @@ json scenario_to_json(const Scenario& s) {
                         {"wet_weight_n_m", cat.wet_weight_n_m},
                         {"pretension_n", cat.pretension_n},
                         {"first_heading_deg", cat.first_heading_deg},
-                        {"seabed_friction", cat.seabed_friction}};
+                        {"seabed_friction", cat.seabed_friction},
+                        {"mbl_n", opt(cat.mbl_n)}};
     } else {
       json lines = json::array();
       for (const auto& l : m.lines) {
         lines.push_back({{"fairlead_m", {l.fairlead_m.x, l.fairlead_m.y}},
                          {"anchor_m", {l.anchor_m.x, l.anchor_m.y}},
-                         {"curve", points_json(l.curve)}});
+                         {"curve", points_json(l.curve)},
+                         {"mbl_n", opt(l.mbl_n)}});
       }
       mo["lines"] = lines;
     }

@@ -232,6 +232,18 @@ Result<CatenaryState> solve_catenary(const CatenaryLine& l, double span_m) {
   return Status::OutOfRange("catenary solve failed to converge at span " + num(x) + " m");
 }
 
+Result<CatenaryState> catenary_state(const CatenaryLine& l, double span_m) {
+  if (Status s = validate_catenary_line(l); !s.ok()) return s;
+  if (!std::isfinite(span_m)) return Status::InvalidArgument("span must be finite");
+  const double slack = catenary_slack_span(l);
+  if (span_m > slack) return solve_catenary(l, span_m);
+  CatenaryState s;
+  s.span_m = span_m;
+  s.vertical_n = (l.length_m - slack) * l.weight_n_m;
+  s.grounded_length_m = l.length_m - s.vertical_n / l.weight_n_m;
+  return s;
+}
+
 Result<CatenaryCurve> catenary_curve(const CatenaryLine& l, double pretension_n,
                                      const CatenaryCurveOptions& o) {
   if (Status s = validate_catenary_line(l); !s.ok()) return s;

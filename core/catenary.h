@@ -25,6 +25,7 @@
 // Thread safety: pure functions.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,18 @@ Result<CatenaryState> solve_catenary(const CatenaryLine& line, double span_m);
 // The shape that has horizontal fairlead tension H (> 0): V from the height equation
 // (one monotone equation, bracketed Newton), then x explicitly.
 Result<CatenaryState> catenary_at_tension(const CatenaryLine& line, double horizontal_n);
+
+// The shape at span x whatever the span: solve_catenary() above the slack limit; at or
+// below it the slack shape (H = 0, the suspended part hanging vertically with
+// V = w (L - catenary_slack_span()), no pull on the anchor). Errors only when the solver
+// fails or x is not finite.
+Result<CatenaryState> catenary_state(const CatenaryLine& line, double span_m);
+
+// The line's tension at the fairlead, sqrt(H^2 + V^2), N (the tension a breaking load
+// is compared with: the largest along a line with no current loads is at the fairlead).
+inline double fairlead_tension_n(const CatenaryState& s) {
+  return std::hypot(s.horizontal_n, s.vertical_n);
+}
 
 // Tabulation of a tension-offset curve.
 struct CatenaryCurveOptions {

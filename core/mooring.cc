@@ -191,6 +191,11 @@ Wrench Mooring::restoring(const Pose& pose) const {
   return restoring_impl(pose, params_.out_of_range, {}, {});
 }
 
+void Mooring::line_state(const Pose& pose, std::span<double> tension_n,
+                         std::span<double> offset_m) const {
+  (void)restoring_impl(pose, params_.out_of_range, tension_n, offset_m);
+}
+
 Wrench Mooring::damping(const Twist& twist) const {
   return {{-cx_ * twist.velocity.x, -cy_ * twist.velocity.y}, -crot_ * twist.yaw_rate};
 }

@@ -121,6 +121,10 @@ class Mooring : public ExternalLoad {
   Wrench restoring(const Pose& pose) const;
   // Eq. 9 alone.
   Wrench damping(const Twist& twist) const;
+  // Per line at `pose`, as evaluate() records them but pure: the horizontal tension of
+  // the scaled curve (N, out-of-range offsets following the policy) and the offset d
+  // (m). REQUIRES: both spans have one element per line.
+  void line_state(const Pose& pose, std::span<double> tension_n, std::span<double> offset_m) const;
 
   // Stiffnesses used by the damping: user-given where given, else line_stiffness().
   const MooringStiffness& stiffness() const { return stiffness_; }

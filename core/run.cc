@@ -269,6 +269,10 @@ Result<CostEstimate> estimate_cost(const Scenario& s) {
       if (!cap.ok()) return cap.status();
       dt_cap = *cap;
       e.series_channels = kMooredChannels;
+      if (s.output.line_tensions) {  // one line_K_tension_n channel per line
+        e.series_channels += s.mooring.lines.empty() ? s.mooring.catenary.count
+                                                     : static_cast<int>(s.mooring.lines.size());
+      }
     }
     double lightest_area = 0.0;
     if (!s.ice.floes_m.empty()) {

@@ -45,12 +45,24 @@ struct OffsetSummary {
   double max_abs_yaw_rad = 0.0;
 };
 
+// One mooring line's extremes over the run (docs/mooring.md, "Per-line results"):
+// maxima over the initial state and every step, not the sampled series.
+struct LineSummary {
+  double heading_deg = 0.0;              // fairlead -> anchor at the reference pose, [0, 360)
+  double max_tension_n = 0.0;            // tension at the fairlead, N
+  double max_anchor_horizontal_n = 0.0;  // horizontal pull on the anchor, N
+  double max_anchor_vertical_n = 0.0;    // upward pull on the anchor, N
+  std::optional<double> safety_factor;   // MBL / max_tension_n when the MBL is given
+};
+
 struct MooringSummary {
   // The stiffnesses the lines themselves give at zero offset (stiffness scale
   // included), and the natural period 2 pi sqrt(m / K_x) they give.
   double kx_n_m = 0.0, ky_n_m = 0.0, krot_nm_rad = 0.0, natural_period_s = 0.0;
   // The stiffnesses the damping of Eq. 9 uses: given by the scenario, or the lines'.
   double damping_kx_n_m = 0.0, damping_ky_n_m = 0.0, damping_krot_nm_rad = 0.0;
+  // Per line, in the order of the scenario's lines (or of the catenary spread's headings).
+  std::vector<LineSummary> lines;
 };
 
 struct ImpactRecord {

@@ -6,7 +6,10 @@
 // open water around the floater is wide enough (normalised width > 50) that they would
 // not confine the ice. Floes that pass outflow_distance_m beyond the floater leave.
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <optional>
+#include <string>
 
 #include "core/catenary.h"
 #include "core/mooring.h"
@@ -42,6 +45,128 @@ Result<std::vector<MooringLine>> mooring_lines(const Scenario& s, double fairlea
   }
   return lines;
 }
+
+// A heading in degrees, brought into [0, 360).
+double heading_0_360(double deg) {
+  double h = std::fmod(deg, 360.0);
+  if (h < 0.0) h += 360.0;
+  return h >= 360.0 ? 0.0 : h;
+}
+
+// Per-line results (docs/mooring.md, "Per-line results"): the fairlead tension of every
+// line over time and each line's extremes. A catenary line's loads come from the
+// elastic catenary at the span its curve is read at (x0 + s d, s the stiffness scale);
+// a curve line's tension is its curve's value, all horizontal, with no vertical pull
+// on the anchor. Reads the floater's pose only: nothing here feeds back into the run.
+class LineMonitor {
+ public:
+  static Result<LineMonitor> Create(const Scenario& s, const Mooring& mooring) {
+    LineMonitor lm;
+    lm.mooring_ = &mooring;
+    const size_t n = mooring.params().lines.size();
+    lm.scale_ = mooring.params().stiffness_scale;
+    lm.tension_.assign(n, 0.0);
+    lm.offset_.assign(n, 0.0);
+    lm.max_.assign(n, -std::numeric_limits<double>::infinity());
+    const MooringSpec& m = s.mooring;
+    if (m.lines.empty()) {
+      const CatenarySpec& c = m.catenary;
+      CatenaryLine line;
+      line.length_m = c.length_m;
+      line.ea_n = c.ea_n;
+      line.weight_n_m = c.wet_weight_n_m;
+      line.height_m = c.water_depth_m;
+      line.seabed_friction = c.seabed_friction;
+      // The span at zero offset, as catenary_curve() finds it.
+      Result<CatenaryState> zero = catenary_at_tension(line, c.pretension_n);
+      if (!zero.ok())
+        return Status(zero.status().code(), zero.status().message(), "/mooring/catenary");
+      lm.catenary_ = line;
+      lm.span0_m_ = zero->span_m;
+      for (size_t k = 0; k < n; ++k) {
+        // The heading catenary_spread() laid the line out at.
+        lm.heading_deg_.push_back(
+            heading_0_360(c.first_heading_deg + 360.0 * static_cast<double>(k) / c.count));
+        lm.mbl_n_.push_back(c.mbl_n);
+      }
+    } else {
+      const Vec2 ref = mooring.params().reference_position_m;
+      for (size_t k = 0; k < n; ++k) {
+        const MooringLine& line = mooring.params().lines[k];
+        const Vec2 u = line.anchor_m - (ref + line.fairlead_m);
+        lm.heading_deg_.push_back(heading_0_360(std::atan2(u.y, u.x) * 180.0 / std::numbers::pi));
+        lm.mbl_n_.push_back(k < m.lines.size() ? m.lines[k].mbl_n : std::nullopt);
+      }
+    }
+    return lm;
+  }
+
+  // The lines at `pose`: updates the extremes and, when `fairlead_n` is given, fills it
+  // with every line's fairlead tension (one entry per line).
+  Status observe(const Pose& pose, std::vector<double>* fairlead_n) {
+    mooring_->line_state(pose, tension_, offset_);
+    for (size_t k = 0; k < tension_.size(); ++k) {
+      // A catenary line's loads all grow with its span, a curve line's with its
+      // tension: the largest of either over the run gives every maximum at once.
+      max_[k] = std::max(max_[k], catenary_ ? scale_ * offset_[k] : tension_[k]);
+    }
+    if (fairlead_n == nullptr) return Status::Ok();
+    fairlead_n->resize(tension_.size());
+    for (size_t k = 0; k < tension_.size(); ++k) {
+      if (!catenary_) {
+        (*fairlead_n)[k] = tension_[k];
+        continue;
+      }
+      Result<CatenaryState> st = state(scale_ * offset_[k]);
+      if (!st.ok()) return st.status();
+      (*fairlead_n)[k] = fairlead_tension_n(*st);
+    }
+    return Status::Ok();
+  }
+
+  // REQUIRES: observe() was called at least once.
+  Result<std::vector<LineSummary>> summarize() const {
+    std::vector<LineSummary> out;
+    for (size_t k = 0; k < max_.size(); ++k) {
+      LineSummary ls;
+      ls.heading_deg = heading_deg_[k];
+      if (catenary_) {
+        Result<CatenaryState> st = state(max_[k]);
+        if (!st.ok()) return st.status();
+        ls.max_tension_n = fairlead_tension_n(*st);
+        ls.max_anchor_horizontal_n = st->anchor_horizontal_n;
+        ls.max_anchor_vertical_n = st->anchor_vertical_n;
+      } else {
+        ls.max_tension_n = max_[k];
+        ls.max_anchor_horizontal_n = max_[k];
+        ls.max_anchor_vertical_n = 0.0;
+      }
+      if (mbl_n_[k] && ls.max_tension_n > 0.0) ls.safety_factor = *mbl_n_[k] / ls.max_tension_n;
+      out.push_back(ls);
+    }
+    return out;
+  }
+
+ private:
+  Result<CatenaryState> state(double scaled_offset_m) const {
+    Result<CatenaryState> st = catenary_state(*catenary_, span0_m_ + scaled_offset_m);
+    if (!st.ok()) {
+      return Status(st.status().code(), "line loads: " + st.status().message(),
+                    "/mooring/catenary");
+    }
+    return st;
+  }
+
+  const Mooring* mooring_ = nullptr;
+  double scale_ = 1.0;
+  std::optional<CatenaryLine> catenary_;  // set for a catenary spread
+  double span0_m_ = 0.0;
+  std::vector<double> heading_deg_;
+  std::vector<std::optional<double>> mbl_n_;
+  std::vector<double> tension_, offset_;
+  // Per line: the largest scaled offset s d (catenary) or curve tension (N) so far.
+  std::vector<double> max_;
+};
 
 // The floater's body-frame outline (centroid at the origin).
 Result<std::vector<Vec2>> floater_body(const FloaterSpec& fs) {
@@ -159,10 +284,21 @@ Result<RunResult> run_moored(const Scenario& s, RunObserver* observer) {
   const double dt = world.time_step();
   const auto steps = static_cast<int64_t>(std::ceil(s.duration_s / dt - 1e-9));
 
-  Recorder rec(
-      {"t_s", "ice_fx_n", "ice_fy_n", "ice_mz_nm", "ice_global_n", "mooring_fx_n", "mooring_fy_n",
-       "mooring_mz_nm", "mooring_global_n", "offset_x_m", "offset_y_m", "yaw_rad"},
-      s.output.interval_s, s.output.frames, s.duration_s);
+  Result<LineMonitor> lines = LineMonitor::Create(s, *mooring);
+  if (!lines.ok()) return lines.status();
+  std::vector<std::string> channels = {"t_s",          "ice_fx_n",      "ice_fy_n",
+                                       "ice_mz_nm",    "ice_global_n",  "mooring_fx_n",
+                                       "mooring_fy_n", "mooring_mz_nm", "mooring_global_n",
+                                       "offset_x_m",   "offset_y_m",    "yaw_rad"};
+  const bool line_series = s.output.line_tensions;
+  const size_t line_count = mooring->params().lines.size();
+  if (line_series) {
+    for (size_t k = 1; k <= line_count; ++k)
+      channels.push_back("line_" + std::to_string(k) + "_tension_n");
+  }
+  Recorder rec(std::move(channels), s.output.interval_s, s.output.frames, s.duration_s);
+  std::vector<double> line_tension;
+  if (Status st = lines->observe(world.pose(f), nullptr); !st.ok()) return st;
   SampleStats ice_stats, mooring_stats;
   OffsetSummary offset;
   NumericsSummary& num = result.summary.numerics;
@@ -197,6 +333,8 @@ Result<RunResult> run_moored(const Scenario& s, RunObserver* observer) {
     row = {t,           ice.force.x,  ice.force.y,  ice.moment,
            ice_global,  moor.force.x, moor.force.y, moor.moment,
            moor_global, d.x,          d.y,          p.yaw};
+    if (Status st = lines->observe(p, line_series ? &line_tension : nullptr); !st.ok()) return st;
+    if (line_series) row.insert(row.end(), line_tension.begin(), line_tension.end());
     rec.offer(t, row);
     if (rec.frame_due(t)) rec.add_frame(snapshot(world, t, lines_now()));
     const bool poll_now = poll.step(world.floe_count());
@@ -212,6 +350,9 @@ Result<RunResult> run_moored(const Scenario& s, RunObserver* observer) {
       }
     }
   }
+  Result<std::vector<LineSummary>> line_summary = lines->summarize();
+  if (!line_summary.ok()) return line_summary.status();
+  result.summary.mooring->lines = std::move(*line_summary);
   num.steps = steps;
   result.summary.ice_load = ice_stats.summarize();
   result.summary.mooring_load = mooring_stats.summarize();

@@ -46,6 +46,8 @@ struct MooringLineSpec {
   Vec2 fairlead_m;          // body frame, relative to the floater's centroid
   Vec2 anchor_m;            // world frame (the floater's reference centroid at 0,0)
   std::vector<Vec2> curve;  // (offset_m, tension_n) pairs
+  // Minimum breaking load of the line, N, > 0; absent: no safety factor is reported.
+  std::optional<double> mbl_n;
 };
 
 struct CatenarySpec {
@@ -57,6 +59,7 @@ struct CatenarySpec {
   double pretension_n = 2.0e6;      // horizontal tension at zero offset
   double first_heading_deg = 15.0;  // heading of the first line, degrees from +x
   double seabed_friction = 0.0;     // C_B, >= 0
+  std::optional<double> mbl_n;      // minimum breaking load of each line, N, > 0 (optional)
 };
 
 // moored: free on its lines; fixed: held still (the mooring carries the ice load);
@@ -115,6 +118,9 @@ struct NumericsSpec {
 struct OutputSpec {
   double interval_s = 0.5;  // series sampling interval
   int frames = 10;          // snapshots over the run
+  // Moored: add the series channels line_K_tension_n (K = 1..lines), the fairlead
+  // tension of every line. Off by default so that default series stay small.
+  bool line_tensions = false;
 };
 
 struct LayoutSpec {

@@ -22,7 +22,7 @@ TEST(ResultJson, SummaryHasTheContractNames) {
   s.ice_load = LoadStatistics{5, 1, 2, 0.5, 4, 4.9};
   s.mooring_load = LoadStatistics{6, 1, 2, 0.5, 4, 4.9};
   s.offset = OffsetSummary{1, 1, -0.5, 0.2, -0.2, 0.01};
-  s.mooring = MooringSummary{3e6, 3e6, 6e8, 18.9, 3.1e6, 3.1e6, 6.3e8};
+  s.mooring = MooringSummary{3e6, 3e6, 6e8, 18.9, 3.1e6, 3.1e6, 6.3e8, {}};
   s.numerics.floe_steps = 1000;
   s.numerics.steps = 10;
   const auto j = summary_to_json(s, ScenarioType::kMoored, 2.0);

@@ -24,7 +24,8 @@ Scenario open_water_decay() {
   for (int q = 0; q < 4; ++q) {
     const double a = q * std::numbers::pi / 2;
     const Vec2 u{std::cos(a), std::sin(a)};
-    s.mooring.lines.push_back({r * u, (r + D) * u, {{-3.0, t0 - 3.0 * k}, {3.0, t0 + 3.0 * k}}});
+    s.mooring.lines.push_back(
+        {r * u, (r + D) * u, {{-3.0, t0 - 3.0 * k}, {3.0, t0 + 3.0 * k}}, std::nullopt});
   }
   s.mooring.kx_n_m.reset();
   s.mooring.ky_n_m.reset();
