@@ -219,7 +219,7 @@ const char* const kResultPaths = R"JSON({
       "description": "Sampled every `output.interval_s` of the scenario. Rows are chosen by time window (`from_s`, `to_s`, on the `t_s` channel; an impact job's series has no `t_s` and ignores the window) and then decimated (`every`). CSV is chosen by `format=csv` or, without `format`, by an Accept header containing `text/csv`.",
       "parameters": [
         {"name": "channels", "in": "query", "required": false, "style": "form", "explode": false,
-         "description": "Comma-separated channel names, in the order wanted (default: every channel). Moored: t_s, ice_fx_n, ice_fy_n, ice_mz_nm, ice_global_n, mooring_fx_n, mooring_fy_n, mooring_mz_nm, mooring_global_n, offset_x_m, offset_y_m, yaw_rad; towed adds tow_force_n, carriage_x_m; impact: impact, kinetic_energy_gj, peak_force_mn, impact_speed_m_s, rebound_speed_m_s, size_m, thickness_m.",
+         "description": "Comma-separated channel names, in the order wanted (default: every channel). Moored: t_s, ice_fx_n, ice_fy_n, ice_mz_nm, ice_global_n, mooring_fx_n, mooring_fy_n, mooring_mz_nm, mooring_global_n, offset_x_m, offset_y_m, yaw_rad, and with output.line_tensions line_1_tension_n .. line_N_tension_n; towed adds tow_force_n, carriage_x_m; impact: impact, kinetic_energy_gj, peak_force_mn, impact_speed_m_s, rebound_speed_m_s, size_m, thickness_m.",
          "schema": {"type": "array", "items": {"type": "string"}}, "example": ["t_s", "ice_global_n"]},
         {"name": "from_s", "in": "query", "required": false, "description": "Start of the time window, s (inclusive; default: the first sample). Must be <= to_s.",
          "schema": {"type": "number"}},
@@ -501,7 +501,19 @@ const char* const kComponents = R"JSON({
             "natural_period_s": {"type": "number", "description": "2 pi sqrt(m / K_x), s"},
             "damping_kx_n_m": {"type": "number", "description": "N/m"},
             "damping_ky_n_m": {"type": "number", "description": "N/m"},
-            "damping_krot_nm_rad": {"type": "number", "description": "N m/rad"}
+            "damping_krot_nm_rad": {"type": "number", "description": "N m/rad"},
+            "lines": {"type": "array", "description": "Per line, in the order of mooring.lines (or of the catenary spread's headings): its extremes over the start and every step of the run (docs/mooring.md, \"Per-line results\").",
+              "items": {
+                "type": "object",
+                "required": ["heading_deg", "max_tension_n", "max_anchor_horizontal_n", "max_anchor_vertical_n", "safety_factor"],
+                "properties": {
+                  "heading_deg": {"type": "number", "description": "Direction fairlead -> anchor at the reference pose, degrees from +x, in [0, 360)."},
+                  "max_tension_n": {"type": "number", "description": "Largest tension at the fairlead, N: sqrt(H^2 + V^2) of the elastic catenary, or a curve line's tension."},
+                  "max_anchor_horizontal_n": {"type": "number", "description": "Largest horizontal pull on the anchor, N (a curve line: its tension)."},
+                  "max_anchor_vertical_n": {"type": "number", "description": "Largest upward pull on the anchor, N: 0 while part of a catenary line rests on the seabed, and always 0 for a curve line."},
+                  "safety_factor": {"type": "number", "nullable": true, "description": "mbl_n / max_tension_n, 1; null when the line has no mbl_n."}
+                }
+              }}
           }
         },
         "ice_field": {
@@ -656,7 +668,8 @@ const char* const kScenarioSchemas = R"JSON({
     "additionalProperties": false,
     "properties": {
       "interval_s": {"type": "number", "minimum": 0.000001, "maximum": 1000000, "default": 0.5, "description": "Series sampling interval, s, in [1e-6, 1e6]; the series holds at most one sample per time step, so an interval below the step gives every step. Summary statistics use every step regardless."},
-      "frames": {"type": "integer", "minimum": 0, "maximum": 1000, "default": 10, "description": "SVG snapshots evenly spaced over the run (the first at t = 0), 0..1000."}
+      "frames": {"type": "integer", "minimum": 0, "maximum": 1000, "default": 10, "description": "SVG snapshots evenly spaced over the run (the first at t = 0), 0..1000."},
+      "line_tensions": {"type": "boolean", "default": false, "description": "Moored jobs: add the series channels line_K_tension_n (K = 1 .. number of lines), every line's fairlead tension in N (docs/mooring.md, \"Per-line results\"). Off by default so that default series stay small; true is refused for towed jobs."}
     }
   },
   "MooredIce": {
@@ -790,7 +803,8 @@ const char* const kScenarioSchemas = R"JSON({
       "anchor_m": {"allOf": [{"$ref": "#/components/schemas/Point"}], "description": "Anchor [x, y] in the world frame (the floater's reference centroid at 0, 0), m."},
       "curve": {"type": "array", "minItems": 2, "maxItems": 1000, "items": {"$ref": "#/components/schemas/Point"},
                 "description": "Tension-offset curve as [offset_m, tension_n] pairs (m, N), at least 2: offsets strictly increasing, tensions non-decreasing.",
-                "example": [[0, 0], [10, 1000000], [20, 3000000]]}
+                "example": [[0, 0], [10, 1000000], [20, 3000000]]},
+      "mbl_n": {"type": "number", "nullable": true, "minimum": 0, "exclusiveMinimum": true, "default": null, "description": "Minimum breaking load of the line, N, > 0; gives its summary safety_factor. null: none."}
     }
   },
   "Catenary": {
@@ -805,7 +819,8 @@ const char* const kScenarioSchemas = R"JSON({
       "wet_weight_n_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 2011, "description": "Submerged weight per length, N/m, > 0."},
       "pretension_n": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 2000000, "description": "Horizontal tension at zero offset, N, > 0."},
       "first_heading_deg": {"type": "number", "minimum": -360, "maximum": 360, "default": 15, "description": "Heading of the first line from +x, degrees, in [-360, 360]."},
-      "seabed_friction": {"type": "number", "minimum": 0, "default": 0, "description": "Seabed friction coefficient C_B, 1, >= 0."}
+      "seabed_friction": {"type": "number", "minimum": 0, "default": 0, "description": "Seabed friction coefficient C_B, 1, >= 0."},
+      "mbl_n": {"type": "number", "nullable": true, "minimum": 0, "exclusiveMinimum": true, "default": null, "description": "Minimum breaking load of each line, N, > 0; gives summary.mooring.lines[].safety_factor. null: none."}
     }
   },
   "Layout": {

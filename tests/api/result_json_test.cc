@@ -42,6 +42,28 @@ TEST(ResultJson, SummaryHasTheContractNames) {
   EXPECT_FALSE(j.contains("tow_load"));
 }
 
+TEST(ResultJson, MooringLinesCarryTheirMaximaAndASafetyFactorOrNull) {
+  Summary s;
+  MooringSummary m;
+  m.lines.push_back({15.0, 3.1e6, 3.1e6, 0.0, 4.0});
+  m.lines.push_back({45.0, 2.0e6, 1.9e6, 1.0e5, std::nullopt});
+  s.mooring = m;
+  const auto j = summary_to_json(s, ScenarioType::kMoored, 1.0);
+  ASSERT_TRUE(j["mooring"]["lines"].is_array());
+  ASSERT_EQ(j["mooring"]["lines"].size(), 2u);
+  const auto& a = j["mooring"]["lines"][0];
+  EXPECT_EQ(a["heading_deg"], 15.0);
+  EXPECT_EQ(a["max_tension_n"], 3.1e6);
+  EXPECT_EQ(a["max_anchor_horizontal_n"], 3.1e6);
+  EXPECT_EQ(a["max_anchor_vertical_n"], 0.0);
+  EXPECT_EQ(a["safety_factor"], 4.0);
+  const auto& b = j["mooring"]["lines"][1];
+  EXPECT_EQ(b["max_anchor_vertical_n"], 1.0e5);
+  ASSERT_TRUE(b.contains("safety_factor"));
+  EXPECT_TRUE(b["safety_factor"].is_null());
+  EXPECT_EQ(channel_unit("line_12_tension_n"), "N");
+}
+
 TEST(ResultJson, CsvHasAHeaderAndRoundTripsNumbers) {
   const Series s = sample_series();
   const auto ch = select_channels(s, {});

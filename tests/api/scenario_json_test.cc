@@ -135,6 +135,55 @@ TEST(ScenarioJson, ResolvedDocumentRoundTrips) {
   }
 }
 
+TEST(ScenarioJson, LineTensionsAndBreakingLoadsAreReadAndChecked) {
+  // Defaults: no line channels, no breaking loads; the resolved document says so.
+  const ParsedScenario d = parse_scenario({{"type", "moored"}});
+  ASSERT_TRUE(d.ok()) << dump_errors(d);
+  EXPECT_FALSE(d.scenario.output.line_tensions);
+  EXPECT_FALSE(d.scenario.mooring.catenary.mbl_n.has_value());
+  EXPECT_EQ(d.resolved["output"]["line_tensions"], false);
+  EXPECT_TRUE(d.resolved["mooring"]["catenary"]["mbl_n"].is_null());
+
+  const ParsedScenario on = parse_scenario(json::parse(R"({"type": "moored",
+      "output": {"line_tensions": true}, "mooring": {"catenary": {"mbl_n": 1.2e7}}})"));
+  ASSERT_TRUE(on.ok()) << dump_errors(on);
+  EXPECT_TRUE(on.scenario.output.line_tensions);
+  EXPECT_EQ(*on.scenario.mooring.catenary.mbl_n, 1.2e7);
+  const ParsedScenario again = parse_scenario(on.resolved);
+  ASSERT_TRUE(again.ok()) << dump_errors(again);
+  EXPECT_EQ(again.resolved, on.resolved);
+
+  const ParsedScenario lines = parse_scenario(json::parse(R"({"type": "moored", "mooring":
+      {"lines": [{"fairlead_m": [35, 0], "anchor_m": [500, 0], "curve": [[-5, 0], [5, 1e6]],
+                  "mbl_n": 3e6},
+                 {"fairlead_m": [-35, 0], "anchor_m": [-500, 0], "curve": [[-5, 0], [5, 1e6]]}]}})"));
+  ASSERT_TRUE(lines.ok()) << dump_errors(lines);
+  EXPECT_EQ(*lines.scenario.mooring.lines[0].mbl_n, 3e6);
+  EXPECT_FALSE(lines.scenario.mooring.lines[1].mbl_n.has_value());
+  EXPECT_EQ(lines.resolved["mooring"]["lines"][0]["mbl_n"], 3e6);
+  EXPECT_TRUE(lines.resolved["mooring"]["lines"][1]["mbl_n"].is_null());
+
+  // A breaking load is a positive number (or null); each error names its field.
+  const ParsedScenario bad = parse_scenario(json::parse(R"({"type": "moored",
+      "output": {"line_tensions": "yes"},
+      "mooring": {"catenary": {"mbl_n": 0},
+                  "lines": [{"fairlead_m": [35, 0], "anchor_m": [500, 0],
+                             "curve": [[-5, 0], [5, 1e6]], "mbl_n": -3e6},
+                            {"fairlead_m": [-35, 0], "anchor_m": [-500, 0],
+                             "curve": [[-5, 0], [5, 1e6]], "mbl_n": "strong"}]}})"));
+  EXPECT_TRUE(has_error(bad, "/output/line_tensions", "true or false")) << dump_errors(bad);
+  EXPECT_TRUE(has_error(bad, "/mooring/catenary/mbl_n", "> 0")) << dump_errors(bad);
+  EXPECT_TRUE(has_error(bad, "/mooring/lines/0/mbl_n", "> 0")) << dump_errors(bad);
+  EXPECT_TRUE(has_error(bad, "/mooring/lines/1/mbl_n", "number")) << dump_errors(bad);
+
+  // Towed jobs have no mooring lines.
+  const ParsedScenario towed =
+      parse_scenario(json::parse(R"({"type": "towed", "output": {"line_tensions": true}})"));
+  EXPECT_TRUE(has_error(towed, "/output/line_tensions", "moored")) << dump_errors(towed);
+  EXPECT_TRUE(
+      parse_scenario(json::parse(R"({"type": "towed", "output": {"line_tensions": false}})")).ok());
+}
+
 TEST(ScenarioJson, ImpactJobsTakeOnlyTheirFields) {
   const ParsedScenario p = parse_scenario({{"type", "impact"}, {"impact", {{"count", 12}}}});
   ASSERT_TRUE(p.ok()) << dump_errors(p);
