@@ -324,5 +324,23 @@ TEST(LineLoads, RecordingLineTensionsChangesNoOtherNumber) {
   }
 }
 
+TEST(LineLoads, TheCostEstimateCountsTheLineChannels) {
+  for (const bool explicit_lines : {false, true}) {
+    Scenario s = open_water_kulluk(2.0);
+    if (explicit_lines) {
+      for (int q = 0; q < 3; ++q) {
+        const double a = 2.0 * std::numbers::pi * q / 3.0;
+        const Vec2 u{std::cos(a), std::sin(a)};
+        s.mooring.lines.push_back({35.0 * u, 535.0 * u, {{-3.0, 1e6}, {3.0, 2e6}}, std::nullopt});
+      }
+    }
+    Result<CostEstimate> e = estimate_cost(s);
+    Result<RunResult> r = run_scenario(s, nullptr);
+    ASSERT_TRUE(e.ok() && r.ok());
+    EXPECT_EQ(e->series_channels, explicit_lines ? 12 + 3 : 12 + 12);
+    EXPECT_EQ(e->series_channels, static_cast<int>(r->series.channels.size()));
+  }
+}
+
 }  // namespace
 }  // namespace icedem
