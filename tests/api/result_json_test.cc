@@ -22,7 +22,7 @@ TEST(ResultJson, SummaryHasTheContractNames) {
   s.ice_load = LoadStatistics{5, 1, 2, 0.5, 4, 4.9};
   s.mooring_load = LoadStatistics{6, 1, 2, 0.5, 4, 4.9};
   s.offset = OffsetSummary{1, 1, -0.5, 0.2, -0.2, 0.01};
-  s.mooring = MooringSummary{3e6, 3e6, 6e8, 18.9, 3.1e6, 3.1e6, 6.3e8};
+  s.mooring = MooringSummary{3e6, 3e6, 6e8, 18.9, 3.1e6, 3.1e6, 6.3e8, {}};
   s.numerics.floe_steps = 1000;
   s.numerics.steps = 10;
   const auto j = summary_to_json(s, ScenarioType::kMoored, 2.0);
@@ -40,6 +40,28 @@ TEST(ResultJson, SummaryHasTheContractNames) {
   EXPECT_EQ(j["numerics"]["wall_time_s"], 2.0);
   EXPECT_FALSE(j.contains("impact"));  // objects that do not apply are absent
   EXPECT_FALSE(j.contains("tow_load"));
+}
+
+TEST(ResultJson, MooringLinesCarryTheirMaximaAndASafetyFactorOrNull) {
+  Summary s;
+  MooringSummary m;
+  m.lines.push_back({15.0, 3.1e6, 3.1e6, 0.0, 4.0});
+  m.lines.push_back({45.0, 2.0e6, 1.9e6, 1.0e5, std::nullopt});
+  s.mooring = m;
+  const auto j = summary_to_json(s, ScenarioType::kMoored, 1.0);
+  ASSERT_TRUE(j["mooring"]["lines"].is_array());
+  ASSERT_EQ(j["mooring"]["lines"].size(), 2u);
+  const auto& a = j["mooring"]["lines"][0];
+  EXPECT_EQ(a["heading_deg"], 15.0);
+  EXPECT_EQ(a["max_tension_n"], 3.1e6);
+  EXPECT_EQ(a["max_anchor_horizontal_n"], 3.1e6);
+  EXPECT_EQ(a["max_anchor_vertical_n"], 0.0);
+  EXPECT_EQ(a["safety_factor"], 4.0);
+  const auto& b = j["mooring"]["lines"][1];
+  EXPECT_EQ(b["max_anchor_vertical_n"], 1.0e5);
+  ASSERT_TRUE(b.contains("safety_factor"));
+  EXPECT_TRUE(b["safety_factor"].is_null());
+  EXPECT_EQ(channel_unit("line_12_tension_n"), "N");
 }
 
 TEST(ResultJson, CsvHasAHeaderAndRoundTripsNumbers) {

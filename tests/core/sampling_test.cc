@@ -131,7 +131,7 @@ TEST(Sampling, TheFirstRowIsTheInitialStateWithItsLoads) {
     const double a = q * std::numbers::pi / 2;
     const Vec2 u{std::cos(a), std::sin(a)};
     s.mooring.lines.push_back(
-        {radius * u, (radius + D) * u, {{-3.0, t0 - 3.0 * k}, {3.0, t0 + 3.0 * k}}});
+        {radius * u, (radius + D) * u, {{-3.0, t0 - 3.0 * k}, {3.0, t0 + 3.0 * k}}, std::nullopt});
   }
   Result<RunResult> r = run_scenario(s, nullptr);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
