@@ -1,0 +1,171 @@
+#!/usr/bin/env python3
+"""The load-level diagnosis of docs/validation.md ("Why the levels differ"): each
+candidate cause isolated as a scenario change, run with `icedem run`, and its effect on
+both targets of docs/model.md §6 measured.
+
+  bench/load_diagnosis.py ICEDEM [--impacts-only | --moored-only] [--seeds 21,22,23]
+                          [--duration 3000] [--only NAME,...] [--jobs 2]
+
+Impact rows: the `timco` preset at E = 1, 10 and 100 MPa, the fitted coefficient a of
+F = a E_k^0.532 (exponent held) and its growth per decade of E. Moored rows: the
+`kulluk` preset at 20% and 90% cover, the maximum global ice load (and floater offset)
+over `--seeds`, as the median and the range. Every row is a set of scenario fields, so
+any row can be repeated with `icedem run` on the printed patch. Prints a Markdown
+table (and the patches) on standard output.
+"""
+import argparse
+import concurrent.futures
+import copy
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+PAPER_A = {1e6: 75.8, 1e7: 165.7, 1e8: 357.3}
+PAPER_PEAK_MN = {0.2: (0.5, 0.7), 0.9: (1.5, 2.0)}
+
+# name, what it isolates, patch applied to the impact scenario (None: not an impact row)
+IMPACT_ROWS = [
+    ("defaults", "as shipped", {}),
+    ("orientation random", "headings drawn at random", {"impact": {"orientation": "random"}}),
+    ("pressure cap off", "Eq. 7 not applied", {"contact": {"pressure_cap": False}}),
+    ("energy 1e-6..1e-2 GJ", "the energies of field floes", {
+        "impact": {"min_energy_gj": 1e-6, "max_energy_gj": 1e-2}}),
+    ("energy 1e-9..1 GJ", "upper energies only", {
+        "impact": {"min_energy_gj": 1e-9, "max_energy_gj": 1.0}}),
+    ("thickness 1 m", "one thickness", {"impact": {"min_thickness_m": 1.0, "max_thickness_m": 1.0}}),
+    ("time step factor 0.1", "dt = 0.1 pi sqrt(m/Eh) (docs/model.md §7)", {
+        "numerics": {"time_step_factor": 0.1}}),
+    ("restitution 0.5", "less damping (zeta_n 0.22)", {"contact": {"restitution": 0.5}}),
+]
+
+MOORED_ROWS = [
+    ("defaults", "as shipped", {}),
+    ("time step factor 0.1", "dt = 0.1 pi sqrt(m/Eh)", {"numerics": {"time_step_factor": 0.1}}),
+    ("sheltering none", "full form drag in the pack", {"water": {"sheltering": "none"}}),
+    ("pressure cap off", "Eq. 7 not applied", {"contact": {"pressure_cap": False}}),
+    ("added mass 0", "C_m = 0", {"water": {"added_mass": 0.0}}),
+    ("floater 128-gon", "a finer outline", {"floater": {"vertices": 128}}),
+    ("restitution 0.5", "less damping", {"contact": {"restitution": 0.5}}),
+]
+
+
+def merge(base, patch):
+    out = copy.deepcopy(base)
+    for key, value in patch.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def run(icedem, scenario):
+    with tempfile.TemporaryDirectory(prefix="icedem-diag-") as tmp:
+        path = os.path.join(tmp, "s.json")
+        with open(path, "w") as f:
+            json.dump(scenario, f)
+        out = os.path.join(tmp, "out")
+        proc = subprocess.run([icedem, "run", path, "--out", out, "--no-limits"],
+                              capture_output=True, text=True)
+        if proc.returncode != 0:
+            return {"error": proc.stderr.strip().splitlines()[-1:]}
+        with open(os.path.join(out, "summary.json")) as f:
+            return json.load(f)
+
+
+def impact_row(icedem, patch, pool):
+    base = {"type": "impact", "preset": "timco"}
+    futures = {}
+    for modulus in PAPER_A:
+        s = merge(merge(base, patch), {"contact": {"elastic_modulus_pa": modulus}})
+        futures[modulus] = pool.submit(run, icedem, s)
+    a = {}
+    for modulus, fut in futures.items():
+        summary = fut.result()
+        if "error" in summary:
+            return None, summary["error"]
+        a[modulus] = summary["impact"]["coefficient"]
+    return a, None
+
+
+def moored_row(icedem, patch, seeds, duration, pool):
+    cells = {}
+    for c in PAPER_PEAK_MN:
+        futs = []
+        for seed in seeds:
+            s = merge({"type": "moored", "preset": "kulluk", "duration_s": duration, "seed": seed,
+                       "ice": {"concentration": c}, "output": {"interval_s": 1.0, "frames": 0}},
+                      patch)
+            futs.append(pool.submit(run, icedem, s))
+        peaks, offsets = [], []
+        for fut in futs:
+            summary = fut.result()
+            if "error" in summary:
+                return None, summary["error"]
+            peaks.append(summary["ice_load"]["max_n"] * 1e-6)
+            offsets.append(summary["offset"]["max_m"])
+        cells[c] = (peaks, offsets)
+    return cells, None
+
+
+def fmt_range(values, digits=2):
+    med = statistics.median(values)
+    return f"{med:.{digits}f} ({min(values):.{digits}f}-{max(values):.{digits}f})"
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("icedem")
+    ap.add_argument("--impacts-only", action="store_true")
+    ap.add_argument("--moored-only", action="store_true")
+    ap.add_argument("--seeds", default="21,22,23")
+    ap.add_argument("--duration", type=float, default=3000.0)
+    ap.add_argument("--only", default="")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
+    args = ap.parse_args()
+    only = set(filter(None, args.only.split(",")))
+    seeds = [int(x) for x in args.seeds.split(",")]
+    with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
+        if not args.moored_only:
+            print("| impact row | isolates | a at 1 MPa | 10 MPa | 100 MPa | growth per decade |")
+            print("|---|---|---|---|---|---|")
+            print("| paper (Fig. 6) | | 75.8 | 165.7 | 357.3 | x2.19, x2.16 |")
+            for name, what, patch in IMPACT_ROWS:
+                if only and name not in only:
+                    continue
+                a, err = impact_row(args.icedem, patch, pool)
+                if a is None:
+                    print(f"| {name} | {what} | error: {err} | | | |")
+                    continue
+                g1, g2 = a[1e7] / a[1e6], a[1e8] / a[1e7]
+                print(f"| {name} | {what} | {a[1e6]:.1f} | {a[1e7]:.1f} | {a[1e8]:.1f} | "
+                      f"x{g1:.2f}, x{g2:.2f} |", flush=True)
+            print()
+        if not args.impacts_only:
+            print(f"| moored row | isolates | max ice load 20%, MN | 90%, MN | "
+                  f"max offset 20%, m | 90%, m |")
+            print("|---|---|---|---|---|---|")
+            print("| paper (Fig. 15) | | 0.5-0.7 | 1.5-2 | ~0.2 | ~0.4 |")
+            for name, what, patch in MOORED_ROWS:
+                if only and name not in only:
+                    continue
+                cells, err = moored_row(args.icedem, patch, seeds, args.duration, pool)
+                if cells is None:
+                    print(f"| {name} | {what} | error: {err} | | | |")
+                    continue
+                print(f"| {name} | {what} | {fmt_range(cells[0.2][0])} | "
+                      f"{fmt_range(cells[0.9][0])} | {fmt_range(cells[0.2][1])} | "
+                      f"{fmt_range(cells[0.9][1])} |", flush=True)
+            print()
+    print("Patches (merged into the row's scenario):")
+    for name, _, patch in IMPACT_ROWS + MOORED_ROWS:
+        if not only or name in only:
+            print(f"- {name}: `{json.dumps(patch)}`")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
