@@ -16,6 +16,18 @@ using nlohmann::json;
 
 namespace {
 
+const char* orientation_name(ImpactOrientation o) {
+  switch (o) {
+    case ImpactOrientation::kEdge:
+      return "edge";
+    case ImpactOrientation::kMixed:
+      return "mixed";
+    case ImpactOrientation::kRandom:
+      break;
+  }
+  return "random";
+}
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string fmt(double v) {
@@ -502,9 +514,11 @@ void read_tow(Reader r, TowSpec* t) {
 
 void read_impact(Reader r, ImpactSpec* im) {
   r.integer("count", &im->count, 1, 100000);
-  std::string orientation = im->orientation == ImpactOrientation::kEdge ? "edge" : "random";
-  r.string_choice("orientation", &orientation, {"random", "edge"});
-  im->orientation = orientation == "edge" ? ImpactOrientation::kEdge : ImpactOrientation::kRandom;
+  std::string orientation = orientation_name(im->orientation);
+  r.string_choice("orientation", &orientation, {"random", "edge", "mixed"});
+  im->orientation = orientation == "edge"    ? ImpactOrientation::kEdge
+                    : orientation == "mixed" ? ImpactOrientation::kMixed
+                                             : ImpactOrientation::kRandom;
   r.number("min_energy_gj", &im->min_energy_gj, kPositive);
   r.number("max_energy_gj", &im->max_energy_gj, kPositive);
   r.number("min_size_m", &im->min_size_m, kPositive);
@@ -963,7 +977,7 @@ json scenario_to_json(const Scenario& s) {
   if (s.type == ScenarioType::kImpact) {
     const ImpactSpec& im = s.impact;
     j["impact"] = {{"count", im.count},
-                   {"orientation", im.orientation == ImpactOrientation::kEdge ? "edge" : "random"},
+                   {"orientation", orientation_name(im.orientation)},
                    {"min_energy_gj", im.min_energy_gj},
                    {"max_energy_gj", im.max_energy_gj},
                    {"min_size_m", im.min_size_m},

@@ -30,6 +30,7 @@ PAPER_PEAK_MN = {0.2: (0.5, 0.7), 0.9: (1.5, 2.0)}
 IMPACT_ROWS = [
     ("defaults", "as shipped", {}),
     ("orientation random", "headings drawn at random", {"impact": {"orientation": "random"}}),
+    ("orientation mixed", "each impact edge or random", {"impact": {"orientation": "mixed"}}),
     ("pressure cap off", "Eq. 7 not applied", {"contact": {"pressure_cap": False}}),
     ("energy 1e-6..1e-2 GJ", "the energies of field floes", {
         "impact": {"min_energy_gj": 1e-6, "max_energy_gj": 1e-2}}),

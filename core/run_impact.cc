@@ -64,7 +64,11 @@ Result<RunResult> run_impact(const Scenario& s, RunObserver* observer) {
     const double area_needed = mass_needed / (s.ice.density_kg_m3 * thickness);
     const double size =
         std::clamp(unit_size * std::sqrt(area_needed / unit_area), im.min_size_m, im.max_size_m);
-    if (im.orientation == ImpactOrientation::kEdge) {
+    // Mixed: one more draw, only in that mode, so the other modes keep their streams.
+    const bool edge_on =
+        im.orientation == ImpactOrientation::kEdge ||
+        (im.orientation == ImpactOrientation::kMixed && rng.uniform(0.0, 1.0) < 0.5);
+    if (edge_on) {
       // Turn the floe so that its longest edge faces the wall (outward normal along +x).
       size_t best = 0;
       double best_len = 0.0;

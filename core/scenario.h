@@ -93,9 +93,10 @@ struct TowSpec {
   double basin_length_m = 3120.0;
 };
 
-// How an impacting floe meets the wall: at a random heading, or with its longest edge
-// flat against it (the stiffest, most loaded case).
-enum class ImpactOrientation { kRandom, kEdge };
+// How an impacting floe meets the wall: at a random heading, with its longest edge flat against
+// it, or each impact one of the two with equal odds (a field's floes meet a structure
+// both ways).
+enum class ImpactOrientation { kRandom, kEdge, kMixed };
 
 struct ImpactSpec {
   int count = 530;

@@ -857,7 +857,7 @@ const char* const kScenarioSchemas = R"JSON({
     "description": "The sample of wall impacts (docs/model.md §6.1): each floe's kinetic energy, speed and thickness are drawn log-uniformly from their ranges; its size then follows from the mass the energy needs, clamped to the size range (the energy is recomputed). Each max must be >= its min.",
     "properties": {
       "count": {"type": "integer", "minimum": 1, "maximum": 100000, "default": 530, "description": "Number of impacts, 1..100000."},
-      "orientation": {"type": "string", "enum": ["random", "edge"], "default": "edge", "description": "How a floe meets the wall: at a random heading, or with its longest edge flat against it (the stiffest, most loaded case)."},
+      "orientation": {"type": "string", "enum": ["random", "edge", "mixed"], "default": "edge", "description": "How a floe meets the wall: at a random heading, with its longest edge flat against it (the stiffest, most loaded case), or each impact one of the two with equal odds."},
       "min_energy_gj": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 1e-12, "description": "Smallest kinetic energy, GJ, > 0."},
       "max_energy_gj": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 1.0, "description": "Largest kinetic energy, GJ, >= min_energy_gj."},
       "min_size_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 0.05, "description": "Smallest floe mean caliper diameter, m, > 0."},

@@ -196,6 +196,14 @@ TEST(ScenarioJson, ImpactJobsTakeOnlyTheirFields) {
                       {"duration_s", 10}});
   EXPECT_TRUE(has_error(bad, "/impact/max_speed_m_s", ">= min_speed_m_s")) << dump_errors(bad);
   EXPECT_TRUE(has_error(bad, "/duration_s", "unknown field")) << dump_errors(bad);
+  for (const char* o : {"edge", "random", "mixed"}) {
+    const ParsedScenario q = parse_scenario({{"type", "impact"}, {"impact", {{"orientation", o}}}});
+    ASSERT_TRUE(q.ok()) << dump_errors(q);
+    EXPECT_EQ(scenario_to_json(q.scenario)["impact"]["orientation"], o);
+  }
+  EXPECT_TRUE(
+      has_error(parse_scenario({{"type", "impact"}, {"impact", {{"orientation", "corner"}}}}),
+                "/impact/orientation", "one of"));
 }
 
 // --- Request bodies (parse_scenario_body): bytes that are not JSON we accept are a

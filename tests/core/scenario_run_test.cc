@@ -177,6 +177,29 @@ TEST(ScenarioTowed, SteadyTowForceEqualsDragInOpenWater) {
   EXPECT_NEAR(travelled, expected, 1e-9 * expected);
 }
 
+// A corner meets the wall with a growing contact (overlap area ~ indentation^2), a
+// flat edge with its whole length at once (area ~ indentation): for the same energy
+// the edge is the stiffer contact and peaks higher. Mixed headings draw each impact
+// one way or the other, so their fit lies between the two.
+TEST(ScenarioImpact, MixedOrientationLiesBetweenRandomAndEdgeOn) {
+  auto fit = [](ImpactOrientation o) {
+    Scenario s;
+    s.type = ScenarioType::kImpact;
+    s.impact.count = 200;
+    s.impact.orientation = o;
+    Result<RunResult> r = run_scenario(s, nullptr);
+    EXPECT_TRUE(r.ok()) << r.status().ToString();
+    return r.ok() ? r->summary.impact->coefficient : 0.0;
+  };
+  const double random = fit(ImpactOrientation::kRandom);
+  const double mixed = fit(ImpactOrientation::kMixed);
+  const double edge = fit(ImpactOrientation::kEdge);
+  EXPECT_LT(random, mixed);
+  EXPECT_LT(mixed, edge);
+  // In log space about half way: the geometric mean of the two, within a factor 1.5.
+  EXPECT_NEAR(std::log(mixed), 0.5 * (std::log(random) + std::log(edge)), std::log(1.5));
+}
+
 TEST(ScenarioImpact, RecordsEveryImpactAndFitsTheCoefficient) {
   Scenario s;
   s.type = ScenarioType::kImpact;
@@ -185,7 +208,7 @@ TEST(ScenarioImpact, RecordsEveryImpactAndFitsTheCoefficient) {
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   const ImpactSummary& im = *r->summary.impact;
   ASSERT_EQ(im.impacts.size(), 40u);
-  double log_sum = 0.0, e_min = INFINITY, e_max = 0.0;
+  double log_sum = 0.0, e_min = HUGE_VAL, e_max = 0.0;
   for (const ImpactRecord& rec : im.impacts) {
     EXPECT_GT(rec.peak_force_mn, 0.0);
     EXPECT_GE(rec.rebound_speed_m_s, 0.0);
