@@ -219,6 +219,34 @@ TEST(Cancellation, TheDiagramConstructionItselfIsPolled) {
   }
 }
 
+// One step of a dense pack of a quarter of a million floes takes about a second, so a
+// run is asked inside its steps too (between batches of contact candidates), with the
+// fraction done before the step. Answering "no" to the second such question within
+// the first step ends the run there: both questions carry fraction 0, which a poll
+// between steps (it reports (n + 1) / steps) never does.
+TEST(Cancellation, ARunIsAskedFromInsideADenseStep) {
+  class Recorder : public RunObserver {
+   public:
+    bool on_progress(double fraction, const std::string& message) override {
+      if (message != "moored floater") return true;
+      fractions.push_back(fraction);
+      return fractions.size() < 2;
+    }
+    std::vector<double> fractions;
+  } observer;
+  Scenario s = small_moored();
+  s.ice.concentration = 0.9;
+  s.ice.mean_floe_size_m = 5.0;
+  s.ice.field_length_m = 1600.0;
+  s.ice.field_width_m = 200.0;
+  s.duration_s = 10.0;
+  Result<RunResult> r = run_scenario(s, &observer);
+  EXPECT_EQ(r.status().code(), StatusCode::kCancelled) << r.status().ToString();
+  ASSERT_EQ(observer.fractions.size(), 2u);
+  EXPECT_EQ(observer.fractions[0], 0.0);
+  EXPECT_EQ(observer.fractions[1], 0.0);
+}
+
 TEST(Cancellation, ARunStopsDuringFieldGenerationAndDuringSteps) {
   Scenario s = small_moored();
   s.ice.field_length_m = 3000.0;
