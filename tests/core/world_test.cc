@@ -449,6 +449,18 @@ uint64_t hash_poses(const World& w) {
   return h;
 }
 
+// Adds the outlines as floes moving with the 0.5 m/s current and sets the stable step
+// (factor 0.1).
+void add_drifting_floes(World* world, const std::vector<std::vector<Vec2>>& outlines) {
+  for (const auto& outline : outlines) {
+    FloeSpec f;
+    f.outline = outline;
+    f.twist.velocity = {0.5, 0.0};
+    world->add_floe(f).value();
+  }
+  EXPECT_TRUE(world->set_time_step(world->stable_time_step(0.1), 0.1, false).ok());
+}
+
 World golden_world() {
   WorldParams p;
   p.water.current_m_s = {0.5, 0.0};
@@ -464,13 +476,7 @@ World golden_world() {
   world.add_wall({600, 0}, {610, 400}).value();
   Rng rng(2024);
   GridFieldSpec g{{0, 0}, {450, 400}, 300, 0.55, 5, 9};
-  for (auto& outline : grid_field(g, rng)) {
-    FloeSpec f;
-    f.outline = outline;
-    f.twist.velocity = {0.5, 0.0};
-    world.add_floe(f).value();
-  }
-  EXPECT_TRUE(world.set_time_step(world.stable_time_step(0.1), 0.1, false).ok());
+  add_drifting_floes(&world, grid_field(g, rng));
   return world;
 }
 
@@ -519,14 +525,7 @@ World dense_pack() {
   spec.concentration = 0.9;
   spec.mean_floe_size_m = 5.0;
   spec.seed = 7;
-  const IceField field = generate_ice_field(spec).value();
-  for (const auto& outline : field.floes) {
-    FloeSpec f;
-    f.outline = outline;
-    f.twist.velocity = {0.5, 0.0};
-    world.add_floe(f).value();
-  }
-  EXPECT_TRUE(world.set_time_step(world.stable_time_step(0.1), 0.1, false).ok());
+  add_drifting_floes(&world, generate_ice_field(spec).value().floes);
   return world;
 }
 
