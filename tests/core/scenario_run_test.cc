@@ -177,6 +177,38 @@ TEST(ScenarioTowed, SteadyTowForceEqualsDragInOpenWater) {
   EXPECT_NEAR(travelled, expected, 1e-9 * expected);
 }
 
+// How the impact fit grows with the contact modulus E follows from the contact's
+// geometry (docs/model.md §2; the pressure cap off to see the bare law). Edge-on, the
+// overlap area is L d for an indentation d: a linear spring k = E h L / l, whose peak
+// force sqrt(2 k E_k) grows as E^(1/2), x sqrt(10) per decade; the damping term scales
+// with it (fixed zeta and L / l). At a corner the area is ~ d^2: the energy is ~ E d^3
+// and the peak ~ E^(1/3) E_k^(2/3), x 10^(1/3) per decade. The paper's fit grows x2.2
+// per decade (docs/model.md §6.1): the corner's law, not the flat edge's.
+TEST(ScenarioImpact, GrowthWithTheModulusFollowsTheContactGeometry) {
+  auto fit = [](ImpactOrientation o, double modulus_pa) {
+    Scenario s;
+    s.type = ScenarioType::kImpact;
+    s.impact.count = 200;
+    s.impact.orientation = o;
+    s.contact.pressure_cap = false;
+    s.contact.elastic_modulus_pa = modulus_pa;
+    Result<RunResult> r = run_scenario(s, nullptr);
+    EXPECT_TRUE(r.ok()) << r.status().ToString();
+    return r.ok() ? r->summary.impact->coefficient : 0.0;
+  };
+  // Deep overlaps at 1 MPa shorten l (the floe's centroid nears the overlap) and
+  // damping weighs a little less at higher E in the corner's nonlinear contact: a few
+  // per cent either way (measured 3.11-3.16 and 2.13-2.18).
+  constexpr double kGrowthTolerance = 0.03;
+  for (double e : {1e6, 1e7}) {
+    const double edge = fit(ImpactOrientation::kEdge, 10.0 * e) / fit(ImpactOrientation::kEdge, e);
+    EXPECT_NEAR(edge, std::sqrt(10.0), kGrowthTolerance * std::sqrt(10.0)) << e;
+    const double corner =
+        fit(ImpactOrientation::kRandom, 10.0 * e) / fit(ImpactOrientation::kRandom, e);
+    EXPECT_NEAR(corner, std::cbrt(10.0), kGrowthTolerance * std::cbrt(10.0)) << e;
+  }
+}
+
 // A corner meets the wall with a growing contact (overlap area ~ indentation^2), a
 // flat edge with its whole length at once (area ~ indentation): for the same energy
 // the edge is the stiffer contact and peaks higher. Mixed headings draw each impact
