@@ -50,6 +50,7 @@ MOORED_ROWS = [
     ("added mass 0", "C_m = 0", {"water": {"added_mass": 0.0}}),
     ("floater 128-gon", "a finer outline", {"floater": {"vertices": 128}}),
     ("restitution 0.5", "less damping", {"contact": {"restitution": 0.5}}),
+    ("modulus 10 MPa", "sensitivity only, not a reading", {"contact": {"elastic_modulus_pa": 1e7}}),
 ]
 
 
