@@ -10,18 +10,13 @@ string(FIND "${ICEDEM_WEB_PAGE_HTML}" ")icedem_page\"" ICEDEM_WEB_PAGE_CLASH)
 if(NOT ICEDEM_WEB_PAGE_CLASH EQUAL -1)
   message(FATAL_ERROR "clients/web/index.html contains the raw string delimiter )icedem_page\"")
 endif()
-# The SHA-256 of the page's one inline script, for its Content-Security-Policy
-# (server/web_page.cc): the policy allows exactly that script and no other.
+# The page's one inline script is allowed by its SHA-256 in the Content-Security-Policy
+# (server/web_page.cc computes it from the embedded page): it must have one.
 string(FIND "${ICEDEM_WEB_PAGE_HTML}" "<script>" ICEDEM_WEB_SCRIPT_BEGIN)
 string(FIND "${ICEDEM_WEB_PAGE_HTML}" "</script>" ICEDEM_WEB_SCRIPT_END)
 if(ICEDEM_WEB_SCRIPT_BEGIN EQUAL -1 OR ICEDEM_WEB_SCRIPT_END EQUAL -1)
   message(FATAL_ERROR "clients/web/index.html must hold one <script>...</script>")
 endif()
-math(EXPR ICEDEM_WEB_SCRIPT_BEGIN "${ICEDEM_WEB_SCRIPT_BEGIN} + 8")
-math(EXPR ICEDEM_WEB_SCRIPT_LENGTH "${ICEDEM_WEB_SCRIPT_END} - ${ICEDEM_WEB_SCRIPT_BEGIN}")
-string(SUBSTRING "${ICEDEM_WEB_PAGE_HTML}" ${ICEDEM_WEB_SCRIPT_BEGIN} ${ICEDEM_WEB_SCRIPT_LENGTH}
-       ICEDEM_WEB_SCRIPT)
-string(SHA256 ICEDEM_WEB_SCRIPT_SHA256 "${ICEDEM_WEB_SCRIPT}")
 file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/web_page_data.cc.new"
      "// Generated from clients/web/index.html by server/CMakeLists.txt. Do not edit.\n"
      "#include \"server/web_page.h\"\n\n"
@@ -29,9 +24,6 @@ file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/web_page_data.cc.new"
      "std::string_view web_page_html() {\n"
      "  static constexpr char kPage[] = R\"icedem_page(${ICEDEM_WEB_PAGE_HTML})icedem_page\";\n"
      "  return {kPage, sizeof kPage - 1};\n"
-     "}\n\n"
-     "std::string_view web_page_script_sha256_hex() {\n"
-     "  return \"${ICEDEM_WEB_SCRIPT_SHA256}\";\n"
      "}\n\n"
      "}  // namespace icedem::server\n")
 configure_file("${CMAKE_CURRENT_BINARY_DIR}/web_page_data.cc.new"

@@ -1,39 +1,34 @@
 #include "server/web_page.h"
 
-#include <algorithm>
+#include <openssl/evp.h>
+
+#include "server/auth.h"
 
 namespace icedem::server {
 
-namespace {
-
-// Hex digits to the base64 a CSP hash source is written in.
-std::string hex_to_base64(std::string_view hex) {
-  auto nibble = [](char c) { return c <= '9' ? c - '0' : (c | 0x20) - 'a' + 10; };
-  std::string bytes;
-  for (size_t i = 0; i + 1 < hex.size(); i += 2) {
-    bytes += static_cast<char>(nibble(hex[i]) * 16 + nibble(hex[i + 1]));
-  }
-  static const char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (size_t i = 0; i < bytes.size(); i += 3) {
-    const size_t n = std::min<size_t>(3, bytes.size() - i);
-    unsigned v = 0;
-    for (size_t k = 0; k < 3; ++k) {
-      v = (v << 8) | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
-    }
-    for (size_t k = 0; k < 4; ++k) {
-      out += k <= n ? kDigits[(v >> (18 - 6 * k)) & 0x3F] : '=';
-    }
-  }
-  return out;
+std::string_view web_page_script() {
+  const std::string_view page = web_page_html();
+  static constexpr std::string_view kOpen = "<script>", kClose = "</script>";
+  const size_t open = page.find(kOpen);
+  if (open == std::string_view::npos) return {};
+  const size_t begin = open + kOpen.size();
+  const size_t end = page.find(kClose, begin);
+  return end == std::string_view::npos ? std::string_view{} : page.substr(begin, end - begin);
 }
 
-}  // namespace
+std::string csp_sha256_source(std::string_view script) {
+  const Authenticator::Digest digest = sha256(script);
+  // 32 bytes are 44 base64 characters (with one '='), plus the terminating NUL that
+  // EVP_EncodeBlock writes.
+  unsigned char encoded[4 * ((sizeof digest + 2) / 3) + 1] = {};
+  const int n = EVP_EncodeBlock(encoded, digest.data(), static_cast<int>(digest.size()));
+  return "'sha256-" + std::string(reinterpret_cast<const char*>(encoded), n > 0 ? n : 0) + "'";
+}
 
 const std::string& web_page_csp() {
   static const std::string csp =
-      "default-src 'none'; script-src 'sha256-" + hex_to_base64(web_page_script_sha256_hex()) +
-      "'; style-src 'unsafe-inline'; connect-src 'self'; img-src 'self' data:; "
+      "default-src 'none'; script-src " + csp_sha256_source(web_page_script()) +
+      "; style-src 'unsafe-inline'; connect-src 'self'; img-src 'self' data: blob:; "
       "frame-ancestors 'none'; base-uri 'none'; form-action 'none'";
   return csp;
 }

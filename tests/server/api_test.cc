@@ -18,6 +18,7 @@
 #include "server/api_routes.h"
 #include "server/http_service.h"
 #include "server/job_service.h"
+#include "server/web_page.h"
 #include "storage/sqlite_job_store.h"
 
 namespace icedem::server {
@@ -208,7 +209,9 @@ TEST(JobApi, WebPageHasItsSecurityHeaders) {
   const std::string csp = page->get_header_value("Content-Security-Policy");
   for (const char* directive :
        {"default-src 'none'", "connect-src 'self'", "frame-ancestors 'none'", "base-uri 'none'",
-        "form-action 'none'"}) {
+        "form-action 'none'",
+        // With a token the page fetches frames itself and shows them as blob: URLs.
+        "img-src 'self' data: blob:"}) {
     EXPECT_NE(csp.find(directive), std::string::npos) << directive << " in " << csp;
   }
   // The one inline script is allowed by its hash, not by 'unsafe-inline'.
@@ -217,8 +220,22 @@ TEST(JobApi, WebPageHasItsSecurityHeaders) {
   const std::string script_src = csp.substr(script, csp.find(';', script) - script);
   EXPECT_NE(script_src.find("'sha256-"), std::string::npos) << script_src;
   EXPECT_EQ(script_src.find("unsafe"), std::string::npos) << script_src;
+  // ... the hash of exactly the script the served page holds (cut out here on its own).
+  const size_t open = page->body.find("<script>");
+  const size_t close = page->body.find("</script>");
+  ASSERT_TRUE(open != std::string::npos && close != std::string::npos);
+  EXPECT_EQ(page->body.find("<script", open + 1), std::string::npos) << "a second script";
+  const std::string served_script = page->body.substr(open + 8, close - open - 8);
+  EXPECT_EQ(script_src, "script-src " + csp_sha256_source(served_script));
   EXPECT_EQ(page->get_header_value("Referrer-Policy"), "no-referrer");
   EXPECT_EQ(page->get_header_value("X-Content-Type-Options"), "nosniff");
+}
+
+// The published SHA-256 test vectors (FIPS 180-2 appendix B.1, and the empty message),
+// their digests written in base64 as a CSP hash source wants them.
+TEST(WebPage, CspHashSourceIsTheBase64OfTheSha256) {
+  EXPECT_EQ(csp_sha256_source("abc"), "'sha256-ungWv48Bz+pBQUDeXa4iI7ADYaOWF3qctBD/YfIAFa0='");
+  EXPECT_EQ(csp_sha256_source(""), "'sha256-47DEQpj8HBSa+/TImW+5JCeuQeRkm5NMpJWZG3hSuFU='");
 }
 
 TEST(JobApi, BadRequestsGetTheRightProblem) {
