@@ -477,11 +477,20 @@ void install_api_routes(HttpService& http, JobService& jobs, const Authenticator
             const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), k);
             if (ec != std::errc{} || end != digits.data() + digits.size()) k = -1;
             Result<std::string> svg = jobs.store()->frame(job->id, k);
+            // Only a frame that is not there is a 404; a store that cannot answer is
+            // a 500/503 like on every other route, never "this job has 0 frames".
+            if (!svg.ok() && svg.status().code() != StatusCode::kNotFound) {
+              send_status(res, svg.status());
+              return;
+            }
             if (!svg.ok()) {
               Result<int> n = jobs.store()->frame_count(job->id);
-              send_problem(res,
-                           api::not_found("job " + std::to_string(job->id) + " has " +
-                                          std::to_string(n.ok() ? *n : 0) + " frames (0-based)"));
+              if (!n.ok()) {
+                send_status(res, n.status());
+                return;
+              }
+              send_problem(res, api::not_found("job " + std::to_string(job->id) + " has " +
+                                               std::to_string(*n) + " frames (0-based)"));
               return;
             }
             res.set_content(*svg, "image/svg+xml");

@@ -10,9 +10,12 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <thread>
 
+#include "server/api_routes.h"
 #include "server/clock.h"
 #include "server/cost_check.h"
 #include "storage/sqlite_job_store.h"
@@ -77,8 +80,17 @@ class FaultyStore : public storage::JobStore {
   Result<std::vector<storage::StoredChannel>> series(int64_t id) override {
     return real_->series(id);
   }
-  Result<std::string> frame(int64_t id, int index) override { return real_->frame(id, index); }
-  Result<int> frame_count(int64_t id) override { return real_->frame_count(id); }
+  Result<std::string> frame(int64_t id, int index) override {
+    if (frames_fail) return Status::Unavailable("database is locked (injected)");
+    return real_->frame(id, index);
+  }
+  Result<int> frame_count(int64_t id) override {
+    if (frame_count_fails) return Status::Internal("database disk image is malformed (injected)");
+    return real_->frame_count(id);
+  }
+  // frame() / frame_count() fail while these are set.
+  std::atomic<bool> frames_fail{false};
+  std::atomic<bool> frame_count_fails{false};
 
  private:
   storage::JobStore* real_;
@@ -372,4 +384,53 @@ TEST_F(JobServiceFaults, UnderMaxAttemptsADeadProcessesJobRunsAgain) {
 }
 
 }  // namespace
+}  // namespace icedem::server
+
+namespace icedem::server {
+namespace {
+
+// The status code and the problem's type of one GET through the whole HTTP pipeline.
+std::pair<int, std::string> get_problem(HttpService& http, const std::string& path) {
+  const std::string out = http.handle_bytes(
+      "GET " + path + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+  const int status = out.size() > 12 ? std::stoi(out.substr(9, 3)) : 0;
+  const size_t body = out.find("\r\n\r\n");
+  const auto j = nlohmann::json::parse(
+      out.substr(body == std::string::npos ? out.size() : body + 4), nullptr, false);
+  std::string type = j.is_object() && j.contains("type") ? j["type"].get<std::string>() : "";
+  EXPECT_EQ(out.find("injected"), std::string::npos) << "the store's own words leaked: " << out;
+  return {status, type};
+}
+
+}  // namespace
+
+// A frame the store cannot read is the store's failure (503 or 500, as on the other
+// result routes), not a 404 that tells the client the job has no such frame.
+TEST_F(JobServiceFaults, AFrameTheStoreCannotReadIsNot404) {
+  JobServiceOptions options;
+  options.workers = 1;
+  JobService jobs(faulty_.get(), &clock_, options);
+  ASSERT_TRUE(jobs.start().ok());
+  const storage::JobRecord job = run_one(jobs);
+  ASSERT_EQ(job.status, storage::kSuccessful);
+  std::ostringstream log;
+  ServiceOptions http_options;
+  http_options.access_log = false;
+  HttpService http(http_options, log);
+  install_api_routes(http, jobs);
+  const std::string frames = "/v1/jobs/" + std::to_string(job.id) + "/frames/";
+  // kSmallJob asks for one frame: 0 is there, 1 is truly absent.
+  EXPECT_EQ(get_problem(http, frames + "0.svg").first, 200);
+  EXPECT_EQ(get_problem(http, frames + "1.svg"),
+            std::make_pair(404, std::string("/problems/not-found")));
+  faulty_->frames_fail = true;
+  EXPECT_EQ(get_problem(http, frames + "0.svg"),
+            std::make_pair(503, std::string("/problems/unavailable")));
+  faulty_->frames_fail = false;
+  faulty_->frame_count_fails = true;
+  EXPECT_EQ(get_problem(http, frames + "1.svg"),
+            std::make_pair(500, std::string("/problems/internal-error")));
+  jobs.stop();
+}
+
 }  // namespace icedem::server
