@@ -5,10 +5,12 @@
 
 #include <charconv>
 #include <cmath>
+#include <iomanip>
 #include <optional>
 #include <sstream>
 #include <thread>
 
+#include "api/problem.h"
 #include "icedem/version.h"
 #include "server/api_routes.h"
 #include "server/auth.h"
@@ -30,6 +32,15 @@ std::optional<int> parse_int(const std::string& s) {
   int v = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec != std::errc{} || end != s.data() + s.size()) return std::nullopt;
+  return v;
+}
+
+// A decimal number that is the whole of `s`: no sign but '-', no spaces, no hex, not
+// "inf" or "nan" (std::stod took "5x" as 5 and "inf" as a limit of infinity).
+std::optional<double> parse_number(const std::string& s) {
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc{} || end != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
   return v;
 }
 
@@ -70,6 +81,21 @@ std::optional<ServeArgs> parse_serve(const std::vector<std::string>& args, std::
       }
       return n;
     };
+    // A finite number in [lo, hi] ((lo, hi] unless lo_closed), written out whole.
+    auto number_value = [&](double lo, bool lo_closed, double hi,
+                            const char* what) -> std::optional<double> {
+      auto v = value();
+      if (!v) return std::nullopt;
+      const std::optional<double> n = parse_number(*v);
+      if (!n || *n < lo || (!lo_closed && *n == lo) || *n > hi) {
+        std::ostringstream range;
+        range << std::setprecision(17) << (lo_closed ? "[" : "(") << lo << ", " << hi << "]";
+        err << "icedem serve: " << flag << " must be " << what << " in " << range.str() << ", got '"
+            << api::excerpt(*v) << "'\n";
+        return std::nullopt;
+      }
+      return n;
+    };
     if (flag == "--port") {
       auto v = int_value(0, 65535);
       if (!v) return std::nullopt;
@@ -87,54 +113,22 @@ std::optional<ServeArgs> parse_serve(const std::vector<std::string>& args, std::
       if (!v) return std::nullopt;
       a.service.host = *v;
     } else if (flag == "--max-cost") {
-      auto v = value();
+      auto v = number_value(0.0, false, 1e18, "a number of floe-steps");
       if (!v) return std::nullopt;
-      try {
-        a.max_cost = std::stod(*v);
-      } catch (...) {
-        a.max_cost = -1.0;
-      }
-      if (!(a.max_cost > 0.0)) {
-        err << "icedem serve: --max-cost must be a positive number of floe-steps\n";
-        return std::nullopt;
-      }
+      a.max_cost = *v;
     } else if (flag == "--max-job-memory-bytes" || flag == "--max-samples") {
-      auto v = value();
+      // 2^53: every whole number up to it is exact in a double.
+      auto v = number_value(1.0, true, 9007199254740992.0, "a number");
       if (!v) return std::nullopt;
-      double n = -1.0;
-      try {
-        size_t used = 0;
-        n = std::stod(*v, &used);
-        if (used != v->size()) n = -1.0;
-      } catch (...) {
-        n = -1.0;
-      }
-      if (!(n >= 1.0) || !std::isfinite(n)) {
-        err << "icedem serve: " << flag << " must be a positive number\n";
-        return std::nullopt;
-      }
-      (flag == "--max-samples" ? a.max_series_samples : a.max_job_memory_bytes) = n;
+      (flag == "--max-samples" ? a.max_series_samples : a.max_job_memory_bytes) = *v;
     } else if (flag == "--max-attempts") {
       auto v = int_value(1, 1000);
       if (!v) return std::nullopt;
       a.max_attempts = *v;
     } else if (flag == "--retain-days") {
-      auto v = value();
+      auto v = number_value(0.0, false, 1e5, "a number of days");
       if (!v) return std::nullopt;
-      double days = -1.0;
-      try {
-        size_t used = 0;
-        days = std::stod(*v, &used);
-        if (used != v->size()) days = -1.0;
-      } catch (...) {
-        days = -1.0;
-      }
-      if (!(days > 0.0) || days > 1e5) {
-        err << "icedem serve: --retain-days must be a number of days in (0, 100000], got '" << *v
-            << "'\n";
-        return std::nullopt;
-      }
-      a.retain_s = days * 86400.0;
+      a.retain_s = *v * 86400.0;
     } else if (flag == "--max-queue") {
       auto v = int_value(1, 1000000);
       if (!v) return std::nullopt;
