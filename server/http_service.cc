@@ -433,11 +433,14 @@ HttpService::HttpService(ServiceOptions options, std::ostream& log)
                       "application/json");
       return;
     }
+    // The check's own words (SQLite's message, a file path) are for the operator: they
+    // go to the access log; the client reads ours. finalize() adds the Retry-After.
     res.status = 503;
-    res.set_header("Retry-After", std::to_string(kRetryAfterS));
+    res.log_note = status.ToString();
     res.set_content(
-        api::dump_json(
-            {{"status", "unavailable"}, {"version", kVersion}, {"detail", status.message()}}),
+        api::dump_json({{"status", "unavailable"},
+                        {"version", kVersion},
+                        {"detail", "the job store cannot answer just now; retry later"}}),
         "application/json");
   });
 }

@@ -105,8 +105,9 @@ class HttpService {
   // REQUIRES: before listen().
   void route(const std::string& method, const std::string& pattern, Handler handler);
 
-  // /v1/health answers 503 {"status": "unavailable", ...} while `check` fails, 200
-  // {"status": "ok", ...} otherwise. `check` must be cheap and thread safe.
+  // /v1/health answers 503 {"status": "unavailable", ...} while `check` fails (with a
+  // detail in our words; the Status itself goes to the access log), 200 {"status":
+  // "ok", ...} otherwise. `check` must be cheap and thread safe.
   void set_health_check(std::function<Status()> check);
 
   // The methods the installed routes serve for `path`, "GET, HEAD, POST, OPTIONS"

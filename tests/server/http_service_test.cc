@@ -579,10 +579,14 @@ TEST(HttpService, HealthCheckFailureIs503WithRetryAfter) {
   auto down = client.Get("/v1/health");
   ASSERT_TRUE(down);
   EXPECT_EQ(down->status, 503);
-  EXPECT_FALSE(down->get_header_value("Retry-After").empty());
+  EXPECT_EQ(down->get_header_value_count("Retry-After"), 1u);
+  EXPECT_EQ(down->get_header_value("Retry-After"), std::to_string(kRetryAfterS));
   const auto body = nlohmann::json::parse(down->body);
   EXPECT_EQ(body.at("status"), "unavailable");
   EXPECT_EQ(body.at("version"), kVersion);
+  // The check's own words go to the server's log, not to the client.
+  EXPECT_EQ(down->body.find("store is not readable"), std::string::npos) << down->body;
+  EXPECT_FALSE(body.at("detail").get<std::string>().empty());
   healthy = true;
   auto up = client.Get("/v1/health");
   ASSERT_TRUE(up);
@@ -593,6 +597,8 @@ TEST(HttpService, HealthCheckFailureIs503WithRetryAfter) {
   ASSERT_TRUE(busy);
   EXPECT_EQ(busy->status, 503);
   EXPECT_EQ(busy->get_header_value("Retry-After"), "5");
+  svc.stop();
+  EXPECT_NE(svc.log().find("store is not readable"), std::string::npos) << svc.log();
 }
 
 TEST(HttpService, IfNoneMatchOnAnETagGets304WithoutBody) {
