@@ -311,6 +311,10 @@ class WebPageTokenTest(unittest.TestCase):
                                  "(document.getElementById('job-title').textContent)", 60)
                 self.assertTrue(browser.wait_for(
                     "(i => i && i.src.startsWith('blob:'))(document.querySelector('#frame img'))"))
+                # ... and the image really shows: the page's Content-Security-Policy lets
+                # a blob: image load (a blocked one stays at naturalWidth 0).
+                self.assertTrue(browser.wait_for(
+                    "(i => i.complete && i.naturalWidth > 0)(document.querySelector('#frame img'))", 30))
                 self.assertNotIn(token, browser.eval("location.href"))
                 # A wrong token: the page says it was refused.
                 browser.eval("document.getElementById('token').value = 'nope'; "
