@@ -150,12 +150,6 @@ bool silent_end(const beast::error_code& ec) {
          ec == asio::error::broken_pipe || ec == asio::error::bad_descriptor;
 }
 
-// The parser settings every request is read with (sessions and handle_bytes alike).
-void configure_parser(Parser& parser, size_t max_body) {
-  parser.header_limit(static_cast<std::uint32_t>(kMaxHeaderBytes));
-  parser.body_limit(static_cast<std::uint64_t>(max_body));
-}
-
 void fill_request(const http::request<http::string_body>& m, HttpRequest& req) {
   req.method = std::string(m.method_string());
   req.target = std::string(m.target());
@@ -201,6 +195,113 @@ struct HttpService::Impl {
     return out;
   }
 };
+
+// One request on its way through the service: the parser and its limits, the head's
+// checks, 100 Continue, the body, the handler and the bytes to write, in this order
+// for a connection's Session and for handle_bytes() alike. The caller only moves
+// bytes (a socket under deadlines, or a string) and does what each step returns.
+class HttpService::Exchange {
+ public:
+  enum class Next {
+    close,                   // the peer went away or stopped sending: nothing to answer
+    write_and_close,         // write out() (a refusal, or the connection's last answer)
+    write_and_keep,          // write out(), then read the next request
+    read_body,               // read the body into parser(), then after_body()
+    continue_and_read_body,  // write kContinue first, then as read_body
+    dispatch,                // no body left to read: after_body({}) now
+  };
+  static constexpr std::string_view kContinue = "HTTP/1.1 100 Continue\r\n\r\n";
+
+  Exchange(HttpService& service, const std::string& remote_addr) : service_(service) {
+    parser_.header_limit(static_cast<std::uint32_t>(kMaxHeaderBytes));
+    parser_.body_limit(static_cast<std::uint64_t>(service.options_.max_body_bytes));
+    req_.remote_addr = remote_addr;
+  }
+
+  Parser& parser() { return parser_; }
+  std::string& out() { return out_; }
+
+  // The head was read into parser() with `ec`.
+  Next after_head(const beast::error_code& ec) {
+    t0_ = Clock::now();
+    if (ec) return refuse(ec, 11);
+    fill_request(parser_.get(), req_);
+    if (std::optional<HttpResponse> refusal = service_.check_head(req_)) {
+      out_ = service_.answer(req_, *refusal, false, parser_.get().version(), elapsed_ms());
+      return Next::write_and_close;
+    }
+    if (parser_.is_done()) return Next::dispatch;
+    if (iequals(trim(req_.get_header_value("Expect")), "100-continue") &&
+        parser_.get().version() >= 11) {
+      return Next::continue_and_read_body;  // only once the head passed every check
+    }
+    return Next::read_body;
+  }
+
+  // The body was read with `ec`. `served` counts the connection's answered requests
+  // (this one included once it is dispatched); `stopping`: the service is stopping.
+  Next after_body(const beast::error_code& ec, int& served, bool stopping) {
+    if (ec) return refuse(ec, parser_.get().version());
+    req_.body = std::move(parser_.get().body());
+    HttpResponse res = service_.dispatch(req_);
+    ++served;
+    const bool keep =
+        parser_.keep_alive() && !stopping && served < service_.options_.keep_alive_max_requests;
+    out_ = service_.answer(req_, res, keep, parser_.get().version(), elapsed_ms());
+    return keep ? Next::write_and_keep : Next::write_and_close;
+  }
+
+ private:
+  // The parser stopped on `ec`: silence for a peer that went away, else the refusal.
+  Next refuse(const beast::error_code& ec, unsigned version) {
+    if (silent_end(ec)) return Next::close;
+    HttpResponse res = parse_refusal(ec, parser_, service_.options_.max_body_bytes);
+    out_ = service_.answer(req_, res, false, version, elapsed_ms());
+    return Next::write_and_close;
+  }
+
+  double elapsed_ms() const {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0_).count();
+  }
+
+  HttpService& service_;
+  Parser parser_;
+  HttpRequest req_;
+  Clock::time_point t0_ = Clock::now();
+  std::string out_;
+};
+
+namespace {
+
+// The bytes of handle_bytes() as a Beast SyncReadStream: read_some hands out as much
+// as the caller's buffer takes, then end of stream (a client that sent all it had).
+class MemoryStream {
+ public:
+  explicit MemoryStream(std::string_view bytes) : rest_(bytes) {}
+  template <class MutableBuffers>
+  size_t read_some(const MutableBuffers& buffers, beast::error_code& ec) {
+    if (rest_.empty()) {
+      ec = asio::error::eof;
+      return 0;
+    }
+    ec = {};
+    const size_t n = asio::buffer_copy(buffers, asio::buffer(rest_.data(), rest_.size()));
+    rest_.remove_prefix(n);
+    return n;
+  }
+  template <class MutableBuffers>
+  size_t read_some(const MutableBuffers& buffers) {
+    beast::error_code ec;
+    const size_t n = read_some(buffers, ec);
+    if (ec) throw beast::system_error(ec);
+    return n;
+  }
+
+ private:
+  std::string_view rest_;
+};
+
+}  // namespace
 
 // One connection: reads requests one at a time under the deadlines, answers each.
 // Every step runs on the connection's strand.
@@ -295,67 +396,57 @@ class HttpService::Session : public std::enable_shared_from_this<HttpService::Se
 
   void start_head() {
     state_ = State::reading_head;
-    parser_.emplace();
-    configure_parser(*parser_, options().max_body_bytes);
+    exchange_.emplace(service_, remote_);
     stream_.expires_after(std::chrono::seconds(options().header_timeout_s));
     http::async_read_header(
-        stream_, buffer_, *parser_,
+        stream_, buffer_, exchange_->parser(),
         [self = shared_from_this()](beast::error_code ec, size_t) { self->on_head(ec); });
   }
 
   void on_head(beast::error_code ec) {
     if (state_ == State::closed) return;
-    req_ = HttpRequest{};
-    req_.remote_addr = remote_;
-    t0_ = Clock::now();
-    if (ec) {
-      if (silent_end(ec)) return close_now();
-      HttpResponse res = parse_refusal(ec, *parser_, options().max_body_bytes);
-      return write(service_.answer(req_, res, false, 11, elapsed_ms()), false);
+    step(exchange_->after_head(ec));
+  }
+
+  // Does what the exchange asks for next.
+  void step(Exchange::Next next) {
+    using Next = Exchange::Next;
+    switch (next) {
+      case Next::close:
+        return close_now();
+      case Next::write_and_close:
+      case Next::write_and_keep:
+        return write(std::move(exchange_->out()), next == Next::write_and_keep);
+      case Next::dispatch:
+        state_ = State::handling;
+        return step(exchange_->after_body({}, served_, stopping()));
+      case Next::read_body:
+        state_ = State::reading_body;
+        return read_body();
+      case Next::continue_and_read_body:
+        state_ = State::reading_body;
+        stream_.expires_after(std::chrono::seconds(options().write_timeout_s));
+        asio::async_write(stream_,
+                          asio::buffer(Exchange::kContinue.data(), Exchange::kContinue.size()),
+                          [self = shared_from_this()](beast::error_code ec2, size_t) {
+                            if (ec2 || self->state_ == State::closed) return self->close_now();
+                            self->read_body();
+                          });
+        return;
     }
-    fill_request(parser_->get(), req_);
-    if (std::optional<HttpResponse> refusal = service_.check_head(req_)) {
-      return write(service_.answer(req_, *refusal, false, parser_->get().version(), elapsed_ms()),
-                   false);
-    }
-    if (parser_->is_done()) return on_body({});
-    state_ = State::reading_body;
-    if (iequals(trim(req_.get_header_value("Expect")), "100-continue") &&
-        parser_->get().version() >= 11) {
-      static const std::string kContinue = "HTTP/1.1 100 Continue\r\n\r\n";
-      stream_.expires_after(std::chrono::seconds(options().write_timeout_s));
-      asio::async_write(stream_, asio::buffer(kContinue),
-                        [self = shared_from_this()](beast::error_code ec2, size_t) {
-                          if (ec2 || self->state_ == State::closed) return self->close_now();
-                          self->read_body();
-                        });
-      return;
-    }
-    read_body();
   }
 
   void read_body() {
     stream_.expires_after(std::chrono::seconds(options().body_timeout_s));
     http::async_read(
-        stream_, buffer_, *parser_,
+        stream_, buffer_, exchange_->parser(),
         [self = shared_from_this()](beast::error_code ec, size_t) { self->on_body(ec); });
   }
 
   void on_body(beast::error_code ec) {
     if (state_ == State::closed) return;
-    if (ec) {
-      if (silent_end(ec)) return close_now();
-      HttpResponse res = parse_refusal(ec, *parser_, options().max_body_bytes);
-      return write(service_.answer(req_, res, false, parser_->get().version(), elapsed_ms()),
-                   false);
-    }
     state_ = State::handling;
-    req_.body = std::move(parser_->get().body());
-    HttpResponse res = service_.dispatch(req_);
-    ++served_;
-    const bool keep =
-        parser_->keep_alive() && !stopping() && served_ < options().keep_alive_max_requests;
-    write(service_.answer(req_, res, keep, parser_->get().version(), elapsed_ms()), keep);
+    step(exchange_->after_body(ec, served_, stopping()));
   }
 
   void write(std::string bytes, bool keep) {
@@ -394,18 +485,12 @@ class HttpService::Session : public std::enable_shared_from_this<HttpService::Se
         });
   }
 
-  double elapsed_ms() const {
-    return std::chrono::duration<double, std::milli>(Clock::now() - t0_).count();
-  }
-
   HttpService& service_;
   beast::tcp_stream stream_;
   bool reject_;
   std::string remote_;
   beast::flat_buffer buffer_{kMaxSessionBufferBytes};
-  std::optional<Parser> parser_;
-  HttpRequest req_;
-  Clock::time_point t0_{};
+  std::optional<Exchange> exchange_;  // the request being read or answered
   std::string out_;
   int served_ = 0;
   size_t drained_ = 0;
@@ -721,59 +806,31 @@ void HttpService::record(const HttpRequest& req, const HttpResponse& res, double
 }
 
 std::string HttpService::handle_bytes(std::string_view raw, const std::string& remote_addr) {
+  MemoryStream input(raw);
+  beast::flat_buffer buffer{kMaxSessionBufferBytes};  // the same bound as a connection's
   std::string out;
-  beast::flat_buffer buffer;
-  buffer.commit(
-      asio::buffer_copy(buffer.prepare(raw.size()), asio::buffer(raw.data(), raw.size())));
-  for (int served = 0; buffer.size() > 0;) {
-    Parser parser;
-    configure_parser(parser, options_.max_body_bytes);
-    HttpRequest req;
-    req.remote_addr = remote_addr;
-    const auto t0 = Clock::now();
-    auto elapsed = [&] {
-      return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    };
+  for (int served = 0;;) {
+    Exchange exchange(*this, remote_addr);
     beast::error_code ec;
-    // The same parser the sessions read with: the head first, then the body.
-    while (!parser.is_header_done()) {
-      const size_t used = parser.put(buffer.data(), ec);
-      buffer.consume(used);
-      if (used == 0 && (!ec || ec == http::error::need_more)) return out;  // a deadline ends it
-      if (ec && ec != http::error::need_more) break;
+    http::read_header(input, buffer, exchange.parser(), ec);
+    for (Exchange::Next next = exchange.after_head(ec);;) {
+      using Next = Exchange::Next;
+      if (next == Next::close) return out;  // a connection would wait for its deadline
+      if (next == Next::write_and_close) return out + exchange.out();
+      if (next == Next::write_and_keep) {
+        out += exchange.out();
+        break;
+      }
+      if (next == Next::dispatch) {
+        next = exchange.after_body({}, served, false);
+        continue;
+      }
+      if (next == Next::continue_and_read_body) out += Exchange::kContinue;
       ec = {};
+      http::read(input, buffer, exchange.parser(), ec);
+      next = exchange.after_body(ec, served, false);
     }
-    if (ec) {
-      HttpResponse res = parse_refusal(ec, parser, options_.max_body_bytes);
-      return out + answer(req, res, false, 11, elapsed());
-    }
-    fill_request(parser.get(), req);
-    if (std::optional<HttpResponse> refusal = check_head(req)) {
-      return out + answer(req, *refusal, false, parser.get().version(), elapsed());
-    }
-    if (!parser.is_done() && iequals(trim(req.get_header_value("Expect")), "100-continue") &&
-        parser.get().version() >= 11) {
-      out += "HTTP/1.1 100 Continue\r\n\r\n";
-    }
-    while (!parser.is_done()) {
-      const size_t used = parser.put(buffer.data(), ec);
-      buffer.consume(used);
-      if (used == 0 && (!ec || ec == http::error::need_more)) return out;
-      if (ec && ec != http::error::need_more) break;
-      ec = {};
-    }
-    if (ec) {
-      HttpResponse res = parse_refusal(ec, parser, options_.max_body_bytes);
-      return out + answer(req, res, false, parser.get().version(), elapsed());
-    }
-    req.body = std::move(parser.get().body());
-    HttpResponse res = dispatch(req);
-    ++served;
-    const bool keep = parser.keep_alive() && served < options_.keep_alive_max_requests;
-    out += answer(req, res, keep, parser.get().version(), elapsed());
-    if (!keep) break;
   }
-  return out;
 }
 
 // ---------------------------------------------------------------------------------

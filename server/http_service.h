@@ -122,13 +122,15 @@ class HttpService {
   static std::string route_label(const std::string& path);
 
   // The whole request pipeline without a socket (for the fuzz target and tests):
-  // parses `raw` as the bytes a client sent on one connection, with the same parser
-  // settings, checks and routes, and returns the bytes the service would write back
-  // (pipelined requests answered in turn; "" for an incomplete request, which a
+  // reads `raw` as the bytes a client sent on one connection through the same read
+  // buffer (kMaxSessionBufferBytes), parser settings, checks, routes and steps as a
+  // connection, and returns the bytes the service would write back (pipelined
+  // requests answered in turn; nothing more for an incomplete request, which a
   // connection would wait for until its deadline). Thread safe; needs no bind().
   std::string handle_bytes(std::string_view raw, const std::string& remote_addr = "fuzz");
 
  private:
+  class Exchange;
   class Session;
   struct Impl;
   friend class Session;
@@ -140,9 +142,10 @@ class HttpService {
     std::vector<std::pair<std::string, Handler>> handlers;
   };
 
-  // The request steps, shared by the sessions and handle_bytes (server/http_service.cc):
-  // the head's checks (fills req.path and req.params; the refusal when one fails),
-  // routing and the handler, then the common headers, the log line and the bytes.
+  // The request steps, run in their order by Exchange for the sessions and handle_bytes
+  // alike (server/http_service.cc): the head's checks (fills req.path and req.params;
+  // the refusal when one fails), routing and the handler, then the common headers, the
+  // log line and the bytes.
   std::optional<HttpResponse> check_head(HttpRequest& req) const;
   HttpResponse dispatch(HttpRequest& req);
   void finalize(const HttpRequest& req, HttpResponse& res) const;

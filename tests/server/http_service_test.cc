@@ -24,6 +24,7 @@
 #include <thread>
 #include <vector>
 
+#include "api/problem.h"
 #include "icedem/version.h"
 
 namespace icedem::server {
@@ -792,6 +793,38 @@ TEST(HttpService, HandleBytesRunsThePipelineWithoutASocket) {
       "POST /echo HTTP/1.1\r\nHost: 127.0.0.1\r\nTransfer-Encoding: chunked\r\n\r\n"
       "3\r\nxyz\r\n0\r\n\r\n");
   EXPECT_NE(chunked.find("\r\n\r\nxyz"), std::string::npos) << chunked;
+}
+
+// handle_bytes() reads through the same bounded buffer as a connection: a chunk-size
+// line longer than kMaxSessionBufferBytes is the same 400 problem, not a buffer that
+// grows with the input while the parser waits for the line's end.
+TEST(HttpService, HandleBytesRefusesAnEndlessChunkSizeLineLikeASocket) {
+  const std::string head =
+      "POST /echo HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: text/plain\r\n"
+      "Transfer-Encoding: chunked\r\n\r\n1;ext=";
+  const std::string endless(kMaxSessionBufferBytes + 1024, 'a');
+  std::ostringstream log;
+  HttpService service({}, log);
+  install_echo(service);
+  const std::string out = service.handle_bytes(head + endless);
+  ASSERT_EQ(out.rfind("HTTP/1.1 400 ", 0), 0u) << api::excerpt(out, 200);
+  EXPECT_NE(out.find("Content-Type: application/problem+json\r\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("Connection: close\r\n"), std::string::npos) << out;
+  const std::string body = out.substr(out.find("\r\n\r\n") + 4);
+  const auto problem = nlohmann::json::parse(body);
+  EXPECT_EQ(problem.at("type"), "/problems/bad-request");
+  EXPECT_NE(problem.at("detail").get<std::string>().find("chunk-size line"), std::string::npos);
+  // A socket gets exactly that answer for the same bytes.
+  RunningService svc({}, install_echo);
+  RawConnection raw(svc.port());
+  raw.send_all(head);
+  raw.send_all(endless);
+  EXPECT_EQ(raw.read_status(), 400);
+  EXPECT_EQ(raw.last_head(), out.substr(0, out.size() - body.size()));
+  // Within the bound, the same line shape is just a chunk extension.
+  const std::string fine = service.handle_bytes(head + "x\r\nA\r\n0\r\n\r\n");
+  EXPECT_EQ(fine.rfind("HTTP/1.1 200 ", 0), 0u) << fine;
+  EXPECT_NE(fine.find("\r\n\r\nA"), std::string::npos) << fine;
 }
 
 TEST(HttpService, AccessLogHasOneLinePerRequest) {
