@@ -59,7 +59,14 @@ const char* const kHead = R"JSON({
             "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Health"},
                         "example": {"status": "ok", "version": "0.1.0"}}}
           },
-          "500": {"$ref": "#/components/responses/InternalError"}
+          "500": {"$ref": "#/components/responses/InternalError"},
+          "503": {
+            "description": "The job store cannot answer a trivial query (busy, full or failing); the cause is in the service's log.",
+            "headers": {"Retry-After": {"$ref": "#/components/headers/RetryAfter"}},
+            "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Health"},
+                        "example": {"status": "unavailable", "version": "0.1.0",
+                                    "detail": "the job store cannot answer just now; retry later"}}}
+          }
         }
       }
     },
@@ -144,6 +151,9 @@ const char* const kHead = R"JSON({
         "parameters": [
           {"name": "status", "in": "query", "required": false, "description": "Only jobs with this status.",
            "schema": {"$ref": "#/components/schemas/JobStatus"}},
+          {"name": "owner", "in": "query", "required": false,
+           "description": "Only jobs submitted with the token of this name (tokens on). A user token lists only its own jobs anyway and may name only itself (another name is 403 `forbidden`); an admin token lists everyone's without it, and with it empty the jobs submitted without tokens.",
+           "schema": {"type": "string", "maxLength": 64, "pattern": "^[A-Za-z0-9._@-]*$"}},
           {"name": "limit", "in": "query", "required": false, "description": "Jobs per page.",
            "schema": {"type": "integer", "minimum": 1, "maximum": 1000, "default": 20}},
           {"name": "cursor", "in": "query", "required": false,
@@ -376,7 +386,7 @@ const char* const kComponents = R"JSON({
   "schemas": {
     "Problem": {
       "type": "object",
-      "description": "An RFC 9457 problem details object. Problem types (`type` = `/problems/<slug>`): bad-request 400, malformed-json 400, invalid-query 400, not-found 404, result-not-ready 404, no-result 404, job-finished 409, payload-too-large 413, uri-too-long 414, unsupported-media-type 415, misdirected-request 421, request-header-fields-too-large 431, invalid-scenario 422, too-costly 422, idempotency-key-reused 422, invalid-input 422, internal-error 500, queue-full 503, unavailable 503, over-capacity 503. A failed job carries its failure as `problem` with type run-failed, whose status is that of the cause (422 for input the run itself found invalid, e.g. a mooring line leaving its tension curve, with the field in `errors`; 500 otherwise). Any other HTTP error is http-<code>.",
+      "description": "An RFC 9457 problem details object. Problem types (`type` = `/problems/<slug>`): bad-request 400, malformed-json 400, invalid-query 400, unauthorized 401, forbidden 403, not-found 404, result-not-ready 404, no-result 404, job-finished 409, payload-too-large 413, uri-too-long 414, unsupported-media-type 415, misdirected-request 421, request-header-fields-too-large 431, invalid-scenario 422, too-costly 422, idempotency-key-reused 422, invalid-input 422, quota-exceeded 429, internal-error 500, queue-full 503, unavailable 503, over-capacity 503. A failed job carries its failure as `problem` with type run-failed, whose status is that of the cause (422 for input the run itself found invalid, e.g. a mooring line leaving its tension curve, with the field in `errors`; 500 otherwise). Any other HTTP error is http-<code>.",
       "required": ["type", "title", "status", "detail"],
       "properties": {
         "type": {"type": "string", "description": "A relative URI reference `/problems/<slug>` naming the kind of problem.", "example": "/problems/invalid-scenario"},
@@ -407,8 +417,9 @@ const char* const kComponents = R"JSON({
       "type": "object",
       "required": ["status", "version"],
       "properties": {
-        "status": {"type": "string", "enum": ["ok"]},
-        "version": {"type": "string", "description": "The icedem version (with the git commit)."}
+        "status": {"type": "string", "enum": ["ok", "unavailable"]},
+        "version": {"type": "string", "description": "The icedem version (with the git commit)."},
+        "detail": {"type": "string", "description": "With `unavailable`: what is wrong, in words."}
       }
     },
     "JobStatus": {
@@ -881,6 +892,15 @@ void add_bearer_tokens(nlohmann::json& j) {
       op["responses"]["401"] = unauthorized;
     }
   }
+  const json forbidden = {
+      {"content",
+       {{"application/problem+json", {{"schema", {{"$ref", "#/components/schemas/Problem"}}}}}}}};
+  j["paths"]["/metrics"]["get"]["responses"]["403"] = forbidden;
+  j["paths"]["/metrics"]["get"]["responses"]["403"]["description"] =
+      "`forbidden`: a user token (tokens on); the metrics are for admin tokens.";
+  j["paths"]["/v1/jobs"]["get"]["responses"]["403"] = forbidden;
+  j["paths"]["/v1/jobs"]["get"]["responses"]["403"]["description"] =
+      "`forbidden`: a user token asked for another `owner`'s jobs (tokens on).";
   if (j["paths"].contains("/v1/jobs") && j["paths"]["/v1/jobs"].contains("post")) {
     j["paths"]["/v1/jobs"]["post"]["responses"]["429"] = {
         {"description",
@@ -889,6 +909,16 @@ void add_bearer_tokens(nlohmann::json& j) {
         {"headers", {{"Retry-After", {{"$ref", "#/components/headers/RetryAfter"}}}}},
         {"content",
          {{"application/problem+json", {{"schema", {{"$ref", "#/components/schemas/Problem"}}}}}}}};
+  }
+  // Every job route reads the store: a store that cannot answer is 503 (`unavailable`).
+  for (auto& [path, item] : j["paths"].items()) {
+    if (path.rfind("/v1/jobs", 0) != 0) continue;
+    for (auto& [method, op] : item.items()) {
+      if (!op.is_object() || !op.contains("responses") || op["responses"].contains("503")) {
+        continue;
+      }
+      op["responses"]["503"] = {{"$ref", "#/components/responses/Unavailable"}};
+    }
   }
   j["components"]["schemas"]["Job"]["properties"]["owner"] = {
       {"type", "string"},

@@ -428,6 +428,56 @@ TEST(AuthApi, MetricsAreForAdmins) {
   EXPECT_NE(r->body.find("icedem_jobs{state=\"accepted\"}"), std::string::npos);
 }
 
+// The status codes of `method` on the OpenAPI path template `path`.
+std::set<std::string> documented_codes(const std::string& path, const std::string& method) {
+  const json doc = json::parse(openapi_document());
+  std::set<std::string> codes;
+  for (const auto& [code, response] : doc["paths"][path][method]["responses"].items()) {
+    codes.insert(code);
+  }
+  return codes;
+}
+
+// What the routes answer with tokens on is in the OpenAPI document: each answer below
+// is provoked for real, then looked up there.
+TEST(AuthApi, TheOpenApiDocumentHasTheAnswersTokensGive) {
+  AuthServer server;
+  submit(server, "alice-secret");
+  submit(server, "alice-secret");
+  problem_of(server.client("alice-secret").Post("/v1/jobs", kJob, "application/json"), 429,
+             "quota-exceeded");
+  EXPECT_TRUE(documented_codes("/v1/jobs", "post").count("429"));
+  problem_of(server.client("alice-secret").Get("/v1/jobs?owner=bob"), 403, "forbidden");
+  EXPECT_TRUE(documented_codes("/v1/jobs", "get").count("403"));
+  problem_of(server.client("bob-secret").Get("/metrics"), 403, "forbidden");
+  EXPECT_TRUE(documented_codes("/metrics", "get").count("403"));
+  for (const auto& [path, method] :
+       std::vector<std::pair<std::string, std::string>>{{"/v1/jobs", "get"},
+                                                        {"/v1/jobs", "post"},
+                                                        {"/v1/jobs/{id}", "get"},
+                                                        {"/v1/jobs/{id}", "delete"},
+                                                        {"/v1/jobs/{id}/summary", "get"},
+                                                        {"/v1/jobs/{id}/series", "get"},
+                                                        {"/v1/jobs/{id}/frames/{k}.svg", "get"},
+                                                        {"/metrics", "get"}}) {
+    EXPECT_TRUE(documented_codes(path, method).count("401")) << method << " " << path;
+  }
+  // ?owner= is a parameter of the list, and it filters: the admin sees alice's 2 of 3.
+  submit(server, "bob-secret");
+  auto listed = server.client("root-secret").Get("/v1/jobs?owner=alice");
+  ASSERT_TRUE(listed && listed->status == 200);
+  EXPECT_EQ(json::parse(listed->body)["jobs"].size(), 2u);
+  EXPECT_EQ(json::parse(listed->body)["jobs"][0]["owner"], "alice");
+  const json doc = json::parse(openapi_document());
+  bool has_owner = false;
+  for (const auto& p : doc["paths"]["/v1/jobs"]["get"]["parameters"]) {
+    has_owner = has_owner || (p.value("name", "") == "owner" && p.value("in", "") == "query");
+  }
+  EXPECT_TRUE(has_owner);
+  problem_of(server.client("root-secret").Get("/v1/jobs?owner=no%20spaces"), 400, "invalid-query");
+  EXPECT_TRUE(documented_codes("/v1/jobs", "get").count("400"));
+}
+
 TEST(AuthApi, WithoutTokensJobsHaveNoOwnerAndEveryoneSeesThem) {
   // The two-argument install (tokens off): the anonymous admin.
   auto dir = std::filesystem::temp_directory_path() / ("icedem-noauth-" + std::to_string(getpid()));

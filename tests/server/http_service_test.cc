@@ -26,6 +26,7 @@
 
 #include "api/problem.h"
 #include "icedem/version.h"
+#include "server/api_routes.h"
 
 namespace icedem::server {
 namespace {
@@ -600,6 +601,9 @@ TEST(HttpService, HealthCheckFailureIs503WithRetryAfter) {
   EXPECT_EQ(busy->get_header_value("Retry-After"), "5");
   svc.stop();
   EXPECT_NE(svc.log().find("store is not readable"), std::string::npos) << svc.log();
+  // The OpenAPI document has that answer.
+  const auto health = nlohmann::json::parse(openapi_document())["paths"]["/v1/health"]["get"];
+  EXPECT_TRUE(health["responses"].contains("503")) << health.dump();
 }
 
 TEST(HttpService, IfNoneMatchOnAnETagGets304WithoutBody) {
