@@ -65,6 +65,26 @@ Problem internal_error(std::string detail) {
   return make(500, "internal-error", "Internal server error", std::move(detail));
 }
 
+Problem unauthorized(std::string detail) {
+  return make(401, "unauthorized", "Unauthorized", std::move(detail));
+}
+Problem forbidden(std::string detail) {
+  return make(403, "forbidden", "Forbidden", std::move(detail));
+}
+Problem uri_too_long(std::string detail) {
+  return make(414, "uri-too-long", "URI too long", std::move(detail));
+}
+Problem misdirected_request(std::string detail) {
+  return make(421, "misdirected-request", "Misdirected request", std::move(detail));
+}
+Problem header_fields_too_large(std::string detail) {
+  return make(431, "request-header-fields-too-large", "Request header fields too large",
+              std::move(detail));
+}
+Problem over_capacity(std::string detail) {
+  return make(503, "over-capacity", "Over capacity", std::move(detail));
+}
+
 Problem from_status(const Status& status) {
   switch (status.code()) {
     case StatusCode::kNotFound:

@@ -62,6 +62,13 @@ Problem payload_too_large(std::string detail);
 Problem length_required(std::string detail);
 Problem unsupported_media_type(std::string detail);
 Problem internal_error(std::string detail);
+// The refusals of the HTTP front end and of the token check (docs/api.md).
+Problem unauthorized(std::string detail);             // 401
+Problem forbidden(std::string detail);                // 403
+Problem uri_too_long(std::string detail);             // 414
+Problem misdirected_request(std::string detail);      // 421
+Problem header_fields_too_large(std::string detail);  // 431
+Problem over_capacity(std::string detail);            // 503
 // A Status that failed on user input, as a 422 listing its path (when it has one).
 // Unavailable (503) and internal (500) failures carry a library's words (SQLite's
 // message): their detail says what happened in ours, and the caller logs

@@ -18,11 +18,6 @@ namespace {
 
 using nlohmann::json;
 
-void send_problem(HttpResponse& res, const api::Problem& p) {
-  res.status = p.status;
-  res.set_content(p.body(), api::kProblemContentType);
-}
-
 // The problem for a failed store call; the Status (SQLite's words) goes to the log only.
 void send_status(HttpResponse& res, const Status& status) {
   send_problem(res, api::from_status(status));
@@ -85,20 +80,14 @@ std::optional<Principal> authorize(const Authenticator& auth, const HttpRequest&
     res.set_header("WWW-Authenticate", a.token_presented
                                            ? R"(Bearer realm="icedem", error="invalid_token")"
                                            : R"(Bearer realm="icedem")");
-    send_problem(
-        res, api::Problem{401,
-                          "unauthorized",
-                          "Unauthorized",
-                          a.token_presented ? "the bearer token is not valid"
+    send_problem(res, api::unauthorized(a.token_presented
+                                            ? "the bearer token is not valid"
                                             : "this service needs a token: send 'Authorization: "
-                                              "Bearer <token>'",
-                          {}});
+                                              "Bearer <token>'"));
     return std::nullopt;
   }
   if (admin_only && !a.principal->admin()) {
-    send_problem(
-        res,
-        api::Problem{403, "forbidden", "Forbidden", "this resource is for admin tokens only", {}});
+    send_problem(res, api::forbidden("this resource is for admin tokens only"));
     return std::nullopt;
   }
   return a.principal;
@@ -201,11 +190,7 @@ void handle_list(JobService& jobs, const Principal& who, const HttpRequest& req,
     if (!owner.empty() && !is_valid_token_name(owner)) {
       errors.push_back({"owner", "must be a token name (A-Z a-z 0-9 . _ - @, at most 64)"});
     } else if (!who.admin() && owner != who.name) {
-      send_problem(res, api::Problem{403,
-                                     "forbidden",
-                                     "Forbidden",
-                                     "only an admin token may list another owner's jobs",
-                                     {}});
+      send_problem(res, api::forbidden("only an admin token may list another owner's jobs"));
       return;
     } else {
       q.submitted_by = owner;

@@ -18,6 +18,11 @@ const std::string* find_value(const Pairs& pairs, std::string_view name, bool fo
 
 }  // namespace
 
+void send_problem(HttpResponse& res, const api::Problem& p) {
+  res.status = p.status;
+  res.set_content(p.body(), api::kProblemContentType);
+}
+
 bool iequals(std::string_view a, std::string_view b) {
   if (a.size() != b.size()) return false;
   for (size_t i = 0; i < a.size(); ++i) {

@@ -18,6 +18,8 @@
 #include <utility>
 #include <vector>
 
+#include "api/problem.h"
+
 namespace icedem::server {
 
 struct HttpRequest {
@@ -55,6 +57,10 @@ struct HttpResponse {
   void set_content(std::string content, std::string_view content_type);
   void set_content(const char* data, size_t size, std::string_view content_type);
 };
+
+// Fills `res` with the problem: its status, its JSON body, application/problem+json.
+// Every error answer of the service is made by this.
+void send_problem(HttpResponse& res, const api::Problem& p);
 
 // A strong entity tag for an immutable body ("\"<16 hex digits>-<length>\""): for
 // answers that never change once they exist (job results), so that a repeated GET

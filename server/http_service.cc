@@ -38,14 +38,9 @@ constexpr auto kStopGrace = std::chrono::seconds(1);   // stop(): then close eve
 constexpr auto kLingerTime = std::chrono::seconds(1);  // draining after a refusal
 constexpr size_t kLingerBytes = 1u << 20;
 
-api::Problem make_problem(int status, const char* slug, const char* title, std::string detail) {
-  return api::Problem{status, slug, title, std::move(detail), {}};
-}
-
 HttpResponse problem_response(const api::Problem& p) {
   HttpResponse res;
-  res.status = p.status;
-  res.set_content(p.body(), api::kProblemContentType);
+  send_problem(res, p);
   return res;
 }
 
@@ -122,13 +117,11 @@ HttpResponse parse_refusal(const beast::error_code& ec, const Parser& parser, si
     // The request line is parsed (and kept) before the fields: without a target, the
     // limit was hit inside the request line.
     if (parser.get().target().empty()) {
-      return problem_response(
-          make_problem(414, "uri-too-long", "URI too long",
-                       "the request line exceeds " + std::to_string(kMaxTargetBytes) + " bytes"));
+      return problem_response(api::uri_too_long("the request line exceeds " +
+                                                std::to_string(kMaxTargetBytes) + " bytes"));
     }
-    return problem_response(
-        make_problem(431, "request-header-fields-too-large", "Request header fields too large",
-                     "the header section exceeds " + std::to_string(kMaxHeaderBytes) + " bytes"));
+    return problem_response(api::header_fields_too_large(
+        "the header section exceeds " + std::to_string(kMaxHeaderBytes) + " bytes"));
   }
   if (ec == http::error::body_limit) {
     return problem_response(
@@ -369,10 +362,9 @@ class HttpService::Session : public std::enable_shared_from_this<HttpService::Se
     req.method = "-";
     req.target = "-";
     req.remote_addr = remote_;
-    HttpResponse res = problem_response(make_problem(503, "over-capacity", "Over capacity",
-                                                     "the service has " +
-                                                         std::to_string(options().max_connections) +
-                                                         " open connections; retry shortly"));
+    HttpResponse res = problem_response(
+        api::over_capacity("the service has " + std::to_string(options().max_connections) +
+                           " open connections; retry shortly"));
     write(service_.answer(req, res, false, 11, 0.0), false);
   }
 
@@ -596,16 +588,14 @@ bool HttpService::host_allowed(std::string_view host_value) const {
 
 std::optional<HttpResponse> HttpService::check_head(HttpRequest& req) const {
   if (req.headers.size() > kMaxHeaderFields) {
-    return problem_response(make_problem(
-        431, "request-header-fields-too-large", "Request header fields too large",
+    return problem_response(api::header_fields_too_large(
         "the request has " + std::to_string(req.headers.size()) + " header fields; at most " +
-            std::to_string(kMaxHeaderFields) + " are accepted"));
+        std::to_string(kMaxHeaderFields) + " are accepted"));
   }
   if (req.target.size() > kMaxTargetBytes) {
     return problem_response(
-        make_problem(414, "uri-too-long", "URI too long",
-                     "the request target has " + std::to_string(req.target.size()) +
-                         " bytes; at most " + std::to_string(kMaxTargetBytes) + " are accepted"));
+        api::uri_too_long("the request target has " + std::to_string(req.target.size()) +
+                          " bytes; at most " + std::to_string(kMaxTargetBytes) + " are accepted"));
   }
   // The target: origin form, or absolute form (its scheme and authority dropped).
   std::string_view target = req.target;
@@ -654,10 +644,9 @@ std::optional<HttpResponse> HttpService::check_head(HttpRequest& req) const {
     return problem_response(api::bad_request("the request has no Host header"));
   }
   if (!host_allowed(req.get_header_value("Host"))) {
-    return problem_response(make_problem(421, "misdirected-request", "Misdirected request",
-                                         "this service does not answer for host " +
-                                             api::excerpt(req.get_header_value("Host")) +
-                                             " (see icedem serve --allowed-hosts)"));
+    return problem_response(api::misdirected_request("this service does not answer for host " +
+                                                     api::excerpt(req.get_header_value("Host")) +
+                                                     " (see icedem serve --allowed-hosts)"));
   }
   for (const auto& [name, value] : req.headers) {
     if (iequals(name, "Content-Encoding") && !iequals(trim(value), "identity")) {

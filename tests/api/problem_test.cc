@@ -30,6 +30,28 @@ TEST(Problem, StatusCodesMapToHttp) {
   EXPECT_EQ(from_status(Status::OutOfRange("x", "/a")).status, 422);
 }
 
+// Each refusal names its HTTP status and its slug as docs/api.md lists them.
+TEST(Problem, RefusalsOfTheFrontEndAndTheTokenCheck) {
+  struct Case {
+    Problem p;
+    int status;
+    const char* type;
+  };
+  for (const Case& c :
+       {Case{unauthorized("d"), 401, "/problems/unauthorized"},
+        Case{forbidden("d"), 403, "/problems/forbidden"},
+        Case{uri_too_long("d"), 414, "/problems/uri-too-long"},
+        Case{misdirected_request("d"), 421, "/problems/misdirected-request"},
+        Case{header_fields_too_large("d"), 431, "/problems/request-header-fields-too-large"},
+        Case{over_capacity("d"), 503, "/problems/over-capacity"}}) {
+    const auto j = c.p.to_json();
+    EXPECT_EQ(j.at("status"), c.status) << c.type;
+    EXPECT_EQ(j.at("type"), c.type);
+    EXPECT_EQ(j.at("detail"), "d");
+    EXPECT_FALSE(j.at("title").get<std::string>().empty()) << c.type;
+  }
+}
+
 // The store's failures carry SQLite's words: the answer says what happened in ours (the
 // caller logs the Status itself).
 TEST(Problem, StoreAndInternalFailuresKeepLibraryTextOutOfTheAnswer) {
