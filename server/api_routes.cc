@@ -18,11 +18,6 @@ namespace {
 
 using nlohmann::json;
 
-void send_problem(HttpResponse& res, const api::Problem& p) {
-  res.status = p.status;
-  res.set_content(p.body(), api::kProblemContentType);
-}
-
 // The problem for a failed store call; the Status (SQLite's words) goes to the log only.
 void send_status(HttpResponse& res, const Status& status) {
   send_problem(res, api::from_status(status));
@@ -85,20 +80,14 @@ std::optional<Principal> authorize(const Authenticator& auth, const HttpRequest&
     res.set_header("WWW-Authenticate", a.token_presented
                                            ? R"(Bearer realm="icedem", error="invalid_token")"
                                            : R"(Bearer realm="icedem")");
-    send_problem(
-        res, api::Problem{401,
-                          "unauthorized",
-                          "Unauthorized",
-                          a.token_presented ? "the bearer token is not valid"
+    send_problem(res, api::unauthorized(a.token_presented
+                                            ? "the bearer token is not valid"
                                             : "this service needs a token: send 'Authorization: "
-                                              "Bearer <token>'",
-                          {}});
+                                              "Bearer <token>'"));
     return std::nullopt;
   }
   if (admin_only && !a.principal->admin()) {
-    send_problem(
-        res,
-        api::Problem{403, "forbidden", "Forbidden", "this resource is for admin tokens only", {}});
+    send_problem(res, api::forbidden("this resource is for admin tokens only"));
     return std::nullopt;
   }
   return a.principal;
@@ -201,11 +190,7 @@ void handle_list(JobService& jobs, const Principal& who, const HttpRequest& req,
     if (!owner.empty() && !is_valid_token_name(owner)) {
       errors.push_back({"owner", "must be a token name (A-Z a-z 0-9 . _ - @, at most 64)"});
     } else if (!who.admin() && owner != who.name) {
-      send_problem(res, api::Problem{403,
-                                     "forbidden",
-                                     "Forbidden",
-                                     "only an admin token may list another owner's jobs",
-                                     {}});
+      send_problem(res, api::forbidden("only an admin token may list another owner's jobs"));
       return;
     } else {
       q.submitted_by = owner;
@@ -477,11 +462,20 @@ void install_api_routes(HttpService& http, JobService& jobs, const Authenticator
             const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), k);
             if (ec != std::errc{} || end != digits.data() + digits.size()) k = -1;
             Result<std::string> svg = jobs.store()->frame(job->id, k);
+            // Only a frame that is not there is a 404; a store that cannot answer is
+            // a 500/503 like on every other route, never "this job has 0 frames".
+            if (!svg.ok() && svg.status().code() != StatusCode::kNotFound) {
+              send_status(res, svg.status());
+              return;
+            }
             if (!svg.ok()) {
               Result<int> n = jobs.store()->frame_count(job->id);
-              send_problem(res,
-                           api::not_found("job " + std::to_string(job->id) + " has " +
-                                          std::to_string(n.ok() ? *n : 0) + " frames (0-based)"));
+              if (!n.ok()) {
+                send_status(res, n.status());
+                return;
+              }
+              send_problem(res, api::not_found("job " + std::to_string(job->id) + " has " +
+                                               std::to_string(*n) + " frames (0-based)"));
               return;
             }
             res.set_content(*svg, "image/svg+xml");
