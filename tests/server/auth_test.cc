@@ -432,7 +432,7 @@ TEST(AuthApi, MetricsAreForAdmins) {
 std::set<std::string> documented_codes(const std::string& path, const std::string& method) {
   const json doc = json::parse(openapi_document());
   std::set<std::string> codes;
-  for (const auto& [code, response] : doc["paths"][path][method]["responses"].items()) {
+  for (const auto& [code, response] : doc.at("paths").at(path).at(method).at("responses").items()) {
     codes.insert(code);
   }
   return codes;
@@ -470,8 +470,8 @@ TEST(AuthApi, TheOpenApiDocumentHasTheAnswersTokensGive) {
   EXPECT_EQ(json::parse(listed->body)["jobs"][0]["owner"], "alice");
   const json doc = json::parse(openapi_document());
   bool has_owner = false;
-  for (const auto& p : doc["paths"]["/v1/jobs"]["get"]["parameters"]) {
-    has_owner = has_owner || (p.value("name", "") == "owner" && p.value("in", "") == "query");
+  for (const auto& p : doc.at("paths").at("/v1/jobs").at("get").at("parameters")) {
+    has_owner = has_owner || (p.at("name") == "owner" && p.at("in") == "query");
   }
   EXPECT_TRUE(has_owner);
   problem_of(server.client("root-secret").Get("/v1/jobs?owner=no%20spaces"), 400, "invalid-query");
