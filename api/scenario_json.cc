@@ -28,6 +28,14 @@ const char* orientation_name(ImpactOrientation o) {
   return "random";
 }
 
+const char* length_scale_name(LengthScale l) {
+  return l == LengthScale::kHalfSpace ? "half_space" : "centroid";
+}
+
+const char* damping_name(NormalDamping d) {
+  return d == NormalDamping::kNormalVelocity ? "normal_velocity" : "area_rate";
+}
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string fmt(double v) {
@@ -383,6 +391,17 @@ void read_contact(Reader r, ContactParams* c) {
   r.number("pressure_cp_pa", &c->pressure_cp_pa, kPositive);
   r.number("pressure_dp", &c->pressure_dp, {-1.0, 0.0, true, false});
   r.boolean("pressure_cap", &c->pressure_cap);
+  const auto length_scale = [&r](const char* key, LengthScale* out) {
+    std::string name = length_scale_name(*out);
+    r.string_choice(key, &name, {"half_space", "centroid"});
+    *out = name == "half_space" ? LengthScale::kHalfSpace : LengthScale::kCentroid;
+  };
+  length_scale("wall_length_scale", &c->wall_length_scale);
+  length_scale("structure_length_scale", &c->structure_length_scale);
+  std::string damping = damping_name(c->damping);
+  r.string_choice("damping", &damping, {"area_rate", "normal_velocity"});
+  c->damping =
+      damping == "normal_velocity" ? NormalDamping::kNormalVelocity : NormalDamping::kAreaRate;
   r.finish();
 }
 
@@ -875,7 +894,10 @@ json scenario_to_json(const Scenario& s) {
                   {"friction_ice_wall", c.friction_ice_wall},
                   {"pressure_cp_pa", c.pressure_cp_pa},
                   {"pressure_dp", c.pressure_dp},
-                  {"pressure_cap", c.pressure_cap}};
+                  {"pressure_cap", c.pressure_cap},
+                  {"wall_length_scale", length_scale_name(c.wall_length_scale)},
+                  {"structure_length_scale", length_scale_name(c.structure_length_scale)},
+                  {"damping", damping_name(c.damping)}};
   j["numerics"] = {
       {"time_step_s", s.numerics.time_step_s ? json(*s.numerics.time_step_s) : json(nullptr)},
       {"time_step_factor", s.numerics.time_step_factor},

@@ -40,6 +40,12 @@ IMPACT_ROWS = [
     ("time step factor 0.1", "dt = 0.1 pi sqrt(m/Eh) (docs/model.md §7)", {
         "numerics": {"time_step_factor": 0.1}}),
     ("restitution 0.5", "less damping (zeta_n 0.22)", {"contact": {"restitution": 0.5}}),
+    ("wall length scale centroid", "Eq. 3 with the wall's centroid, not l = 4 r_floe", {
+        "contact": {"wall_length_scale": "centroid"}}),
+    ("structure length scale half_space", "l = 4 r_floe against a structure (no wall here)", {
+        "contact": {"structure_length_scale": "half_space"}}),
+    ("damping normal_velocity", "2 zeta_n sqrt(k_n m*) v_n, k_n = E h l_c / l", {
+        "contact": {"damping": "normal_velocity"}}),
 ]
 
 MOORED_ROWS = [
@@ -50,6 +56,12 @@ MOORED_ROWS = [
     ("added mass 0", "C_m = 0", {"water": {"added_mass": 0.0}}),
     ("floater 128-gon", "a finer outline", {"floater": {"vertices": 128}}),
     ("restitution 0.5", "less damping", {"contact": {"restitution": 0.5}}),
+    ("wall length scale centroid", "Eq. 3 with a wall's centroid (no wall here)", {
+        "contact": {"wall_length_scale": "centroid"}}),
+    ("structure length scale half_space", "l = 4 r_floe against the floater", {
+        "contact": {"structure_length_scale": "half_space"}}),
+    ("damping normal_velocity", "2 zeta_n sqrt(k_n m*) v_n, k_n = E h l_c / l", {
+        "contact": {"damping": "normal_velocity"}}),
 ]
 
 

@@ -70,13 +70,19 @@ ContactResult evaluate_contact(const ContactBody& i, const ContactBody& j,
   }
   const Vec2 t{n.y, -n.x};
 
-  // Length scale (item 3, Eq. 3); a half-space (wall) has r -> infinity, so l -> 4 r.
+  // Length scale (item 3, Eq. 3); a half-space has r -> infinity, so l -> 4 r of the
+  // other body. A wall is one by default, a structure is not (docs/model.md §2).
+  const auto as_half_space = [&params](const ContactBody& b) {
+    if (b.half_space) return params.wall_length_scale == LengthScale::kHalfSpace;
+    if (b.structure) return params.structure_length_scale == LengthScale::kHalfSpace;
+    return false;
+  };
   const double r1 = norm(o.centroid - i.centroid);
   const double r2 = norm(o.centroid - j.centroid);
   double l;
-  if (j.half_space) {
+  if (as_half_space(j)) {
     l = 4.0 * r1;
-  } else if (i.half_space) {
+  } else if (as_half_space(i)) {
     l = 4.0 * r2;
   } else {
     l = r1 + r2 > 0.0 ? 4.0 * r1 * r2 / (r1 + r2) : 0.0;
@@ -90,12 +96,26 @@ ContactResult evaluate_contact(const ContactBody& i, const ContactBody& j,
   const double h = pair.thickness_m;
   const double sqrt_ehm = std::sqrt(E * h * pair.reduced_mass_kg);
 
+  // The velocities of the two bodies at c: the relative sliding for friction, and the
+  // approach speed for the normal-velocity damping.
+  const Vec2 vi = i.velocity + cross(i.yaw_rate, o.centroid - i.centroid);
+  const Vec2 vj = j.velocity + cross(j.yaw_rate, o.centroid - j.centroid);
+
   // Normal force (items 4-7).
   const double f_spring = E * h * o.area / l;  // Eq. 2
-  const double f_damp =
-      2.0 * law.zeta_n * sqrt_ehm / l * (o.area - history->area_prev) / dt;  // Eq. 4
-  double fn = std::max(f_spring + f_damp, 0.0);                              // Eq. 1a
-  const double contact_area = h * contact_length;                            // A_c
+  double f_damp;
+  if (params.damping == NormalDamping::kAreaRate) {
+    f_damp = 2.0 * law.zeta_n * sqrt_ehm / l * (o.area - history->area_prev) / dt;  // Eq. 4
+  } else {
+    // A dashpot 2 zeta_n sqrt(k_n m*) on the approach speed, with k_n = E h l_c / l the
+    // tangent stiffness dF_ns/dd of an edge-on overlap (dA = l_c dd): the damping ratio
+    // Eq. 17 was solved for, whatever l and l_c are. v_n > 0 while j approaches i.
+    const double k_n = E * h * contact_length / l;
+    const double v_n = dot(vi - vj, n);
+    f_damp = 2.0 * law.zeta_n * std::sqrt(k_n * pair.reduced_mass_kg) * v_n;
+  }
+  double fn = std::max(f_spring + f_damp, 0.0);    // Eq. 1a
+  const double contact_area = h * contact_length;  // A_c
   // With 1 + D_P in (0, 1], A_c >= 1 m^2 implies a cap of at least C_P: the pow()
   // is only needed below that, or for forces above C_P (rare at E = 1 MPa).
   const bool cap_possible = contact_area < 1.0 || fn > params.pressure_cp_pa ||
@@ -110,8 +130,6 @@ ContactResult evaluate_contact(const ContactBody& i, const ContactBody& j,
   }
 
   // Tangential force (items 8-10): relative sliding velocity of j on i at c.
-  const Vec2 vi = i.velocity + cross(i.yaw_rate, o.centroid - i.centroid);
-  const Vec2 vj = j.velocity + cross(j.yaw_rate, o.centroid - j.centroid);
   const double vt = dot(vj - vi, t);
   const double eta = params.stiffness_ratio;
   const double limit = pair.friction * fn;

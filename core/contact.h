@@ -31,7 +31,12 @@ struct ContactBody {
   Vec2 velocity;                  // m/s (predicted)
   double yaw_rate = 0.0;          // rad/s (predicted)
   double area = 0.0;              // m^2, of the outline
-  bool half_space = false;        // a wall: its centroid is not a length scale (r -> infinity)
+  // A wall: its centroid says nothing about the side it was hit on, and its length
+  // scale is read by ContactParams::wall_length_scale (a half-space by default).
+  bool half_space = false;
+  // A structure (floater, iceberg): its length scale is read by
+  // ContactParams::structure_length_scale (its centroid by default).
+  bool structure = false;
   // Optional: the outline's bounding box (polygon_bounds of it), when the caller keeps
   // it anyway; it saves the clipper computing it. Results are the same either way.
   const Aabb* box = nullptr;

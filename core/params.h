@@ -15,6 +15,18 @@ inline constexpr double kIceDensity = 920.0;     // kg/m^3
 inline constexpr double kWaterDensity = 1025.0;  // kg/m^3
 inline constexpr double kAddedMass = 0.1;        // C_m, floes only (Eq. 12)
 
+// How the length scale l of Eq. 3 reads a wall or a structure (docs/model.md §2).
+enum class LengthScale {
+  kHalfSpace,  // the body as r -> infinity: l = 4 r_floe
+  kCentroid,   // Eq. 3 with the body's own centroid, as for a floe
+};
+
+// Which rate the normal damping of Eq. 4 uses (docs/model.md §2).
+enum class NormalDamping {
+  kAreaRate,        // 2 zeta_n sqrt(E h m*) (1/l) (A_now - A_prev) / dt (Eq. 4)
+  kNormalVelocity,  // 2 zeta_n sqrt(k_n m*) v_n, k_n = E h l_c / l
+};
+
 // The contact law of docs/model.md §2.
 struct ContactParams {
   double elastic_modulus_pa = 1.0e6;  // E, Pa, > 0. A calibrated contact stiffness (§6.1),
@@ -27,6 +39,11 @@ struct ContactParams {
   bool pressure_cap = true;       // apply Eq. 7 (off only in tests of the bare law)
   double pressure_cp_pa = 3.0e6;  // C_P, Pa, > 0 (ISO 19906 pressure-area)
   double pressure_dp = -0.4;      // D_P, in (-1, 0]: pressure falls as area grows
+  // Readings of the law where the method leaves room (docs/model.md §2); the defaults
+  // are the law as it has always been run here.
+  LengthScale wall_length_scale = LengthScale::kHalfSpace;
+  LengthScale structure_length_scale = LengthScale::kCentroid;
+  NormalDamping damping = NormalDamping::kAreaRate;
 
   // Normal damping ratio from the restitution coefficient (Eq. 17).
   double normal_damping_ratio() const {

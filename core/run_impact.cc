@@ -114,16 +114,20 @@ Result<RunResult> run_impact(const Scenario& s, RunObserver* observer) {
     double peak = 0.0;
     bool touched = false;
     int n = 0;
+    NumericsSummary& num = result.summary.numerics;
     for (; n < kMaxStepsPerImpact; ++n) {
       world.step();
-      const int contacts = world.stats().contacts;
+      const StepStats& stats = world.stats();
       peak = std::max(peak, norm(world.contact_load(0).force));
-      touched |= contacts > 0;
-      if (touched && contacts == 0) break;
+      // Summed over every step of every impact, as a moored run sums its steps.
+      num.invalid_contacts += stats.invalid_contacts;
+      num.capped_contacts += stats.capped_contacts;
+      num.max_pressure_pa = std::max(num.max_pressure_pa, stats.max_pressure_pa);
+      touched |= stats.contacts > 0;
+      if (touched && stats.contacts == 0) break;
     }
-    result.summary.numerics.steps += n + 1;
-    result.summary.numerics.floe_steps += n + 1;
-    result.summary.numerics.invalid_contacts += world.stats().invalid_contacts;
+    num.steps += n + 1;
+    num.floe_steps += n + 1;
     if (!touched || n == kMaxStepsPerImpact) {
       return Status::Internal("impact " + std::to_string(k) + " did not complete");
     }

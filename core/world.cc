@@ -390,6 +390,7 @@ void World::compute_contact_forces() {
       body.outline = outline(static_cast<BodyId>(b));
       body.area = area_[b];
       body.half_space = kind_[b] == BodyKind::kWall;
+      body.structure = kind_[b] == BodyKind::kStructure;
       body.box = &boxes_[b];
       body.frame = &frames_[b];
     }

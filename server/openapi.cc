@@ -738,7 +738,10 @@ const char* const kScenarioSchemas = R"JSON({
       "friction_ice_wall": {"type": "number", "minimum": 0, "default": 0.05, "description": "Friction coefficient ice-wall, 1, >= 0."},
       "pressure_cp_pa": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 3000000, "description": "Pressure-area coefficient C_P, Pa, > 0."},
       "pressure_dp": {"type": "number", "minimum": -1, "exclusiveMinimum": true, "maximum": 0, "default": -0.4, "description": "Pressure-area exponent D_P, 1, in (-1, 0]."},
-      "pressure_cap": {"type": "boolean", "default": true, "description": "Apply the pressure cap (off only to test the bare law)."}
+      "pressure_cap": {"type": "boolean", "default": true, "description": "Apply the pressure cap (off only to test the bare law)."},
+      "wall_length_scale": {"type": "string", "enum": ["half_space", "centroid"], "default": "half_space", "description": "The length scale l of Eq. 3 against a wall: half_space, l = 4 r_floe (the wall as r -> infinity), or centroid, 4 r1 r2 / (r1 + r2) with the wall's own centroid (docs/model.md §2)."},
+      "structure_length_scale": {"type": "string", "enum": ["centroid", "half_space"], "default": "centroid", "description": "The length scale l of Eq. 3 against a structure (floater, iceberg): centroid, 4 r1 r2 / (r1 + r2) with the structure's centroid, or half_space, l = 4 r_floe (docs/model.md §2)."},
+      "damping": {"type": "string", "enum": ["area_rate", "normal_velocity"], "default": "area_rate", "description": "Normal damping: area_rate, 2 zeta_n sqrt(E h m*) (A_now - A_prev) / (l dt) (Eq. 4), or normal_velocity, 2 zeta_n sqrt(k_n m*) v_n with k_n = E h l_c / l and v_n the normal approach speed at the contact point (docs/model.md §2)."}
     }
   },
   "Numerics": {

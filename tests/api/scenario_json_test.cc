@@ -206,6 +206,43 @@ TEST(ScenarioJson, ImpactJobsTakeOnlyTheirFields) {
                 "/impact/orientation", "one of"));
 }
 
+// The readings of the contact law (docs/model.md §2): defaults as always run, each
+// alternative read into the core, written back, and anything else refused by name.
+TEST(ScenarioJson, ContactReadingsAreReadWrittenAndChecked) {
+  const ParsedScenario d = parse_scenario({{"type", "moored"}});
+  ASSERT_TRUE(d.ok()) << dump_errors(d);
+  EXPECT_EQ(d.scenario.contact.wall_length_scale, LengthScale::kHalfSpace);
+  EXPECT_EQ(d.scenario.contact.structure_length_scale, LengthScale::kCentroid);
+  EXPECT_EQ(d.scenario.contact.damping, NormalDamping::kAreaRate);
+  EXPECT_EQ(d.resolved["contact"]["wall_length_scale"], "half_space");
+  EXPECT_EQ(d.resolved["contact"]["structure_length_scale"], "centroid");
+  EXPECT_EQ(d.resolved["contact"]["damping"], "area_rate");
+
+  const ParsedScenario p = parse_scenario({{"type", "impact"},
+                                           {"contact",
+                                            {{"wall_length_scale", "centroid"},
+                                             {"structure_length_scale", "half_space"},
+                                             {"damping", "normal_velocity"}}}});
+  ASSERT_TRUE(p.ok()) << dump_errors(p);
+  EXPECT_EQ(p.scenario.contact.wall_length_scale, LengthScale::kCentroid);
+  EXPECT_EQ(p.scenario.contact.structure_length_scale, LengthScale::kHalfSpace);
+  EXPECT_EQ(p.scenario.contact.damping, NormalDamping::kNormalVelocity);
+  const ParsedScenario again = parse_scenario(p.resolved);
+  ASSERT_TRUE(again.ok()) << dump_errors(again);
+  EXPECT_EQ(again.resolved, p.resolved);
+
+  const ParsedScenario bad = parse_scenario({{"type", "moored"},
+                                             {"contact",
+                                              {{"wall_length_scale", "infinite"},
+                                               {"structure_length_scale", 4},
+                                               {"damping", "velocity"}}}});
+  EXPECT_TRUE(has_error(bad, "/contact/wall_length_scale", "\"half_space\", \"centroid\""))
+      << dump_errors(bad);
+  EXPECT_TRUE(has_error(bad, "/contact/structure_length_scale", "one of")) << dump_errors(bad);
+  EXPECT_TRUE(has_error(bad, "/contact/damping", "\"area_rate\", \"normal_velocity\""))
+      << dump_errors(bad);
+}
+
 // --- Request bodies (parse_scenario_body): bytes that are not JSON we accept are a
 // syntax error (400 malformed-json) in our words, with the byte offset.
 

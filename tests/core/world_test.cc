@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <tuple>
 
 #include "core/grid_field.h"
 #include "core/ice_field.h"
@@ -89,8 +90,9 @@ TEST(WorldHydrodynamics, SpinDownFollowsTheRotationalDragSolution) {
 // and F_nd ~ zeta_n sqrt(E h m) d': a linear spring-dashpot with k = E h / 2 and
 // damping ratio zeta' = zeta_n / sqrt(2). With the no-attraction clamp the floe leaves
 // when k d + c d' first reaches 0, at speed |d'| there; e = |d'(t*)| / v0.
-double predicted_restitution(double zeta_n) {
-  const double z = zeta_n / std::sqrt(2.0);
+// With the normal-velocity damping, F_nd = 2 zeta_n sqrt(k_n m) d' with k_n = E h l_c / l
+// ~ E h / 2 = k: the damping ratio is zeta_n itself (docs/model.md §2).
+double predicted_restitution_for_ratio(double z) {
   const double wn = 1.0, wd = wn * std::sqrt(1.0 - z * z);
   auto d = [&](double t) { return std::exp(-z * wn * t) * std::sin(wd * t) / wd; };
   auto dd = [&](double t) {
@@ -106,11 +108,17 @@ double predicted_restitution(double zeta_n) {
   return std::abs(dd(0.5 * (lo + hi)));
 }
 
-class Restitution : public ::testing::TestWithParam<double> {};
+double predicted_restitution(double zeta_n, NormalDamping damping) {
+  return predicted_restitution_for_ratio(
+      damping == NormalDamping::kAreaRate ? zeta_n / std::sqrt(2.0) : zeta_n);
+}
+
+class Restitution : public ::testing::TestWithParam<std::tuple<double, NormalDamping>> {};
 
 TEST_P(Restitution, EdgeOnWallImpactMatchesTheSpringDashpotPrediction) {
   WorldParams p = still_water();
-  p.contact.restitution = GetParam();
+  p.contact.restitution = std::get<0>(GetParam());
+  p.contact.damping = std::get<1>(GetParam());
   p.contact.pressure_cap = false;
   p.contact.friction_ice_wall = 0.0;
   World world(p);
@@ -132,16 +140,20 @@ TEST_P(Restitution, EdgeOnWallImpactMatchesTheSpringDashpotPrediction) {
   ASSERT_TRUE(touched);
   ASSERT_EQ(world.stats().contacts, 0);
   const double e_measured = -world.twist(b).velocity.x / v0;
-  const double e_expected = predicted_restitution(p.contact.normal_damping_ratio());
+  const double e_expected =
+      predicted_restitution(p.contact.normal_damping_ratio(), p.contact.damping);
   RecordProperty("e_measured", std::to_string(e_measured));
   RecordProperty("e_expected", std::to_string(e_expected));
   EXPECT_NEAR(e_measured, e_expected, 0.05 * e_expected)
-      << "e input " << GetParam() << ", zeta_n " << p.contact.normal_damping_ratio();
+      << "e input " << p.contact.restitution << ", zeta_n " << p.contact.normal_damping_ratio();
   EXPECT_NEAR(world.twist(b).velocity.y, 0.0, 1e-12);
   EXPECT_NEAR(world.twist(b).yaw_rate, 0.0, 1e-12);
 }
 
-INSTANTIATE_TEST_SUITE_P(World, Restitution, ::testing::Values(0.1, 0.5, 0.9));
+INSTANTIATE_TEST_SUITE_P(World, Restitution,
+                         ::testing::Combine(::testing::Values(0.1, 0.5, 0.9),
+                                            ::testing::Values(NormalDamping::kAreaRate,
+                                                              NormalDamping::kNormalVelocity)));
 
 struct Momenta {
   Vec2 linear;
