@@ -556,8 +556,8 @@ const char* const kComponents = R"JSON({
             "wall_time_s": {"type": "number", "description": "Wall-clock time of the run, s."},
             "floe_steps_per_s": {"type": "number", "description": "Floe-steps per wall-clock second."},
             "floe_steps": {"type": "number", "description": "Sum over steps of the floes in the run."},
-            "invalid_contacts": {"type": "integer", "description": "Containment contacts over the run."},
-            "capped_contacts": {"type": "integer", "description": "Contacts limited by the pressure cap."},
+            "invalid_contacts": {"type": "integer", "description": "Containment contacts over the run, summed over every step (of every impact in an impact run)."},
+            "capped_contacts": {"type": "integer", "description": "Contacts limited by the pressure cap, summed over every step (over every step of every impact in an impact run)."},
             "max_pressure_pa": {"type": "number", "description": "Pa"},
             "outflow_floes": {"type": "integer", "description": "Floes that left past the structure."}
           }

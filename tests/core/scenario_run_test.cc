@@ -224,5 +224,33 @@ TEST(ScenarioImpact, RecordsEveryImpactAndFitsTheCoefficient) {
   EXPECT_GT(e_max, 1e-3);
 }
 
+// The pressure cap in impact runs: capped contact-steps are summed over every step of
+// every impact. A run whose count is 0 is the uncapped run bit for bit; where the count
+// is positive some impact's peak differs from the uncapped one. At 1 MPa the cap never
+// binds; at 100 MPa it does (docs/model.md §2.7).
+TEST(ScenarioImpact, CappedContactsAreCountedOverEveryImpact) {
+  for (const double modulus : {1e6, 1e8}) {
+    Scenario s;
+    s.type = ScenarioType::kImpact;
+    s.impact.count = 200;
+    s.contact.elastic_modulus_pa = modulus;
+    Result<RunResult> capped = run_scenario(s, nullptr);
+    s.contact.pressure_cap = false;
+    Result<RunResult> free = run_scenario(s, nullptr);
+    ASSERT_TRUE(capped.ok() && free.ok());
+    EXPECT_EQ(free->summary.numerics.capped_contacts, 0);
+    EXPECT_GT(capped->summary.numerics.max_pressure_pa, 0.0);
+    int differing = 0;
+    const auto& a = capped->summary.impact->impacts;
+    const auto& b = free->summary.impact->impacts;
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t k = 0; k < a.size(); ++k) differing += a[k].peak_force_mn != b[k].peak_force_mn;
+    const int64_t count = capped->summary.numerics.capped_contacts;
+    EXPECT_EQ(count > 0, differing > 0)
+        << "E " << modulus << ": " << count << " capped, " << differing << " peaks differ";
+    EXPECT_EQ(count > 0, modulus > 1e7) << "E " << modulus;
+  }
+}
+
 }  // namespace
 }  // namespace icedem
