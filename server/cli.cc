@@ -297,7 +297,8 @@ std::string usage_text() {
          "  icedem validate [--quick] [--out DIR]\n"
          "      Run the reference cases of docs/model.md §6 (impact calibration, towed iceberg,\n"
          "      moored floater) and write DIR/report.md, report.json and SVG plots\n"
-         "      (DIR defaults to validation-report). Exits 1 when a check fails.\n"
+         "      (DIR defaults to validation-report). Exits 1 when a check fails; the\n"
+         "      paper targets are reported met or missed and do not change the exit code.\n"
          "  icedem --version\n"
          "  icedem --help\n";
 }

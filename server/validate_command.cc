@@ -1,9 +1,11 @@
 #include "server/validate_command.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -32,9 +34,31 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // Reference values (docs/model.md §6).
-constexpr double kPaperImpactCoefficient = 75.8;
 constexpr double kTimcoMean = 61.7, kTimcoUpper = 388.0, kTimcoExponent = 0.532;
-constexpr double kImpactCoefficientLo = 50.0, kImpactCoefficientHi = 110.0;
+
+// The paper's DEM impact fit at three contact moduli (docs/model.md §6.1, its Fig. 6):
+// the `timco` preset is run at each modulus and its fitted a must lie within
+// kImpactTolerance of the paper's; the growth of a from one decade of E to the next
+// (paper: x2.19 and x2.16) must lie in [kGrowthLo, kGrowthHi].
+struct ImpactReference {
+  double elastic_modulus_pa;
+  double paper_coefficient;
+};
+constexpr std::array<ImpactReference, 3> kImpactReferences{
+    {{1e6, 75.8}, {1e7, 165.7}, {1e8, 357.3}}};
+constexpr double kImpactTolerance = 0.25;
+constexpr double kGrowthLo = 1.8, kGrowthHi = 2.6;
+
+// The case study's peaks (docs/model.md §6.3, the paper's Fig. 15): the maximum global ice
+// load at 20% and 90% cover, read off a figure as a band; ours is the median over
+// kPeakSeeds of the kulluk case (h 1 m, 0.5 m/s, 50 m floes, 3000 s). One seed is one
+// generated field, and a maximum is one contact event of it, so a single run is no level.
+struct PeakReference {
+  double concentration;
+  double lo_n, hi_n;
+};
+constexpr std::array<PeakReference, 2> kPeakReferences{{{0.2, 0.5e6, 0.7e6}, {0.9, 1.5e6, 2.0e6}}};
+constexpr std::array<uint64_t, 3> kPeakSeeds{21, 22, 23};
 constexpr double kPaperPeriodS = 18.78;
 constexpr double kPaperDampingRatio = 0.04;
 constexpr double kPublishedKx = 3.13e6;
@@ -167,12 +191,47 @@ std::vector<double> thin(const std::vector<double>& v, size_t max_points = 3000)
   return out;
 }
 
+// Two kinds of comparison, kept apart on purpose (the report's introduction says so):
+// a Check is about the model's correctness (the free decay against its own mooring,
+// trends that must hold whatever the level); one that fails makes the command exit 1.
+// A Target is a level against the paper's published numbers; it is reported met or
+// missed with the factor still to go and does not change the exit code, because the
+// levels are an open question of the model (issue: loads at the paper's level) and a
+// check that fails on every run tells nothing. Neither kind is ever widened to pass.
 struct Check {
   std::string name;
   double value = kNaN;
   std::string target;
   bool passed = false;
 };
+
+struct Target {
+  std::string name;
+  double value = kNaN;
+  double lo = kNaN, hi = kNaN;  // the band, in the unit of value
+  std::string unit;             // of value and the band ("" when dimensionless)
+  std::string band_text;        // the band as the report shows it
+  // The remaining factor: the band's centre over our value (above 1: we are below the
+  // paper by that factor; below 1: above it by its inverse). NaN when the run failed.
+  double factor() const { return 0.5 * (lo + hi) / value; }
+  bool met() const { return std::isfinite(value) && value >= lo && value <= hi; }
+};
+
+// "met", or "missed, x1.51 below the paper" (the factor to go, always >= 1 as printed).
+std::string target_verdict(const Target& t) {
+  if (t.met()) return "met";
+  const double f = t.factor();
+  if (!std::isfinite(f) || f <= 0.0) return "**missed** (no value)";
+  return "**missed**, x" + fixed(f >= 1.0 ? f : 1.0 / f, 2) +
+         (f >= 1.0 ? " below the paper" : " above the paper");
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
 
 // ---- free decay ----------------------------------------------------------------
 
@@ -259,12 +318,14 @@ struct Report {
   std::ostringstream md;
   json doc;
   std::vector<Check> checks;
+  std::vector<Target> targets;
   std::vector<std::pair<std::string, std::string>> files;  // name, content
   bool write_failed = false;
 
   void add_check(const std::string& name, double value, const std::string& target, bool passed) {
     checks.push_back({name, value, target, passed});
   }
+  void add_target(Target t) { targets.push_back(std::move(t)); }
   void add_svg(const std::string& name, const std::string& svg) { files.emplace_back(name, svg); }
   void add_plot(const std::string& name, const api::Plot& plot) {
     add_svg(name, api::plot_to_svg(plot));
@@ -277,84 +338,167 @@ std::string failure_line(const JobOutcome& o) {
   return "The run failed: `" + e + "`\n\n";
 }
 
-void impact_section(Report& rep, const JobOutcome& o) {
+// The impact calibration at the three moduli of kImpactReferences: `impacts[i]` is the
+// `timco` run at kImpactReferences[i].elastic_modulus_pa.
+void impact_section(Report& rep, const std::vector<const JobOutcome*>& impacts) {
   std::ostringstream& md = rep.md;
   md << "## 1. Impact calibration (docs/model.md §6.1)\n\n";
-  json j;
-  if (!o.ok() || !o.run().summary.impact) {
-    md << failure_line(o);
-    rep.add_check("impact: coefficient a in [50, 110]", kNaN, "[50, 110]", false);
-    rep.doc["impact"] = {{"error", o.error}};
-    return;
+  const size_t n = kImpactReferences.size();
+  std::vector<double> a(n, kNaN);
+  std::vector<const ImpactSummary*> fits(n, nullptr);
+  for (size_t i = 0; i < n; ++i) {
+    const JobOutcome& o = *impacts[i];
+    if (o.ok() && o.run().summary.impact) {
+      fits[i] = &*o.run().summary.impact;
+      a[i] = fits[i]->coefficient;
+    }
   }
-  const ImpactSummary& im = *o.run().summary.impact;
-  const double a = im.coefficient;
-  const bool ok = a >= kImpactCoefficientLo && a <= kImpactCoefficientHi;
-  rep.add_check("impact: coefficient a in [50, 110]", a, "[50, 110]", ok);
-  std::vector<double> e, f;
-  for (const ImpactRecord& r : im.impacts) {
-    e.push_back(r.kinetic_energy_gj);
-    f.push_back(r.peak_force_mn);
+  double emin = std::numeric_limits<double>::infinity(), emax = 0.0;
+  for (const ImpactSummary* im : fits) {
+    if (im == nullptr) continue;
+    for (const ImpactRecord& r : im->impacts) {
+      emin = std::min(emin, r.kinetic_energy_gj);
+      emax = std::max(emax, r.kinetic_energy_gj);
+    }
   }
-  const double emin = e.empty() ? 1e-12 : *std::min_element(e.begin(), e.end());
-  const double emax = e.empty() ? 1.0 : *std::max_element(e.begin(), e.end());
-  md << "The `timco` preset: " << im.impacts.size() << " single floes driven into a rigid wall "
-     << "at E = " << fmt(o.scenario.contact.elastic_modulus_pa / 1e6) << " MPa, kinetic energy "
-     << fmt(emin, 2) << " to " << fmt(emax, 2) << " GJ (log-uniform), longest edge to the wall. "
-     << "Fit of F = a E^0.532 (MN, GJ), least squares in log space, exponent held.\n\n"
-     << "| quantity | value | reference | check |\n|---|---|---|---|\n"
-     << "| impacts | " << im.impacts.size() << " | 530 (paper) | |\n"
-     << "| fitted coefficient a | " << fixed(a, 1)
-     << " | paper DEM 75.8; Timco mean 61.7, upper 388"
-     << " | " << pass(ok) << " (within [50, 110]) |\n"
-     << "| a / paper | " << fixed(a / kPaperImpactCoefficient, 3) << " | 1 | |\n\n"
-     << "![Peak force against kinetic energy](impact.svg)\n\n";
+  if (!(emax > 0.0)) emin = 1e-12, emax = 1.0;
+  const ImpactSummary* any = nullptr;
+  for (const ImpactSummary* im : fits) any = any != nullptr ? any : im;
+  md << "The `timco` preset at E = 1, 10 and 100 MPa (`contact.elastic_modulus_pa`): "
+     << (any != nullptr ? std::to_string(any->impacts.size()) : std::string("n/a"))
+     << " single floes per modulus driven into a rigid wall, kinetic energy " << fmt(emin, 2)
+     << " to " << fmt(emax, 2) << " GJ (log-uniform), longest edge to the wall. Fit of F = a "
+     << "E_k^0.532 (MN, GJ), least squares in log space, exponent held, as the paper's Fig. 6 "
+        "does at the same three moduli. Targets: each a within 25% of the paper's, and the "
+        "growth of a per decade of E in [1.8, 2.6] (the paper's is x"
+     << fixed(kImpactReferences[1].paper_coefficient / kImpactReferences[0].paper_coefficient, 2)
+     << " and x"
+     << fixed(kImpactReferences[2].paper_coefficient / kImpactReferences[1].paper_coefficient, 2)
+     << ").\n\n"
+     << "| E (MPa) | impacts | fitted a | paper a | target | factor (paper / ours) | result "
+        "|\n|---|---|---|---|---|---|---|\n";
+  json moduli = json::array();
+  for (size_t i = 0; i < n; ++i) {
+    const ImpactReference& ref = kImpactReferences[i];
+    const std::string mpa = fmt(ref.elastic_modulus_pa / 1e6);
+    Target t{"impact: a at " + mpa + " MPa within 25% of " + fixed(ref.paper_coefficient, 1),
+             a[i],
+             (1.0 - kImpactTolerance) * ref.paper_coefficient,
+             (1.0 + kImpactTolerance) * ref.paper_coefficient,
+             "",
+             "[" + fixed((1.0 - kImpactTolerance) * ref.paper_coefficient, 1) + ", " +
+                 fixed((1.0 + kImpactTolerance) * ref.paper_coefficient, 1) + "]"};
+    md << "| " << mpa << " | " << (fits[i] != nullptr ? fits[i]->impacts.size() : 0) << " | "
+       << fixed(a[i], 1) << " | " << fixed(ref.paper_coefficient, 1) << " | " << t.band_text
+       << " | " << fixed(t.factor(), 3) << " | " << target_verdict(t) << " |\n";
+    json imp = json::array();
+    if (fits[i] != nullptr) {
+      for (const ImpactRecord& r : fits[i]->impacts) {
+        imp.push_back({{"kinetic_energy_gj", r.kinetic_energy_gj},
+                       {"peak_force_mn", r.peak_force_mn},
+                       {"size_m", r.size_m},
+                       {"thickness_m", r.thickness_m},
+                       {"impact_speed_m_s", r.impact_speed_m_s}});
+      }
+    }
+    moduli.push_back({{"elastic_modulus_pa", ref.elastic_modulus_pa},
+                      {"count", fits[i] != nullptr ? fits[i]->impacts.size() : 0},
+                      {"coefficient", number(a[i])},
+                      {"exponent", number(fits[i] != nullptr ? fits[i]->exponent : kNaN)},
+                      {"paper", ref.paper_coefficient},
+                      {"band", {t.lo, t.hi}},
+                      {"factor", number(t.factor())},
+                      {"met", t.met()},
+                      {"error", impacts[i]->error},
+                      {"impacts", imp}});
+    rep.add_target(std::move(t));
+  }
+  md << "\n| decade of E | growth of a | paper | target | factor (band centre / ours) | result "
+        "|\n|---|---|---|---|---|---|\n";
+  json growth = json::array();
+  for (size_t i = 0; i + 1 < n; ++i) {
+    const ImpactReference &lo = kImpactReferences[i], &hi = kImpactReferences[i + 1];
+    const std::string span =
+        fmt(lo.elastic_modulus_pa / 1e6) + " -> " + fmt(hi.elastic_modulus_pa / 1e6) + " MPa";
+    const double g = a[i + 1] / a[i];
+    const double paper = hi.paper_coefficient / lo.paper_coefficient;
+    Target t{
+        "impact: growth of a per decade of E in [1.8, 2.6], " + span, g, kGrowthLo, kGrowthHi, "",
+        "[" + fixed(kGrowthLo, 1) + ", " + fixed(kGrowthHi, 1) + "]"};
+    md << "| " << span << " | x" << fixed(g, 2) << " | x" << fixed(paper, 2) << " | " << t.band_text
+       << " | " << fixed(t.factor(), 3) << " | " << target_verdict(t) << " |\n";
+    growth.push_back({{"from_elastic_modulus_pa", lo.elastic_modulus_pa},
+                      {"to_elastic_modulus_pa", hi.elastic_modulus_pa},
+                      {"growth", number(g)},
+                      {"paper_growth", paper},
+                      {"band", {kGrowthLo, kGrowthHi}},
+                      {"factor", number(t.factor())},
+                      {"met", t.met()}});
+    rep.add_target(std::move(t));
+  }
+  // A stiffer contact cannot lower the peak force of the same impacts: a trend that holds
+  // whatever the level, so a check (it also fails when a run failed).
+  const bool rises = a[1] > a[0] && a[2] > a[1];
+  rep.add_check("impact: a grows with E (1 < 10 < 100 MPa)", a[2] / a[0], "increasing", rises);
+  md << "\nCheck: a grows with E: " << pass(rises) << ".\n\n";
+  for (size_t i = 0; i < n; ++i) {
+    if (!impacts[i]->ok()) {
+      md << "E = " << fmt(kImpactReferences[i].elastic_modulus_pa / 1e6)
+         << " MPa: " << failure_line(*impacts[i]);
+    }
+  }
+  md << "![Peak force against kinetic energy](impact.svg)\n\n";
+
   api::Plot p;
-  p.title = "Isolated floe impacts, E = 1 MPa";
+  p.title = "Isolated floe impacts at E = 1, 10, 100 MPa";
   p.x = {"kinetic energy (GJ)", api::AxisScale::kLog, {}, {}};
   p.y = {"peak force (MN)", api::AxisScale::kLog, {}, {}};
-  p.series.push_back({"DEM impacts", e, f, api::SeriesStyle::kPoints, "#1f77b4"});
-  std::vector<double> ex, fm, fu, ff;
-  for (int k = 0; k <= 60; ++k) {
-    const double x = emin * std::pow(emax / emin, k / 60.0);
-    ex.push_back(x);
-    fm.push_back(kTimcoMean * std::pow(x, kTimcoExponent));
-    fu.push_back(kTimcoUpper * std::pow(x, kTimcoExponent));
-    ff.push_back(a * std::pow(x, kTimcoExponent));
+  const std::array<const char*, 3> colors{"#1f77b4", "#ff7f0e", "#2ca02c"};
+  std::vector<double> ex;
+  for (int k = 0; k <= 60; ++k) ex.push_back(emin * std::pow(emax / emin, k / 60.0));
+  auto line = [&](double coefficient) {
+    std::vector<double> f;
+    for (double x : ex) f.push_back(coefficient * std::pow(x, kTimcoExponent));
+    return f;
+  };
+  for (size_t i = 0; i < n; ++i) {
+    const std::string mpa = fmt(kImpactReferences[i].elastic_modulus_pa / 1e6);
+    std::vector<double> e, f;
+    if (fits[i] != nullptr) {
+      for (const ImpactRecord& r : fits[i]->impacts) {
+        e.push_back(r.kinetic_energy_gj);
+        f.push_back(r.peak_force_mn);
+      }
+    }
+    p.series.push_back({"DEM " + mpa + " MPa (a = " + fixed(a[i], 1) + ")", e, f,
+                        api::SeriesStyle::kPoints, colors[i]});
+    p.series.push_back({"paper " + fixed(kImpactReferences[i].paper_coefficient, 1) + " E^0.532",
+                        ex, line(kImpactReferences[i].paper_coefficient),
+                        api::SeriesStyle::kDashedLine, colors[i]});
   }
-  p.series.push_back({"Timco mean 61.7 E^0.532", ex, fm, api::SeriesStyle::kDashedLine, "#2ca02c"});
-  p.series.push_back({"Timco upper 388 E^0.532", ex, fu, api::SeriesStyle::kDashedLine, "#ff7f0e"});
   p.series.push_back(
-      {"fit " + fixed(a, 1) + " E^0.532", ex, ff, api::SeriesStyle::kLine, "#d62728"});
+      {"Timco mean 61.7 E^0.532", ex, line(kTimcoMean), api::SeriesStyle::kLine, "#7f7f7f"});
   rep.add_plot("impact.svg", p);
-  md << "**Where we differ from the paper and why.** The paper reports a = 75.8 without saying how "
-        "its floes met the wall. We drive every floe edge-on (its longest edge flat against the "
-        "wall), the stiffest and most loaded case the calibration is meant to bound; at random "
-        "headings a corner meets the wall, the contact area grows with the square of the "
-        "indentation and the floe turns away, and the coefficient falls to about a quarter "
-        "(docs/scenarios.md, impact protocol). The sizes, thicknesses and speeds that make up "
-        "each energy are our draw (log-uniform), not the paper's unpublished set, and the "
-        "2-D contact sees the floe's thickness only through the contact area h x overlap length; "
-        "so the coefficient lands near Timco's mean, below the paper's value; it sits close to "
-        "the lower end of the accepted range [50, 110], so a change of the contact law that "
-        "lowers impact peaks shows up here first.\n\n";
-  json imp = json::array();
-  for (const ImpactRecord& r : im.impacts) {
-    imp.push_back({{"kinetic_energy_gj", r.kinetic_energy_gj},
-                   {"peak_force_mn", r.peak_force_mn},
-                   {"size_m", r.size_m},
-                   {"thickness_m", r.thickness_m},
-                   {"impact_speed_m_s", r.impact_speed_m_s}});
-  }
-  rep.doc["impact"] = {{"count", im.impacts.size()},
-                       {"coefficient", a},
-                       {"exponent", im.exponent},
-                       {"paper_coefficient", kPaperImpactCoefficient},
+  md << "**Where we differ from the paper and why.** The paper reports its coefficients without "
+        "saying how its floes met the wall. We drive every floe edge-on (its longest edge flat "
+        "against the wall, `impact.orientation` \"edge\"), the stiffest and most loaded case "
+        "the calibration is meant to bound; at random headings a corner meets the wall, the "
+        "contact area grows with the square of the indentation and the floe turns away "
+        "(docs/scenarios.md, impact protocol). Edge-on the force is linear in the overlap, and "
+        "a linear spring gives a peak force growing as sqrt(E) for the same impact, x3.16 per "
+        "decade of E: a growth above the paper's x2.2 means a level met at one modulus is "
+        "missed at the others. The sizes, "
+        "thicknesses and speeds that make up each energy are our draw (log-uniform), not the "
+        "paper's unpublished set, and where the model's own exponent differs from the held "
+        "0.532 the fitted a depends on where the energies lie. The 2-D contact sees the floe's "
+        "thickness only through the contact area h x overlap length.\n\n";
+  rep.doc["impact"] = {{"exponent", number(any != nullptr ? any->exponent : kNaN)},
                        {"timco_mean_coefficient", kTimcoMean},
                        {"timco_upper_coefficient", kTimcoUpper},
-                       {"check_range", {kImpactCoefficientLo, kImpactCoefficientHi}},
-                       {"passed", ok},
-                       {"impacts", imp}};
+                       {"tolerance", kImpactTolerance},
+                       {"moduli", moduli},
+                       {"growth", growth},
+                       {"coefficients_rise", rises}};
 }
 
 void towed_section(Report& rep, const std::vector<const JobOutcome*>& cases,
@@ -698,6 +842,111 @@ void moored_section(Report& rep, const JobOutcome& decay, const OffsetCurve& cur
      << "\n\n";
 }
 
+// The case study's peaks: `runs[c][k]` is the kulluk case at kPeakReferences[c] and seed
+// kPeakSeeds[k]. In the full run the median maximum global ice load of each cover is a
+// paper target (its Fig. 15 band). In --quick the field is 400 x 400 m and 400 s, so the
+// ice has not passed the floater and the paper's band does not apply: the numbers are
+// reported, and the check is the trend only (the median at 90% above the one at 20%),
+// which the full run checks too.
+void peaks_section(Report& rep, const std::vector<std::vector<const JobOutcome*>>& runs,
+                   bool quick) {
+  std::ostringstream& md = rep.md;
+  md << "### 3e. Peaks at 20% and 90% against the paper's Fig. 15\n\nThe maximum global ice "
+        "load of the kulluk case (h 1 m, drift 0.5 m/s, 50 m floes"
+     << (quick ? "; `--quick`: a 400 x 400 m field, 400 s" : "; the preset's field, 3000 s")
+     << ") over seeds " << kPeakSeeds.front() << "-" << kPeakSeeds.back()
+     << ": one seed is one generated field and a maximum is one contact event of it, so the "
+        "level is the median over the seeds, the spread their range. The paper's series peak "
+        "at about 0.5-0.7 MN at 20% and 1.5-2 MN at 90% (read off a figure: a band, not "
+        "digits). Factor: the band's centre over our median.\n\n";
+  if (quick) {
+    md << "In `--quick` the paper's band does not apply (a small field that has not passed the "
+          "floater); the numbers are shown for reference and the check is that the median at "
+          "90% lies above the one at 20%. The full run reports the band as a paper target.\n\n";
+  }
+  md << "| concentration | maxima over the seeds (MN) | median (MN) | range (MN) | paper "
+        "| factor | result |\n|---|---|---|---|---|---|---|\n";
+  json cases = json::array();
+  std::vector<double> medians;
+  api::Plot p;
+  p.title = "Maximum global ice load over seeds";
+  p.x = {"ice concentration (%)", api::AxisScale::kLinear, 0.0, 100.0};
+  p.y = {"max global ice load (MN)", api::AxisScale::kLinear, 0.0, {}};
+  std::vector<double> sx, sy, mx, my, bx, by;
+  for (size_t c = 0; c < kPeakReferences.size(); ++c) {
+    const PeakReference& ref = kPeakReferences[c];
+    const std::string pct = fixed(ref.concentration * 100, 0);
+    std::vector<double> maxima;
+    json seeds = json::array(), errors = json::array();
+    std::string values;
+    for (size_t k = 0; k < kPeakSeeds.size(); ++k) {
+      const JobOutcome& o = *runs[c][k];
+      seeds.push_back(kPeakSeeds[k]);
+      if (!o.ok() || !o.run().summary.ice_load) {
+        errors.push_back({{"seed", kPeakSeeds[k]}, {"error", o.error}});
+        values += std::string(values.empty() ? "" : ", ") + "failed";
+        continue;
+      }
+      const double m = o.run().summary.ice_load->max;
+      maxima.push_back(m);
+      values += std::string(values.empty() ? "" : ", ") + fmt(m / 1e6);
+      sx.push_back(ref.concentration * 100);
+      sy.push_back(m / 1e6);
+    }
+    // A failed seed leaves the median undefined rather than taken over fewer seeds.
+    const double med = maxima.size() == kPeakSeeds.size() ? median(maxima) : kNaN;
+    const double lo = maxima.empty() ? kNaN : *std::min_element(maxima.begin(), maxima.end());
+    const double hi = maxima.empty() ? kNaN : *std::max_element(maxima.begin(), maxima.end());
+    medians.push_back(med);
+    Target t{"peaks: median max ice load at " + pct + "% in the paper's " + fmt(ref.lo_n / 1e6) +
+                 "-" + fmt(ref.hi_n / 1e6) + " MN",
+             med,
+             ref.lo_n,
+             ref.hi_n,
+             "N",
+             fmt(ref.lo_n / 1e6) + "-" + fmt(ref.hi_n / 1e6) + " MN"};
+    md << "| " << pct << " % | " << values << " | " << fmt(med / 1e6) << " | " << fmt(lo / 1e6)
+       << "-" << fmt(hi / 1e6) << " | " << t.band_text << " | " << fixed(t.factor(), 2) << " | "
+       << (quick ? "(band does not apply in --quick)" : target_verdict(t)) << " |\n";
+    json jc = {{"concentration", ref.concentration},
+               {"seeds", seeds},
+               {"maxima_n", maxima},
+               {"median_n", number(med)},
+               {"min_n", number(lo)},
+               {"max_n", number(hi)},
+               {"paper_band_n", {ref.lo_n, ref.hi_n}},
+               {"factor", number(t.factor())},
+               {"errors", errors}};
+    if (!quick) jc["met"] = t.met();
+    cases.push_back(jc);
+    if (!quick) rep.add_target(std::move(t));
+    mx.push_back(ref.concentration * 100);
+    my.push_back(med / 1e6);
+    bx.insert(bx.end(), {ref.concentration * 100, ref.concentration * 100, kNaN});
+    by.insert(by.end(), {ref.lo_n / 1e6, ref.hi_n / 1e6, kNaN});
+  }
+  const bool rises = medians.size() == 2 && medians[1] > medians[0];
+  rep.add_check("peaks: median max ice load at 90% > at 20% (seeds " +
+                    std::to_string(kPeakSeeds.front()) + "-" + std::to_string(kPeakSeeds.back()) +
+                    ")",
+                medians.size() == 2 ? medians[1] / medians[0] : kNaN, "ratio > 1", rises);
+  md << "\nCheck: median at 90 % > median at 20 %: " << pass(rises) << ".\n\n"
+     << "![Peaks over seeds](peaks.svg)\n\n";
+  p.series.push_back({"seeds", sx, sy, api::SeriesStyle::kPoints, "#1f77b4"});
+  p.series.push_back({"median", mx, my, api::SeriesStyle::kLine, "#d62728"});
+  p.series.push_back({"paper Fig. 15 (band)", bx, by, api::SeriesStyle::kLine, "#2ca02c"});
+  rep.add_plot("peaks.svg", p);
+  std::vector<double> field;
+  const JobOutcome& first = *runs.front().front();
+  if (first.ok()) {
+    field = {first.scenario.ice.field_length_m, first.scenario.ice.field_width_m};
+  }
+  rep.doc["peaks"] = {
+      {"seeds", kPeakSeeds}, {"duration_s", number(first.ok() ? first.scenario.duration_s : kNaN)},
+      {"field_m", field},    {"paper_band_applies", !quick},
+      {"cases", cases},      {"median_rises", rises}};
+}
+
 }  // namespace
 
 int validate_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -730,7 +979,15 @@ int validate_command(const std::vector<std::string>& args, std::ostream& out, st
       quick ? std::vector<double>{0.2, 0.5, 0.9}
             : std::vector<double>{0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
   std::vector<Job> jobs;
-  jobs.push_back({"impact (timco, 530 impacts)", {{"type", "impact"}, {"preset", "timco"}}, 1.0});
+  const size_t impact_first = jobs.size();
+  for (const ImpactReference& ref : kImpactReferences) {
+    jobs.push_back({"impact (timco, E = " + fmt(ref.elastic_modulus_pa / 1e6) + " MPa)",
+                    {{"type", "impact"},
+                     {"preset", "timco"},
+                     {"contact", {{"elastic_modulus_pa", ref.elastic_modulus_pa}}}},
+                    1.0});
+  }
+  const size_t towed_first = jobs.size();
   for (size_t i = 0; i < tow_conc.size(); ++i) {
     json r = {{"type", "towed"},
               {"preset", "hsva"},
@@ -750,19 +1007,38 @@ int validate_command(const std::vector<std::string>& args, std::ostream& out, st
                    {"floater", {{"initial_offset_m", {2.0, 0.0}}}},
                    {"output", {{"interval_s", 0.1}, {"frames", 2}}}},
                   0.5});
-  const size_t sweep_first = jobs.size();
-  for (double c : sweep_conc) {
+  const size_t decay_index = jobs.size() - 1;
+  // The case study's field; --quick shrinks it (and the run) the same way for the sweep
+  // and the peaks.
+  auto moored = [quick](double c) {
     json r = {{"type", "moored"},
               {"preset", "kulluk"},
               {"ice", {{"concentration", c}, {"thickness_m", 1.0}, {"mean_floe_size_m", 50}}},
-              {"water", {{"current_m_s", {0.5, 0.0}}}},
-              {"output", {{"frames", 11}}}};
+              {"water", {{"current_m_s", {0.5, 0.0}}}}};
     if (quick) {
       r["ice"]["field_length_m"] = 400;
       r["ice"]["field_width_m"] = 400;
       r["duration_s"] = 400;
     }
+    return r;
+  };
+  const size_t sweep_first = jobs.size();
+  for (double c : sweep_conc) {
+    json r = moored(c);
+    r["output"] = {{"frames", 11}};
     jobs.push_back({"sweep c=" + fixed(c, 1), r, 3.0 + c});
+  }
+  // The peaks over seeds: the sweep's runs at the preset's seed are not reused, so that
+  // the peaks are over kPeakSeeds alone.
+  const size_t peaks_first = jobs.size();
+  for (const PeakReference& ref : kPeakReferences) {
+    for (uint64_t seed : kPeakSeeds) {
+      json r = moored(ref.concentration);
+      r["seed"] = seed;
+      r["output"] = {{"frames", 0}};
+      jobs.push_back({"peaks c=" + fixed(ref.concentration, 1) + " seed " + std::to_string(seed), r,
+                      3.0 + ref.concentration});
+    }
   }
 
   err << "validate: " << jobs.size() << " runs" << (quick ? " (--quick)" : "") << " on "
@@ -784,23 +1060,42 @@ int validate_command(const std::vector<std::string>& args, std::ostream& out, st
   }
 
   Report rep;
-  rep.md << "# icedem validation report\n\n"
-         << "`icedem validate" << (quick ? " --quick" : "") << "` runs the three reference cases "
-         << "of docs/model.md §6 and compares them with the paper's numbers: the impact calibration "
-            "against Timco (2011), the towed iceberg in the HSVA basin, and the moored "
-            "Kulluk-like floater (open-water free decay, static offset curve, concentration "
-            "sweep). Every run is an independent `run_scenario` of a preset with a few "
-            "overrides; all numbers are in report.json."
-         << (quick ? " This is the `--quick` variant: shorter towed and moored runs on smaller "
-                     "fields (the impacts and the free decay are the full ones)."
-                   : "")
-         << "\n\n";
-  std::vector<const JobOutcome*> towed, sweep;
-  for (size_t i = 1; i <= tow_conc.size(); ++i) towed.push_back(&outcomes[i]);
-  for (size_t i = sweep_first; i < outcomes.size(); ++i) sweep.push_back(&outcomes[i]);
-  impact_section(rep, outcomes[0]);
+  rep.md
+      << "# icedem validation report\n\n"
+      << "`icedem validate" << (quick ? " --quick" : "") << "` runs the three reference cases "
+      << "of docs/model.md §6 and compares them with the paper's numbers: the impact calibration "
+         "against Timco (2011), the towed iceberg in the HSVA basin, and the moored "
+         "Kulluk-like floater (open-water free decay, static offset curve, concentration "
+         "sweep, peaks over seeds). Every run is an independent `run_scenario` of a preset "
+         "with a few overrides; all numbers are in report.json."
+      << (quick ? " This is the `--quick` variant: shorter towed and moored runs on smaller "
+                  "fields (the impacts and the free decay are the full ones)."
+                : "")
+      << "\n\nTwo kinds of comparison. **Checks** test the model's correctness: the free "
+         "decay against the mooring's own stiffness and damping, and trends that must hold "
+         "whatever the level (loads rise with concentration, the impact coefficient with "
+         "the modulus); the command exits 1 when any check fails. **Paper targets** compare "
+         "levels with the paper's published numbers (the impact fit at 1, 10 and 100 MPa "
+         "and its growth with the modulus; in the full run the case study's 20% and 90% "
+         "peaks); each is reported met or missed with the remaining factor (the centre of "
+         "the target band over our value: x2 below the paper means ours must double), and "
+         "a missed target does not change the exit code. No band is widened to pass: a "
+         "missed target stays in the report, in report.json under \"targets\" with "
+         "\"met\": false, until the model reaches it.\n\n";
+  std::vector<const JobOutcome*> impacts, towed, sweep;
+  for (size_t i = 0; i < kImpactReferences.size(); ++i)
+    impacts.push_back(&outcomes[impact_first + i]);
+  for (size_t i = 0; i < tow_conc.size(); ++i) towed.push_back(&outcomes[towed_first + i]);
+  for (size_t i = 0; i < sweep_conc.size(); ++i) sweep.push_back(&outcomes[sweep_first + i]);
+  std::vector<std::vector<const JobOutcome*>> peaks(kPeakReferences.size());
+  for (size_t c = 0; c < kPeakReferences.size(); ++c) {
+    for (size_t k = 0; k < kPeakSeeds.size(); ++k)
+      peaks[c].push_back(&outcomes[peaks_first + c * kPeakSeeds.size() + k]);
+  }
+  impact_section(rep, impacts);
   towed_section(rep, towed, tow_conc, tow_size, quick);
-  moored_section(rep, outcomes[sweep_first - 1], curve, sweep, sweep_conc, quick);
+  moored_section(rep, outcomes[decay_index], curve, sweep, sweep_conc, quick);
+  peaks_section(rep, peaks, quick);
 
   bool all = true;
   std::ostringstream checks_md;
@@ -814,9 +1109,36 @@ int validate_command(const std::vector<std::string>& args, std::ostream& out, st
         {{"name", c.name}, {"value", number(c.value)}, {"target", c.target}, {"passed", c.passed}});
   }
   checks_md << "\n" << (all ? "All checks pass." : "Some checks FAIL.") << "\n\n";
+  size_t missed = 0;
+  checks_md << "## Paper targets\n\n| target | value | band | factor (band centre / value) | "
+               "result |\n|---|---|---|---|---|\n";
+  json jtargets = json::array();
+  for (const Target& t : rep.targets) {
+    missed += t.met() ? 0 : 1;
+    const double shown = t.unit == "N" ? t.value / 1e6 : t.value;
+    checks_md << "| " << t.name << " | " << fmt(shown, 4) << (t.unit == "N" ? " MN" : "") << " | "
+              << t.band_text << " | " << fixed(t.factor(), 3) << " | " << target_verdict(t)
+              << " |\n";
+    jtargets.push_back({{"name", t.name},
+                        {"value", number(t.value)},
+                        {"unit", t.unit},
+                        {"band", {t.lo, t.hi}},
+                        {"factor", number(t.factor())},
+                        {"met", t.met()}});
+  }
+  const std::string targets_line = std::to_string(missed) + " of " +
+                                   std::to_string(rep.targets.size()) + " paper targets missed";
+  checks_md << "\n"
+            << targets_line
+            << (quick ? " (`--quick`: the case study's peaks are not a target on the small "
+                        "field, see 3e)"
+                      : "")
+            << ".\n\n";
   rep.doc["mode"] = quick ? "quick" : "full";
   rep.doc["checks"] = jchecks;
   rep.doc["passed"] = all;
+  rep.doc["targets"] = jtargets;
+  rep.doc["targets_missed"] = missed;
   json runs = json::array();
   for (size_t i = 0; i < jobs.size(); ++i) {
     runs.push_back({{"name", jobs[i].name},
@@ -854,9 +1176,10 @@ int validate_command(const std::vector<std::string>& args, std::ostream& out, st
       if (!c.passed)
         err << "  - " << c.name << ": " << fmt(c.value, 4) << " (target " << c.target << ")\n";
     }
+    err << "icedem validate: " << targets_line << "\n";
     return 1;
   }
-  out << "all " << rep.checks.size() << " checks pass\n";
+  out << "all " << rep.checks.size() << " checks pass; " << targets_line << "\n";
   return 0;
 }
 
