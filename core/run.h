@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/catenary.h"
 #include "core/scenario.h"
 #include "core/stats.h"
 #include "core/status.h"
@@ -146,5 +147,9 @@ struct CostEstimate {
 // InvalidArgument (naming the field) when the cost cannot be estimated: no positive
 // finite time step, a floater or mooring the run could not build, a non-finite figure.
 Result<CostEstimate> estimate_cost(const Scenario& scenario);
+
+// One line of the catenary spread `spec` describes (every line of it is the same),
+// for the moored run, its per-line results and the validation's offset curve.
+CatenaryLine catenary_line(const CatenarySpec& spec);
 
 }  // namespace icedem

@@ -23,14 +23,9 @@ namespace {
 Result<std::vector<MooringLine>> mooring_lines(const Scenario& s, double fairlead_radius) {
   const MooringSpec& m = s.mooring;
   if (m.lines.empty()) {
-    CatenaryLine line;
-    line.length_m = m.catenary.length_m;
-    line.ea_n = m.catenary.ea_n;
-    line.weight_n_m = m.catenary.wet_weight_n_m;
-    line.height_m = m.catenary.water_depth_m;
-    line.seabed_friction = m.catenary.seabed_friction;
-    return catenary_spread(m.catenary.count, fairlead_radius, m.catenary.first_heading_deg, line,
-                           m.catenary.pretension_n, {}, "/mooring/catenary");
+    return catenary_spread(m.catenary.count, fairlead_radius, m.catenary.first_heading_deg,
+                           catenary_line(m.catenary), m.catenary.pretension_n, {},
+                           "/mooring/catenary");
   }
   std::vector<MooringLine> lines;
   for (const MooringLineSpec& spec : m.lines) {
@@ -71,12 +66,7 @@ class LineMonitor {
     const MooringSpec& m = s.mooring;
     if (m.lines.empty()) {
       const CatenarySpec& c = m.catenary;
-      CatenaryLine line;
-      line.length_m = c.length_m;
-      line.ea_n = c.ea_n;
-      line.weight_n_m = c.wet_weight_n_m;
-      line.height_m = c.water_depth_m;
-      line.seabed_friction = c.seabed_friction;
+      const CatenaryLine line = catenary_line(c);
       // The span at zero offset, as catenary_curve() finds it.
       Result<CatenaryState> zero = catenary_at_tension(line, c.pretension_n);
       if (!zero.ok())
@@ -386,3 +376,17 @@ Result<RunResult> run_moored(const Scenario& s, RunObserver* observer) {
 }
 
 }  // namespace icedem::internal
+
+namespace icedem {
+
+CatenaryLine catenary_line(const CatenarySpec& spec) {
+  CatenaryLine line;
+  line.length_m = spec.length_m;
+  line.ea_n = spec.ea_n;
+  line.weight_n_m = spec.wet_weight_n_m;
+  line.height_m = spec.water_depth_m;
+  line.seabed_friction = spec.seabed_friction;
+  return line;
+}
+
+}  // namespace icedem

@@ -279,12 +279,7 @@ struct OffsetCurve {
 OffsetCurve static_offset_curve(const Scenario& s) {
   OffsetCurve c;
   const CatenarySpec& cat = s.mooring.catenary;
-  CatenaryLine line;
-  line.length_m = cat.length_m;
-  line.ea_n = cat.ea_n;
-  line.weight_n_m = cat.wet_weight_n_m;
-  line.height_m = cat.water_depth_m;
-  line.seabed_friction = cat.seabed_friction;
+  const CatenaryLine line = catenary_line(cat);
   auto lines = catenary_spread(cat.count, 0.5 * s.floater.diameter_m, cat.first_heading_deg, line,
                                cat.pretension_n, {}, "/mooring/catenary");
   if (!lines.ok()) {
