@@ -546,6 +546,7 @@ void read_impact(Reader r, ImpactSpec* im) {
   r.number("max_thickness_m", &im->max_thickness_m, kPositive);
   r.number("min_speed_m_s", &im->min_speed_m_s, kPositive);
   r.number("max_speed_m_s", &im->max_speed_m_s, kPositive);
+  r.number("start_gap_fraction", &im->start_gap_fraction, {0.0, 0.1});
   if (im->max_energy_gj < im->min_energy_gj) r.error("max_energy_gj", "must be >= min_energy_gj");
   if (im->max_size_m < im->min_size_m) r.error("max_size_m", "must be >= min_size_m");
   if (im->max_thickness_m < im->min_thickness_m) {
@@ -1007,7 +1008,8 @@ json scenario_to_json(const Scenario& s) {
                    {"min_thickness_m", im.min_thickness_m},
                    {"max_thickness_m", im.max_thickness_m},
                    {"min_speed_m_s", im.min_speed_m_s},
-                   {"max_speed_m_s", im.max_speed_m_s}};
+                   {"max_speed_m_s", im.max_speed_m_s},
+                   {"start_gap_fraction", im.start_gap_fraction}};
   }
   j["ice"] = std::move(ice);
   return j;

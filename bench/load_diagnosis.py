@@ -32,6 +32,8 @@ IMPACT_ROWS = [
     ("orientation random", "headings drawn at random", {"impact": {"orientation": "random"}}),
     ("orientation mixed", "each impact edge or random", {"impact": {"orientation": "mixed"}}),
     ("pressure cap off", "Eq. 7 not applied", {"contact": {"pressure_cap": False}}),
+    ("start gap 0", "the first contact at a step's start", {"impact": {"start_gap_fraction": 0.0}}),
+    ("start gap 0.1", "a tenth of the floe's size to fly", {"impact": {"start_gap_fraction": 0.1}}),
     ("energy 1e-6..1e-2 GJ", "the energies of field floes", {
         "impact": {"min_energy_gj": 1e-6, "max_energy_gj": 1e-2}}),
     ("energy 1e-9..1 GJ", "upper energies only", {

@@ -88,7 +88,7 @@ Result<RunResult> run_impact(const Scenario& s, RunObserver* observer) {
       outline.push_back(rotate(v * scale, cs, sn));
       max_x = std::max(max_x, outline.back().x);
     }
-    const double gap = 1e-3 * size;  // starts just clear of the wall at x = 0
+    const double gap = im.start_gap_fraction * size;  // clear of the wall at x = 0
     for (Vec2& v : outline) v.x -= max_x + gap;
 
     World world(params);

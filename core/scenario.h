@@ -108,6 +108,10 @@ struct ImpactSpec {
   double min_size_m = 0.05, max_size_m = 1000.0;  // floe mean caliper diameter
   double min_thickness_m = 0.1, max_thickness_m = 5.0;
   double min_speed_m_s = 0.05, max_speed_m_s = 5.0;
+  // The floe starts this fraction of its size clear of the wall, [0, 0.1]. With no
+  // water it flies at its speed until it touches, so the gap only sets where the
+  // first contact falls within a step.
+  double start_gap_fraction = 1e-3;
 };
 
 struct NumericsSpec {

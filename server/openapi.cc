@@ -879,7 +879,8 @@ const char* const kScenarioSchemas = R"JSON({
       "min_thickness_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 0.1, "description": "Smallest thickness, m, > 0."},
       "max_thickness_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 5, "description": "Largest thickness, m, >= min_thickness_m."},
       "min_speed_m_s": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 0.05, "description": "Smallest impact speed, m/s, > 0."},
-      "max_speed_m_s": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 5, "description": "Largest impact speed, m/s, >= min_speed_m_s."}
+      "max_speed_m_s": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 5, "description": "Largest impact speed, m/s, >= min_speed_m_s."},
+      "start_gap_fraction": {"type": "number", "minimum": 0, "maximum": 0.1, "default": 0.001, "description": "The floe starts this fraction of its size clear of the wall, [0, 0.1]; with no water it flies at its speed until it touches, so the gap only sets where the first contact falls within a step."}
     }
   }
 })JSON";

@@ -204,6 +204,9 @@ TEST(ScenarioJson, ImpactJobsTakeOnlyTheirFields) {
   EXPECT_TRUE(
       has_error(parse_scenario({{"type", "impact"}, {"impact", {{"orientation", "corner"}}}}),
                 "/impact/orientation", "one of"));
+  EXPECT_TRUE(
+      has_error(parse_scenario({{"type", "impact"}, {"impact", {{"start_gap_fraction", 0.5}}}}),
+                "/impact/start_gap_fraction", "must be in [0, 0.1]"));
 }
 
 // The readings of the contact law (docs/model.md §2): defaults as always run, each

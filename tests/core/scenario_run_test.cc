@@ -209,6 +209,27 @@ TEST(ScenarioImpact, GrowthWithTheModulusFollowsTheContactGeometry) {
   }
 }
 
+// With no water the floe flies at its speed until it touches (docs/model.md §6.1): the
+// start gap only sets where the first contact falls within a step, a discretisation
+// effect of a few per cent at most (measured: 51.8, 50.04, 49.98, 49.99 for gaps of
+// 0, 0.001, 0.01 and 0.1 floe sizes, the 0 case starting exactly at a step).
+TEST(ScenarioImpact, TheStartGapOnlyShiftsTheFirstContactWithinAStep) {
+  auto fit = [](double gap) {
+    Scenario s;
+    s.type = ScenarioType::kImpact;
+    s.impact.count = 100;
+    s.impact.start_gap_fraction = gap;
+    Result<RunResult> r = run_scenario(s, nullptr);
+    EXPECT_TRUE(r.ok()) << r.status().ToString();
+    return r.ok() ? r->summary.impact->coefficient : 0.0;
+  };
+  constexpr double kPhaseTolerance = 0.05;
+  const double reference = fit(1e-3);
+  for (double gap : {0.0, 0.01, 0.1}) {
+    EXPECT_NEAR(fit(gap), reference, kPhaseTolerance * reference) << gap;
+  }
+}
+
 // A corner meets the wall with a growing contact (overlap area ~ indentation^2), a
 // flat edge with its whole length at once (area ~ indentation): for the same energy
 // the edge is the stiffer contact and peaks higher. Mixed headings draw each impact
