@@ -552,11 +552,15 @@ void World::prime() {
   needs_prime_ = false;
 }
 
+// The plain forms cannot be interrupted, so a world they see was never abandoned by
+// them; stepping one abandoned by an interruptible call is a caller's bug.
 void World::prepare() {
+  assert(!abandoned_);
   prepare(KeepGoing{});
 }
 
 void World::step() {
+  assert(!abandoned_);
   step(KeepGoing{});
 }
 

@@ -522,7 +522,7 @@ const char* const kComponents = R"JSON({
                   "max_tension_n": {"type": "number", "description": "Largest tension at the fairlead, N: sqrt(H^2 + V^2) of the elastic catenary, or a curve line's tension."},
                   "max_anchor_horizontal_n": {"type": "number", "description": "Largest horizontal pull on the anchor, N (a curve line: its tension)."},
                   "max_anchor_vertical_n": {"type": "number", "description": "Largest upward pull on the anchor, N: 0 while part of a catenary line rests on the seabed, and always 0 for a curve line."},
-                  "safety_factor": {"type": "number", "nullable": true, "description": "mbl_n / max_tension_n, 1; null when the line has no mbl_n."}
+                  "safety_factor": {"type": "number", "nullable": true, "description": "mbl_n / max_tension_n, 1; null when the line has no mbl_n, or never carries tension over the run."}
                 }
               }}
           }

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <new>
+#include <optional>
 #include <sstream>
 
 #include "api/presets.h"
@@ -169,7 +171,18 @@ int run_command(const std::vector<std::string>& args, std::ostream& out, std::os
 
   ProgressPrinter progress(err, isatty(STDERR_FILENO) == 1);
   const auto start = std::chrono::steady_clock::now();
-  Result<RunResult> result = run_scenario(parsed.scenario, &progress);
+  // With --no-limits a run may ask for more memory than the machine has: say so
+  // instead of terminating (the service never gets here, its estimate refuses first).
+  std::optional<Result<RunResult>> run;
+  try {
+    run.emplace(run_scenario(parsed.scenario, &progress));
+  } catch (const std::bad_alloc&) {
+    progress.done();
+    err << "icedem run: out of memory: the run needs more memory than this machine gives it"
+           " (`icedem run --estimate` prints what it would need)\n";
+    return 1;
+  }
+  Result<RunResult>& result = *run;
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   progress.done();
