@@ -177,6 +177,21 @@ TEST(ScenarioTowed, SteadyTowForceEqualsDragInOpenWater) {
   EXPECT_NEAR(travelled, expected, 1e-9 * expected);
 }
 
+// An impact job of `count` impacts with the preset's other defaults.
+Scenario impact_scenario(int count) {
+  Scenario s;
+  s.type = ScenarioType::kImpact;
+  s.impact.count = count;
+  return s;
+}
+
+// The fitted coefficient a of F = a E_k^0.532 of a run of `s` (0 when it fails).
+double impact_fit(const Scenario& s) {
+  Result<RunResult> r = run_scenario(s, nullptr);
+  EXPECT_TRUE(r.ok()) << r.status().ToString();
+  return r.ok() ? r->summary.impact->coefficient : 0.0;
+}
+
 // How the impact fit grows with the contact modulus E follows from the contact's
 // geometry (docs/model.md §2; the pressure cap off to see the bare law). Edge-on, the
 // overlap area is L d for an indentation d: a linear spring k = E h L / l, whose peak
@@ -186,15 +201,11 @@ TEST(ScenarioTowed, SteadyTowForceEqualsDragInOpenWater) {
 // per decade (docs/model.md §6.1): the corner's law, not the flat edge's.
 TEST(ScenarioImpact, GrowthWithTheModulusFollowsTheContactGeometry) {
   auto fit = [](ImpactOrientation o, double modulus_pa) {
-    Scenario s;
-    s.type = ScenarioType::kImpact;
-    s.impact.count = 200;
+    Scenario s = impact_scenario(200);
     s.impact.orientation = o;
     s.contact.pressure_cap = false;
     s.contact.elastic_modulus_pa = modulus_pa;
-    Result<RunResult> r = run_scenario(s, nullptr);
-    EXPECT_TRUE(r.ok()) << r.status().ToString();
-    return r.ok() ? r->summary.impact->coefficient : 0.0;
+    return impact_fit(s);
   };
   // Deep overlaps at 1 MPa shorten l (the floe's centroid nears the overlap) and
   // damping weighs a little less at higher E in the corner's nonlinear contact: a few
@@ -215,13 +226,9 @@ TEST(ScenarioImpact, GrowthWithTheModulusFollowsTheContactGeometry) {
 // 0, 0.001, 0.01 and 0.1 floe sizes, the 0 case starting exactly at a step).
 TEST(ScenarioImpact, TheStartGapOnlyShiftsTheFirstContactWithinAStep) {
   auto fit = [](double gap) {
-    Scenario s;
-    s.type = ScenarioType::kImpact;
-    s.impact.count = 100;
+    Scenario s = impact_scenario(100);
     s.impact.start_gap_fraction = gap;
-    Result<RunResult> r = run_scenario(s, nullptr);
-    EXPECT_TRUE(r.ok()) << r.status().ToString();
-    return r.ok() ? r->summary.impact->coefficient : 0.0;
+    return impact_fit(s);
   };
   constexpr double kPhaseTolerance = 0.05;
   const double reference = fit(1e-3);
@@ -236,13 +243,9 @@ TEST(ScenarioImpact, TheStartGapOnlyShiftsTheFirstContactWithinAStep) {
 // one way or the other, so their fit lies between the two.
 TEST(ScenarioImpact, MixedOrientationLiesBetweenRandomAndEdgeOn) {
   auto fit = [](ImpactOrientation o) {
-    Scenario s;
-    s.type = ScenarioType::kImpact;
-    s.impact.count = 200;
+    Scenario s = impact_scenario(200);
     s.impact.orientation = o;
-    Result<RunResult> r = run_scenario(s, nullptr);
-    EXPECT_TRUE(r.ok()) << r.status().ToString();
-    return r.ok() ? r->summary.impact->coefficient : 0.0;
+    return impact_fit(s);
   };
   const double random = fit(ImpactOrientation::kRandom);
   const double mixed = fit(ImpactOrientation::kMixed);
