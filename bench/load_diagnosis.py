@@ -38,6 +38,13 @@ IMPACT_ROWS = [
         "impact": {"min_energy_gj": 1e-6, "max_energy_gj": 1e-2}}),
     ("energy 1e-9..1 GJ", "upper energies only", {
         "impact": {"min_energy_gj": 1e-9, "max_energy_gj": 1.0}}),
+    ("field floes", "sizes 30-80 m, 0.5-4 m thick, 0.1-1 m/s (the case study's)", {
+        "impact": {"min_size_m": 30.0, "max_size_m": 80.0, "min_thickness_m": 0.5,
+                   "max_thickness_m": 4.0, "min_speed_m_s": 0.1, "max_speed_m_s": 1.0}}),
+    ("field floes at random", "the same, random headings", {
+        "impact": {"orientation": "random", "min_size_m": 30.0, "max_size_m": 80.0,
+                   "min_thickness_m": 0.5, "max_thickness_m": 4.0, "min_speed_m_s": 0.1,
+                   "max_speed_m_s": 1.0}}),
     ("thickness 1 m", "one thickness", {"impact": {"min_thickness_m": 1.0, "max_thickness_m": 1.0}}),
     ("time step factor 0.1", "dt = 0.1 pi sqrt(m/Eh) (docs/model.md §7)", {
         "numerics": {"time_step_factor": 0.1}}),
