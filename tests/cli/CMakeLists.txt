@@ -32,6 +32,10 @@ else()
   message(STATUS "chromium not found: the web page's browser test is not registered "
                  "(scripts/setup.sh --test installs it)")
 endif()
+# The C++ sources are laid out as .clang-format says (warnings as errors' sibling).
+add_test(NAME format.clang_format
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(format.clang_format PROPERTIES TIMEOUT 120)
 add_test(NAME cli.install_and_systemd_unit
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh" "${CMAKE_BINARY_DIR}")
 set_tests_properties(cli.install_and_systemd_unit PROPERTIES TIMEOUT 120)
