@@ -17,7 +17,7 @@ PACKAGES=(
   libsqlite3-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
   python3 curl
 )
-TEST_PACKAGES=(chromium clang-format)
+TEST_PACKAGES=(chromium clang-format python3-scipy)
 BENCH_PACKAGES=(wrk)
 FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
 
