@@ -9,3 +9,6 @@ if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/scenes.cc")
   add_executable(icedem_scenes scenes.cc)
   target_link_libraries(icedem_scenes PRIVATE icedem_core icedem_options)
 endif()
+# Coverage of the Gumbel fit's profile intervals by sample size (docs/studies.md).
+add_executable(gumbel_coverage gumbel_coverage.cc)
+target_link_libraries(gumbel_coverage PRIVATE icedem_core icedem_options)

@@ -23,3 +23,16 @@ icedem_module_tests(server icedem_server_lib PkgConfig::HTTPLIB)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt")
   add_subdirectory(cli)
 endif()
+
+# core/extremes.h against SciPy, live: the Gumbel fit, its goodness of fit and profile
+# intervals (Debian's python3-scipy from scripts/setup.sh --test; skipped without it).
+add_executable(gumbel_tool "${CMAKE_CURRENT_SOURCE_DIR}/core/gumbel_tool.cc")
+target_link_libraries(gumbel_tool PRIVATE icedem_core icedem_options)
+find_program(ICEDEM_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT ICEDEM_SYSTEM_PYTHON)
+  find_program(ICEDEM_SYSTEM_PYTHON NAMES python3)
+endif()
+add_test(NAME core.gumbel_against_scipy
+         COMMAND "${ICEDEM_SYSTEM_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/core/gumbel_scipy_test.py"
+                 $<TARGET_FILE:gumbel_tool>)
+set_tests_properties(core.gumbel_against_scipy PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)

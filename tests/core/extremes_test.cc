@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <numbers>
@@ -137,6 +138,115 @@ TEST(Gumbel, RefusesWhatHasNoFit) {
   ASSERT_TRUE(two.ok());
   EXPECT_GT(two->scale, 0.0);
   EXPECT_GT(two->location_se, 0.0);
+}
+
+// The share of 1000 trials of n Gumbel draws whose 95% profile intervals hold the true
+// location, scale and return level (exposure 10 runs).
+struct Coverage {
+  double location, scale, return_level;
+};
+
+Coverage profile_coverage(std::size_t n, std::uint64_t seed) {
+  const double mu = 0.5e6, beta = 0.06e6, exposure = 10.0;
+  GumbelFit truth;
+  truth.location = mu;
+  truth.scale = beta;
+  const double true_level = gumbel_return_level(truth, exposure);
+  std::mt19937_64 rng(seed);
+  std::extreme_value_distribution<double> law(mu, beta);
+  const int trials = 1000;
+  int in_mu = 0, in_beta = 0, in_level = 0;
+  for (int k = 0; k < trials; ++k) {
+    std::vector<double> x(n);
+    for (double& v : x) v = law(rng);
+    Result<GumbelFit> fit = fit_gumbel(x);
+    EXPECT_TRUE(fit.ok());
+    Result<GumbelIntervals> ci = gumbel_profile_intervals(x, *fit, exposure, 0.95);
+    EXPECT_TRUE(ci.ok()) << ci.status().message();
+    if (!fit.ok() || !ci.ok()) continue;
+    in_mu += ci->location.lo <= mu && mu <= ci->location.hi;
+    in_beta += ci->scale.lo <= beta && beta <= ci->scale.hi;
+    in_level += ci->return_level.lo <= true_level && true_level <= ci->return_level.hi;
+  }
+  return {in_mu / double(trials), in_beta / double(trials), in_level / double(trials)};
+}
+
+TEST(Gumbel, ProfileIntervalsCoverTheTruthAsOftenAsTheyClaim) {
+  // 95% intervals from 30 maxima: the coverage over 1000 trials within [93%, 97%] (the
+  // binomial spread of 1000 trials at 95% is 0.7%, so this also holds the intervals'
+  // own small-sample error to about 1%).
+  const Coverage c = profile_coverage(30, 17);
+  EXPECT_GE(c.location, 0.93);
+  EXPECT_LE(c.location, 0.97);
+  EXPECT_GE(c.scale, 0.93);
+  EXPECT_LE(c.scale, 0.97);
+  EXPECT_GE(c.return_level, 0.93);
+  EXPECT_LE(c.return_level, 0.97);
+}
+
+TEST(Gumbel, ProfileIntervalEndsLieOnTheLikelihoodThreshold) {
+  std::mt19937_64 rng(3);
+  std::extreme_value_distribution<double> law(2.0, 0.5);
+  std::vector<double> x(8);
+  for (double& v : x) v = law(rng);
+  Result<GumbelFit> fit = fit_gumbel(x);
+  ASSERT_TRUE(fit.ok());
+  Result<GumbelIntervals> ci = gumbel_profile_intervals(x, *fit, 20.0, 0.95);
+  ASSERT_TRUE(ci.ok());
+  EXPECT_LT(ci->location.lo, fit->location);
+  EXPECT_GT(ci->location.hi, fit->location);
+  EXPECT_GT(ci->scale.lo, 0.0);
+  EXPECT_LT(ci->scale.lo, fit->scale);
+  EXPECT_GT(ci->scale.hi, fit->scale);
+  const double level = gumbel_return_level(*fit, 20.0);
+  EXPECT_LT(ci->return_level.lo, level);
+  EXPECT_GT(ci->return_level.hi, level);
+  // At a scale end, ln L with the location at its best for that scale is the maximum
+  // less chi2_1(0.95) / 2 = 1.9207.
+  for (double beta : {ci->scale.lo, ci->scale.hi}) {
+    double best = -INFINITY;
+    for (int k = -4000; k <= 4000; ++k) {
+      const double mu = fit->location + k * 1e-4;
+      best = std::max(best, gumbel_log_likelihood(x, mu, beta));
+    }
+    EXPECT_NEAR(fit->log_likelihood - best, 1.9207294, 1e-3) << beta;
+  }
+  // With fewer maxima the scale is less certain: skewed to the right.
+  EXPECT_GT(ci->scale.hi - fit->scale, fit->scale - ci->scale.lo);
+}
+
+TEST(Gumbel, AndersonDarlingRejectsAboutOneGumbelSampleInTwenty) {
+  // Under the null the 5% critical value is exceeded in about 5% of samples; a sample
+  // of 200 from a law with a lighter tail than Gumbel's (uniform) nearly always (at 50
+  // only about three times in four: the test's power grows with n).
+  std::mt19937_64 rng(23);
+  std::extreme_value_distribution<double> law(10.0, 3.0);
+  std::uniform_real_distribution<double> flat(0.0, 1.0);
+  int rejected = 0, rejected_flat = 0;
+  const int trials = 2000;
+  for (int k = 0; k < trials; ++k) {
+    std::vector<double> x(50), u(200);
+    for (double& v : x) v = law(rng);
+    for (double& v : u) v = flat(rng);
+    const double crit = gumbel_anderson_darling_critical_5pct(x.size());
+    rejected += gumbel_anderson_darling(x, *fit_gumbel(x)) > crit;
+    rejected_flat += gumbel_anderson_darling(u, *fit_gumbel(u)) >
+                     gumbel_anderson_darling_critical_5pct(u.size());
+  }
+  EXPECT_NEAR(rejected / double(trials), 0.05, 0.015);
+  EXPECT_GT(rejected_flat / double(trials), 0.9);
+}
+
+TEST(Gumbel, BlockMaximaTakeWholeBlocksOnly) {
+  const std::vector<double> t = {0, 1, 2, 3, 4, 5, 6, 7};
+  const std::vector<double> v = {1, 5, 2, 0, 7, 3, 9, 4};
+  // Blocks [0,3), [3,6), then [6,9) is partial: 6 and 7 only.
+  EXPECT_EQ(block_maxima(t, v, 3.0), (std::vector<double>{5, 7}));
+  // [0,2) [2,4) [4,6) [6,8): the last holds 6 and 7 but ends at 8 > 7, so it is partial.
+  EXPECT_EQ(block_maxima(t, v, 2.0), (std::vector<double>{5, 2, 7}));
+  EXPECT_EQ(block_maxima(t, v, 7.0), (std::vector<double>{9}));
+  EXPECT_TRUE(block_maxima(t, v, 8.0).empty());
+  EXPECT_TRUE(block_maxima(t, v, 0.0).empty());
 }
 
 }  // namespace
