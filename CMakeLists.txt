@@ -32,6 +32,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib>=0.11)
 add_subdirectory(core)
 add_subdirectory(api)
 add_subdirectory(storage)
+add_subdirectory(validation)
 add_subdirectory(server)
 
 if(ICEDEM_BUILD_TESTS)

@@ -13,10 +13,13 @@
 
 #include "core/catenary.h"
 #include "core/mooring.h"
+#include "core/mooring_build.h"
 #include "core/polygon.h"
 #include "core/run_internal.h"
 
-namespace icedem::internal {
+// The floater and its mooring as the run builds them (core/mooring_build.h): public, so
+// that the validation's static offset curve is built by the same code.
+namespace icedem {
 
 namespace {
 
@@ -40,6 +43,14 @@ Result<std::vector<MooringLine>> mooring_lines(const Scenario& s, double fairlea
   }
   return lines;
 }
+
+}  // namespace
+
+}  // namespace icedem
+
+namespace icedem::internal {
+
+namespace {
 
 // A heading in degrees, brought into [0, 360).
 double heading_0_360(double deg) {
@@ -158,7 +169,12 @@ class LineMonitor {
   std::vector<double> max_;
 };
 
-// The floater's body-frame outline (centroid at the origin).
+}  // namespace
+
+}  // namespace icedem::internal
+
+namespace icedem {
+
 Result<std::vector<Vec2>> floater_body(const FloaterSpec& fs) {
   std::vector<Vec2> body = fs.polygon_m.empty()
                                ? circle_polygon({0.0, 0.0}, fs.diameter_m, fs.vertices)
@@ -190,6 +206,18 @@ Result<Mooring> make_mooring(const Scenario& s, double fairlead_radius) {
   return Mooring::Create(std::move(mp), "/mooring");
 }
 
+Result<Mooring> build_mooring(const Scenario& s) {
+  Result<std::vector<Vec2>> body = floater_body(s.floater);
+  if (!body.ok()) return body.status();
+  return make_mooring(s, fairlead_radius_m(s.floater, *body));
+}
+
+}  // namespace icedem
+
+namespace icedem::internal {
+
+namespace {
+
 double natural_period_s(double mass_kg, double kx_n_m) {
   return kx_n_m > 0.0 ? 2.0 * std::numbers::pi * std::sqrt(mass_kg / kx_n_m) : 0.0;
 }
@@ -202,9 +230,7 @@ double period_cap_s(double natural_period) {
 }  // namespace
 
 Result<double> moored_time_step_cap(const Scenario& s) {
-  Result<std::vector<Vec2>> body = floater_body(s.floater);
-  if (!body.ok()) return body.status();
-  Result<Mooring> mooring = make_mooring(s, fairlead_radius_m(s.floater, *body));
+  Result<Mooring> mooring = build_mooring(s);
   if (!mooring.ok()) return mooring.status();
   return period_cap_s(natural_period_s(s.floater.mass_kg, mooring->line_stiffness().kx_n_m));
 }

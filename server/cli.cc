@@ -293,6 +293,8 @@ std::string usage_text() {
          "      moored floater) and write DIR/report.md, report.json and SVG plots\n"
          "      (DIR defaults to validation-report). Exits 1 when a check fails; the\n"
          "      paper targets are reported met or missed and do not change the exit code.\n"
+         "  icedem validate --list-references\n"
+         "      Print the reference numbers, bands and tolerances of the checks (JSON).\n"
          "  icedem --version\n"
          "  icedem --help\n";
 }

@@ -17,6 +17,7 @@ endfunction()
 icedem_module_tests(core icedem_core)
 icedem_module_tests(api icedem_api)
 icedem_module_tests(storage icedem_storage)
+icedem_module_tests(validation icedem_validation)
 # The server tests drive the service with cpp-httplib as their HTTP client.
 icedem_module_tests(server icedem_server_lib PkgConfig::HTTPLIB)
 

@@ -1,0 +1,228 @@
+// The validation library's analysis against hand calculations: the median, growth
+// ratios, the damping ratio of a logarithmic decrement, the free-decay analysis of a
+// known damped cosine, the remaining factor and verdict of a target, and the static
+// offset curve of hand-solvable moorings built through core's build_mooring().
+#include "validation/analysis.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "api/scenario_json.h"
+#include "core/run.h"
+#include "validation/references.h"
+
+namespace icedem::validation {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+TEST(Median, OddEvenAndEmpty) {
+  EXPECT_EQ(median({3.0, 1.0, 2.0}), 2.0);
+  EXPECT_EQ(median({4.0, 1.0, 3.0, 2.0}), 2.5);  // (2 + 3) / 2
+  EXPECT_EQ(median({7.0}), 7.0);
+  EXPECT_TRUE(std::isnan(median({})));
+}
+
+TEST(GrowthRatios, PowerLawInTheModulus) {
+  // a = 50 E^0.34 at E = 1, 10, 100: each decade multiplies a by 10^0.34.
+  const std::vector<double> a{50.0, 50.0 * std::pow(10.0, 0.34), 50.0 * std::pow(100.0, 0.34)};
+  const std::vector<double> g = growth_ratios(a);
+  ASSERT_EQ(g.size(), 2u);
+  constexpr double kRounding = 1e-12;
+  EXPECT_NEAR(g[0], std::pow(10.0, 0.34), kRounding);
+  EXPECT_NEAR(g[1], std::pow(10.0, 0.34), kRounding);
+  EXPECT_TRUE(growth_ratios({1.0}).empty());
+}
+
+TEST(DampingRatio, FromTheDecrementOfAKnownRatio) {
+  // A damped oscillator of ratio zeta has the decrement 2 pi zeta / sqrt(1 - zeta^2).
+  constexpr double kRounding = 1e-14;
+  for (double zeta : {0.0, 0.04, 0.3}) {
+    const double decrement = 2.0 * kPi * zeta / std::sqrt(1.0 - zeta * zeta);
+    EXPECT_NEAR(damping_ratio_from_decrement(decrement), zeta, kRounding) << zeta;
+  }
+}
+
+// x(t) = 2 exp(-zeta wn t) cos(wd t), sampled every 0.1 s over 200 s: its positive peaks
+// are exactly one damped period Td = 2 pi / wd apart and shrink by exp(-zeta wn Td).
+struct DampedCosine {
+  double wn = 2.0 * kPi / 19.0, zeta = 0.04;
+  double wd() const { return wn * std::sqrt(1.0 - zeta * zeta); }
+  double period() const { return 2.0 * kPi / wd(); }
+  std::vector<double> t, x;
+  DampedCosine() {
+    for (int k = 0; k <= 2000; ++k) {
+      t.push_back(0.1 * k);
+      x.push_back(2.0 * std::exp(-zeta * wn * t.back()) * std::cos(wd() * t.back()));
+    }
+  }
+};
+
+TEST(AnalyseDecay, PeriodAndDampingOfADampedCosine) {
+  const DampedCosine s;
+  const Decay d = analyse_decay(s.t, s.x, 0.02);
+  // 200 s hold 10.5 periods of 19.015 s; the peak at t = 0 is not a sample's interior
+  // maximum, so the peaks are those at Td, 2 Td, ..., 10 Td (the last 2 exp(-2.5) = 0.16 m,
+  // above 2% of the first).
+  ASSERT_EQ(d.peak_t.size(), 10u);
+  // Parabolic refinement at 190 samples a period locates a peak to about 1e-6 s.
+  constexpr double kRefinement = 1e-5;  // relative
+  EXPECT_NEAR(d.peak_t.front() / s.period(), 1.0, kRefinement);
+  EXPECT_NEAR(d.period_s / s.period(), 1.0, kRefinement);
+  EXPECT_NEAR(d.damping_ratio / s.zeta, 1.0, kRefinement);
+  EXPECT_NEAR(d.peak_x.front() / (2.0 * std::exp(-s.zeta * s.wn * s.period())), 1.0, kRefinement);
+}
+
+TEST(AnalyseDecay, PeakFloorEndsTheSearch) {
+  const DampedCosine s;
+  // The peaks shrink by exp(-zeta wn Td) = 0.777 a period: the second and third are 0.777
+  // and 0.604 of the first, the fourth 0.469 < 0.5.
+  const Decay d = analyse_decay(s.t, s.x, 0.5);
+  EXPECT_EQ(d.peak_t.size(), 3u);
+  EXPECT_TRUE(std::isfinite(d.period_s));
+  // Fewer than three peaks give no period and no damping.
+  const Decay two = analyse_decay(s.t, s.x, 0.7);
+  EXPECT_EQ(two.peak_t.size(), 2u);
+  EXPECT_TRUE(std::isnan(two.period_s));
+  EXPECT_TRUE(std::isnan(two.damping_ratio));
+}
+
+TEST(Target, FactorMetAndVerdict) {
+  // The impact target at 1 MPa: the paper's 75.8 +- 25%.
+  Target below{"a", 50.0, 0.75 * 75.8, 1.25 * 75.8, "", ""};
+  EXPECT_FALSE(below.met());
+  EXPECT_NEAR(below.factor(), 75.8 / 50.0, 1e-12);  // 1.516: ours must grow by half
+  EXPECT_EQ(target_verdict(below), "**missed**, x1.52 below the paper");
+  Target above{"a", 476.6, 0.75 * 357.3, 1.25 * 357.3, "", ""};
+  EXPECT_NEAR(above.factor(), 357.3 / 476.6, 1e-12);
+  EXPECT_EQ(target_verdict(above), "**missed**, x1.33 above the paper");  // 476.6 / 357.3
+  Target inside{"a", 155.9, 0.75 * 165.7, 1.25 * 165.7, "", ""};
+  EXPECT_TRUE(inside.met());
+  EXPECT_EQ(target_verdict(inside), "met");
+  Target edge{"g", 2.6, 1.8, 2.6, "", ""};  // the band is closed
+  EXPECT_TRUE(edge.met());
+  Target failed{"a", kNaN, 1.0, 2.0, "", ""};
+  EXPECT_FALSE(failed.met());
+  EXPECT_EQ(target_verdict(failed), "**missed** (no value)");
+}
+
+// Two curve lines along x, fairleads at +-35 m, anchors at +-535 m, each with the linear
+// curve T(d) = T0 + k d over d in [-1, 1] m. An offset x shortens the +x line (d = -x)
+// and stretches the -x one (d = +x): the restoring force is T(x) - T(-x) = 2 k x.
+Scenario two_line_scenario(CurveRangePolicy policy, double stiffness_scale) {
+  constexpr double kT0 = 1.0e6, kK = 1.0e5;
+  Scenario s;
+  s.type = ScenarioType::kMoored;
+  s.mooring.out_of_range = policy;
+  s.mooring.stiffness_scale = stiffness_scale;
+  // Damping stiffnesses given: they set the damping, never the restoring force.
+  s.mooring.kx_n_m = 3.13e6;
+  s.mooring.ky_n_m = 3.13e6;
+  s.mooring.krot_nm_rad = 6.35e8;
+  const std::vector<Vec2> curve{{-1.0, kT0 - kK}, {0.0, kT0}, {1.0, kT0 + kK}};
+  s.mooring.lines = {MooringLineSpec{{35.0, 0.0}, {535.0, 0.0}, curve, std::nullopt},
+                     MooringLineSpec{{-35.0, 0.0}, {-535.0, 0.0}, curve, std::nullopt}};
+  return s;
+}
+
+constexpr double kCurveK = 1.0e5;
+constexpr double kForceRounding = 1e-6;  // N, on forces of 1e6 N
+
+TEST(StaticOffsetCurve, ExtrapolatedLinearLinesGiveTwoKX) {
+  const OffsetCurve c =
+      static_offset_curve(two_line_scenario(CurveRangePolicy::kExtrapolate, 1.0), 0.25, 21);
+  ASSERT_TRUE(c.error.empty()) << c.error;
+  ASSERT_EQ(c.offset_m.size(), 21u);
+  EXPECT_EQ(c.offset_m.back(), 5.0);
+  for (size_t k = 0; k < c.offset_m.size(); ++k) {
+    EXPECT_NEAR(c.force_n[k], 2.0 * kCurveK * c.offset_m[k], kForceRounding) << c.offset_m[k];
+  }
+  // The lines' own stiffness, not the damping's 3.13e6 N/m.
+  EXPECT_NEAR(c.kx_lines_n_m, 2.0 * kCurveK, 1e-3);
+}
+
+TEST(StaticOffsetCurve, ErrorPolicyHoldsTheEndTension) {
+  // Past d = 1 m the curve's end values hold: the force stays at 2 k (1 m).
+  const OffsetCurve c =
+      static_offset_curve(two_line_scenario(CurveRangePolicy::kError, 1.0), 0.25, 21);
+  ASSERT_TRUE(c.error.empty()) << c.error;
+  for (size_t k = 0; k < c.offset_m.size(); ++k) {
+    EXPECT_NEAR(c.force_n[k], 2.0 * kCurveK * std::min(c.offset_m[k], 1.0), kForceRounding)
+        << c.offset_m[k];
+  }
+}
+
+TEST(StaticOffsetCurve, StiffnessScaleSoftensAndWidensTheCurve) {
+  // T_s(d) = T(s d): slope s k, range |d| <= 1 / s = 2 m.
+  const OffsetCurve c =
+      static_offset_curve(two_line_scenario(CurveRangePolicy::kError, 0.5), 0.25, 21);
+  ASSERT_TRUE(c.error.empty()) << c.error;
+  for (size_t k = 0; k < c.offset_m.size(); ++k) {
+    EXPECT_NEAR(c.force_n[k], 2.0 * 0.5 * kCurveK * std::min(c.offset_m[k], 2.0), kForceRounding)
+        << c.offset_m[k];
+  }
+}
+
+TEST(StaticOffsetCurve, SameMooringAsTheMooredRun) {
+  // The kulluk preset without ice for one second: the run reports the lines' K_x of the
+  // mooring it built; the curve's mooring is built by the same core function.
+  const api::ParsedScenario p = api::parse_scenario({{"type", "moored"},
+                                                     {"preset", "kulluk"},
+                                                     {"duration_s", 1},
+                                                     {"ice", {{"concentration", 0.0}}}});
+  ASSERT_TRUE(p.ok());
+  Result<RunResult> run = run_scenario(p.scenario, nullptr);
+  ASSERT_TRUE(run.ok()) << run.status().ToString();
+  ASSERT_TRUE(run->summary.mooring);
+  const OffsetCurve c = static_offset_curve(p.scenario, 0.25, 3);
+  ASSERT_TRUE(c.error.empty()) << c.error;
+  EXPECT_EQ(c.kx_lines_n_m, run->summary.mooring->kx_n_m);
+  EXPECT_NEAR(c.force_n[0], 0.0, 1e-6 * run->summary.mooring->kx_n_m);  // symmetric spread
+  EXPECT_GT(c.force_n[2], c.force_n[1]);
+}
+
+TEST(References, BandsHoldThePapersOwnNumbers) {
+  // A target the paper itself misses would be a wrong band, not a model error.
+  const References& r = references();
+  ASSERT_GE(r.impacts.size(), 2u);
+  std::vector<double> paper;
+  for (const ImpactReference& m : r.impacts) paper.push_back(m.paper_coefficient);
+  for (double g : growth_ratios(paper)) {
+    EXPECT_GE(g, r.growth_lo);
+    EXPECT_LE(g, r.growth_hi);
+  }
+  for (size_t i = 0; i + 1 < r.impacts.size(); ++i) {  // one decade of E apart
+    EXPECT_NEAR(r.impacts[i + 1].elastic_modulus_pa / r.impacts[i].elastic_modulus_pa, 10.0, 1e-12);
+  }
+  // A level over seeds needs at least three distinct seeds (docs/model.md §6.3).
+  ASSERT_GE(r.peak_seeds.size(), 3u);
+  for (size_t i = 0; i + 1 < r.peak_seeds.size(); ++i)
+    EXPECT_LT(r.peak_seeds[i], r.peak_seeds[i + 1]);
+  for (const PeakReference& p : r.peaks) EXPECT_LT(p.lo_n, p.hi_n);
+}
+
+TEST(References, JsonHoldsTheTable) {
+  const References& r = references();
+  const nlohmann::json j = references_json();
+  ASSERT_EQ(j["impact"]["moduli"].size(), r.impacts.size());
+  for (size_t i = 0; i < r.impacts.size(); ++i) {
+    EXPECT_EQ(j["impact"]["moduli"][i]["elastic_modulus_pa"], r.impacts[i].elastic_modulus_pa);
+    EXPECT_EQ(j["impact"]["moduli"][i]["paper_coefficient"], r.impacts[i].paper_coefficient);
+  }
+  EXPECT_EQ(j["impact"]["tolerance"], r.impact_tolerance);
+  EXPECT_EQ(j["impact"]["growth_band"], nlohmann::json::array({r.growth_lo, r.growth_hi}));
+  EXPECT_EQ(j["free_decay"]["period_tolerance"], r.period_tolerance);
+  EXPECT_EQ(j["free_decay"]["damping_tolerance"], r.damping_tolerance);
+  EXPECT_EQ(j["peaks"]["seeds"], nlohmann::json(r.peak_seeds));
+  ASSERT_EQ(j["peaks"]["cases"].size(), r.peaks.size());
+  for (size_t i = 0; i < r.peaks.size(); ++i) {
+    EXPECT_EQ(j["peaks"]["cases"][i]["paper_band_n"],
+              nlohmann::json::array({r.peaks[i].lo_n, r.peaks[i].hi_n}));
+  }
+}
+
+}  // namespace
+}  // namespace icedem::validation
