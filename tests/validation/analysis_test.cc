@@ -46,8 +46,10 @@ TEST(DampingRatio, FromTheDecrementOfAKnownRatio) {
   }
 }
 
-// x(t) = 2 exp(-zeta wn t) cos(wd t), sampled every 0.1 s over 200 s: its positive peaks
-// are exactly one damped period Td = 2 pi / wd apart and shrink by exp(-zeta wn Td).
+// x(t) = 2 exp(-zeta wn t) cos(wd t), sampled every 0.1 s over 200 s. x' = 0 where
+// tan(wd t) = -zeta wn / wd, so the positive peaks are at wd t_k = 2 pi k - asin(zeta):
+// exactly one damped period Td = 2 pi / wd apart, each exp(-zeta wn Td) of the one before,
+// with x(t_k) = 2 exp(-zeta wn t_k) sqrt(1 - zeta^2).
 struct DampedCosine {
   double wn = 2.0 * kPi / 19.0, zeta = 0.04;
   double wd() const { return wn * std::sqrt(1.0 - zeta * zeta); }
@@ -70,10 +72,13 @@ TEST(AnalyseDecay, PeriodAndDampingOfADampedCosine) {
   ASSERT_EQ(d.peak_t.size(), 10u);
   // Parabolic refinement at 190 samples a period locates a peak to about 1e-6 s.
   constexpr double kRefinement = 1e-5;  // relative
-  EXPECT_NEAR(d.peak_t.front() / s.period(), 1.0, kRefinement);
+  const double t1 = (2.0 * kPi - std::asin(s.zeta)) / s.wd();
+  EXPECT_NEAR(d.peak_t.front() / t1, 1.0, kRefinement);
+  EXPECT_NEAR(
+      d.peak_x.front() / (2.0 * std::exp(-s.zeta * s.wn * t1) * std::sqrt(1.0 - s.zeta * s.zeta)),
+      1.0, kRefinement);
   EXPECT_NEAR(d.period_s / s.period(), 1.0, kRefinement);
   EXPECT_NEAR(d.damping_ratio / s.zeta, 1.0, kRefinement);
-  EXPECT_NEAR(d.peak_x.front() / (2.0 * std::exp(-s.zeta * s.wn * s.period())), 1.0, kRefinement);
 }
 
 TEST(AnalyseDecay, PeakFloorEndsTheSearch) {
