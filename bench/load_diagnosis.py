@@ -23,8 +23,21 @@ import subprocess
 import sys
 import tempfile
 
-PAPER_A = {1e6: 75.8, 1e7: 165.7, 1e8: 357.3}
-PAPER_PEAK_MN = {0.2: (0.5, 0.7), 0.9: (1.5, 2.0)}
+# The paper's numbers, from `icedem validate --list-references` (validation/references.cc,
+# the one table): E (Pa) -> a, and cover -> (lo, hi) of the maximum global ice load, MN.
+PAPER_A = {}
+PAPER_PEAK_MN = {}
+
+
+def load_references(icedem):
+    proc = subprocess.run([icedem, "validate", "--list-references"], check=True,
+                          capture_output=True, text=True)
+    ref = json.loads(proc.stdout)
+    for m in ref["impact"]["moduli"]:
+        PAPER_A[m["elastic_modulus_pa"]] = m["paper_coefficient"]
+    for c in ref["peaks"]["cases"]:
+        PAPER_PEAK_MN[c["concentration"]] = tuple(v * 1e-6 for v in c["paper_band_n"])
+    return ref
 
 # name, what it isolates, patch applied to the impact scenario (None: not an impact row)
 IMPACT_ROWS = [
@@ -144,18 +157,21 @@ def main():
     ap.add_argument("icedem")
     ap.add_argument("--impacts-only", action="store_true")
     ap.add_argument("--moored-only", action="store_true")
-    ap.add_argument("--seeds", default="21,22,23")
+    ap.add_argument("--seeds", default="", help="default: the validation's peak seeds")
     ap.add_argument("--duration", type=float, default=3000.0)
     ap.add_argument("--only", default="")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     args = ap.parse_args()
+    ref = load_references(args.icedem)
     only = set(filter(None, args.only.split(",")))
-    seeds = [int(x) for x in args.seeds.split(",")]
+    seeds = [int(x) for x in args.seeds.split(",")] if args.seeds else ref["peaks"]["seeds"]
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
         if not args.moored_only:
             print("| impact row | isolates | a at 1 MPa | 10 MPa | 100 MPa | growth per decade |")
             print("|---|---|---|---|---|---|")
-            print("| paper (Fig. 6) | | 75.8 | 165.7 | 357.3 | x2.19, x2.16 |")
+            pa = list(PAPER_A.values())
+            growths = ", ".join(f"x{hi / lo:.2f}" for lo, hi in zip(pa, pa[1:]))
+            print("| paper (Fig. 6) | | " + " | ".join(f"{v:g}" for v in pa) + f" | {growths} |")
             for name, what, patch in IMPACT_ROWS:
                 if only and name not in only:
                     continue
@@ -171,7 +187,8 @@ def main():
             print(f"| moored row | isolates | max ice load 20%, MN | 90%, MN | "
                   f"max offset 20%, m | 90%, m |")
             print("|---|---|---|---|---|---|")
-            print("| paper (Fig. 15) | | 0.5-0.7 | 1.5-2 | ~0.2 | ~0.4 |")
+            bands = " | ".join(f"{lo:g}-{hi:g}" for lo, hi in PAPER_PEAK_MN.values())
+            print(f"| paper (Fig. 15) | | {bands} | ~0.2 | ~0.4 |")
             for name, what, patch in MOORED_ROWS:
                 if only and name not in only:
                     continue
