@@ -28,6 +28,10 @@ const char* orientation_name(ImpactOrientation o) {
   return "random";
 }
 
+const char* drive_name(ImpactDrive d) {
+  return d == ImpactDrive::kCurrent ? "current" : "free";
+}
+
 const char* length_scale_name(LengthScale l) {
   return l == LengthScale::kHalfSpace ? "half_space" : "centroid";
 }
@@ -547,6 +551,9 @@ void read_impact(Reader r, ImpactSpec* im) {
   r.number("min_speed_m_s", &im->min_speed_m_s, kPositive);
   r.number("max_speed_m_s", &im->max_speed_m_s, kPositive);
   r.number("start_gap_fraction", &im->start_gap_fraction, {0.0, 0.1});
+  std::string drive = drive_name(im->drive);
+  r.string_choice("drive", &drive, {"free", "current"});
+  im->drive = drive == "current" ? ImpactDrive::kCurrent : ImpactDrive::kFree;
   if (im->max_energy_gj < im->min_energy_gj) r.error("max_energy_gj", "must be >= min_energy_gj");
   if (im->max_size_m < im->min_size_m) r.error("max_size_m", "must be >= min_size_m");
   if (im->max_thickness_m < im->min_thickness_m) {
@@ -1009,7 +1016,8 @@ json scenario_to_json(const Scenario& s) {
                    {"max_thickness_m", im.max_thickness_m},
                    {"min_speed_m_s", im.min_speed_m_s},
                    {"max_speed_m_s", im.max_speed_m_s},
-                   {"start_gap_fraction", im.start_gap_fraction}};
+                   {"start_gap_fraction", im.start_gap_fraction},
+                   {"drive", drive_name(im.drive)}};
   }
   j["ice"] = std::move(ice);
   return j;

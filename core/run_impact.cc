@@ -4,10 +4,12 @@
 // kinetic energy, a thickness and a speed log-uniformly, scales the floe to the size
 // whose mass carries that energy at that speed (clamped to the size range), turns it
 // (its longest edge to the wall, or at random), and drives it at speed v along +x into
-// an immovable wall, with no water and no added mass. The floe starts just clear of the wall; the
-// run ends when it has left the wall. Recorded: kinetic energy 0.5 m v^2 (GJ), the peak normal
-// force on the wall (MN), impact and rebound speed. The coefficient a of
-// F = a E^0.532 is fitted by least squares in log space with the exponent held.
+// an immovable wall, with no water and no added mass (or, `impact.drive` "current",
+// drifting in a current of speed v that keeps pushing through the contact). The floe
+// starts just clear of the wall; the impact ends when it has left the wall (held by the
+// current: or when, once stopped, it moves wallwards again). Recorded: kinetic energy 0.5 m v^2
+// (GJ), the peak normal force on the wall (MN), impact and rebound speed. The coefficient a of F =
+// a E^0.532 is fitted by least squares in log space with the exponent held.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -42,7 +44,16 @@ Result<RunResult> run_impact(const Scenario& s, RunObserver* observer) {
   Rng rng(s.seed ^ 0x696d70616374ULL);  // "impact": a stream apart from the field's
   WorldParams params;
   params.contact = s.contact;
-  params.water.drag = false;  // §6.1: no drag and no added mass
+  const bool held = im.drive == ImpactDrive::kCurrent;
+  if (held) {
+    // A lone floe in open water: the water of §4 with no sheltering; the current is set
+    // to each floe's speed below.
+    params.water = s.water;
+    params.water.drag = true;
+    params.water.field_concentration = 0.0;
+  } else {
+    params.water.drag = false;  // §6.1: no drag and no added mass
+  }
 
   RunResult result;
   ImpactSummary summary;
@@ -91,6 +102,7 @@ Result<RunResult> run_impact(const Scenario& s, RunObserver* observer) {
     const double gap = im.start_gap_fraction * size;  // clear of the wall at x = 0
     for (Vec2& v : outline) v.x -= max_x + gap;
 
+    if (held) params.water.current_m_s = {speed, 0.0};
     World world(params);
     const double wall_extent = 10.0 * size;
     if (!world.add_wall({0.0, -wall_extent}, {wall_extent, wall_extent}).ok()) {
@@ -113,6 +125,7 @@ Result<RunResult> run_impact(const Scenario& s, RunObserver* observer) {
 
     double peak = 0.0;
     bool touched = false;
+    bool rebounding = false;  // held: the floe has been stopped by the wall once
     int n = 0;
     NumericsSummary& num = result.summary.numerics;
     for (; n < kMaxStepsPerImpact; ++n) {
@@ -125,6 +138,14 @@ Result<RunResult> run_impact(const Scenario& s, RunObserver* observer) {
       num.max_pressure_pa = std::max(num.max_pressure_pa, stats.max_pressure_pa);
       touched |= stats.contacts > 0;
       if (touched && stats.contacts == 0) break;
+      if (held && touched) {
+        // Pushed by the current, a floe may come to rest against the wall and never
+        // leave it; once it has been stopped and moves wallwards again, the impact is
+        // over (what follows is the current pressing a floe at rest).
+        const double vx = world.twist(*floe).velocity.x;
+        if (rebounding && vx > 0.0) break;
+        rebounding |= vx <= 0.0;
+      }
     }
     num.steps += n + 1;
     num.floe_steps += n + 1;

@@ -98,6 +98,13 @@ struct TowSpec {
 // both ways).
 enum class ImpactOrientation { kRandom, kEdge, kMixed };
 
+// How an impacting floe is driven (docs/model.md §6.1). Free: no water, it flies at its
+// speed until it touches and then only the contact acts on it. Current: a held speed,
+// the floe drifting in a current of its own speed (water drag on, added mass still 0),
+// so nothing acts on it until it touches, and the current keeps pushing it through the
+// contact as the drift pushes a field floe onto a structure.
+enum class ImpactDrive { kFree, kCurrent };
+
 struct ImpactSpec {
   int count = 530;
   ImpactOrientation orientation = ImpactOrientation::kEdge;
@@ -112,6 +119,7 @@ struct ImpactSpec {
   // water it flies at its speed until it touches, so the gap only sets where the
   // first contact falls within a step.
   double start_gap_fraction = 1e-3;
+  ImpactDrive drive = ImpactDrive::kFree;
 };
 
 struct NumericsSpec {

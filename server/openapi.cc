@@ -880,7 +880,8 @@ const char* const kScenarioSchemas = R"JSON({
       "max_thickness_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 5, "description": "Largest thickness, m, >= min_thickness_m."},
       "min_speed_m_s": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 0.05, "description": "Smallest impact speed, m/s, > 0."},
       "max_speed_m_s": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 5, "description": "Largest impact speed, m/s, >= min_speed_m_s."},
-      "start_gap_fraction": {"type": "number", "minimum": 0, "maximum": 0.1, "default": 0.001, "description": "The floe starts this fraction of its size clear of the wall, [0, 0.1]; with no water it flies at its speed until it touches, so the gap only sets where the first contact falls within a step."}
+      "start_gap_fraction": {"type": "number", "minimum": 0, "maximum": 0.1, "default": 0.001, "description": "The floe starts this fraction of its size clear of the wall, [0, 0.1]; with no water it flies at its speed until it touches, so the gap only sets where the first contact falls within a step."},
+      "drive": {"type": "string", "enum": ["free", "current"], "default": "free", "description": "How the floe is driven: free (no water: it flies at its speed and then only the contact acts) or current (a held speed: it drifts in a current of its own speed, water drag on, added mass 0, and the current keeps pushing it through the contact)."}
     }
   }
 })JSON";

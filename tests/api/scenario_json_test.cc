@@ -207,6 +207,17 @@ TEST(ScenarioJson, ImpactJobsTakeOnlyTheirFields) {
   EXPECT_TRUE(
       has_error(parse_scenario({{"type", "impact"}, {"impact", {{"start_gap_fraction", 0.5}}}}),
                 "/impact/start_gap_fraction", "must be in [0, 0.1]"));
+  EXPECT_EQ(p.scenario.impact.drive, ImpactDrive::kFree);
+  for (const char* drive : {"free", "current"}) {
+    const ParsedScenario q = parse_scenario({{"type", "impact"}, {"impact", {{"drive", drive}}}});
+    ASSERT_TRUE(q.ok()) << dump_errors(q);
+    EXPECT_EQ(scenario_to_json(q.scenario)["impact"]["drive"], drive);
+  }
+  EXPECT_EQ(parse_scenario({{"type", "impact"}, {"impact", {{"drive", "current"}}}})
+                .scenario.impact.drive,
+            ImpactDrive::kCurrent);
+  EXPECT_TRUE(has_error(parse_scenario({{"type", "impact"}, {"impact", {{"drive", "held"}}}}),
+                        "/impact/drive", "one of"));
 }
 
 // The readings of the contact law (docs/model.md §2): defaults as always run, each

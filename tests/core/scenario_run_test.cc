@@ -237,6 +237,44 @@ TEST(ScenarioImpact, TheStartGapOnlyShiftsTheFirstContactWithinAStep) {
   }
 }
 
+// Held at its speed (impact.drive "current", docs/model.md §6.1) a floe drifts in a
+// current of its own speed: no force acts before it touches (u = V_w - v = 0), so it
+// meets the wall exactly as a free floe does, and through the compression the drag
+// F_d = rho_w (0.5 C_f h D + C_s A) u^2, u in [0, v], pushes it further in. For a linear
+// spring pushed by a constant F0 the peak is F0 + sqrt(F0^2 + 2 k E_k) < 2 F0 + the free
+// peak, so each peak rises by at least 0 and at most 2 F_d(v). The energies are kept to
+// 1e-2 GJ (field floes): above that, at 1 MPa, a push of several MN on a thin floe a
+// kilometre across drives the overlap deep, where l shrinks and the spring is no longer
+// linear (docs/load-diagnosis.md).
+TEST(ScenarioImpact, AHeldSpeedAddsAtMostTwiceTheCurrentsPush) {
+  Scenario free_flight = impact_scenario(100);
+  free_flight.impact.max_energy_gj = 1e-2;
+  Scenario held = free_flight;
+  held.impact.drive = ImpactDrive::kCurrent;
+  Result<RunResult> a = run_scenario(free_flight, nullptr);
+  Result<RunResult> b = run_scenario(held, nullptr);
+  ASSERT_TRUE(a.ok() && b.ok());
+  const auto& fa = a->summary.impact->impacts;
+  const auto& fb = b->summary.impact->impacts;
+  ASSERT_EQ(fa.size(), fb.size());
+  const WaterParams w = held.water;  // the water the held floes drift in
+  int raised = 0;
+  for (size_t k = 0; k < fa.size(); ++k) {
+    ASSERT_EQ(fa[k].kinetic_energy_gj, fb[k].kinetic_energy_gj);  // the same floe
+    const double v = fa[k].impact_speed_m_s, h = fa[k].thickness_m, d = fa[k].size_m;
+    const double mass = 2e9 * fa[k].kinetic_energy_gj / (v * v);
+    const double area = mass / (held.ice.density_kg_m3 * h);
+    const double push_mn =
+        1e-6 * w.density_kg_m3 * (0.5 * w.form_drag * h * d + w.skin_drag * area) * v * v;
+    const double rise = fb[k].peak_force_mn - fa[k].peak_force_mn;
+    constexpr double kRounding = 1e-9;  // relative, of the peak
+    EXPECT_GE(rise, -kRounding * fa[k].peak_force_mn) << k;
+    EXPECT_LE(rise, 2.0 * push_mn + kRounding * fa[k].peak_force_mn) << k;
+    raised += rise > 0.0;
+  }
+  EXPECT_GT(raised, 0);  // the current does push
+}
+
 // A corner meets the wall with a growing contact (overlap area ~ indentation^2), a
 // flat edge with its whole length at once (area ~ indentation): for the same energy
 // the edge is the stiffer contact and peaks higher. Mixed headings draw each impact
