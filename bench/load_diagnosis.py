@@ -17,6 +17,7 @@ import argparse
 import concurrent.futures
 import copy
 import json
+import math
 import os
 import statistics
 import subprocess
@@ -38,13 +39,17 @@ IMPACT_ROWS = [
         "impact": {"min_energy_gj": 1e-6, "max_energy_gj": 1e-2}}),
     ("energy 1e-9..1 GJ", "upper energies only", {
         "impact": {"min_energy_gj": 1e-9, "max_energy_gj": 1.0}}),
-    ("field floes", "sizes 30-80 m, 0.5-4 m thick, 0.1-1 m/s (the case study's)", {
+    ("field floes", "sizes 30-80 m, 0.5-4 m thick, 0.1-1 m/s (field floes of the paper's range)", {
         "impact": {"min_size_m": 30.0, "max_size_m": 80.0, "min_thickness_m": 0.5,
                    "max_thickness_m": 4.0, "min_speed_m_s": 0.1, "max_speed_m_s": 1.0}}),
     ("field floes at random", "the same, random headings", {
         "impact": {"orientation": "random", "min_size_m": 30.0, "max_size_m": 80.0,
                    "min_thickness_m": 0.5, "max_thickness_m": 4.0, "min_speed_m_s": 0.1,
                    "max_speed_m_s": 1.0}}),
+    ("kulluk field 20%", "the kulluk floes: 1 m, 0.5 m/s, its size distribution (see below)",
+     ("kulluk field", 0.2, "edge")),
+    ("kulluk field 90%", "the same from the 90% field", ("kulluk field", 0.9, "edge")),
+    ("kulluk field 90% at random", "the same, random headings", ("kulluk field", 0.9, "random")),
     ("thickness 1 m", "one thickness", {"impact": {"min_thickness_m": 1.0, "max_thickness_m": 1.0}}),
     ("time step factor 0.1", "dt = 0.1 pi sqrt(m/Eh) (docs/model.md §7)", {
         "numerics": {"time_step_factor": 0.1}}),
@@ -55,6 +60,12 @@ IMPACT_ROWS = [
         "contact": {"structure_length_scale": "half_space"}}),
     ("damping normal_velocity", "2 zeta_n sqrt(k_n m*) v_n, k_n = E h l_c / l", {
         "contact": {"damping": "normal_velocity"}}),
+    ("drive current", "held speed: a current of the floe's speed pushes through the contact", {
+        "impact": {"drive": "current"}}),
+    ("drive current at random", "the same, random headings", {
+        "impact": {"drive": "current", "orientation": "random"}}),
+    ("kulluk field 90% drive current", "the kulluk floes, held speed",
+     ("kulluk field", 0.9, "edge", "current")),
 ]
 
 MOORED_ROWS = [
@@ -97,6 +108,57 @@ def run(icedem, scenario):
             return {"error": proc.stderr.strip().splitlines()[-1:]}
         with open(os.path.join(out, "summary.json")) as f:
             return json.load(f)
+
+
+FIELD_SAMPLES = {}  # concentration -> (patch, description), filled by field_sample()
+
+
+def field_sample(icedem, concentration, seed=21):
+    """The impact sample of the kulluk field's own floes: the field's one thickness, its
+    drift speed, and energies log-uniform over the range whose log has the field's mean
+    and spread (a log-uniform over [mu - sqrt(3) s, mu + sqrt(3) s] has mean mu and
+    standard deviation s). The field's sizes come from its size histogram (bin centres,
+    seed 21); the energy of a floe of size D is 0.5 rho h k D^2 v^2, k = the field's mean
+    floe area over its mean D^2 (the energy fixes the size, as in the impact protocol)."""
+    if concentration in FIELD_SAMPLES:
+        return FIELD_SAMPLES[concentration]
+    s = {"type": "moored", "preset": "kulluk", "duration_s": 0.5, "seed": seed,
+         "ice": {"concentration": concentration}, "output": {"interval_s": 0.5, "frames": 0}}
+    summary = run(icedem, s)
+    field = summary["ice_field"]
+    sizes, counts = [], []
+    for b in field["size_histogram"]:
+        sizes.append(0.5 * (b["lo_m"] + b["hi_m"]))
+        counts.append(b["count"])
+    n = sum(counts)
+    mu = sum(c * math.log(d) for d, c in zip(sizes, counts)) / n
+    sd = math.sqrt(sum(c * (math.log(d) - mu) ** 2 for d, c in zip(sizes, counts)) / n)
+    mean_d2 = sum(c * d * d for d, c in zip(sizes, counts)) / n
+    length, width, thick, rho, v = 1560.0, 1180.0, 1.0, 920.0, 0.5  # the kulluk preset's
+    mean_area = field["concentration"] * length * width / field["floes"]
+    k = mean_area / mean_d2
+    d_lo, d_hi = math.exp(mu - math.sqrt(3.0) * sd), math.exp(mu + math.sqrt(3.0) * sd)
+    energy = lambda d: 0.5 * rho * thick * k * d * d * v * v * 1e-9
+    patch = {"impact": {"min_thickness_m": thick, "max_thickness_m": thick,
+                        "min_speed_m_s": v, "max_speed_m_s": v,
+                        "min_energy_gj": energy(d_lo), "max_energy_gj": energy(d_hi)}}
+    desc = (f"{int(concentration * 100)}% field (seed {seed}): {field['floes']} floes, sizes "
+            f"{field['min_floe_size_m']:.1f}-{field['max_floe_size_m']:.1f} m, mean "
+            f"{field['mean_floe_size_m']:.1f} m, ln D mean {mu:.3f} sd {sd:.3f}, area / D^2 "
+            f"{k:.3f}; impact energies {energy(d_lo):.3g}-{energy(d_hi):.3g} GJ "
+            f"(sizes {d_lo:.1f}-{d_hi:.1f} m)")
+    FIELD_SAMPLES[concentration] = (patch, desc)
+    return patch, desc
+
+
+def resolve(icedem, patch):
+    if isinstance(patch, tuple):  # ("kulluk field", concentration, orientation[, drive])
+        base, _ = field_sample(icedem, patch[1])
+        extra = {"impact": {"orientation": patch[2]}}
+        if len(patch) > 3:
+            extra["impact"]["drive"] = patch[3]
+        return merge(base, extra)
+    return patch
 
 
 def impact_row(icedem, patch, pool):
@@ -159,6 +221,7 @@ def main():
             for name, what, patch in IMPACT_ROWS:
                 if only and name not in only:
                     continue
+                patch = resolve(args.icedem, patch)
                 a, err = impact_row(args.icedem, patch, pool)
                 if a is None:
                     print(f"| {name} | {what} | error: {err} | | | |")
@@ -186,7 +249,11 @@ def main():
     print("Patches (merged into the row's scenario):")
     for name, _, patch in IMPACT_ROWS + MOORED_ROWS:
         if not only or name in only:
-            print(f"- {name}: `{json.dumps(patch)}`")
+            if isinstance(patch, tuple) and args.moored_only:
+                continue
+            print(f"- {name}: `{json.dumps(resolve(args.icedem, patch))}`")
+    for _, desc in FIELD_SAMPLES.values():
+        print(f"- kulluk {desc}")
     return 0
 
 
