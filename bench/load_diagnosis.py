@@ -82,6 +82,7 @@ MOORED_ROWS = [
         "contact": {"structure_length_scale": "half_space"}}),
     ("damping normal_velocity", "2 zeta_n sqrt(k_n m*) v_n, k_n = E h l_c / l", {
         "contact": {"damping": "normal_velocity"}}),
+    ("mooring fixed", "the floater held still: no give on its mooring", {"mooring": {"mode": "fixed"}}),
     ("modulus 10 MPa", "sensitivity only, not a reading", {"contact": {"elastic_modulus_pa": 1e7}}),
 ]
 
