@@ -1,8 +1,8 @@
 // Presets: the reference cases of docs/model.md §6 as complete scenario documents.
 //
-//   kulluk  moored floater in drifting managed ice (§6.3)
-//   hsva    towed iceberg in an ice basin (§6.2)
-//   timco   isolated floe impacts against a wall, the contact calibration (§6.1)
+//   kulluk  moored floater in drifting managed ice (docs/model.md §6.3)
+//   hsva    towed iceberg in an ice basin (docs/model.md §6.2)
+//   timco   isolated floe impacts against a wall, the contact calibration (docs/model.md §6.1)
 //
 // A request resolves as: its type's preset (or the named one), then the request's
 // own fields merged over it. Thread safety: immutable data.

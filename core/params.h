@@ -29,8 +29,8 @@ enum class NormalDamping {
 
 // The contact law of docs/model.md §2.
 struct ContactParams {
-  double elastic_modulus_pa = 1.0e6;  // E, Pa, > 0. A calibrated contact stiffness (§6.1),
-                                      // not the physical modulus of sea ice.
+  double elastic_modulus_pa = 1.0e6;  // E, Pa, > 0. Calibrated (docs/model.md §6.1),
+                                      // a contact stiffness, not sea ice's modulus.
   double stiffness_ratio = 0.38;      // eta, tangential/normal stiffness, > 0 (Poisson 0.3)
   double restitution = 0.1;           // e, in (0, 1]; sets zeta_n by Eq. 17
   double friction_ice_ice = 0.3;      // mu, >= 0
@@ -64,7 +64,7 @@ enum class Sheltering {
 struct WaterParams {
   Vec2 current_m_s{0.0, 0.0};            // V_w, m/s
   double density_kg_m3 = kWaterDensity;  // rho_w, kg/m^3, > 0
-  bool drag = true;                      // false switches every water force off (§6.1)
+  bool drag = true;                      // false: no water force (docs/model.md §6.1)
   double form_drag = 1.0;                // C_f of floes, >= 0
   double skin_drag = 0.002;              // C_s of floes, >= 0
   double rotational_drag = 1.0;          // C_r of floes, >= 0

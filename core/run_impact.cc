@@ -42,7 +42,7 @@ Result<RunResult> run_impact(const Scenario& s, RunObserver* observer) {
   Rng rng(s.seed ^ 0x696d70616374ULL);  // "impact": a stream apart from the field's
   WorldParams params;
   params.contact = s.contact;
-  params.water.drag = false;  // §6.1: no drag and no added mass
+  params.water.drag = false;  // docs/model.md §6.1: no drag and no added mass
 
   RunResult result;
   ImpactSummary summary;
