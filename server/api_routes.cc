@@ -266,8 +266,12 @@ void handle_series(JobService& jobs, const Principal& who, const HttpRequest& re
   }
   api::SeriesQuery q;
   std::vector<api::FieldError> errors;
-  if (req.has_param("channels")) {
-    std::stringstream list(req.get_param_value("channels"));
+  // Both spellings are accepted and combined in order: a comma list (`channels=a,b`) and
+  // the repeated parameter (`channels=a&channels=b`) that generated clients send for an
+  // array; keeping only the first occurrence silently dropped the rest.
+  for (const auto& [key, value] : req.params) {
+    if (key != "channels") continue;
+    std::stringstream list(value);
     for (std::string name; std::getline(list, name, ',');) {
       if (!name.empty()) q.channels.push_back(name);
     }
