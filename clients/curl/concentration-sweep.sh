@@ -5,8 +5,10 @@
 # of the maximum ice and mooring loads. Needs only curl and python3.
 #
 #   clients/curl/concentration-sweep.sh            # reduced: 600 m x 500 m field, 1200 s
+#                                                  # (2.2 s of CPU in all: ~2 s on 2 workers)
 #   FULL=1 clients/curl/concentration-sweep.sh     # the paper's: full 1560 m x 1180 m field,
-#                                                  # 3000 s (about 2 minutes on 2 workers)
+#                                                  # 3000 s (73 s of CPU: ~1 min on 2 workers)
+#   (release build; docs/api.md, "Clients", has the measurement)
 #
 # Environment:
 #   ICEDEM_URL   the service (default http://127.0.0.1:8080)
@@ -46,7 +48,7 @@ for c in concentrations:
                 "output": {"interval_s": 1.0, "frames": 0}}
     if not full:
         # A smaller field and a shorter drift: the floater sees most of the field go
-        # by, and a job takes seconds instead of half a minute.
+        # by, and the c = 0.9 job takes 0.45 s of CPU instead of 25 s.
         scenario["duration_s"] = 1200
         scenario["ice"].update({"field_length_m": 600, "field_width_m": 500})
     body = json.dumps(scenario, sort_keys=True)
