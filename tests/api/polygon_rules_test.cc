@@ -11,23 +11,15 @@
 #include "api/scenario_json.h"
 #include "core/layout.h"
 #include "core/run.h"
+#include "support/scenario_errors.h"
 
 namespace icedem::api {
 namespace {
 
 using nlohmann::json;
 
-bool has_error(const ParsedScenario& p, const std::string& path, const std::string& words = "") {
-  return std::any_of(p.errors.begin(), p.errors.end(), [&](const FieldError& e) {
-    return e.path == path && e.message.find(words) != std::string::npos;
-  });
-}
-
-std::string dump_errors(const ParsedScenario& p) {
-  std::string s;
-  for (const auto& e : p.errors) s += e.path + ": " + e.message + "\n";
-  return s;
-}
+using test::dump_errors;
+using test::has_error;
 
 json square(double x, double y, double side) {
   return json::array({{x, y}, {x + side, y}, {x + side, y + side}, {x, y + side}});

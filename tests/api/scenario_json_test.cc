@@ -6,23 +6,15 @@
 #include <algorithm>
 
 #include "api/presets.h"
+#include "support/scenario_errors.h"
 
 namespace icedem::api {
 namespace {
 
 using nlohmann::json;
 
-bool has_error(const ParsedScenario& p, const std::string& path, const std::string& words = "") {
-  return std::any_of(p.errors.begin(), p.errors.end(), [&](const FieldError& e) {
-    return e.path == path && e.message.find(words) != std::string::npos;
-  });
-}
-
-std::string dump_errors(const ParsedScenario& p) {
-  std::string s;
-  for (const auto& e : p.errors) s += e.path + ": " + e.message + "\n";
-  return s;
-}
+using test::dump_errors;
+using test::has_error;
 
 TEST(ScenarioJson, TypeAloneResolvesToTheReferenceCase) {
   const ParsedScenario p = parse_scenario({{"type", "moored"}});

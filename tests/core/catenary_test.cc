@@ -10,17 +10,14 @@
 #include <cstdio>
 #include <numbers>
 
+#include "support/moored_scenarios.h"
+
 namespace icedem {
 namespace {
 
 // The Kulluk line (docs/model.md §6.3): depth 32 m, 650 m, EA 5.0e5 kN, 205 kg/m wet.
 CatenaryLine kulluk() {
-  CatenaryLine l;
-  l.length_m = 650.0;
-  l.ea_n = 5.0e8;
-  l.weight_n_m = 205.0 * 9.81;
-  l.height_m = 32.0;
-  return l;
+  return test::kulluk_line();
 }
 
 // Residuals of the two catenary equations of Jonkman (2007), NREL/TP-500-41958,

@@ -56,13 +56,18 @@ ContactHistory still() {
   return h;
 }
 
+// The contact of i and j under `p` with no area change since the last step.
+ContactResult evaluate_still(const ContactBody& i, const ContactBody& j, const PairConstants& pair,
+                             const ContactParams& p) {
+  ContactHistory h = still();
+  return evaluate_contact(i, j, pair, ContactLaw(p), kDt, &h);
+}
+
 TEST(ContactReadings, WallAsHalfSpaceUsesFourTimesTheFloesRadius) {
   WallCase c;
   ContactParams p = bare_law();
   ASSERT_EQ(p.wall_length_scale, LengthScale::kHalfSpace);  // the default
-  ContactHistory h = still();
-  const ContactResult r =
-      evaluate_contact(c.wall_body, c.floe_body, c.pair, ContactLaw(p), kDt, &h);
+  const ContactResult r = evaluate_still(c.wall_body, c.floe_body, c.pair, p);
   ASSERT_TRUE(r.touching);
   ASSERT_TRUE(r.valid);
   EXPECT_NEAR(r.area, kArea, 1e-9);
@@ -78,9 +83,7 @@ TEST(ContactReadings, WallWithItsCentroidUsesEquationThree) {
   WallCase c;
   ContactParams p = bare_law();
   p.wall_length_scale = LengthScale::kCentroid;
-  ContactHistory h = still();
-  const ContactResult r =
-      evaluate_contact(c.wall_body, c.floe_body, c.pair, ContactLaw(p), kDt, &h);
+  const ContactResult r = evaluate_still(c.wall_body, c.floe_body, c.pair, p);
   ASSERT_TRUE(r.touching);
   // l = 4 r1 r2 / (r1 + r2) = 4 * 4.5 * 49.5 / 54 = 16.5 m.
   const double l = 16.5;
@@ -88,9 +91,7 @@ TEST(ContactReadings, WallWithItsCentroidUsesEquationThree) {
   // The normal is still oriented by the floe, not the wall's far centroid.
   EXPECT_NEAR(r.normal.x, -1.0, 1e-12);
   // The same with the bodies the other way round: the force on j flips, not F_n.
-  ContactHistory h2 = still();
-  const ContactResult swapped =
-      evaluate_contact(c.floe_body, c.wall_body, c.pair, ContactLaw(p), kDt, &h2);
+  const ContactResult swapped = evaluate_still(c.floe_body, c.wall_body, c.pair, p);
   EXPECT_NEAR(swapped.normal_force, kE * kH * kArea / l, kRel * kE);
   EXPECT_NEAR(swapped.normal.x, 1.0, 1e-12);
 }
@@ -109,9 +110,7 @@ TEST(ContactReadings, StructureWithItsCentroidUsesEquationThree) {
   StructureCase c;
   ContactParams p = bare_law();
   ASSERT_EQ(p.structure_length_scale, LengthScale::kCentroid);  // the default
-  ContactHistory h = still();
-  const ContactResult r =
-      evaluate_contact(c.hull_body, c.floe_body, c.pair, ContactLaw(p), kDt, &h);
+  const ContactResult r = evaluate_still(c.hull_body, c.floe_body, c.pair, p);
   ASSERT_TRUE(r.touching);
   EXPECT_NEAR(r.area, kArea, 1e-9);
   // l = 4 * 19.5 * 4.5 / 24 = 14.625 m.
@@ -123,22 +122,16 @@ TEST(ContactReadings, StructureAsHalfSpaceUsesFourTimesTheFloesRadius) {
   StructureCase c;
   ContactParams p = bare_law();
   p.structure_length_scale = LengthScale::kHalfSpace;
-  ContactHistory h = still();
-  const ContactResult r =
-      evaluate_contact(c.hull_body, c.floe_body, c.pair, ContactLaw(p), kDt, &h);
+  const ContactResult r = evaluate_still(c.hull_body, c.floe_body, c.pair, p);
   ASSERT_TRUE(r.touching);
   EXPECT_NEAR(r.normal_force, kE * kH * kArea / (4.0 * 4.5), kRel * kE);
   // The structure's reading leaves a wall alone, and the wall's a structure.
   WallCase w;
-  ContactHistory hw = still();
-  const ContactResult wall =
-      evaluate_contact(w.wall_body, w.floe_body, w.pair, ContactLaw(p), kDt, &hw);
+  const ContactResult wall = evaluate_still(w.wall_body, w.floe_body, w.pair, p);
   EXPECT_NEAR(wall.normal_force, kE * kH * kArea / 18.0, kRel * kE);
   p.structure_length_scale = LengthScale::kCentroid;
   p.wall_length_scale = LengthScale::kCentroid;
-  ContactHistory hs = still();
-  const ContactResult hull =
-      evaluate_contact(c.hull_body, c.floe_body, c.pair, ContactLaw(p), kDt, &hs);
+  const ContactResult hull = evaluate_still(c.hull_body, c.floe_body, c.pair, p);
   EXPECT_NEAR(hull.normal_force, kE * kH * kArea / 14.625, kRel * kE);
 }
 

@@ -9,19 +9,13 @@
 
 #include "core/catenary.h"
 #include "core/run.h"
+#include "support/moored_scenarios.h"
 
 namespace icedem {
 namespace {
 
 // The Kulluk line (docs/model.md §6.3) and the spread's layout around it.
-CatenaryLine kulluk_line() {
-  CatenaryLine l;
-  l.length_m = 650.0;
-  l.ea_n = 5.0e8;
-  l.weight_n_m = 2011.0;
-  l.height_m = 32.0;
-  return l;
-}
+using test::kulluk_line;
 constexpr double kPretensionN = 2.0e6;
 constexpr double kFairleadRadiusM = 35.0;  // half the 70 m floater's diameter
 
@@ -171,12 +165,7 @@ TEST(LineLoads, EveryReportedLoadGrowsWithTheSpan) {
 
 // The Kulluk spread in open water (no floes), short, every line's tension recorded.
 Scenario open_water_kulluk(double duration_s) {
-  Scenario s;
-  s.type = ScenarioType::kMoored;
-  s.ice.concentration = 0.0;
-  s.duration_s = duration_s;
-  s.output.interval_s = 0.1;
-  s.output.frames = 0;
+  Scenario s = test::open_water_moored(duration_s, 0.1);
   s.output.line_tensions = true;
   return s;
 }
@@ -234,22 +223,12 @@ TEST(LineLoads, HeldAtAnOffsetCurveLinesReadTheirCurves) {
   // Four linear lines at 0, 90, 180, 270 degrees (fairleads at 35 m, anchors 500 m
   // beyond), T(d) = T0 + k d. Held at (1.5, 0): the line at 0 degrees is shortened by
   // 1.5 m, the one at 180 stretched by 1.5 m, the cross lines by sqrt(500^2 + 1.5^2) - 500.
-  Scenario s;
-  s.type = ScenarioType::kMoored;
-  s.ice.concentration = 0.0;
-  s.duration_s = 1.0;
-  s.output.interval_s = 0.1;
-  s.output.frames = 0;
-  s.output.line_tensions = true;
+  Scenario s = open_water_kulluk(1.0);
   s.mooring.mode = MooringMode::kFixed;
   s.floater.initial_offset_m = {1.5, 0.0};
-  const double k = 1.5e6, t0 = 5.0e6, D = 500.0, r = 35.0;
-  for (int q = 0; q < 4; ++q) {
-    const double a = q * std::numbers::pi / 2;
-    const Vec2 u{std::cos(a), std::sin(a)};
-    s.mooring.lines.push_back(
-        {r * u, (r + D) * u, {{-3.0, t0 - 3.0 * k}, {3.0, t0 + 3.0 * k}}, std::nullopt});
-  }
+  const test::FourLinearLines four;
+  const double k = four.k_n_m, t0 = four.pretension_n, D = four.span_m;
+  s.mooring.lines = four.lines();
   s.mooring.lines[2].mbl_n = 2.0e7;
   Result<RunResult> run = run_scenario(s, nullptr);
   ASSERT_TRUE(run.ok()) << run.status().ToString();

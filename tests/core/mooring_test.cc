@@ -13,6 +13,8 @@
 #include "core/catenary.h"
 #include "core/polygon.h"
 #include "core/world.h"
+#include "support/moored_scenarios.h"
+#include "support/world_bodies.h"
 
 namespace icedem {
 namespace {
@@ -22,9 +24,7 @@ constexpr double kMass = 2.8e7;      // Kulluk floater, kg (docs/model.md §6.3)
 constexpr double kInertia = 1.64e9;  // kg m^2 (as published)
 constexpr double kRadius = 35.0;     // fairlead radius: the 70 m waterline circle
 
-CatenaryLine kulluk_line() {
-  return CatenaryLine{650.0, 5.0e8, 205.0 * 9.81, 32.0, 0.0};
-}
+using test::kulluk_line;
 
 TensionCurve linear_curve(double t0, double k, double half_range) {
   return {{-half_range, half_range}, {t0 - k * half_range, t0 + k * half_range}};
@@ -358,12 +358,8 @@ Decay free_decay(Mooring& mooring, double periods) {
   WorldParams wp;
   wp.water.drag = false;
   World world(wp);
-  StructureSpec s;
-  s.outline = circle_polygon({0.0, 0.0}, 70.0);
-  s.mass_kg = kMass;
-  s.yaw_inertia_kg_m2 = kInertia;
-  s.motion = Motion::kFree;
-  const BodyId id = *world.add_structure(s);
+  const BodyId id =
+      *world.add_structure(test::disc_structure({0.0, 0.0}, 70.0, kMass, kInertia, Motion::kFree));
   EXPECT_TRUE(world.set_external_load(id, &mooring).ok());
   world.set_state(id, {{2.0, 0.0}, 0.0}, {});
   const double tn = mooring.natural_period_s(kMass);

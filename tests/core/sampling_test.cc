@@ -9,37 +9,26 @@
 #include <numbers>
 
 #include "core/run.h"
+#include "support/moored_scenarios.h"
 
 namespace icedem {
 namespace {
 
-const std::vector<double>& column(const Series& s, const char* channel) {
-  const int c = s.index_of(channel);
-  EXPECT_GE(c, 0) << channel;
-  return s.columns[static_cast<size_t>(std::max(c, 0))];
-}
+using test::column;
 
 // The Kulluk defaults in open water, released from a 2 m offset in x: the automatic
 // step is 1/50 of the natural period on the lines (19 s), about 0.38 s.
 Scenario kulluk_free_decay(double interval_s) {
-  Scenario s;
-  s.ice.concentration = 0.0;
+  Scenario s = test::open_water_moored(200.0, interval_s);
   s.floater.initial_offset_m = {2.0, 0.0};
-  s.duration_s = 200.0;
-  s.output.interval_s = interval_s;
-  s.output.frames = 0;
   return s;
 }
 
 // The Kulluk defaults at 50% on a reduced field: the lightest floe bounds the step
 // (about 0.13 s) and contacts give short load peaks.
 Scenario small_ice_run(double interval_s) {
-  Scenario s;
-  s.ice.field_length_m = 400.0;
-  s.ice.field_width_m = 400.0;
-  s.duration_s = 150.0;
+  Scenario s = test::small_field_moored(400.0, 150.0);
   s.output.interval_s = interval_s;
-  s.output.frames = 0;
   return s;
 }
 
@@ -120,19 +109,11 @@ TEST(Sampling, AnIntervalThatDividesTheDurationGivesItsLastRow) {
 // floater 2 m off in x. The lines along x give 2 k x; the two across tilt by x / D and
 // give 2 T0 x / D. The mooring carries the reaction: +(2 k + 2 T0 / D) x.
 TEST(Sampling, TheFirstRowIsTheInitialStateWithItsLoads) {
-  Scenario s;
-  s.ice.concentration = 0.0;
-  s.duration_s = 10.0;
-  s.output.interval_s = 0.5;
-  s.output.frames = 0;
-  const double x0 = 2.0, k = 1.5e6, t0 = 5.0e6, D = 500.0, radius = 35.0;
+  Scenario s = test::open_water_moored(10.0, 0.5);
+  const test::FourLinearLines four;
+  const double x0 = 2.0, k = four.k_n_m, t0 = four.pretension_n, D = four.span_m;
   s.floater.initial_offset_m = {x0, 0.0};
-  for (int q = 0; q < 4; ++q) {
-    const double a = q * std::numbers::pi / 2;
-    const Vec2 u{std::cos(a), std::sin(a)};
-    s.mooring.lines.push_back(
-        {radius * u, (radius + D) * u, {{-3.0, t0 - 3.0 * k}, {3.0, t0 + 3.0 * k}}, std::nullopt});
-  }
+  s.mooring.lines = four.lines();
   Result<RunResult> r = run_scenario(s, nullptr);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   const Series& se = r->series;
@@ -188,13 +169,7 @@ TEST(Sampling, RowsBetweenStepsInterpolateTheTwoNeighbouringSteps) {
 // A channel linear in time stays on its line between steps: a driven floater at a
 // constant velocity, sampled four times a step.
 TEST(Sampling, ALinearChannelStaysOnItsLineBetweenSteps) {
-  Scenario s;
-  s.mooring.mode = MooringMode::kDriven;
-  s.floater.drive_velocity_m_s = {1.5, -0.5};
-  s.ice.concentration = 0.0;
-  s.duration_s = 20.0;
-  s.output.interval_s = 0.1;
-  s.output.frames = 0;
+  const Scenario s = test::driven_open_water(20.0, 0.1);
   Result<RunResult> r = run_scenario(s, nullptr);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   ASSERT_GT(r->summary.numerics.time_step_s, 3 * s.output.interval_s);

@@ -5,28 +5,20 @@
 #include <numbers>
 
 #include "core/run.h"
+#include "support/moored_scenarios.h"
 
 namespace icedem {
 namespace {
+
+using test::column;
 
 // A moored floater with four linear lines at 0, 90, 180 and 270 degrees: the two
 // lines along x give 2 k, and the two across give their pretension's geometric
 // stiffness T0 / D each (their direction turns as the floater moves).
 Scenario open_water_decay() {
-  Scenario s;
-  s.type = ScenarioType::kMoored;
-  s.ice.concentration = 0.0;
-  s.duration_s = 200.0;
-  s.output.interval_s = 0.05;
-  s.output.frames = 0;
+  Scenario s = test::open_water_moored(200.0, 0.05);
   s.floater.initial_offset_m = {2.0, 0.0};
-  const double k = 1.5e6, t0 = 5.0e6, D = 500.0, r = 35.0;
-  for (int q = 0; q < 4; ++q) {
-    const double a = q * std::numbers::pi / 2;
-    const Vec2 u{std::cos(a), std::sin(a)};
-    s.mooring.lines.push_back(
-        {r * u, (r + D) * u, {{-3.0, t0 - 3.0 * k}, {3.0, t0 + 3.0 * k}}, std::nullopt});
-  }
+  s.mooring.lines = test::FourLinearLines{}.lines();
   s.mooring.kx_n_m.reset();
   s.mooring.ky_n_m.reset();
   s.mooring.krot_nm_rad.reset();
@@ -38,9 +30,8 @@ TEST(ScenarioMoored, FreeDecayInOpenWaterHasTheNaturalPeriodAndDamping) {
   const Scenario s = open_water_decay();
   Result<RunResult> r = run_scenario(s, nullptr);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
-  const Series& series = r->series;
-  const auto& t = series.columns[static_cast<size_t>(series.index_of("t_s"))];
-  const auto& x = series.columns[static_cast<size_t>(series.index_of("offset_x_m"))];
+  const auto& t = column(r->series, "t_s");
+  const auto& x = column(r->series, "offset_x_m");
   // Positive peaks (local maxima above zero) of the sampled offset, refined by a
   // parabola through the three samples around each.
   std::vector<double> peak_t, peak_x;
@@ -67,26 +58,21 @@ TEST(ScenarioMoored, FreeDecayInOpenWaterHasTheNaturalPeriodAndDamping) {
   }
   // Four lines of stiffness k, two along x: K_x = 2 k + 2 T0 / (D + 0) from the
   // pretension of the cross lines (their direction turns with the offset).
-  EXPECT_NEAR(kx, 2 * 1.5e6 + 2 * 5.0e6 / 500.0, 0.005 * kx);
+  const test::FourLinearLines four;
+  EXPECT_NEAR(kx, 2 * four.k_n_m + 2 * four.pretension_n / four.span_m, 0.005 * kx);
 }
 
 TEST(ScenarioMoored, FixedModeMooringLoadEqualsIceLoadAtEveryStep) {
-  Scenario s;
-  s.type = ScenarioType::kMoored;
+  Scenario s = test::small_field_moored(300.0, 120.0);
   s.mooring.mode = MooringMode::kFixed;
   s.ice.concentration = 0.6;
   s.ice.mean_floe_size_m = 40.0;
-  s.ice.field_length_m = 300.0;
-  s.ice.field_width_m = 300.0;
-  s.duration_s = 120.0;
-  s.output.frames = 0;
   Result<RunResult> r = run_scenario(s, nullptr);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
-  const Series& se = r->series;
-  const auto& ice = se.columns[static_cast<size_t>(se.index_of("ice_global_n"))];
-  const auto& moor = se.columns[static_cast<size_t>(se.index_of("mooring_global_n"))];
-  const auto& ice_x = se.columns[static_cast<size_t>(se.index_of("ice_fx_n"))];
-  const auto& moor_x = se.columns[static_cast<size_t>(se.index_of("mooring_fx_n"))];
+  const auto& ice = column(r->series, "ice_global_n");
+  const auto& moor = column(r->series, "mooring_global_n");
+  const auto& ice_x = column(r->series, "ice_fx_n");
+  const auto& moor_x = column(r->series, "mooring_fx_n");
   double peak = 0.0;
   for (size_t k = 0; k < ice.size(); ++k) {
     ASSERT_EQ(ice[k], moor[k]) << "sample " << k;
@@ -101,10 +87,8 @@ TEST(ScenarioMoored, FixedModeMooringLoadEqualsIceLoadAtEveryStep) {
 }
 
 TEST(ScenarioMoored, ShortKullukRunHasLoadsAndOffsetsAndRepeatsExactly) {
-  Scenario s;  // the Kulluk defaults, at 50%, on a reduced field and duration
-  s.ice.field_length_m = 400.0;
-  s.ice.field_width_m = 400.0;
-  s.duration_s = 150.0;
+  // The Kulluk defaults, at 50%, on a reduced field and duration.
+  Scenario s = test::small_field_moored(400.0, 150.0);
   s.output.frames = 2;
   Result<RunResult> a = run_scenario(s, nullptr);
   ASSERT_TRUE(a.ok()) << a.status().ToString();
@@ -125,19 +109,13 @@ TEST(ScenarioMoored, ShortKullukRunHasLoadsAndOffsetsAndRepeatsExactly) {
 }
 
 TEST(ScenarioMoored, DrivenModeMovesTheFloaterAtItsPrescribedVelocity) {
-  Scenario s;
-  s.mooring.mode = MooringMode::kDriven;
-  s.floater.drive_velocity_m_s = {1.5, -0.5};
-  s.ice.concentration = 0.0;
-  s.duration_s = 100.0;
-  s.output.frames = 0;
+  const Scenario s = test::driven_open_water(100.0, 0.5);
   Result<RunResult> r = run_scenario(s, nullptr);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
-  const Series& se = r->series;
-  const double t = se.columns[0].back();
-  EXPECT_NEAR(se.columns[static_cast<size_t>(se.index_of("offset_x_m"))].back(), 1.5 * t, 1e-9 * t);
-  EXPECT_NEAR(se.columns[static_cast<size_t>(se.index_of("offset_y_m"))].back(), -0.5 * t,
-              1e-9 * t);
+  const double t = column(r->series, "t_s").back();
+  const Vec2 v = s.floater.drive_velocity_m_s;
+  EXPECT_NEAR(column(r->series, "offset_x_m").back(), v.x * t, 1e-9 * t);
+  EXPECT_NEAR(column(r->series, "offset_y_m").back(), v.y * t, 1e-9 * t);
 }
 
 // Open water, carriage at a constant speed: at steady state the tow force balances the

@@ -12,6 +12,7 @@
 #include "core/grid_field.h"
 #include "core/ice_field.h"
 #include "core/polygon.h"
+#include "support/world_bodies.h"
 
 namespace icedem {
 namespace {
@@ -362,11 +363,7 @@ TEST(WorldHydrodynamics, StructureDragFollowsEquation19) {
   WorldParams p;
   p.water.current_m_s = {0.0, 0.4};
   World world(p);
-  StructureSpec s;
-  s.outline = circle_polygon({0, 0}, 76.0);
-  s.mass_kg = 1.0e8;
-  s.yaw_inertia_kg_m2 = 1.0e11;
-  s.motion = Motion::kFree;
+  StructureSpec s = test::disc_structure({0, 0}, 76.0, 1.0e8, 1.0e11, Motion::kFree);
   s.drag = {true, 0.37, 26.0, 76.0};
   const BodyId b = *world.add_structure(s);
   ASSERT_TRUE(world.set_time_step(0.5, 0.1, false).ok());
@@ -380,11 +377,7 @@ TEST(WorldHydrodynamics, StructureDragFollowsEquation19) {
 
 TEST(WorldStructures, DrivenStructureMovesAtItsPrescribedVelocity) {
   World world(still_water());
-  StructureSpec s;
-  s.outline = circle_polygon({0, 0}, 20.0);
-  s.mass_kg = 1e7;
-  s.yaw_inertia_kg_m2 = 1e9;
-  s.motion = Motion::kDriven;
+  StructureSpec s = test::disc_structure({0, 0}, 20.0, 1e7, 1e9, Motion::kDriven);
   s.twist = {{1.0, 0.0}, 0.0};
   const BodyId b = *world.add_structure(s);
   ASSERT_TRUE(world.set_time_step(0.1, 0.1, false).ok());
@@ -412,11 +405,7 @@ class Spring : public ExternalLoad {
 
 TEST(WorldStructures, ExternalSpringGivesTheNaturalPeriod) {
   World world(still_water());
-  StructureSpec s;
-  s.outline = circle_polygon({2.0, 0}, 70.0);
-  s.mass_kg = 2.8e7;
-  s.yaw_inertia_kg_m2 = 1.64e9;
-  s.motion = Motion::kFree;
+  const StructureSpec s = test::disc_structure({2.0, 0}, 70.0, 2.8e7, 1.64e9, Motion::kFree);
   const BodyId b = *world.add_structure(s);
   Spring spring(3.13e6);
   ASSERT_TRUE(world.set_external_load(b, &spring).ok());
@@ -478,11 +467,8 @@ World golden_world() {
   p.water.current_m_s = {0.5, 0.0};
   p.water.field_concentration = 0.5;
   World world(p);
-  StructureSpec s;
-  s.outline = circle_polygon({490, 200}, 70.0);
-  s.mass_kg = 2.8e7;
-  s.yaw_inertia_kg_m2 = 1.64e9;
-  world.add_structure(s).value();
+  world.add_structure(test::disc_structure({490, 200}, 70.0, 2.8e7, 1.64e9, Motion::kFixed))
+      .value();
   world.add_wall({-10, -10}, {610, 0}).value();
   world.add_wall({-10, 400}, {610, 410}).value();
   world.add_wall({600, 0}, {610, 400}).value();

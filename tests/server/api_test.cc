@@ -20,6 +20,7 @@
 #include "server/job_service.h"
 #include "server/web_page.h"
 #include "storage/sqlite_job_store.h"
+#include "support/loopback_server.h"
 
 namespace icedem::server {
 namespace {
@@ -32,52 +33,11 @@ const char* const kSmallJob =
 // Minutes of work: stays running long enough to be seen running and cancelled.
 const char* const kLongJob = R"({"type": "moored", "duration_s": 20000})";
 
-class ApiServer {
+// Workers on (two unless told), no tokens.
+class ApiServer : public test::LoopbackServer {
  public:
-  explicit ApiServer(JobServiceOptions options = {}, ServiceOptions http_options = {}) {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("icedem-api-" + std::to_string(getpid()) + "-" + std::to_string(counter_++));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-    auto store = storage::SqliteJobStore::Open((dir_ / "jobs.db").string());
-    EXPECT_TRUE(store.ok()) << store.status().message();
-    store_ = std::move(*store);
-    if (options.workers <= 0) options.workers = 2;
-    jobs_ = std::make_unique<JobService>(store_.get(), &clock_, options);
-    http_options.port = 0;
-    http_options.access_log = false;
-    http_ = std::make_unique<HttpService>(http_options, log_);
-    install_api_routes(*http_, *jobs_);
-    http_->set_health_check(
-        [store = store_.get()] { return store->count(storage::kAccepted).status(); });
-    EXPECT_TRUE(http_->bind().ok());
-    EXPECT_TRUE(jobs_->start().ok());
-    thread_ = std::thread([this] { (void)http_->listen(); });
-  }
-  ~ApiServer() {
-    http_->stop();
-    thread_.join();
-    jobs_->stop();
-    jobs_.reset();
-    store_.reset();
-    std::filesystem::remove_all(dir_);
-  }
-  httplib::Client client() {
-    httplib::Client c("127.0.0.1", http_->port());
-    c.set_read_timeout(30, 0);
-    return c;
-  }
-  JobService& jobs() { return *jobs_; }
-
- private:
-  static inline std::atomic<int> counter_{0};
-  std::filesystem::path dir_;
-  RealClock clock_;
-  std::ostringstream log_;
-  std::unique_ptr<storage::SqliteJobStore> store_;
-  std::unique_ptr<JobService> jobs_;
-  std::unique_ptr<HttpService> http_;
-  std::thread thread_;
+  explicit ApiServer(JobServiceOptions options = {}, ServiceOptions http_options = {})
+      : LoopbackServer("icedem-api", {options, http_options, std::nullopt, true, 2}) {}
 };
 
 httplib::Result post_job(httplib::Client& c, const std::string& body, const std::string& key = "") {
@@ -100,6 +60,20 @@ json wait_for(httplib::Client& c, const std::string& id, const std::set<std::str
   }
   ADD_FAILURE() << "job " << id << " did not reach the expected state: " << job.dump();
   return job;
+}
+
+// Submits kSmallJob and waits for it: its id once it succeeded, "" (and a failure)
+// otherwise.
+std::string finished_small_job(httplib::Client& c) {
+  auto r = post_job(c, kSmallJob);
+  if (!r || r->status != 201) {
+    ADD_FAILURE() << "submitting: " << (r ? r->body : "no answer");
+    return "";
+  }
+  const std::string id = json::parse(r->body)["id"];
+  const json done = wait_for(c, id, {"successful", "failed"});
+  EXPECT_EQ(done["status"], "successful") << done.dump();
+  return done["status"] == "successful" ? id : "";
 }
 
 void expect_problem(const httplib::Result& r, int status, const std::string& type) {
@@ -169,13 +143,39 @@ TEST(JobApi, SubmitRunAndReadEveryResult) {
   expect_problem(c.Delete(("/v1/jobs/" + id).c_str()), 409, "job-finished");
 }
 
+// Generated clients send an array parameter repeated (`channels=a&channels=b`), people
+// type a comma list: both are read, combined in the order given, and the second
+// occurrence counts (an unknown name in it is refused, not dropped).
+TEST(JobApi, SeriesChannelsMayBeRepeatedOrCommaSeparated) {
+  ApiServer server;
+  auto c = server.client();
+  const std::string id = finished_small_job(c);
+  ASSERT_FALSE(id.empty());
+  const std::string base = "/v1/jobs/" + id + "/series?";
+
+  auto comma = c.Get((base + "channels=ice_fx_n,t_s,ice_global_n").c_str());
+  ASSERT_TRUE(comma && comma->status == 200) << (comma ? comma->body : "");
+  const json want = json::array({"ice_fx_n", "t_s", "ice_global_n"});
+  EXPECT_EQ(json::parse(comma->body)["channels"], want);
+  for (const std::string query : {"channels=ice_fx_n&channels=t_s&channels=ice_global_n",
+                                  "channels=ice_fx_n,t_s&channels=ice_global_n",
+                                  "channels=ice_fx_n&channels=&channels=t_s,ice_global_n"}) {
+    auto got = c.Get((base + query).c_str());
+    ASSERT_TRUE(got && got->status == 200) << query << ": " << (got ? got->body : "");
+    EXPECT_EQ(json::parse(got->body)["channels"], want) << query;
+    EXPECT_EQ(got->body, comma->body) << query;
+  }
+  auto csv = c.Get((base + "format=csv&channels=t_s&channels=ice_global_n").c_str());
+  ASSERT_TRUE(csv && csv->status == 200);
+  EXPECT_EQ(csv->body.substr(0, csv->body.find('\n')), "t_s,ice_global_n");
+  expect_problem(c.Get((base + "channels=t_s&channels=nope").c_str()), 400, "invalid-query");
+}
+
 TEST(JobApi, ResultsCarryAStrongETagAnd304OnIfNoneMatch) {
   ApiServer server;
   auto c = server.client();
-  auto r = post_job(c, kSmallJob);
-  ASSERT_TRUE(r && r->status == 201);
-  const std::string id = json::parse(r->body)["id"];
-  ASSERT_EQ(wait_for(c, id, {"successful", "failed"})["status"], "successful");
+  const std::string id = finished_small_job(c);
+  ASSERT_FALSE(id.empty());
   std::set<std::string> tags;
   for (const std::string path :
        {"/summary", "/series", "/series?channels=t_s&format=csv", "/frames/0.svg"}) {

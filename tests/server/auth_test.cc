@@ -17,6 +17,7 @@
 #include "server/http_service.h"
 #include "server/job_service.h"
 #include "storage/sqlite_job_store.h"
+#include "support/loopback_server.h"
 
 namespace icedem::server {
 namespace {
@@ -161,60 +162,18 @@ TEST(Authenticator, LoopbackHosts) {
 
 // ---- the API with tokens on ----
 
-class AuthServer {
+class AuthServer : public test::LoopbackServer {
  public:
   // Without `start_workers` nothing is claimed: every job stays accepted.
-  explicit AuthServer(JobServiceOptions options = {}, bool start_workers = false) {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("icedem-auth-" + std::to_string(getpid()) + "-" + std::to_string(counter_++));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-    auto store = storage::SqliteJobStore::Open((dir_ / "jobs.db").string());
-    EXPECT_TRUE(store.ok()) << store.status().message();
-    store_ = std::move(*store);
-    auto auth = Authenticator::FromJson(token_file());
-    EXPECT_TRUE(auth.ok()) << auth.status().message();
-    auth_ = std::move(*auth);
-    if (options.workers <= 0) options.workers = 1;
-    jobs_ = std::make_unique<JobService>(store_.get(), &clock_, options);
-    ServiceOptions http_options;
-    http_options.port = 0;
-    http_options.access_log = false;
-    http_ = std::make_unique<HttpService>(http_options, log_);
-    install_api_routes(*http_, *jobs_, auth_);
-    EXPECT_TRUE(http_->bind().ok());
-    if (start_workers) {
-      EXPECT_TRUE(jobs_->start().ok());
-    }
-    thread_ = std::thread([this] { (void)http_->listen(); });
-  }
-  ~AuthServer() {
-    http_->stop();
-    thread_.join();
-    jobs_->stop();
-    jobs_.reset();
-    store_.reset();
-    std::filesystem::remove_all(dir_);
-  }
-  // A client sending `token` ("" = none).
-  httplib::Client client(const std::string& token = "") {
-    httplib::Client c("127.0.0.1", http_->port());
-    c.set_read_timeout(30, 0);
-    if (!token.empty()) c.set_bearer_token_auth(token.c_str());
-    return c;
-  }
-  storage::SqliteJobStore& store() { return *store_; }
+  explicit AuthServer(JobServiceOptions options = {}, bool start_workers = false)
+      : LoopbackServer("icedem-auth", {options, {}, authenticator(), start_workers, 1}) {}
 
  private:
-  static inline std::atomic<int> counter_{0};
-  std::filesystem::path dir_;
-  RealClock clock_;
-  std::ostringstream log_;
-  Authenticator auth_;
-  std::unique_ptr<storage::SqliteJobStore> store_;
-  std::unique_ptr<JobService> jobs_;
-  std::unique_ptr<HttpService> http_;
-  std::thread thread_;
+  static Authenticator authenticator() {
+    auto auth = Authenticator::FromJson(token_file());
+    EXPECT_TRUE(auth.ok()) << auth.status().message();
+    return auth.ok() ? std::move(*auth) : Authenticator();
+  }
 };
 
 json problem_of(const httplib::Result& r, int status, const std::string& slug) {
@@ -480,35 +439,15 @@ TEST(AuthApi, TheOpenApiDocumentHasTheAnswersTokensGive) {
 
 TEST(AuthApi, WithoutTokensJobsHaveNoOwnerAndEveryoneSeesThem) {
   // The two-argument install (tokens off): the anonymous admin.
-  auto dir = std::filesystem::temp_directory_path() / ("icedem-noauth-" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  {
-    auto store = storage::SqliteJobStore::Open((dir / "jobs.db").string());
-    ASSERT_TRUE(store.ok());
-    RealClock clock;
-    JobService jobs(store->get(), &clock, {});
-    std::ostringstream log;
-    ServiceOptions o;
-    o.port = 0;
-    o.access_log = false;
-    HttpService http(o, log);
-    install_api_routes(http, jobs);
-    ASSERT_TRUE(http.bind().ok());
-    std::thread t([&] { (void)http.listen(); });
-    httplib::Client c("127.0.0.1", http.port());
-    c.set_bearer_token_auth("anything");  // ignored without tokens
-    auto r = c.Post("/v1/jobs", kJob, "application/json");
-    ASSERT_TRUE(r);
-    EXPECT_EQ(r->status, 201) << r->body;
-    EXPECT_TRUE(json::parse(r->body)["owner"].is_null());
-    auto m = c.Get("/metrics");
-    ASSERT_TRUE(m);
-    EXPECT_EQ(m->status, 200);
-    http.stop();
-    t.join();
-  }
-  std::filesystem::remove_all(dir);
+  test::LoopbackServer server("icedem-noauth", {{}, {}, std::nullopt, false, 1});
+  auto c = server.client("anything");  // ignored without tokens
+  auto r = c.Post("/v1/jobs", kJob, "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 201) << r->body;
+  EXPECT_TRUE(json::parse(r->body)["owner"].is_null());
+  auto m = c.Get("/metrics");
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->status, 200);
 }
 
 }  // namespace

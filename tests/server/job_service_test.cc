@@ -19,6 +19,7 @@
 #include "server/clock.h"
 #include "server/cost_check.h"
 #include "storage/sqlite_job_store.h"
+#include "support/temp_dir.h"
 
 namespace icedem::server {
 namespace {
@@ -99,11 +100,7 @@ class FaultyStore : public storage::JobStore {
 class JobServiceFaults : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("icedem-jobservice-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
+    dir_ = icedem::test::fresh_temp_dir("icedem-jobservice");
     auto store = storage::SqliteJobStore::Open((dir_ / "jobs.db").string());
     ASSERT_TRUE(store.ok()) << store.status().message();
     real_ = std::move(*store);

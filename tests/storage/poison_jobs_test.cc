@@ -11,25 +11,18 @@
 #include <string>
 
 #include "storage/sqlite_job_store.h"
+#include "support/store_time.h"
+#include "support/temp_dir.h"
 
 namespace icedem::storage {
 namespace {
 
-std::string at(int s) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "2026-12-13T%02d:%02d:%02d.000Z", s / 3600 % 24, s / 60 % 60,
-                s % 60);
-  return buf;
-}
+using test::at;
 
 class PoisonJobs : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("icedem-poison-test-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
+    dir_ = test::fresh_temp_dir("icedem-poison-test");
     reopen();
   }
   void TearDown() override {

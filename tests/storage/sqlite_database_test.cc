@@ -5,18 +5,14 @@
 
 #include <filesystem>
 
+#include "support/temp_dir.h"
+
 namespace icedem::storage {
 namespace {
 
 class SqliteDatabaseTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("icedem-db-test-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
+  void SetUp() override { dir_ = test::fresh_temp_dir("icedem-db-test"); }
   void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string path() const { return (dir_ / "store.db").string(); }
   std::filesystem::path dir_;

@@ -19,16 +19,13 @@
 #include <thread>
 #include <vector>
 
+#include "support/store_time.h"
+#include "support/temp_dir.h"
+
 namespace icedem::storage {
 namespace {
 
-// A time stamp `s` seconds after a fixed instant, in the store's fixed-width format.
-std::string at(int s) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "2026-12-13T%02d:%02d:%02d.000Z", s / 3600 % 24, s / 60 % 60,
-                s % 60);
-  return buf;
-}
+using test::at;
 
 NewJob new_job(const std::string& scenario, const std::string& key = "",
                const std::string& hash = "") {
@@ -87,11 +84,7 @@ uint64_t bits(double v) {
 class SqliteJobStoreTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("icedem-jobstore-test-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
+    dir_ = test::fresh_temp_dir("icedem-jobstore-test");
     store_ = open();
     ASSERT_NE(store_, nullptr);
   }
