@@ -54,3 +54,8 @@ set_tests_properties(cli.hostile_clients PROPERTIES TIMEOUT 600)
 add_test(NAME cli.cost_limits_and_poison_jobs
          COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/poison_limits_test.py" $<TARGET_FILE:icedem>)
 set_tests_properties(cli.cost_limits_and_poison_jobs PROPERTIES TIMEOUT 180)
+# The README's curl lines against a real `icedem serve`: they follow the job their POST made.
+add_test(NAME cli.readme_curl_lines
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/readme_curl_test.py" $<TARGET_FILE:icedem>
+                 "${PROJECT_SOURCE_DIR}/README.md")
+set_tests_properties(cli.readme_curl_lines PROPERTIES TIMEOUT 120)
