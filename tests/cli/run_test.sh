@@ -42,6 +42,15 @@ grep -q '"status": 422' "$work/err" || fail "no problem status"
 
 "$icedem" presets | grep -q '^kulluk' || fail "presets list"
 "$icedem" presets hsva | python3 -c 'import json,sys; d=json.load(sys.stdin); assert d["type"]=="towed" and d["tow"]["line_stiffness_n_m"]==4.78e6'
+# What the README tells a newcomer to start from: every preset, printed, is a job file
+# `icedem run` accepts as it is (validated in full; --estimate runs nothing).
+for preset in kulluk hsva timco; do
+  "$icedem" presets "$preset" >"$work/preset.json"
+  "$icedem" run "$work/preset.json" --estimate >"$work/estimate.json" 2>"$work/err" \
+    || fail "presets $preset is not a job icedem run accepts: $(cat "$work/err")"
+  python3 -c 'import json,sys; assert json.load(open(sys.argv[1]))["steps"] > 0' "$work/estimate.json" \
+    || fail "presets $preset: no estimate"
+done
 rc=0; "$icedem" presets nope >/dev/null 2>&1 || rc=$?
 [ "$rc" -ne 0 ] || fail "unknown preset accepted"
 echo "run_test: passed"
