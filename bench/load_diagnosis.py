@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The load-level diagnosis of docs/validation.md ("Why the levels differ"): each
+"""The load-level diagnosis of docs/validation.md ("Why the paper targets are missed"): each
 candidate cause isolated as a scenario change, run with `icedem run`, and its effect on
 both targets of docs/model.md §6 measured.
 

@@ -46,8 +46,8 @@ Result<RunResult> run_impact(const Scenario& s, RunObserver* observer) {
   params.contact = s.contact;
   const bool held = im.drive == ImpactDrive::kCurrent;
   if (held) {
-    // A lone floe in open water: the water of docs/model.md §4 with no sheltering; the current is set
-    // to each floe's speed below.
+    // A lone floe in open water: the water of docs/model.md §4 with no sheltering; the current is
+    // set to each floe's speed below.
     params.water = s.water;
     params.water.drag = true;
     params.water.field_concentration = 0.0;

@@ -223,7 +223,7 @@ TEST(ScenarioImpact, TheStartGapOnlyShiftsTheFirstContactWithinAStep) {
 // peak, so each peak rises by at least 0 and at most 2 F_d(v). The energies are kept to
 // 1e-2 GJ (field floes): above that, at 1 MPa, a push of several MN on a thin floe a
 // kilometre across drives the overlap deep, where l shrinks and the spring is no longer
-// linear (docs/load-diagnosis.md).
+// linear (docs/validation.md, "Why the paper targets are missed").
 TEST(ScenarioImpact, AHeldSpeedAddsAtMostTwiceTheCurrentsPush) {
   Scenario free_flight = impact_scenario(100);
   free_flight.impact.max_energy_gj = 1e-2;
