@@ -44,6 +44,13 @@ struct JobRecord {
   int attempts = 0;          // how many times a worker claimed it
   std::string lease_owner;   // while running
   std::string submitted_by;  // who submitted it (a token's name; "" without tokens)
+  // What the job is, for people and filters: a name and tags (a JSON array of strings,
+  // "[]" when none), and, for a study's job, the study and the index of its point in
+  // the study's list of points (0 and -1 otherwise).
+  std::string name;
+  std::string tags_json = "[]";
+  int64_t study_id = 0;
+  int64_t study_point = -1;
 };
 
 struct NewJob {
@@ -60,6 +67,8 @@ struct NewJob {
   // accepted + running jobs. 0 = no limit. A replayed key is never refused.
   int64_t max_accepted = 0;
   int64_t max_owner_active = 0;
+  std::string name;              // "" = none
+  std::string tags_json = "[]";  // a JSON array of strings
 };
 
 enum class Admission {
@@ -92,6 +101,69 @@ struct ListQuery {
   int limit = 20;                           // 1..1000
   int64_t before_id = 0;                    // 0 = from the newest; otherwise only ids < before_id
   std::optional<std::string> submitted_by;  // nullopt = every submitter's jobs
+  int64_t study_id = 0;                     // 0 = any; otherwise only that study's jobs
+  std::string tag;                          // "" = any; otherwise only jobs with that tag
+};
+
+// ---- Studies: many jobs submitted as one (a sweep over points, seeds per point) ----
+
+struct StudyRecord {
+  int64_t id = 0;
+  std::string name;
+  std::string tags_json = "[]";
+  std::string request_json;  // the study as resolved (base, points, seeds, exposure)
+  std::string created;
+  std::string submitted_by;
+  int64_t jobs = 0;  // how many jobs it has (fixed at creation)
+};
+
+// One job of a new study: its resolved scenario and the index of its point.
+struct NewStudyJob {
+  std::string scenario_json;
+  int64_t point = 0;
+};
+
+struct NewStudy {
+  std::string name;
+  std::string tags_json = "[]";
+  std::string request_json;
+  std::vector<NewStudyJob> jobs;  // >= 1, stored in this order (ids ascending)
+  std::string idempotency_key;    // "" = none; scoped by submitted_by, apart from jobs' keys
+  std::string request_hash;
+  std::string created;
+  std::string submitted_by;
+  // Admission as for NewJob, counting every job of the study: refused when the queue
+  // would then hold more than max_accepted accepted jobs, or the submitter more than
+  // max_owner_active accepted + running ones. 0 = no limit.
+  int64_t max_accepted = 0;
+  int64_t max_owner_active = 0;
+};
+
+struct StudyCreateOutcome {
+  StudyRecord study;
+  bool replayed = false;
+  Admission admission = Admission::kAdmitted;
+  int64_t counted = 0;  // when refused: the count that would pass the limit
+};
+
+// A study's job as its status and results need it.
+struct StudyJobRow {
+  int64_t job_id = 0;
+  int64_t point = 0;
+  std::string status;
+  double progress = 0.0;
+  std::string started, finished;
+};
+
+struct StudyListQuery {
+  int limit = 20;                           // 1..1000
+  int64_t before_id = 0;                    // 0 = from the newest
+  std::optional<std::string> submitted_by;  // nullopt = everyone's
+};
+
+struct StudyListPage {
+  std::vector<StudyRecord> studies;  // newest first
+  int64_t next_before_id = 0;
 };
 
 struct ListPage {
@@ -163,6 +235,20 @@ class JobStore {
   virtual Result<std::vector<StoredChannel>> series(int64_t id) = 0;
   virtual Result<std::string> frame(int64_t id, int index) = 0;
   virtual Result<int> frame_count(int64_t id) = 0;
+
+  // Studies. create_study stores the study and all its jobs (accepted, name and tags of
+  // the study, study_id and point set) in one transaction, with the idempotency and
+  // admission rules of create(). A study's jobs are ordinary jobs: claimed, run,
+  // requeued and purged like any other.
+  virtual Result<StudyCreateOutcome> create_study(const NewStudy& study) = 0;
+  virtual Result<StudyRecord> get_study(int64_t id) = 0;  // NotFound when absent
+  virtual Result<StudyListPage> list_studies(const StudyListQuery& query) = 0;
+  // The study's jobs, by point then id (jobs purged by retention are absent).
+  virtual Result<std::vector<StudyJobRow>> study_jobs(int64_t id) = 0;
+  // Dismisses every accepted or running job of the study in one transaction; returns
+  // the ids of the jobs it dismissed (so that running ones can be stopped).
+  // NotFound when the study is absent.
+  virtual Result<std::vector<int64_t>> dismiss_study(int64_t id, const std::string& now) = 0;
 };
 
 }  // namespace icedem::storage

@@ -114,6 +114,30 @@ CREATE INDEX jobs_finished ON jobs (finished)
 CREATE INDEX jobs_submitted_by_id ON jobs (submitted_by, id);
 CREATE INDEX jobs_submitted_by_status ON jobs (submitted_by, status)
 )sql",
+      // 4: studies (many jobs submitted as one), and what each job is: a name, tags,
+      // its study and the index of its point there. A study's jobs are plain rows of
+      // jobs; the study row holds what was asked. No foreign key from jobs to studies:
+      // retention deletes jobs, never studies, and a study outlives its purged jobs.
+      R"sql(
+CREATE TABLE studies (
+  id              INTEGER PRIMARY KEY AUTOINCREMENT,
+  name            TEXT    NOT NULL DEFAULT '',
+  tags_json       TEXT    NOT NULL DEFAULT '[]',
+  request_json    TEXT    NOT NULL,
+  created         TEXT    NOT NULL,
+  submitted_by    TEXT    NOT NULL DEFAULT '',
+  idempotency_key TEXT,
+  request_hash    TEXT,
+  jobs            INTEGER NOT NULL CHECK (jobs >= 1),
+  UNIQUE (submitted_by, idempotency_key)
+);
+CREATE INDEX studies_submitted_by_id ON studies (submitted_by, id);
+ALTER TABLE jobs ADD COLUMN name TEXT NOT NULL DEFAULT '';
+ALTER TABLE jobs ADD COLUMN tags_json TEXT NOT NULL DEFAULT '[]';
+ALTER TABLE jobs ADD COLUMN study_id INTEGER;
+ALTER TABLE jobs ADD COLUMN study_point INTEGER;
+CREATE INDEX jobs_study ON jobs (study_id, study_point, id) WHERE study_id IS NOT NULL
+)sql",
   };
   return kMigrations;
 }
@@ -121,7 +145,7 @@ CREATE INDEX jobs_submitted_by_status ON jobs (submitted_by, status)
 // The columns of a JobRecord, in the order read_job() expects.
 #define ICEDEM_JOB_COLUMNS                                                                   \
   "id, status, progress, message, created, started, finished, scenario_json, problem_json, " \
-  "attempts, lease_owner, submitted_by"
+  "attempts, lease_owner, submitted_by, name, tags_json, study_id, study_point"
 
 constexpr const char* kJobStatuses[] = {kAccepted, kRunning, kSuccessful, kFailed, kDismissed};
 
@@ -193,6 +217,7 @@ class Stmt {
   }
 
   int64_t int64(int col) const { return sqlite3_column_int64(stmt_, col); }
+  bool is_null(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
   double real(int col) const { return sqlite3_column_double(stmt_, col); }
   std::string text(int col) const {  // "" for NULL
     const unsigned char* p = sqlite3_column_text(stmt_, col);
@@ -281,7 +306,29 @@ JobRecord read_job(const Stmt& s) {
   j.attempts = static_cast<int>(s.int64(9));
   j.lease_owner = s.text(10);
   j.submitted_by = s.text(11);
+  j.name = s.text(12);
+  j.tags_json = s.text(13);
+  j.study_id = s.int64(14);  // NULL reads as 0
+  j.study_point = s.is_null(15) ? -1 : s.int64(15);
   return j;
+}
+
+#define ICEDEM_STUDY_COLUMNS "id, name, tags_json, request_json, created, submitted_by, jobs"
+
+StudyRecord read_study(const Stmt& s) {
+  StudyRecord r;
+  r.id = s.int64(0);
+  r.name = s.text(1);
+  r.tags_json = s.text(2);
+  r.request_json = s.text(3);
+  r.created = s.text(4);
+  r.submitted_by = s.text(5);
+  r.jobs = s.int64(6);
+  return r;
+}
+
+std::string study_name(int64_t id) {
+  return "study " + std::to_string(id);
 }
 
 // Series data: little-endian IEEE 754 binary64, 8 bytes per value, whatever the host.
@@ -544,12 +591,15 @@ Result<CreateOutcome> SqliteJobStore::create(const NewJob& job) {
       return out;
     }
   }
+  // Bound without a copy (SQLITE_STATIC): it must outlive the statement.
+  const std::string tags = job.tags_json.empty() ? std::string("[]") : job.tags_json;
   if (id == 0) {
     Stmt s(db,
            "INSERT INTO jobs (status, created, scenario_json, idempotency_key, request_hash, "
-           "submitted_by) VALUES ('accepted', ?1, ?2, ?3, ?4, ?5)");
+           "submitted_by, name, tags_json) VALUES ('accepted', ?1, ?2, ?3, ?4, ?5, ?6, ?7)");
     s.bind(1, job.created).bind(2, job.scenario_json).bind_or_null(3, job.idempotency_key);
-    s.bind(4, job.request_hash).bind(5, job.submitted_by);
+    s.bind(4, job.request_hash).bind(5, job.submitted_by).bind(6, job.name);
+    s.bind(7, tags);
     if (Status st = s.run("cannot store the job"); !st.ok()) return st;
     id = sqlite3_last_insert_rowid(db);
   }
@@ -583,10 +633,16 @@ Result<ListPage> SqliteJobStore::list(const ListQuery& query) {
   const bool by_status = !query.status.empty();
   const bool cursor = query.before_id > 0;
   const bool by_submitter = query.submitted_by.has_value();
+  if (query.study_id < 0) return Status::InvalidArgument("study_id must not be negative");
+  const bool by_study = query.study_id > 0;
+  const bool by_tag = !query.tag.empty();
   std::string sql = "SELECT " ICEDEM_JOB_COLUMNS " FROM jobs WHERE 1";
   if (by_status) sql += " AND status = ?1";
   if (cursor) sql += " AND id < ?2";
   if (by_submitter) sql += " AND submitted_by = ?4";
+  if (by_study) sql += " AND study_id = ?5";
+  // Tags are few per job: a scan of each candidate's array (SQLite's JSON functions).
+  if (by_tag) sql += " AND EXISTS (SELECT 1 FROM json_each(jobs.tags_json) WHERE value = ?6)";
   sql += " ORDER BY id DESC LIMIT ?3";
 
   std::lock_guard<std::mutex> lock(mutex_);
@@ -595,6 +651,8 @@ Result<ListPage> SqliteJobStore::list(const ListQuery& query) {
   if (by_status) s.bind(1, query.status);
   if (cursor) s.bind(2, query.before_id);
   if (by_submitter) s.bind(4, *query.submitted_by);
+  if (by_study) s.bind(5, query.study_id);
+  if (by_tag) s.bind(6, query.tag);
   s.bind(3, static_cast<int64_t>(query.limit) + 1);  // one more: is there a next page?
   ListPage page;
   int rc;
@@ -890,5 +948,194 @@ Result<int> SqliteJobStore::frame_count(int64_t id) {
 }
 
 #undef ICEDEM_JOB_COLUMNS
+
+// ---- Studies ----
+
+Result<StudyCreateOutcome> SqliteJobStore::create_study(const NewStudy& study) {
+  if (study.jobs.empty()) return Status::InvalidArgument("a study needs at least one job");
+  if (study.max_accepted < 0 || study.max_owner_active < 0) {
+    return Status::InvalidArgument("admission limits must not be negative");
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  sqlite3* db = db_->handle();
+  // One write transaction for the key lookup, the admission counts, the study and every
+  // job: a study is stored whole or not at all, and racing submissions see one state.
+  WriteTxn txn(db);
+  if (Status s = txn.begin(); !s.ok()) return s;
+  StudyCreateOutcome out;
+  int64_t id = 0;
+  if (!study.idempotency_key.empty()) {
+    Stmt s(db,
+           "SELECT id, request_hash FROM studies WHERE submitted_by = ?1 AND "
+           "idempotency_key = ?2");
+    s.bind(1, study.submitted_by).bind(2, study.idempotency_key);
+    const int rc = s.step();
+    if (rc == SQLITE_ROW) {
+      id = s.int64(0);
+      if (s.text(1) != study.request_hash) {
+        return Status::FailedPrecondition("the idempotency key '" + study.idempotency_key +
+                                          "' was already used with another request (" +
+                                          study_name(id) + ")");
+      }
+      out.replayed = true;
+    } else if (rc != SQLITE_DONE) {
+      return sqlite_status(db, rc, "cannot look up the idempotency key");
+    }
+  }
+  const auto adding = static_cast<int64_t>(study.jobs.size());
+  auto count_where = [&](const char* sql, bool by_owner) -> Result<int64_t> {
+    Stmt s(db, sql);
+    if (by_owner) s.bind(1, study.submitted_by);
+    const int rc = s.step();
+    if (rc != SQLITE_ROW) return sqlite_status(db, rc, "cannot count the queue");
+    return s.int64(0);
+  };
+  if (id == 0 && study.max_accepted > 0) {
+    Result<int64_t> n = count_where("SELECT count(*) FROM jobs WHERE status = 'accepted'", false);
+    if (!n.ok()) return n.status();
+    if (*n + adding > study.max_accepted) {
+      out.admission = Admission::kQueueFull;
+      out.counted = *n + adding;
+      return out;  // nothing written: the transaction rolls back
+    }
+  }
+  if (id == 0 && study.max_owner_active > 0) {
+    Result<int64_t> n = count_where(
+        "SELECT count(*) FROM jobs WHERE submitted_by = ?1 AND status IN ('accepted', 'running')",
+        true);
+    if (!n.ok()) return n.status();
+    if (*n + adding > study.max_owner_active) {
+      out.admission = Admission::kQuotaExceeded;
+      out.counted = *n + adding;
+      return out;
+    }
+  }
+  const std::string tags = study.tags_json.empty() ? std::string("[]") : study.tags_json;
+  if (id == 0) {
+    {
+      Stmt s(db,
+             "INSERT INTO studies (name, tags_json, request_json, created, submitted_by, "
+             "idempotency_key, request_hash, jobs) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+      s.bind(1, study.name).bind(2, tags).bind(3, study.request_json).bind(4, study.created);
+      s.bind(5, study.submitted_by).bind_or_null(6, study.idempotency_key);
+      s.bind(7, study.request_hash).bind(8, adding);
+      if (Status st = s.run("cannot store the study"); !st.ok()) return st;
+      id = sqlite3_last_insert_rowid(db);
+    }
+    Stmt s(db,
+           "INSERT INTO jobs (status, created, scenario_json, submitted_by, name, tags_json, "
+           "study_id, study_point) VALUES ('accepted', ?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+    for (const NewStudyJob& job : study.jobs) {
+      s.bind(1, study.created).bind(2, job.scenario_json).bind(3, study.submitted_by);
+      s.bind(4, study.name).bind(5, tags).bind(6, id).bind(7, job.point);
+      if (Status st = s.run("cannot store a job of the study"); !st.ok()) return st;
+      s.reset();
+    }
+  }
+  {
+    Stmt s(db, "SELECT " ICEDEM_STUDY_COLUMNS " FROM studies WHERE id = ?1");
+    s.bind(1, id);
+    const int rc = s.step();
+    if (rc != SQLITE_ROW) return sqlite_status(db, rc, "cannot read " + study_name(id));
+    out.study = read_study(s);
+  }
+  if (Status s = txn.commit(); !s.ok()) return s;
+  return out;
+}
+
+Result<StudyRecord> SqliteJobStore::get_study(int64_t id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  sqlite3* db = db_->handle();
+  Stmt s(db, "SELECT " ICEDEM_STUDY_COLUMNS " FROM studies WHERE id = ?1");
+  s.bind(1, id);
+  const int rc = s.step();
+  if (rc == SQLITE_ROW) return read_study(s);
+  if (rc == SQLITE_DONE) return Status::NotFound(study_name(id) + " not found");
+  return sqlite_status(db, rc, "cannot read " + study_name(id));
+}
+
+Result<StudyListPage> SqliteJobStore::list_studies(const StudyListQuery& query) {
+  if (query.limit < 1 || query.limit > 1000) {
+    return Status::InvalidArgument("limit must be 1..1000, not " + std::to_string(query.limit));
+  }
+  if (query.before_id < 0) return Status::InvalidArgument("before_id must not be negative");
+  std::string sql = "SELECT " ICEDEM_STUDY_COLUMNS " FROM studies WHERE 1";
+  if (query.before_id > 0) sql += " AND id < ?2";
+  if (query.submitted_by) sql += " AND submitted_by = ?3";
+  sql += " ORDER BY id DESC LIMIT ?1";
+  std::lock_guard<std::mutex> lock(mutex_);
+  sqlite3* db = db_->handle();
+  Stmt s(db, sql.c_str());
+  s.bind(1, static_cast<int64_t>(query.limit) + 1);
+  if (query.before_id > 0) s.bind(2, query.before_id);
+  if (query.submitted_by) s.bind(3, *query.submitted_by);
+  StudyListPage page;
+  int rc;
+  while ((rc = s.step()) == SQLITE_ROW) page.studies.push_back(read_study(s));
+  if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot list studies");
+  if (page.studies.size() > static_cast<size_t>(query.limit)) {
+    page.studies.pop_back();
+    page.next_before_id = page.studies.back().id;
+  }
+  return page;
+}
+
+Result<std::vector<StudyJobRow>> SqliteJobStore::study_jobs(int64_t id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  sqlite3* db = db_->handle();
+  Stmt s(db,
+         "SELECT id, study_point, status, progress, started, finished FROM jobs "
+         "WHERE study_id = ?1 ORDER BY study_point, id");
+  s.bind(1, id);
+  std::vector<StudyJobRow> rows;
+  int rc;
+  while ((rc = s.step()) == SQLITE_ROW) {
+    StudyJobRow r;
+    r.job_id = s.int64(0);
+    r.point = s.int64(1);
+    r.status = s.text(2);
+    r.progress = s.real(3);
+    r.started = s.text(4);
+    r.finished = s.text(5);
+    rows.push_back(std::move(r));
+  }
+  if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot list the jobs of " + study_name(id));
+  return rows;
+}
+
+Result<std::vector<int64_t>> SqliteJobStore::dismiss_study(int64_t id, const std::string& now) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  sqlite3* db = db_->handle();
+  WriteTxn txn(db);
+  if (Status st = txn.begin(); !st.ok()) return st;
+  {
+    Stmt s(db, "SELECT 1 FROM studies WHERE id = ?1");
+    s.bind(1, id);
+    const int rc = s.step();
+    if (rc == SQLITE_DONE) return Status::NotFound(study_name(id) + " not found");
+    if (rc != SQLITE_ROW) return sqlite_status(db, rc, "cannot read " + study_name(id));
+  }
+  std::vector<int64_t> ids;
+  {
+    Stmt s(db,
+           "SELECT id FROM jobs WHERE study_id = ?1 AND status IN ('accepted', 'running') "
+           "ORDER BY id");
+    s.bind(1, id);
+    int rc;
+    while ((rc = s.step()) == SQLITE_ROW) ids.push_back(s.int64(0));
+    if (rc != SQLITE_DONE)
+      return sqlite_status(db, rc, "cannot list the jobs of " + study_name(id));
+  }
+  {
+    Stmt s(db,
+           "UPDATE jobs SET status = 'dismissed', finished = ?1, message = 'dismissed', "
+           "lease_owner = NULL, lease_expiry = NULL "
+           "WHERE study_id = ?2 AND status IN ('accepted', 'running')");
+    s.bind_or_null(1, now).bind(2, id);
+    if (Status st = s.run("cannot dismiss the jobs of " + study_name(id)); !st.ok()) return st;
+  }
+  if (Status st = txn.commit(); !st.ok()) return st;
+  return ids;
+}
 
 }  // namespace icedem::storage

@@ -104,6 +104,12 @@ class SqliteJobStore : public JobStore {
   Result<std::string> frame(int64_t id, int index) override;
   Result<int> frame_count(int64_t id) override;
 
+  Result<StudyCreateOutcome> create_study(const NewStudy& study) override;
+  Result<StudyRecord> get_study(int64_t id) override;
+  Result<StudyListPage> list_studies(const StudyListQuery& query) override;
+  Result<std::vector<StudyJobRow>> study_jobs(int64_t id) override;
+  Result<std::vector<int64_t>> dismiss_study(int64_t id, const std::string& now) override;
+
  private:
   SqliteJobStore(std::unique_ptr<SqliteDatabase> db, int lock_fd)
       : db_(std::move(db)), lock_fd_(lock_fd) {}

@@ -88,6 +88,19 @@ class FaultyStore : public storage::JobStore {
     if (frame_count_fails) return Status::Internal("database disk image is malformed (injected)");
     return real_->frame_count(id);
   }
+  Result<storage::StudyCreateOutcome> create_study(const storage::NewStudy& study) override {
+    return real_->create_study(study);
+  }
+  Result<storage::StudyRecord> get_study(int64_t id) override { return real_->get_study(id); }
+  Result<storage::StudyListPage> list_studies(const storage::StudyListQuery& q) override {
+    return real_->list_studies(q);
+  }
+  Result<std::vector<storage::StudyJobRow>> study_jobs(int64_t id) override {
+    return real_->study_jobs(id);
+  }
+  Result<std::vector<int64_t>> dismiss_study(int64_t id, const std::string& now) override {
+    return real_->dismiss_study(id, now);
+  }
   // frame() / frame_count() fail while these are set.
   std::atomic<bool> frames_fail{false};
   std::atomic<bool> frame_count_fails{false};

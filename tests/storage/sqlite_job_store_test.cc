@@ -733,7 +733,7 @@ TEST_F(SqliteJobStoreTest, EverythingSurvivesReopening) {
 
   RawDb raw(path());
   EXPECT_EQ(raw.text("PRAGMA user_version"), std::to_string(SqliteJobStore::schema_version()));
-  EXPECT_EQ(SqliteJobStore::schema_version(), 3);
+  EXPECT_EQ(SqliteJobStore::schema_version(), 4);
   EXPECT_EQ(raw.text("PRAGMA journal_mode"), "wal");
 }
 
@@ -791,13 +791,14 @@ TEST_F(SqliteJobStoreTest, AVersionOneFileIsMigratedWithItsJobs) {
   {
     RawDb raw(path());
     raw.exec("DROP INDEX jobs_finished");
+    raw.exec("DROP TABLE studies");  // migration 4's (its columns go with the rebuild of 3)
     raw.exec("PRAGMA user_version = 1");
   }
   store_ = open();
   ASSERT_NE(store_, nullptr);
   EXPECT_EQ(get(id).scenario_json, R"({"type":"moored"})");
   RawDb raw(path());
-  EXPECT_EQ(raw.text("PRAGMA user_version"), "3");
+  EXPECT_EQ(raw.text("PRAGMA user_version"), "4");
   EXPECT_EQ(raw.text("SELECT name FROM sqlite_master WHERE name = 'jobs_finished'"),
             "jobs_finished");
   // (purge_finished names it with INDEXED BY, so without it every purge test fails.)
@@ -876,7 +877,7 @@ TEST_F(SqliteJobStoreTest, AVersionTwoFileIsMigratedKeepingJobsResultsKeysAndIds
   ASSERT_EQ(*purged, 1);
   EXPECT_EQ(store_->summary(1).status().code(), StatusCode::kNotFound);
   RawDb raw(path());
-  EXPECT_EQ(raw.text("PRAGMA user_version"), "3");
+  EXPECT_EQ(raw.text("PRAGMA user_version"), "4");
   EXPECT_EQ(raw.text("SELECT count(*) FROM job_frames"), "0");
   EXPECT_EQ(raw.text("SELECT count(*) FROM sqlite_master WHERE name LIKE 'jobs_submitted_by%'"),
             "2");
@@ -1150,6 +1151,226 @@ TEST_F(SqliteJobStoreTest, WritersAndWorkersTogetherStayConsistent) {
     if (!n.ok() || *n != 2) ++errors;
   }
   EXPECT_EQ(errors.load(), 0);
+}
+
+// ---- studies ----
+
+NewStudy new_study(int points, int seeds, const std::string& key = "",
+                   const std::string& hash = "") {
+  NewStudy st;
+  st.name = "sweep";
+  st.tags_json = R"(["table3","c"])";
+  st.request_json = R"({"axes":[]})";
+  st.created = at(1);
+  st.idempotency_key = key;
+  st.request_hash = hash;
+  for (int p = 0; p < points; ++p) {
+    for (int k = 0; k < seeds; ++k) {
+      st.jobs.push_back(
+          {"{\"point\":" + std::to_string(p) + ",\"seed\":" + std::to_string(k) + "}", p});
+    }
+  }
+  return st;
+}
+
+TEST_F(SqliteJobStoreTest, AStudyIsStoredWithAllItsJobsAsOrdinaryQueuedJobs) {
+  const int64_t before = create();
+  auto made = store_->create_study(new_study(3, 2));
+  ASSERT_TRUE(made.ok()) << made.status().message();
+  ASSERT_EQ(made->admission, Admission::kAdmitted);
+  const StudyRecord& study = made->study;
+  EXPECT_GT(study.id, 0);
+  EXPECT_EQ(study.name, "sweep");
+  EXPECT_EQ(study.jobs, 6);
+  EXPECT_EQ(study.created, at(1));
+  auto again = store_->get_study(study.id);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->request_json, R"({"axes":[]})");
+  EXPECT_EQ(again->tags_json, R"(["table3","c"])");
+
+  auto rows = store_->study_jobs(study.id);
+  ASSERT_TRUE(rows.ok()) << rows.status().message();
+  ASSERT_EQ(rows->size(), 6u);
+  for (size_t k = 0; k < rows->size(); ++k) {
+    EXPECT_EQ((*rows)[k].point, static_cast<int64_t>(k / 2));
+    EXPECT_EQ((*rows)[k].status, kAccepted);
+    const JobRecord job = get((*rows)[k].job_id);
+    EXPECT_EQ(job.study_id, study.id);
+    EXPECT_EQ(job.study_point, static_cast<int64_t>(k / 2));
+    EXPECT_EQ(job.name, "sweep");
+    EXPECT_EQ(job.tags_json, R"(["table3","c"])");
+    EXPECT_EQ(job.scenario_json,
+              "{\"point\":" + std::to_string(k / 2) + ",\"seed\":" + std::to_string(k % 2) + "}");
+  }
+  // A plain job has no study.
+  EXPECT_EQ(get(before).study_id, 0);
+  EXPECT_EQ(get(before).study_point, -1);
+  EXPECT_EQ(get(before).tags_json, "[]");
+  // Its jobs queue behind the older job, in the study's order.
+  EXPECT_EQ(claim("w").id, before);
+  EXPECT_EQ(claim("w").id, (*rows)[0].job_id);
+  EXPECT_EQ(count(kAccepted), 5);
+
+  // The job list filters by study and by tag.
+  ListQuery by_study;
+  by_study.study_id = study.id;
+  by_study.limit = 100;
+  auto page = store_->list(by_study);
+  ASSERT_TRUE(page.ok());
+  EXPECT_EQ(page->jobs.size(), 6u);
+  ListQuery by_tag;
+  by_tag.tag = "c";
+  by_tag.limit = 100;
+  page = store_->list(by_tag);
+  ASSERT_TRUE(page.ok()) << page.status().message();
+  EXPECT_EQ(page->jobs.size(), 6u);
+  by_tag.tag = "table";  // whole tags only
+  EXPECT_EQ(store_->list(by_tag)->jobs.size(), 0u);
+  by_study.study_id = study.id + 1;
+  EXPECT_EQ(store_->list(by_study)->jobs.size(), 0u);
+  by_study.study_id = -1;
+  EXPECT_EQ(store_->list(by_study).status().code(), StatusCode::kInvalidArgument);
+
+  EXPECT_EQ(store_->get_study(study.id + 1).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(store_->create_study(new_study(0, 0)).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST_F(SqliteJobStoreTest, AStudyTheQueueCannotHoldIsRefusedWholeAndStoresNothing) {
+  create();
+  create();
+  NewStudy st = new_study(2, 2);  // 4 jobs
+  st.max_accepted = 5;            // 2 queued + 4 > 5
+  auto refused = store_->create_study(st);
+  ASSERT_TRUE(refused.ok()) << refused.status().message();
+  EXPECT_EQ(refused->admission, Admission::kQueueFull);
+  EXPECT_EQ(refused->counted, 6);
+  EXPECT_EQ(count(""), 2);
+  EXPECT_TRUE(store_->list_studies({})->studies.empty());
+  st.max_accepted = 6;
+  st.submitted_by = "ann";
+  st.max_owner_active = 3;
+  refused = store_->create_study(st);
+  ASSERT_TRUE(refused.ok());
+  EXPECT_EQ(refused->admission, Admission::kQuotaExceeded);
+  EXPECT_EQ(count(""), 2);
+  st.max_owner_active = 4;
+  auto admitted = store_->create_study(st);
+  ASSERT_TRUE(admitted.ok());
+  EXPECT_EQ(admitted->admission, Admission::kAdmitted);
+  EXPECT_EQ(count(""), 6);
+  EXPECT_EQ(get(store_->study_jobs(admitted->study.id)->front().job_id).submitted_by, "ann");
+}
+
+TEST_F(SqliteJobStoreTest, AStudysIdempotencyKeyReplaysTheStudyAndIsApartFromJobKeys) {
+  auto first = store_->create_study(new_study(1, 3, "k", "h"));
+  ASSERT_TRUE(first.ok());
+  auto replay = store_->create_study(new_study(1, 3, "k", "h"));
+  ASSERT_TRUE(replay.ok());
+  EXPECT_TRUE(replay->replayed);
+  EXPECT_EQ(replay->study.id, first->study.id);
+  EXPECT_EQ(count(""), 3);  // no second set of jobs
+  auto clash = store_->create_study(new_study(1, 3, "k", "other"));
+  EXPECT_EQ(clash.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(clash.status().message().find("study " + std::to_string(first->study.id)),
+            std::string::npos)
+      << clash.status().message();
+  // A job may use the same key: another namespace.
+  auto job = store_->create(new_job("{}", "k", "h"));
+  ASSERT_TRUE(job.ok());
+  EXPECT_FALSE(job->replayed);
+  // Another submitter's key is another key.
+  NewStudy bob = new_study(1, 1, "k", "other");
+  bob.submitted_by = "bob";
+  auto theirs = store_->create_study(bob);
+  ASSERT_TRUE(theirs.ok());
+  EXPECT_FALSE(theirs->replayed);
+}
+
+TEST_F(SqliteJobStoreTest, DismissingAStudyStopsItsUnfinishedJobsOnly) {
+  auto made = store_->create_study(new_study(2, 2));
+  ASSERT_TRUE(made.ok());
+  const auto rows = *store_->study_jobs(made->study.id);
+  const int64_t other = create();
+  const JobRecord done = claim("w");
+  ASSERT_EQ(done.id, rows[0].job_id);
+  ASSERT_TRUE(store_->complete(done.id, "w", small_result(), at(20)).ok());
+  const JobRecord running = claim("w");
+  ASSERT_EQ(running.id, rows[1].job_id);
+
+  auto dismissed = store_->dismiss_study(made->study.id, at(30));
+  ASSERT_TRUE(dismissed.ok()) << dismissed.status().message();
+  EXPECT_EQ(*dismissed, (std::vector<int64_t>{rows[1].job_id, rows[2].job_id, rows[3].job_id}));
+  EXPECT_EQ(get(done.id).status, kSuccessful);
+  for (int k = 1; k < 4; ++k) {
+    EXPECT_EQ(get(rows[k].job_id).status, kDismissed);
+    EXPECT_EQ(get(rows[k].job_id).finished, at(30));
+  }
+  EXPECT_EQ(get(other).status, kAccepted);
+  // The worker that held the running one has lost its lease.
+  EXPECT_EQ(store_->complete(running.id, "w", small_result(), at(31)).code(),
+            StatusCode::kFailedPrecondition);
+  // Again: nothing left to dismiss.
+  EXPECT_TRUE(store_->dismiss_study(made->study.id, at(40))->empty());
+  EXPECT_EQ(store_->dismiss_study(made->study.id + 5, at(40)).status().code(),
+            StatusCode::kNotFound);
+}
+
+TEST_F(SqliteJobStoreTest, StudiesArePagedNewestFirstAndScopedBySubmitter) {
+  std::vector<int64_t> ids;
+  for (int k = 0; k < 5; ++k) {
+    NewStudy st = new_study(1, 1);
+    st.submitted_by = k % 2 ? "bob" : "ann";
+    ids.push_back(store_->create_study(st)->study.id);
+  }
+  StudyListQuery q;
+  q.limit = 2;
+  auto page = store_->list_studies(q);
+  ASSERT_TRUE(page.ok());
+  ASSERT_EQ(page->studies.size(), 2u);
+  EXPECT_EQ(page->studies[0].id, ids[4]);
+  EXPECT_EQ(page->studies[1].id, ids[3]);
+  EXPECT_EQ(page->next_before_id, ids[3]);
+  q.before_id = page->next_before_id;
+  q.limit = 10;
+  page = store_->list_studies(q);
+  ASSERT_TRUE(page.ok());
+  EXPECT_EQ(page->studies.size(), 3u);
+  EXPECT_EQ(page->next_before_id, 0);
+  StudyListQuery bob;
+  bob.submitted_by = "bob";
+  page = store_->list_studies(bob);
+  ASSERT_TRUE(page.ok());
+  ASSERT_EQ(page->studies.size(), 2u);
+  EXPECT_EQ(page->studies[0].id, ids[3]);
+  q.limit = 0;
+  EXPECT_EQ(store_->list_studies(q).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST_F(SqliteJobStoreTest, AVersionThreeFileGainsStudiesAndKeepsItsJobs) {
+  const int64_t id = create(R"({"type":"moored"})");
+  store_.reset();
+  {
+    // Back to the released version 3: no studies table, no job name, tags or study.
+    RawDb raw(path());
+    raw.exec("DROP INDEX jobs_study");
+    raw.exec("DROP TABLE studies");
+    for (const char* column : {"name", "tags_json", "study_id", "study_point"}) {
+      raw.exec(std::string("ALTER TABLE jobs DROP COLUMN ") + column);
+    }
+    raw.exec("PRAGMA user_version = 3");
+  }
+  store_ = open();
+  ASSERT_NE(store_, nullptr);
+  const JobRecord job = get(id);
+  EXPECT_EQ(job.scenario_json, R"({"type":"moored"})");
+  EXPECT_EQ(job.name, "");
+  EXPECT_EQ(job.tags_json, "[]");
+  EXPECT_EQ(job.study_id, 0);
+  EXPECT_EQ(job.study_point, -1);
+  auto made = store_->create_study(new_study(1, 1));
+  ASSERT_TRUE(made.ok()) << made.status().message();
+  RawDb raw(path());
+  EXPECT_EQ(raw.text("PRAGMA user_version"), "4");
 }
 
 }  // namespace
