@@ -9,7 +9,10 @@
 #include "api/presets.h"
 #include "api/result_json.h"
 #include "api/scenario_json.h"
+#include "api/study_json.h"
 #include "icedem/version.h"
+#include "server/route_util.h"
+#include "server/study_routes.h"
 #include "server/web_page.h"
 
 namespace icedem::server {
@@ -17,24 +20,6 @@ namespace icedem::server {
 namespace {
 
 using nlohmann::json;
-
-// The problem for a failed store call; the Status (SQLite's words) goes to the log only.
-void send_status(HttpResponse& res, const Status& status) {
-  send_problem(res, api::from_status(status));
-  res.log_note = status.ToString();
-}
-
-void send_json(HttpResponse& res, const json& body, int status = 200) {
-  res.status = status;
-  res.set_content(api::dump_json(body), "application/json");
-}
-
-std::optional<int64_t> parse_id(const std::string& s) {
-  int64_t v = 0;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc{} || end != s.data() + s.size() || v <= 0) return std::nullopt;
-  return v;
-}
 
 std::string job_href(int64_t id) {
   return "/v1/jobs/" + std::to_string(id);
@@ -50,7 +35,13 @@ json job_json(const storage::JobRecord& j, bool with_scenario) {
               {"finished", stamp(j.finished)},
               {"message", j.message},
               {"attempts", j.attempts},
-              {"owner", j.submitted_by.empty() ? json(nullptr) : json(j.submitted_by)}};
+              {"owner", j.submitted_by.empty() ? json(nullptr) : json(j.submitted_by)},
+              {"name", j.name.empty() ? json(nullptr) : json(j.name)},
+              {"study", j.study_id > 0 ? json(std::to_string(j.study_id)) : json(nullptr)}};
+  const json tags = json::parse(j.tags_json, nullptr, false);
+  out["tags"] = tags.is_array() ? tags : json::array();
+  // The job's point in its study, by the study's own index (GET /v1/studies/{id}).
+  if (j.study_id > 0) out["study_point"] = j.study_point;
   if (with_scenario) {
     json scenario = json::parse(j.scenario_json, nullptr, false);
     out["scenario"] = scenario.is_discarded() ? json(nullptr) : scenario;
@@ -69,28 +60,6 @@ json job_json(const storage::JobRecord& j, bool with_scenario) {
   }
   out["links"] = links;
   return out;
-}
-
-// Who the request is, or nullopt after answering 401 (no or a wrong token) or 403 (a
-// user on an admin-only route). With tokens off: the anonymous admin.
-std::optional<Principal> authorize(const Authenticator& auth, const HttpRequest& req,
-                                   HttpResponse& res, bool admin_only = false) {
-  const Authentication a = auth.authenticate(req.get_header_value("Authorization"));
-  if (!a.principal) {
-    res.set_header("WWW-Authenticate", a.token_presented
-                                           ? R"(Bearer realm="icedem", error="invalid_token")"
-                                           : R"(Bearer realm="icedem")");
-    send_problem(res, api::unauthorized(a.token_presented
-                                            ? "the bearer token is not valid"
-                                            : "this service needs a token: send 'Authorization: "
-                                              "Bearer <token>'"));
-    return std::nullopt;
-  }
-  if (admin_only && !a.principal->admin()) {
-    send_problem(res, api::forbidden("this resource is for admin tokens only"));
-    return std::nullopt;
-  }
-  return a.principal;
 }
 
 // 404 for an unknown job, and for another's job when `who` is not an admin (exactly
@@ -133,12 +102,6 @@ api::Problem no_result(const storage::JobRecord& j) {
                       {}};
 }
 
-bool is_json_content_type(const std::string& ct) {
-  const std::string base = ct.substr(0, ct.find(';'));
-  return base == "application/json" || base == "application/problem+json" ||
-         (base.size() > 5 && base.compare(base.size() - 5, 5, "+json") == 0);
-}
-
 std::optional<double> parse_double(const std::string& s) {
   try {
     size_t used = 0;
@@ -148,14 +111,6 @@ std::optional<double> parse_double(const std::string& s) {
   } catch (...) {
     return std::nullopt;
   }
-}
-
-std::string encode_cursor(int64_t before) {
-  return "b" + std::to_string(before);
-}
-std::optional<int64_t> decode_cursor(const std::string& c) {
-  if (c.size() < 2 || c[0] != 'b') return std::nullopt;
-  return parse_id(c.substr(1));
 }
 
 void handle_submit(JobService& jobs, const Principal& who, const HttpRequest& req,
@@ -221,6 +176,21 @@ void handle_list(JobService& jobs, const Principal& who, const HttpRequest& req,
       q.before_id = *v;
     }
   }
+  if (req.has_param("study")) {
+    const auto v = parse_id(req.get_param_value("study"));
+    if (!v) {
+      errors.push_back({"study", "must be a study id (a positive integer)"});
+    } else {
+      q.study_id = *v;
+    }
+  }
+  if (req.has_param("tag")) {
+    q.tag = req.get_param_value("tag");
+    if (q.tag.empty() || q.tag.size() > api::study_limits::kMaxTagBytes) {
+      errors.push_back({"tag", "must be a tag of 1 to " +
+                                   std::to_string(api::study_limits::kMaxTagBytes) + " bytes"});
+    }
+  }
   if (!errors.empty()) {
     send_problem(res, api::Problem{400, "invalid-query", "Invalid query parameters",
                                    errors[0].path + " " + errors[0].message, errors});
@@ -237,6 +207,8 @@ void handle_list(JobService& jobs, const Principal& who, const HttpRequest& req,
     std::string h = "/v1/jobs?limit=" + std::to_string(q.limit);
     if (!q.status.empty()) h += "&status=" + q.status;
     if (req.has_param("owner") && q.submitted_by) h += "&owner=" + *q.submitted_by;
+    if (q.study_id > 0) h += "&study=" + std::to_string(q.study_id);
+    if (!q.tag.empty()) h += "&tag=" + percent_encode(q.tag);
     if (before > 0) h += "&cursor=" + encode_cursor(before);
     return h;
   };
@@ -481,6 +453,7 @@ void install_api_routes(HttpService& http, JobService& jobs, const Authenticator
             res.set_content(*svg, "image/svg+xml");
             res.set_header("ETag", body_etag(res.body));
           });
+  install_study_routes(http, jobs, auth);
   s.route("GET", "/v1/presets", [](const HttpRequest&, HttpResponse& res) {
     json list = json::array();
     for (const auto& p : api::preset_list()) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <optional>
 #include <string>
 
 namespace icedem::server {
@@ -27,5 +28,8 @@ class RealClock : public Clock {
 
 // "2026-12-13T06:02:33.123Z": sorts as text in time order (the store compares leases so).
 std::string iso8601(std::chrono::system_clock::time_point t);
+// The seconds since the Unix epoch of a time stamp iso8601() made; nullopt for
+// anything else.
+std::optional<double> iso8601_seconds(const std::string& stamp);
 
 }  // namespace icedem::server

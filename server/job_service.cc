@@ -8,6 +8,7 @@
 
 #include "api/result_json.h"
 #include "api/scenario_json.h"
+#include "api/study_json.h"
 #include "core/run.h"
 #include "server/cost_check.h"
 
@@ -170,6 +171,91 @@ SubmitResult JobService::submit(const std::string& body, const std::string& idem
   out.replayed = created->replayed;
   wake_.notify_one();
   return out;
+}
+
+StudySubmitResult JobService::submit_study(const std::string& body,
+                                           const std::string& idempotency_key,
+                                           const Principal& submitter) {
+  StudySubmitResult out;
+  api::ParsedStudy parsed = api::parse_study_body(body);
+  if (!parsed.ok()) {
+    out.problem = api::study_problem(parsed);
+    return out;
+  }
+  // Each job is held to a job's limits; the first that is over them names its point.
+  for (const api::StudyJobSpec& job : parsed.jobs) {
+    if (auto costly = check_cost(job.scenario, {options_.max_cost, options_.max_job_memory_bytes,
+                                                options_.max_series_samples})) {
+      costly->detail = "point " + std::to_string(job.point) + " (seed " + std::to_string(job.seed) +
+                       "): " + costly->detail;
+      out.problem = std::move(*costly);
+      return out;
+    }
+  }
+  storage::NewStudy study;
+  study.name = parsed.name;
+  study.tags_json = nlohmann::json(parsed.tags).dump();
+  study.request_json = parsed.resolved.dump();
+  study.idempotency_key = idempotency_key;
+  study.request_hash = request_hash(parsed.request);
+  study.created = stamp();
+  study.submitted_by = submitter.name;
+  study.max_accepted = options_.max_queue;
+  study.max_owner_active = submitter.max_queued;
+  for (const api::StudyJobSpec& job : parsed.jobs) {
+    study.jobs.push_back({job.resolved.dump(), static_cast<int64_t>(job.point)});
+  }
+  Result<storage::StudyCreateOutcome> created = store_->create_study(study);
+  if (!created.ok()) {
+    if (created.status().code() == StatusCode::kFailedPrecondition) {
+      out.problem = api::Problem{422,
+                                 "idempotency-key-reused",
+                                 "Idempotency key reused",
+                                 "the Idempotency-Key '" + api::excerpt(idempotency_key) +
+                                     "' was already used with another request",
+                                 {}};
+    } else {
+      out.problem = api::from_status(created.status());
+      out.cause = created.status().ToString();
+    }
+    return out;
+  }
+  if (created->admission != storage::Admission::kAdmitted) {
+    const bool full = created->admission == storage::Admission::kQueueFull;
+    const std::string n = std::to_string(parsed.jobs.size());
+    out.problem =
+        full ? api::Problem{503,
+                            "queue-full",
+                            "Queue full",
+                            "the study's " + n + " jobs would make the queue " +
+                                std::to_string(created->counted) + " jobs, more than its " +
+                                std::to_string(options_.max_queue) + "; try again later",
+                            {}}
+             : api::Problem{429,
+                            "quota-exceeded",
+                            "Quota exceeded",
+                            "the study's " + n + " jobs would give '" + submitter.name + "' " +
+                                std::to_string(created->counted) +
+                                " accepted or running jobs, more than its limit (max_queued)",
+                            {}};
+    out.retry_after_s = 30;
+    return out;
+  }
+  out.study = created->study;
+  out.replayed = created->replayed;
+  wake_.notify_all();
+  return out;
+}
+
+Result<std::vector<int64_t>> JobService::cancel_study(int64_t id) {
+  Result<std::vector<int64_t>> ids = store_->dismiss_study(id, stamp());
+  if (!ids.ok()) return ids;
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (int64_t job : *ids) {
+    const auto it = running_.find(job);
+    if (it != running_.end()) it->second->store(true);
+  }
+  return ids;
 }
 
 Result<storage::JobRecord> JobService::cancel(int64_t id) {

@@ -78,6 +78,15 @@ struct SubmitResult {
   std::string cause;      // for the log only (a store failure in SQLite's words)
 };
 
+// The outcome of a study submission.
+struct StudySubmitResult {
+  std::optional<storage::StudyRecord> study;
+  bool replayed = false;
+  std::optional<api::Problem> problem;
+  int retry_after_s = 0;
+  std::string cause;
+};
+
 class JobService {
  public:
   JobService(storage::JobStore* store, Clock* clock, JobServiceOptions options);
@@ -100,6 +109,15 @@ class JobService {
                       const Principal& submitter = Principal{});
   // Dismisses an accepted or running job (stopping its run).
   Result<storage::JobRecord> cancel(int64_t id);
+
+  // Validates a study (api/study_json.h) and stores it with all its jobs in one
+  // transaction. Every job passes the cost limits of a job; the study is refused whole
+  // (503 queue-full, 429 quota-exceeded) when its jobs do not fit the queue or the
+  // submitter's quota. Idempotency keys as for jobs, in their own namespace.
+  StudySubmitResult submit_study(const std::string& body, const std::string& idempotency_key,
+                                 const Principal& submitter = Principal{});
+  // Dismisses the study's accepted and running jobs (stopping those running here).
+  Result<std::vector<int64_t>> cancel_study(int64_t id);
 
   storage::JobStore* store() { return store_; }
   JobMetrics metrics();

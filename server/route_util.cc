@@ -1,0 +1,82 @@
+#include "server/route_util.h"
+
+#include <charconv>
+
+#include "api/problem.h"
+
+namespace icedem::server {
+
+using nlohmann::json;
+
+void send_status(HttpResponse& res, const Status& status) {
+  send_problem(res, api::from_status(status));
+  res.log_note = status.ToString();
+}
+
+void send_json(HttpResponse& res, const json& body, int status) {
+  res.status = status;
+  res.set_content(api::dump_json(body), "application/json");
+}
+
+std::optional<int64_t> parse_id(const std::string& s) {
+  int64_t v = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc{} || end != s.data() + s.size() || v <= 0) return std::nullopt;
+  return v;
+}
+
+std::optional<Principal> authorize(const Authenticator& auth, const HttpRequest& req,
+                                   HttpResponse& res, bool admin_only) {
+  const Authentication a = auth.authenticate(req.get_header_value("Authorization"));
+  if (!a.principal) {
+    res.set_header("WWW-Authenticate", a.token_presented
+                                           ? R"(Bearer realm="icedem", error="invalid_token")"
+                                           : R"(Bearer realm="icedem")");
+    send_problem(res, api::unauthorized(a.token_presented
+                                            ? "the bearer token is not valid"
+                                            : "this service needs a token: send 'Authorization: "
+                                              "Bearer <token>'"));
+    return std::nullopt;
+  }
+  if (admin_only && !a.principal->admin()) {
+    send_problem(res, api::forbidden("this resource is for admin tokens only"));
+    return std::nullopt;
+  }
+  return a.principal;
+}
+
+std::string percent_encode(const std::string& value) {
+  static const char* const kHex = "0123456789ABCDEF";
+  std::string out;
+  for (const char ch : value) {
+    const auto c = static_cast<unsigned char>(ch);
+    if ((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' ||
+        c == '.' || c == '_' || c == '~') {
+      out += ch;
+    } else {
+      out += '%';
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  return out;
+}
+
+bool is_json_content_type(const std::string& ct) {
+  const std::string base = ct.substr(0, ct.find(';'));
+  return base == "application/json" || base == "application/problem+json" ||
+         (base.size() > 5 && base.compare(base.size() - 5, 5, "+json") == 0);
+}
+
+std::string encode_cursor(int64_t before) {
+  std::string out = "b";  // (not "b" + ...: GCC 12 warns falsely of an overlap there)
+  out += std::to_string(before);
+  return out;
+}
+
+std::optional<int64_t> decode_cursor(const std::string& c) {
+  if (c.size() < 2 || c[0] != 'b') return std::nullopt;
+  return parse_id(c.substr(1));
+}
+
+}  // namespace icedem::server
