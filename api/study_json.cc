@@ -429,6 +429,7 @@ ParsedStudy parse_study(const nlohmann::json& body) {
   // Each point once (the seed changes nothing else in a resolved scenario), each error
   // reported where its value was written.
   std::vector<json> resolved_points(points.size());
+  std::vector<Scenario> scenarios(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     json job = base;
     bool set_ok = true;
@@ -468,7 +469,10 @@ ParsedStudy parse_study(const nlohmann::json& body) {
         errors.add(hit->at + e.path.substr(std::min(e.path.size(), hit->field.size())), e.message);
       }
     }
-    if (parsed.ok()) resolved_points[i] = std::move(parsed.resolved);
+    if (parsed.ok()) {
+      resolved_points[i] = std::move(parsed.resolved);
+      scenarios[i] = parsed.scenario;
+    }
   }
   errors.close();
   if (!errors.empty()) return out;
@@ -490,7 +494,9 @@ ParsedStudy parse_study(const nlohmann::json& body) {
     for (std::uint64_t seed : out.seeds) {
       json r = resolved_points[i];
       r["seed"] = seed;
-      out.jobs.push_back({i, seed, std::move(r)});
+      Scenario sc = scenarios[i];
+      sc.seed = seed;
+      out.jobs.push_back({i, seed, std::move(r), std::move(sc)});
     }
   }
   out.resolved = {{"name", out.name},
@@ -518,7 +524,9 @@ ParsedStudy parse_study_body(std::string_view body) {
     out.errors = bytes.errors;
     return out;
   }
-  return parse_study(bytes.request);
+  ParsedStudy out = parse_study(bytes.request);
+  out.request = std::move(bytes.request);
+  return out;
 }
 
 Problem study_problem(const ParsedStudy& parsed) {

@@ -54,6 +54,7 @@ struct StudyJobSpec {
   std::size_t point = 0;  // index into ParsedStudy::points
   std::uint64_t seed = 0;
   nlohmann::json resolved;  // the job's resolved scenario
+  Scenario scenario;        // the same, parsed (for the cost check)
 };
 
 struct ParsedStudy {
@@ -68,6 +69,7 @@ struct ParsedStudy {
                                    // seeds, exposure_s (and preset, axes, combine as asked)
   std::vector<FieldError> errors;  // empty when valid
   bool syntax_error = false;       // the body is not JSON this service accepts
+  nlohmann::json request;          // parse_study_body: the body as parsed
   bool ok() const { return errors.empty() && !syntax_error; }
 };
 
