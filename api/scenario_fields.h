@@ -1,0 +1,134 @@
+// The scenario's field table: every field of a scenario document, declared once.
+//
+// How to walk it: scenario_fields() lists the entries in reading order (the order the
+// validator reports errors in), parents before their children. An entry is one key
+// of one JSON object: `object` is the JSON Pointer of the object that holds it ("" for
+// the top level, "/mooring/catenary"; "/mooring/lines/*" for every element of the
+// lines array) and pointer() is object + "/" + name. `name` is the public JSON name;
+// its unit is its suffix and also in `unit` ("m", "Pa", "" for a dimensionless number).
+// `kind` says what the value is: a number (bounds: lo/hi, each end open or closed; a
+// number of kind kOptionalNumber may also be null), an integer (bounds with integer
+// ends), a bool, an enum (its strings in `enum_values`, in the order messages list
+// them), a string, a [x, y] pair (kVec2; bounds apply to each coordinate), an array of
+// [x, y] pairs (kPoints; min_items..max_items, bounds per coordinate), an array of
+// polygons (kPolygons), an object (kObject: its fields are the entries whose `object`
+// is this entry's pointer()) or an array of objects (kObjectArray: its elements' fields
+// are the entries under pointer() + "/*"). `types` says which scenario types the field
+// belongs to (it is in their resolved documents and accepted in their requests); a
+// field named in `alternative` is its exclusive sibling (sending one drops the other).
+// field_default(entry, type) gives the value a request of that type gets when it omits
+// the field (from the type's reference preset, presets/*.json), or nothing when the
+// field is absent by default. `description` is one sentence with the unit.
+//
+// Thread safety: immutable data.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/scenario.h"
+
+namespace icedem::api {
+
+enum class FieldKind {
+  kNumber,          // finite double within bounds
+  kOptionalNumber,  // a kNumber, or null (absent value: derived or not reported)
+  kInteger,         // integral value within bounds (a whole double such as 3.0 is taken)
+  kSeed,            // non-negative 64-bit integer
+  kBool,
+  kEnum,         // one of enum_values
+  kString,       // free text (the preset name: one of the presets, see api/presets.h)
+  kVec2,         // [x, y], each within bounds
+  kPoints,       // array of min_items..max_items [x, y] pairs, each coordinate within bounds
+  kPolygons,     // array of polygons, each a kPoints ring (ice.floes_m; limits in limits::)
+  kObject,       // nested object (fields: entries with object == pointer())
+  kObjectArray,  // array of min_items..max_items objects (fields: object == pointer() + "/*")
+};
+
+// Scenario types as a bit set.
+using TypeMask = unsigned;
+inline constexpr TypeMask type_bit(ScenarioType t) {
+  return 1u << static_cast<unsigned>(t);
+}
+inline constexpr TypeMask kMooredBit = type_bit(ScenarioType::kMoored);
+inline constexpr TypeMask kTowedBit = type_bit(ScenarioType::kTowed);
+inline constexpr TypeMask kImpactBit = type_bit(ScenarioType::kImpact);
+inline constexpr TypeMask kAllTypes = kMooredBit | kTowedBit | kImpactBit;
+
+// A numeric interval; an infinite end is no bound. Integers use whole-valued ends.
+struct Bounds {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  bool hi_open = false;
+  bool contains(double v) const {
+    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  }
+  bool has_lo() const { return lo != -std::numeric_limits<double>::infinity(); }
+  bool has_hi() const { return hi != std::numeric_limits<double>::infinity(); }
+};
+
+// One enum value: its public string and the value of the core enum (as an int).
+struct EnumValue {
+  const char* name;
+  int value;
+};
+
+// How a field reads and writes its Scenario member (null for the fields of array
+// elements, read by their dedicated function). get: the member as JSON (an enum as its
+// string); set: stores a value the validator accepted.
+struct FieldAccess {
+  nlohmann::json (*get)(const Scenario&) = nullptr;
+  void (*set)(Scenario&, const nlohmann::json&) = nullptr;
+};
+
+struct FieldDef {
+  const char* object;  // JSON Pointer of the enclosing object ("" top level)
+  const char* name;    // public JSON name (unit suffix included)
+  FieldKind kind;
+  TypeMask types;  // scenario types it belongs to
+  const char* unit;
+  const char* description;
+  Bounds bounds;                       // kNumber, kOptionalNumber, kInteger, kVec2, kPoints
+  std::size_t min_items = 0;           // kPoints, kObjectArray (kPolygons: limits::)
+  std::size_t max_items = 0;           // idem
+  std::vector<EnumValue> enum_values;  // kEnum
+  FieldAccess access;                  // null for array elements' fields
+  const char* alternative = nullptr;   // exclusive sibling key
+  bool omitted_when_empty = false;     // an array absent from the resolved document when empty
+  bool required = false;               // array elements' fields: must be given
+  // Cross-field rule on this field, checked after its object's fields: it must be
+  // greater than (strict) or at least the sibling `compare_to`, else the message
+  // "must exceed <compare_to>[ note]" / "must be >= <compare_to>".
+  const char* compare_to = nullptr;
+  bool compare_strict = false;
+  const char* compare_note = nullptr;
+  // Types that accept the field in a request without it being theirs, only as false
+  // (a bool): true is refused with "applies only to <types> jobs <tolerated_note>".
+  TypeMask tolerated = 0;
+  const char* tolerated_note = nullptr;
+
+  std::string pointer() const { return std::string(object) + "/" + name; }
+  bool applies_to(ScenarioType t) const { return (types & type_bit(t)) != 0; }
+};
+
+// Every field, in reading order (parents before children).
+const std::vector<FieldDef>& scenario_fields();
+
+// The entry at a JSON Pointer (array elements as "*"), or nullptr.
+const FieldDef* find_field(const std::string& pointer);
+
+// The default of a field for a type: its value in the resolved document of the type's
+// reference preset; nothing when the field is not that type's or absent by default
+// (ice.floes_m, floater.polygon_m, mooring.lines and the lines' fields).
+std::optional<nlohmann::json> field_default(const FieldDef& field, ScenarioType type);
+
+// The public name of a scenario type, and the type of a name (nullopt when unknown).
+const std::vector<EnumValue>& scenario_type_values();
+
+}  // namespace icedem::api
