@@ -79,12 +79,14 @@ struct EnumValue {
   int value;
 };
 
-// How a field reads and writes its Scenario member (null for the fields of array
-// elements, read by their dedicated function). get: the member as JSON (an enum as its
-// string); set: stores a value the validator accepted.
+// How a field reads and writes its Scenario member (null for objects). get: the member
+// as JSON (an enum as its string); set: stores a value the validator accepted.
 struct FieldAccess {
   nlohmann::json (*get)(const Scenario&) = nullptr;
   void (*set)(Scenario&, const nlohmann::json&) = nullptr;
+  // The fields of array elements (object ending in "/*"): the member of element k.
+  nlohmann::json (*get_at)(const Scenario&, std::size_t k) = nullptr;
+  void (*set_at)(Scenario&, std::size_t k, const nlohmann::json&) = nullptr;
 };
 
 struct FieldDef {
@@ -94,14 +96,14 @@ struct FieldDef {
   TypeMask types;  // scenario types it belongs to
   const char* unit;
   const char* description;
-  Bounds bounds;                       // kNumber, kOptionalNumber, kInteger, kVec2, kPoints
-  std::size_t min_items = 0;           // kPoints, kObjectArray (kPolygons: limits::)
-  std::size_t max_items = 0;           // idem
-  std::vector<EnumValue> enum_values;  // kEnum
-  FieldAccess access;                  // null for array elements' fields
-  const char* alternative = nullptr;   // exclusive sibling key
-  bool omitted_when_empty = false;     // an array absent from the resolved document when empty
-  bool required = false;               // array elements' fields: must be given
+  Bounds bounds = {};         // kNumber, kOptionalNumber, kInteger, kVec2, kPoints
+  std::size_t min_items = 0;  // kPoints, kObjectArray; kPolygons: vertices per polygon
+  std::size_t max_items = 0;  // idem (kPolygons: the polygon count is limits::kMaxFloes)
+  std::vector<EnumValue> enum_values = {};  // kEnum
+  FieldAccess access = {};                  // get/set, or get_at/set_at for array elements' fields
+  const char* alternative = nullptr;        // exclusive sibling key
+  bool omitted_when_empty = false;          // an array absent from the resolved document when empty
+  bool required = false;                    // array elements' fields: must be given
   // Cross-field rule on this field, checked after its object's fields: it must be
   // greater than (strict) or at least the sibling `compare_to`, else the message
   // "must exceed <compare_to>[ note]" / "must be >= <compare_to>".
@@ -112,6 +114,12 @@ struct FieldDef {
   // (a bool): true is refused with "applies only to <types> jobs <tolerated_note>".
   TypeMask tolerated = 0;
   const char* tolerated_note = nullptr;
+  // kPoints: the array is a polygon (the shape rules of api/polygon_rules.h apply).
+  bool polygon = false;
+  // kPoints: the first coordinates must strictly increase / the second must not
+  // decrease; each fault is reported at the pair's coordinate with this message.
+  const char* x_increasing_message = nullptr;
+  const char* y_nondecreasing_message = nullptr;
 
   std::string pointer() const { return std::string(object) + "/" + name; }
   bool applies_to(ScenarioType t) const { return (types & type_bit(t)) != 0; }

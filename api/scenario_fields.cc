@@ -1,0 +1,697 @@
+#include "api/scenario_fields.h"
+
+#include <map>
+#include <mutex>
+#include <type_traits>
+
+#include "api/scenario_json.h"
+
+namespace icedem::api {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The bounds the table uses most.
+constexpr Bounds kPositive{0.0, kInf, true, false};
+constexpr Bounds kNonNegative{0.0, kInf, false, false};
+constexpr Bounds kCoordinate{-limits::kMaxCoordinateM, limits::kMaxCoordinateM};
+constexpr Bounds closed(double lo, double hi) {
+  return {lo, hi, false, false};
+}
+
+// Every enum <-> string map of the scenario, declared once (the order is the order
+// messages list the choices in).
+template <class E>
+struct EnumNames;
+template <>
+struct EnumNames<ScenarioType> {
+  static const std::vector<EnumValue>& values() {
+    static const std::vector<EnumValue> v = {{"moored", static_cast<int>(ScenarioType::kMoored)},
+                                             {"towed", static_cast<int>(ScenarioType::kTowed)},
+                                             {"impact", static_cast<int>(ScenarioType::kImpact)}};
+    return v;
+  }
+};
+template <>
+struct EnumNames<Sheltering> {
+  static const std::vector<EnumValue>& values() {
+    static const std::vector<EnumValue> v = {
+        {"reconstructed", static_cast<int>(Sheltering::kReconstructed)},
+        {"none", static_cast<int>(Sheltering::kNone)}};
+    return v;
+  }
+};
+template <>
+struct EnumNames<LengthScale> {
+  static const std::vector<EnumValue>& values() {
+    static const std::vector<EnumValue> v = {
+        {"half_space", static_cast<int>(LengthScale::kHalfSpace)},
+        {"centroid", static_cast<int>(LengthScale::kCentroid)}};
+    return v;
+  }
+};
+template <>
+struct EnumNames<NormalDamping> {
+  static const std::vector<EnumValue>& values() {
+    static const std::vector<EnumValue> v = {
+        {"area_rate", static_cast<int>(NormalDamping::kAreaRate)},
+        {"normal_velocity", static_cast<int>(NormalDamping::kNormalVelocity)}};
+    return v;
+  }
+};
+template <>
+struct EnumNames<MooringMode> {
+  static const std::vector<EnumValue>& values() {
+    static const std::vector<EnumValue> v = {{"moored", static_cast<int>(MooringMode::kMoored)},
+                                             {"fixed", static_cast<int>(MooringMode::kFixed)},
+                                             {"driven", static_cast<int>(MooringMode::kDriven)}};
+    return v;
+  }
+};
+template <>
+struct EnumNames<CurveRangePolicy> {
+  static const std::vector<EnumValue>& values() {
+    static const std::vector<EnumValue> v = {
+        {"error", static_cast<int>(CurveRangePolicy::kError)},
+        {"extrapolate", static_cast<int>(CurveRangePolicy::kExtrapolate)}};
+    return v;
+  }
+};
+template <>
+struct EnumNames<ImpactOrientation> {
+  static const std::vector<EnumValue>& values() {
+    static const std::vector<EnumValue> v = {
+        {"random", static_cast<int>(ImpactOrientation::kRandom)},
+        {"edge", static_cast<int>(ImpactOrientation::kEdge)},
+        {"mixed", static_cast<int>(ImpactOrientation::kMixed)}};
+    return v;
+  }
+};
+
+template <class E>
+const char* enum_name(E e) {
+  for (const EnumValue& v : EnumNames<E>::values()) {
+    if (v.value == static_cast<int>(e)) return v.name;
+  }
+  return EnumNames<E>::values().front().name;
+}
+template <class E>
+E enum_of(const std::string& name) {
+  for (const EnumValue& v : EnumNames<E>::values()) {
+    if (name == v.name) return static_cast<E>(v.value);
+  }
+  return static_cast<E>(EnumNames<E>::values().front().value);
+}
+
+json points_json(const std::vector<Vec2>& pts) {
+  json::array_t a;
+  a.reserve(pts.size());
+  for (const Vec2& p : pts) a.emplace_back(json::array_t{json(p.x), json(p.y)});
+  return json(std::move(a));
+}
+std::vector<Vec2> points_of(const json& v) {
+  std::vector<Vec2> out;
+  out.reserve(v.size());
+  for (const json& p : v) out.push_back({p[0].get<double>(), p[1].get<double>()});
+  return out;
+}
+
+// The JSON form of each member type the table binds, and back (the value is one the
+// validator accepted).
+template <class T>
+json to_json_value(const T& v) {
+  if constexpr (std::is_enum_v<T>) {
+    return enum_name(v);
+  } else if constexpr (std::is_same_v<T, std::optional<double>>) {
+    return v ? json(*v) : json(nullptr);
+  } else if constexpr (std::is_same_v<T, Vec2>) {
+    return json::array({v.x, v.y});
+  } else if constexpr (std::is_same_v<T, std::vector<Vec2>>) {
+    return points_json(v);
+  } else if constexpr (std::is_same_v<T, std::vector<std::vector<Vec2>>>) {
+    json::array_t a;
+    a.reserve(v.size());
+    for (const auto& p : v) a.push_back(points_json(p));
+    return json(std::move(a));
+  } else {
+    return json(v);
+  }
+}
+template <class T>
+void from_json_value(const json& j, T* out) {
+  if constexpr (std::is_enum_v<T>) {
+    *out = enum_of<T>(j.get<std::string>());
+  } else if constexpr (std::is_same_v<T, std::optional<double>>) {
+    if (j.is_null()) {
+      out->reset();
+    } else {
+      *out = j.get<double>();
+    }
+  } else if constexpr (std::is_same_v<T, Vec2>) {
+    *out = {j[0].get<double>(), j[1].get<double>()};
+  } else if constexpr (std::is_same_v<T, std::vector<Vec2>>) {
+    *out = points_of(j);
+  } else if constexpr (std::is_same_v<T, std::vector<std::vector<Vec2>>>) {
+    out->clear();
+    for (const json& p : j) out->push_back(points_of(p));
+  } else if constexpr (std::is_same_v<T, int>) {
+    *out = static_cast<int>(j.get<double>());
+  } else {
+    *out = j.get<T>();
+  }
+}
+
+// The member a chain of pointers to members names, e.g. <&Scenario::ice,
+// &IceSpec::concentration> for scenario.ice.concentration.
+template <auto... Ms>
+auto& member(Scenario& s) {
+  return (s.*....*Ms);
+}
+template <auto... Ms>
+const auto& member(const Scenario& s) {
+  return (s.*....*Ms);
+}
+template <auto... Ms>
+FieldAccess access() {
+  return {[](const Scenario& s) { return to_json_value(member<Ms...>(s)); },
+          [](Scenario& s, const json& v) { from_json_value(v, &member<Ms...>(s)); }};
+}
+template <class T>
+constexpr FieldKind kind_for() {
+  if constexpr (std::is_enum_v<T>) return FieldKind::kEnum;
+  if constexpr (std::is_same_v<T, double>) return FieldKind::kNumber;
+  if constexpr (std::is_same_v<T, std::optional<double>>) return FieldKind::kOptionalNumber;
+  if constexpr (std::is_same_v<T, int>) return FieldKind::kInteger;
+  if constexpr (std::is_same_v<T, uint64_t>) return FieldKind::kSeed;
+  if constexpr (std::is_same_v<T, bool>) return FieldKind::kBool;
+  if constexpr (std::is_same_v<T, std::string>) return FieldKind::kString;
+  if constexpr (std::is_same_v<T, Vec2>) return FieldKind::kVec2;
+  if constexpr (std::is_same_v<T, std::vector<Vec2>>) return FieldKind::kPoints;
+  if constexpr (std::is_same_v<T, std::vector<std::vector<Vec2>>>) return FieldKind::kPolygons;
+  return FieldKind::kObject;
+}
+template <class T>
+std::vector<EnumValue> enum_values_for() {
+  if constexpr (std::is_enum_v<T>) {
+    return EnumNames<T>::values();
+  } else {
+    return {};
+  }
+}
+template <auto... Ms>
+using MemberType = std::remove_cvref_t<decltype(member<Ms...>(std::declval<Scenario&>()))>;
+
+// The fields of one mooring line (element k of mooring.lines).
+template <auto M>
+FieldAccess line_access() {
+  FieldAccess a;
+  a.get_at = [](const Scenario& s, std::size_t k) { return to_json_value(s.mooring.lines[k].*M); };
+  a.set_at = [](Scenario& s, std::size_t k, const json& v) {
+    from_json_value(v, &(s.mooring.lines[k].*M));
+  };
+  return a;
+}
+
+// The mooring lines: written with the names of the lines' entries.
+json lines_json(const Scenario& s);
+void lines_from_json(Scenario& s, const json& v);
+
+class TableBuilder {
+ public:
+  // A field bound to the Scenario member Ms...; its kind follows from the member's type.
+  template <auto... Ms>
+  FieldDef& field(const char* object, const char* name, TypeMask types, const char* unit,
+                  const char* description, Bounds bounds = {}) {
+    FieldDef f{.object = object,
+               .name = name,
+               .kind = kind_for<MemberType<Ms...>>(),
+               .types = types,
+               .unit = unit,
+               .description = description,
+               .bounds = bounds,
+               .enum_values = enum_values_for<MemberType<Ms...>>(),
+               .access = access<Ms...>()};
+    fields_.push_back(std::move(f));
+    return fields_.back();
+  }
+  // A field of each mooring line, bound to MooringLineSpec's member M.
+  template <auto M>
+  FieldDef& line(const char* name, const char* unit, const char* description, Bounds bounds = {}) {
+    using T = std::remove_cvref_t<decltype(std::declval<MooringLineSpec&>().*M)>;
+    FieldDef& f =
+        plain("/mooring/lines/*", name, kind_for<T>(), kMooredBit, unit, description, bounds);
+    f.access = line_access<M>();
+    return f;
+  }
+  // A field without a member of its own: objects, and the fields of array elements.
+  FieldDef& plain(const char* object, const char* name, FieldKind kind, TypeMask types,
+                  const char* unit, const char* description, Bounds bounds = {}) {
+    fields_.push_back(FieldDef{.object = object,
+                               .name = name,
+                               .kind = kind,
+                               .types = types,
+                               .unit = unit,
+                               .description = description,
+                               .bounds = bounds});
+    return fields_.back();
+  }
+  std::vector<FieldDef> take() { return std::move(fields_); }
+
+ private:
+  std::vector<FieldDef> fields_;
+};
+
+// Types of the fields of a floe field (no ice field in an impact run).
+constexpr TypeMask kDrift = kMooredBit | kTowedBit;
+constexpr TypeMask kM = kMooredBit, kT = kTowedBit, kI = kImpactBit, kAll = kAllTypes;
+using S = Scenario;
+
+std::vector<FieldDef> build_table() {
+  TableBuilder b;
+  // Top level.
+  {
+    FieldDef& t = b.plain("", "type", FieldKind::kEnum, kAll, "",
+                          "The kind of job: a moored floater in drifting ice, a towed iceberg "
+                          "in an ice basin, or isolated floe impacts against a wall.");
+    t.enum_values = EnumNames<ScenarioType>::values();
+    t.access = {[](const Scenario& s) { return json(enum_name(s.type)); },
+                [](Scenario& s, const json& v) { s.type = enum_of<ScenarioType>(v); }};
+  }
+  b.field<&S::preset>("", "preset", kAll, "",
+                      "The preset the request is resolved over (default: the type's "
+                      "reference preset); the request's own fields override it.");
+  b.field<&S::seed>("", "seed", kAll, "",
+                    "Seed of every random draw of the job (ice field, impacts); the same "
+                    "seed gives the same results.");
+  b.field<&S::duration_s>("", "duration_s", kDrift, "s", "Simulated time of the run, s.",
+                          {0.0, 1e6, true, false});
+  b.plain("", "output", FieldKind::kObject, kDrift, "", "What the run records.");
+  b.field<&S::output, &OutputSpec::interval_s>(
+      "/output", "interval_s", kDrift, "s",
+      "Sampling interval of the time series, s (interpolated between steps).",
+      {limits::kMinOutputIntervalS, 1e6});
+  b.field<&S::output, &OutputSpec::frames>("/output", "frames", kDrift, "",
+                                           "Number of SVG snapshots spread over the run.",
+                                           closed(0, 1000));
+  {
+    FieldDef& f = b.field<&S::output, &OutputSpec::line_tensions>(
+        "/output", "line_tensions", kM, "",
+        "Adds the series channels line_K_tension_n, the fairlead tension of every mooring "
+        "line, N.");
+    f.tolerated = kT;
+    f.tolerated_note = "(a towed job's legs are in tow_force_n)";
+  }
+
+  b.plain("", "ice", FieldKind::kObject, kAll, "", "The ice: the floe field and its material.");
+  b.field<&S::ice, &IceSpec::concentration>(
+      "/ice", "concentration", kDrift, "",
+      "Target area fraction of the generated ice field, [0, 1); 0 is open water.",
+      {0.0, 1.0, false, true});
+  b.field<&S::ice, &IceSpec::thickness_m>("/ice", "thickness_m", kDrift, "m",
+                                          "Thickness of every floe, m.", kPositive);
+  b.field<&S::ice, &IceSpec::mean_floe_size_m>(
+      "/ice", "mean_floe_size_m", kDrift, "m",
+      "Requested mean caliper diameter of the generated floes, m.", kPositive);
+  b.field<&S::ice, &IceSpec::field_length_m>("/ice", "field_length_m", kM, "m",
+                                             "Length of the ice field along the drift (x), m.",
+                                             kPositive);
+  b.field<&S::ice, &IceSpec::field_width_m>("/ice", "field_width_m", kM, "m",
+                                            "Width of the ice field across the drift (y), m.",
+                                            kPositive);
+  b.field<&S::ice, &IceSpec::density_kg_m3>("/ice", "density_kg_m3", kAll, "kg/m^3",
+                                            "Density of the ice, kg/m^3.", closed(100.0, 1025.0));
+  b.field<&S::ice, &IceSpec::tessellations>(
+      "/ice", "tessellations", kAll, "",
+      "Voronoi tessellations of the generated field (1 plain, 2 one relaxation).", closed(1, 100));
+  {
+    FieldDef& f = b.field<&S::ice, &IceSpec::floes_m>(
+        "/ice", "floes_m", kDrift, "m",
+        "Explicit floes replacing the generated field: convex counter-clockwise polygons "
+        "of [x, y] vertices in the world frame, m.",
+        kCoordinate);
+    f.min_items = limits::kMinFloeVertices;
+    f.max_items = limits::kMaxFloeVertices;
+    f.omitted_when_empty = true;
+  }
+
+  b.plain("", "water", FieldKind::kObject, kDrift, "", "The water and its drag on the floes.");
+  b.field<&S::water, &WaterParams::current_m_s>("/water", "current_m_s", kDrift, "m/s",
+                                                "Current (drift) velocity [x, y], m/s.",
+                                                closed(-20.0, 20.0));
+  b.field<&S::water, &WaterParams::density_kg_m3>("/water", "density_kg_m3", kDrift, "kg/m^3",
+                                                  "Density of the water, kg/m^3.",
+                                                  closed(500.0, 2000.0));
+  b.field<&S::water, &WaterParams::form_drag>(
+      "/water", "form_drag", kDrift, "", "Form drag coefficient C_f of the floes.", kNonNegative);
+  b.field<&S::water, &WaterParams::skin_drag>(
+      "/water", "skin_drag", kDrift, "", "Skin drag coefficient C_s of the floes.", kNonNegative);
+  b.field<&S::water, &WaterParams::rotational_drag>("/water", "rotational_drag", kDrift, "",
+                                                    "Rotational drag coefficient C_r of the floes.",
+                                                    kNonNegative);
+  b.field<&S::added_mass>("/water", "added_mass", kDrift, "",
+                          "Added mass coefficient C_m of the floes.", closed(0.0, 10.0));
+  b.field<&S::water, &WaterParams::sheltering>(
+      "/water", "sheltering", kDrift, "",
+      "Sheltering of the floes' form drag by their neighbours: reconstructed S(c), or none.");
+  b.field<&S::water, &WaterParams::drag>("/water", "drag", kDrift, "",
+                                         "false switches every water force off.");
+
+  b.plain("", "contact", FieldKind::kObject, kAll, "", "The contact model.");
+  b.field<&S::contact, &ContactParams::elastic_modulus_pa>(
+      "/contact", "elastic_modulus_pa", kAll, "Pa",
+      "Elastic modulus E of the contact law (a calibrated stiffness), Pa.", kPositive);
+  b.field<&S::contact, &ContactParams::stiffness_ratio>(
+      "/contact", "stiffness_ratio", kAll, "",
+      "Ratio eta of the tangential to the normal contact stiffness.", kPositive);
+  b.field<&S::contact, &ContactParams::restitution>(
+      "/contact", "restitution", kAll, "",
+      "Coefficient of restitution e, which sets the normal damping ratio.",
+      {0.0, 1.0, true, false});
+  b.field<&S::contact, &ContactParams::friction_ice_ice>("/contact", "friction_ice_ice", kAll, "",
+                                                         "Friction coefficient between floes.",
+                                                         kNonNegative);
+  b.field<&S::contact, &ContactParams::friction_ice_structure>(
+      "/contact", "friction_ice_structure", kAll, "",
+      "Friction coefficient between a floe and the structure.", kNonNegative);
+  b.field<&S::contact, &ContactParams::friction_ice_wall>(
+      "/contact", "friction_ice_wall", kAll, "", "Friction coefficient between a floe and a wall.",
+      kNonNegative);
+  b.field<&S::contact, &ContactParams::pressure_cp_pa>(
+      "/contact", "pressure_cp_pa", kAll, "Pa",
+      "Coefficient C_P of the pressure-area cap p = C_P A^D_P, Pa.", kPositive);
+  b.field<&S::contact, &ContactParams::pressure_dp>(
+      "/contact", "pressure_dp", kAll, "", "Exponent D_P of the pressure-area cap, (-1, 0].",
+      {-1.0, 0.0, true, false});
+  b.field<&S::contact, &ContactParams::pressure_cap>(
+      "/contact", "pressure_cap", kAll, "", "Applies the pressure-area cap to contact forces.");
+  b.field<&S::contact, &ContactParams::wall_length_scale>(
+      "/contact", "wall_length_scale", kAll, "",
+      "How the contact length scale reads a wall: as a half-space or from the centroid.");
+  b.field<&S::contact, &ContactParams::structure_length_scale>(
+      "/contact", "structure_length_scale", kAll, "",
+      "How the contact length scale reads the structure: as a half-space or from the "
+      "centroid.");
+  b.field<&S::contact, &ContactParams::damping>(
+      "/contact", "damping", kAll, "",
+      "Normal damping law: on the overlap area's rate, or on the normal velocity.");
+
+  b.plain("", "numerics", FieldKind::kObject, kAll, "", "The time step.");
+  b.field<&S::numerics, &NumericsSpec::time_step_s>(
+      "/numerics", "time_step_s", kAll, "s", "Fixed time step, s; null takes the automatic step.",
+      kPositive);
+  b.field<&S::numerics, &NumericsSpec::time_step_factor>(
+      "/numerics", "time_step_factor", kAll, "",
+      "Factor of the automatic (stable) time step, (0, 1].", {0.0, 1.0, true, false});
+  b.field<&S::numerics, &NumericsSpec::force_time_step>(
+      "/numerics", "force_time_step", kAll, "", "Accepts a time_step_s above the stability bound.");
+
+  b.plain("", "floater", FieldKind::kObject, kM, "", "The moored floater.");
+  b.field<&S::floater, &FloaterSpec::diameter_m>(
+       "/floater", "diameter_m", kM, "m",
+       "Waterline diameter of the circular floater (a regular polygon of equal area), m.",
+       kPositive)
+      .alternative = "polygon_m";
+  {
+    FieldDef& f = b.field<&S::floater, &FloaterSpec::polygon_m>(
+        "/floater", "polygon_m", kM, "m",
+        "Floater outline instead of the circle: a convex counter-clockwise polygon of "
+        "[x, y] vertices in the body frame, m.",
+        kCoordinate);
+    f.min_items = limits::kMinFloaterVertices;
+    f.max_items = limits::kMaxFloaterVertices;
+    f.alternative = "diameter_m";
+    f.omitted_when_empty = true;
+    f.polygon = true;
+  }
+  b.field<&S::floater, &FloaterSpec::vertices>(
+      "/floater", "vertices", kM, "", "Vertices of the polygon that draws the circular floater.",
+      closed(8, 128));
+  b.field<&S::floater, &FloaterSpec::mass_kg>("/floater", "mass_kg", kM, "kg",
+                                              "Mass of the floater, kg.", kPositive);
+  b.field<&S::floater, &FloaterSpec::yaw_inertia_kg_m2>(
+      "/floater", "yaw_inertia_kg_m2", kM, "kg m^2",
+      "Yaw moment of inertia of the floater, kg m^2.", kPositive);
+  b.field<&S::floater, &FloaterSpec::initial_offset_m>(
+      "/floater", "initial_offset_m", kM, "m",
+      "Start offset [x, y] from the mooring's equilibrium, m.", closed(-1000.0, 1000.0));
+  b.field<&S::floater, &FloaterSpec::drive_velocity_m_s>(
+      "/floater", "drive_velocity_m_s", kM, "m/s",
+      "Prescribed velocity [x, y] in mooring mode \"driven\", m/s.", closed(-20.0, 20.0));
+  b.plain("/floater", "drag", FieldKind::kObject, kM, "", "Water drag on the floater.");
+  b.field<&S::floater, &FloaterSpec::drag, &StructureDrag::enabled>(
+      "/floater/drag", "enabled", kM, "", "Applies water drag to the floater.");
+  b.field<&S::floater, &FloaterSpec::drag, &StructureDrag::form_drag>(
+      "/floater/drag", "form_drag", kM, "", "Form drag coefficient C_f of the floater.",
+      kNonNegative);
+  b.field<&S::floater, &FloaterSpec::drag, &StructureDrag::draft_m>(
+      "/floater/drag", "draft_m", kM, "m", "Submerged depth the drag acts on, m.", kNonNegative);
+  b.field<&S::floater, &FloaterSpec::drag, &StructureDrag::width_m>(
+      "/floater/drag", "width_m", kM, "m", "Width facing the flow, m.", kNonNegative);
+
+  b.plain("", "mooring", FieldKind::kObject, kM, "", "The floater's mooring.");
+  b.field<&S::mooring, &MooringSpec::mode>(
+      "/mooring", "mode", kM, "",
+      "moored: free on its lines; fixed: held still; driven: moved at "
+      "floater.drive_velocity_m_s.");
+  b.field<&S::mooring, &MooringSpec::stiffness_scale>(
+      "/mooring", "stiffness_scale", kM, "", "Factor on every line's stiffness.", kPositive);
+  b.field<&S::mooring, &MooringSpec::damping_ratio>("/mooring", "damping_ratio", kM, "",
+                                                    "Damping ratio of the mooring, [0, 1).",
+                                                    {0.0, 1.0, false, true});
+  b.field<&S::mooring, &MooringSpec::kx_n_m>(
+      "/mooring", "kx_n_m", kM, "N/m",
+      "Surge stiffness the mooring damping is computed from, N/m; null derives it.", kPositive);
+  b.field<&S::mooring, &MooringSpec::ky_n_m>(
+      "/mooring", "ky_n_m", kM, "N/m",
+      "Sway stiffness the mooring damping is computed from, N/m; null derives it.", kPositive);
+  b.field<&S::mooring, &MooringSpec::krot_nm_rad>(
+      "/mooring", "krot_nm_rad", kM, "N m/rad",
+      "Yaw stiffness the mooring damping is computed from, N m/rad; null derives it.", kPositive);
+  b.field<&S::mooring, &MooringSpec::out_of_range>(
+      "/mooring", "out_of_range", kM, "",
+      "A line offset beyond its curve: fail the run (error) or extrapolate the last segment.");
+  {
+    FieldDef& f = b.plain("/mooring", "lines", FieldKind::kObjectArray, kM, "",
+                          "Explicit mooring lines instead of the catenary spread, each with "
+                          "its tension-offset curve.");
+    f.min_items = 1;
+    f.max_items = limits::kMaxMooringLines;
+    f.alternative = "catenary";
+    f.omitted_when_empty = true;
+    f.access = {lines_json, lines_from_json};
+  }
+  b.line<&MooringLineSpec::fairlead_m>(
+       "fairlead_m", "m",
+       "Fairlead [x, y] in the body frame, relative to the floater's centroid, m.")
+      .required = true;
+  b.line<&MooringLineSpec::anchor_m>(
+       "anchor_m", "m",
+       "Anchor [x, y] in the world frame (the floater's reference centroid at 0, 0), m.")
+      .required = true;
+  {
+    FieldDef& f = b.line<&MooringLineSpec::curve>(
+        "curve", "m, N",
+        "Tension-offset curve: [offset_m, tension_n] pairs, offsets "
+        "strictly increasing, tensions non-decreasing.");
+    f.min_items = 2;
+    f.max_items = limits::kMaxCurvePoints;
+    f.required = true;
+    f.x_increasing_message = "offsets must be strictly increasing";
+    f.y_nondecreasing_message = "tensions must not decrease with offset";
+  }
+  b.line<&MooringLineSpec::mbl_n>(
+      "mbl_n", "N",
+      "Minimum breaking load of the line, N; absent or null: no safety factor is reported.",
+      kPositive);
+  b.plain("/mooring", "catenary", FieldKind::kObject, kM, "",
+          "A spread of identical catenary lines at equal headings.")
+      .alternative = "lines";
+  b.field<&S::mooring, &MooringSpec::catenary, &CatenarySpec::count>(
+      "/mooring/catenary", "count", kM, "", "Number of lines.", closed(3, 64));
+  b.field<&S::mooring, &MooringSpec::catenary, &CatenarySpec::water_depth_m>(
+      "/mooring/catenary", "water_depth_m", kM, "m", "Fairlead height above the seabed, m.",
+      kPositive);
+  {
+    FieldDef& f = b.field<&S::mooring, &MooringSpec::catenary, &CatenarySpec::length_m>(
+        "/mooring/catenary", "length_m", kM, "m", "Unstretched length of each line, m.", kPositive);
+    f.compare_to = "water_depth_m";
+    f.compare_strict = true;
+    f.compare_note = "(the line must reach the seabed)";
+  }
+  b.field<&S::mooring, &MooringSpec::catenary, &CatenarySpec::ea_n>(
+      "/mooring/catenary", "ea_n", kM, "N", "Axial rigidity EA of each line, N.", kPositive);
+  b.field<&S::mooring, &MooringSpec::catenary, &CatenarySpec::wet_weight_n_m>(
+      "/mooring/catenary", "wet_weight_n_m", kM, "N/m", "Weight in water per length, N/m.",
+      kPositive);
+  b.field<&S::mooring, &MooringSpec::catenary, &CatenarySpec::pretension_n>(
+      "/mooring/catenary", "pretension_n", kM, "N",
+      "Horizontal tension of each line at zero offset, N.", kPositive);
+  b.field<&S::mooring, &MooringSpec::catenary, &CatenarySpec::first_heading_deg>(
+      "/mooring/catenary", "first_heading_deg", kM, "deg",
+      "Heading of the first line, degrees from +x.", closed(-360.0, 360.0));
+  b.field<&S::mooring, &MooringSpec::catenary, &CatenarySpec::seabed_friction>(
+      "/mooring/catenary", "seabed_friction", kM, "",
+      "Seabed friction coefficient C_B of the grounded line.", kNonNegative);
+  b.field<&S::mooring, &MooringSpec::catenary, &CatenarySpec::mbl_n>(
+      "/mooring/catenary", "mbl_n", kM, "N",
+      "Minimum breaking load of each line, N; null: no safety factor is reported.", kPositive);
+
+  b.plain("", "layout", FieldKind::kObject, kM, "", "Where the ice starts and leaves.");
+  b.field<&S::layout, &LayoutSpec::upstream_gap_m>(
+      "/layout", "upstream_gap_m", kM, "m",
+      "Gap between the ice field's downstream edge and the floater's upstream side, m.",
+      kNonNegative);
+  b.field<&S::layout, &LayoutSpec::outflow_distance_m>(
+      "/layout", "outflow_distance_m", kM, "m", "Floes this far past the floater leave the run, m.",
+      kPositive);
+
+  b.plain("", "tow", FieldKind::kObject, kT, "", "The towed iceberg and its basin.");
+  {
+    FieldDef& f = b.field<&S::tow, &TowSpec::speed_schedule>(
+        "/tow", "speed_schedule", kT, "s, m/s",
+        "Carriage speed: piecewise linear [time_s, speed_m_s] pairs, times strictly "
+        "increasing, held after the last.",
+        closed(-1e7, 1e7));
+    f.min_items = 1;
+    f.max_items = limits::kMaxSpeedSchedulePoints;
+    f.x_increasing_message = "times must be strictly increasing";
+  }
+  b.field<&S::tow, &TowSpec::line_stiffness_n_m>(
+      "/tow", "line_stiffness_n_m", kT, "N/m", "Axial stiffness of each tow leg, N/m.", kPositive);
+  b.field<&S::tow, &TowSpec::line_length_m>("/tow", "line_length_m", kT, "m",
+                                            "Unstretched length of each tow leg, m.", kPositive);
+  b.field<&S::tow, &TowSpec::leg_angle_deg>("/tow", "leg_angle_deg", kT, "deg",
+                                            "Angle of each leg from the lateral (y) axis, degrees.",
+                                            {0.0, 90.0, true, false});
+  b.field<&S::tow, &TowSpec::iceberg_diameter_m>(
+      "/tow", "iceberg_diameter_m", kT, "m", "Waterline diameter of the iceberg, m.", kPositive);
+  b.field<&S::tow, &TowSpec::iceberg_thickness_m>("/tow", "iceberg_thickness_m", kT, "m",
+                                                  "Draft of the iceberg for drag and contact, m.",
+                                                  kPositive);
+  b.field<&S::tow, &TowSpec::iceberg_density_kg_m3>("/tow", "iceberg_density_kg_m3", kT, "kg/m^3",
+                                                    "Density of the iceberg, kg/m^3.", kPositive);
+  b.field<&S::tow, &TowSpec::form_drag>("/tow", "form_drag", kT, "",
+                                        "Form drag coefficient C_f of the iceberg.", kNonNegative);
+  {
+    FieldDef& f = b.field<&S::tow, &TowSpec::basin_width_m>(
+        "/tow", "basin_width_m", kT, "m", "Width of the basin between its walls, m.", kPositive);
+    f.compare_to = "iceberg_diameter_m";
+    f.compare_strict = true;
+  }
+  b.field<&S::tow, &TowSpec::basin_length_m>("/tow", "basin_length_m", kT, "m",
+                                             "Length of the basin, m.", kPositive);
+
+  b.plain("", "impact", FieldKind::kObject, kI, "", "The isolated floe impacts.");
+  b.field<&S::impact, &ImpactSpec::count>("/impact", "count", kI, "", "Number of impacts.",
+                                          closed(1, 100000));
+  b.field<&S::impact, &ImpactSpec::orientation>(
+      "/impact", "orientation", kI, "",
+      "How a floe meets the wall: at a random heading, longest edge flat against it, or "
+      "either with equal odds.");
+  b.field<&S::impact, &ImpactSpec::min_energy_gj>(
+      "/impact", "min_energy_gj", kI, "GJ",
+      "Lower end of the kinetic energy range (drawn log-uniformly), GJ.", kPositive);
+  b.field<&S::impact, &ImpactSpec::max_energy_gj>("/impact", "max_energy_gj", kI, "GJ",
+                                                  "Upper end of the kinetic energy range, GJ.",
+                                                  kPositive)
+      .compare_to = "min_energy_gj";
+  b.field<&S::impact, &ImpactSpec::min_size_m>(
+      "/impact", "min_size_m", kI, "m", "Smallest floe mean caliper diameter, m.", kPositive);
+  b.field<&S::impact, &ImpactSpec::max_size_m>("/impact", "max_size_m", kI, "m",
+                                               "Largest floe mean caliper diameter, m.", kPositive)
+      .compare_to = "min_size_m";
+  b.field<&S::impact, &ImpactSpec::min_thickness_m>(
+      "/impact", "min_thickness_m", kI, "m",
+      "Lower end of the floe thickness range (drawn log-uniformly), m.", kPositive);
+  b.field<&S::impact, &ImpactSpec::max_thickness_m>("/impact", "max_thickness_m", kI, "m",
+                                                    "Upper end of the floe thickness range, m.",
+                                                    kPositive)
+      .compare_to = "min_thickness_m";
+  b.field<&S::impact, &ImpactSpec::min_speed_m_s>(
+      "/impact", "min_speed_m_s", kI, "m/s",
+      "Lower end of the impact speed range (drawn log-uniformly), m/s.", kPositive);
+  b.field<&S::impact, &ImpactSpec::max_speed_m_s>("/impact", "max_speed_m_s", kI, "m/s",
+                                                  "Upper end of the impact speed range, m/s.",
+                                                  kPositive)
+      .compare_to = "min_speed_m_s";
+  b.field<&S::impact, &ImpactSpec::start_gap_fraction>(
+      "/impact", "start_gap_fraction", kI, "",
+      "Start gap between floe and wall as a fraction of the floe's size, [0, 0.1].",
+      closed(0.0, 0.1));
+  return b.take();
+}
+
+// The fields of a mooring line, in table order.
+const std::vector<const FieldDef*>& line_fields() {
+  static const std::vector<const FieldDef*> fields = [] {
+    std::vector<const FieldDef*> out;
+    for (const FieldDef& f : scenario_fields()) {
+      if (f.access.get_at != nullptr) out.push_back(&f);
+    }
+    return out;
+  }();
+  return fields;
+}
+
+json lines_json(const Scenario& s) {
+  json lines = json::array();
+  for (std::size_t k = 0; k < s.mooring.lines.size(); ++k) {
+    json line = json::object();
+    for (const FieldDef* f : line_fields()) line[f->name] = f->access.get_at(s, k);
+    lines.push_back(std::move(line));
+  }
+  return lines;
+}
+
+void lines_from_json(Scenario& s, const json& v) {
+  s.mooring.lines.assign(v.size(), {});
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    for (const FieldDef* f : line_fields()) {
+      if (v[k].contains(f->name)) f->access.set_at(s, k, v[k][f->name]);
+    }
+  }
+}
+
+}  // namespace
+
+const std::vector<FieldDef>& scenario_fields() {
+  static const std::vector<FieldDef> table = build_table();
+  return table;
+}
+
+const FieldDef* find_field(const std::string& pointer) {
+  static const std::map<std::string, const FieldDef*> index = [] {
+    std::map<std::string, const FieldDef*> m;
+    for (const FieldDef& f : scenario_fields()) m.emplace(f.pointer(), &f);
+    return m;
+  }();
+  const auto it = index.find(pointer);
+  return it == index.end() ? nullptr : it->second;
+}
+
+const std::vector<EnumValue>& scenario_type_values() {
+  return EnumNames<ScenarioType>::values();
+}
+
+std::optional<json> field_default(const FieldDef& field, ScenarioType type) {
+  if (!field.applies_to(type)) return std::nullopt;
+  const std::string pointer = field.pointer();
+  if (pointer.find("/*") != std::string::npos) return std::nullopt;
+  // The resolved document of each type's reference preset, made once.
+  static const std::map<ScenarioType, json> resolved = [] {
+    std::map<ScenarioType, json> m;
+    for (const EnumValue& t : scenario_type_values()) {
+      m[static_cast<ScenarioType>(t.value)] = parse_scenario({{"type", t.name}}).resolved;
+    }
+    return m;
+  }();
+  const json& doc = resolved.at(type);
+  const json::json_pointer at(pointer);
+  if (!doc.contains(at)) return std::nullopt;
+  return doc.at(at);
+}
+
+}  // namespace icedem::api
