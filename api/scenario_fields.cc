@@ -676,6 +676,14 @@ const std::vector<EnumValue>& scenario_type_values() {
   return EnumNames<ScenarioType>::values();
 }
 
+const FieldDef& scenario_type_field() {
+  return *find_field("/type");
+}
+
+const FieldDef& scenario_preset_field() {
+  return *find_field("/preset");
+}
+
 std::optional<json> field_default(const FieldDef& field, ScenarioType type) {
   if (!field.applies_to(type)) return std::nullopt;
   const std::string pointer = field.pointer();

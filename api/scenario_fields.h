@@ -136,7 +136,11 @@ const FieldDef* find_field(const std::string& pointer);
 // (ice.floes_m, floater.polygon_m, mooring.lines and the lines' fields).
 std::optional<nlohmann::json> field_default(const FieldDef& field, ScenarioType type);
 
-// The public name of a scenario type, and the type of a name (nullopt when unknown).
+// The scenario types and their public names (the enum values of the "type" entry).
 const std::vector<EnumValue>& scenario_type_values();
+
+// The two entries that choose the base document: the type and the preset name.
+const FieldDef& scenario_type_field();
+const FieldDef& scenario_preset_field();
 
 }  // namespace icedem::api

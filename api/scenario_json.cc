@@ -3,11 +3,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include "api/polygon_rules.h"
 #include "api/presets.h"
+#include "api/scenario_fields.h"
 #include "api/utf8.h"
 
 namespace icedem::api {
@@ -15,26 +17,6 @@ namespace icedem::api {
 using nlohmann::json;
 
 namespace {
-
-const char* orientation_name(ImpactOrientation o) {
-  switch (o) {
-    case ImpactOrientation::kEdge:
-      return "edge";
-    case ImpactOrientation::kMixed:
-      return "mixed";
-    case ImpactOrientation::kRandom:
-      break;
-  }
-  return "random";
-}
-
-const char* length_scale_name(LengthScale l) {
-  return l == LengthScale::kHalfSpace ? "half_space" : "centroid";
-}
-
-const char* damping_name(NormalDamping d) {
-  return d == NormalDamping::kNormalVelocity ? "normal_velocity" : "area_rate";
-}
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -59,10 +41,10 @@ struct Range {
            (hi_open ? ")" : "]");
   }
 };
-constexpr Range kPositive{0.0, kInf, true, false};
-constexpr Range kNonNegative{0.0, kInf, false, false};
 constexpr Range kAny{};
-constexpr Range kCoordinate{-limits::kMaxCoordinateM, limits::kMaxCoordinateM};
+Range range_of(const Bounds& b) {
+  return {b.lo, b.hi, b.lo_open, b.hi_open};
+}
 
 // The errors of one parse, capped at kMaxReportedErrors (a body of 1e5 bad floes must
 // not make a 20 MB answer): the rest are only counted, and close() adds one entry
@@ -296,19 +278,55 @@ class Reader {
   std::set<std::string> seen_;
 };
 
+// The table's entries grouped by the object that holds them, in table (reading) order.
+const std::vector<const FieldDef*>& children_of(const std::string& object) {
+  static const std::map<std::string, std::vector<const FieldDef*>> index = [] {
+    std::map<std::string, std::vector<const FieldDef*>> m;
+    for (const FieldDef& f : scenario_fields()) m[f.object].push_back(&f);
+    return m;
+  }();
+  static const std::vector<const FieldDef*> none;
+  const auto it = index.find(object);
+  return it == index.end() ? none : it->second;
+}
+
+// The sibling entry a field names (its alternative or the field it is compared to).
+const FieldDef& sibling(const FieldDef& f, const char* name) {
+  return *find_field(std::string(f.object) + "/" + name);
+}
+
+std::string type_names(TypeMask types) {
+  std::string out;
+  for (const EnumValue& t : scenario_type_values()) {
+    if ((types & type_bit(static_cast<ScenarioType>(t.value))) == 0) continue;
+    out += (out.empty() ? "" : " or ") + std::string(t.name);
+  }
+  return out;
+}
+
+// A top-level object that belongs to one type only (floater, tow, ...): sent with
+// another type it is refused with a hint rather than as an unknown field.
+const FieldDef* type_only_object(const std::string& key) {
+  for (const FieldDef* f : children_of("")) {
+    if (f->kind != FieldKind::kObject || key != f->name) continue;
+    const TypeMask t = f->types;
+    return (t & (t - 1)) == 0 ? f : nullptr;
+  }
+  return nullptr;
+}
+
 // RFC 7386-style merge of `patch` over `base`, with the alternatives of the schema
-// kept exclusive.
+// (entries naming an exclusive sibling) kept exclusive.
 void merge_into(json& base, const json& patch, const std::string& path) {
   if (!patch.is_object() || !base.is_object()) {
     base = patch;
     return;
   }
-  static const std::vector<std::tuple<std::string, std::string, std::string>> kAlternatives = {
-      {"/floater", "diameter_m", "polygon_m"}, {"/mooring", "lines", "catenary"}};
-  for (const auto& [where, a, b] : kAlternatives) {
-    if (path != where) continue;
+  for (const FieldDef* f : children_of(path)) {
+    if (f->alternative == nullptr) continue;
+    const char* a = f->name;
+    const char* b = f->alternative;
     if (patch.contains(a) && !patch.contains(b)) base.erase(b);
-    if (patch.contains(b) && !patch.contains(a)) base.erase(a);
   }
   for (auto it = patch.begin(); it != patch.end(); ++it) {
     if (base.contains(it.key()) && base[it.key()].is_object() && it.value().is_object()) {
@@ -319,262 +337,228 @@ void merge_into(json& base, const json& patch, const std::string& path) {
   }
 }
 
+// A field's member: of the scenario, or of element *index of its array.
+json member_json(const FieldDef& f, const Scenario& s, const std::size_t* index) {
+  return index != nullptr ? f.access.get_at(s, *index) : f.access.get(s);
+}
+void set_member(const FieldDef& f, Scenario& s, const std::size_t* index, const json& v) {
+  if (index != nullptr) {
+    f.access.set_at(s, *index, v);
+  } else {
+    f.access.set(s, v);
+  }
+}
+
 // ice.floes_m: the count and size limits first (a refused array is not read further),
 // then each polygon's coordinates and shape. The layout (domain, overlaps) is checked
 // once the whole scenario is known (check_floe_layout).
-void read_floes(Reader& r, const json& floes, IceSpec* ice) {
-  const std::string path = r.path_of("floes_m");
-  if (!floes.is_array()) return r.error("floes_m", "must be an array of polygons");
+void read_floes(Reader& r, const FieldDef& f, const json& floes, IceSpec* ice) {
+  const std::string path = r.path_of(f.name);
+  if (!floes.is_array()) return r.error(f.name, "must be an array of polygons");
   if (floes.size() > limits::kMaxFloes) {
-    return r.error("floes_m", "has " + std::to_string(floes.size()) + " floes; at most " +
-                                  std::to_string(limits::kMaxFloes) + " are allowed");
+    return r.error(f.name, "has " + std::to_string(floes.size()) + " floes; at most " +
+                               std::to_string(limits::kMaxFloes) + " are allowed");
   }
   std::size_t total = 0;
-  for (const json& f : floes) total += f.is_array() ? f.size() : 0;
+  for (const json& p : floes) total += p.is_array() ? p.size() : 0;
   if (total > limits::kMaxTotalFloeVertices) {
-    return r.error("floes_m", "has " + std::to_string(total) + " vertices in all; at most " +
-                                  std::to_string(limits::kMaxTotalFloeVertices) + " are allowed");
+    return r.error(f.name, "has " + std::to_string(total) + " vertices in all; at most " +
+                               std::to_string(limits::kMaxTotalFloeVertices) + " are allowed");
   }
   ice->floes_m.assign(floes.size(), {});
   const ErrorSink sink = [&r](FieldError e) { r.errors()->push_back(std::move(e)); };
   for (size_t k = 0; k < floes.size(); ++k) {
     const std::string at = path + "/" + std::to_string(k);
-    if (r.read_points(floes[k], at, &ice->floes_m[k], limits::kMinFloeVertices,
-                      limits::kMaxFloeVertices, kCoordinate)) {
+    if (r.read_points(floes[k], at, &ice->floes_m[k], f.min_items, f.max_items,
+                      range_of(f.bounds))) {
       check_polygon_shape(ice->floes_m[k], at, sink);
     }
   }
 }
 
-void read_ice(Reader r, ScenarioType type, IceSpec* ice) {
-  if (type != ScenarioType::kImpact) {
-    r.number("concentration", &ice->concentration, {0.0, 1.0, false, true});
-    r.number("thickness_m", &ice->thickness_m, kPositive);
-    r.number("mean_floe_size_m", &ice->mean_floe_size_m, kPositive);
-  }
-  if (type == ScenarioType::kMoored) {
-    r.number("field_length_m", &ice->field_length_m, kPositive);
-    r.number("field_width_m", &ice->field_width_m, kPositive);
-  }
-  r.number("density_kg_m3", &ice->density_kg_m3, {100.0, 1025.0, false, false});
-  r.integer("tessellations", &ice->tessellations, 1, 100);
-  if (type != ScenarioType::kImpact) {
-    if (const json* floes = r.raw("floes_m")) {
-      read_floes(r, *floes, ice);
+// The order rules of an array of pairs (a curve's offsets, a schedule's times), over
+// the member's value after reading.
+void check_point_order(Reader& r, const FieldDef& f, const Scenario& s, const std::size_t* index) {
+  if (f.x_increasing_message == nullptr && f.y_nondecreasing_message == nullptr) return;
+  const json pts = member_json(f, s, index);
+  for (size_t p = 1; p < pts.size(); ++p) {
+    const std::string at = r.path_of(f.name) + "/" + std::to_string(p);
+    if (f.x_increasing_message != nullptr &&
+        !(pts[p][0].get<double>() > pts[p - 1][0].get<double>())) {
+      r.errors()->push_back({at + "/0", f.x_increasing_message});
+    }
+    if (f.y_nondecreasing_message != nullptr &&
+        pts[p][1].get<double>() < pts[p - 1][1].get<double>()) {
+      r.errors()->push_back({at + "/1", f.y_nondecreasing_message});
     }
   }
-  r.finish();
 }
 
-void read_water(Reader r, Scenario* s) {
-  WaterParams& w = s->water;
-  r.vec2("current_m_s", &w.current_m_s, {-20.0, 20.0});
-  r.number("density_kg_m3", &w.density_kg_m3, {500.0, 2000.0});
-  r.number("form_drag", &w.form_drag, kNonNegative);
-  r.number("skin_drag", &w.skin_drag, kNonNegative);
-  r.number("rotational_drag", &w.rotational_drag, kNonNegative);
-  r.number("added_mass", &s->added_mass, {0.0, 10.0});
-  std::string shelter = w.sheltering == Sheltering::kNone ? "none" : "reconstructed";
-  r.string_choice("sheltering", &shelter, {"reconstructed", "none"});
-  w.sheltering = shelter == "none" ? Sheltering::kNone : Sheltering::kReconstructed;
-  r.boolean("drag", &w.drag);
-  r.finish();
-}
+void read_object(Reader r, const std::string& object, ScenarioType type, Scenario& s);
+void read_lines(Reader& r, const FieldDef& f, const json& lines, ScenarioType type, Scenario& s);
 
-void read_contact(Reader r, ContactParams* c) {
-  r.number("elastic_modulus_pa", &c->elastic_modulus_pa, kPositive);
-  r.number("stiffness_ratio", &c->stiffness_ratio, kPositive);
-  r.number("restitution", &c->restitution, {0.0, 1.0, true, false});
-  r.number("friction_ice_ice", &c->friction_ice_ice, kNonNegative);
-  r.number("friction_ice_structure", &c->friction_ice_structure, kNonNegative);
-  r.number("friction_ice_wall", &c->friction_ice_wall, kNonNegative);
-  r.number("pressure_cp_pa", &c->pressure_cp_pa, kPositive);
-  r.number("pressure_dp", &c->pressure_dp, {-1.0, 0.0, true, false});
-  r.boolean("pressure_cap", &c->pressure_cap);
-  const auto length_scale = [&r](const char* key, LengthScale* out) {
-    std::string name = length_scale_name(*out);
-    r.string_choice(key, &name, {"half_space", "centroid"});
-    *out = name == "half_space" ? LengthScale::kHalfSpace : LengthScale::kCentroid;
-  };
-  length_scale("wall_length_scale", &c->wall_length_scale);
-  length_scale("structure_length_scale", &c->structure_length_scale);
-  std::string damping = damping_name(c->damping);
-  r.string_choice("damping", &damping, {"area_rate", "normal_velocity"});
-  c->damping =
-      damping == "normal_velocity" ? NormalDamping::kNormalVelocity : NormalDamping::kAreaRate;
-  r.finish();
-}
-
-void read_structure_drag(Reader r, StructureDrag* d) {
-  r.boolean("enabled", &d->enabled);
-  r.number("form_drag", &d->form_drag, kNonNegative);
-  r.number("draft_m", &d->draft_m, kNonNegative);
-  r.number("width_m", &d->width_m, kNonNegative);
-  r.finish();
-}
-
-void read_floater(Reader r, FloaterSpec* f) {
-  r.number("diameter_m", &f->diameter_m, kPositive);
-  if (r.has("polygon_m")) {
-    const json* poly = r.raw("polygon_m");
-    const std::string at = r.path_of("polygon_m");
-    if (r.read_points(*poly, at, &f->polygon_m, limits::kMinFloaterVertices,
-                      limits::kMaxFloaterVertices, kCoordinate)) {
-      check_polygon_shape(f->polygon_m, at,
-                          [&r](FieldError e) { r.errors()->push_back(std::move(e)); });
+// Reads one field's value into its member (a kept default on error). `index`: the
+// element of the array whose field it is.
+void read_value(Reader& r, const FieldDef& f, ScenarioType type, Scenario& s,
+                const std::size_t* index) {
+  const char* key = f.name;
+  const Range range = range_of(f.bounds);
+  switch (f.kind) {
+    case FieldKind::kNumber: {
+      double v = member_json(f, s, index).get<double>();
+      r.number(key, &v, range);
+      set_member(f, s, index, v);
+      return;
     }
-  } else {
-    f->polygon_m.clear();
-    (void)r.raw("polygon_m");
+    case FieldKind::kOptionalNumber: {
+      const json now = member_json(f, s, index);
+      std::optional<double> v;
+      if (!now.is_null()) v = now.get<double>();
+      r.optional_number(key, &v, range);
+      set_member(f, s, index, v ? json(*v) : json(nullptr));
+      return;
+    }
+    case FieldKind::kInteger: {
+      int v = member_json(f, s, index).get<int>();
+      r.integer(key, &v, static_cast<int>(f.bounds.lo), static_cast<int>(f.bounds.hi));
+      set_member(f, s, index, v);
+      return;
+    }
+    case FieldKind::kSeed: {
+      uint64_t v = member_json(f, s, index).get<uint64_t>();
+      r.seed(key, &v);
+      set_member(f, s, index, v);
+      return;
+    }
+    case FieldKind::kBool: {
+      bool v = member_json(f, s, index).get<bool>();
+      r.boolean(key, &v);
+      set_member(f, s, index, v);
+      return;
+    }
+    case FieldKind::kEnum: {
+      std::string v = member_json(f, s, index).get<std::string>();
+      std::vector<std::string> allowed;
+      for (const EnumValue& e : f.enum_values) allowed.emplace_back(e.name);
+      r.string_choice(key, &v, allowed);
+      set_member(f, s, index, v);
+      return;
+    }
+    case FieldKind::kString: {
+      // The preset name, checked before the merge (parse_scenario); read to mark it.
+      std::string ignored;
+      std::vector<std::string> allowed;
+      for (const PresetInfo& p : preset_list()) allowed.push_back(p.name);
+      r.string_choice(key, &ignored, allowed);
+      return;
+    }
+    case FieldKind::kVec2: {
+      const json now = member_json(f, s, index);
+      Vec2 v{now[0].get<double>(), now[1].get<double>()};
+      r.vec2(key, &v, range);
+      set_member(f, s, index, json::array({v.x, v.y}));
+      return;
+    }
+    case FieldKind::kPoints: {
+      const json* v = r.raw(key);
+      if (v == nullptr) return;
+      std::vector<Vec2> pts;
+      const std::string at = r.path_of(key);
+      if (!r.read_points(*v, at, &pts, f.min_items, f.max_items, range)) return;
+      if (f.polygon) {
+        check_polygon_shape(pts, at, [&r](FieldError e) { r.errors()->push_back(std::move(e)); });
+      }
+      json::array_t a;
+      a.reserve(pts.size());
+      for (const Vec2& p : pts) a.emplace_back(json::array_t{json(p.x), json(p.y)});
+      set_member(f, s, index, json(std::move(a)));
+      return;
+    }
+    case FieldKind::kPolygons: {
+      if (const json* v = r.raw(key)) read_floes(r, f, *v, &s.ice);
+      return;
+    }
+    case FieldKind::kObject: {
+      // An alternative to an array is read when sent, or when the array is empty.
+      if (f.alternative != nullptr && !r.has(key) &&
+          !member_json(sibling(f, f.alternative), s, index).empty()) {
+        return;
+      }
+      read_object(r.child(key), f.pointer(), type, s);
+      return;
+    }
+    case FieldKind::kObjectArray: {
+      set_member(f, s, index, json::array());
+      if (const json* v = r.raw(key)) read_lines(r, f, *v, type, s);
+      return;
+    }
   }
-  r.integer("vertices", &f->vertices, 8, 128);
-  r.number("mass_kg", &f->mass_kg, kPositive);
-  r.number("yaw_inertia_kg_m2", &f->yaw_inertia_kg_m2, kPositive);
-  r.vec2("initial_offset_m", &f->initial_offset_m, {-1000.0, 1000.0});
-  r.vec2("drive_velocity_m_s", &f->drive_velocity_m_s, {-20.0, 20.0});
-  read_structure_drag(r.child("drag"), &f->drag);
-  r.finish();
 }
 
-void read_mooring(Reader r, MooringSpec* m) {
-  std::string mode = m->mode == MooringMode::kFixed    ? "fixed"
-                     : m->mode == MooringMode::kDriven ? "driven"
-                                                       : "moored";
-  r.string_choice("mode", &mode, {"moored", "fixed", "driven"});
-  m->mode = mode == "fixed"    ? MooringMode::kFixed
-            : mode == "driven" ? MooringMode::kDriven
-                               : MooringMode::kMoored;
-  r.number("stiffness_scale", &m->stiffness_scale, kPositive);
-  r.number("damping_ratio", &m->damping_ratio, {0.0, 1.0, false, true});
-  r.optional_number("kx_n_m", &m->kx_n_m, kPositive);
-  r.optional_number("ky_n_m", &m->ky_n_m, kPositive);
-  r.optional_number("krot_nm_rad", &m->krot_nm_rad, kPositive);
-  std::string policy = m->out_of_range == CurveRangePolicy::kExtrapolate ? "extrapolate" : "error";
-  r.string_choice("out_of_range", &policy, {"error", "extrapolate"});
-  m->out_of_range =
-      policy == "extrapolate" ? CurveRangePolicy::kExtrapolate : CurveRangePolicy::kError;
-  m->lines.clear();
-  if (const json* lines = r.raw("lines")) {
-    if (!lines->is_array() || lines->empty()) {
-      r.error("lines", "must be a non-empty array of lines");
-    } else if (lines->size() > limits::kMaxMooringLines) {
-      r.error("lines", "has " + std::to_string(lines->size()) + " lines; at most " +
-                           std::to_string(limits::kMaxMooringLines) + " are allowed");
-    } else {
-      for (size_t k = 0; k < lines->size(); ++k) {
-        Reader lr(&(*lines)[k], r.path_of("lines") + "/" + std::to_string(k), r.errors());
-        MooringLineSpec line;
-        lr.vec2("fairlead_m", &line.fairlead_m);
-        lr.vec2("anchor_m", &line.anchor_m);
-        lr.points("curve", &line.curve, 2, limits::kMaxCurvePoints);
-        lr.optional_number("mbl_n", &line.mbl_n, kPositive);
-        if (!lr.has("fairlead_m")) lr.error("fairlead_m", "is required");
-        if (!lr.has("anchor_m")) lr.error("anchor_m", "is required");
-        if (!lr.has("curve")) lr.error("curve", "is required");
-        // Curve rule of docs/model.md §5.1: strictly increasing offsets, non-decreasing tension.
-        for (size_t p = 1; p < line.curve.size(); ++p) {
-          const std::string at = lr.path_of("curve") + "/" + std::to_string(p);
-          if (!(line.curve[p].x > line.curve[p - 1].x)) {
-            r.errors()->push_back({at + "/0", "offsets must be strictly increasing"});
-          }
-          if (line.curve[p].y < line.curve[p - 1].y) {
-            r.errors()->push_back({at + "/1", "tensions must not decrease with offset"});
-          }
-        }
-        lr.finish();
-        m->lines.push_back(std::move(line));
+// The rules between the fields of one object, after all of them are read.
+void check_object_rules(Reader& r, const std::string& object, ScenarioType type,
+                        const Scenario& s) {
+  for (const FieldDef* f : children_of(object)) {
+    if (f->compare_to != nullptr && f->applies_to(type)) {
+      const double v = f->access.get(s).get<double>();
+      const double other = sibling(*f, f->compare_to).access.get(s).get<double>();
+      if (f->compare_strict && v <= other) {
+        r.error(f->name, std::string("must exceed ") + f->compare_to +
+                             (f->compare_note != nullptr ? std::string(" ") + f->compare_note
+                                                         : std::string()));
+      } else if (!f->compare_strict && v < other) {
+        r.error(f->name, std::string("must be >= ") + f->compare_to);
       }
     }
-  }
-  if (r.has("catenary") || m->lines.empty()) {
-    Reader c = r.child("catenary");
-    CatenarySpec& cat = m->catenary;
-    c.integer("count", &cat.count, 3, 64);
-    c.number("water_depth_m", &cat.water_depth_m, kPositive);
-    c.number("length_m", &cat.length_m, kPositive);
-    c.number("ea_n", &cat.ea_n, kPositive);
-    c.number("wet_weight_n_m", &cat.wet_weight_n_m, kPositive);
-    c.number("pretension_n", &cat.pretension_n, kPositive);
-    c.number("first_heading_deg", &cat.first_heading_deg, {-360.0, 360.0});
-    c.number("seabed_friction", &cat.seabed_friction, kNonNegative);
-    c.optional_number("mbl_n", &cat.mbl_n, kPositive);
-    if (cat.length_m <= cat.water_depth_m) {
-      c.error("length_m", "must exceed water_depth_m (the line must reach the seabed)");
-    }
-    c.finish();
-  }
-  r.finish();
-}
-
-void read_tow(Reader r, TowSpec* t) {
-  if (r.has("speed_schedule")) {
-    r.points("speed_schedule", &t->speed_schedule, 1, limits::kMaxSpeedSchedulePoints, {-1e7, 1e7});
-    for (size_t k = 1; k < t->speed_schedule.size(); ++k) {
-      if (!(t->speed_schedule[k].x > t->speed_schedule[k - 1].x)) {
-        r.errors()->push_back({r.path_of("speed_schedule") + "/" + std::to_string(k) + "/0",
-                               "times must be strictly increasing"});
-      }
+    if (!f->applies_to(type) && (f->tolerated & type_bit(type)) != 0 &&
+        f->access.get(s).get<bool>()) {
+      r.error(f->name, "applies only to " + type_names(f->types) + " jobs " + f->tolerated_note);
     }
   }
-  r.number("line_stiffness_n_m", &t->line_stiffness_n_m, kPositive);
-  r.number("line_length_m", &t->line_length_m, kPositive);
-  r.number("leg_angle_deg", &t->leg_angle_deg, {0.0, 90.0, true, false});
-  r.number("iceberg_diameter_m", &t->iceberg_diameter_m, kPositive);
-  r.number("iceberg_thickness_m", &t->iceberg_thickness_m, kPositive);
-  r.number("iceberg_density_kg_m3", &t->iceberg_density_kg_m3, kPositive);
-  r.number("form_drag", &t->form_drag, kNonNegative);
-  r.number("basin_width_m", &t->basin_width_m, kPositive);
-  r.number("basin_length_m", &t->basin_length_m, kPositive);
-  if (t->basin_width_m <= t->iceberg_diameter_m) {
-    r.error("basin_width_m", "must exceed iceberg_diameter_m");
+}
+
+// Every field of one object the type has, in table order; then the object's rules;
+// then the keys nobody asked for.
+void read_object(Reader r, const std::string& object, ScenarioType type, Scenario& s) {
+  for (const FieldDef* f : children_of(object)) {
+    if (!f->applies_to(type) && (f->tolerated & type_bit(type)) == 0) continue;
+    read_value(r, *f, type, s, nullptr);
+    check_point_order(r, *f, s, nullptr);
   }
+  check_object_rules(r, object, type, s);
   r.finish();
 }
 
-void read_impact(Reader r, ImpactSpec* im) {
-  r.integer("count", &im->count, 1, 100000);
-  std::string orientation = orientation_name(im->orientation);
-  r.string_choice("orientation", &orientation, {"random", "edge", "mixed"});
-  im->orientation = orientation == "edge"    ? ImpactOrientation::kEdge
-                    : orientation == "mixed" ? ImpactOrientation::kMixed
-                                             : ImpactOrientation::kRandom;
-  r.number("min_energy_gj", &im->min_energy_gj, kPositive);
-  r.number("max_energy_gj", &im->max_energy_gj, kPositive);
-  r.number("min_size_m", &im->min_size_m, kPositive);
-  r.number("max_size_m", &im->max_size_m, kPositive);
-  r.number("min_thickness_m", &im->min_thickness_m, kPositive);
-  r.number("max_thickness_m", &im->max_thickness_m, kPositive);
-  r.number("min_speed_m_s", &im->min_speed_m_s, kPositive);
-  r.number("max_speed_m_s", &im->max_speed_m_s, kPositive);
-  r.number("start_gap_fraction", &im->start_gap_fraction, {0.0, 0.1});
-  if (im->max_energy_gj < im->min_energy_gj) r.error("max_energy_gj", "must be >= min_energy_gj");
-  if (im->max_size_m < im->min_size_m) r.error("max_size_m", "must be >= min_size_m");
-  if (im->max_thickness_m < im->min_thickness_m) {
-    r.error("max_thickness_m", "must be >= min_thickness_m");
+// mooring.lines: each element's fields, then the required ones and the curve rules
+// (docs/model.md §5.1).
+void read_lines(Reader& r, const FieldDef& f, const json& lines, ScenarioType type, Scenario& s) {
+  if (!lines.is_array() || lines.empty()) {
+    return r.error(f.name, "must be a non-empty array of lines");
   }
-  if (im->max_speed_m_s < im->min_speed_m_s) r.error("max_speed_m_s", "must be >= min_speed_m_s");
-  r.finish();
-}
-
-const char* type_only_object(const std::string& key) {
-  if (key == "floater" || key == "mooring" || key == "layout") return "moored";
-  if (key == "tow") return "towed";
-  if (key == "impact") return "impact";
-  return nullptr;
+  if (lines.size() > f.max_items) {
+    return r.error(f.name, "has " + std::to_string(lines.size()) + " lines; at most " +
+                               std::to_string(f.max_items) + " are allowed");
+  }
+  const std::string element = f.pointer() + "/*";
+  s.mooring.lines.assign(lines.size(), {});
+  for (size_t k = 0; k < lines.size(); ++k) {
+    Reader lr(&lines[k], r.path_of(f.name) + "/" + std::to_string(k), r.errors());
+    for (const FieldDef* c : children_of(element)) read_value(lr, *c, type, s, &k);
+    for (const FieldDef* c : children_of(element)) {
+      if (c->required && !lr.has(c->name)) lr.error(c->name, "is required");
+    }
+    for (const FieldDef* c : children_of(element)) check_point_order(lr, *c, s, &k);
+    lr.finish();
+  }
 }
 
 }  // namespace
 
 const char* scenario_type_name(ScenarioType type) {
-  switch (type) {
-    case ScenarioType::kMoored:
-      return "moored";
-    case ScenarioType::kTowed:
-      return "towed";
-    case ScenarioType::kImpact:
-      return "impact";
+  for (const EnumValue& t : scenario_type_values()) {
+    if (t.value == static_cast<int>(type)) return t.name;
   }
-  return "moored";
+  return scenario_type_values().front().name;
 }
 
 Problem invalid_scenario_problem(const std::vector<FieldError>& errors) {
@@ -599,98 +583,60 @@ ParsedScenario parse_scenario(const json& request) {
     return out;
   }
   // Type and preset decide the base document.
-  std::string type;
-  if (!request.contains("type")) {
-    errors.push_back({"/type", "is required (one of \"moored\", \"towed\", \"impact\")"});
+  const FieldDef& type_field = scenario_type_field();
+  const FieldDef& preset_field = scenario_preset_field();
+  const std::string type_path = type_field.pointer();
+  const char* type_key = type_field.name;
+  std::string choices;
+  for (const EnumValue& t : type_field.enum_values) {
+    choices += (choices.empty() ? "\"" : ", \"") + std::string(t.name) + "\"";
+  }
+  if (!request.contains(type_key)) {
+    errors.push_back({type_path, "is required (one of " + choices + ")"});
     return out;
   }
-  if (!request["type"].is_string() ||
-      default_preset_for(request["type"].get<std::string>()).empty()) {
-    errors.push_back({"/type", "must be one of \"moored\", \"towed\", \"impact\""});
+  if (!request[type_key].is_string() ||
+      default_preset_for(request[type_key].get<std::string>()).empty()) {
+    errors.push_back({type_path, "must be one of " + choices});
     return out;
   }
-  type = request["type"].get<std::string>();
+  const std::string type = request[type_key].get<std::string>();
   std::string preset = default_preset_for(type);
-  if (request.contains("preset")) {
-    const json& p = request["preset"];
+  if (request.contains(preset_field.name)) {
+    const json& p = request[preset_field.name];
     const json* doc = p.is_string() ? find_preset(p.get<std::string>()) : nullptr;
     if (doc == nullptr) {
       std::string names;
       for (const auto& info : preset_list()) names += (names.empty() ? "" : ", ") + info.name;
-      errors.push_back({"/preset", "must name a preset (" + names + ")"});
+      errors.push_back({preset_field.pointer(), "must name a preset (" + names + ")"});
       return out;
     }
-    if ((*doc)["type"] != type) {
-      errors.push_back({"/preset", "preset \"" + p.get<std::string>() + "\" is for type " +
-                                       (*doc)["type"].get<std::string>() + ", not " + type});
+    if ((*doc)[type_key] != type) {
+      errors.push_back({preset_field.pointer(), "preset \"" + p.get<std::string>() +
+                                                    "\" is for type " +
+                                                    (*doc)[type_key].get<std::string>() +
+                                                    ", not " + type});
       return out;
     }
     preset = p.get<std::string>();
   }
+  Scenario& s = out.scenario;
+  type_field.access.set(s, type);
+  s.preset = preset;
   // Objects of another type's case are errors with a hint, not silently ignored.
   for (auto it = request.begin(); it != request.end(); ++it) {
-    const char* owner = type_only_object(it.key());
-    if (owner != nullptr && type != owner) {
-      errors.push_back({"/" + it.key(), std::string("applies only to ") + owner + " jobs"});
+    const FieldDef* owner = type_only_object(it.key());
+    if (owner != nullptr && !owner->applies_to(s.type)) {
+      errors.push_back({"/" + it.key(), "applies only to " + type_names(owner->types) + " jobs"});
     }
   }
   json merged = *find_preset(preset);
   merge_into(merged, request, "");
-  for (const char* key : {"floater", "mooring", "layout", "tow", "impact"}) {
-    const char* owner = type_only_object(key);
-    if (owner != nullptr && type != owner) merged.erase(key);
+  for (const FieldDef* f : children_of("")) {
+    if (type_only_object(f->name) == f && !f->applies_to(s.type)) merged.erase(f->name);
   }
 
-  Scenario& s = out.scenario;
-  s.type = type == "towed"    ? ScenarioType::kTowed
-           : type == "impact" ? ScenarioType::kImpact
-                              : ScenarioType::kMoored;
-  s.preset = preset;
-  Reader top(&merged, "", &errors);
-  std::string ignored;
-  top.string_choice("type", &ignored, {"moored", "towed", "impact"});
-  top.string_choice("preset", &ignored, {"kulluk", "hsva", "timco"});
-  top.seed("seed", &s.seed);
-  if (s.type != ScenarioType::kImpact) {
-    top.number("duration_s", &s.duration_s, {0.0, 1e6, true, false});
-    Reader o = top.child("output");
-    o.number("interval_s", &s.output.interval_s, {limits::kMinOutputIntervalS, 1e6});
-    o.integer("frames", &s.output.frames, 0, 1000);
-    o.boolean("line_tensions", &s.output.line_tensions);
-    if (s.type == ScenarioType::kTowed && s.output.line_tensions) {
-      o.error("line_tensions",
-              "applies only to moored jobs (a towed job's legs are in tow_force_n)");
-    }
-    o.finish();
-  }
-  read_ice(top.child("ice"), s.type, &s.ice);
-  if (s.type != ScenarioType::kImpact) read_water(top.child("water"), &s);
-  read_contact(top.child("contact"), &s.contact);
-  {
-    Reader n = top.child("numerics");
-    n.optional_number("time_step_s", &s.numerics.time_step_s, kPositive);
-    n.number("time_step_factor", &s.numerics.time_step_factor, {0.0, 1.0, true, false});
-    n.boolean("force_time_step", &s.numerics.force_time_step);
-    n.finish();
-  }
-  switch (s.type) {
-    case ScenarioType::kMoored: {
-      read_floater(top.child("floater"), &s.floater);
-      read_mooring(top.child("mooring"), &s.mooring);
-      Reader l = top.child("layout");
-      l.number("upstream_gap_m", &s.layout.upstream_gap_m, kNonNegative);
-      l.number("outflow_distance_m", &s.layout.outflow_distance_m, kPositive);
-      l.finish();
-      break;
-    }
-    case ScenarioType::kTowed:
-      read_tow(top.child("tow"), &s.tow);
-      break;
-    case ScenarioType::kImpact:
-      read_impact(top.child("impact"), &s.impact);
-      break;
-  }
-  top.finish();
+  read_object(Reader(&merged, "", &errors), "", s.type, s);
   // The floes' place in the domain needs every other field valid (the domain follows
   // from the floater, the layout and the field or basin size).
   if (errors.empty()) {
@@ -872,146 +818,26 @@ Problem scenario_problem(const ParsedScenario& parsed) {
   return invalid_scenario_problem(parsed.errors);
 }
 
-namespace {
-json points_json(const std::vector<Vec2>& pts) {
-  json::array_t a;
-  a.reserve(pts.size());
-  for (const Vec2& p : pts) a.emplace_back(json::array_t{json(p.x), json(p.y)});
-  return json(std::move(a));
-}
-}  // namespace
-
 json scenario_to_json(const Scenario& s) {
-  json j;
-  j["type"] = scenario_type_name(s.type);
-  j["preset"] = s.preset;
-  j["seed"] = s.seed;
-  const ContactParams& c = s.contact;
-  j["contact"] = {{"elastic_modulus_pa", c.elastic_modulus_pa},
-                  {"stiffness_ratio", c.stiffness_ratio},
-                  {"restitution", c.restitution},
-                  {"friction_ice_ice", c.friction_ice_ice},
-                  {"friction_ice_structure", c.friction_ice_structure},
-                  {"friction_ice_wall", c.friction_ice_wall},
-                  {"pressure_cp_pa", c.pressure_cp_pa},
-                  {"pressure_dp", c.pressure_dp},
-                  {"pressure_cap", c.pressure_cap},
-                  {"wall_length_scale", length_scale_name(c.wall_length_scale)},
-                  {"structure_length_scale", length_scale_name(c.structure_length_scale)},
-                  {"damping", damping_name(c.damping)}};
-  j["numerics"] = {
-      {"time_step_s", s.numerics.time_step_s ? json(*s.numerics.time_step_s) : json(nullptr)},
-      {"time_step_factor", s.numerics.time_step_factor},
-      {"force_time_step", s.numerics.force_time_step}};
-  json ice = {{"density_kg_m3", s.ice.density_kg_m3}, {"tessellations", s.ice.tessellations}};
-  if (s.type != ScenarioType::kImpact) {
-    j["duration_s"] = s.duration_s;
-    j["output"] = {{"interval_s", s.output.interval_s}, {"frames", s.output.frames}};
-    if (s.type == ScenarioType::kMoored) j["output"]["line_tensions"] = s.output.line_tensions;
-    ice["concentration"] = s.ice.concentration;
-    ice["thickness_m"] = s.ice.thickness_m;
-    ice["mean_floe_size_m"] = s.ice.mean_floe_size_m;
-    if (!s.ice.floes_m.empty()) {
-      json::array_t floes;
-      floes.reserve(s.ice.floes_m.size());
-      for (const auto& f : s.ice.floes_m) floes.push_back(points_json(f));
-      ice["floes_m"] = json(std::move(floes));
+  json j = json::object();
+  for (const FieldDef& f : scenario_fields()) {
+    if (!f.applies_to(s.type) || f.access.get_at != nullptr) continue;
+    const json::json_pointer parent(f.object);
+    // Inside an object left out (the alternative not chosen).
+    if (!parent.empty() && !j.contains(parent)) continue;
+    // An alternative to an array that is given (floater.polygon_m, mooring.lines).
+    if (f.alternative != nullptr) {
+      const FieldDef& alt = sibling(f, f.alternative);
+      if (alt.omitted_when_empty && !alt.access.get(s).empty()) continue;
     }
-    const WaterParams& w = s.water;
-    j["water"] = {{"current_m_s", {w.current_m_s.x, w.current_m_s.y}},
-                  {"density_kg_m3", w.density_kg_m3},
-                  {"form_drag", w.form_drag},
-                  {"skin_drag", w.skin_drag},
-                  {"rotational_drag", w.rotational_drag},
-                  {"added_mass", s.added_mass},
-                  {"sheltering", w.sheltering == Sheltering::kNone ? "none" : "reconstructed"},
-                  {"drag", w.drag}};
-  }
-  if (s.type == ScenarioType::kMoored) {
-    ice["field_length_m"] = s.ice.field_length_m;
-    ice["field_width_m"] = s.ice.field_width_m;
-    const FloaterSpec& f = s.floater;
-    json fl = {{"vertices", f.vertices},
-               {"mass_kg", f.mass_kg},
-               {"yaw_inertia_kg_m2", f.yaw_inertia_kg_m2},
-               {"initial_offset_m", {f.initial_offset_m.x, f.initial_offset_m.y}},
-               {"drive_velocity_m_s", {f.drive_velocity_m_s.x, f.drive_velocity_m_s.y}},
-               {"drag",
-                {{"enabled", f.drag.enabled},
-                 {"form_drag", f.drag.form_drag},
-                 {"draft_m", f.drag.draft_m},
-                 {"width_m", f.drag.width_m}}}};
-    if (f.polygon_m.empty()) {
-      fl["diameter_m"] = f.diameter_m;
-    } else {
-      fl["polygon_m"] = points_json(f.polygon_m);
+    if (f.kind == FieldKind::kObject) {
+      j[parent][f.name] = json::object();
+      continue;
     }
-    j["floater"] = fl;
-    const MooringSpec& m = s.mooring;
-    auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
-    json mo = {{"mode", m.mode == MooringMode::kFixed    ? "fixed"
-                        : m.mode == MooringMode::kDriven ? "driven"
-                                                         : "moored"},
-               {"stiffness_scale", m.stiffness_scale},
-               {"damping_ratio", m.damping_ratio},
-               {"kx_n_m", opt(m.kx_n_m)},
-               {"ky_n_m", opt(m.ky_n_m)},
-               {"krot_nm_rad", opt(m.krot_nm_rad)},
-               {"out_of_range",
-                m.out_of_range == CurveRangePolicy::kExtrapolate ? "extrapolate" : "error"}};
-    if (m.lines.empty()) {
-      const CatenarySpec& cat = m.catenary;
-      mo["catenary"] = {{"count", cat.count},
-                        {"water_depth_m", cat.water_depth_m},
-                        {"length_m", cat.length_m},
-                        {"ea_n", cat.ea_n},
-                        {"wet_weight_n_m", cat.wet_weight_n_m},
-                        {"pretension_n", cat.pretension_n},
-                        {"first_heading_deg", cat.first_heading_deg},
-                        {"seabed_friction", cat.seabed_friction},
-                        {"mbl_n", opt(cat.mbl_n)}};
-    } else {
-      json lines = json::array();
-      for (const auto& l : m.lines) {
-        lines.push_back({{"fairlead_m", {l.fairlead_m.x, l.fairlead_m.y}},
-                         {"anchor_m", {l.anchor_m.x, l.anchor_m.y}},
-                         {"curve", points_json(l.curve)},
-                         {"mbl_n", opt(l.mbl_n)}});
-      }
-      mo["lines"] = lines;
-    }
-    j["mooring"] = mo;
-    j["layout"] = {{"upstream_gap_m", s.layout.upstream_gap_m},
-                   {"outflow_distance_m", s.layout.outflow_distance_m}};
+    json v = f.access.get(s);
+    if (f.omitted_when_empty && v.empty()) continue;
+    j[parent][f.name] = std::move(v);
   }
-  if (s.type == ScenarioType::kTowed) {
-    const TowSpec& t = s.tow;
-    j["tow"] = {{"speed_schedule", points_json(t.speed_schedule)},
-                {"line_stiffness_n_m", t.line_stiffness_n_m},
-                {"line_length_m", t.line_length_m},
-                {"leg_angle_deg", t.leg_angle_deg},
-                {"iceberg_diameter_m", t.iceberg_diameter_m},
-                {"iceberg_thickness_m", t.iceberg_thickness_m},
-                {"iceberg_density_kg_m3", t.iceberg_density_kg_m3},
-                {"form_drag", t.form_drag},
-                {"basin_width_m", t.basin_width_m},
-                {"basin_length_m", t.basin_length_m}};
-  }
-  if (s.type == ScenarioType::kImpact) {
-    const ImpactSpec& im = s.impact;
-    j["impact"] = {{"count", im.count},
-                   {"orientation", orientation_name(im.orientation)},
-                   {"min_energy_gj", im.min_energy_gj},
-                   {"max_energy_gj", im.max_energy_gj},
-                   {"min_size_m", im.min_size_m},
-                   {"max_size_m", im.max_size_m},
-                   {"min_thickness_m", im.min_thickness_m},
-                   {"max_thickness_m", im.max_thickness_m},
-                   {"min_speed_m_s", im.min_speed_m_s},
-                   {"max_speed_m_s", im.max_speed_m_s},
-                   {"start_gap_fraction", im.start_gap_fraction}};
-  }
-  j["ice"] = std::move(ice);
   return j;
 }
 
