@@ -1,4 +1,6 @@
-// Presets: the reference cases of docs/model.md §6 as complete scenario documents.
+// Presets: the reference cases of docs/model.md §6 as complete scenario documents,
+// kept as data in presets/ (index.json and one NAME.json each) and embedded at build
+// time (cmake/EmbedPresets.cmake).
 //
 //   kulluk  moored floater in drifting managed ice (§6.3)
 //   hsva    towed iceberg in an ice basin (§6.2)

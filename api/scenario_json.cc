@@ -612,10 +612,9 @@ ParsedScenario parse_scenario(const json& request) {
       return out;
     }
     if ((*doc)[type_key] != type) {
-      errors.push_back({preset_field.pointer(), "preset \"" + p.get<std::string>() +
-                                                    "\" is for type " +
-                                                    (*doc)[type_key].get<std::string>() +
-                                                    ", not " + type});
+      errors.push_back(
+          {preset_field.pointer(), "preset \"" + p.get<std::string>() + "\" is for type " +
+                                       (*doc)[type_key].get<std::string>() + ", not " + type});
       return out;
     }
     preset = p.get<std::string>();
