@@ -6,6 +6,7 @@
 #include <span>
 #include <vector>
 
+#include "api/scenario_fields.h"
 #include "api/scenario_json.h"
 #include "core/ice_field.h"
 #include "core/layout.h"
@@ -86,9 +87,23 @@ bool check_polygon_shape(std::span<const Vec2> poly, const std::string& path,
   return true;
 }
 
+namespace {
+// The pointer of the explicit floes (the table's one array of polygons).
+const std::string& floes_pointer() {
+  static const std::string pointer = [] {
+    for (const FieldDef& f : scenario_fields()) {
+      if (f.kind == FieldKind::kPolygons) return f.pointer();
+    }
+    return std::string();
+  }();
+  return pointer;
+}
+}  // namespace
+
 void check_floe_layout(const Scenario& s, const ErrorSink& report) {
   const auto& floes = s.ice.floes_m;
   if (floes.empty()) return;
+  const std::string& floes_path = floes_pointer();
   Result<Aabb> domain = explicit_floe_domain(s);
   if (!domain.ok()) {
     report({domain.status().path(), domain.status().message()});
@@ -112,7 +127,7 @@ void check_floe_layout(const Scenario& s, const ErrorSink& report) {
     if (bad == f.size()) {
       inside.push_back(k);
     } else {
-      report({"/ice/floes_m/" + std::to_string(k) + "/" + std::to_string(bad),
+      report({floes_path + "/" + std::to_string(k) + "/" + std::to_string(bad),
               "lies outside the ice domain " + where + " (" + what + ")"});
     }
   }
@@ -132,13 +147,13 @@ void check_floe_layout(const Scenario& s, const ErrorSink& report) {
   const FloeOverlapSearch found =
       find_overlapping_floes(placed, d.lo, d.hi, limits::kMaxReportedErrors + 1, budget);
   for (const FloeOverlap& o : found.overlaps) {
-    report({"/ice/floes_m/" + std::to_string(inside[o.later]),
+    report({floes_path + "/" + std::to_string(inside[o.later]),
             "overlaps floe " + std::to_string(inside[o.earlier]) + " (common area " +
                 num(o.area_m2) + " m^2; floes may share edges, but not more than " +
                 num(kFloeOverlapTolerance) + " of the smaller floe's area)"});
   }
   if (found.over_budget) {
-    report({"/ice/floes_m",
+    report({floes_path,
             "the floes are too unequal in size, or too thin, to be checked for overlaps: "
             "more than " +
                 std::to_string(limits::kMaxOverlapCandidatesPerFloe) +
