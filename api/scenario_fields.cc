@@ -1,9 +1,10 @@
 #include "api/scenario_fields.h"
 
 #include <map>
-#include <mutex>
+#include <sstream>
 #include <type_traits>
 
+#include "api/presets.h"
 #include "api/scenario_json.h"
 
 namespace icedem::api {
@@ -674,6 +675,33 @@ const FieldDef* find_field(const std::string& pointer) {
 
 const std::vector<EnumValue>& scenario_type_values() {
   return EnumNames<ScenarioType>::values();
+}
+
+std::optional<json> field_default_in_preset(const FieldDef& field, const std::string& preset) {
+  const std::string pointer = field.pointer();
+  if (pointer.find("/*") != std::string::npos) return std::nullopt;
+  const json* doc = find_preset(preset);
+  if (doc == nullptr) return std::nullopt;
+  const char* type_key = scenario_type_field().name;
+  const ParsedScenario p =
+      parse_scenario({{type_key, (*doc)[type_key]}, {scenario_preset_field().name, preset}});
+  if (!p.ok() || !field.applies_to(p.scenario.type)) return std::nullopt;
+  const json::json_pointer at(pointer);
+  if (!p.resolved.contains(at)) return std::nullopt;
+  return p.resolved.at(at);
+}
+
+std::string describe_bounds(const Bounds& b) {
+  const auto fmt = [](double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  };
+  if (!b.has_lo() && !b.has_hi()) return "must be a finite number";
+  if (!b.has_hi()) return std::string("must be ") + (b.lo_open ? "> " : ">= ") + fmt(b.lo);
+  if (!b.has_lo()) return std::string("must be ") + (b.hi_open ? "< " : "<= ") + fmt(b.hi);
+  return "must be in " + std::string(b.lo_open ? "(" : "[") + fmt(b.lo) + ", " + fmt(b.hi) +
+         (b.hi_open ? ")" : "]");
 }
 
 const FieldDef& scenario_type_field() {

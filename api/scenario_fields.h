@@ -136,6 +136,14 @@ const FieldDef* find_field(const std::string& pointer);
 // (ice.floes_m, floater.polygon_m, mooring.lines and the lines' fields).
 std::optional<nlohmann::json> field_default(const FieldDef& field, ScenarioType type);
 
+// The same for a named preset (nothing for an unknown preset or a field its type lacks).
+std::optional<nlohmann::json> field_default_in_preset(const FieldDef& field,
+                                                      const std::string& preset);
+
+// A range as the validator words it: "must be in [0, 1)", "must be > 0", "must be a
+// finite number" (the message of a value outside it).
+std::string describe_bounds(const Bounds& bounds);
+
 // The scenario types and their public names (the enum values of the "type" entry).
 const std::vector<EnumValue>& scenario_type_values();
 

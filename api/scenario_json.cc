@@ -5,7 +5,6 @@
 #include <limits>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include "api/polygon_rules.h"
 #include "api/presets.h"
@@ -20,12 +19,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 // A numeric interval with open or closed ends, and its description for messages.
 struct Range {
   double lo = -kInf, hi = kInf;
@@ -33,13 +26,7 @@ struct Range {
   bool contains(double v) const {
     return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
   }
-  std::string describe() const {
-    if (lo == -kInf && hi == kInf) return "must be a finite number";
-    if (hi == kInf) return std::string("must be ") + (lo_open ? "> " : ">= ") + fmt(lo);
-    if (lo == -kInf) return std::string("must be ") + (hi_open ? "< " : "<= ") + fmt(hi);
-    return "must be in " + std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) +
-           (hi_open ? ")" : "]");
-  }
+  std::string describe() const { return describe_bounds({lo, hi, lo_open, hi_open}); }
 };
 constexpr Range kAny{};
 Range range_of(const Bounds& b) {

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -18,6 +19,7 @@ namespace icedem::api {
 namespace {
 
 using nlohmann::json;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string dump_errors(const ParsedScenario& p) {
   std::string s;
@@ -335,14 +337,14 @@ TEST(ScenarioFields, RangesRefuseJustOutsideValuesAtTheFieldsPath) {
       if (f.bounds.has_lo()) {
         const double out = f.bounds.lo_open ? f.bounds.lo
                            : step > 0       ? f.bounds.lo - step
-                                            : std::nextafter(f.bounds.lo, -INFINITY);
+                                            : std::nextafter(f.bounds.lo, -kInf);
         probes.push_back({out, false});
         if (!f.bounds.lo_open) probes.push_back({f.bounds.lo, true});
       }
       if (f.bounds.has_hi()) {
         const double out = f.bounds.hi_open ? f.bounds.hi
                            : step > 0       ? f.bounds.hi + step
-                                            : std::nextafter(f.bounds.hi, INFINITY);
+                                            : std::nextafter(f.bounds.hi, kInf);
         probes.push_back({out, false});
         if (!f.bounds.hi_open) probes.push_back({f.bounds.hi, true});
       }
@@ -375,6 +377,17 @@ TEST(ScenarioFields, RangesRefuseJustOutsideValuesAtTheFieldsPath) {
           } else {
             EXPECT_TRUE(has_error_at(p, path)) << path << " = " << probe.value << "\n"
                                                << dump_errors(p);
+            // Worded as the table's range (an integer names its whole bounds).
+            const std::string words =
+                f.kind == FieldKind::kInteger
+                    ? "must be an integer in [" + std::to_string(static_cast<int>(f.bounds.lo)) +
+                          ", " + std::to_string(static_cast<int>(f.bounds.hi)) + "]"
+                    : describe_bounds(f.bounds);
+            EXPECT_TRUE(std::any_of(
+                p.errors.begin(), p.errors.end(),
+                [&](const FieldError& e) { return e.path == path && e.message == words; }))
+                << path << ": expected \"" << words << "\"\n"
+                << dump_errors(p);
           }
           ++checked;
         }
@@ -385,6 +398,32 @@ TEST(ScenarioFields, RangesRefuseJustOutsideValuesAtTheFieldsPath) {
     }
   }
   EXPECT_GT(checked, 150);
+}
+
+TEST(ScenarioFields, BoundsAreWordedWithTheirEnds) {
+  EXPECT_EQ(describe_bounds({0.0, 1.0, false, true}), "must be in [0, 1)");
+  EXPECT_EQ(describe_bounds({-1.0, 0.0, true, false}), "must be in (-1, 0]");
+  EXPECT_EQ(describe_bounds({0.0, kInf, true, false}), "must be > 0");
+  EXPECT_EQ(describe_bounds({0.0, kInf, false, false}), "must be >= 0");
+  EXPECT_EQ(describe_bounds({-kInf, 5.0, false, true}), "must be < 5");
+  EXPECT_EQ(describe_bounds({}), "must be a finite number");
+  EXPECT_EQ(describe_bounds({-1e7, 1e7}), "must be in [-1e+07, 1e+07]");
+}
+
+TEST(ScenarioFields, DefaultsOfANamedPresetAreItsOwnValues) {
+  for (const PresetInfo& info : preset_list()) {
+    const json* doc = find_preset(info.name);
+    ASSERT_NE(doc, nullptr);
+    for (const FieldDef& f : scenario_fields()) {
+      const json::json_pointer at(f.pointer());
+      if (f.access.get == nullptr || !doc->contains(at) || f.kind == FieldKind::kObject) continue;
+      const std::optional<json> d = field_default_in_preset(f, info.name);
+      ASSERT_TRUE(d.has_value()) << info.name << " " << f.pointer();
+      // The file's number, as the resolved document writes it (3000 -> 3000.0).
+      EXPECT_EQ(*d, doc->at(at)) << info.name << " " << f.pointer();
+    }
+  }
+  EXPECT_FALSE(field_default_in_preset(scenario_fields().front(), "no_such_preset").has_value());
 }
 
 // A field a type does not have is an unknown field of that type's request.
