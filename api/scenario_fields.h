@@ -18,7 +18,14 @@
 // field named in `alternative` is its exclusive sibling (sending one drops the other).
 // field_default(entry, type) gives the value a request of that type gets when it omits
 // the field (from the type's reference preset, presets/*.json), or nothing when the
-// field is absent by default. `description` is one sentence with the unit.
+// field is absent by default (an `omitted_when_empty` array, the fields of array
+// elements); field_default_in_preset the same for a named preset. `description` is one
+// sentence with the unit. Rules a JSON Schema cannot say are data too: `required`
+// (array elements' fields), `compare_to` (greater than a sibling), `tolerated` (a bool
+// another type may send as false), the order rules of kPoints and `polygon` (the shape
+// rules of api/polygon_rules.h). describe_bounds() words a range as the 422 message
+// does. Walk it, do not copy it: the reader, the writer and the merge of a request over
+// its preset (api/scenario_json.cc) do the same.
 //
 // Thread safety: immutable data.
 #pragma once
