@@ -2,7 +2,8 @@
 # Installs exactly the Debian 12 packages icedem needs to build, test and run.
 #   scripts/setup.sh          what building and serving need
 #   scripts/setup.sh --test   and what the test suite needs besides (a headless browser
-#                             for the web page's test)
+#                             for the web page's test, clang-format, and npm for the
+#                             TypeScript client's test unless node's npm is there already)
 #   scripts/setup.sh --bench  and the HTTP load generator of bench/http_throughput.sh
 #                             (flags combine: --test --bench)
 #   scripts/setup.sh --fuzz   and what the `fuzz` preset needs besides (clang 14; its
@@ -18,6 +19,9 @@ PACKAGES=(
   python3 curl
 )
 TEST_PACKAGES=(chromium clang-format)
+# npm (it brings node) for tests/clients/test_typescript_client.py. A machine whose Node.js
+# comes from elsewhere has its own npm, and Debian's would conflict with that nodejs.
+if ! command -v npm >/dev/null 2>&1; then TEST_PACKAGES+=(npm); fi
 BENCH_PACKAGES=(wrk)
 FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
 

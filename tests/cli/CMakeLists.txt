@@ -32,6 +32,14 @@ else()
   message(STATUS "chromium not found: the web page's browser test is not registered "
                  "(scripts/setup.sh --test installs it)")
 endif()
+# A TypeScript client: openapi-typescript's types from GET /v1/openapi.json accept a
+# partial request and refuse wrong ones under tsc. Needs node and npm (scripts/setup.sh
+# --test installs them) and, on its first run, the npm registry; skipped otherwise, saying
+# why. The packages are cached in the build tree, so reruns are offline.
+add_test(NAME clients.typescript_types
+         COMMAND python3 "${PROJECT_SOURCE_DIR}/tests/clients/test_typescript_client.py"
+                 $<TARGET_FILE:icedem> "${CMAKE_BINARY_DIR}/typescript-client")
+set_tests_properties(clients.typescript_types PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 # The C++ sources are laid out as .clang-format says (warnings as errors' sibling).
 add_test(NAME format.clang_format
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh" "${PROJECT_SOURCE_DIR}")

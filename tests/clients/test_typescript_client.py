@@ -1,0 +1,132 @@
+#!/usr/bin/env python3
+"""A TypeScript client generated from the service's own OpenAPI document.
+
+    python3 tests/clients/test_typescript_client.py path/to/icedem CACHE_DIR
+
+Starts `icedem serve`, fetches GET /v1/openapi.json, generates api.d.ts from it with
+openapi-typescript (from the npm registry), then runs `tsc --noEmit --strict`:
+tests/clients/typescript/partial_request.ts (requests that give only some fields, as
+a request may) must type-check, and each wrong_*.ts (an unknown enum value, a string
+for a number, an object of another type) must fail, at the line marked
+`// expect-error`. So the request schema really lets defaulted fields out, and still
+types what is given.
+
+openapi-typescript and typescript are installed once into CACHE_DIR/node_modules
+(the build tree), at the versions pinned below; reruns need no network. Without node
+and npm, or when the registry cannot be reached, the test exits 77, which CTest
+reports as skipped, with the reason on stdout (scripts/setup.sh --test installs npm).
+"""
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(ROOT, "tests", "cli"))
+import icedem_server  # noqa: E402
+
+# Pinned so that a rerun uses the cache and a new release cannot change the verdict.
+# typescript 5 is openapi-typescript 7's peer dependency.
+PACKAGES = ["openapi-typescript@7.13.0", "typescript@5.9.3"]
+SKIP = 77  # SKIP_RETURN_CODE in tests/cli/CMakeLists.txt
+SOURCES = os.path.join(HERE, "typescript")
+
+
+def skip(reason):
+    print("SKIPPED: " + reason)
+    sys.exit(SKIP)
+
+
+def install(cache):
+    """The folder's node_modules/.bin, installing PACKAGES there when the cache does
+    not already hold exactly them."""
+    stamp = os.path.join(cache, "installed.json")
+    bin_dir = os.path.join(cache, "node_modules", ".bin")
+    tools = [os.path.join(bin_dir, t) for t in ("openapi-typescript", "tsc")]
+    try:
+        with open(stamp) as f:
+            if json.load(f) == PACKAGES and all(os.access(t, os.X_OK) for t in tools):
+                return bin_dir
+    except (OSError, ValueError):
+        pass
+    if not shutil.which("node") or not shutil.which("npm"):
+        skip("node and npm are not installed (scripts/setup.sh --test installs Debian's npm)")
+    os.makedirs(cache, exist_ok=True)
+    with open(os.path.join(cache, "package.json"), "w") as f:
+        json.dump({"name": "icedem-typescript-client-test", "private": True}, f)
+    try:
+        r = subprocess.run(["npm", "install", "--no-audit", "--no-fund", "--save-exact",
+                            *PACKAGES], cwd=cache, capture_output=True, text=True, timeout=600)
+    except subprocess.TimeoutExpired:
+        skip("npm install %s took over 10 minutes (registry unreachable?)" % " ".join(PACKAGES))
+    if r.returncode != 0 or not all(os.access(t, os.X_OK) for t in tools):
+        tail = "\n".join((r.stdout + r.stderr).strip().splitlines()[-5:])
+        skip("npm could not install %s (registry unreachable?):\n%s" % (" ".join(PACKAGES), tail))
+    with open(stamp, "w") as f:
+        json.dump(PACKAGES, f)
+    return bin_dir
+
+
+def tsc(bin_dir, work, name):
+    """(exit code, output) of `tsc --noEmit --strict` on one file of `work`."""
+    r = subprocess.run([os.path.join(bin_dir, "tsc"), "--noEmit", "--strict", "--target", "es2020",
+                        "--moduleResolution", "node", "--pretty", "false", name],
+                       cwd=work, capture_output=True, text=True, timeout=300)
+    return r.returncode, r.stdout + r.stderr
+
+
+def main():
+    icedem, cache = sys.argv[1], sys.argv[2]
+    bin_dir = install(cache)
+    failures = []
+    with tempfile.TemporaryDirectory(prefix="icedem-ts-") as work:
+        server = icedem_server.Server(icedem)
+        server.start()
+        try:
+            doc = server.get("/v1/openapi.json")
+        finally:
+            assert server.stop() == 0
+        with open(os.path.join(work, "openapi.json"), "w") as f:
+            json.dump(doc, f)
+        r = subprocess.run([os.path.join(bin_dir, "openapi-typescript"), "openapi.json",
+                            "--output", "api.d.ts"], cwd=work, capture_output=True, text=True,
+                           timeout=300)
+        if r.returncode != 0:
+            print(r.stdout + r.stderr)
+            print("FAIL: openapi-typescript could not read the document")
+            return 1
+        for name in sorted(os.listdir(SOURCES)):
+            shutil.copy(os.path.join(SOURCES, name), work)
+        code, out = tsc(bin_dir, work, "partial_request.ts")
+        if code != 0:
+            failures.append("partial_request.ts does not type-check:\n" + out)
+        else:
+            print("ok: partial_request.ts type-checks")
+        wrong = sorted(n for n in os.listdir(SOURCES) if n.startswith("wrong_"))
+        for name in wrong:
+            with open(os.path.join(SOURCES, name)) as f:
+                lines = [n + 1 for n, line in enumerate(f) if "// expect-error" in line]
+            code, out = tsc(bin_dir, work, name)
+            # An error elsewhere (a broken import, a typo in the test) must not pass for
+            # the one the file is about: every error must be on a marked line.
+            errors = [int(m.group(1)) for m in re.finditer(re.escape(name) + r"\((\d+),\d+\): error", out)]
+            if code == 0 or not errors:
+                failures.append("%s type-checks, but must not" % name)
+            elif any(line not in lines for line in errors):
+                failures.append("%s fails on other lines than %s:\n%s" % (name, lines, out))
+            else:
+                print("ok: %s fails to type-check, as it must: %s" % (name, out.strip().splitlines()[0]))
+        if not wrong:
+            failures.append("no wrong_*.ts in " + SOURCES)
+    for f in failures:
+        print("FAIL: " + f)
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
