@@ -1,19 +1,21 @@
 // The OpenAPI 3 document of the service, served at GET /v1/openapi.json.
 //
-// The document is the behaviour of server/api_routes.cc, server/job_service.cc and
-// api/scenario_json.cc written down: every route, parameter, header, status code and
-// problem slug, and every scenario field with its unit and the validator's range.
-// Change it together with them (docs/api.md is the prose companion).
+// The document is the behaviour of server/api_routes.cc and server/job_service.cc written
+// down: every route, parameter, header, status code and problem slug. Change it together
+// with them (docs/api.md is the prose companion).
 //
-// It is kept as several raw string literals, each a complete JSON document of its own
-// (ISO C++ only guarantees string literals of 64 KiB, and -Wpedantic warns above it,
-// also after concatenation of adjacent literals): the head with the job paths, the
-// result paths, the shared components, and the scenario schemas. openapi_document()
-// parses and merges them once.
+// The scenario's schemas are generated from the field table (server/openapi_scenario.h):
+// ScenarioRequest for what a request may send, Scenario for the resolved document. The
+// rest is kept as raw string literals, each a complete JSON document of its own (ISO C++
+// only guarantees string literals of 64 KiB, and -Wpedantic warns above it, also after
+// concatenation of adjacent literals): the head with the job paths, the result paths and
+// the shared components. openapi_document() parses and merges them once.
 #include <nlohmann/json.hpp>
 
+#include "api/presets.h"
 #include "icedem/version.h"
 #include "server/api_routes.h"
+#include "server/openapi_scenario.h"
 
 namespace icedem::server {
 
@@ -82,7 +84,7 @@ const char* const kHead = R"JSON({
           "description": "The scenario. Only `type` is required. Sent as `application/json` (any `+json` media type is accepted too); with curl pass `-H 'Content-Type: application/json'`, since `curl -d` sends form-urlencoded by default.",
           "content": {
             "application/json": {
-              "schema": {"$ref": "#/components/schemas/Scenario"},
+              "schema": {"$ref": "#/components/schemas/ScenarioRequest"},
               "examples": {
                 "small-moored": {
                   "summary": "A small moored job that runs in well under a second",
@@ -289,7 +291,7 @@ const char* const kResultPaths = R"JSON({
   "/v1/presets/{name}": {
     "parameters": [
       {"name": "name", "in": "path", "required": true, "description": "Preset name.",
-       "schema": {"type": "string", "enum": ["kulluk", "hsva", "timco"]}}
+       "schema": {"type": "string"}}
     ],
     "get": {
       "tags": ["service"],
@@ -590,301 +592,6 @@ const char* const kComponents = R"JSON({
   }
 })JSON";
 
-// The scenario: one schema per type, discriminated by `type`. Each type has exactly
-// one preset, so the defaults given here are that preset's.
-const char* const kScenarioSchemas = R"JSON({
-  "Scenario": {
-    "description": "A job request: every field is optional except `type`. The scenario resolves as its type's preset (moored: kulluk, towed: hsva, impact: timco) with the request merged over it (objects field by field; arrays and numbers replaced), so the defaults are the preset's (GET /v1/presets/{name} prints them). All errors are reported at once, each with its JSON Pointer; unknown fields, and objects of another type (e.g. `tow` in a moored job), are errors. All numbers must be finite. The resolved scenario in a job is itself a valid request.",
-    "oneOf": [
-      {"$ref": "#/components/schemas/MooredScenario"},
-      {"$ref": "#/components/schemas/TowedScenario"},
-      {"$ref": "#/components/schemas/ImpactScenario"}
-    ],
-    "discriminator": {
-      "propertyName": "type",
-      "mapping": {
-        "moored": "#/components/schemas/MooredScenario",
-        "towed": "#/components/schemas/TowedScenario",
-        "impact": "#/components/schemas/ImpactScenario"
-      }
-    }
-  },
-  "MooredScenario": {
-    "type": "object",
-    "description": "A moored (or fixed, or driven) floater in drifting ice (docs/model.md §6.3; preset kulluk).",
-    "additionalProperties": false,
-    "required": ["type"],
-    "properties": {
-      "type": {"type": "string", "enum": ["moored"]},
-      "preset": {"type": "string", "enum": ["kulluk"], "default": "kulluk", "description": "The preset to start from (informational in a resolved scenario)."},
-      "seed": {"$ref": "#/components/schemas/Seed"},
-      "duration_s": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "maximum": 1000000, "default": 3000, "description": "Simulated time, s, in (0, 1e6]."},
-      "output": {"$ref": "#/components/schemas/Output"},
-      "ice": {"$ref": "#/components/schemas/MooredIce"},
-      "water": {"$ref": "#/components/schemas/Water"},
-      "contact": {"$ref": "#/components/schemas/Contact"},
-      "numerics": {"$ref": "#/components/schemas/Numerics"},
-      "floater": {"$ref": "#/components/schemas/Floater"},
-      "mooring": {"$ref": "#/components/schemas/Mooring"},
-      "layout": {"$ref": "#/components/schemas/Layout"}
-    }
-  },
-  "TowedScenario": {
-    "type": "object",
-    "description": "An iceberg towed through an ice basin on two legs (docs/model.md §6.2; preset hsva).",
-    "additionalProperties": false,
-    "required": ["type"],
-    "properties": {
-      "type": {"type": "string", "enum": ["towed"]},
-      "preset": {"type": "string", "enum": ["hsva"], "default": "hsva", "description": "The preset to start from (informational in a resolved scenario)."},
-      "seed": {"$ref": "#/components/schemas/Seed"},
-      "duration_s": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "maximum": 1000000, "default": 4000, "description": "Simulated time, s, in (0, 1e6]."},
-      "output": {"$ref": "#/components/schemas/Output"},
-      "ice": {"$ref": "#/components/schemas/TowedIce"},
-      "water": {"$ref": "#/components/schemas/Water"},
-      "contact": {"$ref": "#/components/schemas/Contact"},
-      "numerics": {"$ref": "#/components/schemas/Numerics"},
-      "tow": {"$ref": "#/components/schemas/Tow"}
-    }
-  },
-  "ImpactScenario": {
-    "type": "object",
-    "description": "Isolated floes driven against a wall, for the contact calibration against Timco (2011) (docs/model.md §6.1; preset timco). No water, no duration, no output settings, no frames.",
-    "additionalProperties": false,
-    "required": ["type"],
-    "properties": {
-      "type": {"type": "string", "enum": ["impact"]},
-      "preset": {"type": "string", "enum": ["timco"], "default": "timco", "description": "The preset to start from (informational in a resolved scenario)."},
-      "seed": {"$ref": "#/components/schemas/Seed"},
-      "ice": {"$ref": "#/components/schemas/ImpactIce"},
-      "contact": {"$ref": "#/components/schemas/Contact"},
-      "numerics": {"$ref": "#/components/schemas/Numerics"},
-      "impact": {"$ref": "#/components/schemas/Impact"}
-    }
-  },
-  "Seed": {
-    "type": "integer", "format": "int64", "minimum": 0, "default": 1,
-    "description": "Random seed of the ice field (and of the impact sample); a run is deterministic for a given scenario (a non-negative integer up to 2^64 - 1)."
-  },
-  "Point": {
-    "type": "array", "minItems": 2, "maxItems": 2, "items": {"type": "number"},
-    "description": "A pair of finite numbers [x, y].", "example": [0.0, 0.0]
-  },
-  "Polygon": {
-    "type": "array", "minItems": 3, "maxItems": 128, "items": {"$ref": "#/components/schemas/Point"},
-    "description": "A convex, counter-clockwise polygon outline as [x, y] vertices, m: 3..64 vertices for a floe, 3..128 for the floater, coordinates in [-1e7, 1e7], no repeated vertex, not degenerate (docs/scenarios.md, Polygon rules)."
-  },
-  "Output": {
-    "type": "object",
-    "additionalProperties": false,
-    "properties": {
-      "interval_s": {"type": "number", "minimum": 0.000001, "maximum": 1000000, "default": 0.5, "description": "Series sampling interval, s, in [1e-6, 1e6]: a row at t = 0 and one every interval after it, interpolated between time steps, also when the step is longer than the interval (the step is never shortened for the output). Summary statistics use every step regardless."},
-      "frames": {"type": "integer", "minimum": 0, "maximum": 1000, "default": 10, "description": "SVG snapshots evenly spaced over the run (the first at t = 0), 0..1000."},
-      "line_tensions": {"type": "boolean", "default": false, "description": "Moored jobs: add the series channels line_K_tension_n (K = 1 .. number of lines), every line's fairlead tension in N (docs/mooring.md, \"Per-line results\"). Off by default so that default series stay small; true is refused for towed jobs."}
-    }
-  },
-  "MooredIce": {
-    "type": "object",
-    "additionalProperties": false,
-    "description": "The ice field: a Voronoi field of floes placed upstream of the floater and drifting with the current.",
-    "properties": {
-      "concentration": {"type": "number", "minimum": 0, "maximum": 1, "exclusiveMaximum": true, "default": 0.5, "description": "Target area fraction, 1 (dimensionless), in [0, 1); 0 is open water."},
-      "thickness_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 1.0, "description": "Ice thickness, m, > 0."},
-      "mean_floe_size_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 50, "description": "Mean caliper diameter of the floes, m, > 0."},
-      "field_length_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 1560, "description": "Field length along the drift (x), m, > 0."},
-      "field_width_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 1180, "description": "Field width across the drift (y), m, > 0."},
-      "density_kg_m3": {"type": "number", "minimum": 100, "maximum": 1025, "default": 920, "description": "Ice density, kg/m^3, in [100, 1025]."},
-      "tessellations": {"type": "integer", "minimum": 1, "maximum": 100, "default": 2, "description": "Voronoi relaxations of the field generator, 1..100 (2 = one relaxation)."},
-      "floes_m": {"type": "array", "maxItems": 100000, "items": {"$ref": "#/components/schemas/Polygon"}, "description": "User-placed floes (world frame, m), replacing the generated field when non-empty: at most 100,000 floes and 500,000 vertices in all, each inside the ice domain, none overlapping another."}
-    }
-  },
-  "TowedIce": {
-    "type": "object",
-    "additionalProperties": false,
-    "description": "The ice field filling the basin ahead of the iceberg, at rest. The basin's size is `tow.basin_length_m` x `tow.basin_width_m`.",
-    "properties": {
-      "concentration": {"type": "number", "minimum": 0, "maximum": 1, "exclusiveMaximum": true, "default": 0.71, "description": "Target area fraction, 1 (dimensionless), in [0, 1); 0 is open water."},
-      "thickness_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 1.16, "description": "Ice thickness, m, > 0."},
-      "mean_floe_size_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 41.8, "description": "Mean caliper diameter of the floes, m, > 0."},
-      "density_kg_m3": {"type": "number", "minimum": 100, "maximum": 1025, "default": 920, "description": "Ice density, kg/m^3, in [100, 1025]."},
-      "tessellations": {"type": "integer", "minimum": 1, "maximum": 100, "default": 2, "description": "Voronoi relaxations of the field generator, 1..100."},
-      "floes_m": {"type": "array", "maxItems": 100000, "items": {"$ref": "#/components/schemas/Polygon"}, "description": "User-placed floes (world frame, m), replacing the generated field when non-empty: at most 100,000 floes and 500,000 vertices in all, each inside the ice domain, none overlapping another."}
-    }
-  },
-  "ImpactIce": {
-    "type": "object",
-    "additionalProperties": false,
-    "description": "Ice properties of the impacting floes (their sizes, thicknesses and speeds are in `impact`).",
-    "properties": {
-      "density_kg_m3": {"type": "number", "minimum": 100, "maximum": 1025, "default": 920, "description": "Ice density, kg/m^3, in [100, 1025]."},
-      "tessellations": {"type": "integer", "minimum": 1, "maximum": 100, "default": 2, "description": "Voronoi relaxations of the field the floes are cut from, 1..100."}
-    }
-  },
-  "Water": {
-    "type": "object",
-    "additionalProperties": false,
-    "description": "Water and drag on the floes (docs/model.md §4).",
-    "properties": {
-      "current_m_s": {"type": "array", "minItems": 2, "maxItems": 2, "items": {"type": "number", "minimum": -20, "maximum": 20},
-                      "description": "Current velocity [x, y], m/s, each in [-20, 20]. Default: [0.5, 0] moored, [0, 0] towed."},
-      "density_kg_m3": {"type": "number", "minimum": 500, "maximum": 2000, "default": 1025, "description": "Water density, kg/m^3, in [500, 2000]."},
-      "form_drag": {"type": "number", "minimum": 0, "default": 1.0, "description": "Form drag coefficient C_f of floes, 1, >= 0."},
-      "skin_drag": {"type": "number", "minimum": 0, "default": 0.002, "description": "Skin drag coefficient C_s of floes, 1, >= 0."},
-      "rotational_drag": {"type": "number", "minimum": 0, "default": 1.0, "description": "Rotational drag coefficient C_r of floes, 1, >= 0."},
-      "added_mass": {"type": "number", "minimum": 0, "maximum": 10, "default": 0.1, "description": "Added-mass coefficient C_m of floes, 1, in [0, 10]."},
-      "sheltering": {"type": "string", "enum": ["reconstructed", "none"], "default": "reconstructed", "description": "How the field weakens form drag: `reconstructed` S(c) of docs/model.md §4, or `none` (S = 1)."},
-      "drag": {"type": "boolean", "default": true, "description": "false switches every water force off."}
-    }
-  },
-  "Contact": {
-    "type": "object",
-    "additionalProperties": false,
-    "description": "The contact law (docs/model.md §2).",
-    "properties": {
-      "elastic_modulus_pa": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 1000000, "description": "Contact elastic modulus E, Pa, > 0 (a calibrated contact stiffness, not the physical modulus of sea ice)."},
-      "stiffness_ratio": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 0.38, "description": "Tangential / normal stiffness eta, 1, > 0."},
-      "restitution": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "maximum": 1, "default": 0.1, "description": "Coefficient of restitution e, 1, in (0, 1]."},
-      "friction_ice_ice": {"type": "number", "minimum": 0, "default": 0.3, "description": "Friction coefficient ice-ice, 1, >= 0."},
-      "friction_ice_structure": {"type": "number", "minimum": 0, "default": 0.05, "description": "Friction coefficient ice-structure, 1, >= 0."},
-      "friction_ice_wall": {"type": "number", "minimum": 0, "default": 0.05, "description": "Friction coefficient ice-wall, 1, >= 0."},
-      "pressure_cp_pa": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 3000000, "description": "Pressure-area coefficient C_P, Pa, > 0."},
-      "pressure_dp": {"type": "number", "minimum": -1, "exclusiveMinimum": true, "maximum": 0, "default": -0.4, "description": "Pressure-area exponent D_P, 1, in (-1, 0]."},
-      "pressure_cap": {"type": "boolean", "default": true, "description": "Apply the pressure cap (off only to test the bare law)."},
-      "wall_length_scale": {"type": "string", "enum": ["half_space", "centroid"], "default": "half_space", "description": "The length scale l of Eq. 3 against a wall: half_space, l = 4 r_floe (the wall as r -> infinity), or centroid, 4 r1 r2 / (r1 + r2) with the wall's own centroid (docs/model.md §2)."},
-      "structure_length_scale": {"type": "string", "enum": ["centroid", "half_space"], "default": "centroid", "description": "The length scale l of Eq. 3 against a structure (floater, iceberg): centroid, 4 r1 r2 / (r1 + r2) with the structure's centroid, or half_space, l = 4 r_floe (docs/model.md §2)."},
-      "damping": {"type": "string", "enum": ["area_rate", "normal_velocity"], "default": "area_rate", "description": "Normal damping: area_rate, 2 zeta_n sqrt(E h m*) (A_now - A_prev) / (l dt) (Eq. 4), or normal_velocity, 2 zeta_n sqrt(k_n m*) v_n with k_n = E h l_c / l and v_n the normal approach speed at the contact point (docs/model.md §2)."}
-    }
-  },
-  "Numerics": {
-    "type": "object",
-    "additionalProperties": false,
-    "properties": {
-      "time_step_s": {"type": "number", "nullable": true, "minimum": 0, "exclusiveMinimum": true, "default": null, "description": "A fixed time step, s, > 0; null for the automatic step. Refused above the stability bound unless force_time_step."},
-      "time_step_factor": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "maximum": 1, "default": 0.05, "description": "Factor of the automatic step dt = factor pi sqrt(m_min / (E h)), 1, in (0, 1]."},
-      "force_time_step": {"type": "boolean", "default": false, "description": "Accept a time_step_s above the bound."}
-    }
-  },
-  "Floater": {
-    "type": "object",
-    "additionalProperties": false,
-    "description": "The moored structure. Its waterline is a circle (`diameter_m`, drawn as a regular polygon of `vertices` sides and equal area) or an explicit outline (`polygon_m`): the two are alternatives. Giving one in a request drops the preset's other; when a request gives both, `polygon_m` is used.",
-    "properties": {
-      "diameter_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 70, "description": "Waterline diameter, m, > 0 (alternative to polygon_m)."},
-      "polygon_m": {"allOf": [{"$ref": "#/components/schemas/Polygon"}], "description": "Waterline outline in the body frame (around the centroid), m, at least 3 vertices (alternative to diameter_m)."},
-      "vertices": {"type": "integer", "minimum": 8, "maximum": 128, "default": 64, "description": "Sides of the circle's polygon, 8..128."},
-      "mass_kg": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 28000000, "description": "Mass, kg, > 0."},
-      "yaw_inertia_kg_m2": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 1640000000, "description": "Yaw moment of inertia, kg m^2, > 0."},
-      "initial_offset_m": {"type": "array", "minItems": 2, "maxItems": 2, "items": {"type": "number", "minimum": -1000, "maximum": 1000},
-                           "default": [0, 0], "description": "Start displaced from the mooring's equilibrium [x, y], m, each in [-1000, 1000]."},
-      "drive_velocity_m_s": {"type": "array", "minItems": 2, "maxItems": 2, "items": {"type": "number", "minimum": -20, "maximum": 20},
-                             "default": [0, 0], "description": "The prescribed velocity [x, y] in mooring mode `driven`, m/s, each in [-20, 20]."},
-      "drag": {"$ref": "#/components/schemas/StructureDrag"}
-    }
-  },
-  "StructureDrag": {
-    "type": "object",
-    "additionalProperties": false,
-    "description": "Water drag on the structure (off in the reference case).",
-    "properties": {
-      "enabled": {"type": "boolean", "default": false},
-      "form_drag": {"type": "number", "minimum": 0, "default": 0.37, "description": "Form drag coefficient C_f of the structure, 1, >= 0."},
-      "draft_m": {"type": "number", "minimum": 0, "default": 0, "description": "Submerged depth the drag acts on, m, >= 0."},
-      "width_m": {"type": "number", "minimum": 0, "default": 0, "description": "Width facing the flow, m, >= 0."}
-    }
-  },
-  "Mooring": {
-    "type": "object",
-    "additionalProperties": false,
-    "description": "The mooring (docs/mooring.md). The lines are either explicit (`lines`, each with its tension-offset curve) or a spread of identical catenary lines whose curve the service computes (`catenary`): the two are alternatives. Giving one in a request drops the preset's other; with neither, the preset's catenary is used; when a request gives both, `lines` are used.",
-    "properties": {
-      "mode": {"type": "string", "enum": ["moored", "fixed", "driven"], "default": "moored", "description": "moored: free on its lines; fixed: held still (the support carries the ice load); driven: moved at floater.drive_velocity_m_s."},
-      "stiffness_scale": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 1.0, "description": "Factor on every line's tension, 1, > 0 (the paper's soft case is 0.05)."},
-      "damping_ratio": {"type": "number", "minimum": 0, "maximum": 1, "exclusiveMaximum": true, "default": 0.04, "description": "Mooring damping ratio zeta, 1, in [0, 1)."},
-      "kx_n_m": {"type": "number", "nullable": true, "minimum": 0, "exclusiveMinimum": true, "default": 3130000, "description": "Surge stiffness the damping uses, N/m, > 0; null: derived from the lines."},
-      "ky_n_m": {"type": "number", "nullable": true, "minimum": 0, "exclusiveMinimum": true, "default": 3130000, "description": "Sway stiffness the damping uses, N/m, > 0; null: derived from the lines."},
-      "krot_nm_rad": {"type": "number", "nullable": true, "minimum": 0, "exclusiveMinimum": true, "default": 635000000, "description": "Yaw stiffness the damping uses, N m/rad, > 0; null: derived from the lines."},
-      "out_of_range": {"type": "string", "enum": ["error", "extrapolate"], "default": "error", "description": "A line leaving its curve's range fails the job (`error`, naming the line, offset and range) or extends the end segments (`extrapolate`)."},
-      "lines": {"type": "array", "minItems": 1, "maxItems": 64, "items": {"$ref": "#/components/schemas/MooringLine"}, "description": "Explicit lines (alternative to catenary)."},
-      "catenary": {"$ref": "#/components/schemas/Catenary"}
-    }
-  },
-  "MooringLine": {
-    "type": "object",
-    "additionalProperties": false,
-    "required": ["fairlead_m", "anchor_m", "curve"],
-    "properties": {
-      "fairlead_m": {"allOf": [{"$ref": "#/components/schemas/Point"}], "description": "Fairlead [x, y] in the body frame, relative to the floater's centroid, m."},
-      "anchor_m": {"allOf": [{"$ref": "#/components/schemas/Point"}], "description": "Anchor [x, y] in the world frame (the floater's reference centroid at 0, 0), m."},
-      "curve": {"type": "array", "minItems": 2, "maxItems": 1000, "items": {"$ref": "#/components/schemas/Point"},
-                "description": "Tension-offset curve as [offset_m, tension_n] pairs (m, N), at least 2: offsets strictly increasing, tensions non-decreasing.",
-                "example": [[0, 0], [10, 1000000], [20, 3000000]]},
-      "mbl_n": {"type": "number", "nullable": true, "minimum": 0, "exclusiveMinimum": true, "default": null, "description": "Minimum breaking load of the line, N, > 0; gives its summary safety_factor. null: none."}
-    }
-  },
-  "Catenary": {
-    "type": "object",
-    "additionalProperties": false,
-    "description": "A spread of identical catenary lines, evenly spaced in heading (alternative to lines).",
-    "properties": {
-      "count": {"type": "integer", "minimum": 3, "maximum": 64, "default": 12, "description": "Number of lines, 3..64."},
-      "water_depth_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 32, "description": "Fairlead height above the seabed, m, > 0."},
-      "length_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 650, "description": "Unstretched line length, m, > water_depth_m."},
-      "ea_n": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 500000000, "description": "Axial rigidity EA, N, > 0."},
-      "wet_weight_n_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 2011, "description": "Submerged weight per length, N/m, > 0."},
-      "pretension_n": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 2000000, "description": "Horizontal tension at zero offset, N, > 0."},
-      "first_heading_deg": {"type": "number", "minimum": -360, "maximum": 360, "default": 15, "description": "Heading of the first line from +x, degrees, in [-360, 360]."},
-      "seabed_friction": {"type": "number", "minimum": 0, "default": 0, "description": "Seabed friction coefficient C_B, 1, >= 0."},
-      "mbl_n": {"type": "number", "nullable": true, "minimum": 0, "exclusiveMinimum": true, "default": null, "description": "Minimum breaking load of each line, N, > 0; gives summary.mooring.lines[].safety_factor. null: none."}
-    }
-  },
-  "Layout": {
-    "type": "object",
-    "additionalProperties": false,
-    "properties": {
-      "upstream_gap_m": {"type": "number", "minimum": 0, "default": 10, "description": "From the ice field's downstream edge to the floater's upstream side, m, >= 0."},
-      "outflow_distance_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 300, "description": "Floes this far past the floater leave the run, m, > 0."}
-    }
-  },
-  "Tow": {
-    "type": "object",
-    "additionalProperties": false,
-    "description": "The towed iceberg, its two legs and the basin. The basin runs along +x from 0 with side walls at y = +-basin_width_m / 2.",
-    "properties": {
-      "speed_schedule": {"type": "array", "minItems": 1, "maxItems": 1000,
-                         "items": {"type": "array", "minItems": 2, "maxItems": 2, "items": {"type": "number", "minimum": -10000000, "maximum": 10000000}},
-                         "default": [[0, 0.0], [120, 0.7], [2000, 0.7], [2100, 0.82]],
-                         "description": "Carriage speed as piecewise linear [time_s, speed_m_s] pairs (s, m/s), held after the last; times strictly increasing."},
-      "line_stiffness_n_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 4780000, "description": "Stiffness of each leg k = EA / l, N/m, > 0."},
-      "line_length_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 400, "description": "Unstretched leg length, m, > 0."},
-      "leg_angle_deg": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "maximum": 90, "default": 84.6, "description": "Each leg's angle from the lateral (y) axis, degrees, in (0, 90]."},
-      "iceberg_diameter_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 76, "description": "Iceberg waterline diameter, m, > 0."},
-      "iceberg_thickness_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 26, "description": "Iceberg draft for drag and contact, m, > 0."},
-      "iceberg_density_kg_m3": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 887, "description": "Iceberg density, kg/m^3, > 0."},
-      "form_drag": {"type": "number", "minimum": 0, "default": 0.37, "description": "Form drag coefficient C_f of the iceberg, 1, >= 0."},
-      "basin_width_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 400, "description": "Basin width, m, > iceberg_diameter_m."},
-      "basin_length_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 3120, "description": "Basin length, m, > 0."}
-    }
-  },
-  "Impact": {
-    "type": "object",
-    "additionalProperties": false,
-    "description": "The sample of wall impacts (docs/model.md §6.1): each floe's kinetic energy, speed and thickness are drawn log-uniformly from their ranges; its size then follows from the mass the energy needs, clamped to the size range (the energy is recomputed). Each max must be >= its min.",
-    "properties": {
-      "count": {"type": "integer", "minimum": 1, "maximum": 100000, "default": 530, "description": "Number of impacts, 1..100000."},
-      "orientation": {"type": "string", "enum": ["random", "edge", "mixed"], "default": "edge", "description": "How a floe meets the wall: at a random heading, with its longest edge flat against it (the stiffest, most loaded case), or each impact one of the two with equal odds."},
-      "min_energy_gj": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 1e-12, "description": "Smallest kinetic energy, GJ, > 0."},
-      "max_energy_gj": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 1.0, "description": "Largest kinetic energy, GJ, >= min_energy_gj."},
-      "min_size_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 0.05, "description": "Smallest floe mean caliper diameter, m, > 0."},
-      "max_size_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 1000, "description": "Largest floe size, m, >= min_size_m."},
-      "min_thickness_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 0.1, "description": "Smallest thickness, m, > 0."},
-      "max_thickness_m": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 5, "description": "Largest thickness, m, >= min_thickness_m."},
-      "min_speed_m_s": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 0.05, "description": "Smallest impact speed, m/s, > 0."},
-      "max_speed_m_s": {"type": "number", "minimum": 0, "exclusiveMinimum": true, "default": 5, "description": "Largest impact speed, m/s, >= min_speed_m_s."},
-      "start_gap_fraction": {"type": "number", "minimum": 0, "maximum": 0.1, "default": 0.001, "description": "The floe starts this fraction of its size clear of the wall, [0, 0.1]; with no water it flies at its speed until it touches, so the gap only sets where the first contact falls within a step."}
-    }
-  }
-})JSON";
-
 // Bearer tokens (server/auth.h, docs/api.md "Authentication and ownership"): with
 // `icedem serve --tokens`, the job routes and /metrics need one.
 void add_bearer_tokens(nlohmann::json& j) {
@@ -953,7 +660,9 @@ const std::string& openapi_document() {
     j["info"]["version"] = kVersion;
     j["paths"].update(nlohmann::json::parse(kResultPaths));
     j["components"] = nlohmann::json::parse(kComponents);
-    j["components"]["schemas"].update(nlohmann::json::parse(kScenarioSchemas));
+    j["components"]["schemas"].update(scenario_component_schemas());
+    auto& preset_names = j["paths"]["/v1/presets/{name}"]["parameters"][0]["schema"]["enum"];
+    for (const api::PresetInfo& p : api::preset_list()) preset_names.push_back(p.name);
     add_bearer_tokens(j);
     return j.dump(2);
   }();
