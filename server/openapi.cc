@@ -441,7 +441,7 @@ const char* const kComponents = R"JSON({
         "finished": {"type": "string", "format": "date-time", "nullable": true, "description": "When it became successful, failed or dismissed; null before."},
         "message": {"type": "string", "description": "The last progress message, or the error of a failed job."},
         "attempts": {"type": "integer", "minimum": 0, "description": "How many times a worker claimed the job (more than 1 after a restart ran it again)."},
-        "scenario": {"allOf": [{"$ref": "#/components/schemas/Scenario"}],
+        "scenario": {"oneOf": [{"$ref": "#/components/schemas/Scenario"}],
                      "description": "The resolved scenario (every default filled in). Absent in job lists."},
         "problem": {"$ref": "#/components/schemas/Problem"},
         "links": {"type": "array", "items": {"$ref": "#/components/schemas/Link"},

@@ -73,12 +73,24 @@ json number(double v) {
   return json(v);
 }
 
-// The shortest text that reads back as v (1e-06 -> "1e-06", 1000000 -> "1e+06").
+// The shortest text that reads back as v, exponents without "+" or leading zeros
+// (1e-06 -> "1e-6", 10000000 -> "1e7", 1025 -> "1025").
 std::string number_text(double v) {
-  std::ostringstream s;
-  s.precision(15);
-  s << v;
-  return s.str();
+  std::string text;
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::ostringstream s;
+    s.precision(digits);
+    s << v;
+    text = s.str();
+    if (std::stod(text) == v) break;
+  }
+  const std::size_t e = text.find('e');
+  if (e == std::string::npos) return text;
+  std::string exponent = text.substr(e + 1);
+  const bool negative = exponent[0] == '-';
+  if (exponent[0] == '+' || negative) exponent.erase(0, 1);
+  exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
+  return text.substr(0, e + 1) + (negative ? "-" : "") + exponent;
 }
 
 std::vector<const FieldDef*> children(std::string_view object) {
@@ -140,7 +152,9 @@ std::string base_name(std::string_view object) {
   return camel(last_segment(object));
 }
 
-std::string ref(const std::string& name) { return "#/components/schemas/" + name; }
+std::string schema_ref(const std::string& name) {
+  return "#/components/schemas/" + name;
+}
 
 // The interval in words: "> 0", ">= 0", "in [0, 1)", "1..100" for integers.
 std::string interval_text(const api::Bounds& b, bool integer) {
@@ -172,10 +186,15 @@ json bounded_number(const api::Bounds& b) {
   return s;
 }
 
-// An [x, y] pair, each coordinate within b (the shared Point when unbounded).
-json point(const api::Bounds& b) {
-  if (!b.has_lo() && !b.has_hi()) return {{"$ref", ref("Point")}};
+// An [x, y] pair, each coordinate within b.
+json pair(const api::Bounds& b) {
   return {{"type", "array"}, {"minItems", 2}, {"maxItems", 2}, {"items", bounded_number(b)}};
+}
+
+// A vertex of a list: the shared Point when unbounded.
+json point(const api::Bounds& b) {
+  if (!b.has_lo() && !b.has_hi()) return {{"$ref", schema_ref("Point")}};
+  return pair(b);
 }
 
 std::string types_text(TypeMask mask) {
@@ -234,7 +253,7 @@ json value_schema(const FieldDef& f, ScenarioType type, TypeMask types, bool req
       return s;
     }
     case FieldKind::kSeed:
-      return {{"$ref", ref("Seed")}};
+      return {{"$ref", schema_ref("Seed")}};
     case FieldKind::kBool:
       return {{"type", "boolean"}};
     case FieldKind::kEnum: {
@@ -247,7 +266,7 @@ json value_schema(const FieldDef& f, ScenarioType type, TypeMask types, bool req
       // The table's one free-text field is the preset's name.
       return {{"type", "string"}, {"enum", preset_names(types)}};
     case FieldKind::kVec2:
-      return point(b);
+      return pair(b);  // inline, to carry its own description and unit
     case FieldKind::kPoints:
       return {{"type", "array"},
               {"minItems", f.min_items},
@@ -262,13 +281,13 @@ json value_schema(const FieldDef& f, ScenarioType type, TypeMask types, bool req
                 {"maxItems", f.max_items},
                 {"items", point(b)}}}};
     case FieldKind::kObject:
-      return {{"$ref", ref(scenario_schema_name(f.pointer(), type, request))}};
+      return {{"$ref", schema_ref(scenario_schema_name(f.pointer(), type, request))}};
     case FieldKind::kObjectArray:
-      return {
-          {"type", "array"},
-          {"minItems", f.min_items},
-          {"maxItems", f.max_items},
-          {"items", {{"$ref", ref(scenario_schema_name(f.pointer() + "/*", type, request))}}}};
+      return {{"type", "array"},
+              {"minItems", f.min_items},
+              {"maxItems", f.max_items},
+              {"items",
+               {{"$ref", schema_ref(scenario_schema_name(f.pointer() + "/*", type, request))}}}};
   }
   throw std::logic_error("a field kind without a schema");
 }
@@ -315,7 +334,8 @@ std::string description(const FieldDef& f, TypeMask types, bool request) {
   const std::size_t bracket = interval.find_first_of("[(");
   const bool said = bracket != std::string::npos && d.find(interval.substr(bracket)) != d.npos;
   if (!interval.empty() && !said) {
-    const bool per_coordinate = f.kind == FieldKind::kVec2 || f.kind == FieldKind::kPoints;
+    const bool per_coordinate = f.kind == FieldKind::kVec2 || f.kind == FieldKind::kPoints ||
+                                f.kind == FieldKind::kPolygons;
     d += per_coordinate ? " Each coordinate " + interval + "." : " Valid: " + interval + ".";
   }
   if (f.kind == FieldKind::kOptionalNumber) d += " null is allowed.";
@@ -428,7 +448,8 @@ std::string resolved_exceptions() {
     }
   }
   std::string out;
-  if (!alternatives.empty()) out += " Of each pair of alternatives (" + alternatives + ") it holds one.";
+  if (!alternatives.empty())
+    out += " Of each pair of alternatives (" + alternatives + ") it holds one.";
   if (!omitted.empty()) out += " It leaves out " + omitted + " when empty.";
   return out;
 }
@@ -438,8 +459,8 @@ json root_schema(bool request) {
   json one_of = json::array();
   for (ScenarioType t : all_types()) {
     const std::string name = scenario_schema_name("", t, request);
-    mapping[type_name(t)] = ref(name);
-    one_of.push_back({{"$ref", ref(name)}});
+    mapping[type_name(t)] = schema_ref(name);
+    one_of.push_back({{"$ref", schema_ref(name)}});
   }
   std::string presets;
   for (ScenarioType t : all_types()) {
@@ -515,14 +536,14 @@ json scenario_component_schemas() {
       {"type", "array"},
       {"minItems", api::limits::kMinFloeVertices},
       {"maxItems", api::limits::kMaxFloaterVertices},
-      {"items", {{"$ref", ref("Point")}}},
+      {"items", {{"$ref", schema_ref("Point")}}},
       {"description",
        "A convex, counter-clockwise polygon outline as [x, y] vertices, m: " +
            std::to_string(api::limits::kMinFloeVertices) + ".." +
            std::to_string(api::limits::kMaxFloeVertices) + " vertices for a floe, " +
            std::to_string(api::limits::kMinFloaterVertices) + ".." +
-           std::to_string(api::limits::kMaxFloaterVertices) + " for the floater, coordinates in [-" +
-           coordinate + ", " + coordinate +
+           std::to_string(api::limits::kMaxFloaterVertices) +
+           " for the floater, coordinates in [-" + coordinate + ", " + coordinate +
            "], no repeated vertex, not degenerate (docs/scenarios.md, Polygon rules)."}};
   return out;
 }

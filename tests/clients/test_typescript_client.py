@@ -72,12 +72,18 @@ def install(cache):
     return bin_dir
 
 
-def tsc(bin_dir, work, name):
-    """(exit code, output) of `tsc --noEmit --strict` on one file of `work`."""
+def tsc(bin_dir, work, names):
+    """The errors of one `tsc --noEmit --strict` run over `names`, as {file: [line, ...]},
+    and its output (one run: each start of tsc reads the whole generated api.d.ts)."""
     r = subprocess.run([os.path.join(bin_dir, "tsc"), "--noEmit", "--strict", "--target", "es2020",
-                        "--moduleResolution", "node", "--pretty", "false", name],
+                        "--moduleResolution", "node", "--pretty", "false", *names],
                        cwd=work, capture_output=True, text=True, timeout=300)
-    return r.returncode, r.stdout + r.stderr
+    errors = {}
+    for m in re.finditer(r"^([\w.]+)\((\d+),\d+\): error", r.stdout + r.stderr, re.M):
+        errors.setdefault(m.group(1), []).append(int(m.group(2)))
+    if r.returncode != 0 and not errors:
+        errors[""] = [0]  # tsc failed without a located error: count it against every file
+    return errors, r.stdout + r.stderr
 
 
 def main():
@@ -93,34 +99,38 @@ def main():
             assert server.stop() == 0
         with open(os.path.join(work, "openapi.json"), "w") as f:
             json.dump(doc, f)
+        # --default-non-nullable false: by default openapi-typescript types every
+        # property that has a `default` as always present, which is right for answers
+        # and wrong for a request, where a default is what a left-out field takes
+        # (docs/api.md, Clients, says so to TypeScript users).
         r = subprocess.run([os.path.join(bin_dir, "openapi-typescript"), "openapi.json",
-                            "--output", "api.d.ts"], cwd=work, capture_output=True, text=True,
-                           timeout=300)
+                            "--default-non-nullable", "false", "--output", "api.d.ts"],
+                           cwd=work, capture_output=True, text=True, timeout=300)
         if r.returncode != 0:
             print(r.stdout + r.stderr)
             print("FAIL: openapi-typescript could not read the document")
             return 1
         for name in sorted(os.listdir(SOURCES)):
             shutil.copy(os.path.join(SOURCES, name), work)
-        code, out = tsc(bin_dir, work, "partial_request.ts")
-        if code != 0:
+        wrong = sorted(n for n in os.listdir(SOURCES) if n.startswith("wrong_"))
+        errors, out = tsc(bin_dir, work, ["partial_request.ts", *wrong])
+        if any(f not in wrong for f in errors):  # partial_request.ts, or api.d.ts itself
             failures.append("partial_request.ts does not type-check:\n" + out)
         else:
             print("ok: partial_request.ts type-checks")
-        wrong = sorted(n for n in os.listdir(SOURCES) if n.startswith("wrong_"))
         for name in wrong:
             with open(os.path.join(SOURCES, name)) as f:
-                lines = [n + 1 for n, line in enumerate(f) if "// expect-error" in line]
-            code, out = tsc(bin_dir, work, name)
+                marked = [n + 1 for n, line in enumerate(f) if "// expect-error" in line]
             # An error elsewhere (a broken import, a typo in the test) must not pass for
-            # the one the file is about: every error must be on a marked line.
-            errors = [int(m.group(1)) for m in re.finditer(re.escape(name) + r"\((\d+),\d+\): error", out)]
-            if code == 0 or not errors:
+            # the one the file is about: it must fail on its marked line, and only there.
+            lines = errors.get(name, [])
+            if not lines:
                 failures.append("%s type-checks, but must not" % name)
-            elif any(line not in lines for line in errors):
-                failures.append("%s fails on other lines than %s:\n%s" % (name, lines, out))
+            elif any(line not in marked for line in lines):
+                failures.append("%s fails on other lines than %s:\n%s" % (name, marked, out))
             else:
-                print("ok: %s fails to type-check, as it must: %s" % (name, out.strip().splitlines()[0]))
+                first = next(l for l in out.splitlines() if l.startswith(name))
+                print("ok: %s fails to type-check, as it must: %s" % (name, first))
         if not wrong:
             failures.append("no wrong_*.ts in " + SOURCES)
     for f in failures:

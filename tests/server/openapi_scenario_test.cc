@@ -7,6 +7,7 @@
 // it checks what a client reads, not how the generator names things.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -54,7 +55,9 @@ std::vector<ScenarioType> types() {
   return out;
 }
 
-std::string type_name(ScenarioType t) { return api::scenario_type_name(t); }
+std::string type_name(ScenarioType t) {
+  return api::scenario_type_name(t);
+}
 
 // The type's branch of Scenario or ScenarioRequest, by the discriminator's mapping.
 const json& type_schema(ScenarioType t, bool request) {
@@ -82,7 +85,9 @@ const json* object_schema(const std::string& object, ScenarioType t, bool reques
   return at;
 }
 
-bool belongs(const FieldDef& f, ScenarioType t) { return (f.types & api::type_bit(t)) != 0; }
+bool belongs(const FieldDef& f, ScenarioType t) {
+  return (f.types & api::type_bit(t)) != 0;
+}
 bool accepted(const FieldDef& f, ScenarioType t) {
   return belongs(f, t) || (f.tolerated & api::type_bit(t)) != 0;
 }
@@ -132,16 +137,23 @@ void expect_bounds(const json& s, const api::Bounds& b, const std::string& where
 
 // A property of the document against its table entry, for one type.
 void expect_field(const FieldDef& f, ScenarioType t, bool request) {
-  const std::string where = (request ? "ScenarioRequest " : "Scenario ") + type_name(t) + " " +
-                            f.pointer();
+  const std::string where =
+      (request ? "ScenarioRequest " : "Scenario ") + type_name(t) + " " + f.pointer();
   SCOPED_TRACE(where);
   const json* object = object_schema(f.object, t, request);
   ASSERT_NE(object, nullptr) << "no object " << f.object;
   EXPECT_EQ((*object)["type"], "object");
   EXPECT_EQ((*object)["additionalProperties"], false) << "unknown fields are errors";
+  // The types whose documents share this object's schema (Output serves moored and towed
+  // jobs): a field is listed when one of them has it, required when all always do.
+  std::vector<ScenarioType> sharing;
+  for (ScenarioType other : types()) {
+    if (object_schema(f.object, other, request) == object) sharing.push_back(other);
+  }
+  const auto any = [&](auto pred) { return std::any_of(sharing.begin(), sharing.end(), pred); };
+  const auto all = [&](auto pred) { return std::all_of(sharing.begin(), sharing.end(), pred); };
   const bool listed = (*object)["properties"].contains(f.name);
-  ASSERT_EQ(listed, request ? accepted(f, t) : belongs(f, t));
-  if (!listed) return;
+  ASSERT_EQ(listed, any([&](ScenarioType u) { return request ? accepted(f, u) : belongs(f, u); }));
   const json& raw = (*object)["properties"][f.name];
   const json& s = resolve(raw);
   EXPECT_EQ(s["type"], json_type(f.kind)) << s.dump();
@@ -155,7 +167,8 @@ void expect_field(const FieldDef& f, ScenarioType t, bool request) {
   if (request) {
     EXPECT_EQ(is_required, f.required || is_type);
   } else {
-    EXPECT_EQ(is_required, is_type || (f.alternative == nullptr && !f.omitted_when_empty));
+    EXPECT_EQ(is_required, is_type || (f.alternative == nullptr && !f.omitted_when_empty &&
+                                       all([&](ScenarioType u) { return belongs(f, u); })));
   }
 
   // Range, per element for pairs and point lists.
@@ -237,11 +250,18 @@ void expect_field(const FieldDef& f, ScenarioType t, bool request) {
   // types sharing the schema differ, named per type in the description.
   const auto d = api::field_default(f, t);
   if (!request || f.kind == FieldKind::kObject || is_type) {
-    if (!request) EXPECT_FALSE(raw.contains("default")) << "resolved fields are all given";
+    if (!request) {
+      EXPECT_FALSE(raw.contains("default")) << "resolved fields are all given";
+    }
     return;
   }
   if (!d) {
-    EXPECT_FALSE(s.contains("default")) << "a default where the table has none: " << s.dump();
+    // A shared schema may give the default of the types that have one (a towed job only
+    // tolerates output.line_tensions, as false); none where no type sharing it has one.
+    const bool another_has_one =
+        any([&](ScenarioType u) { return belongs(f, u) && api::field_default(f, u); });
+    EXPECT_TRUE(!s.contains("default") || (another_has_one && !belongs(f, t)))
+        << "a default where the table has none: " << s.dump();
     return;
   }
   if (s.contains("default")) {
@@ -280,7 +300,9 @@ void expect_only_table_fields(const json& schema, const std::string& at, Scenari
     const std::string pointer = at + "/" + key;
     const FieldDef* f = api::find_field(pointer);
     EXPECT_NE(f, nullptr) << pointer << " is in the OpenAPI document but not in the field table";
-    if (f != nullptr) EXPECT_TRUE(accepted(*f, t)) << pointer << " in " << type_name(t);
+    if (f != nullptr) {
+      EXPECT_TRUE(accepted(*f, t)) << pointer << " in " << type_name(t);
+    }
     seen.insert(pointer);
     expect_only_table_fields(sub, pointer, t, seen);
   }
@@ -302,7 +324,8 @@ void validate(const json& schema_in, const json& v, const std::string& at,
   const json& schema = resolve(schema_in);
   if (schema.contains("oneOf")) {
     const std::string key = schema["discriminator"]["propertyName"];
-    if (!v.is_object() || !v.contains(key) || !schema["discriminator"]["mapping"].contains(v[key])) {
+    if (!v.is_object() || !v.contains(key) ||
+        !schema["discriminator"]["mapping"].contains(v[key])) {
       errors.push_back(at + ": no alternative for its " + key);
       return;
     }
@@ -386,8 +409,7 @@ TEST(OpenApiScenario, PresetsFitBothSchemasAndAPartialRequestOnlyTheRequestOne) 
     EXPECT_EQ(errors_of("Scenario", parsed.resolved), std::vector<std::string>{}) << p.name;
     EXPECT_EQ(errors_of("ScenarioRequest", parsed.resolved), std::vector<std::string>{}) << p.name;
   }
-  const json partial = {
-      {"type", "moored"}, {"duration_s", 600}, {"ice", {{"concentration", 0.6}}}};
+  const json partial = {{"type", "moored"}, {"duration_s", 600}, {"ice", {{"concentration", 0.6}}}};
   ASSERT_TRUE(api::parse_scenario(partial).ok());
   EXPECT_EQ(errors_of("ScenarioRequest", partial), std::vector<std::string>{});
   // The resolved schema demands what the request left out: the two are distinct.
@@ -396,8 +418,8 @@ TEST(OpenApiScenario, PresetsFitBothSchemasAndAPartialRequestOnlyTheRequestOne) 
       << ::testing::PrintToString(missing);
   // What the service refuses, the request schema refuses too.
   EXPECT_FALSE(errors_of("ScenarioRequest", {{"type", "moored"}, {"tow", json::object()}}).empty());
-  EXPECT_FALSE(
-      errors_of("ScenarioRequest", {{"type", "moored"}, {"ice", {{"concentration", 1.0}}}}).empty());
+  EXPECT_FALSE(errors_of("ScenarioRequest", {{"type", "moored"}, {"ice", {{"concentration", 1.0}}}})
+                   .empty());
   EXPECT_FALSE(
       errors_of("ScenarioRequest", {{"type", "impact"}, {"impact", {{"orientation", "flat"}}}})
           .empty());
@@ -423,15 +445,24 @@ void expect_defaults_valid(const json& node, const std::string& at) {
 
 // The Schema Object keywords of OpenAPI 3.0.3 (JSON Schema's subset and OpenAPI's own).
 const std::set<std::string>& schema_keywords() {
-  static const std::set<std::string> k = {
-      "title",         "multipleOf",    "maximum",    "exclusiveMaximum", "minimum",
-      "exclusiveMinimum", "maxLength",  "minLength",  "pattern",          "maxItems",
-      "minItems",      "uniqueItems",   "maxProperties", "minProperties", "required",
-      "enum",          "type",          "allOf",      "oneOf",            "anyOf",
-      "not",           "items",         "properties", "additionalProperties", "description",
-      "format",        "default",       "nullable",   "discriminator",    "readOnly",
-      "writeOnly",     "xml",           "externalDocs", "example",        "deprecated",
-      "$ref"};
+  static const std::set<std::string> k = {"title",         "multipleOf",
+                                          "maximum",       "exclusiveMaximum",
+                                          "minimum",       "exclusiveMinimum",
+                                          "maxLength",     "minLength",
+                                          "pattern",       "maxItems",
+                                          "minItems",      "uniqueItems",
+                                          "maxProperties", "minProperties",
+                                          "required",      "enum",
+                                          "type",          "allOf",
+                                          "oneOf",         "anyOf",
+                                          "not",           "items",
+                                          "properties",    "additionalProperties",
+                                          "description",   "format",
+                                          "default",       "nullable",
+                                          "discriminator", "readOnly",
+                                          "writeOnly",     "xml",
+                                          "externalDocs",  "example",
+                                          "deprecated",    "$ref"};
   return k;
 }
 
@@ -441,19 +472,28 @@ void expect_schema_keywords(const json& s, const std::string& at) {
   for (const auto& [key, sub] : s.items()) {
     EXPECT_TRUE(schema_keywords().count(key) || key.rfind("x-", 0) == 0) << at << ": " << key;
   }
-  if (s.contains("$ref")) EXPECT_EQ(s.size(), 1u) << at << ": siblings of $ref are ignored";
-  for (const char* flag : {"exclusiveMinimum", "exclusiveMaximum", "nullable",
-                           "additionalProperties"}) {
-    if (s.contains(flag)) EXPECT_TRUE(s[flag].is_boolean()) << at << ": " << flag;
+  if (s.contains("$ref")) {
+    EXPECT_EQ(s.size(), 1u) << at << ": siblings of $ref are ignored";
   }
-  if (s.contains("exclusiveMinimum")) EXPECT_TRUE(s.contains("minimum")) << at;
-  if (s.contains("exclusiveMaximum")) EXPECT_TRUE(s.contains("maximum")) << at;
+  for (const char* flag : {"exclusiveMinimum", "exclusiveMaximum", "nullable"}) {
+    if (s.contains(flag)) {
+      EXPECT_TRUE(s[flag].is_boolean()) << at << ": " << flag;
+    }
+  }
+  if (s.contains("exclusiveMinimum")) {
+    EXPECT_TRUE(s.contains("minimum")) << at;
+  }
+  if (s.contains("exclusiveMaximum")) {
+    EXPECT_TRUE(s.contains("maximum")) << at;
+  }
   if (s.contains("type")) {
     static const std::set<std::string> kTypes = {"object", "array",   "string",
                                                  "number", "integer", "boolean"};
     EXPECT_TRUE(s["type"].is_string() && kTypes.count(s["type"])) << at << ": " << s["type"];
   }
-  if (s.value("type", "") == "array") EXPECT_TRUE(s.contains("items")) << at;
+  if (s.value("type", "") == "array") {
+    EXPECT_TRUE(s.contains("items")) << at;
+  }
   if (s.contains("required")) {
     for (const auto& name : s["required"]) {
       EXPECT_TRUE(s.value("properties", json::object()).contains(name)) << at << ": " << name;
@@ -465,8 +505,14 @@ void expect_schema_keywords(const json& s, const std::string& at) {
     }
   }
   if (s.contains("items")) expect_schema_keywords(s["items"], at + "/items");
+  if (s.contains("additionalProperties")) {  // a boolean, or the schema of the values
+    const json& extra = s["additionalProperties"];
+    EXPECT_TRUE(extra.is_boolean() || extra.is_object()) << at;
+    if (extra.is_object()) expect_schema_keywords(extra, at + "/additionalProperties");
+  }
   for (const char* list : {"allOf", "oneOf", "anyOf"}) {
-    for (const auto& sub : s.value(list, json::array())) expect_schema_keywords(sub, at + "/" + list);
+    for (const auto& sub : s.value(list, json::array()))
+      expect_schema_keywords(sub, at + "/" + list);
   }
   if (s.contains("discriminator")) {
     EXPECT_TRUE(s.contains("oneOf")) << at;
@@ -503,10 +549,12 @@ TEST(OpenApiScenario, TheDocumentIsWellFormedOpenApi30) {
   }
   expect_defaults_valid(doc["components"]["schemas"], "#/components/schemas");
   // Requests are typed by the request schema, answers by the resolved one.
-  EXPECT_EQ(doc["paths"]["/v1/jobs"]["post"]["requestBody"]["content"]["application/json"]
-               ["schema"]["$ref"],
+  EXPECT_EQ(doc["paths"]["/v1/jobs"]["post"]["requestBody"]["content"]["application/json"]["schema"]
+               ["$ref"],
             "#/components/schemas/ScenarioRequest");
-  EXPECT_EQ(doc["components"]["schemas"]["Job"]["properties"]["scenario"]["allOf"][0]["$ref"],
+  // oneOf, not allOf: openapi-typescript reads an allOf of a discriminated schema as
+  // inheritance and types it Omit<Scenario, "type">, losing the narrowing by type.
+  EXPECT_EQ(doc["components"]["schemas"]["Job"]["properties"]["scenario"]["oneOf"][0]["$ref"],
             "#/components/schemas/Scenario");
   EXPECT_EQ(doc["paths"]["/v1/presets/{name}"]["get"]["responses"]["200"]["content"]
                ["application/json"]["schema"]["$ref"],
@@ -524,10 +572,12 @@ TEST(OpenApiScenario, TheDocumentIsWellFormedOpenApi30) {
 TEST(OpenApiScenario, KeepsTheSchemaNamesClientsUse) {
   const json& schemas = document()["components"]["schemas"];
   for (const char* name :
-       {"Scenario", "MooredScenario", "TowedScenario", "ImpactScenario", "Seed", "Point",
-        "Polygon", "Output", "MooredIce", "TowedIce", "ImpactIce", "Water", "Contact", "Numerics",
-        "Floater", "StructureDrag", "Mooring", "MooringLine", "Catenary", "Layout", "Tow",
-        "Impact", "ScenarioRequest", "MooredScenarioRequest"}) {
+       {"Scenario",  "MooredScenario", "TowedScenario",   "ImpactScenario",
+        "Seed",      "Point",          "Polygon",         "Output",
+        "MooredIce", "TowedIce",       "ImpactIce",       "Water",
+        "Contact",   "Numerics",       "Floater",         "StructureDrag",
+        "Mooring",   "MooringLine",    "Catenary",        "Layout",
+        "Tow",       "Impact",         "ScenarioRequest", "MooredScenarioRequest"}) {
     EXPECT_TRUE(schemas.contains(name)) << name;
   }
 }
