@@ -25,9 +25,10 @@ if ! command -v npm >/dev/null 2>&1; then TEST_PACKAGES+=(npm); fi
 BENCH_PACKAGES=(wrk)
 FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
 
+test_tools=0
 for arg in "$@"; do
   case "$arg" in
-    --test) PACKAGES+=("${TEST_PACKAGES[@]}") ;;
+    --test) PACKAGES+=("${TEST_PACKAGES[@]}"); test_tools=1 ;;
     --bench) PACKAGES+=("${BENCH_PACKAGES[@]}") ;;
     --fuzz) PACKAGES+=("${FUZZ_PACKAGES[@]}") ;;
     *) echo "usage: scripts/setup.sh [--test] [--bench] [--fuzz]" >&2; exit 2 ;;
@@ -40,6 +41,14 @@ for p in "${PACKAGES[@]}"; do
     missing+=("$p")
   fi
 done
+
+# openapi-spec-validator (tests/clients/test_openapi_spec.py) is in no Debian package,
+# only on pip's registry: tried where it is missing, and its test skips (saying so)
+# where pip cannot reach the registry.
+if [ "$test_tools" = 1 ] && ! python3 -c 'import openapi_spec_validator' 2>/dev/null; then
+  python3 -m pip install --quiet --retries 0 --timeout 15 openapi-spec-validator >/dev/null 2>&1 ||
+    echo "setup: pip could not install openapi-spec-validator; its test will be skipped" >&2
+fi
 
 if [ ${#missing[@]} -eq 0 ]; then
   exit 0

@@ -3,13 +3,14 @@
 // the names of the schemas, and prose about the scenario as a whole; never a field.
 #include "server/openapi_scenario.h"
 
+#include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <map>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 #include <string_view>
 #include <vector>
@@ -76,14 +77,9 @@ json number(double v) {
 // The shortest text that reads back as v, exponents without "+" or leading zeros
 // (1e-06 -> "1e-6", 10000000 -> "1e7", 1025 -> "1025").
 std::string number_text(double v) {
-  std::string text;
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::ostringstream s;
-    s.precision(digits);
-    s << v;
-    text = s.str();
-    if (std::stod(text) == v) break;
-  }
+  char buffer[32];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, v).ptr;
+  const std::string text(buffer, end);
   const std::size_t e = text.find('e');
   if (e == std::string::npos) return text;
   std::string exponent = text.substr(e + 1);

@@ -40,6 +40,12 @@ add_test(NAME clients.typescript_types
          COMMAND python3 "${PROJECT_SOURCE_DIR}/tests/clients/test_typescript_client.py"
                  $<TARGET_FILE:icedem> "${CMAKE_BINARY_DIR}/typescript-client")
 set_tests_properties(clients.typescript_types PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+# The served OpenAPI document against an independent OpenAPI 3.0 validator
+# (openapi-spec-validator, pip); skipped, saying why, where python3 lacks it.
+add_test(NAME clients.openapi_spec_valid
+         COMMAND python3 "${PROJECT_SOURCE_DIR}/tests/clients/test_openapi_spec.py"
+                 $<TARGET_FILE:icedem>)
+set_tests_properties(clients.openapi_spec_valid PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 # The C++ sources are laid out as .clang-format says (warnings as errors' sibling).
 add_test(NAME format.clang_format
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh" "${PROJECT_SOURCE_DIR}")
