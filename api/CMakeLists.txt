@@ -2,3 +2,8 @@
 file(GLOB ICEDEM_API_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cc")
 add_library(icedem_api STATIC ${ICEDEM_API_SOURCES})
 target_link_libraries(icedem_api PUBLIC icedem_core nlohmann_json::nlohmann_json icedem_options)
+
+# The scenario's parameter table of docs/api.md, generated from the field table (the
+# test docs.api_scenario_table checks that the file holds it).
+add_executable(icedem_scenario_table tools/scenario_table.cc)
+target_link_libraries(icedem_scenario_table PRIVATE icedem_api icedem_options)

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -15,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "api/field_text.h"
 #include "api/presets.h"
 #include "api/scenario_fields.h"
 #include "api/scenario_json.h"
@@ -25,7 +25,11 @@ namespace {
 
 using api::FieldDef;
 using api::FieldKind;
+using api::interval_text;
+using api::is_type_field;
+using api::number_text;
 using api::TypeMask;
+using api::types_text;
 using nlohmann::json;
 
 std::vector<ScenarioType> all_types() {
@@ -72,21 +76,6 @@ std::string_view parent(std::string_view pointer) {
 json number(double v) {
   if (std::floor(v) == v && std::fabs(v) < 9e15) return json(static_cast<std::int64_t>(v));
   return json(v);
-}
-
-// The shortest text that reads back as v, exponents without "+" or leading zeros
-// (1e-06 -> "1e-6", 10000000 -> "1e7", 1025 -> "1025").
-std::string number_text(double v) {
-  char buffer[32];
-  const auto end = std::to_chars(buffer, buffer + sizeof buffer, v).ptr;
-  const std::string text(buffer, end);
-  const std::size_t e = text.find('e');
-  if (e == std::string::npos) return text;
-  std::string exponent = text.substr(e + 1);
-  const bool negative = exponent[0] == '-';
-  if (exponent[0] == '+' || negative) exponent.erase(0, 1);
-  exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
-  return text.substr(0, e + 1) + (negative ? "-" : "") + exponent;
 }
 
 std::vector<const FieldDef*> children(std::string_view object) {
@@ -152,19 +141,6 @@ std::string schema_ref(const std::string& name) {
   return "#/components/schemas/" + name;
 }
 
-// The interval in words: "> 0", ">= 0", "in [0, 1)", "1..100" for integers.
-std::string interval_text(const api::Bounds& b, bool integer) {
-  const std::string lo = number_text(b.lo);
-  const std::string hi = number_text(b.hi);
-  if (b.has_lo() && b.has_hi()) {
-    if (integer && !b.lo_open && !b.hi_open) return lo + ".." + hi;
-    return std::string("in ") + (b.lo_open ? "(" : "[") + lo + ", " + hi + (b.hi_open ? ")" : "]");
-  }
-  if (b.has_lo()) return (b.lo_open ? "> " : ">= ") + lo;
-  if (b.has_hi()) return (b.hi_open ? "< " : "<= ") + hi;
-  return "";
-}
-
 void add_bounds(json& schema, const api::Bounds& b) {
   if (b.has_lo()) {
     schema["minimum"] = number(b.lo);
@@ -191,27 +167,6 @@ json pair(const api::Bounds& b) {
 json point(const api::Bounds& b) {
   if (!b.has_lo() && !b.has_hi()) return {{"$ref", schema_ref("Point")}};
   return pair(b);
-}
-
-std::string types_text(TypeMask mask) {
-  std::string out;
-  for (ScenarioType t : all_types()) {
-    if ((mask & api::type_bit(t)) == 0) continue;
-    if (!out.empty()) out += ", ";
-    out += type_name(t);
-  }
-  return out;
-}
-
-// The field that says the scenario's type: the discriminator of the oneOf.
-bool is_type_field(const FieldDef& f) {
-  if (f.object[0] != '\0' || f.kind != FieldKind::kEnum) return false;
-  const auto& types = api::scenario_type_values();
-  if (f.enum_values.size() != types.size()) return false;
-  for (std::size_t k = 0; k < types.size(); ++k) {
-    if (std::string_view(f.enum_values[k].name) != types[k].name) return false;
-  }
-  return true;
 }
 
 const FieldDef& type_field() {
@@ -335,6 +290,9 @@ std::string description(const FieldDef& f, TypeMask types, bool request) {
     d += per_coordinate ? " Each coordinate " + interval + "." : " Valid: " + interval + ".";
   }
   if (f.kind == FieldKind::kOptionalNumber) d += " null is allowed.";
+  if (const std::string rule = api::compare_text(f); !rule.empty()) {
+    d += " It " + rule + ".";
+  }
   if (f.alternative != nullptr) {
     d += std::string(" Alternative to `") + f.alternative +
          "`: a request giving one drops the preset's other.";

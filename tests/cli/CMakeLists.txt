@@ -46,6 +46,11 @@ add_test(NAME clients.openapi_spec_valid
          COMMAND python3 "${PROJECT_SOURCE_DIR}/tests/clients/test_openapi_spec.py"
                  $<TARGET_FILE:icedem>)
 set_tests_properties(clients.openapi_spec_valid PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+# docs/api.md's scenario table is the one the field table gives (api/scenario_docs.h);
+# the failure says how to regenerate it.
+add_test(NAME docs.api_scenario_table
+         COMMAND $<TARGET_FILE:icedem_scenario_table> --check "${PROJECT_SOURCE_DIR}/docs/api.md")
+set_tests_properties(docs.api_scenario_table PROPERTIES TIMEOUT 60)
 # The C++ sources are laid out as .clang-format says (warnings as errors' sibling).
 add_test(NAME format.clang_format
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh" "${PROJECT_SOURCE_DIR}")
