@@ -235,6 +235,11 @@ class ClientTest(unittest.TestCase):
         for p in ("kulluk", "hsva", "timco"):
             problems = schema_mismatches(doc, "#/components/schemas/Scenario", self.client.preset(p))
             self.assertEqual(problems, [], "preset %s vs the OpenAPI Scenario schema" % p)
+        # What this test submits fits the request schema POST /v1/jobs names.
+        request = doc["paths"]["/v1/jobs"]["post"]["requestBody"]["content"]["application/json"]
+        self.assertEqual(request["schema"]["$ref"], "#/components/schemas/ScenarioRequest")
+        for job in (SMALL, LONG):
+            self.assertEqual(schema_mismatches(doc, request["schema"]["$ref"], job), [], job)
         self.assertEqual(self.client.preset("kulluk")["type"], "moored")
         self.assertEqual([p["name"] for p in self.client.presets()], ["kulluk", "hsva", "timco"])
         self.assertIn("icedem_jobs{state=\"successful\"}", self.client.metrics())

@@ -45,6 +45,8 @@ def skip(reason):
 def install(cache):
     """The folder's node_modules/.bin, installing PACKAGES there when the cache does
     not already hold exactly them."""
+    if not shutil.which("node"):  # the cached tools run on it too
+        skip("node is not installed (scripts/setup.sh --test installs Debian's npm, which brings it)")
     stamp = os.path.join(cache, "installed.json")
     bin_dir = os.path.join(cache, "node_modules", ".bin")
     tools = [os.path.join(bin_dir, t) for t in ("openapi-typescript", "tsc")]
@@ -54,8 +56,8 @@ def install(cache):
                 return bin_dir
     except (OSError, ValueError):
         pass
-    if not shutil.which("node") or not shutil.which("npm"):
-        skip("node and npm are not installed (scripts/setup.sh --test installs Debian's npm)")
+    if not shutil.which("npm"):
+        skip("npm is not installed (scripts/setup.sh --test installs Debian's npm)")
     os.makedirs(cache, exist_ok=True)
     with open(os.path.join(cache, "package.json"), "w") as f:
         json.dump({"name": "icedem-typescript-client-test", "private": True}, f)
@@ -87,7 +89,7 @@ def tsc(bin_dir, work, names):
 
 
 def main():
-    icedem, cache = sys.argv[1], sys.argv[2]
+    icedem, cache = sys.argv[1], os.path.abspath(sys.argv[2])
     bin_dir = install(cache)
     failures = []
     with tempfile.TemporaryDirectory(prefix="icedem-ts-") as work:
