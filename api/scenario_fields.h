@@ -18,7 +18,14 @@
 // field named in `alternative` is its exclusive sibling (sending one drops the other).
 // field_default(entry, type) gives the value a request of that type gets when it omits
 // the field (from the type's reference preset, presets/*.json), or nothing when the
-// field is absent by default. `description` is one sentence with the unit.
+// field is absent by default (an `omitted_when_empty` array, the fields of array
+// elements); field_default_in_preset the same for a named preset. `description` is one
+// sentence with the unit. Rules a JSON Schema cannot say are data too: `required`
+// (array elements' fields), `compare_to` (greater than a sibling), `tolerated` (a bool
+// another type may send as false), the order rules of kPoints and `polygon` (the shape
+// rules of api/polygon_rules.h). describe_bounds() words a range as the 422 message
+// does. Walk it, do not copy it: the reader, the writer and the merge of a request over
+// its preset (api/scenario_json.cc) do the same.
 //
 // Thread safety: immutable data.
 #pragma once
@@ -136,7 +143,19 @@ const FieldDef* find_field(const std::string& pointer);
 // (ice.floes_m, floater.polygon_m, mooring.lines and the lines' fields).
 std::optional<nlohmann::json> field_default(const FieldDef& field, ScenarioType type);
 
-// The public name of a scenario type, and the type of a name (nullopt when unknown).
+// The same for a named preset (nothing for an unknown preset or a field its type lacks).
+std::optional<nlohmann::json> field_default_in_preset(const FieldDef& field,
+                                                      const std::string& preset);
+
+// A range as the validator words it: "must be in [0, 1)", "must be > 0", "must be a
+// finite number" (the message of a value outside it).
+std::string describe_bounds(const Bounds& bounds);
+
+// The scenario types and their public names (the enum values of the "type" entry).
 const std::vector<EnumValue>& scenario_type_values();
+
+// The two entries that choose the base document: the type and the preset name.
+const FieldDef& scenario_type_field();
+const FieldDef& scenario_preset_field();
 
 }  // namespace icedem::api
