@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <charconv>
-#include <string_view>
-#include <vector>
 
 namespace icedem::api {
 
@@ -20,20 +18,12 @@ std::string number_text(double v) {
   return text.substr(0, e + 1) + (negative ? "-" : "") + exponent;
 }
 
-std::string interval_text(const Bounds& b, bool integer) {
-  // Integer ends in digits (1..100000), others as number_text gives them ((0, 1e6]).
-  const auto text = [integer](double v) {
-    return integer ? std::to_string(static_cast<long long>(v)) : number_text(v);
-  };
-  const std::string lo = b.has_lo() ? text(b.lo) : "";
-  const std::string hi = b.has_hi() ? text(b.hi) : "";
-  if (b.has_lo() && b.has_hi()) {
-    if (integer && !b.lo_open && !b.hi_open) return lo + ".." + hi;
-    return std::string("in ") + (b.lo_open ? "(" : "[") + lo + ", " + hi + (b.hi_open ? ")" : "]");
-  }
-  if (b.has_lo()) return (b.lo_open ? "> " : ">= ") + lo;
-  if (b.has_hi()) return (b.hi_open ? "< " : "<= ") + hi;
-  return "";
+std::string range_text(const Bounds& b) {
+  if (!b.has_lo() && !b.has_hi()) return "";
+  std::string text = describe_bounds(b);
+  const std::string prefix = "must be ";
+  if (text.rfind(prefix, 0) == 0) text.erase(0, prefix.size());
+  return text;
 }
 
 std::string compare_text(const FieldDef& f) {
@@ -45,13 +35,7 @@ std::string compare_text(const FieldDef& f) {
 }
 
 bool is_type_field(const FieldDef& f) {
-  if (f.object[0] != '\0' || f.kind != FieldKind::kEnum) return false;
-  const std::vector<EnumValue>& types = scenario_type_values();
-  if (f.enum_values.size() != types.size()) return false;
-  for (std::size_t k = 0; k < types.size(); ++k) {
-    if (std::string_view(f.enum_values[k].name) != types[k].name) return false;
-  }
-  return true;
+  return &f == &scenario_type_field();
 }
 
 std::string types_text(TypeMask types) {

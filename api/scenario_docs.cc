@@ -50,15 +50,15 @@ std::string value_text(const json& v) {
   return v.dump();
 }
 
-// The interval without its leading "in " (the table's parentheses say as much).
-std::string range_text(const Bounds& b, bool integer) {
-  std::string text = interval_text(b, integer);
+// The range without its leading "in " (the table's parentheses say as much).
+std::string bare_range(const Bounds& b) {
+  std::string text = range_text(b);
   if (text.rfind("in ", 0) == 0) text.erase(0, 3);
   return text;
 }
 
 std::string coordinates_text(const Bounds& b) {
-  const std::string range = interval_text(b, false);
+  const std::string range = range_text(b);
   return range.empty() ? "" : ", each coordinate " + range;
 }
 
@@ -66,15 +66,13 @@ std::string valid_text(const FieldDef& f, TypeMask row_types) {
   std::string names;
   switch (f.kind) {
     case FieldKind::kNumber:
-      return range_text(f.bounds, false);
+      return bare_range(f.bounds);
     case FieldKind::kOptionalNumber: {
-      const std::string range = range_text(f.bounds, false);
+      const std::string range = bare_range(f.bounds);
       return range.empty() ? "or null" : range + " or null";
     }
-    case FieldKind::kInteger: {
-      const std::string range = range_text(f.bounds, true);
-      return range.find("..") != std::string::npos ? range : "integer " + range;
-    }
+    case FieldKind::kInteger:
+      return "integer " + bare_range(f.bounds);
     case FieldKind::kSeed:
       return "integer >= 0";
     case FieldKind::kBool:

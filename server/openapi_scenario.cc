@@ -25,9 +25,7 @@ namespace {
 
 using api::FieldDef;
 using api::FieldKind;
-using api::interval_text;
 using api::is_type_field;
-using api::number_text;
 using api::TypeMask;
 using api::types_text;
 using nlohmann::json;
@@ -169,13 +167,6 @@ json point(const api::Bounds& b) {
   return pair(b);
 }
 
-const FieldDef& type_field() {
-  for (const FieldDef& f : api::scenario_fields()) {
-    if (is_type_field(f)) return f;
-  }
-  throw std::logic_error("the field table has no scenario type field");
-}
-
 // The presets a schema for `types` may name.
 json preset_names(TypeMask types) {
   json names = json::array();
@@ -279,15 +270,15 @@ std::string default_text(const FieldDef& f, TypeMask types) {
 
 std::string description(const FieldDef& f, TypeMask types, bool request) {
   std::string d = f.description;
-  const bool integer = f.kind == FieldKind::kInteger;
-  const std::string interval = interval_text(f.bounds, integer);
-  // Not again when the table's sentence already gives it ("..., [0, 1); 0 is open water").
-  const std::size_t bracket = interval.find_first_of("[(");
-  const bool said = bracket != std::string::npos && d.find(interval.substr(bracket)) != d.npos;
-  if (!interval.empty() && !said) {
+  // The range as the 422 message words it; not again when the table's sentence already
+  // gives it ("..., [0, 1); 0 is open water").
+  const std::string range = api::range_text(f.bounds);
+  const std::size_t bracket = range.find_first_of("[(");
+  const bool said = bracket != std::string::npos && d.find(range.substr(bracket)) != d.npos;
+  if (!range.empty() && !said) {
     const bool per_coordinate = f.kind == FieldKind::kVec2 || f.kind == FieldKind::kPoints ||
                                 f.kind == FieldKind::kPolygons;
-    d += per_coordinate ? " Each coordinate " + interval + "." : " Valid: " + interval + ".";
+    d += (per_coordinate ? " Each coordinate must be " : " Must be ") + range + ".";
   }
   if (f.kind == FieldKind::kOptionalNumber) d += " null is allowed.";
   if (const std::string rule = api::compare_text(f); !rule.empty()) {
@@ -356,7 +347,7 @@ json object_schema(const std::string& object, ScenarioType type, bool request) {
   json required = json::array();
   if (object.empty()) {
     s["description"] = type_description(type, request);
-    required.push_back(type_field().name);
+    required.push_back(api::scenario_type_field().name);
   } else if (const FieldDef* entry = object_entry(object); entry->description[0] != '\0') {
     s["description"] = entry->description;
   }
@@ -438,9 +429,10 @@ json root_schema(bool request) {
                 "filled in, as a job's `scenario` and GET /v1/presets/{name} give it. Every "
                 "field it always has is required." +
                     resolved_exceptions() + " It is itself a valid request (`ScenarioRequest`).";
-  return {{"description", description},
-          {"oneOf", one_of},
-          {"discriminator", {{"propertyName", type_field().name}, {"mapping", mapping}}}};
+  return {
+      {"description", description},
+      {"oneOf", one_of},
+      {"discriminator", {{"propertyName", api::scenario_type_field().name}, {"mapping", mapping}}}};
 }
 
 json seed_schema() {
@@ -485,7 +477,8 @@ json scenario_component_schemas() {
                   {"items", {{"type", "number"}}},
                   {"description", "A pair of finite numbers [x, y]."},
                   {"example", {0.0, 0.0}}};
-  const std::string coordinate = number_text(api::limits::kMaxCoordinateM);
+  const std::string coordinates =
+      api::range_text({-api::limits::kMaxCoordinateM, api::limits::kMaxCoordinateM});
   out["Polygon"] = {
       {"type", "array"},
       {"minItems", api::limits::kMinFloeVertices},
@@ -496,9 +489,9 @@ json scenario_component_schemas() {
            std::to_string(api::limits::kMinFloeVertices) + ".." +
            std::to_string(api::limits::kMaxFloeVertices) + " vertices for a floe, " +
            std::to_string(api::limits::kMinFloaterVertices) + ".." +
-           std::to_string(api::limits::kMaxFloaterVertices) +
-           " for the floater, coordinates in [-" + coordinate + ", " + coordinate +
-           "], no repeated vertex, not degenerate (docs/scenarios.md, Polygon rules)."}};
+           std::to_string(api::limits::kMaxFloaterVertices) + " for the floater, coordinates " +
+           coordinates +
+           ", no repeated vertex, not degenerate (docs/scenarios.md, Polygon rules)."}};
   return out;
 }
 
