@@ -568,6 +568,38 @@ TEST(OpenApiScenario, TheDocumentIsWellFormedOpenApi30) {
             std::string::npos);
 }
 
+// The document's hand-written examples name fields too: they must be what the service
+// takes and says.
+TEST(OpenApiScenario, TheExamplesAreWhatTheServiceTakesAndSays) {
+  const json& post = document()["paths"]["/v1/jobs"]["post"];
+  const json& examples = post["requestBody"]["content"]["application/json"]["examples"];
+  ASSERT_FALSE(examples.empty());
+  for (const auto& [name, example] : examples.items()) {
+    const api::ParsedScenario parsed = api::parse_scenario(example["value"]);
+    EXPECT_TRUE(parsed.ok()) << name << ": " << parsed.errors.size() << " errors, the first at "
+                             << (parsed.errors.empty() ? "" : parsed.errors[0].path);
+    EXPECT_EQ(errors_of("ScenarioRequest", example["value"]), std::vector<std::string>{}) << name;
+  }
+  const json& invalid = post["responses"]["422"]["content"]["application/problem+json"]["examples"]
+                            ["invalid-scenario"]["value"]["errors"];
+  ASSERT_FALSE(invalid.empty());
+  for (const json& e : invalid) {
+    // The example's value breaks the rule it names; the service must word it so.
+    const json::json_pointer at(e["path"].get<std::string>());
+    json request = {{"type", "moored"}};
+    const FieldDef* f = api::find_field(at.to_string());
+    if (f == nullptr) {  // an unknown field
+      request[at] = 1;
+    } else {
+      request[at] = f->bounds.has_hi() ? f->bounds.hi + 1 : f->bounds.lo - 1;
+    }
+    const api::ParsedScenario parsed = api::parse_scenario(request);
+    ASSERT_EQ(parsed.errors.size(), 1u) << request.dump();
+    EXPECT_EQ(parsed.errors[0].path, e["path"]);
+    EXPECT_EQ(parsed.errors[0].message, e["message"]);
+  }
+}
+
 // The names the document has always had are still there (clients use them).
 TEST(OpenApiScenario, KeepsTheSchemaNamesClientsUse) {
   const json& schemas = document()["components"]["schemas"];
