@@ -12,3 +12,8 @@ add_custom_command(
   VERBATIM)
 add_library(icedem_api STATIC ${ICEDEM_API_SOURCES} "${ICEDEM_PRESET_SOURCE}")
 target_link_libraries(icedem_api PUBLIC icedem_core nlohmann_json::nlohmann_json icedem_options)
+
+# The scenario's parameter table of docs/api.md, generated from the field table (the
+# test docs.api_scenario_table checks that the file holds it).
+add_executable(icedem_scenario_table tools/scenario_table.cc)
+target_link_libraries(icedem_scenario_table PRIVATE icedem_api icedem_options)

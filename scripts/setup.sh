@@ -2,7 +2,8 @@
 # Installs exactly the Debian 12 packages icedem needs to build, test and run.
 #   scripts/setup.sh          what building and serving need
 #   scripts/setup.sh --test   and what the test suite needs besides (a headless browser
-#                             for the web page's test)
+#                             for the web page's test, clang-format, and npm for the
+#                             TypeScript client's test unless node's npm is there already)
 #   scripts/setup.sh --bench  and the HTTP load generator of bench/http_throughput.sh
 #                             (flags combine: --test --bench)
 #   scripts/setup.sh --fuzz   and what the `fuzz` preset needs besides (clang 14; its
@@ -18,12 +19,16 @@ PACKAGES=(
   python3 curl
 )
 TEST_PACKAGES=(chromium clang-format python3-scipy)
+# npm (it brings node) for tests/clients/test_typescript_client.py. A machine whose Node.js
+# comes from elsewhere has its own npm, and Debian's would conflict with that nodejs.
+if ! command -v npm >/dev/null 2>&1; then TEST_PACKAGES+=(npm); fi
 BENCH_PACKAGES=(wrk)
 FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
 
+test_tools=0
 for arg in "$@"; do
   case "$arg" in
-    --test) PACKAGES+=("${TEST_PACKAGES[@]}") ;;
+    --test) PACKAGES+=("${TEST_PACKAGES[@]}"); test_tools=1 ;;
     --bench) PACKAGES+=("${BENCH_PACKAGES[@]}") ;;
     --fuzz) PACKAGES+=("${FUZZ_PACKAGES[@]}") ;;
     *) echo "usage: scripts/setup.sh [--test] [--bench] [--fuzz]" >&2; exit 2 ;;
@@ -36,6 +41,14 @@ for p in "${PACKAGES[@]}"; do
     missing+=("$p")
   fi
 done
+
+# openapi-spec-validator (tests/clients/test_openapi_spec.py) is in no Debian package,
+# only on pip's registry: tried where it is missing, and its test skips (saying so)
+# where pip cannot reach the registry.
+if [ "$test_tools" = 1 ] && ! python3 -c 'import openapi_spec_validator' 2>/dev/null; then
+  python3 -m pip install --quiet --retries 0 --timeout 15 openapi-spec-validator >/dev/null 2>&1 ||
+    echo "setup: pip could not install openapi-spec-validator; its test will be skipped" >&2
+fi
 
 if [ ${#missing[@]} -eq 0 ]; then
   exit 0
