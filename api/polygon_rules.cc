@@ -110,8 +110,17 @@ void check_floe_layout(const Scenario& s, const ErrorSink& report) {
     return;
   }
   const Aabb d = *domain;
-  const std::string where =
-      "[" + num(d.lo.x) + ", " + num(d.hi.x) + "] x [" + num(d.lo.y) + ", " + num(d.hi.y) + "] m";
+  // Appended piece by piece: GCC 12 warns falsely of an overlap (-Wrestrict) for a
+  // string literal + std::string chain here.
+  std::string where = "[";
+  where += num(d.lo.x);
+  where += ", ";
+  where += num(d.hi.x);
+  where += "] x [";
+  where += num(d.lo.y);
+  where += ", ";
+  where += num(d.hi.y);
+  where += "] m";
   const std::string what =
       s.type == ScenarioType::kTowed
           ? "the basin ahead of the iceberg, between the walls"

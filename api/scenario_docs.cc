@@ -140,7 +140,11 @@ std::string field_text(const FieldDef& f, TypeMask row_types) {
   if (f.alternative != nullptr) parts.push_back(std::string("or `") + f.alternative + "`");
   if ((f.types & row_types) != row_types) parts.push_back(types_text(f.types) + " only");
   if (f.tolerated != 0) parts.push_back(types_text(f.tolerated) + ": false only");
-  std::string out = "`" + std::string(f.name) + "` (";
+  // Appended piece by piece: GCC 12 at -O2 warns falsely of an overlap (-Wrestrict)
+  // for a string literal + std::string chain.
+  std::string out = "`";
+  out += f.name;
+  out += "` (";
   for (std::size_t k = 0; k < parts.size(); ++k) out += (k ? ", " : "") + parts[k];
   if (std::string d = default_text(f, row_types); !d.empty()) {
     out += (parts.empty() ? "" : "; ") + d;
