@@ -1,7 +1,9 @@
 // Pieces shared by the three scenario runners (core/run_*.cc). Internal to core/.
 #pragma once
 
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/ice_field.h"
@@ -131,6 +133,38 @@ void record_step(const World& world, Vec2 d, double yaw, OffsetSummary* offset,
 
 // Calls the observer; false means cancel.
 bool report_progress(RunObserver* observer, double fraction, const std::string& message);
+
+// The structure's state after a step, as the step loop of run_structure() needs it.
+struct StructureState {
+  Wrench ice;              // the ice load on the structure (World::contact_load)
+  double support_n = 0.0;  // |force| of the structure on its mooring or towing system, N
+  Vec2 offset_m;           // the displacement the offset summary records, m
+  double yaw_rad = 0.0;    // the yaw the offset summary records, rad
+};
+
+// What the moored and the towed run do differently around one shared step loop.
+struct StructureRun {
+  const char* message = "";           // shown with the progress
+  std::vector<std::string> channels;  // of the series, without t_s
+  // The state the world reports now (time t, s) and its series row, one value per
+  // channel. Called for the initial state (t = 0) and after every step.
+  std::function<Status(double t, StructureState* state, std::vector<double>* row)> read;
+  // The lines a frame at time t draws (mooring lines, towing legs).
+  std::function<std::vector<std::pair<Vec2, Vec2>>(double t)> frame_lines;
+  // Every 200 steps (and after the last one when tidy_after_last_step): removes the
+  // floes that have left and returns how many, or an error that ends the run.
+  std::function<Result<int>()> tidy;
+  bool tidy_after_last_step = false;
+};
+
+// The run of a structure in the world built so far: chooses the time step (capped at
+// `dt_cap`, s), records frame and row 0, steps to s.duration_s, polls the observer
+// (by work done and after the last step) and fills the result's series, frames, ice
+// load, offset and numerics; `support_load` gets the statistics of
+// StructureState::support_n over every step. `rows` is series_rows(s).
+Status run_structure(const Scenario& s, size_t rows, double dt_cap, World* world,
+                     const StructureRun& run, RunObserver* observer, RunResult* result,
+                     LoadStatistics* support_load);
 
 // An impact that has not ended after this many steps is abandoned (it cannot happen
 // with a valid law: a guard, not physics). The cost estimate's worst case too.

@@ -271,31 +271,40 @@ Result<RunResult> run_moored(const Scenario& s, RunObserver* observer) {
   ms.damping_krot_nm_rad = dk.krot_nm_rad;
   result.summary.mooring = ms;
 
-  if (Status st = choose_time_step(s, &world, period_cap_s(ms.natural_period_s)); !st.ok()) {
-    return st;
-  }
-  const double dt = world.time_step();
-  const auto steps = static_cast<int64_t>(std::ceil(s.duration_s / dt - 1e-9));
-
   Result<LineMonitor> lines = LineMonitor::Create(s, *mooring);
   if (!lines.ok()) return lines.status();
-  std::vector<std::string> channels = {"ice_fx_n",      "ice_fy_n",         "ice_mz_nm",
-                                       "ice_global_n",  "mooring_fx_n",     "mooring_fy_n",
-                                       "mooring_mz_nm", "mooring_global_n", "offset_x_m",
-                                       "offset_y_m",    "yaw_rad"};
+  StructureRun run;
+  run.message = "moored floater";
+  run.channels = {"ice_fx_n",     "ice_fy_n",     "ice_mz_nm",     "ice_global_n",
+                  "mooring_fx_n", "mooring_fy_n", "mooring_mz_nm", "mooring_global_n",
+                  "offset_x_m",   "offset_y_m",   "yaw_rad"};
   const bool line_series = s.output.line_tensions;
   const size_t line_count = mooring->params().lines.size();
   if (line_series) {
     for (size_t k = 1; k <= line_count; ++k)
-      channels.push_back("line_" + std::to_string(k) + "_tension_n");
+      run.channels.push_back("line_" + std::to_string(k) + "_tension_n");
   }
-  Recorder rec(channels, s.output.interval_s, *rows, s.output.frames, s.duration_s);
   std::vector<double> line_tension;
-  SampleStats ice_stats, mooring_stats;
-  OffsetSummary offset;
-  NumericsSummary& num = result.summary.numerics;
-  num.time_step_s = dt;
-  auto lines_now = [&] {
+  // The loads and pose the world reports now, and each line's loads at that pose (its
+  // maxima, and its series channels).
+  run.read = [&](double, StructureState* state, std::vector<double>* row) -> Status {
+    const Wrench ice = world.contact_load(f);
+    // The mooring's load: what the floater exerts on its mooring (the reaction of the
+    // restoring force); held fixed or driven, the support carries the ice load.
+    const Wrench moor =
+        moored ? Wrench{-world.external_load(f).force, -world.external_load(f).moment} : ice;
+    const Pose pose = world.pose(f);
+    *state = {ice, norm(moor.force), pose.position, pose.yaw};
+    *row = {ice.force.x,     ice.force.y,     ice.moment,  norm(ice.force),
+            moor.force.x,    moor.force.y,    moor.moment, norm(moor.force),
+            pose.position.x, pose.position.y, pose.yaw};
+    if (Status st = lines->observe(pose, line_series ? &line_tension : nullptr); !st.ok()) {
+      return st;
+    }
+    if (line_series) row->insert(row->end(), line_tension.begin(), line_tension.end());
+    return Status::Ok();
+  };
+  run.frame_lines = [&](double) {
     std::vector<std::pair<Vec2, Vec2>> out;
     const Pose p = world.pose(f);
     const double cs = std::cos(p.yaw), sn = std::sin(p.yaw);
@@ -304,74 +313,24 @@ Result<RunResult> run_moored(const Scenario& s, RunObserver* observer) {
     }
     return out;
   };
-  if (rec.frame_due(0.0)) rec.add_frame(snapshot(world, 0.0, lines_now()));
   const double ice_extent = s.ice.field_length_m + s.layout.upstream_gap_m + radius;
-  std::vector<double> row(11);
-  Wrench ice, moor;
-  Pose pose;
-  // The loads and pose the world reports now, into `row`.
-  auto read_state = [&] {
-    ice = world.contact_load(f);
-    // The mooring's load: what the floater exerts on its mooring (the reaction of the
-    // restoring force); held fixed or driven, the support carries the ice load.
-    moor = moored ? Wrench{-world.external_load(f).force, -world.external_load(f).moment} : ice;
-    pose = world.pose(f);
-    row = {ice.force.x,     ice.force.y,     ice.moment,  norm(ice.force),
-           moor.force.x,    moor.force.y,    moor.moment, norm(moor.force),
-           pose.position.x, pose.position.y, pose.yaw};
+  // After the last step too: a line's curve range left in the last steps is reported.
+  run.tidy_after_last_step = true;
+  run.tidy = [&]() -> Result<int> {
+    if (moored && mooring->range_violations() > 0) return mooring->range_status();
+    return remove_outflow(&world, {1.0, 0.0}, radius + s.layout.outflow_distance_m,
+                          ice_extent + 500.0);
   };
-  // Each line's loads at the pose just read: its maxima, and its series channels.
-  auto observe_lines = [&]() -> Status {
-    if (Status st = lines->observe(pose, line_series ? &line_tension : nullptr); !st.ok()) {
-      return st;
-    }
-    if (line_series) row.insert(row.end(), line_tension.begin(), line_tension.end());
-    return Status::Ok();
-  };
-  // Row 0, the initial configuration: the loads of the forces evaluated at t = 0 (the
-  // same evaluation the first step starts from; after the frame, which shows the
-  // outlines as given).
-  if (Status st = start_world(&world, observer); !st.ok()) return st;
-  read_state();
-  if (Status st = observe_lines(); !st.ok()) return st;
-  rec.offer(0.0, row);
-  WorkPoll poll;
-  double done = 0.0;  // the fraction the observer is shown from inside a step
-  const World::KeepGoing keep_going = keep_going_within_step(observer, &done, "moored floater");
-  for (int64_t n = 0; n < steps; ++n) {
-    done = static_cast<double>(n) / static_cast<double>(steps);
-    if (!world.step(keep_going)) return Status::Cancelled("the run was cancelled");
-    const double t = world.time();
-    read_state();
-    ice_stats.add(norm(ice.force));
-    mooring_stats.add(norm(moor.force));
-    record_step(world, pose.position, pose.yaw, &offset, &num);
-    if (Status st = observe_lines(); !st.ok()) return st;
-    rec.offer(t, row);
-    if (rec.frame_due(t)) rec.add_frame(snapshot(world, t, lines_now()));
-    const bool poll_now = poll.step(world.floe_count());
-    if ((n + 1) % 200 == 0 || n + 1 == steps) {
-      if (moored && mooring->range_violations() > 0) return mooring->range_status();
-      num.outflow_floes += remove_outflow(&world, {1.0, 0.0}, radius + s.layout.outflow_distance_m,
-                                          ice_extent + 500.0);
-    }
-    if (poll_now || n + 1 == steps) {
-      if (!report_progress(observer, static_cast<double>(n + 1) / static_cast<double>(steps),
-                           "moored floater")) {
-        return Status::Cancelled("the run was cancelled");
-      }
-    }
+  LoadStatistics mooring_load;
+  if (Status st = run_structure(s, *rows, period_cap_s(ms.natural_period_s), &world, run, observer,
+                                &result, &mooring_load);
+      !st.ok()) {
+    return st;
   }
+  result.summary.mooring_load = mooring_load;
   Result<std::vector<LineSummary>> line_summary = lines->summarize();
   if (!line_summary.ok()) return line_summary.status();
   result.summary.mooring->lines = std::move(*line_summary);
-  num.steps = steps;
-  rec.finish();
-  result.summary.ice_load = ice_stats.summarize();
-  result.summary.mooring_load = mooring_stats.summarize();
-  result.summary.offset = offset;
-  result.series = rec.take_series();
-  result.frames = rec.take_frames();
   return result;
 }
 

@@ -80,19 +80,37 @@ Result<RunResult> run_towed(const Scenario& s, RunObserver* observer) {
   result.summary.ice_field = field_summary(field->report);
   result.summary.ice_field->floes = static_cast<int>(world.floe_count());
 
-  if (Status st = choose_time_step(s, &world, towed_time_step_cap(s)); !st.ok()) return st;
-  const double dt = world.time_step();
-  const auto steps = static_cast<int64_t>(std::ceil(s.duration_s / dt - 1e-9));
-
-  Recorder rec({"ice_fx_n", "ice_fy_n", "ice_mz_nm", "ice_global_n", "mooring_fx_n", "mooring_fy_n",
-                "mooring_mz_nm", "mooring_global_n", "offset_x_m", "offset_y_m", "yaw_rad",
-                "tow_force_n", "carriage_x_m"},
-               s.output.interval_s, *rows, s.output.frames, s.duration_s);
-  SampleStats ice_stats, tow_stats;
-  OffsetSummary offset;
-  NumericsSummary& num = result.summary.numerics;
-  num.time_step_s = dt;
-  auto lines_now = [&](double t) {
+  StructureRun run;
+  run.message = "towing";
+  run.channels = {"ice_fx_n",     "ice_fy_n",     "ice_mz_nm",     "ice_global_n",
+                  "mooring_fx_n", "mooring_fy_n", "mooring_mz_nm", "mooring_global_n",
+                  "offset_x_m",   "offset_y_m",   "yaw_rad",       "tow_force_n",
+                  "carriage_x_m"};
+  // The loads and pose the world reports now (time t).
+  run.read = [&](double t, StructureState* state, std::vector<double>* row) -> Status {
+    const Wrench ice = world.contact_load(b);
+    const Wrench line = world.external_load(b);
+    const Pose pose = world.pose(b);
+    const Vec2 d = pose.position - start;
+    const double tow_global = norm(line.force);
+    *state = {ice, tow_global, d, pose.yaw};
+    // The towing system's load: the force the iceberg exerts on the legs.
+    *row = {ice.force.x,
+            ice.force.y,
+            ice.moment,
+            norm(ice.force),
+            -line.force.x,
+            -line.force.y,
+            -line.moment,
+            tow_global,
+            d.x,
+            d.y,
+            pose.yaw,
+            tow_global,
+            tow->carriage_x(t)};
+    return Status::Ok();
+  };
+  run.frame_lines = [&](double t) {
     std::vector<std::pair<Vec2, Vec2>> lines;
     const Pose p = world.pose(b);
     const double cs = std::cos(p.yaw), sn = std::sin(p.yaw);
@@ -102,70 +120,19 @@ Result<RunResult> run_towed(const Scenario& s, RunObserver* observer) {
     }
     return lines;
   };
-  if (rec.frame_due(0.0)) rec.add_frame(snapshot(world, 0.0, lines_now(0.0)));
-  std::vector<double> row(13);
-  Wrench ice, line;
-  Pose pose;
-  Vec2 d;
-  // The loads and pose the world reports now (time t), into `row`.
-  auto read_state = [&](double t) {
-    ice = world.contact_load(b);
-    line = world.external_load(b);
-    pose = world.pose(b);
-    d = pose.position - start;
-    const double tow_global = norm(line.force);
-    // The towing system's load: the force the iceberg exerts on the legs.
-    row = {ice.force.x,
-           ice.force.y,
-           ice.moment,
-           norm(ice.force),
-           -line.force.x,
-           -line.force.y,
-           -line.moment,
-           tow_global,
-           d.x,
-           d.y,
-           pose.yaw,
-           tow_global,
-           tow->carriage_x(t)};
+  // Every 200 steps only, not after the last: the towed summaries' outflow count has
+  // always been taken so (docs/validation.md).
+  run.tidy_after_last_step = false;
+  run.tidy = [&]() -> Result<int> {
+    return remove_outflow(&world, {1.0, 0.0}, basin_end + 200.0, radius + 200.0);
   };
-  // Row 0, the initial configuration: the loads of the forces evaluated at t = 0 (the
-  // same evaluation the first step starts from; after the frame, which shows the
-  // outlines as given).
-  if (Status st = start_world(&world, observer); !st.ok()) return st;
-  read_state(0.0);
-  rec.offer(0.0, row);
-  WorkPoll poll;
-  double done = 0.0;  // the fraction the observer is shown from inside a step
-  const World::KeepGoing keep_going = keep_going_within_step(observer, &done, "towing");
-  for (int64_t n = 0; n < steps; ++n) {
-    done = static_cast<double>(n) / static_cast<double>(steps);
-    if (!world.step(keep_going)) return Status::Cancelled("the run was cancelled");
-    const double t = world.time();
-    read_state(t);
-    ice_stats.add(norm(ice.force));
-    tow_stats.add(norm(line.force));
-    record_step(world, d, pose.yaw, &offset, &num);
-    rec.offer(t, row);
-    if (rec.frame_due(t)) rec.add_frame(snapshot(world, t, lines_now(t)));
-    const bool poll_now = poll.step(world.floe_count());
-    if ((n + 1) % 200 == 0) {
-      num.outflow_floes += remove_outflow(&world, {1.0, 0.0}, basin_end + 200.0, radius + 200.0);
-    }
-    if (poll_now) {
-      if (!report_progress(observer, static_cast<double>(n + 1) / static_cast<double>(steps),
-                           "towing")) {
-        return Status::Cancelled("the run was cancelled");
-      }
-    }
+  LoadStatistics tow_load;
+  if (Status st = run_structure(s, *rows, towed_time_step_cap(s), &world, run, observer, &result,
+                                &tow_load);
+      !st.ok()) {
+    return st;
   }
-  num.steps = steps;
-  rec.finish();
-  result.summary.ice_load = ice_stats.summarize();
-  result.summary.tow_load = tow_stats.summarize();
-  result.summary.offset = offset;
-  result.series = rec.take_series();
-  result.frames = rec.take_frames();
+  result.summary.tow_load = tow_load;
   return result;
 }
 

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/ice_field.h"
@@ -245,6 +246,38 @@ TEST(Cancellation, ARunIsAskedFromInsideADenseStep) {
   ASSERT_EQ(observer.fractions.size(), 2u);
   EXPECT_EQ(observer.fractions[0], 0.0);
   EXPECT_EQ(observer.fractions[1], 0.0);
+}
+
+// The moored and the towed run share one step loop (core/run_loop.cc): each ends on a
+// report of the whole run under its own message, whether or not the last step falls
+// on a poll by work done.
+TEST(Progress, StructureRunsEndOnAReportOfTheWholeRun) {
+  class LastReport : public RunObserver {
+   public:
+    bool on_progress(double fraction, const std::string& message) override {
+      last_fraction = fraction;
+      last_message = message;
+      return true;
+    }
+    double last_fraction = -1.0;
+    std::string last_message;
+  };
+  const std::pair<ScenarioType, const char*> runs[] = {{ScenarioType::kMoored, "moored floater"},
+                                                       {ScenarioType::kTowed, "towing"}};
+  for (const auto& [type, message] : runs) {
+    Scenario s = small_moored();
+    s.type = type;
+    s.duration_s = 2.0;
+    LastReport observer;
+    Result<RunResult> r = run_scenario(s, &observer);
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    // Too short for any poll by work done (20000 floe-steps or 200 steps,
+    // core/run_internal.h): the last report can only be the one after the last step.
+    EXPECT_LT(r->summary.numerics.steps, 200) << message;
+    EXPECT_LT(r->summary.numerics.floe_steps, 20000.0) << message;
+    EXPECT_EQ(observer.last_fraction, 1.0) << message;
+    EXPECT_EQ(observer.last_message, message);
+  }
 }
 
 TEST(Cancellation, ARunStopsDuringFieldGenerationAndDuringSteps) {
