@@ -27,51 +27,39 @@ Result<BodyId> World::add_body(BodyKind kind, std::span<const Vec2> outline, dou
   const auto id = static_cast<BodyId>(kind_.size());
   needs_prime_ = true;
 
-  kind_.push_back(kind);
-  motion_.push_back(motion);
-  mass_.push_back(mass);
-  inertia_.push_back(inertia);
+  for_each_body_column(*this, [](auto& column) { column.emplace_back(); });
+  kind_[id] = kind;
+  motion_[id] = motion;
+  mass_[id] = mass;
+  inertia_[id] = inertia;
   const bool moves = kind != BodyKind::kWall;
-  inv_mass_.push_back(moves && std::isfinite(mass) ? 1.0 / mass : 0.0);
-  inv_inertia_.push_back(moves && std::isfinite(inertia) ? 1.0 / inertia : 0.0);
-  thickness_.push_back(thickness);
-  area_.push_back(area);
-  size_.push_back(polygon_mean_caliper_diameter(outline));
+  inv_mass_[id] = moves && std::isfinite(mass) ? 1.0 / mass : 0.0;
+  inv_inertia_[id] = moves && std::isfinite(inertia) ? 1.0 / inertia : 0.0;
+  thickness_[id] = thickness;
+  area_[id] = area;
+  size_[id] = polygon_mean_caliper_diameter(outline);
   double radius = 0.0;
   for (const Vec2& v : outline) radius = std::max(radius, norm(v - c));
-  radius_.push_back(radius);
-  linear_drag_.push_back(0.0);
-  spin_drag_.push_back(0.0);
-  Gear6 gx, gy, gyaw;
-  gx.reset(c.x, twist.velocity.x, gear_dt_);
-  gy.reset(c.y, twist.velocity.y, gear_dt_);
-  gyaw.reset(0.0, twist.yaw_rate, gear_dt_);
-  gx_.push_back(gx);
-  gy_.push_back(gy);
-  gyaw_.push_back(gyaw);
-  driven_twist_.push_back(motion == Motion::kDriven ? twist : Twist{});
-  external_.push_back(nullptr);
-  structure_drag_.push_back({});
-  vertex_begin_.push_back(static_cast<uint32_t>(local_vertices_.size()));
-  vertex_count_.push_back(static_cast<uint32_t>(outline.size()));
+  radius_[id] = radius;
+  gx_[id].reset(c.x, twist.velocity.x, gear_dt_);
+  gy_[id].reset(c.y, twist.velocity.y, gear_dt_);
+  gyaw_[id].reset(0.0, twist.yaw_rate, gear_dt_);
+  if (motion == Motion::kDriven) driven_twist_[id] = twist;
+  vertex_begin_[id] = static_cast<uint32_t>(local_vertices_.size());
+  vertex_count_[id] = static_cast<uint32_t>(outline.size());
   for (const Vec2& v : outline) {
     local_vertices_.push_back(v - c);
     world_vertices_.push_back(v);
   }
-  PolygonFrame frame;
+  PolygonFrame& frame = frames_[id];
   frame.origin = c;
   frame.radius = radius;
   frame.max_inverse_length =
-      append_frame_edges({local_vertices_.data() + vertex_begin_.back(), outline.size()});
-  frames_.push_back(frame);
-  boxes_.push_back(polygon_bounds(outline));
-  is_large_.push_back(kind == BodyKind::kFloe ? 0 : 1);
-  force_.push_back({});
-  moment_.push_back(0.0);
-  contact_force_.push_back({});
-  contact_moment_.push_back(0.0);
-  external_force_.push_back({});
-  external_moment_.push_back(0.0);
+      append_frame_edges({local_vertices_.data() + vertex_begin_[id], outline.size()});
+  boxes_[id] = polygon_bounds(outline);
+  is_large_[id] = kind == BodyKind::kFloe ? 0 : 1;
+  // Drag, external load, forces and loads keep their value-initialised zero.
+  assert(columns_have_body_count());
   return id;
 }
 
@@ -192,17 +180,9 @@ int World::remove_floes(std::span<const uint8_t> remove) {
       continue;
     }
     new_index[b] = static_cast<uint32_t>(write);
-    auto move = [&](auto& v) { v[write] = v[b]; };
-    move(kind_), move(motion_), move(mass_), move(inertia_), move(inv_mass_);
-    move(inv_inertia_), move(thickness_), move(area_), move(size_), move(radius_);
-    move(linear_drag_);
-    move(spin_drag_), move(gx_), move(gy_), move(gyaw_), move(driven_twist_), move(external_);
-    move(structure_drag_), move(boxes_), move(frames_), move(is_large_), move(force_);
-    move(moment_);
-    move(contact_force_), move(contact_moment_), move(external_force_), move(external_moment_);
     const uint32_t begin = vertex_begin_[b], count = vertex_count_[b];
+    for_each_body_column(*this, [&](auto& column) { column[write] = column[b]; });
     vertex_begin_[write] = static_cast<uint32_t>(local.size());
-    vertex_count_[write] = count;
     for (uint32_t k = 0; k < count; ++k) {
       local.push_back(local_vertices_[begin + k]);
       world.push_back(world_vertices_[begin + k]);
@@ -210,15 +190,7 @@ int World::remove_floes(std::span<const uint8_t> remove) {
     ++write;
   }
   const int removed = static_cast<int>(n - write);
-  auto shrink = [&](auto& v) { v.resize(write); };
-  shrink(kind_), shrink(motion_), shrink(mass_), shrink(inertia_), shrink(inv_mass_);
-  shrink(inv_inertia_), shrink(thickness_), shrink(area_), shrink(size_), shrink(radius_);
-  shrink(linear_drag_);
-  shrink(spin_drag_), shrink(gx_), shrink(gy_), shrink(gyaw_), shrink(driven_twist_);
-  shrink(external_), shrink(structure_drag_), shrink(boxes_), shrink(frames_), shrink(is_large_);
-  shrink(force_);
-  shrink(moment_), shrink(contact_force_), shrink(contact_moment_), shrink(external_force_);
-  shrink(external_moment_), shrink(vertex_begin_), shrink(vertex_count_);
+  for_each_body_column(*this, [&](auto& column) { column.resize(write); });
   local_vertices_ = std::move(local);
   world_vertices_ = std::move(world);
   for (auto* v : {&edge_nx_, &edge_ny_, &edge_offset_, &edge_inverse_length_}) v->clear();
@@ -240,7 +212,14 @@ int World::remove_floes(std::span<const uint8_t> remove) {
   history_.resize(kept);
   contacts_.clear();
   contact_count_ = 0;
+  assert(columns_have_body_count());
   return removed;
+}
+
+bool World::columns_have_body_count() const {
+  bool same = true;
+  for_each_body_column(*this, [&](const auto& column) { same &= column.size() == kind_.size(); });
+  return same;
 }
 
 double World::stable_time_step(double factor) const {

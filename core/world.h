@@ -220,38 +220,71 @@ class World {
   bool abandoned_ = false;                 // a step was interrupted part way: the state is unusable
   const KeepGoing* keep_going_ = nullptr;  // during an interruptible call, else null
 
-  // Per body (index = BodyId).
-  std::vector<BodyKind> kind_;
-  std::vector<Motion> motion_;
-  std::vector<double> mass_, inertia_, inv_mass_, inv_inertia_, thickness_, area_, size_;
-  std::vector<double> radius_;       // largest centroid-to-vertex distance, m
-  std::vector<double> linear_drag_;  // k of F = k |u| u, kg/m (floes; structures with drag)
-  std::vector<double> spin_drag_;    // k of M = -k |w| w, kg m^2 (floes)
-  std::vector<Gear6> gx_, gy_, gyaw_;
-  std::vector<Twist> driven_twist_;
-  std::vector<ExternalLoad*> external_;
-  std::vector<uint32_t> vertex_begin_, vertex_count_;
+  // Per body (index = BodyId): one std::vector column each, listed once here. Every
+  // column is visited by for_each_body_column(): add_body() appends a value-initialised
+  // element to each before setting its own values, remove_floes() compacts each, so a
+  // new column is declared, grown and compacted by adding its line (value-initialised
+  // is then its default: zero, null, kFloe, kFree, empty drag).
+#define ICEDEM_WORLD_BODY_COLUMNS(X)                                                    \
+  X(BodyKind, kind_)                                                                    \
+  X(Motion, motion_)                                                                    \
+  X(double, mass_)                                                                      \
+  X(double, inertia_)                                                                   \
+  X(double, inv_mass_)                                                                  \
+  X(double, inv_inertia_)                                                               \
+  X(double, thickness_)                                                                 \
+  X(double, area_)                                                                      \
+  X(double, size_)                                                                      \
+  X(double, radius_)      /* largest centroid-to-vertex distance, m */                  \
+  X(double, linear_drag_) /* k of F = k |u| u, kg/m (floes; structures with drag) */    \
+  X(double, spin_drag_)   /* k of M = -k |w| w, kg m^2 (floes) */                       \
+  X(Gear6, gx_)                                                                         \
+  X(Gear6, gy_)                                                                         \
+  X(Gear6, gyaw_)                                                                       \
+  X(Twist, driven_twist_)                                                               \
+  X(ExternalLoad*, external_)                                                           \
+  X(uint32_t, vertex_begin_) /* the body's first vertex in the vertex arrays */         \
+  X(uint32_t, vertex_count_)                                                            \
+  X(Aabb, boxes_)                                                                       \
+  /* The body frames the clipper uses (clip.h): pose and radius; their pointers into */ \
+  /* the edge arrays below are set before each use. */                                  \
+  X(PolygonFrame, frames_)                                                              \
+  X(uint8_t, is_large_)                                                                 \
+  X(Vec2, force_)                                                                       \
+  X(double, moment_)                                                                    \
+  X(Vec2, contact_force_)                                                               \
+  X(Vec2, external_force_)                                                              \
+  X(double, contact_moment_)                                                            \
+  X(double, external_moment_)                                                           \
+  X(StructureDrag, structure_drag_)
+#define ICEDEM_WORLD_DECLARE_COLUMN(type, name) std::vector<type> name;
+  ICEDEM_WORLD_BODY_COLUMNS(ICEDEM_WORLD_DECLARE_COLUMN)
+#undef ICEDEM_WORLD_DECLARE_COLUMN
+  // Calls f(column) for every per-body column of `self` (a World, const or not).
+  template <class Self, class F>
+  static void for_each_body_column(Self& self, F&& f) {
+#define ICEDEM_WORLD_VISIT_COLUMN(type, name) f(self.name);
+    ICEDEM_WORLD_BODY_COLUMNS(ICEDEM_WORLD_VISIT_COLUMN)
+#undef ICEDEM_WORLD_VISIT_COLUMN
+  }
+  // Every column has one element per body (checked in debug builds).
+  bool columns_have_body_count() const;
+
+  // Per vertex, in the bodies' order (vertex_begin_, vertex_count_): the outline in the
+  // body frame and in the world frame, and the constants of the edge from each vertex
+  // in the body frame (with one element of padding at the end).
   std::vector<Vec2> local_vertices_, world_vertices_;
-  std::vector<Aabb> boxes_;
-  // The body frames the clipper uses (clip.h): pose and radius per body, and per vertex
-  // the constants of the edge from it in the body frame (with one element of padding
-  // at the end). The frames' pointers into the edge arrays are set before each use.
-  std::vector<PolygonFrame> frames_;
   std::vector<double> edge_nx_, edge_ny_, edge_offset_, edge_inverse_length_;
   double append_frame_edges(std::span<const Vec2> local);  // returns max_inverse_length
-  std::vector<uint8_t> is_large_;
-  std::vector<Vec2> force_;
-  std::vector<double> moment_;
-  std::vector<Vec2> contact_force_, external_force_;
-  std::vector<double> contact_moment_, external_moment_;
-  std::vector<StructureDrag> structure_drag_;
 
   // Contacts: candidate pairs of this step and the history of the touching pairs,
   // both sorted by pair, merged in one pass each step.
   BroadPhase broad_phase_;
   std::vector<BodyPair> pairs_;
   // A pair as one sortable key: first in the high half, second in the low half.
-  static uint64_t pair_key(BodyPair p) { return uint64_t{p.first} << 32 | p.second; }
+  static uint64_t pair_key(BodyPair p) {
+    return uint64_t{p.first} << 32 | p.second;
+  }
   std::vector<uint64_t> history_keys_, next_history_keys_;
   std::vector<ContactHistory> history_, next_history_;
   // The contacts of the last step are the first contact_count_ records; the vector only
@@ -262,5 +295,6 @@ class World {
   const Vec2* contact_bodies_vertices_ = nullptr;  // world_vertices_.data() they were set for
   StepStats stats_;
 };
+#undef ICEDEM_WORLD_BODY_COLUMNS
 
 }  // namespace icedem

@@ -356,6 +356,92 @@ TEST(World, RemovingFloesKeepsOrderAndHistory) {
   EXPECT_NEAR(world.outline(1)[0].x, 55.0, 1e-9);
 }
 
+// Every per-body accessor of body `a` of world `wa` and body `b` of world `wb`, bit for
+// bit (EXPECT_EQ on doubles: the same operations on the same values).
+void expect_same_body(const World& wa, BodyId a, const World& wb, BodyId b) {
+  EXPECT_EQ(wa.kind(a), wb.kind(b));
+  EXPECT_EQ(wa.pose(a).position.x, wb.pose(b).position.x);
+  EXPECT_EQ(wa.pose(a).position.y, wb.pose(b).position.y);
+  EXPECT_EQ(wa.pose(a).yaw, wb.pose(b).yaw);
+  EXPECT_EQ(wa.twist(a).velocity.x, wb.twist(b).velocity.x);
+  EXPECT_EQ(wa.twist(a).velocity.y, wb.twist(b).velocity.y);
+  EXPECT_EQ(wa.twist(a).yaw_rate, wb.twist(b).yaw_rate);
+  EXPECT_EQ(wa.mass(a), wb.mass(b));
+  EXPECT_EQ(wa.yaw_inertia(a), wb.yaw_inertia(b));
+  EXPECT_EQ(wa.thickness(a), wb.thickness(b));
+  EXPECT_EQ(wa.area(a), wb.area(b));
+  EXPECT_EQ(wa.size(a), wb.size(b));
+  EXPECT_EQ(wa.contact_load(a).force.x, wb.contact_load(b).force.x);
+  EXPECT_EQ(wa.contact_load(a).moment, wb.contact_load(b).moment);
+  EXPECT_EQ(wa.external_load(a).force.x, wb.external_load(b).force.x);
+  EXPECT_EQ(wa.external_load(a).moment, wb.external_load(b).moment);
+  EXPECT_EQ(wa.water_drag_force(a).x, wb.water_drag_force(b).x);
+  EXPECT_EQ(wa.water_drag_force(a).y, wb.water_drag_force(b).y);
+  const auto oa = wa.outline(a), ob = wb.outline(b);
+  const auto la = wa.local_outline(a), lb = wb.local_outline(b);
+  ASSERT_EQ(oa.size(), ob.size());
+  ASSERT_EQ(la.size(), lb.size());
+  for (size_t k = 0; k < oa.size(); ++k) {
+    EXPECT_EQ(oa[k].x, ob[k].x);
+    EXPECT_EQ(oa[k].y, ob[k].y);
+    EXPECT_EQ(la[k].x, lb[k].x);
+    EXPECT_EQ(la[k].y, lb[k].y);
+  }
+}
+
+// Removing a floe in the middle moves every per-body column of the floes after it:
+// a world that had floe B far from the others and lost it is, bit for bit, the world
+// that never had it, in every accessor right after the removal and through a later
+// collision of the two that stay (which reads the columns without accessors: inverse
+// mass and inertia, drag, radius, box, clipping frame, contact history). The floes
+// differ in every property, so a column left unmoved shows.
+TEST(World, RemovingAFloeMovesEveryColumnOfTheFloesAfterIt) {
+  WorldParams p;
+  p.water.current_m_s = {0.2, 0.1};
+  p.water.field_concentration = 0.3;
+  auto build = [&](bool with_middle) {
+    World w(p);
+    w.add_wall({1000, -50}, {1010, 50}).value();  // floes start at index 1
+    FloeSpec a;
+    a.outline = square({0, 0}, 10.0);
+    a.twist = {{0.8, 0.0}, 0.05};
+    w.add_floe(a).value();
+    if (with_middle) {
+      FloeSpec m;
+      m.outline = {{0, 300}, {12, 300}, {4, 309}};
+      m.thickness_m = 0.7;
+      m.density_kg_m3 = 900.0;
+      m.twist = {{0.0, 0.3}, -0.2};
+      w.add_floe(m).value();
+    }
+    FloeSpec c;
+    c.outline = circle_polygon({14, 0.5}, 10.0, 6);
+    c.thickness_m = 1.5;
+    c.added_mass = 0.3;
+    c.twist = {{-0.6, 0.1}, -0.03};
+    w.add_floe(c).value();
+    EXPECT_TRUE(w.set_time_step(0.05, 0.1, false).ok());
+    return w;
+  };
+  World had = build(true);
+  World never = build(false);
+  for (int n = 0; n < 10; ++n) {
+    had.step();
+    never.step();
+  }
+  ASSERT_EQ(had.remove_floes(std::vector<uint8_t>{0, 1, 0}), 1);
+  ASSERT_EQ(had.body_count(), never.body_count());
+  for (BodyId b = 0; b < had.body_count(); ++b) expect_same_body(had, b, never, b);
+  int contacts = 0;
+  for (int n = 0; n < 200; ++n) {
+    had.step();
+    never.step();
+    contacts += never.stats().contacts;
+  }
+  EXPECT_GT(contacts, 0);  // the two floes left did collide
+  for (BodyId b = 0; b < had.body_count(); ++b) expect_same_body(had, b, never, b);
+}
+
 // A structure with Eq. 19 drag released at rest in a current drifts like a floe, with
 // k = 0.5 C_f rho_w h D and no skin drag.
 TEST(WorldHydrodynamics, StructureDragFollowsEquation19) {
