@@ -119,11 +119,6 @@ Status validate_catenary_line(const CatenaryLine& l, const std::string& path) {
   return Status::Ok();
 }
 
-CatenaryProfile catenary_profile(const CatenaryLine& line, double horizontal_n, double vertical_n) {
-  const Eval e = evaluate(line, horizontal_n, vertical_n);
-  return {e.x, e.z};
-}
-
 double catenary_slack_span(const CatenaryLine& l) {
   // H -> 0: h = V/w + V^2 / (2 EA w), i.e. V^2 + 2 EA V - 2 EA w h = 0, and x = L - V/w.
   const double ea = l.ea_n, w = l.weight_n_m;

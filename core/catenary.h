@@ -58,14 +58,6 @@ struct CatenaryState {
   int iterations = 0;                // Newton iterations used by the solver
 };
 
-// Span and height of the fairlead above the anchor for fairlead tensions (H, V): the
-// left-hand sides of the equations above. REQUIRES: H > 0, V >= 0.
-struct CatenaryProfile {
-  double span_m = 0.0;
-  double height_m = 0.0;
-};
-CatenaryProfile catenary_profile(const CatenaryLine& line, double horizontal_n, double vertical_n);
-
 // The span below which the line hangs slack (H -> 0: the suspended part is vertical and
 // the rest lies on the seabed), m. REQUIRES: validate_catenary_line() is OK.
 double catenary_slack_span(const CatenaryLine& line);

@@ -201,8 +201,8 @@ Wrench Mooring::damping(const Twist& twist) const {
 }
 
 Wrench Mooring::evaluate(double time_s, const Pose& pose, const Twist& twist) {
-  last_restoring_ = restoring_impl(pose, params_.out_of_range, tension_, offset_);
-  last_damping_ = damping(twist);
+  const Wrench restoring = restoring_impl(pose, params_.out_of_range, tension_, offset_);
+  const Wrench damped = damping(twist);
   if (params_.out_of_range == OutOfRangePolicy::kError) {
     const double scale = params_.stiffness_scale;
     for (size_t i = 0; i < params_.lines.size(); ++i) {
@@ -215,8 +215,7 @@ Wrench Mooring::evaluate(double time_s, const Pose& pose, const Twist& twist) {
       }
     }
   }
-  return {last_restoring_.force + last_damping_.force,
-          last_restoring_.moment + last_damping_.moment};
+  return {restoring.force + damped.force, restoring.moment + damped.moment};
 }
 
 double Mooring::natural_period_s(double mass_kg) const {

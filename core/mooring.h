@@ -132,12 +132,6 @@ class Mooring : public ExternalLoad {
   // of restoring() with steps kMooringStiffnessStep*, curves extended linearly past their
   // ends for this derivation only), stiffness scale included.
   const MooringStiffness& line_stiffness() const { return line_stiffness_; }
-  // Eq. 9 coefficients: 2 zeta sqrt(K m), N s/m, and 2 zeta sqrt(K_rot J), N m s/rad.
-  // A negative K (a layout that destabilises the floater, see docs/mooring.md) gives
-  // no damping in that direction.
-  double damping_x_n_s_m() const { return cx_; }
-  double damping_y_n_s_m() const { return cy_; }
-  double damping_rot_nms_rad() const { return crot_; }
   // 2 pi sqrt(m / K_x) with K_x = stiffness().kx_n_m; +infinity when K_x <= 0.
   double natural_period_s(double mass_kg) const;
 
@@ -145,9 +139,6 @@ class Mooring : public ExternalLoad {
   // Zero before the first evaluate().
   std::span<const double> tensions_n() const { return tension_; }
   std::span<const double> offsets_m() const { return offset_; }
-  // Restoring and damping parts of the last evaluate().
-  const Wrench& last_restoring() const { return last_restoring_; }
-  const Wrench& last_damping() const { return last_damping_; }
 
   // Out-of-range bookkeeping (policy kError; always empty under kExtrapolate).
   // Number of (evaluate call, line) pairs whose offset left the curve's range.
@@ -161,8 +152,6 @@ class Mooring : public ExternalLoad {
   void clear_range_violations();
 
   const MooringParams& params() const { return params_; }
-  // Horizontal fairlead-to-anchor distance of each line at the reference pose, m.
-  std::span<const double> reference_distances_m() const { return reference_distance_; }
 
  private:
   Mooring() = default;
@@ -174,9 +163,11 @@ class Mooring : public ExternalLoad {
   std::string path_;
   std::vector<double> reference_distance_;
   MooringStiffness line_stiffness_, stiffness_;
+  // Eq. 9 coefficients: 2 zeta sqrt(K m), N s/m, and 2 zeta sqrt(K_rot J), N m s/rad;
+  // a negative K (a layout that destabilises the floater, docs/mooring.md) gives no
+  // damping in that direction.
   double cx_ = 0.0, cy_ = 0.0, crot_ = 0.0;
   std::vector<double> tension_, offset_;
-  Wrench last_restoring_, last_damping_;
   int64_t violations_ = 0;
   std::optional<RangeViolation> first_;
 };

@@ -80,9 +80,4 @@ struct StructureDrag {
   double width_m = 0.0;     // D: the width facing the flow, m, >= 0
 };
 
-// Time-step control (docs/model.md §7).
-struct StepParams {
-  double time_step_factor = 0.1;  // dt = factor * pi * sqrt(min m / (E h)), in (0, 1]
-};
-
 }  // namespace icedem

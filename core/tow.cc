@@ -73,7 +73,6 @@ Wrench Tow::evaluate(double time_s, const Pose& pose, const Twist&) {
     w.force += f;
     w.moment += cross(r, f);
   }
-  last_force_ = norm(w.force);
   return w;
 }
 

@@ -38,8 +38,6 @@ class Tow : public ExternalLoad {
   // piecewise-linear speed, exact).
   double carriage_speed(double time_s) const;
   double carriage_x(double time_s) const;
-  // Magnitude of the resultant towing force at the last evaluate(), N.
-  double last_tow_force() const { return last_force_; }
   const std::array<TowLeg, 2>& legs() const { return legs_; }
 
  private:
@@ -48,7 +46,6 @@ class Tow : public ExternalLoad {
   std::vector<Vec2> schedule_;  // (t, v)
   double x0_;
   std::array<TowLeg, 2> legs_;
-  double last_force_ = 0.0;
 };
 
 }  // namespace icedem

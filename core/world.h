@@ -207,7 +207,6 @@ class World {
   void compute_water_forces();
   void compute_external_loads();
   void correct();
-  double floe_drag_coefficient(BodyId b) const;
 
   WorldParams params_;
   ContactLaw law_;
