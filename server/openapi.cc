@@ -16,6 +16,7 @@
 #include "icedem/version.h"
 #include "server/api_routes.h"
 #include "server/openapi_scenario.h"
+#include "server/openapi_studies.h"
 
 namespace icedem::server {
 
@@ -156,6 +157,10 @@ const char* const kHead = R"JSON({
           {"name": "owner", "in": "query", "required": false,
            "description": "Only jobs submitted with the token of this name (tokens on). A user token lists only its own jobs anyway and may name only itself (another name is 403 `forbidden`); an admin token lists everyone's without it, and with it empty the jobs submitted without tokens.",
            "schema": {"type": "string", "maxLength": 64, "pattern": "^[A-Za-z0-9._@-]*$"}},
+          {"name": "study", "in": "query", "required": false, "description": "Only the jobs of this study.",
+           "schema": {"type": "string", "pattern": "^[0-9]+$"}},
+          {"name": "tag", "in": "query", "required": false, "description": "Only jobs with this tag.",
+           "schema": {"type": "string", "minLength": 1, "maxLength": 64}},
           {"name": "limit", "in": "query", "required": false, "description": "Jobs per page.",
            "schema": {"type": "integer", "minimum": 1, "maximum": 1000, "default": 20}},
           {"name": "cursor", "in": "query", "required": false,
@@ -388,7 +393,7 @@ const char* const kComponents = R"JSON({
   "schemas": {
     "Problem": {
       "type": "object",
-      "description": "An RFC 9457 problem details object. Problem types (`type` = `/problems/<slug>`): bad-request 400, malformed-json 400, invalid-query 400, unauthorized 401, forbidden 403, not-found 404, result-not-ready 404, no-result 404, method-not-allowed 405 (with an `Allow` header), job-finished 409, payload-too-large 413, uri-too-long 414, unsupported-media-type 415, misdirected-request 421, request-header-fields-too-large 431, invalid-scenario 422, too-costly 422, idempotency-key-reused 422, invalid-input 422, quota-exceeded 429, internal-error 500, queue-full 503, unavailable 503, over-capacity 503. A failed job carries its failure as `problem` with type run-failed, whose status is that of the cause (422 for input the run itself found invalid, e.g. a mooring line leaving its tension curve, with the field in `errors`; 500 otherwise). Any other HTTP error is http-<code>.",
+      "description": "An RFC 9457 problem details object. Problem types (`type` = `/problems/<slug>`): bad-request 400, malformed-json 400, invalid-query 400, unauthorized 401, forbidden 403, not-found 404, result-not-ready 404, no-result 404, method-not-allowed 405 (with an `Allow` header), job-finished 409, payload-too-large 413, uri-too-long 414, unsupported-media-type 415, misdirected-request 421, request-header-fields-too-large 431, invalid-scenario 422, invalid-study 422, too-costly 422, idempotency-key-reused 422, invalid-input 422, quota-exceeded 429, internal-error 500, queue-full 503, unavailable 503, over-capacity 503. A failed job carries its failure as `problem` with type run-failed, whose status is that of the cause (422 for input the run itself found invalid, e.g. a mooring line leaving its tension curve, with the field in `errors`; 500 otherwise). Any other HTTP error is http-<code>.",
       "required": ["type", "title", "status", "detail"],
       "properties": {
         "type": {"type": "string", "description": "A relative URI reference `/problems/<slug>` naming the kind of problem.", "example": "/problems/invalid-scenario"},
@@ -444,6 +449,10 @@ const char* const kComponents = R"JSON({
         "scenario": {"oneOf": [{"$ref": "#/components/schemas/Scenario"}],
                      "description": "The resolved scenario (every default filled in). Absent in job lists."},
         "problem": {"$ref": "#/components/schemas/Problem"},
+        "name": {"type": "string", "nullable": true, "description": "Its study's name (null for a job submitted alone)."},
+        "tags": {"type": "array", "items": {"type": "string"}, "description": "Its study's tags ([] for a job submitted alone)."},
+        "study": {"type": "string", "nullable": true, "description": "The study it belongs to (null for none)."},
+        "study_point": {"type": "integer", "minimum": 0, "description": "Its point's index in the study's `definition.points` (only for a study's job)."},
         "links": {"type": "array", "items": {"$ref": "#/components/schemas/Link"},
                   "description": "self; and for successful jobs summary, series, series-csv and frame (the first)."}
       }
@@ -611,7 +620,9 @@ void add_bearer_tokens(nlohmann::json& j) {
       {"content",
        {{"application/problem+json", {{"schema", {{"$ref", "#/components/schemas/Problem"}}}}}}}};
   for (auto& [path, item] : j["paths"].items()) {
-    if (path.rfind("/v1/jobs", 0) != 0 && path != "/metrics") continue;
+    if (path.rfind("/v1/jobs", 0) != 0 && path.rfind("/v1/studies", 0) != 0 && path != "/metrics") {
+      continue;
+    }
     for (auto& [method, op] : item.items()) {
       if (!op.is_object() || !op.contains("responses")) continue;
       op["security"] = json::array({{{"bearer", json::array()}}, json::object()});
@@ -661,6 +672,16 @@ const std::string& openapi_document() {
     j["paths"].update(nlohmann::json::parse(kResultPaths));
     j["components"] = nlohmann::json::parse(kComponents);
     j["components"]["schemas"].update(scenario_component_schemas());
+    j["paths"].update(study_openapi_paths());
+    j["components"]["schemas"].update(study_openapi_schemas());
+    j["components"]["parameters"]["StudyId"] = {
+        {"name", "id"},
+        {"in", "path"},
+        {"required", true},
+        {"description", "Study id (digits)."},
+        {"schema", {{"type", "string"}, {"pattern", "^[0-9]+$"}}}};
+    j["tags"].push_back(
+        {{"name", "studies"}, {"description", "Sweeps and seed ensembles as one request"}});
     auto& preset_names = j["paths"]["/v1/presets/{name}"]["parameters"][0]["schema"]["enum"];
     for (const api::PresetInfo& p : api::preset_list()) preset_names.push_back(p.name);
     add_bearer_tokens(j);
