@@ -6,6 +6,7 @@
 #include <span>
 #include <vector>
 
+#include "api/field_paths.h"
 #include "api/scenario_json.h"
 #include "core/ice_field.h"
 #include "core/layout.h"
@@ -91,7 +92,7 @@ void check_floe_layout(const Scenario& s, const ErrorSink& report) {
   if (floes.empty()) return;
   Result<Aabb> domain = explicit_floe_domain(s);
   if (!domain.ok()) {
-    report({domain.status().path(), domain.status().message()});
+    report({field_path(domain.status().field()), domain.status().message()});
     return;
   }
   const Aabb d = *domain;
@@ -112,7 +113,7 @@ void check_floe_layout(const Scenario& s, const ErrorSink& report) {
     if (bad == f.size()) {
       inside.push_back(k);
     } else {
-      report({"/ice/floes_m/" + std::to_string(k) + "/" + std::to_string(bad),
+      report({field_path({FieldId::kIceFloesM, k, bad}),
               "lies outside the ice domain " + where + " (" + what + ")"});
     }
   }
@@ -132,13 +133,13 @@ void check_floe_layout(const Scenario& s, const ErrorSink& report) {
   const FloeOverlapSearch found =
       find_overlapping_floes(placed, d.lo, d.hi, limits::kMaxReportedErrors + 1, budget);
   for (const FloeOverlap& o : found.overlaps) {
-    report({"/ice/floes_m/" + std::to_string(inside[o.later]),
+    report({field_path({FieldId::kIceFloesM, inside[o.later]}),
             "overlaps floe " + std::to_string(inside[o.earlier]) + " (common area " +
                 num(o.area_m2) + " m^2; floes may share edges, but not more than " +
                 num(kFloeOverlapTolerance) + " of the smaller floe's area)"});
   }
   if (found.over_budget) {
-    report({"/ice/floes_m",
+    report({field_path(FieldId::kIceFloesM),
             "the floes are too unequal in size, or too thin, to be checked for overlaps: "
             "more than " +
                 std::to_string(limits::kMaxOverlapCandidatesPerFloe) +

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <utility>
 
+#include "api/field_paths.h"
+
 namespace icedem::api {
 
 nlohmann::json Problem::to_json() const {
@@ -91,8 +93,9 @@ Problem from_status(const Status& status) {
       return not_found(status.message());
     case StatusCode::kInvalidArgument:
     case StatusCode::kOutOfRange: {
-      Problem p = make(422, "invalid-input", "Invalid input", status.ToString());
-      if (!status.path().empty()) p.errors.push_back({status.path(), status.message()});
+      Problem p = make(422, "invalid-input", "Invalid input", status_text(status));
+      if (!status.field().empty())
+        p.errors.push_back({field_path(status.field()), status.message()});
       return p;
     }
     // The store's and the run's own failures carry a library's words (SQLite's

@@ -104,17 +104,22 @@ Result<std::vector<int>> select_channels(const Series& series, const SeriesQuery
     if (c < 0) {
       std::string known;
       for (const auto& ch : series.channels) known += (known.empty() ? "" : ", ") + ch;
-      return Status::InvalidArgument("unknown channel \"" + name + "\" (channels: " + known + ")",
-                                     "channels");
+      return Status::InvalidArgument("unknown channel \"" + name + "\" (channels: " + known + ")");
     }
     out.push_back(c);
   }
   return out;
 }
 
-Result<std::vector<size_t>> select_rows(const Series& series, const SeriesQuery& query) {
-  if (query.every < 1) return Status::InvalidArgument("must be an integer >= 1", "every");
-  if (query.from_s > query.to_s) return Status::InvalidArgument("must be <= to_s", "from_s");
+Result<std::vector<size_t>> select_rows(const Series& series, const SeriesQuery& query,
+                                        std::string* parameter) {
+  // Query parameters are no scenario field: a Status cannot name them, the caller is told.
+  const auto refuse = [parameter](const char* name, const char* rule) {
+    if (parameter != nullptr) *parameter = name;
+    return Status::InvalidArgument(rule);
+  };
+  if (query.every < 1) return refuse("every", "must be an integer >= 1");
+  if (query.from_s > query.to_s) return refuse("from_s", "must be <= to_s");
   std::vector<size_t> rows;
   const int t = series.index_of("t_s");
   const size_t n = series.samples();

@@ -25,9 +25,11 @@ struct SeriesQuery {
   int every = 1;  // keep every n-th sample
 };
 
-// The rows of `series` a query keeps (indices), after checking its channels.
-// Returns an error naming the unknown channel.
-Result<std::vector<size_t>> select_rows(const Series& series, const SeriesQuery& query);
+// The rows of `series` a query keeps (indices). An error's message gives the rule and,
+// when `parameter` is given, *parameter the query parameter at fault ("every", "from_s").
+Result<std::vector<size_t>> select_rows(const Series& series, const SeriesQuery& query,
+                                        std::string* parameter = nullptr);
+// The channels a query keeps (indices); an error names the unknown channel.
 Result<std::vector<int>> select_channels(const Series& series, const SeriesQuery& query);
 
 // CSV: a header row of channel names, then one row per sample; numbers with 17

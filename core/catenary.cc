@@ -89,20 +89,27 @@ double tolerance(const CatenaryLine& l, double span) {
 
 }  // namespace
 
-Status validate_catenary_line(const CatenaryLine& l, const std::string& path) {
-  const auto positive = [&](double v, const char* field, const char* what) -> Status {
+Status validate_catenary_line(const CatenaryLine& l) {
+  const auto positive = [&](double v, FieldId field, const char* what) -> Status {
     if (!(v > 0.0) || !std::isfinite(v)) {
       return Status::InvalidArgument(
-          std::string(what) + " must be a positive number; got " + num(v), path + field);
+          std::string(what) + " must be a positive number; got " + num(v), field);
     }
     return Status::Ok();
   };
-  if (Status s = positive(l.length_m, "/length_m", "line length"); !s.ok()) return s;
-  if (Status s = positive(l.ea_n, "/ea_n", "axial rigidity EA"); !s.ok()) return s;
-  if (Status s = positive(l.weight_n_m, "/wet_weight_n_m", "wet weight per length"); !s.ok()) {
+  if (Status s = positive(l.length_m, FieldId::kMooringCatenaryLengthM, "line length"); !s.ok()) {
     return s;
   }
-  if (Status s = positive(l.height_m, "/water_depth_m", "fairlead height above the seabed");
+  if (Status s = positive(l.ea_n, FieldId::kMooringCatenaryEaN, "axial rigidity EA"); !s.ok()) {
+    return s;
+  }
+  if (Status s =
+          positive(l.weight_n_m, FieldId::kMooringCatenaryWetWeightNM, "wet weight per length");
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = positive(l.height_m, FieldId::kMooringCatenaryWaterDepthM,
+                          "fairlead height above the seabed");
       !s.ok()) {
     return s;
   }
@@ -110,11 +117,11 @@ Status validate_catenary_line(const CatenaryLine& l, const std::string& path) {
     return Status::InvalidArgument("line length " + num(l.length_m) +
                                        " m must exceed the fairlead height " + num(l.height_m) +
                                        " m above the seabed",
-                                   path + "/length_m");
+                                   FieldId::kMooringCatenaryLengthM);
   }
   if (!(l.seabed_friction >= 0.0) || !std::isfinite(l.seabed_friction)) {
     return Status::InvalidArgument("seabed friction must be >= 0; got " + num(l.seabed_friction),
-                                   path + "/seabed_friction");
+                                   FieldId::kMooringCatenarySeabedFriction);
   }
   return Status::Ok();
 }
@@ -249,7 +256,7 @@ Result<CatenaryCurve> catenary_curve(const CatenaryLine& l, double pretension_n,
   if (Status s = validate_catenary_line(l); !s.ok()) return s;
   if (!(pretension_n > 0.0) || !std::isfinite(pretension_n)) {
     return Status::InvalidArgument("pretension must be positive; got " + num(pretension_n),
-                                   "/pretension_n");
+                                   FieldId::kMooringCatenaryPretensionN);
   }
   if (!(o.step_m > 0.0) || !std::isfinite(o.step_m) || !(o.min_offset_m <= 0.0) ||
       !(o.max_offset_m >= 0.0) || !std::isfinite(o.min_offset_m) ||
@@ -269,7 +276,7 @@ Result<CatenaryCurve> catenary_curve(const CatenaryLine& l, double pretension_n,
         "a pretension of " + num(pretension_n) +
             " N lifts the whole line off the seabed (no catenary with seabed contact); lower "
             "it or allow anchor uplift",
-        "/pretension_n");
+        FieldId::kMooringCatenaryPretensionN);
   }
   CatenaryCurve out;
   out.span0_m = zero->span_m;
@@ -299,9 +306,9 @@ Result<CatenaryCurve> catenary_curve(const CatenaryLine& l, double pretension_n,
     out.curve.tension_n.push_back(s.horizontal_n);
     out.states.push_back(s);
   }
-  if (Status s = out.curve.validate("/catenary"); !s.ok()) {
+  if (Status s = out.curve.validate(); !s.ok()) {
     return Status::InvalidArgument("the catenary curve is unusable: " + s.message(),
-                                   "/pretension_n");
+                                   FieldId::kMooringCatenaryPretensionN);
   }
   return out;
 }
@@ -310,23 +317,26 @@ Result<std::vector<MooringLine>> catenary_spread(int count, double fairlead_radi
                                                  double first_heading_deg, const CatenaryLine& line,
                                                  double pretension_n,
                                                  const CatenaryCurveOptions& options,
-                                                 const std::string& path) {
+                                                 FieldId fairlead_radius_field) {
   if (count < 1 || count > 1000) {
     return Status::InvalidArgument("line count must be in 1..1000; got " + std::to_string(count),
-                                   path + "/count");
+                                   FieldId::kMooringCatenaryCount);
   }
   if (!(fairlead_radius_m >= 0.0) || !std::isfinite(fairlead_radius_m)) {
     return Status::InvalidArgument("fairlead radius must be >= 0; got " + num(fairlead_radius_m),
-                                   path + "/fairlead_radius_m");
+                                   fairlead_radius_field);
   }
   if (!std::isfinite(first_heading_deg)) {
-    return Status::InvalidArgument("first heading must be finite", path + "/first_heading_deg");
+    return Status::InvalidArgument("first heading must be finite",
+                                   FieldId::kMooringCatenaryFirstHeadingDeg);
   }
-  if (Status s = validate_catenary_line(line, path); !s.ok()) return s;
+  if (Status s = validate_catenary_line(line); !s.ok()) return s;
   Result<CatenaryCurve> curve = catenary_curve(line, pretension_n, options);
   if (!curve.ok()) {
+    // A curve that names no field of its own (a failed solve) is the spread's.
     return Status(curve.status().code(), curve.status().message(),
-                  curve.status().path().empty() ? path : path + curve.status().path());
+                  curve.status().field().empty() ? FieldRef(FieldId::kMooringCatenary)
+                                                 : curve.status().field());
   }
   std::vector<MooringLine> lines;
   lines.reserve(static_cast<size_t>(count));

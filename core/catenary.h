@@ -43,8 +43,10 @@ struct CatenaryLine {
   double seabed_friction = 0.0;  // C_B, seabed friction coefficient, >= 0
 };
 
-// OK when every field is finite and in its range. Errors name `path` + "/<field>".
-Status validate_catenary_line(const CatenaryLine& line, const std::string& path = {});
+// OK when every field is finite and in its range. Errors name the field of
+// Scenario::mooring.catenary the offending value comes from (FieldId::kMooringCatenary*:
+// a CatenaryLine is always built from it, core/run_internal.h catenary_line()).
+Status validate_catenary_line(const CatenaryLine& line);
 
 // The line's static shape for a given span.
 struct CatenaryState {
@@ -112,7 +114,8 @@ struct CatenaryCurve {
 
 // The curve of H against horizontal offset d around the span x0 at which H equals
 // `pretension_n` (> 0). Offsets that make the line slack (span <= catenary_slack_span())
-// tabulate H = 0. Error paths are relative ("/pretension_n", "/length_m", ...).
+// tabulate H = 0. Errors name the catenary's fields (kMooringCatenaryPretensionN,
+// kMooringCatenaryLengthM, ...), or none for the options and the solver.
 Result<CatenaryCurve> catenary_curve(const CatenaryLine& line, double pretension_n,
                                      const CatenaryCurveOptions& options = {});
 
@@ -120,11 +123,12 @@ Result<CatenaryCurve> catenary_curve(const CatenaryLine& line, double pretension
 // about the body-frame origin at headings first_heading_deg + k * 360 / count, anchors
 // at radius fairlead_radius_m + x0 along the same heading (world frame, the floater's
 // reference centroid at the origin), each with catenary_curve(line, pretension_n).
-// Error paths name `path` + "/<field>".
-Result<std::vector<MooringLine>> catenary_spread(int count, double fairlead_radius_m,
-                                                 double first_heading_deg, const CatenaryLine& line,
-                                                 double pretension_n,
-                                                 const CatenaryCurveOptions& options = {},
-                                                 const std::string& path = {});
+// Errors name the catenary's fields, the whole spread (kMooringCatenary) for a curve that
+// cannot be tabulated, and `fairlead_radius_field` for the radius: it is no field of the
+// catenary but follows from the floater's outline (its diameter, or its polygon).
+Result<std::vector<MooringLine>> catenary_spread(
+    int count, double fairlead_radius_m, double first_heading_deg, const CatenaryLine& line,
+    double pretension_n, const CatenaryCurveOptions& options = {},
+    FieldId fairlead_radius_field = FieldId::kFloaterDiameterM);
 
 }  // namespace icedem

@@ -226,8 +226,8 @@ std::vector<Poly> tessellate(std::span<const Vec2> generators, Vec2 lo, Vec2 hi,
   return cells;
 }
 
-Status invalid(std::string message, std::string path) {
-  return Status::InvalidArgument(std::move(message), std::move(path));
+Status invalid(std::string message, FieldRef field) {
+  return Status::InvalidArgument(std::move(message), field);
 }
 
 std::string num(double v) {
@@ -236,13 +236,18 @@ std::string num(double v) {
   return buf;
 }
 
+// The domain is no scenario field (its errors used to name a path that named none): its
+// length (x) and width (y) are the ice field's, so a bad extent names the one it comes
+// from (make_field, core/run.cc, names the basin's instead for a towed run).
 Status validate_domain(Vec2 lo, Vec2 hi) {
-  if (!std::isfinite(lo.x) || !std::isfinite(lo.y) || !std::isfinite(hi.x) ||
-      !std::isfinite(hi.y)) {
-    return invalid("the domain corners must be finite", "/ice/domain");
+  const bool x_finite = std::isfinite(lo.x) && std::isfinite(hi.x);
+  if (!x_finite || !std::isfinite(lo.y) || !std::isfinite(hi.y)) {
+    return invalid("the domain corners must be finite",
+                   x_finite ? FieldId::kIceFieldWidthM : FieldId::kIceFieldLengthM);
   }
   if (!(lo.x < hi.x) || !(lo.y < hi.y)) {
-    return invalid("the domain must have positive length and width (lo < hi)", "/ice/domain");
+    return invalid("the domain must have positive length and width (lo < hi)",
+                   lo.x < hi.x ? FieldId::kIceFieldWidthM : FieldId::kIceFieldLengthM);
   }
   return Status::Ok();
 }
@@ -459,20 +464,23 @@ Result<IceField> generate_ice_field(const IceFieldSpec& spec) {
   if (Status s = validate_domain(spec.lo, spec.hi); !s.ok()) return s;
   const double c = spec.concentration;
   if (!std::isfinite(c) || c < 0.0 || c >= 1.0) {
-    return invalid("concentration must be in [0, 1); got " + num(c), "/ice/concentration");
+    return invalid("concentration must be in [0, 1); got " + num(c), FieldId::kIceConcentration);
   }
   const double target = spec.mean_floe_size_m;
   if (!std::isfinite(target) || target <= 0.0) {
-    return invalid("mean floe size must be positive; got " + num(target), "/ice/mean_floe_size_m");
+    return invalid("mean floe size must be positive; got " + num(target),
+                   FieldId::kIceMeanFloeSizeM);
   }
   if (spec.tessellations < 1 || spec.tessellations > kMaxTessellations) {
     return invalid("tessellations must be in 1.." + std::to_string(kMaxTessellations) + "; got " +
                        std::to_string(spec.tessellations),
-                   "/ice/tessellations");
+                   FieldId::kIceTessellations);
   }
   const double tol = spec.size_tolerance;
   if (!std::isfinite(tol) || tol <= 0.0 || tol > 0.5) {
-    return invalid("size tolerance must be in (0, 0.5]; got " + num(tol), "/ice/size_tolerance");
+    // No scenario field (its error used to name a path that named none): the runs leave
+    // the default, so a bad tolerance is the caller's and the error names no field.
+    return invalid("size tolerance must be in (0, 0.5]; got " + num(tol), {});
   }
   const double length = spec.hi.x - spec.lo.x;
   const double width = spec.hi.y - spec.lo.y;
@@ -485,7 +493,7 @@ Result<IceField> generate_ice_field(const IceFieldSpec& spec) {
                        " x " + num(width) + " m domain at concentration " + num(c) +
                        " (the largest possible, one floe made from the whole domain, measures " +
                        num(largest) + " m)",
-                   "/ice/mean_floe_size_m");
+                   FieldId::kIceMeanFloeSizeM);
   }
 
   if (c == 0.0) {
@@ -505,7 +513,7 @@ Result<IceField> generate_ice_field(const IceFieldSpec& spec) {
     return invalid("a mean floe size of " + num(target) + " m in this domain needs about " +
                        num(estimate) + " floes; at most " + std::to_string(kMaxIceFieldGenerators) +
                        " are supported",
-                   "/ice/mean_floe_size_m");
+                   FieldId::kIceMeanFloeSizeM);
   }
   int n = static_cast<int>(
       std::clamp(std::round(estimate), 1.0, static_cast<double>(kMaxIceFieldGenerators)));
@@ -561,7 +569,7 @@ Result<IceField> generate_ice_field(const IceFieldSpec& spec) {
                      num(100.0 * tol) + "% in this domain: the closest was " + num(best.size) +
                      " m with " + std::to_string(best.n) +
                      " generators (the domain may be too small for floes this size)",
-                 "/ice/mean_floe_size_m");
+                 FieldId::kIceMeanFloeSizeM);
 }
 
 Result<IceField> explicit_ice_field(std::vector<std::vector<Vec2>> floes, Vec2 lo, Vec2 hi) {
@@ -570,14 +578,14 @@ Result<IceField> explicit_ice_field(std::vector<std::vector<Vec2>> floes, Vec2 l
   std::vector<Aabb> boxes(n);
   std::vector<double> areas(n);
   for (std::size_t k = 0; k < n; ++k) {
-    const std::string path = "/ice/floes_m/" + std::to_string(k);
-    if (Status s = validate_convex_polygon(floes[k], path); !s.ok()) return s;
+    const FieldRef floe{FieldId::kIceFloesM, k};
+    if (Status s = validate_convex_polygon(floes[k], floe); !s.ok()) return s;
     boxes[k] = polygon_bounds(floes[k]);
     if (boxes[k].lo.x < lo.x || boxes[k].lo.y < lo.y || boxes[k].hi.x > hi.x ||
         boxes[k].hi.y > hi.y) {
       return invalid("floe " + std::to_string(k) + " is not inside the ice domain [" + num(lo.x) +
                          ", " + num(hi.x) + "] x [" + num(lo.y) + ", " + num(hi.y) + "] m",
-                     path);
+                     floe);
     }
     areas[k] = polygon_area(floes[k]);
   }
@@ -601,7 +609,7 @@ Result<IceField> explicit_ice_field(std::vector<std::vector<Vec2>> floes, Vec2 l
   if (found) {
     return invalid("floe " + std::to_string(bad_j) + " overlaps floe " + std::to_string(bad_i) +
                        " (overlap area " + num(bad_area) + " m^2)",
-                   "/ice/floes_m/" + std::to_string(bad_j));
+                   FieldRef{FieldId::kIceFloesM, bad_j});
   }
   IceField field;
   field.lo = lo;

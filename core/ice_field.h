@@ -15,10 +15,11 @@
 // centroid-to-vertex distance), in metres. Coordinates are world-frame metres, x along
 // the drift. docs/model.md ("Ice field") records the choices made.
 //
-// Errors are returned as Status (never thrown), with the path of the offending input
-// (kCancelled when IceFieldSpec::keep_going said stop):
-// "/ice/concentration", "/ice/mean_floe_size_m", "/ice/tessellations",
-// "/ice/size_tolerance", "/ice/domain", "/ice/floes_m/<k>" (the scenario field of explicit floes).
+// Errors are returned as Status (never thrown), naming the offending scenario field
+// (kCancelled when IceFieldSpec::keep_going said stop): kIceConcentration,
+// kIceMeanFloeSizeM, kIceTessellations, kIceFieldLengthM or kIceFieldWidthM for a bad
+// domain extent, FieldRef{kIceFloesM, k} for explicit floe k; a bad size_tolerance (no
+// scenario field) names none.
 //
 // Thread safety: pure functions of their arguments (no shared state); a call may run
 // on any thread concurrently with others.
@@ -36,7 +37,7 @@
 namespace icedem {
 
 // Largest number of generators generate_ice_field() will use (a request that would
-// need more is refused on /ice/mean_floe_size_m): bounds memory and time.
+// need more is refused on kIceMeanFloeSizeM): bounds memory and time.
 inline constexpr int kMaxIceFieldGenerators = 4'000'000;
 // Largest `tessellations` accepted (many relaxations make unnaturally round floes and
 // cost one Voronoi diagram each per trial).
@@ -92,8 +93,8 @@ struct IceField {
 
 // docs/model.md §3, steps 1-5 and 7. The result is a pure function of the spec (the same
 // spec gives the same floes, bit for bit, on the same build). Errors:
-// InvalidArgument with the path of the offending field for an invalid spec; on
-// /ice/mean_floe_size_m also when the domain is too small for floes of that size or
+// InvalidArgument naming the offending field for an invalid spec; on
+// kIceMeanFloeSizeM also when the domain is too small for floes of that size or
 // the size cannot be met within the tolerance.
 Result<IceField> generate_ice_field(const IceFieldSpec& spec);
 
@@ -103,10 +104,10 @@ Result<IceField> generate_ice_field(const IceFieldSpec& spec);
 inline constexpr double kFloeOverlapTolerance = 1e-9;
 
 // User-placed floes. Each must be a valid convex counter-clockwise polygon
-// (validate_convex_polygon; path "/ice/floes_m/<k>"), lie inside the domain [lo, hi]
+// (validate_convex_polygon; field FieldRef{kIceFloesM, k}), lie inside the domain [lo, hi]
 // (touching its boundary is allowed), and overlap no other floe (an overlap area above
-// kFloeOverlapTolerance of the smaller floe's area is an error naming both indices, on
-// the path of the later one). Cost grows about linearly with the number of floes for
+// kFloeOverlapTolerance of the smaller floe's area is an error naming both indices, on the
+// field of the later one). Cost grows about linearly with the number of floes for
 // floes of similar size (a uniform grid over the floe boxes).
 Result<IceField> explicit_ice_field(std::vector<std::vector<Vec2>> floes, Vec2 lo, Vec2 hi);
 

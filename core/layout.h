@@ -21,9 +21,14 @@ namespace icedem {
 //  towed: the basin ahead of the iceberg, from 5 m in front of it (its centre starts at
 //    x = D/2 + 10 m) to basin_length_m, between the side walls at y = +-basin_width_m/2
 //    (a floe inside cannot touch the iceberg or the walls).
-// Errors: InvalidArgument on /floater/polygon_m for an invalid floater polygon, on
-// /tow/basin_length_m when the basin leaves no room ahead of the iceberg; on /type for
-// impact jobs (they take no explicit floes).
+// Errors: InvalidArgument on the floater's outline (floater_outline_field) when it is
+// not a valid polygon, on kTowBasinLengthM when the basin leaves no room ahead of the
+// iceberg; on kType for impact jobs (they take no explicit floes).
 Result<Aabb> explicit_floe_domain(const Scenario& s);
+
+// The field the floater's outline comes from, for its errors: floater.polygon_m when
+// given, else floater.diameter_m (the circle's; with no polygon_m in the scenario, an
+// error on it would name no field).
+FieldId floater_outline_field(const FloaterSpec& fs);
 
 }  // namespace icedem

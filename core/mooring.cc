@@ -24,40 +24,40 @@ bool finite(Vec2 v) {
 
 // --- TensionCurve -------------------------------------------------------------------
 
-Status TensionCurve::validate(const std::string& path) const {
+Status TensionCurve::validate(FieldRef field) const {
   if (offset_m.size() != tension_n.size()) {
     return Status::InvalidArgument("a tension curve needs as many tensions (" +
                                        std::to_string(tension_n.size()) + ") as offsets (" +
                                        std::to_string(offset_m.size()) + ")",
-                                   path);
+                                   field);
   }
   if (offset_m.size() < 2) {
     return Status::InvalidArgument(
         "a tension curve needs at least 2 (offset, tension) points; got " +
             std::to_string(offset_m.size()),
-        path);
+        field);
   }
   for (size_t k = 0; k < offset_m.size(); ++k) {
     const std::string at = "point " + std::to_string(k) + " (offset " + num(offset_m[k]) +
                            " m, tension " + num(tension_n[k]) + " N)";
     if (!std::isfinite(offset_m[k]) || !std::isfinite(tension_n[k])) {
-      return Status::InvalidArgument(at + " is not finite", path);
+      return Status::InvalidArgument(at + " is not finite", field);
     }
     if (tension_n[k] < 0.0) {
-      return Status::InvalidArgument(at + ": tension must be >= 0 (a line cannot push)", path);
+      return Status::InvalidArgument(at + ": tension must be >= 0 (a line cannot push)", field);
     }
     if (k > 0 && !(offset_m[k] > offset_m[k - 1])) {
-      return Status::InvalidArgument(at + ": offsets must be strictly increasing", path);
+      return Status::InvalidArgument(at + ": offsets must be strictly increasing", field);
     }
     if (k > 0 && tension_n[k] < tension_n[k - 1]) {
-      return Status::InvalidArgument(at + ": tension must not decrease as the offset grows", path);
+      return Status::InvalidArgument(at + ": tension must not decrease as the offset grows", field);
     }
   }
   if (!(offset_m.front() <= 0.0 && offset_m.back() >= 0.0)) {
     return Status::InvalidArgument("the curve's offsets [" + num(offset_m.front()) + ", " +
                                        num(offset_m.back()) +
                                        "] m must include 0 (the reference pose)",
-                                   path);
+                                   field);
   }
   return Status::Ok();
 }
@@ -84,33 +84,45 @@ double TensionCurve::tension(double d, OutOfRangePolicy policy) const {
 
 // --- Mooring ------------------------------------------------------------------------
 
-Result<Mooring> Mooring::Create(MooringParams params, const std::string& path) {
-  const auto bad = [&](const std::string& msg, const std::string& field) {
-    return Status::InvalidArgument(msg, path + field);
+Result<Mooring> Mooring::Create(MooringParams params, MooringLineSource source) {
+  Mooring m;
+  m.source_ = source;
+  const auto bad = [](const std::string& msg, FieldRef field) {
+    return Status::InvalidArgument(msg, field);
   };
-  if (params.lines.empty()) return bad("a mooring needs at least one line", "/lines");
+  if (params.lines.empty()) {
+    // A spread has no lines field: its line count is mooring.catenary.count.
+    return bad("a mooring needs at least one line", source == MooringLineSource::kExplicit
+                                                        ? FieldId::kMooringLines
+                                                        : FieldId::kMooringCatenaryCount);
+  }
   if (!(params.stiffness_scale > 0.0) || !std::isfinite(params.stiffness_scale)) {
     return bad("stiffness scale must be a positive number; got " + num(params.stiffness_scale),
-               "/stiffness_scale");
+               FieldId::kMooringStiffnessScale);
   }
   if (!(params.damping_ratio >= 0.0 && params.damping_ratio < 1.0)) {
     return bad("damping ratio must be in [0, 1); got " + num(params.damping_ratio),
-               "/damping_ratio");
+               FieldId::kMooringDampingRatio);
   }
+  // The mass and the yaw inertia are the floater's (they were reported under the
+  // mooring, at paths that named no field).
   if (!(params.mass_kg > 0.0) || !std::isfinite(params.mass_kg)) {
-    return bad("floater mass must be positive; got " + num(params.mass_kg), "/mass_kg");
+    return bad("floater mass must be positive; got " + num(params.mass_kg),
+               FieldId::kFloaterMassKg);
   }
   if (!(params.yaw_inertia_kg_m2 > 0.0) || !std::isfinite(params.yaw_inertia_kg_m2)) {
     return bad("floater yaw inertia must be positive; got " + num(params.yaw_inertia_kg_m2),
-               "/yaw_inertia_kg_m2");
+               FieldId::kFloaterYawInertiaKgM2);
   }
   if (!finite(params.reference_position_m)) {
-    return bad("reference position must be finite", "/reference_position_m");
+    // No scenario field: the runs put the reference at the origin. A bad one is the
+    // caller's, so the error names no field.
+    return bad("reference position must be finite", {});
   }
-  const std::pair<const std::optional<double>*, const char*> given[] = {
-      {&params.kx_n_m, "/kx_n_m"},
-      {&params.ky_n_m, "/ky_n_m"},
-      {&params.krot_nm_rad, "/krot_nm_rad"}};
+  const std::pair<const std::optional<double>*, FieldId> given[] = {
+      {&params.kx_n_m, FieldId::kMooringKxNM},
+      {&params.ky_n_m, FieldId::kMooringKyNM},
+      {&params.krot_nm_rad, FieldId::kMooringKrotNmRad}};
   for (const auto& [k, field] : given) {
     if (k->has_value() && !(**k >= 0.0 && std::isfinite(**k))) {
       return bad("a given stiffness must be a finite number >= 0; got " + num(**k), field);
@@ -121,20 +133,24 @@ Result<Mooring> Mooring::Create(MooringParams params, const std::string& path) {
   distances.reserve(params.lines.size());
   for (size_t i = 0; i < params.lines.size(); ++i) {
     const MooringLine& line = params.lines[i];
-    const std::string lp = "/lines/" + std::to_string(i);
-    if (!finite(line.fairlead_m)) return bad("fairlead must be finite", lp + "/fairlead_m");
-    if (!finite(line.anchor_m)) return bad("anchor must be finite", lp + "/anchor_m");
-    if (Status s = line.curve.validate(path + lp + "/curve"); !s.ok()) return s;
+    if (!finite(line.fairlead_m)) {
+      return bad("fairlead must be finite", m.line_field(FieldId::kMooringLineFairleadM, i));
+    }
+    if (!finite(line.anchor_m)) {
+      return bad("anchor must be finite", m.line_field(FieldId::kMooringLineAnchorM, i));
+    }
+    if (Status s = line.curve.validate(m.line_field(FieldId::kMooringLineCurve, i)); !s.ok()) {
+      return s;
+    }
     const double dist = norm(line.anchor_m - (params.reference_position_m + line.fairlead_m));
     if (!(dist > 0.0)) {
-      return bad("the anchor lies on the fairlead at the reference pose", lp + "/anchor_m");
+      return bad("the anchor lies on the fairlead at the reference pose",
+                 m.line_field(FieldId::kMooringLineAnchorM, i));
     }
     distances.push_back(dist);
   }
-  Mooring m;
   m.reference_distance_ = std::move(distances);
   m.params_ = std::move(params);
-  m.path_ = path;
   m.tension_.assign(m.params_.lines.size(), 0.0);
   m.offset_.assign(m.params_.lines.size(), 0.0);
 
@@ -243,7 +259,15 @@ std::optional<std::string> Mooring::range_error() const {
 Status Mooring::range_status() const {
   const std::optional<std::string> msg = range_error();
   if (!msg) return Status::Ok();
-  return Status::OutOfRange(*msg, path_ + "/lines/" + std::to_string(first_->line) + "/curve");
+  return Status::OutOfRange(
+      *msg, line_field(FieldId::kMooringLineCurve, static_cast<std::size_t>(first_->line)));
+}
+
+FieldRef Mooring::line_field(FieldId member, std::size_t i) const {
+  // A spread's lines are not in the scenario (a path into mooring.lines named no field
+  // for them): the catenary they were built from is what the user changes.
+  if (source_ == MooringLineSource::kCatenarySpread) return FieldId::kMooringCatenary;
+  return {member, i};
 }
 
 void Mooring::clear_range_violations() {

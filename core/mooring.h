@@ -53,9 +53,10 @@ struct TensionCurve {
   std::vector<double> tension_n;  // T(d), N, >= 0 (a line cannot push), non-decreasing,
                                   // finite; as many values as offsets, at least 2
 
-  // OK when the rules in the comments above hold. Errors are InvalidArgument with
-  // `path` (e.g. "/mooring/lines/3/curve") and a message naming the offending point.
-  Status validate(const std::string& path) const;
+  // OK when the rules in the comments above hold. Errors are InvalidArgument naming
+  // `field` (e.g. FieldRef{FieldId::kMooringLineCurve, 3}) and, in the message, the
+  // offending point.
+  Status validate(FieldRef field = {}) const;
 
   // REQUIRES (all below): validate() is OK.
   double min_offset() const { return offset_m.front(); }
@@ -106,11 +107,21 @@ struct RangeViolation {
 inline constexpr double kMooringStiffnessStepM = 0.01;      // translation, m
 inline constexpr double kMooringStiffnessStepRad = 1.0e-4;  // yaw, rad
 
+// Where a mooring's lines come from: it decides the field an error about a line names.
+enum class MooringLineSource {
+  kExplicit,  // Scenario::mooring.lines, in order: line i is FieldRef{kMooringLine*, i}
+  // A catenary spread (catenary_spread() of Scenario::mooring.catenary): the scenario has
+  // no line of its own to point at, so an error about any line names kMooringCatenary.
+  kCatenarySpread,
+};
+
 class Mooring : public ExternalLoad {
  public:
-  // Validates `params`; errors name paths below `path` ("/mooring/lines/3/curve",
-  // "/mooring/stiffness_scale", ...).
-  static Result<Mooring> Create(MooringParams params, const std::string& path = "/mooring");
+  // Validates `params`; errors name the scenario field at fault
+  // (FieldRef{kMooringLineCurve, 3}, kMooringStiffnessScale, kFloaterMassKg, ...), a
+  // line's as `source` says.
+  static Result<Mooring> Create(MooringParams params,
+                                MooringLineSource source = MooringLineSource::kExplicit);
 
   // Restoring wrench (Eq. 8) plus damping (Eq. 9) at the given predicted state.
   // Records the per-line tensions and, under kError, out-of-range offsets.
@@ -156,7 +167,8 @@ class Mooring : public ExternalLoad {
   // A message for the job's failure: which line, the offset, the range, when, and how
   // many evaluations were out of range. Empty when none.
   std::optional<std::string> range_error() const;
-  // The same as an OutOfRange Status naming "<path>/lines/<i>/curve"; OK when none.
+  // The same as an OutOfRange Status naming line i's curve (kMooringLineCurve, or
+  // kMooringCatenary for a spread); OK when none.
   Status range_status() const;
   void clear_range_violations();
 
@@ -170,8 +182,11 @@ class Mooring : public ExternalLoad {
   Wrench restoring_impl(const Pose& pose, OutOfRangePolicy policy, std::span<double> tension,
                         std::span<double> offset) const;
 
+  // The field an error about line `i`'s `member` (kMooringLine*) names, as source_ says.
+  FieldRef line_field(FieldId member, std::size_t i) const;
+
   MooringParams params_;
-  std::string path_;
+  MooringLineSource source_ = MooringLineSource::kExplicit;
   std::vector<double> reference_distance_;
   MooringStiffness line_stiffness_, stiffness_;
   double cx_ = 0.0, cy_ = 0.0, crot_ = 0.0;

@@ -150,12 +150,12 @@ PolygonCheck check_convex_polygon(std::span<const Vec2> poly) {
   return {};
 }
 
-Status validate_convex_polygon(std::span<const Vec2> poly, const std::string& path) {
+Status validate_convex_polygon(std::span<const Vec2> poly, FieldRef field) {
   // Vertex indices in messages are 0-based, like the JSON arrays they come from.
   const std::size_t n = poly.size();
   const PolygonCheck c = check_convex_polygon(poly);
   auto fail = [&](std::string message) {
-    return Status::InvalidArgument(std::move(message), path);
+    return Status::InvalidArgument(std::move(message), field);
   };
   switch (c.fault) {
     case PolygonFault::kNone:

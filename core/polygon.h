@@ -75,8 +75,8 @@ PolygonCheck check_convex_polygon(std::span<const Vec2> poly);
 
 // OK when the polygon has 3..kMaxPolygonVertices finite vertices, no two consecutive
 // vertices equal, strictly positive area, and is convex and counter-clockwise.
-// `path` is copied into the returned Status to locate the polygon in the input.
-Status validate_convex_polygon(std::span<const Vec2> poly, const std::string& path = {});
+// `field` is copied into the returned Status to locate the polygon in the input.
+Status validate_convex_polygon(std::span<const Vec2> poly, FieldRef field = {});
 
 // Regular n-gon of circumradius `radius` centred on `center`, first vertex at angle
 // `phase` (rad), counter-clockwise. REQUIRES: n >= 3, radius > 0.

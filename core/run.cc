@@ -53,13 +53,15 @@ Status add_floes(World* world, const std::vector<std::vector<Vec2>>& floes, doub
     f.twist.velocity = velocity;
     Result<BodyId> id = world->add_floe(f);
     if (!id.ok()) {
-      return Status::InvalidArgument(id.status().message(), "/ice/floes_m/" + std::to_string(k));
+      return Status::InvalidArgument(id.status().message(), FieldRef{FieldId::kIceFloesM, k});
     }
   }
   return Status::Ok();
 }
 
-Result<IceField> make_field(const Scenario& s, Vec2 lo, Vec2 hi, RunObserver* observer) {
+namespace {
+
+Result<IceField> build_field(const Scenario& s, Vec2 lo, Vec2 hi, RunObserver* observer) {
   if (!s.ice.floes_m.empty()) return explicit_ice_field(s.ice.floes_m, lo, hi);
   IceFieldSpec spec;
   spec.lo = lo;
@@ -72,6 +74,20 @@ Result<IceField> make_field(const Scenario& s, Vec2 lo, Vec2 hi, RunObserver* ob
     return report_progress(observer, 0.0, "generating the ice field");
   };
   return generate_ice_field(spec);
+}
+
+}  // namespace
+
+Result<IceField> make_field(const Scenario& s, Vec2 lo, Vec2 hi, RunObserver* observer) {
+  Result<IceField> field = build_field(s, lo, hi, observer);
+  if (field.ok() || s.type != ScenarioType::kTowed) return field;
+  // A towed run's domain is the basin ahead of the iceberg, and a towed scenario has no
+  // ice.field_length_m or field_width_m: a bad extent is the basin's.
+  const FieldId f = field.status().field().field;
+  if (f != FieldId::kIceFieldLengthM && f != FieldId::kIceFieldWidthM) return field;
+  return Status(
+      field.status().code(), field.status().message(),
+      f == FieldId::kIceFieldLengthM ? FieldId::kTowBasinLengthM : FieldId::kTowBasinWidthM);
 }
 
 IceFieldSummary field_summary(const IceFieldReport& r) {
@@ -134,7 +150,7 @@ Result<size_t> series_rows(const Scenario& s) {
   if (!(n <= kMaxSeriesSamples)) {
     return Status::InvalidArgument(
         "the series would have more than 2^53 rows (duration_s / interval_s): raise the interval",
-        "/output/interval_s");
+        FieldId::kOutputIntervalS);
   }
   return static_cast<size_t>(n);
 }
@@ -271,8 +287,8 @@ constexpr double kGeneratedVertices = 7.0;
 // Channels of the series (core/run_*.cc).
 constexpr int kMooredChannels = 12, kTowedChannels = 14, kImpactChannels = 7;
 
-Status cannot(const std::string& why, const std::string& path) {
-  return Status::InvalidArgument("cannot estimate the cost: " + why, path);
+Status cannot(const std::string& why, FieldRef field) {
+  return Status::InvalidArgument("cannot estimate the cost: " + why, field);
 }
 
 }  // namespace
@@ -307,13 +323,13 @@ Result<CostEstimate> estimate_cost(const Scenario& s) {
     vertices = kGeneratedVertices;
   } else {
     double field_area = 0.0, dt_cap = 0.0;
-    const char* size_path = "/ice/field_length_m";
+    FieldId size_field = FieldId::kIceFieldLengthM;
     if (s.type == ScenarioType::kTowed) {
       // The basin ahead of the iceberg (run_towed.cc).
       field_area = std::max(0.0, s.tow.basin_length_m - s.tow.iceberg_diameter_m - 15.0) *
                    s.tow.basin_width_m;
       dt_cap = internal::towed_time_step_cap(s);
-      size_path = "/tow/basin_length_m";
+      size_field = FieldId::kTowBasinLengthM;
       e.series_channels = kTowedChannels;
     } else {
       field_area = s.ice.field_length_m * s.ice.field_width_m;
@@ -336,7 +352,7 @@ Result<CostEstimate> estimate_cost(const Scenario& s) {
       }
       vertices = explicit_vertices;
       if (!(lightest_area > 0.0) || !std::isfinite(lightest_area)) {
-        return cannot("an explicit floe has no area", "/ice/floes_m");
+        return cannot("an explicit floe has no area", FieldId::kIceFloesM);
       }
     } else if (s.ice.concentration > 0.0) {
       const double size = s.ice.mean_floe_size_m;
@@ -346,7 +362,7 @@ Result<CostEstimate> estimate_cost(const Scenario& s) {
       lightest_area = mean_area * std::min(0.25, 0.5 / std::log(std::max(generated, 2.0)));
       vertices = generated * kGeneratedVertices;
     }
-    if (!std::isfinite(e.floes)) return cannot("the number of floes is not finite", size_path);
+    if (!std::isfinite(e.floes)) return cannot("the number of floes is not finite", size_field);
     if (s.numerics.time_step_s) {
       dt = *s.numerics.time_step_s;
     } else {
@@ -356,7 +372,7 @@ Result<CostEstimate> estimate_cost(const Scenario& s) {
     }
     if (!(dt > 0.0) || !std::isfinite(dt)) {
       return cannot("no positive time step (a floe of zero area, or a massless structure)",
-                    "/numerics/time_step_s");
+                    FieldId::kNumericsTimeStepS);
     }
     e.time_step_s = dt;
     e.steps = std::ceil(s.duration_s / dt - 1e-9);
@@ -364,7 +380,7 @@ Result<CostEstimate> estimate_cost(const Scenario& s) {
     // (Recorder: interpolated between steps).
     e.series_samples = internal::series_sample_count(s.duration_s, s.output.interval_s);
     if (!std::isfinite(e.series_samples)) {
-      return cannot("the series would have no finite number of rows", "/output/interval_s");
+      return cannot("the series would have no finite number of rows", FieldId::kOutputIntervalS);
     }
     e.frames = static_cast<int>(std::min<double>(s.output.frames, e.steps + 1.0));
   }
@@ -381,7 +397,7 @@ Result<CostEstimate> estimate_cost(const Scenario& s) {
                    e.frames * (kFrameBytesPerVertex * frame_vertices +
                                kFrameBytesPerFloe * frame_floes + kFrameBytesFixed);
   for (const double v : {e.steps, e.floe_steps, e.series_samples, e.memory_bytes}) {
-    if (!std::isfinite(v) || v < 0.0) return cannot("a figure is not finite", "/duration_s");
+    if (!std::isfinite(v) || v < 0.0) return cannot("a figure is not finite", FieldId::kDurationS);
   }
   return e;
 }

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "core/catenary.h"
+#include "core/layout.h"
 #include "core/mooring.h"
 #include "core/polygon.h"
 #include "core/run_internal.h"
@@ -25,7 +26,7 @@ Result<std::vector<MooringLine>> mooring_lines(const Scenario& s, double fairlea
   if (m.lines.empty()) {
     return catenary_spread(m.catenary.count, fairlead_radius, m.catenary.first_heading_deg,
                            catenary_line(m.catenary), m.catenary.pretension_n, {},
-                           "/mooring/catenary");
+                           floater_outline_field(s.floater));
   }
   std::vector<MooringLine> lines;
   for (const MooringLineSpec& spec : m.lines) {
@@ -70,7 +71,7 @@ class LineMonitor {
       // The span at zero offset, as catenary_curve() finds it.
       Result<CatenaryState> zero = catenary_at_tension(line, c.pretension_n);
       if (!zero.ok())
-        return Status(zero.status().code(), zero.status().message(), "/mooring/catenary");
+        return Status(zero.status().code(), zero.status().message(), FieldId::kMooringCatenary);
       lm.catenary_ = line;
       lm.span0_m_ = zero->span_m;
       for (size_t k = 0; k < n; ++k) {
@@ -142,7 +143,7 @@ class LineMonitor {
     Result<CatenaryState> st = catenary_state(*catenary_, span0_m_ + scaled_offset_m);
     if (!st.ok()) {
       return Status(st.status().code(), "line loads: " + st.status().message(),
-                    "/mooring/catenary");
+                    FieldId::kMooringCatenary);
     }
     return st;
   }
@@ -163,7 +164,7 @@ Result<std::vector<Vec2>> floater_body(const FloaterSpec& fs) {
   std::vector<Vec2> body = fs.polygon_m.empty()
                                ? circle_polygon({0.0, 0.0}, fs.diameter_m, fs.vertices)
                                : centred_on_centroid(fs.polygon_m);
-  if (Status st = validate_convex_polygon(body, "/floater/polygon_m"); !st.ok()) return st;
+  if (Status st = validate_convex_polygon(body, floater_outline_field(fs)); !st.ok()) return st;
   return body;
 }
 
@@ -187,7 +188,8 @@ Result<Mooring> make_mooring(const Scenario& s, double fairlead_radius) {
   mp.kx_n_m = s.mooring.kx_n_m;
   mp.ky_n_m = s.mooring.ky_n_m;
   mp.krot_nm_rad = s.mooring.krot_nm_rad;
-  return Mooring::Create(std::move(mp), "/mooring");
+  return Mooring::Create(std::move(mp), s.mooring.lines.empty() ? MooringLineSource::kCatenarySpread
+                                                                : MooringLineSource::kExplicit);
 }
 
 double natural_period_s(double mass_kg, double kx_n_m) {

@@ -70,7 +70,8 @@ Result<RunResult> run_towed(const Scenario& s, RunObserver* observer) {
   const Vec2 field_hi{basin_end, half_width};
   RunResult result;
   if (field_hi.x <= field_lo.x) {
-    return Status::InvalidArgument("the basin is too short for the iceberg", "/tow/basin_length_m");
+    return Status::InvalidArgument("the basin is too short for the iceberg",
+                                   FieldId::kTowBasinLengthM);
   }
   Result<IceField> field = make_field(s, field_lo, field_hi, observer);
   if (!field.ok()) return field.status();

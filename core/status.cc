@@ -25,7 +25,7 @@ const char* status_code_name(StatusCode code) {
 }
 
 std::string Status::ToString() const {
-  return path_.empty() ? message_ : path_ + ": " + message_;
+  return field_.empty() ? message_ : to_string(field_) + ": " + message_;
 }
 
 }  // namespace icedem

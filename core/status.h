@@ -2,9 +2,10 @@
 //
 // Nothing in core/ throws across its public interface. A function that can fail
 // returns a Status (or a Result<T> holding either a value or a Status). The
-// message names what was wrong in words a user can act on; `path` optionally
-// names the offending input as a JSON Pointer-like path ("/ice/concentration")
-// so that api/ can turn it into a problem+json entry without parsing text.
+// message names what was wrong in words a user can act on; `field` optionally
+// names the offending scenario input as a FieldRef (core/field_id.h: a field id
+// and, in a list, the element's index), which api/ maps to the request's JSON
+// Pointer (api/field_paths.h) without parsing text. core/ never spells a path.
 //
 // Thread safety: plain values, safe to copy between threads.
 #pragma once
@@ -13,6 +14,8 @@
 #include <string>
 #include <utility>
 #include <variant>
+
+#include "core/field_id.h"
 
 namespace icedem {
 
@@ -30,15 +33,15 @@ enum class StatusCode {
 class [[nodiscard]] Status {
  public:
   Status() = default;  // OK
-  Status(StatusCode code, std::string message, std::string path = {})
-      : code_(code), message_(std::move(message)), path_(std::move(path)) {}
+  Status(StatusCode code, std::string message, FieldRef field = {})
+      : code_(code), message_(std::move(message)), field_(field) {}
 
   static Status Ok() { return {}; }
-  static Status InvalidArgument(std::string msg, std::string path = {}) {
-    return {StatusCode::kInvalidArgument, std::move(msg), std::move(path)};
+  static Status InvalidArgument(std::string msg, FieldRef field = {}) {
+    return {StatusCode::kInvalidArgument, std::move(msg), field};
   }
-  static Status OutOfRange(std::string msg, std::string path = {}) {
-    return {StatusCode::kOutOfRange, std::move(msg), std::move(path)};
+  static Status OutOfRange(std::string msg, FieldRef field = {}) {
+    return {StatusCode::kOutOfRange, std::move(msg), field};
   }
   static Status FailedPrecondition(std::string msg) {
     return {StatusCode::kFailedPrecondition, std::move(msg)};
@@ -51,15 +54,18 @@ class [[nodiscard]] Status {
   bool ok() const { return code_ == StatusCode::kOk; }
   StatusCode code() const { return code_; }
   const std::string& message() const { return message_; }
-  const std::string& path() const { return path_; }
+  // The scenario field the error is about; empty() when none.
+  const FieldRef& field() const { return field_; }
 
-  // "path: message", or just the message when there is no path.
+  // "kIceFloesM[3]: message", or just the message when there is no field: for logs and
+  // test diagnostics. Answers to users say the field's JSON Pointer instead
+  // (api::status_text, api/field_paths.h).
   std::string ToString() const;
 
  private:
   StatusCode code_ = StatusCode::kOk;
   std::string message_;
-  std::string path_;
+  FieldRef field_;
 };
 
 // The name of a code, e.g. "invalid argument".

@@ -9,21 +9,21 @@ Result<Tow> Tow::Create(std::vector<Vec2> schedule, double carriage_x0,
                         std::array<TowLeg, 2> legs) {
   if (schedule.empty()) {
     return Status::InvalidArgument("the speed schedule needs at least one point",
-                                   "/tow/speed_schedule");
+                                   FieldId::kTowSpeedSchedule);
   }
   for (size_t k = 0; k < schedule.size(); ++k) {
     if (!std::isfinite(schedule[k].x) || !std::isfinite(schedule[k].y)) {
       return Status::InvalidArgument("not a finite number",
-                                     "/tow/speed_schedule/" + std::to_string(k));
+                                     FieldRef{FieldId::kTowSpeedSchedule, k});
     }
     if (k > 0 && !(schedule[k].x > schedule[k - 1].x)) {
       return Status::InvalidArgument("times must be strictly increasing",
-                                     "/tow/speed_schedule/" + std::to_string(k) + "/0");
+                                     FieldRef{FieldId::kTowSpeedSchedule, k, 0});
     }
   }
   for (const TowLeg& leg : legs) {
     if (!(leg.stiffness_n_m > 0.0) || !(leg.length_m > 0.0)) {
-      return Status::InvalidArgument("tow legs need positive stiffness and length", "/tow");
+      return Status::InvalidArgument("tow legs need positive stiffness and length", FieldId::kTow);
     }
   }
   return Tow(std::move(schedule), carriage_x0, legs);

@@ -254,7 +254,7 @@ double World::stable_time_step(double factor) const {
 
 Status World::set_time_step(double dt, double bound_factor, bool force) {
   if (!(dt > 0.0) || !std::isfinite(dt)) {
-    return Status::InvalidArgument("time step must be positive", "/numerics/time_step_s");
+    return Status::InvalidArgument("time step must be positive", FieldId::kNumericsTimeStepS);
   }
   const double bound = stable_time_step(bound_factor);
   if (!force && bound > 0.0 && dt > bound) {
@@ -262,7 +262,7 @@ Status World::set_time_step(double dt, double bound_factor, bool force) {
                                        " s exceeds the stability bound " + std::to_string(bound) +
                                        " s (factor " + std::to_string(bound_factor) +
                                        " of the lightest floe's contact duration)",
-                                   "/numerics/time_step_s");
+                                   FieldId::kNumericsTimeStepS);
   }
   for (size_t b = 0; b < kind_.size(); ++b) {
     gx_[b].rescale(gear_dt_, dt);

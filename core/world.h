@@ -129,7 +129,7 @@ class World {
   // dt = factor * pi * sqrt(min over floes of m / (E h)); 0 when there is no floe.
   double stable_time_step(double factor) const;
   // Sets dt (s). A dt larger than the bound stable_time_step(bound_factor) is refused
-  // (InvalidArgument naming /numerics/time_step_s) unless `force`. Changing dt keeps
+  // (InvalidArgument naming kNumericsTimeStepS) unless `force`. Changing dt keeps
   // every body's state (the integrator's scaled derivatives are rescaled).
   // REQUIRES: dt > 0 before the first step().
   Status set_time_step(double dt, double bound_factor, bool force);

@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "api/field_paths.h"
 #include "api/presets.h"
 #include "api/result_json.h"
 #include "api/scenario_json.h"
@@ -21,7 +22,7 @@ using nlohmann::json;
 // The problem for a failed store call; the Status (SQLite's words) goes to the log only.
 void send_status(HttpResponse& res, const Status& status) {
   send_problem(res, api::from_status(status));
-  res.log_note = status.ToString();
+  res.log_note = api::status_text(status);
 }
 
 void send_json(HttpResponse& res, const json& body, int status = 200) {
@@ -110,7 +111,7 @@ std::optional<storage::JobRecord> find_job(JobService& jobs, const Principal& wh
     send_problem(res, job.status().code() == StatusCode::kNotFound
                           ? api::not_found("no job " + std::to_string(*id))
                           : api::from_status(job.status()));
-    if (job.status().code() != StatusCode::kNotFound) res.log_note = job.status().ToString();
+    if (job.status().code() != StatusCode::kNotFound) res.log_note = api::status_text(job.status());
     return std::nullopt;
   }
   return *job;
@@ -298,8 +299,9 @@ void handle_series(JobService& jobs, const Principal& who, const HttpRequest& re
   if (format != "csv" && format != "json") errors.push_back({"format", "must be csv or json"});
   Result<std::vector<int>> channels = api::select_channels(*series, q);
   if (!channels.ok()) errors.push_back({"channels", channels.status().message()});
-  Result<std::vector<size_t>> rows = api::select_rows(*series, q);
-  if (!rows.ok()) errors.push_back({rows.status().path(), rows.status().message()});
+  std::string parameter;
+  Result<std::vector<size_t>> rows = api::select_rows(*series, q, &parameter);
+  if (!rows.ok()) errors.push_back({parameter, rows.status().message()});
   if (!errors.empty()) {
     send_problem(res, api::Problem{400, "invalid-query", "Invalid query parameters",
                                    errors[0].path + " " + errors[0].message, errors});

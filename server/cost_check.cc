@@ -2,6 +2,8 @@
 
 #include <sstream>
 
+#include "api/field_paths.h"
+
 namespace icedem::server {
 
 namespace {
@@ -28,7 +30,7 @@ std::optional<api::Problem> check_cost(const Scenario& scenario, const CostLimit
     // The status message is ours (core's), never client text.
     return too_costly(
         "the job's cost cannot be estimated, so it is refused: " + e.status().message() +
-        (e.status().path().empty() ? "" : " (at " + e.status().path() + ")"));
+        (e.status().field().empty() ? "" : " (at " + api::field_path(e.status().field()) + ")"));
   }
   if (estimate != nullptr) *estimate = *e;
   if (e->floe_steps > limits.max_floe_steps) {

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "api/field_paths.h"
 #include "api/result_json.h"
 #include "api/scenario_json.h"
 #include "core/run.h"
@@ -143,7 +144,7 @@ SubmitResult JobService::submit(const std::string& body, const std::string& idem
                                  {}};
     } else {
       out.problem = api::from_status(created.status());
-      out.cause = created.status().ToString();
+      out.cause = api::status_text(created.status());
     }
     return out;
   }
@@ -321,12 +322,11 @@ void JobService::run_job(const storage::JobRecord& job) {
       return;
     }
     api::Problem p = api::from_status(result.status());
-    p.detail = result.status().ToString();  // the core's own words, no library text
+    p.detail = api::status_text(result.status());  // the core's own words, no library text
     p.slug = "run-failed";
     p.title = "The simulation failed";
-    const Status written = write_with_retries([&] {
-      return store_->fail(job.id, options_.owner, p.body(), result.status().ToString(), stamp());
-    });
+    const Status written = write_with_retries(
+        [&] { return store_->fail(job.id, options_.owner, p.body(), p.detail, stamp()); });
     finish(false, written.code() == StatusCode::kFailedPrecondition, written.ok());
     return;
   }

@@ -19,6 +19,7 @@
 #include <sstream>
 #include <thread>
 
+#include "api/field_paths.h"
 #include "api/plot_svg.h"
 #include "api/result_json.h"
 #include "api/scenario_json.h"
@@ -131,7 +132,7 @@ std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, std::ostream& err
         const auto start = std::chrono::steady_clock::now();
         o.result.emplace(run_scenario(parsed.scenario, &progress));
         o.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        if (!o.result->ok()) o.error = o.result->status().ToString();
+        if (!o.result->ok()) o.error = api::status_text(o.result->status());
       }
       std::lock_guard<std::mutex> lock(mu);
       err << "validate: [" << ++done << "/" << jobs.size() << "] " << jobs[i].name
@@ -281,9 +282,9 @@ OffsetCurve static_offset_curve(const Scenario& s) {
   const CatenarySpec& cat = s.mooring.catenary;
   const CatenaryLine line = catenary_line(cat);
   auto lines = catenary_spread(cat.count, 0.5 * s.floater.diameter_m, cat.first_heading_deg, line,
-                               cat.pretension_n, {}, "/mooring/catenary");
+                               cat.pretension_n);
   if (!lines.ok()) {
-    c.error = lines.status().ToString();
+    c.error = api::status_text(lines.status());
     return c;
   }
   MooringParams mp;
@@ -292,9 +293,9 @@ OffsetCurve static_offset_curve(const Scenario& s) {
   mp.damping_ratio = s.mooring.damping_ratio;
   mp.mass_kg = s.floater.mass_kg;
   mp.yaw_inertia_kg_m2 = s.floater.yaw_inertia_kg_m2;
-  auto mooring = Mooring::Create(std::move(mp), "/mooring");
+  auto mooring = Mooring::Create(std::move(mp), MooringLineSource::kCatenarySpread);
   if (!mooring.ok()) {
-    c.error = mooring.status().ToString();
+    c.error = api::status_text(mooring.status());
     return c;
   }
   c.kx_lines_n_m = mooring->line_stiffness().kx_n_m;

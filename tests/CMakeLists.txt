@@ -15,6 +15,14 @@ function(icedem_module_tests module)
 endfunction()
 
 icedem_module_tests(core icedem_core)
+# core/ names bad inputs by FieldId; no JSON Pointer string literal may appear in it
+# (api/field_paths.cc maps the ids). The lexer's own check runs first.
+add_test(NAME core.no_json_pointers_self_test
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/core/no_json_pointers_test.py" --self-test)
+add_test(NAME core.no_json_pointers
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/core/no_json_pointers_test.py"
+                 "${PROJECT_SOURCE_DIR}/core")
+set_tests_properties(core.no_json_pointers_self_test core.no_json_pointers PROPERTIES TIMEOUT 60)
 icedem_module_tests(api icedem_api)
 icedem_module_tests(storage icedem_storage)
 # The server tests drive the service with cpp-httplib as their HTTP client.

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "api/field_paths.h"
 #include "api/scenario_json.h"
 #include "core/layout.h"
 #include "core/run.h"
@@ -170,7 +171,7 @@ TEST(PolygonRules, FloesMustLieInTheDomainTheRunUses) {
   s.ice.floes_m[2][1].x = box.hi.x + 1e-3;
   const Result<RunResult> bad = run_scenario(s, nullptr);
   ASSERT_FALSE(bad.ok());
-  EXPECT_EQ(bad.status().path(), "/ice/floes_m/2");
+  EXPECT_EQ(field_path(bad.status().field()), "/ice/floes_m/2");
 }
 
 TEST(PolygonRules, TowedFloesLieInTheBasinAheadOfTheIceberg) {

@@ -6,7 +6,8 @@ namespace icedem::api {
 namespace {
 
 TEST(Problem, SerialisesAsRfc9457WithFieldErrors) {
-  Problem p = from_status(Status::InvalidArgument("must be between 0 and 1", "/ice/concentration"));
+  Problem p =
+      from_status(Status::InvalidArgument("must be between 0 and 1", FieldId::kIceConcentration));
   const auto j = p.to_json();
   EXPECT_EQ(j.at("status"), 422);
   EXPECT_EQ(j.at("type"), "/problems/invalid-input");
@@ -27,7 +28,7 @@ TEST(Problem, StatusCodesMapToHttp) {
   EXPECT_EQ(from_status(Status::NotFound("x")).status, 404);
   EXPECT_EQ(from_status(Status::Unavailable("x")).status, 503);
   EXPECT_EQ(from_status(Status::Internal("x")).status, 500);
-  EXPECT_EQ(from_status(Status::OutOfRange("x", "/a")).status, 422);
+  EXPECT_EQ(from_status(Status::OutOfRange("x", FieldId::kDurationS)).status, 422);
 }
 
 // Each refusal names its HTTP status and its slug as docs/api.md lists them.
@@ -63,7 +64,9 @@ TEST(Problem, StoreAndInternalFailuresKeepLibraryTextOutOfTheAnswer) {
     EXPECT_FALSE(p.detail.empty());
   }
   // Input errors are ours, with their path, and stay in the answer.
-  EXPECT_NE(from_status(Status::InvalidArgument("must be > 0", "/a")).body().find("must be > 0"),
+  EXPECT_NE(from_status(Status::InvalidArgument("must be > 0", FieldId::kDurationS))
+                .body()
+                .find("must be > 0"),
             std::string::npos);
 }
 

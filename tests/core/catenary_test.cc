@@ -280,19 +280,19 @@ TEST(Catenary, SeabedFrictionShortensTheSpanByTheFrictionTerm) {
 TEST(Catenary, RejectsBadInputs) {
   CatenaryLine l = kulluk();
   l.length_m = 30.0;  // shorter than the depth
-  EXPECT_EQ(validate_catenary_line(l, "/mooring/catenary").path(), "/mooring/catenary/length_m");
+  EXPECT_EQ(validate_catenary_line(l).field(), FieldRef(FieldId::kMooringCatenaryLengthM));
   l = kulluk();
   l.ea_n = -1.0;
-  EXPECT_EQ(validate_catenary_line(l, "/c").path(), "/c/ea_n");
+  EXPECT_EQ(validate_catenary_line(l).field(), FieldRef(FieldId::kMooringCatenaryEaN));
   l = kulluk();
   l.weight_n_m = 0.0;
-  EXPECT_EQ(validate_catenary_line(l, "/c").path(), "/c/wet_weight_n_m");
+  EXPECT_EQ(validate_catenary_line(l).field(), FieldRef(FieldId::kMooringCatenaryWetWeightNM));
   l = kulluk();
   l.seabed_friction = -0.1;
-  EXPECT_EQ(validate_catenary_line(l, "/c").path(), "/c/seabed_friction");
+  EXPECT_EQ(validate_catenary_line(l).field(), FieldRef(FieldId::kMooringCatenarySeabedFriction));
   l = kulluk();
   l.height_m = std::nan("");
-  EXPECT_EQ(validate_catenary_line(l, "/c").path(), "/c/water_depth_m");
+  EXPECT_EQ(validate_catenary_line(l).field(), FieldRef(FieldId::kMooringCatenaryWaterDepthM));
 
   // Below the slack span there is no tension to solve for.
   const double slack = catenary_slack_span(kulluk());
@@ -305,12 +305,25 @@ TEST(Catenary, RejectsBadInputs) {
   // A pretension that lifts the whole line needs allow_anchor_uplift.
   Result<CatenaryCurve> high = catenary_curve(kulluk(), 2.0e7);
   ASSERT_FALSE(high.ok());
-  EXPECT_EQ(high.status().path(), "/pretension_n");
+  EXPECT_EQ(high.status().field(), FieldRef(FieldId::kMooringCatenaryPretensionN));
   CatenaryCurveOptions o;
   o.allow_anchor_uplift = true;
   EXPECT_TRUE(catenary_curve(kulluk(), 2.0e7, o).ok());
-  EXPECT_EQ(catenary_spread(0, 35.0, 15.0, kulluk(), 2e6, {}, "/mooring/catenary").status().path(),
-            "/mooring/catenary/count");
+  EXPECT_EQ(catenary_spread(0, 35.0, 15.0, kulluk(), 2e6).status().field(),
+            FieldRef(FieldId::kMooringCatenaryCount));
+  EXPECT_EQ(catenary_spread(12, 35.0, std::nan(""), kulluk(), 2e6).status().field(),
+            FieldRef(FieldId::kMooringCatenaryFirstHeadingDeg));
+  // The fairlead radius is no catenary field: it follows from the floater's outline,
+  // and its error names the field the caller says it came from.
+  EXPECT_EQ(catenary_spread(12, -1.0, 15.0, kulluk(), 2e6).status().field(),
+            FieldRef(FieldId::kFloaterDiameterM));
+  EXPECT_EQ(catenary_spread(12, -1.0, 15.0, kulluk(), 2e6, {}, FieldId::kFloaterPolygonM)
+                .status()
+                .field(),
+            FieldRef(FieldId::kFloaterPolygonM));
+  // A pretension the spread cannot use names the pretension through the spread too.
+  EXPECT_EQ(catenary_spread(12, 35.0, 15.0, kulluk(), 2.0e7).status().field(),
+            FieldRef(FieldId::kMooringCatenaryPretensionN));
 }
 
 TEST(Catenary, SpreadPlacesLinesOnTheirHeadings) {

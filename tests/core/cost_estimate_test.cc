@@ -141,7 +141,7 @@ TEST(CostEstimate, AVanishingSamplingIntervalIsRefusedBeforeAnyWork) {
     s.output.interval_s = interval;
     Result<RunResult> r = run_scenario(s, nullptr);
     ASSERT_FALSE(r.ok()) << interval;
-    EXPECT_EQ(r.status().path(), "/output/interval_s") << interval;
+    EXPECT_EQ(r.status().field(), FieldRef(FieldId::kOutputIntervalS)) << interval;
   }
 }
 

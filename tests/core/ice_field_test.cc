@@ -358,7 +358,7 @@ TEST(IceField, ExplicitFieldRejectsBadFloesWithTheirPath) {
     const Result<IceField> r = explicit_ice_field(floes, lo, hi);
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
-    EXPECT_EQ(r.status().path(), "/ice/floes_m/7");
+    EXPECT_EQ(r.status().field(), (FieldRef{FieldId::kIceFloesM, 7}));
     EXPECT_NE(r.status().message().find("floe 7 overlaps floe 2"), std::string::npos)
         << r.status().message();
   }
@@ -367,7 +367,7 @@ TEST(IceField, ExplicitFieldRejectsBadFloesWithTheirPath) {
     floes.push_back(rectangle_polygon({12.0, 12.0}, {13.0, 13.0}));
     const Result<IceField> r = explicit_ice_field(floes, lo, hi);
     ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.status().path(), "/ice/floes_m/20");
+    EXPECT_EQ(r.status().field(), (FieldRef{FieldId::kIceFloesM, 20}));
     EXPECT_NE(r.status().message().find("overlaps floe 6"), std::string::npos)
         << r.status().message();
   }
@@ -376,7 +376,7 @@ TEST(IceField, ExplicitFieldRejectsBadFloesWithTheirPath) {
     floes[12] = rectangle_polygon({45.0, 20.0}, {51.0, 25.0});
     const Result<IceField> r = explicit_ice_field(floes, lo, hi);
     ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.status().path(), "/ice/floes_m/12");
+    EXPECT_EQ(r.status().field(), (FieldRef{FieldId::kIceFloesM, 12}));
     EXPECT_NE(r.status().message().find("inside"), std::string::npos) << r.status().message();
   }
   {  // Invalid polygon (clockwise).
@@ -384,13 +384,17 @@ TEST(IceField, ExplicitFieldRejectsBadFloesWithTheirPath) {
     std::reverse(floes[5].begin(), floes[5].end());
     const Result<IceField> r = explicit_ice_field(floes, lo, hi);
     ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.status().path(), "/ice/floes_m/5");
+    EXPECT_EQ(r.status().field(), (FieldRef{FieldId::kIceFloesM, 5}));
     EXPECT_NE(r.status().message().find("clockwise"), std::string::npos) << r.status().message();
   }
   {  // Bad domain.
+    // The domain's extents are the ice field's length (x) and width (y).
     const Result<IceField> r = explicit_ice_field({}, hi, lo);
     ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.status().path(), "/ice/domain");
+    EXPECT_EQ(r.status().field(), FieldRef(FieldId::kIceFieldLengthM));
+    const Result<IceField> narrow = explicit_ice_field({}, lo, {hi.x, lo.y});
+    ASSERT_FALSE(narrow.ok());
+    EXPECT_EQ(narrow.status().field(), FieldRef(FieldId::kIceFieldWidthM));
   }
 }
 
@@ -404,7 +408,7 @@ TEST(IceField, ExplicitFieldScalesToManyFloes) {
   floes.push_back(rectangle_polygon({1990.5, 1990.5}, {1999.5, 1999.5}));
   const Result<IceField> bad = explicit_ice_field(floes, {0.0, 0.0}, {2000.0, 2000.0});
   ASSERT_FALSE(bad.ok());
-  EXPECT_EQ(bad.status().path(), "/ice/floes_m/40000");
+  EXPECT_EQ(bad.status().field(), (FieldRef{FieldId::kIceFloesM, 40000}));
   EXPECT_NE(bad.status().message().find("overlaps floe 39999"), std::string::npos)
       << bad.status().message();
   // One very large floe among small ones must not make the check quadratic or wrong.
@@ -414,7 +418,7 @@ TEST(IceField, ExplicitFieldScalesToManyFloes) {
   mixed.push_back(rectangle_polygon({1500.0, 500.0}, {1501.0, 501.0}));
   const Result<IceField> inside = explicit_ice_field(mixed, {0.0, 0.0}, {2000.0, 1000.0});
   ASSERT_FALSE(inside.ok());
-  EXPECT_EQ(inside.status().path(), "/ice/floes_m/10001");
+  EXPECT_EQ(inside.status().field(), (FieldRef{FieldId::kIceFloesM, 10001}));
   EXPECT_NE(inside.status().message().find("overlaps floe 10000"), std::string::npos)
       << inside.status().message();
 }
@@ -435,35 +439,38 @@ TEST(IceField, ZeroConcentrationGivesAnEmptyField) {
   EXPECT_EQ(r->hi, kHi);
 }
 
-void ExpectInvalid(const IceFieldSpec& spec, const std::string& path) {
+void ExpectInvalid(const IceFieldSpec& spec, FieldRef field) {
   const Result<IceField> r = generate_ice_field(spec);
-  ASSERT_FALSE(r.ok()) << "expected an error on " << path;
+  ASSERT_FALSE(r.ok()) << "expected an error on " << field;
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument) << r.status().ToString();
-  EXPECT_EQ(r.status().path(), path) << r.status().ToString();
+  EXPECT_EQ(r.status().field(), field) << r.status().ToString();
   EXPECT_FALSE(r.status().message().empty());
 }
 
-TEST(IceField, BadInputsNameTheirPath) {
-  ExpectInvalid(Spec(-0.1, 50), "/ice/concentration");
-  ExpectInvalid(Spec(1.0, 50), "/ice/concentration");
-  ExpectInvalid(Spec(std::nan(""), 50), "/ice/concentration");
-  ExpectInvalid(Spec(0.5, 0.0), "/ice/mean_floe_size_m");
-  ExpectInvalid(Spec(0.5, -3.0), "/ice/mean_floe_size_m");
-  ExpectInvalid(Spec(0.5, 50, 0), "/ice/tessellations");
-  ExpectInvalid(Spec(0.5, 50, kMaxTessellations + 1), "/ice/tessellations");
+TEST(IceField, BadInputsNameTheirField) {
+  ExpectInvalid(Spec(-0.1, 50), FieldId::kIceConcentration);
+  ExpectInvalid(Spec(1.0, 50), FieldId::kIceConcentration);
+  ExpectInvalid(Spec(std::nan(""), 50), FieldId::kIceConcentration);
+  ExpectInvalid(Spec(0.5, 0.0), FieldId::kIceMeanFloeSizeM);
+  ExpectInvalid(Spec(0.5, -3.0), FieldId::kIceMeanFloeSizeM);
+  ExpectInvalid(Spec(0.5, 50, 0), FieldId::kIceTessellations);
+  ExpectInvalid(Spec(0.5, 50, kMaxTessellations + 1), FieldId::kIceTessellations);
   // Larger than the domain: one floe filling the domain at c = 0.5 measures
   // sqrt(0.5) * 1957.4 m = 1384 m; also refused in open water (larger than the domain
   // itself, 1957 m).
-  ExpectInvalid(Spec(0.5, 1500.0), "/ice/mean_floe_size_m");
-  ExpectInvalid(Spec(0.0, 2500.0), "/ice/mean_floe_size_m");
+  ExpectInvalid(Spec(0.5, 1500.0), FieldId::kIceMeanFloeSizeM);
+  ExpectInvalid(Spec(0.0, 2500.0), FieldId::kIceMeanFloeSizeM);
   // A request needing more floes than supported.
-  ExpectInvalid(Spec(0.5, 0.1), "/ice/mean_floe_size_m");
+  ExpectInvalid(Spec(0.5, 0.1), FieldId::kIceMeanFloeSizeM);
   IceFieldSpec s = Spec(0.5, 50);
   s.size_tolerance = 0.0;
-  ExpectInvalid(s, "/ice/size_tolerance");
+  ExpectInvalid(s, {});  // no scenario field: the caller's own tolerance
   s = Spec(0.5, 50);
   s.hi = {0.0, 1180.0};
-  ExpectInvalid(s, "/ice/domain");
+  ExpectInvalid(s, FieldId::kIceFieldLengthM);
+  s = Spec(0.5, 50);
+  s.hi.y = std::nan("");
+  ExpectInvalid(s, FieldId::kIceFieldWidthM);
 }
 
 TEST(IceField, UnreachableSizeIsAClearError) {
@@ -477,7 +484,7 @@ TEST(IceField, UnreachableSizeIsAClearError) {
   const Result<IceField> r = generate_ice_field(s);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
-  EXPECT_EQ(r.status().path(), "/ice/mean_floe_size_m");
+  EXPECT_EQ(r.status().field(), FieldRef(FieldId::kIceMeanFloeSizeM));
   EXPECT_NE(r.status().message().find("cannot reach"), std::string::npos) << r.status().message();
   std::printf("  %s\n", r.status().ToString().c_str());
   s.size_tolerance = 0.5;

@@ -89,12 +89,12 @@ Wrench independent_sum(const std::vector<MooringLine>& lines, const Pose& pose, 
 
 // --- Curves ---------------------------------------------------------------------------
 
-TEST(MooringCurve, ValidationNamesThePathAndThePoint) {
-  const std::string path = "/mooring/lines/3/curve";
+TEST(MooringCurve, ValidationNamesTheFieldAndThePoint) {
+  const FieldRef field{FieldId::kMooringLineCurve, 3};
   const auto check = [&](const TensionCurve& c, const std::string& needle) {
-    const Status s = c.validate(path);
+    const Status s = c.validate(field);
     EXPECT_EQ(s.code(), StatusCode::kInvalidArgument) << needle;
-    EXPECT_EQ(s.path(), path);
+    EXPECT_EQ(s.field(), field);
     EXPECT_NE(s.message().find(needle), std::string::npos) << s.message();
   };
   check({{0.0}, {1.0}}, "at least 2");
@@ -106,12 +106,12 @@ TEST(MooringCurve, ValidationNamesThePathAndThePoint) {
   check({{-1.0, 1.0}, {1.0, HUGE_VAL}}, "not finite");
   check({{-1.0, 1.0}, {-1.0, 2.0}}, "cannot push");
   check({{1.0, 2.0}, {1.0, 2.0}}, "include 0");
-  EXPECT_TRUE(TensionCurve({{0.0, 1.0}, {1.0, 1.0}}).validate(path).ok());  // flat is fine
+  EXPECT_TRUE(TensionCurve({{0.0, 1.0}, {1.0, 1.0}}).validate(field).ok());  // flat is fine
 }
 
 TEST(MooringCurve, InterpolatesAndAppliesThePolicyOutsideItsRange) {
   const TensionCurve c{{-1.0, 0.0, 2.0}, {0.5e6, 1.0e6, 3.0e6}};
-  ASSERT_TRUE(c.validate("/c").ok());
+  ASSERT_TRUE(c.validate().ok());
   for (OutOfRangePolicy p : {OutOfRangePolicy::kError, OutOfRangePolicy::kExtrapolate}) {
     EXPECT_DOUBLE_EQ(c.tension(-1.0, p), 0.5e6);
     EXPECT_DOUBLE_EQ(c.tension(-0.5, p), 0.75e6);
@@ -129,26 +129,50 @@ TEST(MooringCurve, InterpolatesAndAppliesThePolicyOutsideItsRange) {
 
 TEST(Mooring, CreateRejectsBadParameters) {
   const auto lines = radial_spread(4, 650.0, linear_curve(2e6, 5e5, 3.0));
-  const auto path_of = [](MooringParams p) {
-    return Mooring::Create(std::move(p)).status().path();
+  const auto field_of = [](MooringParams p,
+                           MooringLineSource source = MooringLineSource::kExplicit) {
+    return Mooring::Create(std::move(p), source).status().field();
   };
   MooringParams p = params_for(lines);
   EXPECT_TRUE(Mooring::Create(p).ok());
   p.stiffness_scale = 0.0;
-  EXPECT_EQ(path_of(p), "/mooring/stiffness_scale");
+  EXPECT_EQ(field_of(p), FieldRef(FieldId::kMooringStiffnessScale));
   p = params_for(lines);
   p.damping_ratio = 1.0;
-  EXPECT_EQ(path_of(p), "/mooring/damping_ratio");
+  EXPECT_EQ(field_of(p), FieldRef(FieldId::kMooringDampingRatio));
   p = params_for(lines);
   p.kx_n_m = -1.0;
-  EXPECT_EQ(path_of(p), "/mooring/kx_n_m");
+  EXPECT_EQ(field_of(p), FieldRef(FieldId::kMooringKxNM));
   p = params_for(lines);
   p.lines[2].curve.tension_n[1] = 1.0;  // decreasing
-  EXPECT_EQ(path_of(p), "/mooring/lines/2/curve");
+  EXPECT_EQ(field_of(p), (FieldRef{FieldId::kMooringLineCurve, 2}));
   p = params_for(lines);
   p.lines[1].anchor_m = p.lines[1].fairlead_m;
-  EXPECT_EQ(path_of(p), "/mooring/lines/1/anchor_m");
-  EXPECT_EQ(path_of(params_for({})), "/mooring/lines");
+  EXPECT_EQ(field_of(p), (FieldRef{FieldId::kMooringLineAnchorM, 1}));
+  EXPECT_EQ(field_of(params_for({})), FieldRef(FieldId::kMooringLines));
+  // The floater's mass and inertia are the floater's fields, not the mooring's.
+  p = params_for(lines);
+  p.mass_kg = 0.0;
+  EXPECT_EQ(field_of(p), FieldRef(FieldId::kFloaterMassKg));
+  p = params_for(lines);
+  p.yaw_inertia_kg_m2 = -1.0;
+  EXPECT_EQ(field_of(p), FieldRef(FieldId::kFloaterYawInertiaKgM2));
+  // The reference position is no scenario field: the error names none.
+  p = params_for(lines);
+  p.reference_position_m = {std::nan(""), 0.0};
+  const Status ref = Mooring::Create(p).status();
+  EXPECT_EQ(ref.code(), StatusCode::kInvalidArgument);
+  EXPECT_TRUE(ref.field().empty()) << ref.field();
+  // A catenary spread's lines are not in the scenario: their errors name the catenary
+  // (and an empty spread its line count), whatever the line.
+  p = params_for(lines);
+  p.lines[2].curve.tension_n[1] = 1.0;
+  EXPECT_EQ(field_of(p, MooringLineSource::kCatenarySpread), FieldRef(FieldId::kMooringCatenary));
+  p = params_for(lines);
+  p.lines[1].anchor_m = p.lines[1].fairlead_m;
+  EXPECT_EQ(field_of(p, MooringLineSource::kCatenarySpread), FieldRef(FieldId::kMooringCatenary));
+  EXPECT_EQ(field_of(params_for({}), MooringLineSource::kCatenarySpread),
+            FieldRef(FieldId::kMooringCatenaryCount));
 }
 
 // --- Statics ----------------------------------------------------------------------------
@@ -317,7 +341,7 @@ TEST(Mooring, ErrorPolicyRecordsTheFirstViolationAndHoldsTheEndValue) {
   EXPECT_NE(msg->find("2 line evaluation"), std::string::npos) << *msg;
   const Status s = m.range_status();
   EXPECT_EQ(s.code(), StatusCode::kOutOfRange);
-  EXPECT_EQ(s.path(), "/mooring/lines/0/curve");
+  EXPECT_EQ(s.field(), (FieldRef{FieldId::kMooringLineCurve, 0}));
   m.clear_range_violations();
   EXPECT_EQ(m.range_violations(), 0);
   EXPECT_FALSE(m.range_error().has_value());

@@ -235,11 +235,11 @@ TEST(PolygonValidation, PentagramIsSelfIntersecting) {
             "polygon is self-intersecting (its outline winds around more than once)");
 }
 
-TEST(PolygonValidation, PathIsCopied) {
+TEST(PolygonValidation, FieldIsCopied) {
   const Status s =
-      validate_convex_polygon(std::vector<Vec2>{{0, 0}, {1, 0}}, "/ice/floes/3/vertices");
-  EXPECT_EQ(s.path(), "/ice/floes/3/vertices");
-  EXPECT_EQ(s.ToString(), "/ice/floes/3/vertices: polygon has 2 vertices; at least 3 are required");
+      validate_convex_polygon(std::vector<Vec2>{{0, 0}, {1, 0}}, FieldRef{FieldId::kIceFloesM, 3});
+  EXPECT_EQ(s.field(), (FieldRef{FieldId::kIceFloesM, 3}));
+  EXPECT_EQ(s.ToString(), "kIceFloesM[3]: polygon has 2 vertices; at least 3 are required");
 }
 
 TEST(Polygon, CheckConvexPolygonNamesTheFaultAndTheVertex) {

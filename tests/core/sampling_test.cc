@@ -255,7 +255,7 @@ TEST(Sampling, AVanishingIntervalIsRefusedNamingTheField) {
     Result<RunResult> r = run_scenario(s, nullptr);
     ASSERT_FALSE(r.ok()) << interval;
     EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
-    EXPECT_EQ(r.status().path(), "/output/interval_s");
+    EXPECT_EQ(r.status().field(), FieldRef(FieldId::kOutputIntervalS));
   }
   Scenario s = small_ice_run(1e-12);
   s.duration_s = 20.0;
@@ -265,7 +265,7 @@ TEST(Sampling, AVanishingIntervalIsRefusedNamingTheField) {
   s.output.interval_s = 5e-324;
   e = estimate_cost(s);
   ASSERT_FALSE(e.ok());
-  EXPECT_EQ(e.status().path(), "/output/interval_s");
+  EXPECT_EQ(e.status().field(), FieldRef(FieldId::kOutputIntervalS));
 }
 
 }  // namespace

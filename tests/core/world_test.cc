@@ -321,7 +321,7 @@ TEST(World, TimeStepAboveTheBoundIsRefusedUnlessForced) {
   EXPECT_NEAR(bound, 0.1 * std::numbers::pi * std::sqrt(920.0 * 100 * 1.1 / 1e6), 1e-12);
   const Status refused = world.set_time_step(1.5 * bound, 0.1, false);
   EXPECT_FALSE(refused.ok());
-  EXPECT_EQ(refused.path(), "/numerics/time_step_s");
+  EXPECT_EQ(refused.field(), FieldRef(FieldId::kNumericsTimeStepS));
   EXPECT_TRUE(world.set_time_step(1.5 * bound, 0.1, true).ok());
   EXPECT_TRUE(world.set_time_step(0.5 * bound, 0.1, false).ok());
 }

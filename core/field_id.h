@@ -1,0 +1,94 @@
+// FieldId and FieldRef: which scenario field an error is about, in core's own terms.
+//
+// core/ does not speak the API's dialect: a Status names the input it is about by a
+// FieldRef (a FieldId and, for lists, the element's index and a sub-index), and api/
+// maps it to the JSON Pointer of the request (api/field_paths.h, the one place that
+// knows the JSON names). Each FieldId is one field of core/scenario.h that core itself
+// validates; a new check on a new field adds a value here and its path there (the
+// compiler refuses a mapping that misses one).
+//
+// Thread safety: plain values.
+#pragma once
+
+#include <cstddef>
+#include <iosfwd>
+#include <limits>
+#include <string>
+
+namespace icedem {
+
+enum class FieldId {
+  kNone,  // the error is about no one field (a Status with no field)
+  kType,
+  kDurationS,
+  // Scenario::ice
+  kIceConcentration,
+  kIceMeanFloeSizeM,
+  kIceFieldLengthM,
+  kIceFieldWidthM,
+  kIceTessellations,
+  kIceFloesM,  // the list; index: the floe, sub-index: its vertex
+  // Scenario::floater
+  kFloaterDiameterM,
+  kFloaterPolygonM,  // the outline as a whole
+  kFloaterMassKg,
+  kFloaterYawInertiaKgM2,
+  // Scenario::mooring
+  kMooringLines,          // the list of explicit lines as a whole
+  kMooringLineFairleadM,  // index: the line
+  kMooringLineAnchorM,    // index: the line
+  kMooringLineCurve,      // index: the line (sub-index: the curve's point)
+  kMooringStiffnessScale,
+  kMooringDampingRatio,
+  kMooringKxNM,
+  kMooringKyNM,
+  kMooringKrotNmRad,
+  kMooringCatenary,  // the catenary spread as a whole
+  kMooringCatenaryCount,
+  kMooringCatenaryWaterDepthM,
+  kMooringCatenaryLengthM,
+  kMooringCatenaryEaN,
+  kMooringCatenaryWetWeightNM,
+  kMooringCatenaryPretensionN,
+  kMooringCatenaryFirstHeadingDeg,
+  kMooringCatenarySeabedFriction,
+  // Scenario::tow
+  kTow,               // the tow as a whole
+  kTowSpeedSchedule,  // index: the point, sub-index: 0 its time, 1 its speed
+  kTowBasinLengthM,
+  kTowBasinWidthM,
+  // Scenario::numerics, Scenario::output
+  kNumericsTimeStepS,
+  kOutputIntervalS,
+};
+
+// The enumerator's name ("kIceFloesM"), for diagnostics (Status::ToString); not a path.
+const char* field_id_name(FieldId id);
+
+// A field, and where in it for a list: FieldRef{FieldId::kIceFloesM, 3, 1} is vertex 1
+// of floe 3. Converts from a FieldId, so that an error names a plain field as
+// Status::InvalidArgument(message, FieldId::kIceConcentration).
+struct FieldRef {
+  static constexpr std::size_t kNoIndex = std::numeric_limits<std::size_t>::max();
+
+  FieldRef() = default;
+  FieldRef(FieldId f, std::size_t i = kNoIndex,
+           std::size_t j = kNoIndex)  // NOLINT(google-explicit-constructor)
+      : field(f), index(i), sub_index(j) {}
+
+  bool empty() const { return field == FieldId::kNone; }
+  bool has_index() const { return index != kNoIndex; }
+  bool has_sub_index() const { return sub_index != kNoIndex; }
+  bool operator==(const FieldRef&) const = default;
+
+  FieldId field = FieldId::kNone;
+  std::size_t index = kNoIndex;
+  std::size_t sub_index = kNoIndex;
+};
+
+// "kIceFloesM[3][1]", "kIceConcentration", "" for no field: diagnostics only.
+std::string to_string(const FieldRef& f);
+// For test failure messages (GoogleTest prints through it).
+std::ostream& operator<<(std::ostream& os, const FieldRef& f);
+
+}  // namespace icedem
