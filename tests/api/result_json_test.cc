@@ -107,6 +107,19 @@ TEST(ResultJson, QuerySelectsChannelsWindowAndDecimation) {
   q.channels = {};
   q.every = 0;
   EXPECT_FALSE(select_rows(s, q).ok());
+  // The query parameter at fault is named for the 400 answer's errors.
+  std::string parameter;
+  const auto every = select_rows(s, q, &parameter);
+  ASSERT_FALSE(every.ok());
+  EXPECT_EQ(parameter, "every");
+  EXPECT_EQ(every.status().message(), "must be an integer >= 1");
+  q.every = 1;
+  q.from_s = 2.0;
+  q.to_s = 1.0;
+  const auto window = select_rows(s, q, &parameter);
+  ASSERT_FALSE(window.ok());
+  EXPECT_EQ(parameter, "from_s");
+  EXPECT_EQ(window.status().message(), "must be <= to_s");
 }
 
 TEST(ResultJson, UnitsComeFromTheNameSuffix) {
