@@ -20,6 +20,7 @@
 #include "core/clip.h"
 #include "core/polygon.h"
 #include "core/random.h"
+#include "core/run_internal.h"
 
 namespace icedem {
 namespace {
@@ -530,6 +531,37 @@ TEST(IceField, FindOverlappingFloesReportsEveryPairSortedAndStopsWhenTold) {
   const FloeOverlapSearch crowd = find_overlapping_floes(same, {0, 0}, {100, 100}, 5, UINT64_MAX);
   EXPECT_EQ(crowd.overlaps.size(), 5u);
   EXPECT_LT(crowd.candidates, 100u);
+}
+
+// A run's ice domain follows from the scenario's sizes: a bad extent names the field it
+// comes from, the ice field's in a moored run and the basin's in a towed one (a towed
+// scenario has no ice.field_length_m or field_width_m).
+TEST(IceField, ABadDomainNamesTheSizeOfItsRun) {
+  Scenario moored;
+  moored.ice.mean_floe_size_m = 10.0;
+  const Vec2 lo{0.0, 0.0};
+  const Vec2 flat{100.0, 0.0};      // no width
+  const Vec2 short_hi{0.0, 100.0};  // no length
+  Result<IceField> r = internal::make_field(moored, lo, flat, nullptr);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().field(), FieldRef(FieldId::kIceFieldWidthM));
+  r = internal::make_field(moored, lo, short_hi, nullptr);
+  EXPECT_EQ(r.status().field(), FieldRef(FieldId::kIceFieldLengthM));
+  Scenario towed = moored;
+  towed.type = ScenarioType::kTowed;
+  r = internal::make_field(towed, lo, flat, nullptr);
+  EXPECT_EQ(r.status().field(), FieldRef(FieldId::kTowBasinWidthM));
+  r = internal::make_field(towed, lo, short_hi, nullptr);
+  EXPECT_EQ(r.status().field(), FieldRef(FieldId::kTowBasinLengthM));
+  // Explicit floes are checked in the same domain, with the same fields.
+  towed.ice.floes_m = {rectangle_polygon({1.0, 1.0}, {2.0, 2.0})};
+  r = internal::make_field(towed, lo, flat, nullptr);
+  EXPECT_EQ(r.status().field(), FieldRef(FieldId::kTowBasinWidthM));
+  // Errors of other fields pass through.
+  towed.ice.floes_m = {};
+  towed.ice.concentration = 1.5;
+  r = internal::make_field(towed, lo, {100.0, 100.0}, nullptr);
+  EXPECT_EQ(r.status().field(), FieldRef(FieldId::kIceConcentration));
 }
 
 }  // namespace
