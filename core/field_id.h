@@ -72,8 +72,8 @@ struct FieldRef {
   static constexpr std::size_t kNoIndex = std::numeric_limits<std::size_t>::max();
 
   FieldRef() = default;
-  FieldRef(FieldId f, std::size_t i = kNoIndex,
-           std::size_t j = kNoIndex)  // NOLINT(google-explicit-constructor)
+  // Implicit, so that a FieldId is a FieldRef (see above).
+  FieldRef(FieldId f, std::size_t i = kNoIndex, std::size_t j = kNoIndex)  // NOLINT
       : field(f), index(i), sub_index(j) {}
 
   bool empty() const { return field == FieldId::kNone; }
