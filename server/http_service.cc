@@ -19,6 +19,7 @@
 #include <thread>
 #include <utility>
 
+#include "api/field_paths.h"
 #include "api/problem.h"
 #include "api/utf8.h"
 #include "icedem/version.h"
@@ -513,7 +514,7 @@ HttpService::HttpService(ServiceOptions options, std::ostream& log)
     // The check's own words (SQLite's message, a file path) are for the operator: they
     // go to the access log; the client reads ours. finalize() adds the Retry-After.
     res.status = 503;
-    res.log_note = status.ToString();
+    res.log_note = api::status_text(status);
     res.set_content(
         api::dump_json({{"status", "unavailable"},
                         {"version", kVersion},

@@ -2,6 +2,7 @@
 
 #include <charconv>
 
+#include "api/field_paths.h"
 #include "api/problem.h"
 
 namespace icedem::server {
@@ -10,7 +11,7 @@ using nlohmann::json;
 
 void send_status(HttpResponse& res, const Status& status) {
   send_problem(res, api::from_status(status));
-  res.log_note = status.ToString();
+  res.log_note = api::status_text(status);
 }
 
 void send_json(HttpResponse& res, const json& body, int status) {
