@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include "api/field_errors.h"
 #include "api/polygon_rules.h"
 #include "api/presets.h"
 #include "api/scenario_fields.h"
@@ -33,32 +34,8 @@ Range range_of(const Bounds& b) {
   return {b.lo, b.hi, b.lo_open, b.hi_open};
 }
 
-// The errors of one parse, capped at kMaxReportedErrors (a body of 1e5 bad floes must
-// not make a 20 MB answer): the rest are only counted, and close() adds one entry
-// saying how many were left out.
-class ErrorList {
- public:
-  explicit ErrorList(std::vector<FieldError>* list) : list_(list) {}
-  void push_back(FieldError e) {
-    if (list_->size() < limits::kMaxReportedErrors) {
-      list_->push_back(std::move(e));
-    } else {
-      ++dropped_;
-    }
-  }
-  bool empty() const { return list_->empty(); }
-  void close() {
-    if (dropped_ == 0) return;
-    list_->push_back({"", "and " + std::to_string(dropped_) + " more error" +
-                              (dropped_ == 1 ? "" : "s") + " (only the first " +
-                              std::to_string(limits::kMaxReportedErrors) + " are listed)"});
-    dropped_ = 0;
-  }
-
- private:
-  std::vector<FieldError>* list_;
-  std::size_t dropped_ = 0;
-};
+// The errors of one parse (api/field_errors.h).
+using ErrorList = FieldErrorList;
 
 // A client's object key as a JSON Pointer reference token (RFC 6901: "~" -> "~0",
 // "/" -> "~1"), shortened through excerpt() when it is long or not printable ASCII,

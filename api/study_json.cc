@@ -6,6 +6,8 @@
 #include <set>
 #include <utility>
 
+#include "api/field_errors.h"
+
 namespace icedem::api {
 
 namespace {
@@ -34,28 +36,15 @@ std::string token(const std::string& key) {
 // Errors of one study, each (path, message) once, capped like a scenario's.
 class Errors {
  public:
-  explicit Errors(std::vector<FieldError>* out) : out_(out) {}
+  explicit Errors(std::vector<FieldError>* out) : list_(out, /*unique=*/true) {}
   void add(std::string path, std::string message) {
-    if (!seen_.insert({path, message}).second) return;
-    if (out_->size() < limits::kMaxReportedErrors) {
-      out_->push_back({std::move(path), std::move(message)});
-    } else {
-      ++dropped_;
-    }
+    list_.push_back({std::move(path), std::move(message)});
   }
-  bool empty() const { return out_->empty(); }
-  void close() {
-    if (dropped_ == 0) return;
-    out_->push_back({"", "and " + std::to_string(dropped_) + " more error" +
-                             (dropped_ == 1 ? "" : "s") + " (only the first " +
-                             std::to_string(limits::kMaxReportedErrors) + " are listed)"});
-    dropped_ = 0;
-  }
+  bool empty() const { return list_.empty(); }
+  void close() { list_.close(); }
 
  private:
-  std::vector<FieldError>* out_;
-  std::set<std::pair<std::string, std::string>> seen_;
-  std::size_t dropped_ = 0;
+  FieldErrorList list_;
 };
 
 // Why `path` cannot be a varied field ("" when it can). The seed has its own key, and

@@ -63,27 +63,10 @@ json job_json(const storage::JobRecord& j, bool with_scenario) {
   return out;
 }
 
-// 404 for an unknown job, and for another's job when `who` is not an admin (exactly
-// the same answer: no existence oracle); otherwise the record.
 std::optional<storage::JobRecord> find_job(JobService& jobs, const Principal& who,
                                            const HttpRequest& req, HttpResponse& res) {
-  const auto id = parse_id(req.matches[1]);
-  if (!id) {
-    send_problem(res, api::not_found("no job " + api::excerpt(req.matches[1])));
-    return std::nullopt;
-  }
-  Result<storage::JobRecord> job = jobs.store()->get(*id);
-  if (job.ok() && !who.admin() && job->submitted_by != who.name) {
-    job = Status::NotFound("not " + who.name + "'s");
-  }
-  if (!job.ok()) {
-    send_problem(res, job.status().code() == StatusCode::kNotFound
-                          ? api::not_found("no job " + std::to_string(*id))
-                          : api::from_status(job.status()));
-    if (job.status().code() != StatusCode::kNotFound) res.log_note = api::status_text(job.status());
-    return std::nullopt;
-  }
-  return *job;
+  return find_owned<storage::JobRecord>(
+      "job", [&jobs](int64_t id) { return jobs.store()->get(id); }, who, req, res);
 }
 
 // The problem for a result asked of a job that has none.

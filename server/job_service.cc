@@ -29,6 +29,31 @@ std::string request_hash(const nlohmann::json& body) {
   return buf;
 }
 
+// The answer to a store that refused to create: the key was used with another request
+// (the store's message quotes the whole key: said again with an excerpt only), or
+// the store failed (its words go to the log only).
+api::Problem create_failure(const Status& status, const std::string& idempotency_key,
+                            std::string* cause) {
+  if (status.code() == StatusCode::kFailedPrecondition) {
+    return api::Problem{422,
+                        "idempotency-key-reused",
+                        "Idempotency key reused",
+                        "the Idempotency-Key '" + api::excerpt(idempotency_key) +
+                            "' was already used with another request",
+                        {}};
+  }
+  *cause = api::status_text(status);
+  return api::from_status(status);
+}
+
+// 503 queue-full or 429 quota-exceeded, with what was counted.
+api::Problem admission_problem(storage::Admission admission, const std::string& queue_text,
+                               const std::string& quota_text) {
+  return admission == storage::Admission::kQueueFull
+             ? api::Problem{503, "queue-full", "Queue full", queue_text, {}}
+             : api::Problem{429, "quota-exceeded", "Quota exceeded", quota_text, {}};
+}
+
 // Forwards progress to the store at most every `interval` seconds (renewing the lease)
 // and turns a dismissal or a lost lease into a cancellation.
 class StoreObserver : public RunObserver {
@@ -135,36 +160,16 @@ SubmitResult JobService::submit(const std::string& body, const std::string& idem
   job.max_owner_active = submitter.max_queued;
   Result<storage::CreateOutcome> created = store_->create(job);
   if (!created.ok()) {
-    if (created.status().code() == StatusCode::kFailedPrecondition) {
-      // The store's message quotes the whole key: say it again with an excerpt only.
-      out.problem = api::Problem{422,
-                                 "idempotency-key-reused",
-                                 "Idempotency key reused",
-                                 "the Idempotency-Key '" + api::excerpt(idempotency_key) +
-                                     "' was already used with another request",
-                                 {}};
-    } else {
-      out.problem = api::from_status(created.status());
-      out.cause = api::status_text(created.status());
-    }
+    out.problem = create_failure(created.status(), idempotency_key, &out.cause);
     return out;
   }
   if (created->admission != storage::Admission::kAdmitted) {
-    const bool full = created->admission == storage::Admission::kQueueFull;
-    out.problem =
-        full ? api::Problem{503,
-                            "queue-full",
-                            "Queue full",
-                            "the queue holds " + std::to_string(created->counted) +
-                                " jobs; try again later",
-                            {}}
-             : api::Problem{429,
-                            "quota-exceeded",
-                            "Quota exceeded",
-                            "'" + submitter.name + "' has " + std::to_string(created->counted) +
-                                " accepted or running jobs, its limit (max_queued); submit "
-                                "more when some have finished, or dismiss some",
-                            {}};
+    const std::string n = std::to_string(created->counted);
+    out.problem = admission_problem(
+        created->admission, "the queue holds " + n + " jobs; try again later",
+        "'" + submitter.name + "' has " + n +
+            " accepted or running jobs, its limit (max_queued); submit more when some have "
+            "finished, or dismiss some");
     out.retry_after_s = 30;
     return out;
   }
@@ -208,37 +213,18 @@ StudySubmitResult JobService::submit_study(const std::string& body,
   }
   Result<storage::StudyCreateOutcome> created = store_->create_study(study);
   if (!created.ok()) {
-    if (created.status().code() == StatusCode::kFailedPrecondition) {
-      out.problem = api::Problem{422,
-                                 "idempotency-key-reused",
-                                 "Idempotency key reused",
-                                 "the Idempotency-Key '" + api::excerpt(idempotency_key) +
-                                     "' was already used with another request",
-                                 {}};
-    } else {
-      out.problem = api::from_status(created.status());
-      out.cause = api::status_text(created.status());
-    }
+    out.problem = create_failure(created.status(), idempotency_key, &out.cause);
     return out;
   }
   if (created->admission != storage::Admission::kAdmitted) {
-    const bool full = created->admission == storage::Admission::kQueueFull;
     const std::string n = std::to_string(parsed.jobs.size());
-    out.problem =
-        full ? api::Problem{503,
-                            "queue-full",
-                            "Queue full",
-                            "the study's " + n + " jobs would make the queue " +
-                                std::to_string(created->counted) + " jobs, more than its " +
-                                std::to_string(options_.max_queue) + "; try again later",
-                            {}}
-             : api::Problem{429,
-                            "quota-exceeded",
-                            "Quota exceeded",
-                            "the study's " + n + " jobs would give '" + submitter.name + "' " +
-                                std::to_string(created->counted) +
-                                " accepted or running jobs, more than its limit (max_queued)",
-                            {}};
+    const std::string counted = std::to_string(created->counted);
+    out.problem = admission_problem(
+        created->admission,
+        "the study's " + n + " jobs would make the queue " + counted + " jobs, more than its " +
+            std::to_string(options_.max_queue) + "; try again later",
+        "the study's " + n + " jobs would give '" + submitter.name + "' " + counted +
+            " accepted or running jobs, more than its limit (max_queued)");
     out.retry_after_s = 30;
     return out;
   }

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "api/problem.h"
 #include "core/status.h"
 #include "server/auth.h"
 #include "server/http_message.h"
@@ -36,5 +37,32 @@ bool is_json_content_type(const std::string& ct);
 // user on an admin-only route). With tokens off: the anonymous admin.
 std::optional<Principal> authorize(const Authenticator& auth, const HttpRequest& req,
                                    HttpResponse& res, bool admin_only = false);
+
+// The record a route's first path parameter ("/v1/<what>s/{id}") names, fetched with
+// `fetch(id)` (a Result<Record>), or nullopt after the answer: 404 for an unknown id,
+// and for another's record when `who` is not an admin (exactly the same answer: no
+// existence oracle); a store failure as send_status.
+template <class Record, class Fetch>
+std::optional<Record> find_owned(const std::string& what, Fetch fetch, const Principal& who,
+                                 const HttpRequest& req, HttpResponse& res) {
+  const auto id = parse_id(req.matches[1]);
+  if (!id) {
+    send_problem(res, api::not_found("no " + what + " " + api::excerpt(req.matches[1])));
+    return std::nullopt;
+  }
+  Result<Record> record = fetch(*id);
+  if (record.ok() && !who.admin() && record->submitted_by != who.name) {
+    record = Status::NotFound("not " + who.name + "'s");
+  }
+  if (!record.ok()) {
+    if (record.status().code() == StatusCode::kNotFound) {
+      send_problem(res, api::not_found("no " + what + " " + std::to_string(*id)));
+    } else {
+      send_status(res, record.status());
+    }
+    return std::nullopt;
+  }
+  return std::move(*record);
+}
 
 }  // namespace icedem::server

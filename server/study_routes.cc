@@ -99,27 +99,10 @@ json study_json(const storage::StudyRecord& st, const std::vector<storage::Study
   return out;
 }
 
-// The study, or nullopt after a 404 (unknown, or another user's: the same answer).
 std::optional<storage::StudyRecord> find_study(JobService& jobs, const Principal& who,
                                                const HttpRequest& req, HttpResponse& res) {
-  const auto id = parse_id(req.matches[1]);
-  if (!id) {
-    send_problem(res, api::not_found("no study " + api::excerpt(req.matches[1])));
-    return std::nullopt;
-  }
-  Result<storage::StudyRecord> st = jobs.store()->get_study(*id);
-  if (st.ok() && !who.admin() && st->submitted_by != who.name) {
-    st = Status::NotFound("not " + who.name + "'s");
-  }
-  if (!st.ok()) {
-    if (st.status().code() == StatusCode::kNotFound) {
-      send_problem(res, api::not_found("no study " + std::to_string(*id)));
-    } else {
-      send_status(res, st.status());
-    }
-    return std::nullopt;
-  }
-  return *st;
+  return find_owned<storage::StudyRecord>(
+      "study", [&jobs](int64_t id) { return jobs.store()->get_study(id); }, who, req, res);
 }
 
 void send_study(JobService& jobs, Clock& clock, const storage::StudyRecord& st, HttpResponse& res,
@@ -167,6 +150,23 @@ Result<json> study_results(JobService& jobs, const storage::StudyRecord& st,
     outcomes.push_back(std::move(o));
   }
   return api::study_results_json(definition, outcomes);
+}
+
+// The stored study's definition and its results table, or nullopt after the answer.
+std::optional<std::pair<json, json>> definition_and_results(JobService& jobs,
+                                                            const storage::StudyRecord& st,
+                                                            HttpResponse& res) {
+  json definition = json::parse(st.request_json, nullptr, false);
+  if (definition.is_discarded()) {
+    send_problem(res, api::internal_error("the stored study cannot be read"));
+    return std::nullopt;
+  }
+  Result<json> results = study_results(jobs, st, definition);
+  if (!results.ok()) {
+    send_status(res, results.status());
+    return std::nullopt;
+  }
+  return std::make_pair(std::move(definition), std::move(*results));
 }
 
 bool wants_csv(const HttpRequest& req) {
@@ -279,21 +279,14 @@ void install_study_routes(HttpService& http, JobService& jobs, const Authenticat
                if (!who) return;
                const auto st = find_study(jobs, *who, req, res);
                if (!st) return;
-               const json definition = json::parse(st->request_json, nullptr, false);
-               if (definition.is_discarded()) {
-                 send_problem(res, api::internal_error("the stored study cannot be read"));
-                 return;
-               }
-               Result<json> results = study_results(jobs, *st, definition);
-               if (!results.ok()) {
-                 send_status(res, results.status());
-                 return;
-               }
+               const auto table = definition_and_results(jobs, *st, res);
+               if (!table) return;
+               const json& results = table->second;
                if (wants_csv(req)) {
-                 res.set_content(api::study_results_csv(*results), "text/csv; charset=utf-8");
+                 res.set_content(api::study_results_csv(results), "text/csv; charset=utf-8");
                  return;
                }
-               json body = *results;
+               json body = results;
                body["study"] = std::to_string(st->id);
                send_json(res, body);
              });
@@ -303,11 +296,6 @@ void install_study_routes(HttpService& http, JobService& jobs, const Authenticat
                if (!who) return;
                const auto st = find_study(jobs, *who, req, res);
                if (!st) return;
-               const json definition = json::parse(st->request_json, nullptr, false);
-               if (definition.is_discarded()) {
-                 send_problem(res, api::internal_error("the stored study cannot be read"));
-                 return;
-               }
                std::vector<api::FieldError> errors;
                if (!req.has_param("x"))
                  errors.push_back({"x", "is required: a field of the study"});
@@ -317,13 +305,10 @@ void install_study_routes(HttpService& http, JobService& jobs, const Authenticat
                                                 errors[0].path + " " + errors[0].message, errors});
                  return;
                }
-               Result<json> results = study_results(jobs, *st, definition);
-               if (!results.ok()) {
-                 send_status(res, results.status());
-                 return;
-               }
+               const auto table = definition_and_results(jobs, *st, res);
+               if (!table) return;
                Result<std::string> svg =
-                   api::study_plot_svg(definition, *results, req.get_param_value("x"), y);
+                   api::study_plot_svg(table->first, table->second, req.get_param_value("x"), y);
                if (!svg.ok()) {
                  const std::string param = svg.status().message().rfind("x ", 0) == 0 ? "x" : "y";
                  send_problem(res, api::Problem{400,
