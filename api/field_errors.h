@@ -16,6 +16,11 @@
 
 namespace icedem::api {
 
+// A client's object key as a JSON Pointer reference token (RFC 6901: "~" -> "~0",
+// "/" -> "~1"), shortened through excerpt() when it is long or not printable ASCII,
+// so that an error path never reflects a large or binary key.
+std::string pointer_token(const std::string& key);
+
 class FieldErrorList {
  public:
   explicit FieldErrorList(std::vector<FieldError>* list, bool unique = false)

@@ -37,31 +37,6 @@ Range range_of(const Bounds& b) {
 // The errors of one parse (api/field_errors.h).
 using ErrorList = FieldErrorList;
 
-// A client's object key as a JSON Pointer reference token (RFC 6901: "~" -> "~0",
-// "/" -> "~1"), shortened through excerpt() when it is long or not printable ASCII,
-// so that an error path never reflects a large or binary key.
-std::string pointer_token(const std::string& key) {
-  constexpr std::size_t kMaxKeyBytes = 64;
-  bool plain = key.size() <= kMaxKeyBytes;
-  for (const char ch : key) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c < 0x20 || c >= 0x7f) plain = false;
-  }
-  if (!plain) return excerpt(key, kMaxKeyBytes);
-  std::string out;
-  out.reserve(key.size());
-  for (const char c : key) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
 // Reads the fields of one JSON object, recording every error with its path and
 // remembering which keys it consumed, so that finish() can name the unknown ones.
 class Reader {

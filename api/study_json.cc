@@ -14,25 +14,6 @@ namespace {
 
 using json = nlohmann::json;
 
-// A JSON Pointer reference token (RFC 6901): "~" -> "~0", "/" -> "~1"; long or
-// unprintable keys shortened through excerpt() so that no error path reflects them.
-std::string token(const std::string& key) {
-  bool plain = key.size() <= 80;
-  for (char c : key) plain = plain && c >= 0x20 && c < 0x7f;
-  const std::string k = plain ? key : excerpt(key);
-  std::string out;
-  for (char c : k) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
 // Errors of one study, each (path, message) once, capped like a scenario's.
 class Errors {
  public:
@@ -168,7 +149,7 @@ ParsedStudy parse_study(const nlohmann::json& body) {
   static const std::set<std::string> kKeys = {"name",   "tags",  "base",       "axes",  "combine",
                                               "points", "seeds", "exposure_s", "preset"};
   for (auto it = request.begin(); it != request.end(); ++it) {
-    if (kKeys.count(it.key()) == 0) errors.add("/" + token(it.key()), "unknown field");
+    if (kKeys.count(it.key()) == 0) errors.add("/" + pointer_token(it.key()), "unknown field");
   }
 
   if (request.contains("name")) {
@@ -255,7 +236,7 @@ ParsedStudy parse_study(const nlohmann::json& body) {
         }
         for (auto it = axis.begin(); it != axis.end(); ++it) {
           if (it.key() != "path" && it.key() != "values") {
-            errors.add(at + "/" + token(it.key()), "unknown field");
+            errors.add(at + "/" + pointer_token(it.key()), "unknown field");
           }
         }
         if (!axis.contains("path") || !axis["path"].is_string()) {
@@ -340,7 +321,7 @@ ParsedStudy parse_study(const nlohmann::json& body) {
         }
         std::vector<std::pair<Origin, json>> p;
         for (auto it = pts[i].begin(); it != pts[i].end(); ++it) {
-          const std::string here = at + "/" + token(it.key());
+          const std::string here = at + "/" + pointer_token(it.key());
           if (std::string fault = pointer_fault(it.key()); !fault.empty()) {
             errors.add(here, "the key " + fault);
             continue;

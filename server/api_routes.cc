@@ -144,22 +144,7 @@ void handle_list(JobService& jobs, const Principal& who, const HttpRequest& req,
           {"status", "must be one of accepted, running, successful, failed, dismissed"});
     }
   }
-  if (req.has_param("limit")) {
-    const auto v = parse_id(req.get_param_value("limit"));
-    if (!v || *v > 1000) {
-      errors.push_back({"limit", "must be an integer in [1, 1000]"});
-    } else {
-      q.limit = static_cast<int>(*v);
-    }
-  }
-  if (req.has_param("cursor")) {
-    const auto v = decode_cursor(req.get_param_value("cursor"));
-    if (!v) {
-      errors.push_back({"cursor", "is not a cursor this service gave out"});
-    } else {
-      q.before_id = *v;
-    }
-  }
+  read_page_params(req, &q.limit, &q.before_id, &errors);
   if (req.has_param("study")) {
     const auto v = parse_id(req.get_param_value("study"));
     if (!v) {
@@ -176,8 +161,7 @@ void handle_list(JobService& jobs, const Principal& who, const HttpRequest& req,
     }
   }
   if (!errors.empty()) {
-    send_problem(res, api::Problem{400, "invalid-query", "Invalid query parameters",
-                                   errors[0].path + " " + errors[0].message, errors});
+    send_problem(res, invalid_query(errors));
     return;
   }
   Result<storage::ListPage> page = jobs.store()->list(q);
@@ -262,8 +246,7 @@ void handle_series(JobService& jobs, const Principal& who, const HttpRequest& re
   Result<std::vector<size_t>> rows = api::select_rows(*series, q, &parameter);
   if (!rows.ok()) errors.push_back({parameter, rows.status().message()});
   if (!errors.empty()) {
-    send_problem(res, api::Problem{400, "invalid-query", "Invalid query parameters",
-                                   errors[0].path + " " + errors[0].message, errors});
+    send_problem(res, invalid_query(errors));
     return;
   }
   // The whole body is built here (the service sends it with a Content-Length); the

@@ -63,6 +63,31 @@ std::string percent_encode(const std::string& value) {
   return out;
 }
 
+void read_page_params(const HttpRequest& req, int* limit, int64_t* before_id,
+                      std::vector<api::FieldError>* errors) {
+  if (req.has_param("limit")) {
+    const auto v = parse_id(req.get_param_value("limit"));
+    if (!v || *v > 1000) {
+      errors->push_back({"limit", "must be an integer in [1, 1000]"});
+    } else {
+      *limit = static_cast<int>(*v);
+    }
+  }
+  if (req.has_param("cursor")) {
+    const auto v = decode_cursor(req.get_param_value("cursor"));
+    if (!v) {
+      errors->push_back({"cursor", "is not a cursor this service gave out"});
+    } else {
+      *before_id = *v;
+    }
+  }
+}
+
+api::Problem invalid_query(const std::vector<api::FieldError>& errors) {
+  return api::Problem{400, "invalid-query", "Invalid query parameters",
+                      errors[0].path + " " + errors[0].message, errors};
+}
+
 bool is_json_content_type(const std::string& ct) {
   const std::string base = ct.substr(0, ct.find(';'));
   return base == "application/json" || base == "application/problem+json" ||

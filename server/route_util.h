@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "api/problem.h"
 #include "core/status.h"
@@ -29,6 +30,13 @@ std::optional<int64_t> decode_cursor(const std::string& c);
 // A query parameter value for a link: RFC 3986 unreserved bytes as they are, every
 // other byte as %XX.
 std::string percent_encode(const std::string& value);
+
+// ?limit= (1..1000) and ?cursor= of a paged list, into *limit and *before_id when
+// given and valid; each bad one adds an error naming it.
+void read_page_params(const HttpRequest& req, int* limit, int64_t* before_id,
+                      std::vector<api::FieldError>* errors);
+// 400 invalid-query listing `errors` (not empty).
+api::Problem invalid_query(const std::vector<api::FieldError>& errors);
 
 // application/json, application/problem+json or any +json type (parameters ignored).
 bool is_json_content_type(const std::string& ct);

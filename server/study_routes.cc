@@ -205,25 +205,9 @@ void install_study_routes(HttpService& http, JobService& jobs, const Authenticat
     storage::StudyListQuery q;
     if (!who->admin()) q.submitted_by = who->name;
     std::vector<api::FieldError> errors;
-    if (req.has_param("limit")) {
-      const auto v = parse_id(req.get_param_value("limit"));
-      if (!v || *v > 1000) {
-        errors.push_back({"limit", "must be an integer in [1, 1000]"});
-      } else {
-        q.limit = static_cast<int>(*v);
-      }
-    }
-    if (req.has_param("cursor")) {
-      const auto v = decode_cursor(req.get_param_value("cursor"));
-      if (!v) {
-        errors.push_back({"cursor", "is not a cursor this service gave out"});
-      } else {
-        q.before_id = *v;
-      }
-    }
+    read_page_params(req, &q.limit, &q.before_id, &errors);
     if (!errors.empty()) {
-      send_problem(res, api::Problem{400, "invalid-query", "Invalid query parameters",
-                                     errors[0].path + " " + errors[0].message, errors});
+      send_problem(res, invalid_query(errors));
       return;
     }
     Result<storage::StudyListPage> page = jobs.store()->list_studies(q);
@@ -301,8 +285,7 @@ void install_study_routes(HttpService& http, JobService& jobs, const Authenticat
                  errors.push_back({"x", "is required: a field of the study"});
                const std::string y = req.has_param("y") ? req.get_param_value("y") : "ice_load_n";
                if (!errors.empty()) {
-                 send_problem(res, api::Problem{400, "invalid-query", "Invalid query parameters",
-                                                errors[0].path + " " + errors[0].message, errors});
+                 send_problem(res, invalid_query(errors));
                  return;
                }
                const auto table = definition_and_results(jobs, *st, res);
