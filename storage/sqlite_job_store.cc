@@ -331,6 +331,63 @@ std::string study_name(int64_t id) {
   return "study " + std::to_string(id);
 }
 
+// The row an idempotency key names in `table` (jobs or studies) for this submitter:
+// its id (0 when the key is new or empty); FailedPrecondition when the key was used
+// with another request. The caller holds the write transaction.
+Result<int64_t> find_idempotent(sqlite3* db, const char* table, const std::string& submitted_by,
+                                const std::string& key, const std::string& hash,
+                                std::string (*name)(int64_t)) {
+  if (key.empty()) return int64_t{0};
+  const std::string sql = std::string("SELECT id, request_hash FROM ") + table +
+                          " WHERE submitted_by = ?1 AND idempotency_key = ?2";
+  Stmt s(db, sql.c_str());
+  s.bind(1, submitted_by).bind(2, key);
+  const int rc = s.step();
+  if (rc == SQLITE_DONE) return int64_t{0};
+  if (rc != SQLITE_ROW) return sqlite_status(db, rc, "cannot look up the idempotency key");
+  const int64_t id = s.int64(0);
+  if (s.text(1) != hash) {
+    return Status::FailedPrecondition("the idempotency key '" + key +
+                                      "' was already used with another request (" + name(id) + ")");
+  }
+  return id;
+}
+
+// Admission of `adding` new accepted jobs for `submitted_by`: kQueueFull when the
+// queue's accepted count plus them passes max_accepted, kQuotaExceeded when the
+// submitter's accepted + running count plus them passes max_owner_active (0 = no
+// limit); *counted is the count found. The caller holds the write transaction, so
+// racing submissions see one state.
+Result<Admission> admit(sqlite3* db, const std::string& submitted_by, int64_t adding,
+                        int64_t max_accepted, int64_t max_owner_active, int64_t* counted) {
+  auto count_where = [&](const char* sql, bool by_owner) -> Result<int64_t> {
+    Stmt s(db, sql);
+    if (by_owner) s.bind(1, submitted_by);
+    const int rc = s.step();
+    if (rc != SQLITE_ROW) return sqlite_status(db, rc, "cannot count the queue");
+    return s.int64(0);
+  };
+  if (max_accepted > 0) {
+    Result<int64_t> n = count_where("SELECT count(*) FROM jobs WHERE status = 'accepted'", false);
+    if (!n.ok()) return n.status();
+    if (*n + adding > max_accepted) {
+      *counted = *n;
+      return Admission::kQueueFull;
+    }
+  }
+  if (max_owner_active > 0) {
+    Result<int64_t> n = count_where(
+        "SELECT count(*) FROM jobs WHERE submitted_by = ?1 AND status IN ('accepted', 'running')",
+        true);
+    if (!n.ok()) return n.status();
+    if (*n + adding > max_owner_active) {
+      *counted = *n;
+      return Admission::kQuotaExceeded;
+    }
+  }
+  return Admission::kAdmitted;
+}
+
 // Series data: little-endian IEEE 754 binary64, 8 bytes per value, whatever the host.
 std::vector<unsigned char> encode_doubles(const std::vector<double>& values) {
   std::vector<unsigned char> out(values.size() * 8);
@@ -545,51 +602,18 @@ Result<CreateOutcome> SqliteJobStore::create(const NewJob& job) {
   if (Status s = txn.begin(); !s.ok()) return s;
 
   CreateOutcome out;
-  int64_t id = 0;
-  if (!job.idempotency_key.empty()) {
-    Stmt s(db,
-           "SELECT id, request_hash FROM jobs WHERE submitted_by = ?1 AND idempotency_key = ?2");
-    s.bind(1, job.submitted_by).bind(2, job.idempotency_key);
-    const int rc = s.step();
-    if (rc == SQLITE_ROW) {
-      id = s.int64(0);
-      if (s.text(1) != job.request_hash) {
-        return Status::FailedPrecondition("the idempotency key '" + job.idempotency_key +
-                                          "' was already used with another request (" +
-                                          job_name(id) + ")");
-      }
-      out.replayed = true;
-    } else if (rc != SQLITE_DONE) {
-      return sqlite_status(db, rc, "cannot look up the idempotency key");
-    }
-  }
+  Result<int64_t> replay = find_idempotent(db, "jobs", job.submitted_by, job.idempotency_key,
+                                           job.request_hash, job_name);
+  if (!replay.ok()) return replay.status();
+  int64_t id = *replay;
+  out.replayed = id != 0;
   // Admission (a replay adds nothing, so it is never refused).
-  auto count_where = [&](const char* sql, bool by_owner) -> Result<int64_t> {
-    Stmt s(db, sql);
-    if (by_owner) s.bind(1, job.submitted_by);
-    const int rc = s.step();
-    if (rc != SQLITE_ROW) return sqlite_status(db, rc, "cannot count the queue");
-    return s.int64(0);
-  };
-  if (id == 0 && job.max_accepted > 0) {
-    Result<int64_t> n = count_where("SELECT count(*) FROM jobs WHERE status = 'accepted'", false);
-    if (!n.ok()) return n.status();
-    if (*n >= job.max_accepted) {
-      out.admission = Admission::kQueueFull;
-      out.counted = *n;
-      return out;  // nothing written: the transaction rolls back
-    }
-  }
-  if (id == 0 && job.max_owner_active > 0) {
-    Result<int64_t> n = count_where(
-        "SELECT count(*) FROM jobs WHERE submitted_by = ?1 AND status IN ('accepted', 'running')",
-        true);
-    if (!n.ok()) return n.status();
-    if (*n >= job.max_owner_active) {
-      out.admission = Admission::kQuotaExceeded;
-      out.counted = *n;
-      return out;
-    }
+  if (id == 0) {
+    Result<Admission> admission =
+        admit(db, job.submitted_by, 1, job.max_accepted, job.max_owner_active, &out.counted);
+    if (!admission.ok()) return admission.status();
+    out.admission = *admission;
+    if (out.admission != Admission::kAdmitted) return out;  // the transaction rolls back
   }
   // Bound without a copy (SQLITE_STATIC): it must outlive the statement.
   const std::string tags = job.tags_json.empty() ? std::string("[]") : job.tags_json;
@@ -963,51 +987,21 @@ Result<StudyCreateOutcome> SqliteJobStore::create_study(const NewStudy& study) {
   WriteTxn txn(db);
   if (Status s = txn.begin(); !s.ok()) return s;
   StudyCreateOutcome out;
-  int64_t id = 0;
-  if (!study.idempotency_key.empty()) {
-    Stmt s(db,
-           "SELECT id, request_hash FROM studies WHERE submitted_by = ?1 AND "
-           "idempotency_key = ?2");
-    s.bind(1, study.submitted_by).bind(2, study.idempotency_key);
-    const int rc = s.step();
-    if (rc == SQLITE_ROW) {
-      id = s.int64(0);
-      if (s.text(1) != study.request_hash) {
-        return Status::FailedPrecondition("the idempotency key '" + study.idempotency_key +
-                                          "' was already used with another request (" +
-                                          study_name(id) + ")");
-      }
-      out.replayed = true;
-    } else if (rc != SQLITE_DONE) {
-      return sqlite_status(db, rc, "cannot look up the idempotency key");
-    }
-  }
+  Result<int64_t> replay = find_idempotent(db, "studies", study.submitted_by, study.idempotency_key,
+                                           study.request_hash, study_name);
+  if (!replay.ok()) return replay.status();
+  int64_t id = *replay;
+  out.replayed = id != 0;
   const auto adding = static_cast<int64_t>(study.jobs.size());
-  auto count_where = [&](const char* sql, bool by_owner) -> Result<int64_t> {
-    Stmt s(db, sql);
-    if (by_owner) s.bind(1, study.submitted_by);
-    const int rc = s.step();
-    if (rc != SQLITE_ROW) return sqlite_status(db, rc, "cannot count the queue");
-    return s.int64(0);
-  };
-  if (id == 0 && study.max_accepted > 0) {
-    Result<int64_t> n = count_where("SELECT count(*) FROM jobs WHERE status = 'accepted'", false);
-    if (!n.ok()) return n.status();
-    if (*n + adding > study.max_accepted) {
-      out.admission = Admission::kQueueFull;
-      out.counted = *n + adding;
+  if (id == 0) {
+    // The whole study must fit; counted says what the queue would then hold.
+    Result<Admission> admission = admit(db, study.submitted_by, adding, study.max_accepted,
+                                        study.max_owner_active, &out.counted);
+    if (!admission.ok()) return admission.status();
+    out.admission = *admission;
+    if (out.admission != Admission::kAdmitted) {
+      out.counted += adding;
       return out;  // nothing written: the transaction rolls back
-    }
-  }
-  if (id == 0 && study.max_owner_active > 0) {
-    Result<int64_t> n = count_where(
-        "SELECT count(*) FROM jobs WHERE submitted_by = ?1 AND status IN ('accepted', 'running')",
-        true);
-    if (!n.ok()) return n.status();
-    if (*n + adding > study.max_owner_active) {
-      out.admission = Admission::kQuotaExceeded;
-      out.counted = *n + adding;
-      return out;
     }
   }
   const std::string tags = study.tags_json.empty() ? std::string("[]") : study.tags_json;
