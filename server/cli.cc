@@ -17,6 +17,7 @@
 #include "server/http_service.h"
 #include "server/job_service.h"
 #include "server/run_command.h"
+#include "server/study_command.h"
 #include "server/validate_command.h"
 #include "storage/sqlite_job_store.h"
 
@@ -288,6 +289,10 @@ std::string usage_text() {
          "      --estimate prints the cost estimate (JSON) and runs nothing.\n"
          "  icedem presets [NAME]\n"
          "      List the presets, or print one as a scenario.\n"
+         "  icedem study STUDY.json [--out DIR] [--threads N] [--no-limits]\n"
+         "      Run a study (a sweep of points, each with several seeds; docs/studies.md)\n"
+         "      locally on every core (or N threads): DIR/results.json, results.csv,\n"
+         "      report.md and plots/*.svg (DIR defaults to STUDY.out). '-' reads stdin.\n"
          "  icedem validate [--quick] [--out DIR]\n"
          "      Run the reference cases of docs/model.md §6 (impact calibration, towed iceberg,\n"
          "      moored floater) and write DIR/report.md, report.json and SVG plots\n"
@@ -314,6 +319,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   if (command == "token") return token_command(args, out, err);
   if (command == "presets") return presets_command(args, out, err);
   if (command == "validate") return validate_command(args, out, err);
+  if (command == "study") return study_command(args, out, err);
   err << "icedem: unknown command '" << command << "'\n\n" << usage_text();
   return kExitUsage;
 }

@@ -17,13 +17,13 @@ namespace {
 // Progress of one job on stderr, serialised with the other workers' lines.
 class JobProgress : public RunObserver {
  public:
-  JobProgress(std::ostream& err, std::mutex& mu, std::string name)
-      : err_(err), mu_(mu), name_(std::move(name)) {}
+  JobProgress(std::ostream& err, std::mutex& mu, std::string name, std::string prefix)
+      : err_(err), mu_(mu), name_(std::move(name)), prefix_(std::move(prefix)) {}
   bool on_progress(double fraction, const std::string&) override {
     const int percent = static_cast<int>(fraction * 100);
     if (percent >= next_ && percent < 100) {
       std::lock_guard<std::mutex> lock(mu_);
-      err_ << "validate: " << name_ << " " << percent << "%" << std::endl;
+      err_ << prefix_ << ": " << name_ << " " << percent << "%" << std::endl;
       next_ = percent - percent % 25 + 25;
     }
     return true;
@@ -33,13 +33,14 @@ class JobProgress : public RunObserver {
   std::ostream& err_;
   std::mutex& mu_;
   std::string name_;
+  std::string prefix_;
   int next_ = 25;
 };
 
 }  // namespace
 
-std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, std::ostream& err,
-                                 unsigned threads) {
+std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, std::ostream& err, unsigned threads,
+                                 const std::string& prefix) {
   std::vector<JobOutcome> outcomes(jobs.size());
   std::vector<size_t> order(jobs.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -60,16 +61,16 @@ std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, std::ostream& err
         o.scenario = parsed.scenario;
         {
           std::lock_guard<std::mutex> lock(mu);
-          err << "validate: start " << jobs[i].name << std::endl;
+          err << prefix << ": start " << jobs[i].name << std::endl;
         }
-        JobProgress progress(err, mu, jobs[i].name);
+        JobProgress progress(err, mu, jobs[i].name, prefix);
         const auto start = std::chrono::steady_clock::now();
         o.result.emplace(run_scenario(parsed.scenario, &progress));
         o.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (!o.result->ok()) o.error = o.result->status().ToString();
       }
       std::lock_guard<std::mutex> lock(mu);
-      err << "validate: [" << ++done << "/" << jobs.size() << "] " << jobs[i].name
+      err << prefix << ": [" << ++done << "/" << jobs.size() << "] " << jobs[i].name
           << (o.error.empty() ? " done" : " FAILED: " + o.error) << " (" << std::fixed
           << std::setprecision(1) << o.wall_s << " s)" << std::endl;
     }

@@ -30,9 +30,9 @@ struct JobOutcome {
 };
 
 // Runs every job on min(threads, jobs) worker threads (threads 0: the hardware's
-// concurrency), the costliest first; progress lines on `err`, serialised. Outcomes in
-// job order.
+// concurrency), the costliest first; progress lines on `err`, serialised, each
+// starting with `prefix` (the command's name). Outcomes in job order.
 std::vector<JobOutcome> run_jobs(const std::vector<Job>& jobs, std::ostream& err,
-                                 unsigned threads = 0);
+                                 unsigned threads = 0, const std::string& prefix = "validate");
 
 }  // namespace icedem::validation

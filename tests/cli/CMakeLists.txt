@@ -78,3 +78,7 @@ add_test(NAME cli.readme_curl_lines
          COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/readme_curl_test.py" $<TARGET_FILE:icedem>
                  "${PROJECT_SOURCE_DIR}/README.md")
 set_tests_properties(cli.readme_curl_lines PROPERTIES TIMEOUT 120)
+# `icedem study`: a local sweep's table equals its runs, whatever the thread count.
+add_test(NAME cli.study_local
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/study_test.py" $<TARGET_FILE:icedem>)
+set_tests_properties(cli.study_local PROPERTIES TIMEOUT 300)
