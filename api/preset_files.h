@@ -15,5 +15,7 @@ struct EmbeddedFile {
 
 // Sorted by name.
 const std::vector<EmbeddedFile>& embedded_preset_files();
+// The files of presets/studies/ (the study presets of api/study_json.h), sorted by name.
+const std::vector<EmbeddedFile>& embedded_study_preset_files();
 
 }  // namespace icedem::api

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "api/field_errors.h"
+#include "api/preset_files.h"
 
 namespace icedem::api {
 
@@ -52,49 +53,18 @@ struct Origin {
   std::string path_at;  // where the pointer itself was given ("/axes/1/path"; for points = at)
 };
 
-// The study presets, as study requests without seeds.
+// The study presets, as study requests without seeds: presets/studies/*.json,
+// embedded at build time, each a study request with a "description" for the list.
 const std::vector<std::pair<StudyPresetInfo, json>>& study_presets() {
   static const std::vector<std::pair<StudyPresetInfo, json>> kPresets = [] {
     std::vector<std::pair<StudyPresetInfo, json>> out;
-    // The case study's sweep (docs/model.md §6.3, the paper's Table 3): the reference
-    // condition (50 m floes, 1 m, 0.5 m/s, moored) over concentration 20-90%, then one
-    // factor at a time at 50%: floe size, thickness, drift, and the mooring fixed and at
-    // 5% of its stiffness at 50% and 90%. Every point names all six fields, so that each
-    // row of the results reads on its own.
-    json points = json::array();
-    auto point = [&](double c, double size, double h, double v, const char* mode, double scale) {
-      points.push_back({{"/ice/concentration", c},
-                        {"/ice/mean_floe_size_m", size},
-                        {"/ice/thickness_m", h},
-                        {"/water/current_m_s", json::array({v, 0.0})},
-                        {"/mooring/mode", mode},
-                        {"/mooring/stiffness_scale", scale}});
-    };
-    for (int k = 2; k <= 9; ++k) point(k / 10.0, 50.0, 1.0, 0.5, "moored", 1.0);
-    for (double size : {30.0, 80.0}) point(0.5, size, 1.0, 0.5, "moored", 1.0);
-    for (double h : {2.0, 4.0}) point(0.5, 50.0, h, 0.5, "moored", 1.0);
-    for (double v : {0.25, 1.0}) point(0.5, 50.0, 1.0, v, "moored", 1.0);
-    for (double c : {0.5, 0.9}) {
-      point(c, 50.0, 1.0, 0.5, "fixed", 1.0);
-      point(c, 50.0, 1.0, 0.5, "moored", 0.05);
+    for (const EmbeddedFile& file : embedded_study_preset_files()) {
+      json doc = json::parse(file.text);  // checked by the tests: every file parses
+      std::string name(file.name.substr(0, file.name.size() - 5));  // less ".json"
+      std::string description = doc.value("description", std::string());
+      doc.erase("description");
+      out.push_back({{std::move(name), std::move(description)}, std::move(doc)});
     }
-    out.push_back({{"table3",
-                    "the case study's sweep: concentration 20-90%, then floe size, thickness, "
-                    "drift and mooring (fixed, 5% stiffness) one at a time (18 points)"},
-                   {{"name", "table3"},
-                    {"tags", {"table3"}},
-                    {"base", {{"type", "moored"}, {"preset", "kulluk"}, {"duration_s", 3000.0}}},
-                    {"points", points}}});
-    out.push_back({{"kulluk_seeds",
-                    "a seed ensemble of the case study at 50% cover (the design load "
-                    "of one condition; give \"seeds\", e.g. 10)"},
-                   {{"name", "kulluk_seeds"},
-                    {"tags", {"kulluk"}},
-                    {"base",
-                     {{"type", "moored"},
-                      {"preset", "kulluk"},
-                      {"duration_s", 3000.0},
-                      {"ice", {{"concentration", 0.5}}}}}}});
     return out;
   }();
   return kPresets;
