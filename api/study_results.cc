@@ -22,8 +22,9 @@ json interval(const Interval& i) {
   return json::array({number_or_null(i.lo), number_or_null(i.hi)});
 }
 
-// The statistics of one channel's maxima at one point.
-json channel_stats(const std::vector<double>& x, double exposure_over_run) {
+}  // namespace
+
+json maxima_stats_json(const std::vector<double>& x, double exposure_over_run) {
   json s = {{"count", x.size()},
             {"mean", nullptr},
             {"std", nullptr},
@@ -75,6 +76,8 @@ json channel_stats(const std::vector<double>& x, double exposure_over_run) {
   return s;
 }
 
+namespace {
+
 // A CSV field: numbers as JSON writes them, strings and arrays quoted when needed.
 std::string csv_field(const json& v) {
   if (v.is_null()) return "";
@@ -102,6 +105,18 @@ const char* const kStatColumns[] = {"count",
                                     "anderson_darling"};
 
 }  // namespace
+
+json block_extremes_json(const std::vector<double>& t_s, const std::vector<double>& values,
+                         double block_s, double exposure_s) {
+  const std::vector<double> maxima = block_maxima(t_s, values, block_s);
+  const double over = exposure_s / block_s;
+  return {{"block_s", block_s},
+          {"blocks", maxima.size()},
+          {"maxima", maxima},
+          {"exposure_s", exposure_s},
+          {"exposure_over_block", over},
+          {"stats", maxima_stats_json(maxima, over)}};
+}
 
 const std::vector<StudyChannel>& study_channels() {
   static const std::vector<StudyChannel> kChannels = {
@@ -158,7 +173,7 @@ json study_results_json(const json& study, const std::vector<StudyJobOutcome>& j
         if (v.is_number()) x.push_back(v.get<double>());
       }
       m[c->name] = maxima[c->name];
-      st[c->name] = channel_stats(x, over_run);
+      st[c->name] = maxima_stats_json(x, over_run);
     }
     row["maxima"] = m;
     row["stats"] = st;

@@ -40,6 +40,19 @@ const std::vector<StudyChannel>& study_channels();
 // Confidence of the profile intervals reported.
 inline constexpr double kStudyConfidence = 0.95;
 
+// The statistics of a set of maxima (a point's seeds, or one run's blocks): count,
+// mean, std (n - 1), min, max, the Gumbel fit with standard errors and profile
+// intervals, the expected maximum and return level of `exposure_over_run` maxima'
+// worth of exposure (0: none), Anderson-Darling; null where a figure needs more.
+nlohmann::json maxima_stats_json(const std::vector<double>& maxima, double exposure_over_run);
+
+// The block maxima of one run's series channel (times t_s, values) over blocks of
+// block_s seconds and their statistics for an exposure of exposure_s:
+// {"block_s", "blocks", "maxima", "exposure_over_block", "stats"}.
+nlohmann::json block_extremes_json(const std::vector<double>& t_s,
+                                   const std::vector<double>& values, double block_s,
+                                   double exposure_s);
+
 // `study` is the stored (resolved) study: its "points", "seeds", "exposure_s" and
 // "fields" are read. Jobs absent (purged) or not successful leave null maxima.
 nlohmann::json study_results_json(const nlohmann::json& study,

@@ -11,6 +11,7 @@
 #include "api/result_json.h"
 #include "api/scenario_json.h"
 #include "api/study_json.h"
+#include "api/study_results.h"
 #include "icedem/version.h"
 #include "server/route_util.h"
 #include "server/study_routes.h"
@@ -184,6 +185,69 @@ void handle_list(JobService& jobs, const Principal& who, const HttpRequest& req,
   if (page->next_before_id > 0)
     links.push_back({{"rel", "next"}, {"href", href(page->next_before_id)}});
   send_json(res, {{"jobs", list}, {"links", links}});
+}
+
+// GET /v1/jobs/{id}/extremes?channel=&block_s=&exposure_s=: the Gumbel statistics of
+// one run's block maxima (docs/studies.md, "Block maxima of one run").
+void handle_extremes(JobService& jobs, const Principal& who, const HttpRequest& req,
+                     HttpResponse& res) {
+  const auto job = find_job(jobs, who, req, res);
+  if (!job) return;
+  if (job->status != storage::kSuccessful) {
+    send_problem(res, no_result(*job));
+    return;
+  }
+  std::vector<api::FieldError> errors;
+  const std::string channel =
+      req.has_param("channel") ? req.get_param_value("channel") : "ice_global_n";
+  double block_s = 0.0, exposure_s = api::study_limits::kDefaultExposureS;
+  if (!req.has_param("block_s")) {
+    errors.push_back({"block_s", "is required: the block length, s (e.g. 300)"});
+  } else if (const auto v = parse_double(req.get_param_value("block_s")); !v || *v <= 0.0) {
+    errors.push_back({"block_s", "must be a number > 0 (s)"});
+  } else {
+    block_s = *v;
+  }
+  if (req.has_param("exposure_s")) {
+    const auto v = parse_double(req.get_param_value("exposure_s"));
+    if (!v || *v <= 0.0 || *v > 1e10) {
+      errors.push_back({"exposure_s", "must be a number in (0, 1e10] (s)"});
+    } else {
+      exposure_s = *v;
+    }
+  }
+  if (!errors.empty()) {
+    send_problem(res, invalid_query(errors));
+    return;
+  }
+  Result<std::vector<storage::StoredChannel>> stored = jobs.store()->series(job->id);
+  if (!stored.ok()) {
+    send_status(res, stored.status());
+    return;
+  }
+  const std::vector<double>* t = nullptr;
+  const std::vector<double>* v = nullptr;
+  std::string names;
+  for (const auto& ch : *stored) {
+    if (ch.name == "t_s") t = &ch.values;
+    if (ch.name == channel) v = &ch.values;
+    if (ch.name != "t_s") names += (names.empty() ? "" : ", ") + ch.name;
+  }
+  if (t == nullptr || v == nullptr || channel == "t_s") {
+    send_problem(
+        res, invalid_query({{"channel", "must be a channel of the job's series (" + names + ")"}}));
+    return;
+  }
+  if (block_s > t->back() - t->front()) {
+    send_problem(res,
+                 invalid_query({{"block_s", "is longer than the run's series (" +
+                                                std::to_string(t->back() - t->front()) + " s)"}}));
+    return;
+  }
+  json body = api::block_extremes_json(*t, *v, block_s, exposure_s);
+  body["job"] = std::to_string(job->id);
+  body["channel"] = channel;
+  send_json(res, body);
 }
 
 void handle_series(JobService& jobs, const Principal& who, const HttpRequest& req,
@@ -384,6 +448,12 @@ void install_api_routes(HttpService& http, JobService& jobs, const Authenticator
             }
             res.set_content(*summary, "application/json");
             res.set_header("ETag", body_etag(res.body));
+          });
+  s.route("GET", R"(/v1/jobs/([^/]+)/extremes)",
+          [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
+            const auto who = authorize(auth, req, res);
+            if (!who) return;
+            handle_extremes(jobs, *who, req, res);
           });
   s.route("GET", R"(/v1/jobs/([^/]+)/series)",
           [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {

@@ -118,6 +118,27 @@ const char* const kPaths = R"JSON({
       }
     }
   },
+  "/v1/jobs/{id}/extremes": {
+    "parameters": [{"$ref": "#/components/parameters/JobId"}],
+    "get": {
+      "tags": ["results"],
+      "operationId": "getJobExtremes",
+      "summary": "Block maxima of one run's series channel and their Gumbel statistics",
+      "description": "The run's series is cut into whole blocks of `block_s` seconds from its start (a last partial block is dropped), the largest sample of each block is taken, and the statistics of a study's point are computed over those maxima, with N = exposure_s / block_s. Blocks of one run are independent only when a block is long against the load's correlation time (docs/studies.md); the maxima are of the series samples (`output.interval_s`), not of every step.",
+      "parameters": [
+        {"name": "channel", "in": "query", "required": false, "schema": {"type": "string", "default": "ice_global_n"}, "description": "A series channel."},
+        {"name": "block_s", "in": "query", "required": true, "schema": {"type": "number", "exclusiveMinimum": true, "minimum": 0}, "description": "The block length, s."},
+        {"name": "exposure_s", "in": "query", "required": false, "schema": {"type": "number", "default": 10800}, "description": "The exposure of the expected maximum and return level, s."}
+      ],
+      "responses": {
+        "200": {"description": "The block maxima and their statistics.",
+                "content": {"application/json": {"schema": {"$ref": "#/components/schemas/BlockExtremes"}}}},
+        "400": {"$ref": "#/components/responses/InvalidQuery"},
+        "404": {"$ref": "#/components/responses/NotFound"},
+        "500": {"$ref": "#/components/responses/InternalError"}
+      }
+    }
+  },
   "/v1/studies/{id}/plot.svg": {
     "parameters": [{"$ref": "#/components/parameters/StudyId"}],
     "get": {
@@ -184,6 +205,17 @@ const char* const kSchemas = R"JSON({
       "definition": {"type": "object", "description": "The study as resolved: name, tags, base, fields (the varied pointers), points, seeds, exposure_s (and preset, axes, combine as asked). Absent in lists."},
       "links": {"type": "array", "items": {"$ref": "#/components/schemas/Link"},
                 "description": "self, jobs, results, results-csv, and plot when fields are varied."}
+    }
+  },
+  "BlockExtremes": {
+    "type": "object",
+    "required": ["job", "channel", "block_s", "blocks", "maxima", "exposure_s", "exposure_over_block", "stats"],
+    "properties": {
+      "job": {"type": "string"}, "channel": {"type": "string"},
+      "block_s": {"type": "number"}, "blocks": {"type": "integer"},
+      "maxima": {"type": "array", "items": {"type": "number"}, "description": "The largest sample of each whole block, in order."},
+      "exposure_s": {"type": "number"}, "exposure_over_block": {"type": "number"},
+      "stats": {"$ref": "#/components/schemas/ChannelStats"}
     }
   },
   "StudyList": {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 
+#include <algorithm>
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -205,6 +206,41 @@ TEST(StudyApi, IdempotencyAndWholeStudyAdmission) {
       post_study(c, R"({"base": )" + std::string(kSmallJob) + R"(, "seeds": 1})", "key-1"), 422,
       "idempotency-key-reused");
   EXPECT_EQ(json::parse(c.Get("/v1/studies")->body)["studies"].size(), 1u);
+}
+
+TEST(StudyApi, OneRunsBlockMaximaAndTheirStatistics) {
+  ApiServer server;
+  auto c = server.client();
+  auto r = post_job(c, R"({"type": "moored", "duration_s": 120, "output": {"interval_s": 1.0},
+                          "ice": {"field_length_m": 400, "field_width_m": 400}})");
+  ASSERT_TRUE(r && r->status == 201) << (r ? r->body : "");
+  const std::string id = json::parse(r->body)["id"];
+  ASSERT_EQ(wait_for(c, id, {"successful", "failed"})["status"], "successful");
+  auto e = c.Get(("/v1/jobs/" + id + "/extremes?channel=mooring_global_n&block_s=20").c_str());
+  ASSERT_TRUE(e && e->status == 200) << (e ? e->body : "");
+  const json x = json::parse(e->body);
+  // t = 0..120 s at 1 s: blocks [0, 20), ..., [100, 120); the sample at 120 s starts a
+  // seventh block that is not whole.
+  ASSERT_EQ(x["blocks"], 6);
+  const json series = json::parse(
+      c.Get(("/v1/jobs/" + id + "/series?channels=t_s,mooring_global_n").c_str())->body);
+  const auto& t = series["data"]["t_s"];
+  const auto& v = series["data"]["mooring_global_n"];
+  for (int k = 0; k < 6; ++k) {
+    double best = -1e300;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const double ti = t[i].get<double>();
+      if (ti >= 20.0 * k && ti < 20.0 * (k + 1)) best = std::max(best, v[i].get<double>());
+    }
+    EXPECT_EQ(x["maxima"][k].get<double>(), best) << k;
+  }
+  EXPECT_EQ(x["stats"]["count"], 6);
+  EXPECT_DOUBLE_EQ(x["exposure_over_block"].get<double>(), 10800.0 / 20.0);
+  EXPECT_TRUE(x["stats"]["return_level"].is_number());
+  expect_problem(c.Get(("/v1/jobs/" + id + "/extremes").c_str()), 400, "invalid-query");
+  expect_problem(c.Get(("/v1/jobs/" + id + "/extremes?block_s=20&channel=nope").c_str()), 400,
+                 "invalid-query");
+  expect_problem(c.Get(("/v1/jobs/" + id + "/extremes?block_s=500").c_str()), 400, "invalid-query");
 }
 
 }  // namespace
