@@ -9,18 +9,35 @@
     print(c.summary(job["id"])["ice_load"]["max_n"])
     cols = c.series(job["id"], channels=["t_s", "ice_global_n"])   # {"t_s": [...], ...}
 
+    study = c.submit_study({"base": {"type": "moored", "duration_s": 600},
+                            "axes": [{"path": "/ice/concentration", "values": [0.3, 0.6]}]},
+                           seeds=5)                  # or c.submit_study("table3", seeds=1)
+    c.wait(study, progress=True)                     # progress and ETA on stderr
+    rows = c.study_results(study["id"])              # [{"/ice/concentration": 0.3,
+                                                     #   "ice_load_n.mean": ..., ...}, ...]
+    frame = c.study_results_frame(study["id"])       # the same as a pandas DataFrame
+
+Install it with `pip install ./clients/python` (offline: add `--no-index
+--no-build-isolation`), or put clients/python on sys.path.
+
 Every HTTP error raises IcedemError carrying the service's RFC 9457 problem dict
 (`.problem`, `.status`, `.type`, `.detail`, `.errors`). See docs/api.md.
 """
 
+import csv
+import io
 import json
+import math
 import os
+import sys
 import time
 import urllib.error
 import urllib.parse
 import urllib.request
 
-__all__ = ["Client", "IcedemError", "JobFailed", "DEFAULT_URL", "TERMINAL_STATUSES"]
+__all__ = ["Client", "IcedemError", "JobFailed", "StudyFailed", "DEFAULT_URL",
+           "TERMINAL_STATUSES", "flatten_study_results"]
+__version__ = "0.1.0"
 
 DEFAULT_URL = "http://127.0.0.1:8080"
 TERMINAL_STATUSES = ("successful", "failed", "dismissed")
@@ -84,6 +101,121 @@ class JobFailed(IcedemError):
             "detail": "job %s is %s: %s" % (job.get("id"), job.get("status"), job.get("message", "")),
         }
         super().__init__(problem, problem.get("status"))
+
+
+class StudyFailed(IcedemError):
+    """Raised by Client.wait() when a study ended failed (a job of it failed) or
+    dismissed. `.study` is the study; its results are still readable."""
+
+    def __init__(self, study):
+        self.study = study
+        counts = study.get("counts", {})
+        super().__init__({
+            "type": "/problems/no-result",
+            "title": "Study " + study.get("status", "ended"),
+            "status": None,
+            "detail": "study %s is %s: %s" % (
+                study.get("id"), study.get("status"),
+                ", ".join("%d %s" % (n, s) for s, n in sorted(counts.items()) if n)),
+        })
+
+
+# The statistics of a channel in the order of the results CSV's columns (any the
+# service adds later follow these); the intervals become `_lo` and `_hi` columns.
+_STAT_ORDER = ("count", "mean", "std", "min", "max", "gumbel_location", "gumbel_scale",
+               "gumbel_location_se", "gumbel_scale_se", "expected_max", "return_level",
+               "anderson_darling", "anderson_darling_5pct", "gumbel_location_ci",
+               "gumbel_scale_ci", "return_level_ci")
+
+
+def flatten_study_results(results):
+    """The rows of a study's results document (GET /v1/studies/{id}/results) as flat
+    dicts, one per point, with the CSV's column names: each varied field's JSON Pointer
+    ("/ice/concentration": 0.3), "jobs" (the job ids, a list), "exposure_over_run",
+    and per channel "<channel>.<statistic>" ("ice_load_n.mean", "ice_load_n.return_level",
+    "ice_load_n.gumbel_scale_ci_lo", ...) and "<channel>.seed_<seed>" (that seed's run
+    maximum). A figure the service could not compute is None."""
+    fields, channels, seeds = results["fields"], results["channels"], results["seeds"]
+    out = []
+    for row in results["rows"]:
+        flat = {f: row["point"].get(f) for f in fields}
+        flat["jobs"] = list(row["jobs"])
+        flat["exposure_over_run"] = row.get("exposure_over_run")
+        for c in channels:
+            stats = row["stats"].get(c, {})
+            names = [k for k in _STAT_ORDER if k in stats]
+            names += sorted(k for k in stats if k not in _STAT_ORDER)
+            for k in names:
+                v = stats[k]
+                if isinstance(v, list) or (v is None and k.endswith("_ci")):
+                    lo, hi = (v if v else (None, None))
+                    flat["%s.%s_lo" % (c, k)] = lo
+                    flat["%s.%s_hi" % (c, k)] = hi
+                else:
+                    flat["%s.%s" % (c, k)] = v
+            for seed, m in zip(seeds, row["maxima"].get(c, [None] * len(seeds))):
+                flat["%s.seed_%s" % (c, seed)] = m
+        out.append(flat)
+    return out
+
+
+def _duration(s):
+    s = max(0, int(round(s)))
+    if s < 60:
+        return "%d s" % s
+    if s < 3600:
+        return "%d min %02d s" % (s // 60, s % 60)
+    return "%d h %02d min" % (s // 3600, s % 3600 // 60)
+
+
+class _ProgressPrinter:
+    """progress=True of Client.wait(): one line per poll on a terminal (rewritten in
+    place), else a line when the status changes or every 10% or 10 s."""
+
+    def __init__(self, stream=None):
+        self.stream = stream if stream is not None else sys.stderr
+        self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
+        self.start = time.monotonic()
+        self.last = None
+        self.last_time = 0.0
+        self.first = None  # (time, progress) of a job's first poll while running
+
+    def __call__(self, doc):
+        now = time.monotonic()
+        status, progress = doc["status"], float(doc.get("progress") or 0.0)
+        if "counts" in doc:  # a study
+            counts = doc["counts"]
+            done = sum(counts.get(k, 0) for k in TERMINAL_STATUSES)
+            line = "study %s: %s, %d of %d jobs done" % (doc["id"], status, done, doc.get("jobs", 0))
+            if counts.get("running"):
+                line += " (%d running)" % counts["running"]
+            eta = doc.get("eta_s")
+        else:  # a job: the ETA from its pace since this wait first saw it running
+            line = "job %s: %s" % (doc["id"], status)
+            eta = None
+            if status == "running":
+                if self.first is None:
+                    self.first = (now, progress)
+                t0, p0 = self.first
+                if progress - p0 > 0.01:
+                    eta = (now - t0) / (progress - p0) * (1.0 - progress)
+        line += ", %3.0f%%" % (100 * progress)
+        finished = status in TERMINAL_STATUSES
+        if not finished:
+            line += ", ETA %s" % (_duration(eta) if eta is not None else "unknown")
+        line += " (%s elapsed)" % _duration(now - self.start)
+        key = (status, int(10 * progress))
+        if self.tty:
+            self.stream.write("\r%-78s" % line + ("\n" if finished else ""))
+        elif key != self.last or finished or now - self.last_time >= 10.0:
+            self.stream.write(line + "\n")
+            self.last, self.last_time = key, now
+        self.stream.flush()
+
+
+def _id(ident):
+    """An id, or the id of a job or study dict."""
+    return ident["id"] if isinstance(ident, dict) else ident
 
 
 class Client:
@@ -200,27 +332,130 @@ class Client:
         A job that already finished raises IcedemError 409 job-finished."""
         return self._json("DELETE", "/v1/jobs/%s" % job_id)
 
-    def wait(self, job_id, progress=None, timeout=None, poll_s=0.5, check=True):
-        """Polls until the job is successful, failed or dismissed, and returns it.
+    def wait(self, job_or_study, progress=None, timeout=None, poll_s=0.5, check=True):
+        """Polls a job or a study until it is successful, failed or dismissed, and
+        returns it (the job or study dict).
 
-        progress: called with the job dict after every poll.
+        job_or_study: a job id, a job dict, or a study dict (what submit_study() or
+               study() returned; a bare id is taken as a job's).
+        progress: True prints the status, progress and ETA to stderr; a callable is
+               called with the job or study dict after every poll; None: quiet.
         timeout: seconds (None = no limit); raises TimeoutError when exceeded.
-        check: raise JobFailed (an IcedemError carrying the job's problem) when the job
-               ended failed or dismissed.
+        check: raise JobFailed (an IcedemError carrying the job's problem) when a job
+               ended failed or dismissed, StudyFailed when a study did.
         """
+        is_study = isinstance(job_or_study, dict) and (
+            "counts" in job_or_study
+            or any(l.get("rel") == "self" and l.get("href", "").startswith("/v1/studies/")
+                   for l in job_or_study.get("links", [])))
+        ident = job_or_study["id"] if isinstance(job_or_study, dict) else job_or_study
+        fetch = self.study if is_study else self.job
+        what = "study" if is_study else "job"
+        if progress is True:
+            progress = _ProgressPrinter()
         deadline = None if timeout is None else time.monotonic() + timeout
         while True:
-            job = self.job(job_id)
-            if progress is not None:
-                progress(job)
-            if job["status"] in TERMINAL_STATUSES:
-                if check and job["status"] != "successful":
-                    raise JobFailed(job)
-                return job
+            doc = fetch(ident)
+            if progress:
+                progress(doc)
+            if doc["status"] in TERMINAL_STATUSES:
+                if check and doc["status"] != "successful":
+                    raise StudyFailed(doc) if is_study else JobFailed(doc)
+                return doc
             if deadline is not None and time.monotonic() >= deadline:
-                raise TimeoutError("job %s still %s (%.0f%%) after %s s"
-                                   % (job_id, job["status"], 100 * job["progress"], timeout))
+                raise TimeoutError("%s %s still %s (%.0f%%) after %s s"
+                                   % (what, ident, doc["status"], 100 * doc["progress"], timeout))
             time.sleep(poll_s)
+
+    # -- studies ----------------------------------------------------------------------
+
+    def submit_study(self, study, seeds=None, idempotency_key=None):
+        """Submits a study and returns the study dict (docs/studies.md).
+
+        study: a study request dict ({"base": {...}, "axes": [{"path": "/ice/concentration",
+               "values": [...]}], ...}), a study preset's name ("table3"), or JSON text.
+        seeds: a count or a list of seeds; given, it replaces the request's "seeds".
+        idempotency_key: as for submit(): a repeat returns the first study, with
+               "replayed": True.
+        """
+        if isinstance(study, bytes):
+            study = study.decode("utf-8")
+        if isinstance(study, str):
+            study = json.loads(study) if study.lstrip().startswith("{") else {"preset": study}
+        else:
+            study = dict(study)
+        if seeds is not None:
+            study["seeds"] = seeds if isinstance(seeds, int) else list(seeds)
+        headers = {"Content-Type": "application/json"}
+        if idempotency_key:
+            headers["Idempotency-Key"] = idempotency_key
+        _, res_headers, raw = self._request("POST", "/v1/studies",
+                                            json.dumps(study).encode("utf-8"), headers)
+        doc = json.loads(raw.decode("utf-8"))
+        if res_headers.get("Idempotent-Replayed", "").lower() == "true":
+            doc["replayed"] = True
+        return doc
+
+    def study(self, study_id):
+        """The study: status, counts (jobs per status), jobs, progress, eta_s, definition."""
+        return self._json("GET", "/v1/studies/%s" % _id(study_id))
+
+    def studies(self, limit=None):
+        """Iterates over the studies, newest first, following the pages' `next` links."""
+        path, query = "/v1/studies", [("limit", limit)]
+        while path:
+            page = self._json("GET", path, query=query)
+            for st in page["studies"]:
+                yield st
+            path = next((l["href"] for l in page.get("links", []) if l.get("rel") == "next"), None)
+            query = None
+
+    def cancel_study(self, study_id):
+        """Dismisses the study's accepted and running jobs; returns the study."""
+        return self._json("DELETE", "/v1/studies/%s" % _id(study_id))
+
+    def study_jobs(self, study_id, limit=None):
+        """Iterates over the study's jobs (GET /v1/jobs?study=ID)."""
+        path, query = "/v1/jobs", [("study", _id(study_id)), ("limit", limit)]
+        while path:
+            page = self._json("GET", path, query=query)
+            for j in page["jobs"]:
+                yield j
+            path = next((l["href"] for l in page.get("links", []) if l.get("rel") == "next"), None)
+            query = None
+
+    def study_results_json(self, study_id):
+        """The results document as the service gives it: {"fields", "seeds", "exposure_s",
+        "confidence", "channels", "rows": [{"point", "jobs", "maxima", "stats", ...}]}."""
+        return self._json("GET", "/v1/studies/%s/results" % _id(study_id))
+
+    def study_results(self, study_id):
+        """The results as a list of flat dicts, one per point (flatten_study_results):
+        {"/ice/concentration": 0.3, "jobs": [...], "ice_load_n.mean": ..., ...}."""
+        return flatten_study_results(self.study_results_json(study_id))
+
+    def study_results_frame(self, study_id):
+        """study_results() as a pandas DataFrame, one row per point. Raises ImportError
+        when pandas is not installed."""
+        try:
+            import pandas
+        except ImportError as e:
+            raise ImportError("study_results_frame() needs pandas, which is not installed "
+                              "(pip install pandas, or Debian's python3-pandas); "
+                              "study_results() gives the same rows as dicts") from e
+        rows = self.study_results(study_id)
+        return pandas.DataFrame(rows, columns=list(rows[0]) if rows else None)
+
+    def study_results_csv(self, study_id):
+        """The results as CSV text: one row per point, the columns of study_results()."""
+        return self._request("GET", "/v1/studies/%s/results" % _id(study_id),
+                             query=[("format", "csv")])[2].decode("utf-8")
+
+    def study_plot_svg(self, study_id, x, y="ice_load_n"):
+        """The SVG plot of channel y (ice_load_n, mooring_load_n, offset_m, ...) against
+        the varied field x (its JSON Pointer): each point's mean and its spread."""
+        return self._request("GET", "/v1/studies/%s/plot.svg" % _id(study_id),
+                             query=[("x", x), ("y", y)])[2].decode("utf-8")
 
     # -- results ------------------------------------------------------------------------
 

@@ -15,6 +15,13 @@ set_tests_properties(cli.kill9_restart_same_results PROPERTIES TIMEOUT 300)
 add_test(NAME clients.python_client_and_curl_script
          COMMAND python3 "${PROJECT_SOURCE_DIR}/tests/clients/test_python_client.py" $<TARGET_FILE:icedem>)
 set_tests_properties(clients.python_client_and_curl_script PROPERTIES TIMEOUT 120)
+# clients/python installed offline into a temporary venv (pip --no-index
+# --no-build-isolation; Debian's python3-setuptools, python3-wheel and python3-venv, which
+# scripts/setup.sh --test installs), then its study calls and clients/curl/study.sh
+# against a real `icedem serve`; the DataFrame check skips, saying so, without pandas.
+add_test(NAME clients.python_package_and_study_script
+         COMMAND python3 "${PROJECT_SOURCE_DIR}/tests/clients/test_python_package.py" $<TARGET_FILE:icedem>)
+set_tests_properties(clients.python_package_and_study_script PROPERTIES TIMEOUT 300)
 # `icedem validate --quick`: the reference cases of docs/model.md §6 meet their checks
 # (a few seconds in a release build; the timeout allows for sanitizer builds).
 add_test(NAME cli.validate_quick
