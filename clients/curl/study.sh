@@ -57,9 +57,10 @@ start=$SECONDS
 last=""
 while true; do
   fetch 200 GET "/v1/studies/$id" "$work/st.json" "polling study $id"
-  read -r status line < <(json "$work/st.json" '"%s %s" % (d["status"], "%d of %d jobs done, %d%%, ETA %s" % (
+  read -r status line < <(json "$work/st.json" '"%s %d of %d jobs done, %d%%%s" % (d["status"],
     sum(d["counts"].get(k, 0) for k in ("successful", "failed", "dismissed")), d["jobs"],
-    int(100 * d["progress"]), "unknown" if d["eta_s"] is None else "%.0f s" % d["eta_s"]))')
+    int(100 * d["progress"]), "" if d["status"] in ("successful", "failed", "dismissed") else
+    ", ETA unknown" if d["eta_s"] is None else ", ETA %.0f s" % d["eta_s"])')
   line="study $id: $status, $line ($((SECONDS - start)) s)"
   if [ "$tty" = 1 ]; then
     printf '\r%-78s' "$line" >&2

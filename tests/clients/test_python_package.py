@@ -235,8 +235,13 @@ class PackageTest(unittest.TestCase):
         self.assertEqual(sorted(j["id"] for j in c.study_jobs(study["id"])),
                          sorted(sum((r["jobs"] for r in rows), [])))
 
+    def study_of_test_1(self):
+        if not hasattr(self, "rows"):
+            self.fail("needs the study of test_1, which failed")
+        return self.rows
+
     def test_2_frame(self):
-        rows = self.rows
+        rows = self.study_of_test_1()
         saved = sys.modules.get("pandas")
         sys.modules["pandas"] = None  # what a machine without pandas sees
         try:
@@ -281,6 +286,7 @@ class PackageTest(unittest.TestCase):
         self.assertEqual(e.exception.study["status"], "dismissed")
 
     def test_4_study_script(self):
+        self.study_of_test_1()
         script = os.path.join(ROOT, "clients", "curl", "study.sh")
         out = os.path.join(self.tmp.name, "study-out")
         env = dict(os.environ, ICEDEM_URL=self.server.url)
