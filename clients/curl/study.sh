@@ -87,8 +87,7 @@ mv "$work/results.json" "$work/results.csv" "$out_dir/"  # only complete answers
 echo "results: $out_dir/results.json, $out_dir/results.csv"
 
 # One plot per varied field (its pointer, /ice/concentration, becomes
-# plot-ice-concentration.svg); a field whose values are not numbers (a mooring mode)
-# cannot be an axis, and is said so and skipped.
+# plot-ice-concentration.svg); a plot the service refuses is said so and skipped.
 json "$out_dir/results.json" '"\n".join(d["fields"])' >"$work/fields"
 while read -r field; do
   [ -n "$field" ] || continue

@@ -309,6 +309,17 @@ class PackageTest(unittest.TestCase):
         with open(os.path.join(out, "plot-ice-concentration.svg")) as f:
             self.assertIn("<svg", f.read()[:200])
         self.assertIn("successful, 4 of 4 jobs done", r.stderr)
+        # With IDEMPOTENCY_KEY a second run follows the first run's study.
+        key_env = dict(env, IDEMPOTENCY_KEY="study-sh-%d" % random.randrange(1 << 30))
+        ids = []
+        for n in range(2):
+            r = subprocess.run(["bash", script, self.study_file, "%s-key%d" % (out, n)],
+                               env=key_env, capture_output=True, text=True, timeout=120)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            with open(os.path.join("%s-key%d" % (out, n), "results.json")) as f:
+                ids.append(json.load(f)["study"])
+        self.assertEqual(ids[0], ids[1])
+        self.assertNotEqual(ids[0], doc["study"])
         # An invalid study: exit 1 with the problem at its pointer; no arguments: usage.
         bad = os.path.join(self.tmp.name, "bad-study.json")
         with open(bad, "w") as f:
