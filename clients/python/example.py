@@ -10,6 +10,7 @@ Exits 1 with the service's problem text when something goes wrong.
 import os
 import sys
 
+# The module beside this file; an installed one (pip install ./clients/python) does as well.
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from icedem_client import Client, IcedemError  # noqa: E402
 

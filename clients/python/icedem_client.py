@@ -332,7 +332,8 @@ class Client:
         A job that already finished raises IcedemError 409 job-finished."""
         return self._json("DELETE", "/v1/jobs/%s" % job_id)
 
-    def wait(self, job_or_study, progress=None, timeout=None, poll_s=0.5, check=True):
+    def wait(self, job_or_study=None, progress=None, timeout=None, poll_s=0.5, check=True,
+             job_id=None):
         """Polls a job or a study until it is successful, failed or dismissed, and
         returns it (the job or study dict).
 
@@ -343,7 +344,12 @@ class Client:
         timeout: seconds (None = no limit); raises TimeoutError when exceeded.
         check: raise JobFailed (an IcedemError carrying the job's problem) when a job
                ended failed or dismissed, StudyFailed when a study did.
+        job_id: the earlier name of the first argument (wait(job_id=7) still works).
         """
+        if job_or_study is None:
+            if job_id is None:
+                raise TypeError("wait() needs a job id, a job or a study")
+            job_or_study = job_id
         is_study = isinstance(job_or_study, dict) and (
             "counts" in job_or_study
             or any(l.get("rel") == "self" and l.get("href", "").startswith("/v1/studies/")
