@@ -19,9 +19,9 @@ PACKAGES=(
   python3 curl
 )
 # python3-venv, -pip, -setuptools and -wheel: tests/clients/test_python_package.py installs
-# clients/python offline into a venv (its DataFrame check runs where python3-pandas is).
+# clients/python offline into a venv; python3-pandas for its DataFrame check.
 TEST_PACKAGES=(chromium clang-format python3-scipy python3-venv python3-pip python3-setuptools
-               python3-wheel)
+               python3-wheel python3-pandas)
 # npm (it brings node) for tests/clients/test_typescript_client.py. A machine whose Node.js
 # comes from elsewhere has its own npm, and Debian's would conflict with that nodejs.
 if ! command -v npm >/dev/null 2>&1; then TEST_PACKAGES+=(npm); fi
