@@ -332,7 +332,8 @@ class WebPageTest(unittest.TestCase):
             self.assertEqual(ev("formatLoad(350)"), "350 N")
             # A running job a quarter done after 30 s has 90 s to go.
             self.assertAlmostEqual(ev("etaSeconds({status: 'running', progress: 0.25, "
-                                      "started: '2026-01-01T00:00:00Z'}, Date.parse('2026-01-01T00:00:30Z'))"),
+                                      "started: '2026-01-01T00:00:00Z'}, "
+                                      "Date.parse('2026-01-01T00:00:30Z'))"),
                                    90.0, places=9)
             self.assertEqual(ev("formatDuration(90)"), "1 min 30 s")
             self.assertEqual(ev("formatDuration(7500)"), "2 h 05 min")
@@ -348,7 +349,8 @@ class WebPageTest(unittest.TestCase):
             summary = json.loads(body)
             cells = browser.eval(
                 "Object.fromEntries([...document.querySelectorAll('.summary table')].flatMap(t => "
-                "[...t.rows].map(r => [t.caption.textContent + '.' + r.cells[0].textContent, r.cells[1].textContent])))")
+                "[...t.rows].map(r => [t.caption.textContent + '.' + r.cells[0].textContent,"
+                " r.cells[1].textContent])))")
             for key in ("max_n", "mean_n", "p99_n"):
                 shown = cells["ice_load." + key]
                 self.assertAlmostEqual(parse_load(shown), summary["ice_load"][key],
@@ -366,7 +368,8 @@ class WebPageTest(unittest.TestCase):
                 " xtitle: s.querySelector('text[data-axis=x]').textContent,"
                 " ytitle: s.querySelector('text[data-axis=y]').textContent,"
                 " top: Number(s.querySelector('rect').getAttribute('y')),"
-                " legend: [...s.querySelectorAll('text[data-legend]')].map(t => Number(t.getAttribute('y')))}))"
+                " legend: [...s.querySelectorAll('text[data-legend]')]"
+                ".map(t => Number(t.getAttribute('y')))}))"
                 "(document.querySelector('#plot svg'))")
             t = [v for v in series["data"]["t_s"] if v is not None]
             self.assert_round_ticks(drawn["x"], min(t), max(t))
@@ -374,7 +377,8 @@ class WebPageTest(unittest.TestCase):
             m = re.fullmatch(r"force \[(kN|MN)\]", drawn["ytitle"])
             self.assertIsNotNone(m, drawn["ytitle"])
             scale = {"kN": 1e3, "MN": 1e6}[m.group(1)]
-            loads = [v for c in ("ice_global_n", "mooring_global_n") for v in series["data"][c] if v is not None]
+            loads = [v for c in ("ice_global_n", "mooring_global_n")
+                     for v in series["data"][c] if v is not None]
             # (a load axis starts at zero)
             self.assert_round_ticks(drawn["y"], min(0.0, min(loads)) / scale, max(loads) / scale)
             self.assertEqual(len(drawn["legend"]), 2)
@@ -410,7 +414,8 @@ class WebPageTest(unittest.TestCase):
         try:
             browser.open(self.url + "/")
             options = browser.wait_for(
-                "(o => o.length > 3 && o)([...document.querySelectorAll('#study-start option')].map(o => o.value))")
+                "(o => o.length > 3 && o)"
+                "([...document.querySelectorAll('#study-start option')].map(o => o.value))")
             # The study presets come from the OpenAPI document.
             _, _, doc = get(self.url + "/v1/openapi.json")
             presets = json.loads(doc)["components"]["schemas"]["StudyRequest"]["properties"]["preset"]["enum"]
@@ -422,7 +427,8 @@ class WebPageTest(unittest.TestCase):
                     "(() => { const f = %s; $('study-start').value = f.start; $('study-base').value = f.base;"
                     " $('study-axes').tBodies[0].replaceChildren();"
                     " for (const [p, v] of f.axes) addAxisRow(p, v);"
-                    " $('study-seeds').value = f.seeds; $('study-name').value = f.name; $('study-tags').value = f.tags;"
+                    " $('study-seeds').value = f.seeds; $('study-name').value = f.name;"
+                    " $('study-tags').value = f.tags;"
                     " $('study-result').replaceChildren(); $('study-submit').click(); return true; })()"
                     % json.dumps({"start": start, "base": base, "axes": axes, "seeds": seeds,
                                   "name": name, "tags": tags}))
@@ -464,7 +470,8 @@ class WebPageTest(unittest.TestCase):
             table = browser.eval(
                 "(t => ({head: [...t.tHead.rows[0].cells].map(c => c.textContent),"
                 " rows: [...t.tBodies[0].rows].map(r => Object.fromEntries([...r.cells].map(c =>"
-                " [c.dataset.field || (c.dataset.channel ? c.dataset.channel + '.' + c.dataset.stat : 'runs'),"
+                " [c.dataset.field ||"
+                " (c.dataset.channel ? c.dataset.channel + '.' + c.dataset.stat : 'runs'),"
                 " c.textContent])))}))($('study-table'))")
             unit = [h for h in table["head"] if h.startswith("ice_load_n")]
             self.assertEqual(len(unit), 1, table["head"])
@@ -491,7 +498,8 @@ class WebPageTest(unittest.TestCase):
             # The plot: the service's SVG of the first varied field, loaded.
             src = browser.wait_for("(i => i && i.complete && i.naturalWidth > 0 && i.dataset.src)"
                                    "(document.getElementById('study-plot'))", 30)
-            self.assertEqual(src, "/v1/studies/%s/plot.svg?x=%%2Fice%%2Fconcentration&y=ice_load_n" % study_id)
+            self.assertEqual(src, "/v1/studies/%s/plot.svg?x=%%2Fice%%2Fconcentration&y=ice_load_n"
+                             % study_id)
             # The studies list.
             browser.eval("refreshStudies().then(() => true)")
             row = browser.eval("document.querySelector('#studies tr[data-id=\"%s\"]').textContent" % study_id)
