@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""The `table3` study with one seed per point (18 runs of 3000 s) through the service:
+starts `icedem serve` with a throwaway store and 2 workers (this machine's cores),
+submits the study, waits until every job has finished and prints the wall time from
+the POST to the last result (docs/performance.md, "A whole study").
+
+    python3 bench/study_table3.py build/release/server/icedem [--workers 2] [--seeds 1]
+
+Exits 1 if a job did not succeed. Time it as a whole command with farm-bench for a
+figure with its spread; the printed time excludes the server's start and stop.
+"""
+import argparse
+import json
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.request
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def call(base, method, path, body=None):
+    data = json.dumps(body).encode() if body is not None else None
+    req = urllib.request.Request(base + path, data=data, method=method,
+                                 headers={"Content-Type": "application/json"} if data else {})
+    with urllib.request.urlopen(req, timeout=60) as r:
+        return json.loads(r.read())
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("icedem")
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--seeds", type=int, default=1)
+    args = ap.parse_args()
+    tmp = tempfile.mkdtemp(prefix="icedem-table3-")
+    port = free_port()
+    server = subprocess.Popen([args.icedem, "serve", "--port", str(port), "--db",
+                               os.path.join(tmp, "s.db"), "--quiet", "--workers",
+                               str(args.workers)], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL)
+    base = f"http://127.0.0.1:{port}"
+    try:
+        for _ in range(100):
+            try:
+                call(base, "GET", "/v1/health")
+                break
+            except OSError:
+                time.sleep(0.05)
+        start = time.monotonic()
+        study = call(base, "POST", "/v1/studies", {"preset": "table3", "seeds": args.seeds})
+        while True:
+            st = call(base, "GET", f"/v1/studies/{study['id']}")
+            if st["status"] in ("successful", "failed", "dismissed"):
+                break
+            time.sleep(0.2)
+        wall = time.monotonic() - start
+        print(f"table3, {st['jobs']} jobs, {args.workers} workers: {st['status']} in {wall:.1f} s")
+        return 0 if st["status"] == "successful" else 1
+    finally:
+        server.terminate()
+        server.wait(timeout=60)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
