@@ -208,7 +208,20 @@ StudySubmitResult JobService::submit_study(const std::string& body,
   study.submitted_by = submitter.name;
   study.max_accepted = options_.max_queue;
   study.max_owner_active = submitter.max_queued;
-  for (const api::StudyJobSpec& job : parsed.jobs) {
+  // The queue hands out the oldest job first, so the study's jobs are stored costliest
+  // first (by the cost estimate, ties in the study's order): the long runs start at
+  // once and the short ones fill in around them, instead of one long run left at the
+  // end holding one worker while the others idle. Each job keeps its point; the
+  // results are grouped by point whatever the order.
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t k = 0; k < parsed.jobs.size(); ++k) {
+    Result<CostEstimate> cost = estimate_cost(parsed.jobs[k].scenario);
+    order.push_back({cost.ok() ? cost->floe_steps : 0.0, k});
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (const auto& [cost, k] : order) {
+    const api::StudyJobSpec& job = parsed.jobs[k];
     study.jobs.push_back({job.resolved.dump(), static_cast<int64_t>(job.point)});
   }
   Result<storage::StudyCreateOutcome> created = store_->create_study(study);
