@@ -87,6 +87,18 @@ api::Problem no_result(const storage::JobRecord& j) {
                       {}};
 }
 
+// find_job, and then a job that has results: otherwise nullopt after the answer
+// (404 result-not-ready or no-result).
+std::optional<storage::JobRecord> find_successful_job(JobService& jobs, const Principal& who,
+                                                      const HttpRequest& req, HttpResponse& res) {
+  auto job = find_job(jobs, who, req, res);
+  if (job && job->status != storage::kSuccessful) {
+    send_problem(res, no_result(*job));
+    return std::nullopt;
+  }
+  return job;
+}
+
 std::optional<double> parse_double(const std::string& s) {
   try {
     size_t used = 0;
@@ -191,12 +203,8 @@ void handle_list(JobService& jobs, const Principal& who, const HttpRequest& req,
 // one run's block maxima (docs/studies.md, "Block maxima of one run").
 void handle_extremes(JobService& jobs, const Principal& who, const HttpRequest& req,
                      HttpResponse& res) {
-  const auto job = find_job(jobs, who, req, res);
+  const auto job = find_successful_job(jobs, who, req, res);
   if (!job) return;
-  if (job->status != storage::kSuccessful) {
-    send_problem(res, no_result(*job));
-    return;
-  }
   std::vector<api::FieldError> errors;
   const std::string channel =
       req.has_param("channel") ? req.get_param_value("channel") : "ice_global_n";
@@ -252,12 +260,8 @@ void handle_extremes(JobService& jobs, const Principal& who, const HttpRequest& 
 
 void handle_series(JobService& jobs, const Principal& who, const HttpRequest& req,
                    HttpResponse& res) {
-  const auto job = find_job(jobs, who, req, res);
+  const auto job = find_successful_job(jobs, who, req, res);
   if (!job) return;
-  if (job->status != storage::kSuccessful) {
-    send_problem(res, no_result(*job));
-    return;
-  }
   Result<std::vector<storage::StoredChannel>> stored = jobs.store()->series(job->id);
   if (!stored.ok()) {
     send_status(res, stored.status());
@@ -435,12 +439,8 @@ void install_api_routes(HttpService& http, JobService& jobs, const Authenticator
           [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
             const auto who = authorize(auth, req, res);
             if (!who) return;
-            const auto job = find_job(jobs, *who, req, res);
+            const auto job = find_successful_job(jobs, *who, req, res);
             if (!job) return;
-            if (job->status != storage::kSuccessful) {
-              send_problem(res, no_result(*job));
-              return;
-            }
             Result<std::string> summary = jobs.store()->summary(job->id);
             if (!summary.ok()) {
               send_status(res, summary.status());
@@ -465,12 +465,8 @@ void install_api_routes(HttpService& http, JobService& jobs, const Authenticator
           [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
             const auto who = authorize(auth, req, res);
             if (!who) return;
-            const auto job = find_job(jobs, *who, req, res);
+            const auto job = find_successful_job(jobs, *who, req, res);
             if (!job) return;
-            if (job->status != storage::kSuccessful) {
-              send_problem(res, no_result(*job));
-              return;
-            }
             const std::string digits = req.matches[2];
             int k = -1;
             const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), k);
