@@ -7,12 +7,15 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <string>
 
 namespace icedem {
 
 namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The weighted mean and variance of the maxima under weights exp(-(x - x_min) / beta):
 // the likelihood equations are written in them. Shifting by x_min keeps every weight in
@@ -197,7 +200,7 @@ Result<GumbelIntervals> gumbel_profile_intervals(const std::vector<double>& maxi
 
   const auto location_profile = [&](double mu) { return profile_over_scale(maxima, fit, mu, 0.0); };
   Result<Interval> location =
-      likelihood_interval(location_profile, fit.location, fit.location_se, target, -INFINITY);
+      likelihood_interval(location_profile, fit.location, fit.location_se, target, -kInf);
   if (!location.ok()) return location.status();
   out.location = *location;
 
@@ -206,7 +209,7 @@ Result<GumbelIntervals> gumbel_profile_intervals(const std::vector<double>& maxi
   const double z_hat = fit.location + fit.scale * y;
   // The return level's standard error by the delta method sets the first step.
   const double z_step = std::hypot(fit.location_se, y * fit.scale_se);
-  Result<Interval> level = likelihood_interval(level_profile, z_hat, z_step, target, -INFINITY);
+  Result<Interval> level = likelihood_interval(level_profile, z_hat, z_step, target, -kInf);
   if (!level.ok()) return level.status();
   out.return_level = *level;
   return out;
@@ -240,7 +243,7 @@ std::vector<double> block_maxima(const std::vector<double>& t_s, const std::vect
   if (t_s.empty() || t_s.size() != value.size() || !(block_s > 0.0)) return out;
   const double t0 = t_s.front();
   std::size_t block = 0;
-  double best = -INFINITY;
+  double best = -kInf;
   bool any = false;
   for (std::size_t i = 0; i < t_s.size(); ++i) {
     // Block k holds t in [t0 + k block_s, t0 + (k + 1) block_s); a sample on a boundary
@@ -248,7 +251,7 @@ std::vector<double> block_maxima(const std::vector<double>& t_s, const std::vect
     const auto k = static_cast<std::size_t>(std::floor((t_s[i] - t0) / block_s));
     while (k > block) {
       if (any) out.push_back(best);
-      best = -INFINITY;
+      best = -kInf;
       any = false;
       ++block;
     }

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -17,6 +18,8 @@
 
 namespace icedem {
 namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // SciPy's optimiser stops at its own tolerance (about 1e-8 relative here); ours at
 // kGumbelScaleTolerance. Both solve the same equations.
@@ -132,7 +135,7 @@ TEST(Gumbel, RefusesWhatHasNoFit) {
   EXPECT_FALSE(fit_gumbel({1.0}).ok());
   EXPECT_FALSE(fit_gumbel({2.0, 2.0, 2.0}).ok());
   EXPECT_FALSE(fit_gumbel({1.0, std::nan("")}).ok());
-  EXPECT_FALSE(fit_gumbel({1.0, INFINITY}).ok());
+  EXPECT_FALSE(fit_gumbel({1.0, kInf}).ok());
   // Two distinct values are enough (a wide, uncertain fit).
   Result<GumbelFit> two = fit_gumbel({1.0, 2.0});
   ASSERT_TRUE(two.ok());
@@ -204,7 +207,7 @@ TEST(Gumbel, ProfileIntervalEndsLieOnTheLikelihoodThreshold) {
   // At a scale end, ln L with the location at its best for that scale is the maximum
   // less chi2_1(0.95) / 2 = 1.9207.
   for (double beta : {ci->scale.lo, ci->scale.hi}) {
-    double best = -INFINITY;
+    double best = -kInf;
     for (int k = -4000; k <= 4000; ++k) {
       const double mu = fit->location + k * 1e-4;
       best = std::max(best, gumbel_log_likelihood(x, mu, beta));
