@@ -54,6 +54,9 @@ Problem method_not_allowed(std::string detail) {
 Problem bad_request(std::string detail) {
   return make(400, "bad-request", "Bad request", std::move(detail));
 }
+Problem malformed_json(std::string detail) {
+  return make(400, "malformed-json", "Malformed JSON", std::move(detail));
+}
 Problem payload_too_large(std::string detail) {
   return make(413, "payload-too-large", "Payload too large", std::move(detail));
 }

@@ -58,6 +58,8 @@ std::string excerpt(std::string_view input, size_t max_bytes = 48);
 Problem not_found(std::string detail);
 Problem method_not_allowed(std::string detail);
 Problem bad_request(std::string detail);
+// 400 malformed-json: a body that is not JSON this service accepts (scenario or study).
+Problem malformed_json(std::string detail);
 Problem payload_too_large(std::string detail);
 Problem length_required(std::string detail);
 Problem unsupported_media_type(std::string detail);

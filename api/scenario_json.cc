@@ -704,41 +704,56 @@ struct SyntaxProbe {
   }
 };
 
-ParsedScenario syntax_failure(std::size_t offset, std::string message) {
-  ParsedScenario out;
+JsonBody syntax_failure(std::size_t offset, const std::string& message) {
+  JsonBody out;
   out.syntax_error = true;
   out.syntax_error_offset = offset;
-  out.errors.push_back({"", "malformed JSON: " + std::move(message)});
+  out.message = "malformed JSON: ";
+  out.message += message;
   return out;
 }
 
 }  // namespace
 
-ParsedScenario parse_scenario_body(std::string_view body) {
+JsonBody read_json_body(std::string_view body, std::string_view what) {
   const BodyFault fault = scan_body(body);
   if (fault.found) return syntax_failure(fault.offset, fault.message);
-  json request = json::parse(body.begin(), body.end(), nullptr, false);
-  if (request.is_discarded()) {
-    // Parse again for the position only; the library's words stay out of the answer.
-    SyntaxProbe probe;
-    json::sax_parse(body.begin(), body.end(), &probe);
-    // nlohmann counts the bytes read, the offending one included (and the end of the
-    // input as one more when it ran into it).
-    if (body.find_first_not_of(" \t\r\n") == std::string_view::npos) {
-      return syntax_failure(0, "the body is empty; send a scenario object");
-    }
-    if (probe.position > body.size()) {
-      return syntax_failure(body.size(),
-                            "the body ends before its JSON value is complete (byte offset " +
-                                std::to_string(body.size()) + ")");
-    }
-    const std::size_t offset = probe.position > 0 ? probe.position - 1 : 0;
-    const std::size_t from = offset > 8 ? offset - 8 : 0;
-    return syntax_failure(offset, "unexpected input at byte offset " + std::to_string(offset) +
-                                      " (near \"" + excerpt(body.substr(from, 16)) + "\")");
+  JsonBody out;
+  out.document = json::parse(body.begin(), body.end(), nullptr, false);
+  if (!out.document.is_discarded()) return out;
+  // Parse again for the position only; the library's words stay out of the answer.
+  SyntaxProbe probe;
+  json::sax_parse(body.begin(), body.end(), &probe);
+  // nlohmann counts the bytes read, the offending one included (and the end of the
+  // input as one more when it ran into it).
+  if (body.find_first_not_of(" \t\r\n") == std::string_view::npos) {
+    std::string message = "the body is empty; send a ";
+    message += what;
+    message += " object";
+    return syntax_failure(0, message);
   }
-  ParsedScenario out = parse_scenario(request);
-  out.request = std::move(request);
+  if (probe.position > body.size()) {
+    return syntax_failure(body.size(),
+                          "the body ends before its JSON value is complete (byte offset " +
+                              std::to_string(body.size()) + ")");
+  }
+  const std::size_t offset = probe.position > 0 ? probe.position - 1 : 0;
+  const std::size_t from = offset > 8 ? offset - 8 : 0;
+  return syntax_failure(offset, "unexpected input at byte offset " + std::to_string(offset) +
+                                    " (near \"" + excerpt(body.substr(from, 16)) + "\")");
+}
+
+ParsedScenario parse_scenario_body(std::string_view body) {
+  JsonBody bytes = read_json_body(body, "scenario");
+  if (bytes.syntax_error) {
+    ParsedScenario out;
+    out.syntax_error = true;
+    out.syntax_error_offset = bytes.syntax_error_offset;
+    out.errors.push_back({"", std::move(bytes.message)});
+    return out;
+  }
+  ParsedScenario out = parse_scenario(bytes.document);
+  out.request = std::move(bytes.document);
   return out;
 }
 
@@ -748,10 +763,7 @@ ParsedScenario parse_scenario_text(const std::string& text) {
 
 Problem scenario_problem(const ParsedScenario& parsed) {
   if (parsed.syntax_error) {
-    Problem p = bad_request(parsed.errors.empty() ? "malformed JSON" : parsed.errors[0].message);
-    p.slug = "malformed-json";
-    p.title = "Malformed JSON";
-    return p;
+    return malformed_json(parsed.errors.empty() ? "malformed JSON" : parsed.errors[0].message);
   }
   return invalid_scenario_problem(parsed.errors);
 }

@@ -82,6 +82,18 @@ struct ParsedScenario {
 
 ParsedScenario parse_scenario(const nlohmann::json& request);
 
+// The bytes of a request body, checked (UTF-8, syntax, numbers, depth) and parsed: the
+// checks are the same for every body the service reads (a scenario, a study). On a
+// fault, `message` says what and where in our words ("malformed JSON: ..."); an empty
+// body is told to send a `what` object ("scenario", "study").
+struct JsonBody {
+  nlohmann::json document;  // the body as parsed (when !syntax_error)
+  bool syntax_error = false;
+  std::size_t syntax_error_offset = 0;  // byte offset into the body of the fault
+  std::string message;
+};
+JsonBody read_json_body(std::string_view body, std::string_view what);
+
 // The one entry point for request bodies (POST /v1/jobs, `icedem run`): checks the
 // bytes (UTF-8, syntax, numbers, depth) and, when they are JSON, does what
 // parse_scenario does. Never throws; never quotes a library's message.

@@ -455,26 +455,22 @@ ParsedStudy parse_study(const nlohmann::json& body) {
 }
 
 ParsedStudy parse_study_body(std::string_view body) {
-  // The byte-level checks of a scenario body (UTF-8, syntax, numbers, depth) are the
-  // same for a study; parse_scenario_body runs them and keeps the parsed document.
-  ParsedScenario bytes = parse_scenario_body(body);
+  // The byte-level checks are those of a scenario body (read_json_body).
+  JsonBody bytes = read_json_body(body, "study");
   if (bytes.syntax_error) {
     ParsedStudy out;
     out.syntax_error = true;
-    out.errors = bytes.errors;
+    out.errors.push_back({"", std::move(bytes.message)});
     return out;
   }
-  ParsedStudy out = parse_study(bytes.request);
-  out.request = std::move(bytes.request);
+  ParsedStudy out = parse_study(bytes.document);
+  out.request = std::move(bytes.document);
   return out;
 }
 
 Problem study_problem(const ParsedStudy& parsed) {
   if (parsed.syntax_error) {
-    Problem p = bad_request(parsed.errors.empty() ? "malformed JSON" : parsed.errors[0].message);
-    p.slug = "malformed-json";
-    p.title = "Malformed JSON";
-    return p;
+    return malformed_json(parsed.errors.empty() ? "malformed JSON" : parsed.errors[0].message);
   }
   const std::size_t n = parsed.errors.size();
   const std::string count =

@@ -332,7 +332,7 @@ TEST(ScenarioBody, SyntaxErrorsGiveTheOffsetInOurWords) {
   EXPECT_TRUE(is_syntax_error(parse_scenario_body(R"({"type" "moored"})"), 15,
                               "unexpected input at byte offset 15 (near"));
   EXPECT_TRUE(is_syntax_error(parse_scenario_body(R"({"type": "moored",)"), 18, "ends before"));
-  EXPECT_TRUE(is_syntax_error(parse_scenario_body("  \n"), 0, "empty"));
+  EXPECT_TRUE(is_syntax_error(parse_scenario_body("  \n"), 0, "send a scenario object"));
   EXPECT_TRUE(is_syntax_error(parse_scenario_body(R"({"type": "moored"} x)"), 19, "unexpected"));
   EXPECT_TRUE(is_syntax_error(parse_scenario_body("{\"type\": \"a\x01\"}"), 11, "unexpected"));
   // parse_scenario_text is the same parser.

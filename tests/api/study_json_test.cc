@@ -216,6 +216,10 @@ TEST(StudyJson, BodiesAreCheckedAsBytesFirst) {
   const ParsedStudy ok = parse_study_body(R"({"base": {"type": "moored"}, "seeds": 2})");
   EXPECT_TRUE(ok.ok()) << dump(ok);
   EXPECT_EQ(study_problem(parse_study_body("{")).status, 400);
+  // An empty body is told what to send: a study, not a scenario.
+  const Problem empty = study_problem(parse_study_body(" \n"));
+  EXPECT_EQ(empty.slug, "malformed-json");
+  EXPECT_EQ(empty.detail, "malformed JSON: the body is empty; send a study object");
   const Problem p = study_problem(parse_study(json{{"seeds", 0}}));
   EXPECT_EQ(p.status, 422);
   EXPECT_EQ(p.slug, "invalid-study");
