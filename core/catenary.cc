@@ -2,16 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 
 namespace icedem {
 namespace {
 
 std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
+  return message_number(v, 9);
 }
 
 // The profile equations and their Jacobian at (H, V).
@@ -190,6 +187,10 @@ Result<CatenaryState> solve_catenary(const CatenaryLine& l, double span_m) {
     const Eval e = evaluate(l, hz, vt);
     const double rx = e.x - x, rz = e.z - h;
     if (std::abs(rx) <= tol && std::abs(rz) <= tol) return make_state(l, hz, vt, x, it);
+    // The 2x2 Newton step by Cramer's rule. Eigen (Matrix2d::inverse, partialPivLu) was
+    // measured in its place: 1.3% and 9.6% more instructions a solve, and H, V moved by
+    // up to 2.5e-13 relative, which changes the moored runs' numbers (docs/architecture.md,
+    // "Libraries").
     const double det = e.dx_dh * e.dz_dv - e.dx_dv * e.dz_dh;
     const double dh = (-rx * e.dz_dv + rz * e.dx_dv) / det;
     const double dv = (-rz * e.dx_dh + rx * e.dz_dh) / det;

@@ -14,7 +14,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cstdio>
 #include <limits>
 #include <string>
 #include <utility>
@@ -231,9 +230,7 @@ Status invalid(std::string message, FieldRef field) {
 }
 
 std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
+  return message_number(v, 6);
 }
 
 // The domain is no scenario field (its errors used to name a path that named none): its

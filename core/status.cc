@@ -1,5 +1,7 @@
 #include "core/status.h"
 
+#include <cstdio>
+
 namespace icedem {
 
 const char* status_code_name(StatusCode code) {
@@ -22,6 +24,12 @@ const char* status_code_name(StatusCode code) {
       return "unavailable";
   }
   return "unknown";
+}
+
+std::string message_number(double v, int significant_digits) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", significant_digits, v);
+  return buf;
 }
 
 std::string Status::ToString() const {

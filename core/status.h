@@ -71,6 +71,10 @@ class [[nodiscard]] Status {
 // The name of a code, e.g. "invalid argument".
 const char* status_code_name(StatusCode code);
 
+// A number as a Status message quotes it: printf's %.Ng with `significant_digits`
+// digits (shortest form, no trailing zeros).
+std::string message_number(double v, int significant_digits);
+
 // Either a T or a non-OK Status. REQUIRES: value() only when ok().
 template <typename T>
 class [[nodiscard]] Result {
