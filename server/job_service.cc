@@ -54,6 +54,21 @@ api::Problem admission_problem(storage::Admission admission, const std::string& 
              : api::Problem{429, "quota-exceeded", "Quota exceeded", quota_text, {}};
 }
 
+// What a job and a study are stored with alike: the request's identity (for the
+// idempotency key's conflict check) and the admission limits. The queue cap and the
+// submitter's quota are checked by the store in the insert's own transaction: checked
+// here first, racing submissions would overshoot them.
+template <typename NewRow>
+void set_submission(NewRow* row, const nlohmann::json& request, const std::string& idempotency_key,
+                    const Principal& submitter, std::string created, int max_queue) {
+  row->idempotency_key = idempotency_key;
+  row->request_hash = request_hash(request);
+  row->created = std::move(created);
+  row->submitted_by = submitter.name;
+  row->max_accepted = max_queue;
+  row->max_owner_active = submitter.max_queued;
+}
+
 // Forwards progress to the store at most every `interval` seconds (renewing the lease)
 // and turns a dismissal or a lost lease into a cancellation.
 class StoreObserver : public RunObserver {
@@ -142,22 +157,13 @@ SubmitResult JobService::submit(const std::string& body, const std::string& idem
     out.problem = api::scenario_problem(parsed);
     return out;
   }
-  const nlohmann::json& request = parsed.request;
-  if (auto costly = check_cost(parsed.scenario, {options_.max_cost, options_.max_job_memory_bytes,
-                                                 options_.max_series_samples})) {
+  if (auto costly = check_cost(parsed.scenario, cost_limits())) {
     out.problem = std::move(*costly);
     return out;
   }
   storage::NewJob job;
   job.scenario_json = parsed.resolved.dump();
-  job.idempotency_key = idempotency_key;
-  job.request_hash = request_hash(request);
-  job.created = stamp();
-  // The queue cap and the submitter's quota are checked by the store in the insert's
-  // own transaction: checked here first, racing submissions would overshoot them.
-  job.submitted_by = submitter.name;
-  job.max_accepted = options_.max_queue;
-  job.max_owner_active = submitter.max_queued;
+  set_submission(&job, parsed.request, idempotency_key, submitter, stamp(), options_.max_queue);
   Result<storage::CreateOutcome> created = store_->create(job);
   if (!created.ok()) {
     out.problem = create_failure(created.status(), idempotency_key, &out.cause);
@@ -190,8 +196,7 @@ StudySubmitResult JobService::submit_study(const std::string& body,
   }
   // Each job is held to a job's limits; the first that is over them names its point.
   for (const api::StudyJobSpec& job : parsed.jobs) {
-    if (auto costly = check_cost(job.scenario, {options_.max_cost, options_.max_job_memory_bytes,
-                                                options_.max_series_samples})) {
+    if (auto costly = check_cost(job.scenario, cost_limits())) {
       costly->detail = "point " + std::to_string(job.point) + " (seed " + std::to_string(job.seed) +
                        "): " + costly->detail;
       out.problem = std::move(*costly);
@@ -202,12 +207,7 @@ StudySubmitResult JobService::submit_study(const std::string& body,
   study.name = parsed.name;
   study.tags_json = nlohmann::json(parsed.tags).dump();
   study.request_json = parsed.resolved.dump();
-  study.idempotency_key = idempotency_key;
-  study.request_hash = request_hash(parsed.request);
-  study.created = stamp();
-  study.submitted_by = submitter.name;
-  study.max_accepted = options_.max_queue;
-  study.max_owner_active = submitter.max_queued;
+  set_submission(&study, parsed.request, idempotency_key, submitter, stamp(), options_.max_queue);
   // The queue hands out the oldest job first, so the study's jobs are stored costliest
   // first (by the cost estimate, ties in the study's order): the long runs start at
   // once and the short ones fill in around them, instead of one long run left at the

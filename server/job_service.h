@@ -31,6 +31,7 @@
 #include "api/problem.h"
 #include "server/auth.h"
 #include "server/clock.h"
+#include "server/cost_check.h"
 #include "storage/job_store.h"
 
 namespace icedem::server {
@@ -131,6 +132,10 @@ class JobService {
   Status write_with_retries(const std::function<Status()>& write);
   void run_job(const storage::JobRecord& job);
   std::string stamp(double offset_s = 0.0);
+  // The limits a submitted job is held to (options_).
+  CostLimits cost_limits() const {
+    return {options_.max_cost, options_.max_job_memory_bytes, options_.max_series_samples};
+  }
 
   storage::JobStore* store_;
   Clock* clock_;
