@@ -17,6 +17,7 @@
 #include "api/result_json.h"
 #include "api/scenario_json.h"
 #include "core/run.h"
+#include "server/command_args.h"
 #include "server/cost_check.h"
 
 namespace icedem::server {
@@ -66,14 +67,7 @@ class ProgressPrinter : public RunObserver {
 };
 
 bool write_file(const fs::path& path, const std::string& content, std::ostream& err) {
-  std::ofstream f(path, std::ios::binary);
-  f << content;
-  f.close();
-  if (!f) {
-    err << "icedem run: cannot write " << path.string() << "\n";
-    return false;
-  }
-  return true;
+  return write_output("run", path, content, err);
 }
 
 }  // namespace
@@ -83,47 +77,15 @@ int run_command(const std::vector<std::string>& args, std::ostream& out, std::os
   std::string out_dir;
   bool no_limits = false;
   bool estimate_only = false;
-  for (size_t i = 1; i < args.size(); ++i) {
-    if (args[i] == "--no-limits") {
-      no_limits = true;
-    } else if (args[i] == "--estimate") {
-      estimate_only = true;
-    } else if (args[i] == "--out") {
-      if (i + 1 >= args.size()) {
-        err << "icedem run: --out needs a directory\n";
-        return 2;
-      }
-      out_dir = args[++i];
-    } else if (scenario_path.empty() && (args[i] == "-" || args[i].rfind("--", 0) != 0)) {
-      scenario_path = args[i];
-    } else {
-      err << "icedem run: unexpected argument '" << args[i] << "' (see icedem --help)\n";
-      return 2;
-    }
-  }
-  if (scenario_path.empty()) {
-    err << "icedem run: give a scenario file (or - for standard input)\n";
-    return 2;
-  }
+  CommandArgs options("run");
+  options.flag("--no-limits", &no_limits);
+  options.flag("--estimate", &estimate_only);
+  options.value("--out", "a directory", &out_dir);
+  options.input(&scenario_path);
+  if (!options.parse(args, err)) return 2;
   std::string text;
-  if (scenario_path == "-") {
-    std::ostringstream s;
-    s << std::cin.rdbuf();
-    text = s.str();
-  } else {
-    std::ifstream f(scenario_path, std::ios::binary);
-    if (!f) {
-      err << "icedem run: cannot read " << scenario_path << "\n";
-      return 2;
-    }
-    std::ostringstream s;
-    s << f.rdbuf();
-    text = s.str();
-  }
-  if (out_dir.empty()) {
-    out_dir =
-        scenario_path == "-" ? "icedem-run" : fs::path(scenario_path).stem().string() + ".out";
-  }
+  if (!read_input("run", "scenario", scenario_path, &text, err)) return 2;
+  if (out_dir.empty()) out_dir = default_out_dir(scenario_path, "icedem-run");
 
   const api::ParsedScenario parsed = api::parse_scenario_body(text);
   if (!parsed.ok()) {

@@ -12,6 +12,7 @@
 #include "api/study_json.h"
 #include "api/study_results.h"
 #include "core/run.h"
+#include "server/command_args.h"
 #include "server/cost_check.h"
 #include "validation/jobs.h"
 
@@ -23,14 +24,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 bool write_file(const fs::path& path, const std::string& content, std::ostream& err) {
-  std::ofstream f(path, std::ios::binary);
-  f << content;
-  f.close();
-  if (!f) {
-    err << "icedem study: cannot write " << path.string() << "\n";
-    return false;
-  }
-  return true;
+  return write_output("study", path, content, err);
 }
 
 // A file name from a field pointer: "/ice/thickness_m" -> "ice_thickness_m".
@@ -61,50 +55,27 @@ int study_command(const std::vector<std::string>& args, std::ostream& out, std::
   std::string path, out_dir;
   bool no_limits = false;
   unsigned threads = 0;
-  for (size_t i = 1; i < args.size(); ++i) {
-    if (args[i] == "--no-limits") {
-      no_limits = true;
-    } else if (args[i] == "--out" || args[i] == "--threads") {
-      if (i + 1 >= args.size()) {
-        err << "icedem study: " << args[i] << " needs a value\n";
-        return 2;
-      }
-      const std::string& v = args[++i];
-      if (args[i - 1] == "--out") {
-        out_dir = v;
-      } else {
-        const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), threads);
-        if (ec != std::errc{} || end != v.data() + v.size() || threads < 1 || threads > 256) {
-          err << "icedem study: --threads must be a whole number in [1, 256]\n";
-          return 2;
-        }
-      }
-    } else if (path.empty() && (args[i] == "-" || args[i].rfind("--", 0) != 0)) {
-      path = args[i];
-    } else {
-      err << "icedem study: unexpected argument '" << args[i] << "' (see icedem --help)\n";
+  std::string threads_text;
+  bool threads_given = false;
+  CommandArgs options("study");
+  options.flag("--no-limits", &no_limits);
+  options.value("--out", "a value", &out_dir);
+  options.value("--threads", "a value", &threads_text, &threads_given);
+  options.input(&path);
+  if (!options.parse(args, err)) return 2;
+  if (threads_given) {
+    const char* end_text = threads_text.data() + threads_text.size();
+    const auto [end, ec] = std::from_chars(threads_text.data(), end_text, threads);
+    if (ec != std::errc{} || end != end_text || threads < 1 || threads > 256) {
+      err << "icedem study: --threads must be a whole number in [1, 256]\n";
       return 2;
     }
   }
-  if (path.empty()) {
-    err << "icedem study: give a study file (or - for standard input)\n";
-    return 2;
-  }
-  std::ostringstream text;
-  if (path == "-") {
-    text << std::cin.rdbuf();
-  } else {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) {
-      err << "icedem study: cannot read " << path << "\n";
-      return 2;
-    }
-    text << f.rdbuf();
-  }
-  if (out_dir.empty())
-    out_dir = path == "-" ? "icedem-study" : fs::path(path).stem().string() + ".out";
+  std::string text;
+  if (!read_input("study", "study", path, &text, err)) return 2;
+  if (out_dir.empty()) out_dir = default_out_dir(path, "icedem-study");
 
-  const api::ParsedStudy study = api::parse_study_body(text.str());
+  const api::ParsedStudy study = api::parse_study_body(text);
   if (!study.ok()) {
     err << api::study_problem(study).to_string() << "\n";
     return 2;

@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <thread>
 
+#include "server/command_args.h"
 #include "validation/references.h"
 #include "validation/report.h"
 
@@ -19,22 +20,11 @@ namespace fs = std::filesystem;
 int validate_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   bool quick = false, list = false;
   std::string out_dir = "validation-report";
-  for (size_t i = 1; i < args.size(); ++i) {
-    if (args[i] == "--quick") {
-      quick = true;
-    } else if (args[i] == "--list-references") {
-      list = true;
-    } else if (args[i] == "--out") {
-      if (i + 1 >= args.size()) {
-        err << "icedem validate: --out needs a directory\n";
-        return 2;
-      }
-      out_dir = args[++i];
-    } else {
-      err << "icedem validate: unexpected argument '" << args[i] << "' (see icedem --help)\n";
-      return 2;
-    }
-  }
+  CommandArgs options("validate");
+  options.flag("--quick", &quick);
+  options.flag("--list-references", &list);
+  options.value("--out", "a directory", &out_dir);
+  if (!options.parse(args, err)) return 2;
   if (list) {
     // The reference numbers, bands and tolerances, and nothing run.
     out << validation::references_json().dump(2) << "\n";
@@ -58,13 +48,7 @@ int validate_command(const std::vector<std::string>& args, std::ostream& out, st
 
   bool ok = true;
   auto write = [&](const std::string& name, const std::string& content) {
-    std::ofstream f(fs::path(out_dir) / name, std::ios::binary);
-    f << content;
-    f.close();
-    if (!f) {
-      err << "icedem validate: cannot write " << (fs::path(out_dir) / name).string() << "\n";
-      ok = false;
-    }
+    if (!write_output("validate", fs::path(out_dir) / name, content, err)) ok = false;
   };
   write("report.md", rep.markdown);
   write("report.json", rep.doc.dump(2) + "\n");
