@@ -64,6 +64,37 @@ fetch() {
 # json FILE EXPR: evaluates a Python expression on the JSON document `d`.
 json() { python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); print(eval(sys.argv[2]))' "$1" "$2"; }
 
+# follow POLL WIDTH PAUSE_S WHAT HINT: calls the function POLL (with the seconds waited
+# so far) every PAUSE_S seconds until the `status` it sets is final (successful,
+# failed, dismissed). POLL also sets `line`, what to show, and `key`: on a terminal
+# the line is rewritten in place (WIDTH columns), otherwise it is printed whenever the
+# key changes. After TIMEOUT_S seconds says "WHAT still <status> ...; it goes on
+# (HINT)" and exits 1.
+follow() {
+  local poll=$1 width=$2 pause=$3 what=$4 hint=$5
+  local tty=0 start=$SECONDS last=""
+  [ -t 2 ] && tty=1
+  while true; do
+    "$poll" $((SECONDS - start))
+    if [ "$tty" = 1 ]; then
+      printf '\r%-*s' "$width" "$line" >&2
+    elif [ "$key" != "$last" ]; then
+      echo "$line" >&2
+    fi
+    last=$key
+    case "$status" in
+      successful | failed | dismissed) break ;;
+    esac
+    if [ $((SECONDS - start)) -ge "$TIMEOUT_S" ]; then
+      [ "$tty" = 1 ] && echo >&2
+      echo "$ICEDEM_SCRIPT: $what still $status after $TIMEOUT_S s; it goes on ($hint)" >&2
+      exit 1
+    fi
+    sleep "$pause"
+  done
+  if [ "$tty" = 1 ]; then echo >&2; fi
+}
+
 # usage: prints the calling script's header comment (from its second line to the
 # first line that is not a comment).
 usage() { awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; }

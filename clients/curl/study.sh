@@ -51,34 +51,19 @@ id=$(json "$work/st.json" 'd["id"]')
 echo "study $id: $(json "$work/st.json" 'd["jobs"]') jobs, $URL/v1/studies/$id"
 
 # Follow it: the status, the jobs done, the progress and the service's ETA.
-tty=0
-[ -t 2 ] && tty=1
-start=$SECONDS
-last=""
-while true; do
+# poll SECONDS: for follow (lib.sh); without a terminal a line when a job finishes or
+# the status changes (the ETA left out of the key).
+poll() {
+  local progress
   fetch 200 GET "/v1/studies/$id" "$work/st.json" "polling study $id"
-  read -r status line < <(json "$work/st.json" '"%s %d of %d jobs done, %d%%%s" % (d["status"],
+  read -r status progress < <(json "$work/st.json" '"%s %d of %d jobs done, %d%%%s" % (d["status"],
     sum(d["counts"].get(k, 0) for k in ("successful", "failed", "dismissed")), d["jobs"],
     int(100 * d["progress"]), "" if d["status"] in ("successful", "failed", "dismissed") else
     ", ETA unknown" if d["eta_s"] is None else ", ETA %.0f s" % d["eta_s"])')
-  line="study $id: $status, $line ($((SECONDS - start)) s)"
-  if [ "$tty" = 1 ]; then
-    printf '\r%-78s' "$line" >&2
-  elif [ "${line%%, ETA*}" != "$last" ]; then
-    echo "$line" >&2  # without a terminal: a line when a job finishes or the status changes
-  fi
-  last=${line%%, ETA*}
-  case "$status" in
-    successful | failed | dismissed) break ;;
-  esac
-  if [ $((SECONDS - start)) -ge "$TIMEOUT_S" ]; then
-    [ "$tty" = 1 ] && echo >&2
-    echo "study: study $id still $status after $TIMEOUT_S s; it goes on (DELETE $URL/v1/studies/$id to dismiss it)" >&2
-    exit 1
-  fi
-  sleep 1
-done
-[ "$tty" = 1 ] && echo >&2
+  line="study $id: $status, $progress ($1 s)"
+  key=${line%%, ETA*}
+}
+follow poll 78 1 "study $id" "DELETE $URL/v1/studies/$id to dismiss it"
 
 mkdir -p "$out_dir"
 fetch 200 GET "/v1/studies/$id/results" "$work/results.json" "the results"

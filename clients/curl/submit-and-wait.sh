@@ -50,31 +50,16 @@ fetch 201 POST /v1/jobs "$work/job.json" "submitting the job" \
 id=$(json "$work/job.json" 'd["id"]')
 echo "submitted job $id: $URL/v1/jobs/$id"
 
-tty=0
-[ -t 2 ] && tty=1
-start=$SECONDS
-last=""
-while true; do
+# poll SECONDS: the job's status and progress (for follow, lib.sh); without a
+# terminal a line per status change or 10%.
+poll() {
   fetch 200 GET "/v1/jobs/$id" "$work/job.json" "polling job $id"
+  local percent
   read -r status percent < <(json "$work/job.json" '"%s %d" % (d["status"], int(100 * d["progress"]))')
-  line="job $id: $status $percent% ($((SECONDS - start)) s)"
-  if [ "$tty" = 1 ]; then
-    printf '\r%-60s' "$line" >&2
-  elif [ "$status $((percent / 10))" != "$last" ]; then
-    echo "$line" >&2  # without a terminal: a line per status change or 10%
-  fi
-  last="$status $((percent / 10))"
-  case "$status" in
-    successful | failed | dismissed) break ;;
-  esac
-  if [ $((SECONDS - start)) -ge "$TIMEOUT_S" ]; then
-    [ "$tty" = 1 ] && echo >&2
-    echo "submit-and-wait: job $id still $status after $TIMEOUT_S s; it goes on (DELETE $URL/v1/jobs/$id to cancel)" >&2
-    exit 1
-  fi
-  sleep 0.5
-done
-[ "$tty" = 1 ] && echo >&2
+  line="job $id: $status $percent% ($1 s)"
+  key="$status $((percent / 10))"
+}
+follow poll 60 0.5 "job $id" "DELETE $URL/v1/jobs/$id to cancel"
 
 if [ "$status" != successful ]; then
   if [ "$(json "$work/job.json" '"problem" in d')" = True ]; then

@@ -269,6 +269,15 @@ class Client:
         _, _, raw = self._request(method, path, body, headers, query)
         return json.loads(raw.decode("utf-8"))
 
+    def _pages(self, path, query, key):
+        """Iterates over page[key] of every page from GET path, following `next` links."""
+        while path:
+            page = self._json("GET", path, query=query)
+            for item in page[key]:
+                yield item
+            path = next((l["href"] for l in page.get("links", []) if l.get("rel") == "next"), None)
+            query = None  # the next link carries the query
+
     # -- service -------------------------------------------------------------------
 
     def health(self):
@@ -318,14 +327,7 @@ class Client:
 
         status: only jobs in that state; limit: jobs per page (1..1000).
         """
-        path = "/v1/jobs"
-        query = [("status", status), ("limit", limit)]
-        while path:
-            page = self._json("GET", path, query=query)
-            for j in page["jobs"]:
-                yield j
-            path = next((l["href"] for l in page.get("links", []) if l.get("rel") == "next"), None)
-            query = None  # the next link carries the query
+        yield from self._pages("/v1/jobs", [("status", status), ("limit", limit)], "jobs")
 
     def cancel(self, job_id):
         """Dismisses an accepted or running job; returns it (status "dismissed").
@@ -408,13 +410,7 @@ class Client:
 
     def studies(self, limit=None):
         """Iterates over the studies, newest first, following the pages' `next` links."""
-        path, query = "/v1/studies", [("limit", limit)]
-        while path:
-            page = self._json("GET", path, query=query)
-            for st in page["studies"]:
-                yield st
-            path = next((l["href"] for l in page.get("links", []) if l.get("rel") == "next"), None)
-            query = None
+        yield from self._pages("/v1/studies", [("limit", limit)], "studies")
 
     def cancel_study(self, study_id):
         """Dismisses the study's accepted and running jobs; returns the study."""
@@ -422,13 +418,7 @@ class Client:
 
     def study_jobs(self, study_id, limit=None):
         """Iterates over the study's jobs (GET /v1/jobs?study=ID)."""
-        path, query = "/v1/jobs", [("study", _id(study_id)), ("limit", limit)]
-        while path:
-            page = self._json("GET", path, query=query)
-            for j in page["jobs"]:
-                yield j
-            path = next((l["href"] for l in page.get("links", []) if l.get("rel") == "next"), None)
-            query = None
+        yield from self._pages("/v1/jobs", [("study", _id(study_id)), ("limit", limit)], "jobs")
 
     def study_results_json(self, study_id):
         """The results document as the service gives it: {"fields", "seeds", "exposure_s",
