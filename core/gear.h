@@ -24,6 +24,9 @@ inline constexpr std::array<double, 6> kGearCorrector = {3.0 / 16.0,  251.0 / 36
 struct Gear6 {
   std::array<double, 6> r{};  // scaled derivatives; r[0] is the coordinate itself
 
+  // Written out rather than as a Pascal matrix times the vector (Eigen): the matrix form
+  // sums in another order (75% of states differ in some bit) and took 41% more
+  // instructions (docs/architecture.md, "Libraries").
   void predict() {
     r[0] += r[1] + r[2] + r[3] + r[4] + r[5];
     r[1] += 2.0 * r[2] + 3.0 * r[3] + 4.0 * r[4] + 5.0 * r[5];

@@ -9,7 +9,8 @@
 // starts just clear of the wall; the impact ends when it has left the wall (held by the
 // current: or when, once stopped, it moves wallwards again). Recorded: kinetic energy 0.5 m v^2
 // (GJ), the peak normal force on the wall (MN), impact and rebound speed. The coefficient a of F =
-// a E^0.532 is fitted by least squares in log space with the exponent held.
+// a E^0.532 is fitted by least squares in log space with the exponent held: a closed form,
+// the exponential of the mean of ln F - 0.532 ln E (no matrix: docs/architecture.md, "Libraries").
 #include <algorithm>
 #include <cmath>
 #include <numbers>
