@@ -15,13 +15,15 @@ set -euo pipefail
 PACKAGES=(
   g++ cmake make pkg-config git
   libcpp-httplib-dev nlohmann-json3-dev libeigen3-dev libboost-dev
-  libsqlite3-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libsqlite3-dev libpq-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
   python3 curl
 )
 # python3-venv, -pip, -setuptools and -wheel: tests/clients/test_python_package.py installs
 # clients/python offline into a venv; python3-pandas for its DataFrame check.
+# postgresql: the server binaries (initdb, pg_ctl) for the PostgreSQL job-store tests,
+# which start a throwaway cluster of their own (tests/support/pg_cluster.h).
 TEST_PACKAGES=(chromium clang-format python3-scipy python3-venv python3-pip python3-setuptools
-               python3-wheel python3-pandas)
+               python3-wheel python3-pandas postgresql)
 # npm (it brings node) for tests/clients/test_typescript_client.py. A machine whose Node.js
 # comes from elsewhere has its own npm, and Debian's would conflict with that nodejs.
 if ! command -v npm >/dev/null 2>&1; then TEST_PACKAGES+=(npm); fi

@@ -14,9 +14,14 @@
 #include <string>
 #include <utility>
 
+#include "storage/store_common.h"
+
 namespace icedem::storage {
 
 namespace {
+
+using common::job_name;
+using common::study_name;
 
 // The schema, one entry per version: entry k takes the file from user_version k to
 // k + 1 (SqliteDatabase::Open runs each in its own BEGIN IMMEDIATE transaction). A
@@ -146,13 +151,6 @@ CREATE INDEX jobs_study ON jobs (study_id, study_point, id) WHERE study_id IS NO
 #define ICEDEM_JOB_COLUMNS                                                                   \
   "id, status, progress, message, created, started, finished, scenario_json, problem_json, " \
   "attempts, lease_owner, submitted_by, name, tags_json, study_id, study_point"
-
-constexpr const char* kJobStatuses[] = {kAccepted, kRunning, kSuccessful, kFailed, kDismissed};
-
-bool known_status(const std::string& s) {
-  return std::any_of(std::begin(kJobStatuses), std::end(kJobStatuses),
-                     [&](const char* k) { return s == k; });
-}
 
 // A failed SQLite call as a Status: environment trouble (busy, I/O, full disk, ...) is
 // Unavailable and worth retrying; a violated constraint or a misused API is our bug.
@@ -327,10 +325,6 @@ StudyRecord read_study(const Stmt& s) {
   return r;
 }
 
-std::string study_name(int64_t id) {
-  return "study " + std::to_string(id);
-}
-
 // The row an idempotency key names in `table` (jobs or studies) for this submitter:
 // its id (0 when the key is new or empty); FailedPrecondition when the key was used
 // with another request. The caller holds the write transaction.
@@ -346,10 +340,7 @@ Result<int64_t> find_idempotent(sqlite3* db, const char* table, const std::strin
   if (rc == SQLITE_DONE) return int64_t{0};
   if (rc != SQLITE_ROW) return sqlite_status(db, rc, "cannot look up the idempotency key");
   const int64_t id = s.int64(0);
-  if (s.text(1) != hash) {
-    return Status::FailedPrecondition("the idempotency key '" + key +
-                                      "' was already used with another request (" + name(id) + ")");
-  }
+  if (s.text(1) != hash) return common::idempotency_conflict(key, name(id));
   return id;
 }
 
@@ -367,58 +358,21 @@ Result<Admission> admit(sqlite3* db, const std::string& submitted_by, int64_t ad
     if (rc != SQLITE_ROW) return sqlite_status(db, rc, "cannot count the queue");
     return s.int64(0);
   };
+  int64_t accepted = 0, owner_active = 0;
   if (max_accepted > 0) {
     Result<int64_t> n = count_where("SELECT count(*) FROM jobs WHERE status = 'accepted'", false);
     if (!n.ok()) return n.status();
-    if (*n + adding > max_accepted) {
-      *counted = *n;
-      return Admission::kQueueFull;
-    }
+    accepted = *n;
   }
   if (max_owner_active > 0) {
     Result<int64_t> n = count_where(
         "SELECT count(*) FROM jobs WHERE submitted_by = ?1 AND status IN ('accepted', 'running')",
         true);
     if (!n.ok()) return n.status();
-    if (*n + adding > max_owner_active) {
-      *counted = *n;
-      return Admission::kQuotaExceeded;
-    }
+    owner_active = *n;
   }
-  return Admission::kAdmitted;
-}
-
-// Series data: little-endian IEEE 754 binary64, 8 bytes per value, whatever the host.
-std::vector<unsigned char> encode_doubles(const std::vector<double>& values) {
-  std::vector<unsigned char> out(values.size() * 8);
-  if constexpr (std::endian::native == std::endian::little) {
-    if (!values.empty()) std::memcpy(out.data(), values.data(), out.size());
-  } else {
-    for (size_t i = 0; i < values.size(); ++i) {
-      const auto bits = std::bit_cast<uint64_t>(values[i]);
-      for (size_t b = 0; b < 8; ++b) out[8 * i + b] = static_cast<unsigned char>(bits >> (8 * b));
-    }
-  }
-  return out;
-}
-
-std::vector<double> decode_doubles(const unsigned char* p, size_t n) {
-  std::vector<double> out(n / 8);
-  if (out.empty()) return out;
-  if constexpr (std::endian::native == std::endian::little) {
-    std::memcpy(out.data(), p, out.size() * 8);
-  } else {
-    for (size_t i = 0; i < out.size(); ++i) {
-      uint64_t bits = 0;
-      for (size_t b = 0; b < 8; ++b) bits |= static_cast<uint64_t>(p[8 * i + b]) << (8 * b);
-      out[i] = std::bit_cast<double>(bits);
-    }
-  }
-  return out;
-}
-
-std::string job_name(int64_t id) {
-  return "job " + std::to_string(id);
+  return common::admission_for(accepted, owner_active, adding, max_accepted, max_owner_active,
+                               counted);
 }
 
 }  // namespace
@@ -525,14 +479,7 @@ Status SqliteJobStore::lease_guarded_locked(int64_t id, const std::string& owner
 Status SqliteJobStore::lease_lost_locked(int64_t id, const std::string& owner) {
   Result<std::optional<JobRecord>> job = load_locked(id);
   if (!job.ok()) return job.status();
-  if (!job->has_value()) return Status::NotFound(job_name(id) + " not found");
-  const JobRecord& j = **job;
-  if (j.status != kRunning) {
-    return Status::FailedPrecondition(job_name(id) + " is " + j.status +
-                                      ", not running: the lease of '" + owner + "' is gone");
-  }
-  return Status::FailedPrecondition(job_name(id) + " is leased to '" + j.lease_owner +
-                                    "', not to '" + owner + "'");
+  return common::lease_lost(id, owner, *job);
 }
 
 // OK when the job has results; NotFound (unknown job, or no result) otherwise.
@@ -545,8 +492,7 @@ Status SqliteJobStore::require_result_locked(int64_t id) {
   if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot read the result of " + job_name(id));
   Result<std::optional<JobRecord>> job = load_locked(id);
   if (!job.ok()) return job.status();
-  if (!job->has_value()) return Status::NotFound(job_name(id) + " not found");
-  return Status::NotFound(job_name(id) + " has no result (it is " + (*job)->status + ")");
+  return common::no_result(id, *job);
 }
 
 Status SqliteJobStore::write_results_locked(int64_t id, const JobResult& result) {
@@ -560,7 +506,7 @@ Status SqliteJobStore::write_results_locked(int64_t id, const JobResult& result)
     Stmt s(db,
            "INSERT INTO job_series (job_id, channel_index, name, data) VALUES (?1, ?2, ?3, ?4)");
     for (size_t c = 0; c < result.series.size(); ++c) {
-      const std::vector<unsigned char> data = encode_doubles(result.series[c].values);
+      const std::vector<unsigned char> data = common::encode_doubles(result.series[c].values);
       s.bind(1, id)
           .bind(2, static_cast<int64_t>(c))
           .bind(3, result.series[c].name)
@@ -590,8 +536,9 @@ Status SqliteJobStore::write_results_locked(int64_t id, const JobResult& result)
 // ---- JobStore ----
 
 Result<CreateOutcome> SqliteJobStore::create(const NewJob& job) {
-  if (job.max_accepted < 0 || job.max_owner_active < 0) {
-    return Status::InvalidArgument("admission limits must not be negative");
+  if (Status st = common::check_admission_limits(job.max_accepted, job.max_owner_active);
+      !st.ok()) {
+    return st;
   }
   std::lock_guard<std::mutex> lock(mutex_);
   sqlite3* db = db_->handle();
@@ -644,20 +591,13 @@ Result<JobRecord> SqliteJobStore::get(int64_t id) {
 }
 
 Result<ListPage> SqliteJobStore::list(const ListQuery& query) {
-  if (query.limit < 1 || query.limit > 1000) {
-    return Status::InvalidArgument("limit must be 1..1000, not " + std::to_string(query.limit));
-  }
-  if (query.before_id < 0) return Status::InvalidArgument("before_id must not be negative");
-  if (!query.status.empty() && !known_status(query.status)) {
-    return Status::InvalidArgument("unknown job status '" + query.status + "'");
-  }
+  if (Status st = common::check_list_query(query); !st.ok()) return st;
   // The statement is put together from fixed fragments (values are bound), so that
   // each combination can use its index: the primary key for all jobs, (status, id)
   // for one status, (submitted_by, id) for one submitter's.
   const bool by_status = !query.status.empty();
   const bool cursor = query.before_id > 0;
   const bool by_submitter = query.submitted_by.has_value();
-  if (query.study_id < 0) return Status::InvalidArgument("study_id must not be negative");
   const bool by_study = query.study_id > 0;
   const bool by_tag = !query.tag.empty();
   std::string sql = "SELECT " ICEDEM_JOB_COLUMNS " FROM jobs WHERE 1";
@@ -690,9 +630,7 @@ Result<ListPage> SqliteJobStore::list(const ListQuery& query) {
 }
 
 Result<int64_t> SqliteJobStore::count(const std::string& status) {
-  if (!status.empty() && !known_status(status)) {
-    return Status::InvalidArgument("unknown job status '" + status + "'");
-  }
+  if (Status st = common::check_count_status(status); !st.ok()) return st;
   std::lock_guard<std::mutex> lock(mutex_);
   sqlite3* db = db_->handle();
   Stmt s(db, status.empty() ? "SELECT count(*) FROM jobs"
@@ -833,8 +771,7 @@ Result<int> SqliteJobStore::requeue_expired(const std::string& now, int max_atte
 
 Result<int> SqliteJobStore::requeue_where(const char* condition, const std::string& owner,
                                           const std::string& now, int max_attempts) {
-  if (now.empty()) return Status::InvalidArgument("the time stamp must not be empty");
-  if (max_attempts < 0) return Status::InvalidArgument("max_attempts must not be negative");
+  if (Status st = common::check_requeue(now, max_attempts); !st.ok()) return st;
   std::lock_guard<std::mutex> lock(mutex_);
   sqlite3* db = db_->handle();
   WriteTxn txn(db);
@@ -846,18 +783,15 @@ Result<int> SqliteJobStore::requeue_where(const char* condition, const std::stri
     // problem+json is built here from our own words and a number (no client text).
     const std::string sql =
         "UPDATE jobs SET status = 'failed', finished = ?2, progress = 0, "
-        "message = printf('failed after %d attempts: the process running it ended each time "
-        "before the job finished (the job may crash the service), so it is not run again', "
-        "attempts), "
+        "message = printf(?4, attempts), "
         "problem_json = json_object('type', '/problems/attempts-exhausted', "
         "'title', 'The job was started too many times', 'status', 500, "
-        "'detail', printf('failed after %d attempts: the process running it ended each time "
-        "before the job finished (the job may crash the service), so it is not run again', "
-        "attempts)), "
+        "'detail', printf(?4, attempts)), "
         "lease_owner = NULL, lease_expiry = NULL " +
         where + " AND attempts >= ?3";
     Stmt s(db, sql.c_str());
-    s.bind(1, owner).bind(2, now).bind(3, static_cast<int64_t>(max_attempts));
+    const std::string format = common::kAttemptsExhaustedFormat;  // bound without a copy
+    s.bind(1, owner).bind(2, now).bind(3, static_cast<int64_t>(max_attempts)).bind(4, format);
     if (Status st = s.run("cannot fail exhausted jobs"); !st.ok()) return st;
   }
   // Time stamps are fixed-width UTC ISO 8601 ("...T06:02:33.123Z"): text order is
@@ -891,8 +825,7 @@ Result<int> SqliteJobStore::release(const std::string& owner) {
 }
 
 Result<int> SqliteJobStore::purge_finished(const std::string& finished_before, int limit) {
-  if (finished_before.empty()) return Status::InvalidArgument("the time stamp must not be empty");
-  if (limit < 1 || limit > 10000) return Status::InvalidArgument("limit must be in 1..10000");
+  if (Status st = common::check_purge(finished_before, limit); !st.ok()) return st;
   std::lock_guard<std::mutex> lock(mutex_);
   // The results go with the job (ON DELETE CASCADE). Bounded per call so that one
   // purge never holds the write lock for long.
@@ -936,7 +869,7 @@ Result<std::vector<StoredChannel>> SqliteJobStore::series(int64_t id) {
       return Status::Internal("series channel '" + c.name + "' of " + job_name(id) + " has " +
                               std::to_string(n) + " bytes, not a whole number of doubles");
     }
-    c.values = decode_doubles(bytes, n);
+    c.values = common::decode_doubles(bytes, n);
     out.push_back(std::move(c));
   }
   if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot read the series of " + job_name(id));
@@ -977,8 +910,9 @@ Result<int> SqliteJobStore::frame_count(int64_t id) {
 
 Result<StudyCreateOutcome> SqliteJobStore::create_study(const NewStudy& study) {
   if (study.jobs.empty()) return Status::InvalidArgument("a study needs at least one job");
-  if (study.max_accepted < 0 || study.max_owner_active < 0) {
-    return Status::InvalidArgument("admission limits must not be negative");
+  if (Status st = common::check_admission_limits(study.max_accepted, study.max_owner_active);
+      !st.ok()) {
+    return st;
   }
   std::lock_guard<std::mutex> lock(mutex_);
   sqlite3* db = db_->handle();
@@ -1049,10 +983,7 @@ Result<StudyRecord> SqliteJobStore::get_study(int64_t id) {
 }
 
 Result<StudyListPage> SqliteJobStore::list_studies(const StudyListQuery& query) {
-  if (query.limit < 1 || query.limit > 1000) {
-    return Status::InvalidArgument("limit must be 1..1000, not " + std::to_string(query.limit));
-  }
-  if (query.before_id < 0) return Status::InvalidArgument("before_id must not be negative");
+  if (Status st = common::check_study_list_query(query); !st.ok()) return st;
   std::string sql = "SELECT " ICEDEM_STUDY_COLUMNS " FROM studies WHERE 1";
   if (query.before_id > 0) sql += " AND id < ?2";
   if (query.submitted_by) sql += " AND submitted_by = ?3";
