@@ -19,6 +19,7 @@
 #include "server/run_command.h"
 #include "server/study_command.h"
 #include "server/validate_command.h"
+#include "storage/postgres_job_store.h"
 #include "storage/sqlite_job_store.h"
 
 namespace icedem::server {
@@ -48,6 +49,8 @@ std::optional<double> parse_number(const std::string& s) {
 struct ServeArgs {
   ServiceOptions service;
   std::string db_path = "icedem.db";
+  bool db_given = false;
+  std::string store_url;  // --store: a PostgreSQL URL; "" = the SQLite file db_path
   int workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   double max_cost = JobServiceOptions{}.max_cost;
   int max_queue = JobServiceOptions{}.max_queue;
@@ -109,6 +112,17 @@ std::optional<ServeArgs> parse_serve(const std::vector<std::string>& args, std::
       auto v = value();
       if (!v) return std::nullopt;
       a.db_path = *v;
+      a.db_given = true;
+    } else if (flag == "--store") {
+      auto v = value();
+      if (!v) return std::nullopt;
+      if (!storage::PostgresJobStore::is_url(*v)) {
+        // Only the start of the value: a URL can hold a password.
+        err << "icedem serve: --store takes a postgres:// or postgresql:// URL, got '"
+            << api::excerpt(*v, 12) << "'; for an SQLite file give --db FILE\n";
+        return std::nullopt;
+      }
+      a.store_url = *v;
     } else if (flag == "--host") {
       auto v = value();
       if (!v) return std::nullopt;
@@ -158,6 +172,10 @@ std::optional<ServeArgs> parse_serve(const std::vector<std::string>& args, std::
       return std::nullopt;
     }
   }
+  if (a.db_given && !a.store_url.empty()) {
+    err << "icedem serve: give --db FILE (SQLite) or --store URL (PostgreSQL), not both\n";
+    return std::nullopt;
+  }
   if (a.tokens_path.empty() && !a.insecure_no_auth && !is_loopback_host(a.service.host)) {
     err << "icedem serve: --host " << a.service.host
         << " is reachable from other machines, and without --tokens anyone there could "
@@ -182,12 +200,31 @@ int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     auth = std::move(*loaded);
   }
 
-  storage::SqliteJobStoreOptions store_options;
-  store_options.exclusive = true;
-  auto store = storage::SqliteJobStore::Open(a->db_path, store_options);
-  if (!store.ok()) {
-    err << "icedem serve: " << store.status().message() << "\n";
-    return kExitFailure;
+  // SQLite: one server per file (an exclusive lock). PostgreSQL: any number of servers
+  // on one database; one connection per worker and per io thread would be idle most of
+  // the time, so a pool as large as the workers plus two for the HTTP reads.
+  std::unique_ptr<storage::JobStore> store;
+  std::string store_name;
+  if (a->store_url.empty()) {
+    storage::SqliteJobStoreOptions store_options;
+    store_options.exclusive = true;
+    auto sqlite = storage::SqliteJobStore::Open(a->db_path, store_options);
+    if (!sqlite.ok()) {
+      err << "icedem serve: " << sqlite.status().message() << "\n";
+      return kExitFailure;
+    }
+    store = std::move(*sqlite);
+    store_name = "sqlite " + a->db_path;
+  } else {
+    storage::PostgresJobStoreOptions store_options;
+    store_options.pool_size = a->workers + 2;
+    auto pg = storage::PostgresJobStore::Open(a->store_url, store_options);
+    if (!pg.ok()) {
+      err << "icedem serve: " << pg.status().message() << "\n";
+      return kExitFailure;
+    }
+    store = std::move(*pg);
+    store_name = "postgresql";  // the URL may hold a password
   }
 
   // Signals are taken by one thread with sigwait, so no handler runs inside the HTTP io
@@ -212,17 +249,17 @@ int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   job_options.max_series_samples = a->max_series_samples;
   job_options.max_attempts = a->max_attempts;
   job_options.retain_s = a->retain_s;
-  JobService jobs(store->get(), &clock, job_options);
+  JobService jobs(store.get(), &clock, job_options);
   HttpService service(a->service, err);
   install_api_routes(service, jobs, auth);
   // Health is "unavailable" (503) while the store cannot answer a cheap query.
-  service.set_health_check([db = store->get()] { return db->count(storage::kAccepted).status(); });
+  service.set_health_check([db = store.get()] { return db->count(storage::kAccepted).status(); });
   if (Status s = service.bind(); !s.ok()) {
     err << "icedem serve: " << s.message() << "\n";
     return kExitFailure;
   }
   out << "icedem " << kVersion << " serving on http://" << a->service.host << ":" << service.port()
-      << " (store: sqlite " << a->db_path << ", workers: " << a->workers << ", tokens: "
+      << " (store: " << store_name << ", workers: " << a->workers << ", tokens: "
       << (auth.enabled() ? std::to_string(auth.size()) + " from " + a->tokens_path : "off") << ")"
       << std::endl;
 
@@ -262,13 +299,16 @@ std::string usage_text() {
          " - managed sea-ice loads on moored floating platforms (2-D DEM)\n"
          "\n"
          "Usage:\n"
-         "  icedem serve [--port N] [--db PATH] [--workers N] [--host ADDR] [--quiet]\n"
+         "  icedem serve [--port N] [--db PATH | --store URL] [--workers N] [--host ADDR]\n"
+         "               [--quiet]\n"
          "               [--max-cost FLOE_STEPS] [--max-queue N] [--max-body-bytes N]\n"
          "               [--retain-days DAYS] [--tokens FILE] [--insecure-no-auth]\n"
          "               [--allowed-hosts H1,H2] [--max-job-memory-bytes N]\n"
          "               [--max-samples N] [--max-attempts N]\n"
          "      HTTP service (default 127.0.0.1:8080, SQLite store icedem.db,\n"
-         "      one worker per core). SIGINT/SIGTERM stop it cleanly; jobs that were\n"
+         "      one worker per core). --store postgresql://USER@HOST/DB keeps the jobs in\n"
+         "      PostgreSQL instead, shared by any number of servers (docs/storage.md).\n"
+         "      SIGINT/SIGTERM stop it cleanly; jobs that were\n"
          "      running run again at the next start. --retain-days deletes finished\n"
          "      jobs and their results that many days after they finished (default:\n"
          "      keep everything). --tokens FILE turns on bearer tokens (docs/api.md);\n"

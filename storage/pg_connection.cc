@@ -1,0 +1,243 @@
+#include "storage/pg_connection.h"
+
+#include <charconv>
+#include <cstdlib>
+#include <cstring>
+#include <utility>
+
+namespace icedem::storage {
+
+namespace {
+
+// libpq prints NOTICEs (e.g. "relation ... already exists, skipping") to stderr: the
+// service's log is not the place for them.
+void ignore_notice(void*, const char*) {}
+
+// The SQLSTATE classes that say "try again later" rather than "this is a bug"
+// (PostgreSQL's Appendix A: errcodes).
+bool transient_sqlstate(const std::string& code) {
+  const std::string cls = code.substr(0, 2);
+  return cls == "08" ||  // connection exception
+         cls == "40" ||  // transaction rollback: serialization failure, deadlock
+         cls == "53" ||  // insufficient resources: disk full, out of memory, too many connections
+         cls ==
+             "57" ||  // operator intervention: admin shutdown, crash shutdown, cannot connect now
+         cls == "58" ||    // system error: I/O
+         code == "55P03";  // lock not available
+}
+
+}  // namespace
+
+PgValue PgValue::text(std::string s) {
+  PgValue v;
+  v.data = std::move(s);
+  return v;
+}
+
+PgValue PgValue::text_or_null(std::string s) {
+  PgValue v = text(std::move(s));
+  v.null = v.data.empty();
+  return v;
+}
+
+PgValue PgValue::int8(int64_t n) {
+  PgValue v;
+  v.data = std::to_string(n);
+  v.type_oid = 20;
+  return v;
+}
+
+PgValue PgValue::float8(double x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  PgValue v;
+  v.data.assign(buf, r.ptr);
+  v.type_oid = 701;
+  return v;
+}
+
+PgValue PgValue::bytes(const unsigned char* p, size_t n) {
+  PgValue v;
+  if (n > 0) v.data.assign(reinterpret_cast<const char*>(p), n);
+  v.type_oid = 17;
+  v.binary = true;
+  return v;
+}
+
+PgResult& PgResult::operator=(PgResult&& o) noexcept {
+  if (this != &o) {
+    PQclear(r_);
+    r_ = o.r_;
+    o.r_ = nullptr;
+  }
+  return *this;
+}
+
+PgResult::~PgResult() {
+  PQclear(r_);
+}
+
+int PgResult::rows() const {
+  return r_ ? PQntuples(r_) : 0;
+}
+
+int64_t PgResult::affected() const {
+  const char* n = r_ ? PQcmdTuples(r_) : "";
+  return *n ? std::strtoll(n, nullptr, 10) : 0;
+}
+
+bool PgResult::is_null(int row, int col) const {
+  return PQgetisnull(r_, row, col) != 0;
+}
+
+std::string PgResult::text(int row, int col) const {
+  if (is_null(row, col)) return {};
+  return std::string(PQgetvalue(r_, row, col), static_cast<size_t>(PQgetlength(r_, row, col)));
+}
+
+int64_t PgResult::int64(int row, int col) const {
+  if (is_null(row, col)) return 0;
+  return std::strtoll(PQgetvalue(r_, row, col), nullptr, 10);
+}
+
+double PgResult::real(int row, int col) const {
+  if (is_null(row, col)) return 0.0;
+  const char* p = PQgetvalue(r_, row, col);
+  double v = 0.0;
+  std::from_chars(p, p + PQgetlength(r_, row, col), v);
+  return v;
+}
+
+std::string PgResult::bytea_at(int row, int col) const {
+  if (is_null(row, col)) return {};
+  size_t n = 0;
+  unsigned char* bytes =
+      PQunescapeBytea(reinterpret_cast<const unsigned char*>(PQgetvalue(r_, row, col)), &n);
+  if (!bytes) return {};
+  std::string out(reinterpret_cast<const char*>(bytes), n);
+  PQfreemem(bytes);
+  return out;
+}
+
+PgConnection::PgConnection(std::string url) : url_(std::move(url)) {}
+
+PgConnection::~PgConnection() {
+  if (conn_) PQfinish(conn_);
+}
+
+Status PgConnection::ensure_connected() {
+  if (conn_ && PQstatus(conn_) == CONNECTION_OK) return Status::Ok();
+  if (conn_) {
+    PQreset(conn_);  // same parameters, a fresh connection
+  } else {
+    // Defaults first, then the URL (expanded in place of dbname), so that the URL's
+    // own connect_timeout or application_name win. Without a timeout a database host
+    // that drops packets would hold a caller for the kernel's TCP timeout (minutes).
+    const char* keys[] = {"connect_timeout", "application_name", "dbname", nullptr};
+    const char* values[] = {"5", "icedem", url_.c_str(), nullptr};
+    conn_ = PQconnectdbParams(keys, values, 1);
+  }
+  if (!conn_) return Status::Unavailable("cannot connect to PostgreSQL: out of memory");
+  if (PQstatus(conn_) != CONNECTION_OK) {
+    std::string msg = PQerrorMessage(conn_);
+    while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
+    return Status::Unavailable("cannot connect to PostgreSQL: " + msg);
+  }
+  PQsetNoticeProcessor(conn_, ignore_notice, nullptr);
+  return Status::Ok();
+}
+
+Status PgConnection::result_status(PGresult* r, const std::string& what) {
+  const ExecStatusType st = r ? PQresultStatus(r) : PGRES_FATAL_ERROR;
+  if (st == PGRES_COMMAND_OK || st == PGRES_TUPLES_OK) return Status::Ok();
+  std::string msg = r ? PQresultErrorMessage(r) : "";
+  if (msg.empty()) msg = PQerrorMessage(conn_);
+  while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
+  const char* state = r ? PQresultErrorField(r, PG_DIAG_SQLSTATE) : nullptr;
+  const std::string code = state ? state : "";
+  msg = what + ": " + msg + (code.empty() ? "" : " (SQLSTATE " + code + ")");
+  // A connection that broke has no SQLSTATE from the server; the next call reconnects.
+  if (PQstatus(conn_) != CONNECTION_OK || code.empty() || transient_sqlstate(code)) {
+    return Status::Unavailable(std::move(msg));
+  }
+  const std::string cls = code.substr(0, 2);
+  if (cls == "22" || cls == "54") return Status::InvalidArgument(std::move(msg));
+  return Status::Internal(std::move(msg));
+}
+
+Result<PgResult> PgConnection::exec(const std::string& sql, const std::vector<PgValue>& params,
+                                    const std::string& what) {
+  if (Status s = ensure_connected(); !s.ok()) return s;
+  std::vector<Oid> types(params.size());
+  std::vector<const char*> values(params.size());
+  std::vector<int> lengths(params.size());
+  std::vector<int> formats(params.size());
+  for (size_t i = 0; i < params.size(); ++i) {
+    types[i] = params[i].type_oid;
+    values[i] = params[i].null ? nullptr : params[i].data.c_str();
+    lengths[i] = static_cast<int>(params[i].data.size());
+    formats[i] = params[i].binary ? 1 : 0;
+  }
+  PgResult r(PQexecParams(conn_, sql.c_str(), static_cast<int>(params.size()), types.data(),
+                          values.data(), lengths.data(), formats.data(), 0));
+  if (Status s = result_status(r.raw(), what); !s.ok()) return s;
+  return r;
+}
+
+Status PgConnection::exec_script(const std::string& sql, const std::string& what) {
+  if (Status s = ensure_connected(); !s.ok()) return s;
+  PgResult r(PQexec(conn_, sql.c_str()));
+  return result_status(r.raw(), what);
+}
+
+bool PgConnection::in_transaction() const {
+  if (!conn_ || PQstatus(conn_) != CONNECTION_OK) return false;
+  const PGTransactionStatusType t = PQtransactionStatus(conn_);
+  return t == PQTRANS_INTRANS || t == PQTRANS_INERROR;
+}
+
+PgTransaction::~PgTransaction() {
+  if (active_ && c_.in_transaction()) {
+    // Best effort: if even this fails the connection is broken, and the server rolls
+    // the transaction back when it notices.
+    (void)c_.exec_script("ROLLBACK", "cannot roll back");
+  }
+}
+
+Status PgTransaction::begin(const char* begin_sql) {
+  if (Status s = c_.exec_script(begin_sql, "cannot start a transaction"); !s.ok()) return s;
+  active_ = true;
+  return Status::Ok();
+}
+
+Status PgTransaction::commit() {
+  Status s = c_.exec_script("COMMIT", "cannot commit");
+  active_ = false;
+  return s;
+}
+
+PgPool::PgPool(std::string url, int size) {
+  for (int i = 0; i < size; ++i) idle_.push_back(std::make_unique<PgConnection>(url));
+}
+
+PgPool::Lease PgPool::acquire() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  available_.wait(lock, [&] { return !idle_.empty(); });
+  std::unique_ptr<PgConnection> c = std::move(idle_.back());
+  idle_.pop_back();
+  return Lease(this, std::move(c));
+}
+
+void PgPool::give_back(std::unique_ptr<PgConnection> c) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    idle_.push_back(std::move(c));
+  }
+  available_.notify_one();
+}
+
+PgPool::Lease::~Lease() {
+  if (c_) pool_->give_back(std::move(c_));
+}
+
+}  // namespace icedem::storage
