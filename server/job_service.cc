@@ -107,8 +107,13 @@ std::string JobService::stamp(double offset_s) {
 }
 
 Status JobService::start() {
-  Result<int> requeued =
-      store_->requeue_abandoned(options_.owner, stamp(), std::max(1, options_.max_attempts));
+  // Alone on its store, every other owner's running job is a dead process's; on a
+  // store shared by several servers it is most likely a live one's, so only expired
+  // leases are taken (the maintenance loop goes on doing so).
+  const int max_attempts = std::max(1, options_.max_attempts);
+  Result<int> requeued = store_->shared_by_servers()
+                             ? store_->requeue_expired(stamp(), max_attempts)
+                             : store_->requeue_abandoned(options_.owner, stamp(), max_attempts);
   if (!requeued.ok()) return requeued.status();
   for (int k = 0; k < options_.workers; ++k) threads_.emplace_back([this] { worker_loop(); });
   threads_.emplace_back([this] { maintenance_loop(); });

@@ -1,5 +1,6 @@
 // JobStore: where jobs, their status and their results live. The interface every
-// backend implements (SQLite now: storage/sqlite_job_store.h; a server database later).
+// backend implements (SQLite: storage/sqlite_job_store.h; PostgreSQL:
+// storage/postgres_job_store.h).
 //
 // The queue contract (docs/storage.md, "The queue and the lease protocol"):
 // - create() stores an accepted job durably before it returns (an accepted job is
@@ -249,6 +250,11 @@ class JobStore {
   // the ids of the jobs it dismissed (so that running ones can be stopped).
   // NotFound when the study is absent.
   virtual Result<std::vector<int64_t>> dismiss_study(int64_t id, const std::string& now) = 0;
+
+  // True when several server processes may use this store at once (PostgreSQL), so
+  // that a starting server must not requeue other owners' jobs (requeue_abandoned):
+  // they are most likely another live server's. It requeues expired leases only.
+  virtual bool shared_by_servers() const { return false; }
 };
 
 }  // namespace icedem::storage

@@ -513,18 +513,26 @@ Result<JobRecord> PostgresJobStore::dismiss(int64_t id, const std::string& now) 
 
 Result<int> PostgresJobStore::requeue_abandoned(const std::string& live_owner,
                                                 const std::string& now, int max_attempts) {
-  // No owner test on a shared database (see the header): expired leases only.
-  (void)live_owner;
-  return requeue_expired(now, max_attempts);
+  return requeue_where("lease_owner IS DISTINCT FROM $4 OR lease_expiry < $1", live_owner, now,
+                       max_attempts);
 }
 
 Result<int> PostgresJobStore::requeue_expired(const std::string& now, int max_attempts) {
+  return requeue_where("lease_expiry < $1", "", now, max_attempts);
+}
+
+Result<int> PostgresJobStore::requeue_where(const std::string& condition, const std::string& owner,
+                                            const std::string& now, int max_attempts) {
   if (Status st = common::check_requeue(now, max_attempts); !st.ok()) return st;
+  // Both statements take the same typed parameters ($1 now, $2 max_attempts, $3 the
+  // message format, $4 the live owner); a statement may leave some unused.
+  const Params params = {PgValue::text(now), PgValue::int8(max_attempts),
+                         PgValue::text(common::kAttemptsExhaustedFormat), PgValue::text(owner)};
   PgPool::Lease c = pool_.acquire();
   PgTransaction txn(*c);
   if (Status s = txn.begin(); !s.ok()) return s;
   // Fixed-width UTC stamps in the "C" collation: text order is time order.
-  const std::string where = "WHERE status = 'running' AND lease_expiry < $1";
+  const std::string where = "WHERE status = 'running' AND (" + condition + ")";
   if (max_attempts > 0) {
     // Poison jobs first, in the same transaction (as on SQLite). The problem+json is
     // built from our own words and a number (no client text).
@@ -535,9 +543,7 @@ Result<int> PostgresJobStore::requeue_expired(const std::string& now, int max_at
                 "'title', 'The job was started too many times', 'status', 500, 'detail', " +
                 detail + ")::text, lease_owner = NULL, lease_expiry = NULL " + where +
                 " AND attempts >= $2",
-            {PgValue::text(now), PgValue::int8(max_attempts),
-             PgValue::text(common::kAttemptsExhaustedFormat)},
-            "cannot fail exhausted jobs");
+            params, "cannot fail exhausted jobs");
         !r.ok()) {
       return r.status();
     }
@@ -547,7 +553,7 @@ Result<int> PostgresJobStore::requeue_expired(const std::string& now, int max_at
                            "message = 'requeued: the previous worker''s lease ended', "
                            "lease_owner = NULL, lease_expiry = NULL " +
                                where,
-                           {PgValue::text(now)}, "cannot requeue abandoned jobs"));
+                           params, "cannot requeue abandoned jobs"));
   if (!requeued.ok()) return requeued;
   if (Status s = txn.commit(); !s.ok()) return s;
   return requeued;

@@ -8,10 +8,11 @@
 //   LIMIT 1) RETURNING, so racing servers never wait for, nor take, the same job.
 // - update_progress(), renew_lease(), complete() and fail() change a job only while
 //   `owner` holds its lease; complete() writes results and status in one transaction.
-// - Requeueing tests the lease's expiry only, never its owner: requeue_abandoned() is
-//   requeue_expired() here. On a shared database another owner is most likely another
-//   live server, not a dead one, so a starting server must not take its jobs; a dead
-//   server's jobs go back to the queue when their lease ends, whoever looks first.
+// - shared_by_servers() is true: a starting server calls requeue_expired() (no owner
+//   test), not requeue_abandoned(), since another owner is most likely another live
+//   server; a dead server's jobs go back to the queue when their lease ends, whichever
+//   server looks first (server/job_service.cc). requeue_abandoned() itself behaves as
+//   on SQLite, for tools that know that every other owner is dead.
 // - Admission counts and idempotency look-ups are serialised across servers by a
 //   transaction-scoped advisory lock, so racing submissions never overshoot a limit.
 // - The schema is a list of numbered migrations applied at Open under an advisory lock:
@@ -87,11 +88,15 @@ class PostgresJobStore : public JobStore {
   Result<StudyListPage> list_studies(const StudyListQuery& query) override;
   Result<std::vector<StudyJobRow>> study_jobs(int64_t id) override;
   Result<std::vector<int64_t>> dismiss_study(int64_t id, const std::string& now) override;
+  bool shared_by_servers() const override { return true; }
 
  private:
   PostgresJobStore(const std::string& url, const PostgresJobStoreOptions& options)
       : pool_(url, options.pool_size), chunk_bytes_(options.read_chunk_bytes) {}
 
+  // requeue_*: running jobs matching `condition` (SQL over $1 = now, $4 = owner).
+  Result<int> requeue_where(const std::string& condition, const std::string& owner,
+                            const std::string& now, int max_attempts);
   // One bytea value (series channel data or frame svg) read in slices; `size_bytes`
   // from octet_length. The caller's transaction keeps one snapshot across slices.
   Result<std::string> read_sliced(PgConnection& c, const std::string& table,
