@@ -10,7 +10,12 @@ function(icedem_module_tests module)
   target_link_libraries(${module}_tests PRIVATE ${ARGN} GTest::gtest GTest::gtest_main
                                                 GTest::gmock icedem_options)
   target_include_directories(${module}_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60
+  # ICEDEM_<module>_TEST_FILTER: a gtest filter of what CTest gets one test per case of.
+  set(filter_args)
+  if(DEFINED ICEDEM_${module}_TEST_FILTER)
+    set(filter_args TEST_FILTER "${ICEDEM_${module}_TEST_FILTER}")
+  endif()
+  gtest_discover_tests(${module}_tests ${filter_args} DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "ICEDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
@@ -24,7 +29,15 @@ add_test(NAME core.no_json_pointers
                  "${PROJECT_SOURCE_DIR}/core")
 set_tests_properties(core.no_json_pointers_self_test core.no_json_pointers PROPERTIES TIMEOUT 60)
 icedem_module_tests(api icedem_api)
+# The storage suites run on SQLite and on PostgreSQL (support/store_backends.h). CTest
+# runs each case in a process of its own; a PostgreSQL case would start a cluster each
+# time (initdb, about a second), so the PostgreSQL cases run together in one process
+# with one cluster: storage.postgres. It is reported skipped where PostgreSQL is absent.
+set(ICEDEM_storage_TEST_FILTER "-*/postgres")
 icedem_module_tests(storage icedem_storage)
+add_test(NAME storage.postgres COMMAND storage_tests --gtest_filter=*/postgres)
+set_tests_properties(storage.postgres PROPERTIES TIMEOUT 600
+                     SKIP_REGULAR_EXPRESSION "PostgreSQL tests skipped")
 icedem_module_tests(validation icedem_validation)
 # The server tests drive the service with cpp-httplib as their HTTP client.
 icedem_module_tests(server icedem_server_lib PkgConfig::HTTPLIB)

@@ -1,4 +1,4 @@
-// Poison jobs: a job whose process died each time it ran is
+// Poison jobs, on every backend: a job whose process died each time it ran is
 // failed after max_attempts claims instead of being requeued for ever, and a graceful
 // stop (release) puts its jobs back without counting the claim.
 #include <gtest/gtest.h>
@@ -10,62 +10,23 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "storage/sqlite_job_store.h"
+#include "support/store_backends.h"
 #include "support/store_time.h"
-#include "support/temp_dir.h"
 
 namespace icedem::storage {
 namespace {
 
 using test::at;
 
-class PoisonJobs : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = test::fresh_temp_dir("icedem-poison-test");
-    reopen();
-  }
-  void TearDown() override {
-    store_.reset();
-    std::filesystem::remove_all(dir_);
-  }
-  void reopen() {
-    store_.reset();
-    auto s = SqliteJobStore::Open((dir_ / "jobs.db").string());
-    ASSERT_TRUE(s.ok()) << s.status().message();
-    store_ = std::move(*s);
-  }
-  int64_t create() {
-    NewJob j;
-    j.scenario_json = "{}";
-    j.created = at(0);
-    auto c = store_->create(j);
-    EXPECT_TRUE(c.ok()) << c.status().message();
-    return c.ok() ? c->job.id : 0;
-  }
-  // Claims the next job for `owner`; its id (0 when none).
-  int64_t claim(const std::string& owner) {
-    auto c = store_->claim(owner, at(10), at(3000));
-    EXPECT_TRUE(c.ok()) << c.status().message();
-    return c.ok() && c->has_value() ? (*c)->id : 0;
-  }
-  JobRecord get(int64_t id) {
-    auto j = store_->get(id);
-    EXPECT_TRUE(j.ok()) << j.status().message();
-    return j.ok() ? *j : JobRecord{};
-  }
+using PoisonJobs = test::JobStoreSuite;
 
-  std::filesystem::path dir_;
-  std::unique_ptr<SqliteJobStore> store_;
-};
-
-TEST_F(PoisonJobs, AJobWhoseProcessDiedMaxAttemptsTimesIsFailedAtStartUp) {
+TEST_P(PoisonJobs, AJobWhoseProcessDiedMaxAttemptsTimesIsFailedAtStartUp) {
   const int64_t poison = create();
   const int64_t other = create();
   // Three processes each claim the job and die (the next start requeues it).
   for (int k = 1; k <= 3; ++k) {
     const std::string owner = "process-" + std::to_string(k);
-    ASSERT_EQ(claim(owner), poison);
+    ASSERT_EQ(claim(owner).id, poison);
     EXPECT_EQ(get(poison).attempts, k);
     reopen();  // the process is gone
     auto n = store_->requeue_abandoned("process-" + std::to_string(k + 1), at(100), 3);
@@ -88,19 +49,19 @@ TEST_F(PoisonJobs, AJobWhoseProcessDiedMaxAttemptsTimesIsFailedAtStartUp) {
   EXPECT_EQ(problem["status"], 500);
   EXPECT_NE(problem["detail"].get<std::string>().find("3 attempts"), std::string::npos);
   // The queue goes on behind it.
-  EXPECT_EQ(claim("process-4"), other);
+  EXPECT_EQ(claim("process-4").id, other);
 }
 
-TEST_F(PoisonJobs, ExpiredLeasesCountTooAndZeroMeansNoLimit) {
+TEST_P(PoisonJobs, ExpiredLeasesCountTooAndZeroMeansNoLimit) {
   const int64_t id = create();
   for (int k = 0; k < 5; ++k) {
-    ASSERT_EQ(claim("p"), id);
+    ASSERT_EQ(claim("p").id, id);
     auto n = store_->requeue_expired(at(4000), 0);  // no limit: always requeued
     ASSERT_TRUE(n.ok());
     EXPECT_EQ(*n, 1);
   }
   EXPECT_EQ(get(id).attempts, 5);
-  ASSERT_EQ(claim("p"), id);
+  ASSERT_EQ(claim("p").id, id);
   auto n = store_->requeue_expired(at(4000), 6);
   ASSERT_TRUE(n.ok());
   EXPECT_EQ(*n, 0);
@@ -109,12 +70,12 @@ TEST_F(PoisonJobs, ExpiredLeasesCountTooAndZeroMeansNoLimit) {
   EXPECT_EQ(store_->requeue_expired(at(4000), -1).status().code(), StatusCode::kInvalidArgument);
 }
 
-TEST_F(PoisonJobs, ReleaseRequeuesTheOwnersRunningJobsWithoutCountingTheClaim) {
+TEST_P(PoisonJobs, ReleaseRequeuesTheOwnersRunningJobsWithoutCountingTheClaim) {
   const int64_t mine = create();
   const int64_t theirs = create();
   const int64_t queued = create();
-  ASSERT_EQ(claim("me"), mine);
-  ASSERT_EQ(claim("them"), theirs);
+  ASSERT_EQ(claim("me").id, mine);
+  ASSERT_EQ(claim("them").id, theirs);
   auto n = store_->release("me");
   ASSERT_TRUE(n.ok()) << n.status().message();
   EXPECT_EQ(*n, 1);
@@ -126,7 +87,7 @@ TEST_F(PoisonJobs, ReleaseRequeuesTheOwnersRunningJobsWithoutCountingTheClaim) {
   EXPECT_EQ(get(queued).status, kAccepted);
   // Stopping many times never brings a job to its limit.
   for (int k = 0; k < 5; ++k) {
-    ASSERT_EQ(claim("me"), mine);
+    ASSERT_EQ(claim("me").id, mine);
     ASSERT_TRUE(store_->release("me").ok());
   }
   EXPECT_EQ(get(mine).attempts, 0);
@@ -136,6 +97,10 @@ TEST_F(PoisonJobs, ReleaseRequeuesTheOwnersRunningJobsWithoutCountingTheClaim) {
   EXPECT_EQ(get(theirs).status, kAccepted);  // "them" is dead: one attempt, under 2
   EXPECT_EQ(store_->release("").status().code(), StatusCode::kInvalidArgument);
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, PoisonJobs,
+                         ::testing::Values(test::Backend::kSqlite, test::Backend::kPostgres),
+                         test::backend_name);
 
 }  // namespace
 }  // namespace icedem::storage

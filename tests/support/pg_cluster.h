@@ -52,8 +52,9 @@ class PgCluster {
   bool start(std::string* why) {
     const std::string bin = find_bin_dir();
     if (bin.empty()) {
-      *why = "PostgreSQL is not installed (no initdb under /usr/lib/postgresql/*/bin; "
-             "scripts/setup.sh --test installs it)";
+      *why =
+          "PostgreSQL is not installed (no initdb under /usr/lib/postgresql/*/bin; "
+          "scripts/setup.sh --test installs it)";
       return false;
     }
     std::string run_as;
@@ -73,7 +74,8 @@ class PgCluster {
       return false;
     }
     dir_ = tmpl;
-    if (uid_ >= 0 && ::chown(dir_.c_str(), static_cast<uid_t>(uid_), static_cast<gid_t>(gid_)) != 0) {
+    if (uid_ >= 0 &&
+        ::chown(dir_.c_str(), static_cast<uid_t>(uid_), static_cast<gid_t>(gid_)) != 0) {
       *why = "cannot give " + dir_ + " to the postgres user";
       return false;
     }
