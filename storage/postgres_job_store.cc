@@ -601,11 +601,12 @@ Result<std::string> PostgresJobStore::read_sliced(PgConnection& c, const std::st
   // substring() counts from 1. Each slice is one statement, so a 100 MB channel never
   // sits whole in a libpq result (twice: hex text, then decoded) at once.
   for (int64_t from = 0; from < size_bytes; from += chunk_bytes_) {
-    Result<PgResult> r = c.exec("SELECT substring(" + column + " FROM $3 FOR $4) FROM " + table +
-                                    " WHERE job_id = $1 AND " + key_column + " = $2",
-                                {PgValue::int8(id), PgValue::int8(index), PgValue::int8(from + 1),
-                                 PgValue::int8(chunk_bytes_)},
-                                "cannot read " + table + " of " + job_name(id));
+    Result<PgResult> r =
+        c.exec("SELECT substring(" + column + " FROM $3::integer FOR $4::integer) FROM " + table +
+                   " WHERE job_id = $1 AND " + key_column + " = $2",
+               {PgValue::int8(id), PgValue::int8(index), PgValue::int8(from + 1),
+                PgValue::int8(chunk_bytes_)},
+               "cannot read " + table + " of " + job_name(id));
     if (!r.ok()) return r.status();
     if (r->rows() != 1) return Status::Internal(table + " of " + job_name(id) + " vanished");
     out += r->bytea_at(0, 0);

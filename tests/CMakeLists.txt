@@ -33,9 +33,9 @@ icedem_module_tests(api icedem_api)
 # runs each case in a process of its own; a PostgreSQL case would start a cluster each
 # time (initdb, about a second), so the PostgreSQL cases run together in one process
 # with one cluster: storage.postgres. It is reported skipped where PostgreSQL is absent.
-set(ICEDEM_storage_TEST_FILTER "-*/postgres")
+set(ICEDEM_storage_TEST_FILTER "-*/postgres:PostgresJobStore*")
 icedem_module_tests(storage icedem_storage)
-add_test(NAME storage.postgres COMMAND storage_tests --gtest_filter=*/postgres)
+add_test(NAME storage.postgres COMMAND storage_tests --gtest_filter=*/postgres:PostgresJobStore*)
 set_tests_properties(storage.postgres PROPERTIES TIMEOUT 600
                      SKIP_REGULAR_EXPRESSION "PostgreSQL tests skipped")
 icedem_module_tests(validation icedem_validation)
