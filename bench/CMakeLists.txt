@@ -12,3 +12,8 @@ endif()
 # Coverage of the Gumbel fit's profile intervals by sample size (docs/studies.md).
 add_executable(gumbel_coverage gumbel_coverage.cc)
 target_link_libraries(gumbel_coverage PRIVATE icedem_core icedem_options)
+# Jobs submitted and claimed per second on each job-store backend (docs/storage.md);
+# it starts its own PostgreSQL cluster with the tests' fixture.
+add_executable(store_throughput store_throughput.cc)
+target_include_directories(store_throughput PRIVATE "${PROJECT_SOURCE_DIR}/tests")
+target_link_libraries(store_throughput PRIVATE icedem_storage Threads::Threads icedem_options)

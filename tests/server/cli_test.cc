@@ -81,5 +81,25 @@ TEST(ServeCli, ANumericLimitWithoutItsValueSaysSo) {
   }
 }
 
+TEST(ServeCli, StoreTakesOnlyAPostgresUrlAndNotWithDb) {
+  // An SQLite path, another scheme: refused at once, naming the accepted forms.
+  for (const std::string value : {"jobs.db", "mysql://u@h/db", "postgresqlx://h/db", ""}) {
+    const CliRun r = run({"serve", "--store", value});
+    EXPECT_EQ(r.code, kExitUsage) << value;
+    EXPECT_NE(r.err.find("--store takes a postgres:// or postgresql:// URL"), std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("--db FILE"), std::string::npos) << r.err;
+  }
+  const CliRun both = run({"serve", "--db", "x.db", "--store", "postgresql://u@h/db"});
+  EXPECT_EQ(both.code, kExitUsage);
+  EXPECT_NE(both.err.find("not both"), std::string::npos) << both.err;
+  // A database that cannot be reached: exit 1, and the password is never printed.
+  const CliRun down =
+      run({"serve", "--store", "postgres://icedem:hunter2@/icedem?host=/nonexistent-dir"});
+  EXPECT_EQ(down.code, 1) << down.err;
+  EXPECT_NE(down.err.find("cannot connect to PostgreSQL"), std::string::npos) << down.err;
+  EXPECT_EQ(down.err.find("hunter2"), std::string::npos) << down.err;
+}
+
 }  // namespace
 }  // namespace icedem::server

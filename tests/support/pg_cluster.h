@@ -8,8 +8,8 @@
 // /usr/lib/postgresql/*/bin (or that user is missing when one is needed), start()
 // returns false with the reason, and the PostgreSQL tests are skipped, saying so.
 //
-// Durability settings are off (fsync, synchronous_commit, full_page_writes): the
-// tests check the store's logic, not the disk; a cluster lives for one test binary.
+// Durability settings are off (fsync, synchronous_commit, full_page_writes) unless
+// asked for: the tests check the store's logic, not the disk.
 #pragma once
 
 #include <netinet/in.h>
@@ -48,8 +48,9 @@ class PgCluster {
     return std::max_element(found.begin(), found.end())->second;
   }
 
-  // Starts the cluster; false with *why when it cannot.
-  bool start(std::string* why) {
+  // Starts the cluster; false with *why when it cannot. `durable`: PostgreSQL's own
+  // defaults (fsync, synchronous_commit, full_page_writes on), for measurements.
+  bool start(std::string* why, bool durable = false) {
     const std::string bin = find_bin_dir();
     if (bin.empty()) {
       *why =
@@ -88,8 +89,8 @@ class PgCluster {
       return false;
     }
     std::ostringstream opts;
-    opts << "-p " << port_ << " -k " << dir_ << " -c listen_addresses='' -c fsync=off "
-         << "-c synchronous_commit=off -c full_page_writes=off -c max_connections=200";
+    opts << "-p " << port_ << " -k " << dir_ << " -c listen_addresses='' -c max_connections=200";
+    if (!durable) opts << " -c fsync=off -c synchronous_commit=off -c full_page_writes=off";
     if (!run(pg_ctl_ + " -w -t 60 -l " + log + " -o \"" + opts.str() + "\" start >/dev/null 2>&1",
              why, "pg_ctl start failed", log)) {
       return false;
