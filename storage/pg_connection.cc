@@ -31,6 +31,10 @@ bool transient_sqlstate(const std::string& code) {
 PgValue PgValue::text(std::string s) {
   PgValue v;
   v.data = std::move(s);
+  // Binary format, with its length: in text format libpq would stop at a NUL byte and
+  // store the rest of the value silently cut; sent whole, PostgreSQL refuses a NUL (or
+  // bad UTF-8) with SQLSTATE 22021, which is InvalidArgument.
+  v.binary = true;
   return v;
 }
 

@@ -37,7 +37,7 @@ struct PgValue {
   std::string data;
   unsigned int type_oid = 25;  // text
   bool null = false;
-  bool binary = false;  // bytea sent as raw bytes (format 1), not escaped text
+  bool binary = false;  // sent as raw bytes with a length (format 1): text and bytea
 
   static PgValue text(std::string s);
   static PgValue text_or_null(std::string s);  // "" = NULL (absent key, absent time stamp)

@@ -146,6 +146,23 @@ TEST_F(PostgresJobStoreTest, LongSeriesAndFramesAreReadInSlicesBitForBit) {
             "e");
 }
 
+TEST_F(PostgresJobStoreTest, TextIsStoredWholeOrRefusedNeverCut) {
+  // PostgreSQL text holds no NUL byte: a value with one is refused (InvalidArgument),
+  // never stored cut short at the NUL. Any other byte of UTF-8 comes back as sent.
+  auto store = open();
+  ASSERT_NE(store, nullptr);
+  NewJob j = new_job("{}");
+  j.name = std::string("before\0after", 12);
+  auto refused = store->create(j);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.status().code(), StatusCode::kInvalidArgument) << refused.status().message();
+  EXPECT_EQ(*store->count(""), 0);
+  j.name = "m\u00e4\u00e4r\u00e4 \U0001F9CA 'quoted' \\ $1";
+  auto made = store->create(j);
+  ASSERT_TRUE(made.ok()) << made.status().message();
+  EXPECT_EQ(store->get(made->job.id)->name, j.name);
+}
+
 TEST_F(PostgresJobStoreTest, TwoServersOnOneDatabaseNeverClaimTheSameJob) {
   // Two stores are two servers; each claims from its own threads until the queue is
   // empty. SKIP LOCKED: every job goes to exactly one of them.
