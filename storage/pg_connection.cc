@@ -135,10 +135,14 @@ Status PgConnection::ensure_connected() {
     PQreset(conn_);  // same parameters, a fresh connection
   } else {
     // Defaults first, then the URL (expanded in place of dbname), so that the URL's
-    // own connect_timeout or application_name win. Without a timeout a database host
-    // that drops packets would hold a caller for the kernel's TCP timeout (minutes).
-    const char* keys[] = {"connect_timeout", "application_name", "dbname", nullptr};
-    const char* values[] = {"5", "icedem", url_.c_str(), nullptr};
+    // own settings win. Without these a database host that vanished without closing
+    // its connections (a network cut, a failover) would hold a caller for the kernel's
+    // TCP timeouts (minutes to hours): 5 s to connect, and an open connection found
+    // dead within about 30 s (keepalives, and unacknowledged data after 30 s).
+    const char* keys[] = {
+        "connect_timeout",  "application_name", "keepalives_idle", "keepalives_interval",
+        "keepalives_count", "tcp_user_timeout", "dbname",          nullptr};
+    const char* values[] = {"5", "icedem", "10", "5", "3", "30000", url_.c_str(), nullptr};
     conn_ = PQconnectdbParams(keys, values, 1);
   }
   if (!conn_) return Status::Unavailable("cannot connect to PostgreSQL: out of memory");
