@@ -15,6 +15,18 @@ namespace {
 
 using json = nlohmann::json;
 
+// Names and tags are labels for people and for URLs (?tag=): a control character
+// (U+0000-U+001F, U+007F) is never meant, and PostgreSQL cannot store U+0000 in text,
+// so both stores refuse the same inputs.
+constexpr const char* kNoControlCharacters =
+    "must not contain control characters (U+0000 to U+001F, U+007F)";
+bool has_control_character(const std::string& s) {
+  return std::any_of(s.begin(), s.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return u < 0x20 || u == 0x7f;
+  });
+}
+
 // Errors of one study, each (path, message) once, capped like a scenario's.
 class Errors {
  public:
@@ -129,6 +141,8 @@ ParsedStudy parse_study(const nlohmann::json& body) {
     } else if (n.get_ref<const std::string&>().size() > study_limits::kMaxNameBytes) {
       errors.add("/name",
                  "must be at most " + std::to_string(study_limits::kMaxNameBytes) + " bytes");
+    } else if (has_control_character(n.get_ref<const std::string&>())) {
+      errors.add("/name", kNoControlCharacters);
     } else {
       out.name = n.get<std::string>();
     }
@@ -146,6 +160,8 @@ ParsedStudy parse_study(const nlohmann::json& body) {
             t[k].get_ref<const std::string&>().size() > study_limits::kMaxTagBytes) {
           errors.add(at, "must be a non-empty string of at most " +
                              std::to_string(study_limits::kMaxTagBytes) + " bytes");
+        } else if (has_control_character(t[k].get_ref<const std::string&>())) {
+          errors.add(at, kNoControlCharacters);
         } else if (!seen.insert(t[k].get<std::string>()).second) {
           errors.add(at, "repeats an earlier tag");
         } else {

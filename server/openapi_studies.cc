@@ -166,8 +166,8 @@ const char* const kSchemas = R"JSON({
     "description": "A study: a base scenario, the fields varied (axes combined as a grid, the first axis slowest, or zipped; or explicit points) and the seeds each point runs with. Neither axes nor points: one point, the base (a seed ensemble). A study preset gives the rest; the request's keys replace the preset's, and its `base` is merged over the preset's base.",
     "properties": {
       "preset": {"type": "string", "description": "A study preset.", "enum": []},
-      "name": {"type": "string", "maxLength": 200, "description": "A name for people; the study's jobs carry it."},
-      "tags": {"type": "array", "maxItems": 32, "uniqueItems": true, "items": {"type": "string", "minLength": 1, "maxLength": 64},
+      "name": {"type": "string", "maxLength": 200, "pattern": "^[^\\u0000-\\u001f\\u007f]*$", "description": "A name for people; the study's jobs carry it. No control characters."},
+      "tags": {"type": "array", "maxItems": 32, "uniqueItems": true, "items": {"type": "string", "minLength": 1, "maxLength": 64, "pattern": "^[^\\u0000-\\u001f\\u007f]*$"},
                "description": "Labels; the study's jobs carry them (GET /v1/jobs?tag=)."},
       "base": {"$ref": "#/components/schemas/ScenarioRequest"},
       "axes": {"type": "array", "minItems": 1, "maxItems": 8,

@@ -165,6 +165,10 @@ TEST(StudyJson, TheRequestItselfIsChecked) {
   fails({{"base", base()}, {"name", 5}}, "/name", "string");
   fails({{"base", base()}, {"tags", {"a", "a"}}}, "/tags/1", "repeats");
   fails({{"base", base()}, {"tags", {""}}}, "/tags/0", "non-empty");
+  // Control characters: U+0000 (which PostgreSQL cannot store in text), a newline, DEL.
+  fails({{"base", base()}, {"name", std::string("a\0b", 3)}}, "/name", "control characters");
+  fails({{"base", base()}, {"name", "two\nlines"}}, "/name", "control characters");
+  fails({{"base", base()}, {"tags", {"ok", "x\x7f"}}}, "/tags/1", "control characters");
   fails({{"preset", "nope"}}, "/preset", "table3");
   // Bounds before expansion: 11 x 11 x 11 points, or points x seeds over the limit.
   json big = json::array();
