@@ -2,8 +2,9 @@
 # Installs exactly the Debian 12 packages icedem needs to build, test and run.
 #   scripts/setup.sh          what building and serving need
 #   scripts/setup.sh --test   and what the test suite needs besides (a headless browser
-#                             for the web page's test, clang-format, and npm for the
-#                             TypeScript client's test unless node's npm is there already)
+#                             for the web page's test, clang-format, nginx and python3-yaml
+#                             for tests/deploy, and npm for the TypeScript client's test
+#                             unless node's npm is there already)
 #   scripts/setup.sh --bench  and the HTTP load generator of bench/http_throughput.sh
 #                             (flags combine: --test --bench)
 #   scripts/setup.sh --fuzz   and what the `fuzz` preset needs besides (clang 14; its
@@ -20,8 +21,10 @@ PACKAGES=(
 )
 # python3-venv, -pip, -setuptools and -wheel: tests/clients/test_python_package.py installs
 # clients/python offline into a venv; python3-pandas for its DataFrame check.
+# nginx and python3-yaml: tests/deploy (nginx -t on deploy/nginx/icedem.conf, the YAML
+# manifests) and the several-servers test behind nginx.
 TEST_PACKAGES=(chromium clang-format python3-scipy python3-venv python3-pip python3-setuptools
-               python3-wheel python3-pandas)
+               python3-wheel python3-pandas nginx python3-yaml)
 # npm (it brings node) for tests/clients/test_typescript_client.py. A machine whose Node.js
 # comes from elsewhere has its own npm, and Debian's would conflict with that nodejs.
 if ! command -v npm >/dev/null 2>&1; then TEST_PACKAGES+=(npm); fi

@@ -29,6 +29,16 @@ icedem_module_tests(validation icedem_validation)
 # The server tests drive the service with cpp-httplib as their HTTP client.
 icedem_module_tests(server icedem_server_lib PkgConfig::HTTPLIB)
 
+# deploy/: the Kubernetes, compose and Docker files read back (python3-yaml), and the nginx
+# config through `nginx -t` (Debian's nginx); each skips, saying why, without its tool.
+add_test(NAME deploy.manifests
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/deploy/manifests_test.py"
+                 "${PROJECT_SOURCE_DIR}/deploy")
+add_test(NAME deploy.nginx_config
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/deploy/nginx_config_test.py"
+                 "${PROJECT_SOURCE_DIR}/deploy/nginx/icedem.conf")
+set_tests_properties(deploy.manifests deploy.nginx_config
+                     PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt")
   add_subdirectory(cli)
 endif()
