@@ -30,7 +30,10 @@ Result<std::unique_ptr<SqliteDatabase>> SqliteDatabase::Open(
     return Status::FailedPrecondition("database '" + path + "' is not a usable SQLite database (" +
                                       sqlite3_errmsg(raw) + ")");
   }
-  if (*mode != "wal") {
+  // An in-memory database has no file to journal to: SQLite keeps it in "memory"
+  // mode, which is all it can be (it is gone with the process anyway).
+  const bool in_memory = path == ":memory:";
+  if (*mode != (in_memory ? "memory" : "wal")) {
     return Status::Unavailable("database '" + path + "' refused WAL mode (got '" + *mode +
                                "'); is it on a network filesystem?");
   }

@@ -1,6 +1,7 @@
 // SqliteDatabase: one SQLite connection configured the way every icedem connection
 // must be (docs/storage.md, "Connection and pragmas"):
-//   journal_mode=WAL        readers never block the writer, nor it them;
+//   journal_mode=WAL        readers never block the writer, nor it them (":memory:"
+//                           keeps SQLite's "memory" journal: there is no file);
 //   synchronous=FULL        a committed transaction survives a power loss (NORMAL
 //                           could roll the last ones back); the job store writes a
 //                           few rows per job, so the extra fsync costs nothing we see;
