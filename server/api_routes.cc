@@ -384,6 +384,13 @@ void handle_metrics(HttpService& http, JobService& jobs, HttpResponse& res) {
     out << "icedem_http_requests_total{route=\"" << key.first << "\",code=\"" << key.second
         << "\"} " << n << "\n";
   }
+  // Several servers on one store each answer for their own process here (runs,
+  // requests, workers) and for the shared store (icedem_jobs): the info gauge names
+  // the process, for a scrape that reaches it through a balancer.
+  out << "# HELP icedem_server_info This server: its id (--server-id, or host name and pid) "
+         "and version.\n# TYPE icedem_server_info gauge\n"
+      << "icedem_server_info{server_id=\"" << http.server_id() << "\",version=\"" << kVersion
+      << "\"} 1\n";
   out << "# HELP icedem_workers Simulation worker threads.\n# TYPE icedem_workers gauge\n"
       << "icedem_workers " << jobs.workers() << "\n";
   res.set_content(out.str(), "text/plain; version=0.0.4");

@@ -2,6 +2,7 @@
 
 #include <pthread.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <charconv>
 #include <cmath>
@@ -57,7 +58,29 @@ struct ServeArgs {
   double retain_s = 0.0;    // 0: keep finished jobs forever
   std::string tokens_path;  // --tokens; "" = no tokens (anonymous admin, loopback only)
   bool insecure_no_auth = false;
+  double lease_s = JobServiceOptions{}.lease_s;
 };
+
+// A name fit for a Prometheus label value and a lease owner: letters, digits and
+// ".-_:", 1..64 characters.
+bool valid_server_id(const std::string& id) {
+  if (id.empty() || id.size() > 64) return false;
+  return id.find_first_not_of(
+             "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789.-_:") ==
+         std::string::npos;
+}
+
+// The default server id: the host name (other characters made '_') and the pid, which
+// tell apart the servers of one machine and of several.
+std::string default_server_id() {
+  char host[256] = {};
+  std::string id = ::gethostname(host, sizeof host - 1) == 0 && host[0] != '\0' ? host : "host";
+  for (char& c : id) {
+    if (!valid_server_id(std::string(1, c))) c = '_';
+  }
+  id = id.substr(0, 40) + "-" + std::to_string(::getpid());
+  return id;
+}
 
 // Parses `serve` flags; on error writes the reason to err and returns nullopt.
 std::optional<ServeArgs> parse_serve(const std::vector<std::string>& args, std::ostream& err) {
@@ -151,6 +174,21 @@ std::optional<ServeArgs> parse_serve(const std::vector<std::string>& args, std::
       for (std::string h; std::getline(list, h, ',');) {
         if (!h.empty()) a.service.allowed_hosts.push_back(h);
       }
+    } else if (flag == "--server-id") {
+      auto v = value();
+      if (!v) return std::nullopt;
+      if (!valid_server_id(*v)) {
+        err << "icedem serve: --server-id must be 1 to 64 letters, digits or '.-_:', got '"
+            << api::excerpt(*v) << "'\n";
+        return std::nullopt;
+      }
+      a.service.server_id = *v;
+    } else if (flag == "--lease-seconds") {
+      // How soon another server (or this one's maintenance) requeues a job whose
+      // process died: short leases for tests, the default otherwise.
+      auto v = number_value(0.2, true, 86400.0, "a number of seconds");
+      if (!v) return std::nullopt;
+      a.lease_s = *v;
     } else if (flag == "--quiet") {
       a.service.access_log = false;
     } else {
@@ -165,6 +203,7 @@ std::optional<ServeArgs> parse_serve(const std::vector<std::string>& args, std::
            "or --insecure-no-auth if a proxy in front authenticates\n";
     return std::nullopt;
   }
+  if (a.service.server_id.empty()) a.service.server_id = default_server_id();
   return a;
 }
 
@@ -212,6 +251,11 @@ int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   job_options.max_series_samples = a->max_series_samples;
   job_options.max_attempts = a->max_attempts;
   job_options.retain_s = a->retain_s;
+  job_options.lease_s = a->lease_s;
+  // Unique per start (a restarted server must requeue what its previous life left
+  // running), and saying which server holds a lease.
+  job_options.owner =
+      a->service.server_id + "/" + std::to_string(clock.now().time_since_epoch().count());
   JobService jobs(store->get(), &clock, job_options);
   HttpService service(a->service, err);
   install_api_routes(service, jobs, auth);
@@ -222,7 +266,10 @@ int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     return kExitFailure;
   }
   out << "icedem " << kVersion << " serving on http://" << a->service.host << ":" << service.port()
-      << " (store: sqlite " << a->db_path << ", workers: " << a->workers << ", tokens: "
+      << " (store: sqlite "
+      << (a->db_path == ":memory:" ? std::string(":memory:, gone when this process exits")
+                                   : a->db_path)
+      << ", server id: " << a->service.server_id << ", workers: " << a->workers << ", tokens: "
       << (auth.enabled() ? std::to_string(auth.size()) + " from " + a->tokens_path : "off") << ")"
       << std::endl;
 
@@ -266,7 +313,8 @@ std::string usage_text() {
          "               [--max-cost FLOE_STEPS] [--max-queue N] [--max-body-bytes N]\n"
          "               [--retain-days DAYS] [--tokens FILE] [--insecure-no-auth]\n"
          "               [--allowed-hosts H1,H2] [--max-job-memory-bytes N]\n"
-         "               [--max-samples N] [--max-attempts N]\n"
+         "               [--max-samples N] [--max-attempts N] [--server-id ID]\n"
+         "               [--lease-seconds S]\n"
          "      HTTP service (default 127.0.0.1:8080, SQLite store icedem.db,\n"
          "      one worker per core). SIGINT/SIGTERM stop it cleanly; jobs that were\n"
          "      running run again at the next start. --retain-days deletes finished\n"
@@ -279,6 +327,10 @@ std::string usage_text() {
          "      (default 2e10 floe-steps), --max-job-memory-bytes (1 GiB estimated peak),\n"
          "      --max-samples (2e6 per series channel). A job whose process died while\n"
          "      running it --max-attempts times (default 3) is failed, not rerun.\n"
+         "      --db :memory: keeps the store in memory (for tests: no file, nothing\n"
+         "      survives the process). --server-id names this process in the health\n"
+         "      probes and /metrics (default: host name and pid). --lease-seconds (120)\n"
+         "      is how long a claimed job stays with a server that stopped renewing it.\n"
          "  icedem token new NAME [--role user|admin] [--max-queued N]\n"
          "      Print a fresh token (line 1) and its entry for the --tokens file (line 2;\n"
          "      defaults: role user, max_queued 100). The token is stored nowhere.\n"

@@ -499,28 +499,58 @@ HttpService::HttpService(ServiceOptions options, std::ostream& log)
       impl_(std::make_unique<Impl>(options_.http_threads)) {
   port_ = options_.port;
   compute_allowed_hosts();
-  route("GET", "/v1/health", [this](const HttpRequest&, HttpResponse& res) {
-    std::function<Status()> check;
-    {
-      std::lock_guard<std::mutex> lock(health_mutex_);
-      check = health_check_;
-    }
-    const Status status = check ? check() : Status::Ok();
-    if (status.ok()) {
-      res.set_content(api::dump_json({{"status", "ok"}, {"version", kVersion}}),
+  // /v1/health as it always was (the store's check), and the two probes a load
+  // balancer or Kubernetes wants apart: live (the process answers; restart it when
+  // not) and ready (it can serve: route traffic to it when so).
+  route("GET", "/v1/health",
+        [this](const HttpRequest&, HttpResponse& res) { answer_health(res, false); });
+  route("GET", "/v1/health/ready",
+        [this](const HttpRequest&, HttpResponse& res) { answer_health(res, true); });
+  route("GET", "/v1/health/live", [this](const HttpRequest&, HttpResponse& res) {
+    if (shutting_down_.load()) {
+      res.status = 503;
+      res.set_content(api::dump_json({{"status", "stopping"},
+                                      {"version", kVersion},
+                                      {"server_id", options_.server_id},
+                                      {"detail", "the server is shutting down"}}),
                       "application/json");
       return;
     }
+    res.set_content(
+        api::dump_json(
+            {{"status", "ok"}, {"version", kVersion}, {"server_id", options_.server_id}}),
+        "application/json");
+  });
+}
+
+void HttpService::answer_health(HttpResponse& res, bool ready_probe) {
+  std::function<Status()> check;
+  {
+    std::lock_guard<std::mutex> lock(health_mutex_);
+    check = health_check_;
+  }
+  // A stopping server takes no more work: the ready probe says so, so that a balancer
+  // stops sending before the socket closes.
+  if (ready_probe && shutting_down_.load()) {
+    res.status = 503;
+    res.set_content(api::dump_json({{"status", "stopping"},
+                                    {"version", kVersion},
+                                    {"server_id", options_.server_id},
+                                    {"detail", "the server is shutting down"}}),
+                    "application/json");
+    return;
+  }
+  const Status status = check ? check() : Status::Ok();
+  nlohmann::json body = {{"status", status.ok() ? "ok" : "unavailable"}, {"version", kVersion}};
+  if (ready_probe) body["server_id"] = options_.server_id;
+  if (!status.ok()) {
     // The check's own words (SQLite's message, a file path) are for the operator: they
     // go to the access log; the client reads ours. finalize() adds the Retry-After.
     res.status = 503;
     res.log_note = api::status_text(status);
-    res.set_content(
-        api::dump_json({{"status", "unavailable"},
-                        {"version", kVersion},
-                        {"detail", "the job store cannot answer just now; retry later"}}),
-        "application/json");
-  });
+    body["detail"] = "the job store cannot answer just now; retry later";
+  }
+  res.set_content(api::dump_json(body), "application/json");
 }
 
 HttpService::~HttpService() {
@@ -852,6 +882,8 @@ std::string HttpService::route_label(const std::string& path) {
     start = end + 1;
   }
   static const char* const kKnown[] = {"/v1/health",
+                                       "/v1/health/live",
+                                       "/v1/health/ready",
                                        "/v1/jobs",
                                        "/v1/jobs/{id}",
                                        "/v1/jobs/{id}/summary",
@@ -1027,6 +1059,7 @@ Status HttpService::listen() {
 void HttpService::stop() {
   Impl& impl = *impl_;
   std::lock_guard<std::mutex> lock(impl.lifecycle_mutex);
+  shutting_down_.store(true);
   if (impl.stop_requested) return;
   impl.stop_requested = true;
   if (impl.running) asio::post(impl.control, [this] { begin_shutdown(); });

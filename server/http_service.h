@@ -62,6 +62,9 @@ struct ServiceOptions {
   // (loopback: 127.0.0.1, localhost, [::1]; 0.0.0.0 or ::: any; else `host` itself).
   std::vector<std::string> allowed_hosts;
   bool access_log = true;
+  // This process's name among several servers on one store: in the health probes'
+  // answers and in /metrics (icedem_server_info). "" when not given.
+  std::string server_id;
   // Test seam: called on an io thread with each accepted socket's descriptor, after
   // the service has set its options (tests read them back with getsockopt).
   std::function<void(int native_socket)> on_accept;
@@ -96,6 +99,7 @@ class HttpService {
   Status listen();
   void stop();
   int port() const { return port_; }
+  const std::string& server_id() const { return options_.server_id; }
 
   using Handler = std::function<void(const HttpRequest&, HttpResponse&)>;
   // Installs `handler` for `method` (any token: "GET", "POST", "DELETE", "PUT"...; GET
@@ -105,9 +109,12 @@ class HttpService {
   // REQUIRES: before listen().
   void route(const std::string& method, const std::string& pattern, Handler handler);
 
-  // /v1/health answers 503 {"status": "unavailable", ...} while `check` fails (with a
-  // detail in our words; the Status itself goes to the access log), 200 {"status":
-  // "ok", ...} otherwise. `check` must be cheap and thread safe.
+  // /v1/health and /v1/health/ready answer 503 {"status": "unavailable", ...} while
+  // `check` fails (with a detail in our words; the Status itself goes to the access
+  // log), 200 {"status": "ok", ...} otherwise; ready is also 503 {"status":
+  // "stopping"} once stop() was called. /v1/health/live is 200 unless stopping: it
+  // does not ask the store, since a store outage is no reason to restart the process.
+  // `check` must be cheap and thread safe.
   void set_health_check(std::function<Status()> check);
 
   // The methods the installed routes serve for `path`, "GET, HEAD, POST, OPTIONS"
@@ -153,6 +160,7 @@ class HttpService {
                      double elapsed_ms);
   void record(const HttpRequest& req, const HttpResponse& res, double elapsed_ms);
   bool host_allowed(std::string_view host) const;
+  void answer_health(HttpResponse& res, bool ready_probe);
   void compute_allowed_hosts();
   void accept_next();
   void begin_shutdown();
@@ -166,6 +174,7 @@ class HttpService {
   bool allow_any_host_ = false;
   mutable std::mutex health_mutex_;
   std::function<Status()> health_check_;
+  std::atomic<bool> shutting_down_{false};  // stop() was called
   int port_ = 0;
   mutable std::mutex counts_mutex_;
   std::map<std::pair<std::string, int>, int64_t> request_counts_;

@@ -55,7 +55,7 @@ const char* const kHead = R"JSON({
       "get": {
         "tags": ["service"],
         "operationId": "getHealth",
-        "summary": "Liveness check",
+        "summary": "Health check (the store answers; as /v1/health/ready, kept for existing clients)",
         "responses": {
           "200": {
             "description": "The service is up.",
@@ -68,6 +68,51 @@ const char* const kHead = R"JSON({
             "headers": {"Retry-After": {"$ref": "#/components/headers/RetryAfter"}},
             "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Health"},
                         "example": {"status": "unavailable", "version": "0.1.0",
+                                    "detail": "the job store cannot answer just now; retry later"}}}
+          }
+        }
+      }
+    },
+    "/v1/health/live": {
+      "get": {
+        "tags": ["service"],
+        "operationId": "getLiveness",
+        "summary": "Liveness probe (is the process up?)",
+        "description": "200 while the process serves, whatever the job store does: a store outage is no reason to restart the process (Kubernetes livenessProbe, a container HEALTHCHECK). 503 `stopping` once it is shutting down.",
+        "responses": {
+          "200": {
+            "description": "The process is up.",
+            "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Health"},
+                        "example": {"status": "ok", "version": "0.1.0", "server_id": "web-1-4242"}}}
+          },
+          "503": {
+            "description": "The server is shutting down.",
+            "headers": {"Retry-After": {"$ref": "#/components/headers/RetryAfter"}},
+            "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Health"},
+                        "example": {"status": "stopping", "version": "0.1.0", "server_id": "web-1-4242",
+                                    "detail": "the server is shutting down"}}}
+          }
+        }
+      }
+    },
+    "/v1/health/ready": {
+      "get": {
+        "tags": ["service"],
+        "operationId": "getReadiness",
+        "summary": "Readiness probe (can it take requests?)",
+        "description": "200 when the job store answers a trivial query; 503 with Retry-After while it cannot (a database restart, a busy or full store) or once the server is shutting down, so that a balancer (Kubernetes readinessProbe) sends requests elsewhere.",
+        "responses": {
+          "200": {
+            "description": "Ready.",
+            "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Health"},
+                        "example": {"status": "ok", "version": "0.1.0", "server_id": "web-1-4242"}}}
+          },
+          "500": {"$ref": "#/components/responses/InternalError"},
+          "503": {
+            "description": "The job store cannot answer (`unavailable`; the cause is in the service's log), or the server is `stopping`.",
+            "headers": {"Retry-After": {"$ref": "#/components/headers/RetryAfter"}},
+            "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Health"},
+                        "example": {"status": "unavailable", "version": "0.1.0", "server_id": "web-1-4242",
                                     "detail": "the job store cannot answer just now; retry later"}}}
           }
         }
@@ -324,7 +369,7 @@ const char* const kResultPaths = R"JSON({
       "tags": ["service"],
       "operationId": "getMetrics",
       "summary": "Prometheus metrics (text exposition format 0.0.4)",
-      "description": "icedem_jobs{state} (gauge: jobs in the store by status), icedem_job_run_seconds (histogram of finished runs' wall time, s), icedem_job_runs_total{outcome=successful|failed|cancelled} (counter), icedem_http_requests_total{route,code} (counter; ids in routes replaced by {id}), icedem_workers (gauge: simulation threads).",
+      "description": "icedem_jobs{state} (gauge: jobs in the store by status), icedem_job_run_seconds (histogram of finished runs' wall time, s), icedem_job_runs_total{outcome=successful|failed|cancelled} (counter), icedem_http_requests_total{route,code} (counter; ids in routes replaced by {id}), icedem_workers (gauge: simulation threads), icedem_server_info{server_id,version} (gauge, always 1: which server answered). Every figure but icedem_jobs is this process's own; icedem_jobs counts the shared store.",
       "responses": {
         "200": {"description": "The metrics.",
                 "content": {"text/plain": {"schema": {"type": "string"},
@@ -424,9 +469,10 @@ const char* const kComponents = R"JSON({
       "type": "object",
       "required": ["status", "version"],
       "properties": {
-        "status": {"type": "string", "enum": ["ok", "unavailable"]},
+        "status": {"type": "string", "enum": ["ok", "unavailable", "stopping"], "description": "`stopping` only from /v1/health/live and /v1/health/ready, once the server is shutting down."},
         "version": {"type": "string", "description": "The icedem version (with the git commit)."},
-        "detail": {"type": "string", "description": "With `unavailable`: what is wrong, in words."}
+        "server_id": {"type": "string", "description": "From /v1/health/live and /v1/health/ready: this server's id (`--server-id`, or host name and pid), which tells apart the servers behind one balancer."},
+        "detail": {"type": "string", "description": "With `unavailable` or `stopping`: what is wrong, in words."}
       }
     },
     "JobStatus": {

@@ -89,3 +89,8 @@ set_tests_properties(cli.readme_curl_lines PROPERTIES TIMEOUT 120)
 add_test(NAME cli.study_local
          COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/study_test.py" $<TARGET_FILE:icedem>)
 set_tests_properties(cli.study_local PROPERTIES TIMEOUT 300)
+# `icedem serve --db :memory:` (no file written, a job's summary as on a file store) and
+# the server id in the probes and /metrics.
+add_test(NAME cli.memory_store
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/memory_store_test.py" $<TARGET_FILE:icedem>)
+set_tests_properties(cli.memory_store PROPERTIES TIMEOUT 120)

@@ -472,7 +472,9 @@ TEST(JobApi, OpenApiDocumentsExactlyTheRoutesServed) {
 }
 
 TEST(JobApi, MetricsOpenApiPresetsAndHealth) {
-  ApiServer server;
+  ServiceOptions http_options;
+  http_options.server_id = "api-test-7";
+  ApiServer server({}, http_options);
   auto c = server.client();
   ASSERT_EQ(c.Get("/v1/health")->status, 200);
   // Requests are counted as their answer is written: a client can see the answer a
@@ -486,6 +488,7 @@ TEST(JobApi, MetricsOpenApiPresetsAndHealth) {
   }
   ASSERT_TRUE(metrics && metrics->status == 200);
   for (const char* name : {"icedem_jobs{state=\"accepted\"}", "icedem_job_run_seconds_count",
+                           "icedem_server_info{server_id=\"api-test-7\",version=\"",
                            "icedem_http_requests_total{route=\"/v1/health\",code=\"200\"}"}) {
     EXPECT_NE(metrics->body.find(name), std::string::npos) << name;
   }

@@ -82,6 +82,71 @@ TEST(HttpService, HealthAnswersOkWithVersion) {
   EXPECT_EQ(body.at("version"), kVersion);
 }
 
+TEST(HttpService, LiveAndReadyProbesNameTheServer) {
+  ServiceOptions options;
+  options.server_id = "eu-1";
+  RunningService svc(options);
+  httplib::Client client("127.0.0.1", svc.port());
+  for (const char* path : {"/v1/health/live", "/v1/health/ready"}) {
+    auto res = client.Get(path);
+    ASSERT_TRUE(res) << path;
+    EXPECT_EQ(res->status, 200) << path;
+    EXPECT_EQ(res->get_header_value("Content-Type"), "application/json");
+    const auto body = nlohmann::json::parse(res->body);
+    EXPECT_EQ(body.at("status"), "ok") << path;
+    EXPECT_EQ(body.at("version"), kVersion);
+    EXPECT_EQ(body.at("server_id"), "eu-1") << path;
+  }
+  // /v1/health stays as it was: status and version only.
+  auto health = client.Get("/v1/health");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(nlohmann::json::parse(health->body),
+            nlohmann::json({{"status", "ok"}, {"version", kVersion}}));
+}
+
+TEST(HttpService, ReadyFollowsTheStoreLiveDoesNot) {
+  // A store outage takes the server out of a balancer's rotation (ready 503) without
+  // getting it restarted (live 200): restarting would not bring the database back.
+  std::atomic<bool> healthy{false};
+  RunningService svc({}, [&healthy](HttpService& s) {
+    s.set_health_check(
+        [&healthy] { return healthy ? Status::Ok() : Status::Unavailable("connection refused"); });
+  });
+  httplib::Client client("127.0.0.1", svc.port());
+  auto ready = client.Get("/v1/health/ready");
+  ASSERT_TRUE(ready);
+  EXPECT_EQ(ready->status, 503);
+  EXPECT_EQ(ready->get_header_value("Retry-After"), std::to_string(kRetryAfterS));
+  EXPECT_EQ(nlohmann::json::parse(ready->body).at("status"), "unavailable");
+  EXPECT_EQ(ready->body.find("connection refused"), std::string::npos) << ready->body;
+  auto live = client.Get("/v1/health/live");
+  ASSERT_TRUE(live);
+  EXPECT_EQ(live->status, 200);
+  healthy = true;
+  ready = client.Get("/v1/health/ready");
+  ASSERT_TRUE(ready);
+  EXPECT_EQ(ready->status, 200);
+}
+
+TEST(HttpService, AStoppingServerIsNeitherLiveNorReady) {
+  // stop() before listen(): the probes answer through the request pipeline alone.
+  std::ostringstream log;
+  HttpService service({}, log);
+  const std::string get_live = "GET /v1/health/live HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+  const std::string get_ready = "GET /v1/health/ready HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+  const std::string get_health = "GET /v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+  EXPECT_EQ(service.handle_bytes(get_live).rfind("HTTP/1.1 200", 0), 0u);
+  service.stop();
+  for (const std::string& request : {get_live, get_ready}) {
+    const std::string out = service.handle_bytes(request);
+    EXPECT_EQ(out.rfind("HTTP/1.1 503", 0), 0u) << out;
+    EXPECT_NE(out.find("Retry-After: "), std::string::npos) << out;
+    EXPECT_NE(out.find("\"status\":\"stopping\""), std::string::npos) << out;
+  }
+  // /v1/health keeps its old meaning (the store's check only).
+  EXPECT_EQ(service.handle_bytes(get_health).rfind("HTTP/1.1 200", 0), 0u);
+}
+
 TEST(HttpService, UnknownRouteIsProblemJson404) {
   RunningService svc;
   httplib::Client client("127.0.0.1", svc.port());
