@@ -49,3 +49,5 @@ endif()
 if(ICEDEM_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+include(cmake/IcedemPackage.cmake)

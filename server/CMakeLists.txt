@@ -45,6 +45,19 @@ include(GNUInstallDirs)
 install(TARGETS icedem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs/api.md
               ${PROJECT_SOURCE_DIR}/docs/scenarios.md ${PROJECT_SOURCE_DIR}/docs/units.md
+              ${PROJECT_SOURCE_DIR}/docs/integration.md
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
-install(FILES ${PROJECT_SOURCE_DIR}/deploy/icedem.service
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/icedem)
+install(FILES ${PROJECT_SOURCE_DIR}/deploy/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR}
+        RENAME deploy.md)
+# The systemd unit names the executable by its path: written at install time with the
+# prefix of that install (cmake --install --prefix P, or /usr in the Debian package), to
+# lib/systemd/system (where systemd looks under /usr and /usr/local) and, as before, to
+# share/icedem.
+install(CODE "
+  file(READ \"${PROJECT_SOURCE_DIR}/deploy/systemd/icedem.service\" unit)
+  string(REPLACE \"/usr/local/\" \"\${CMAKE_INSTALL_PREFIX}/\" unit \"\${unit}\")
+  foreach(dir lib/systemd/system ${CMAKE_INSTALL_DATADIR}/icedem)
+    file(WRITE \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/\${dir}/icedem.service\" \"\${unit}\")
+    message(STATUS \"Installing: \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/\${dir}/icedem.service\")
+  endforeach()
+")

@@ -94,3 +94,19 @@ set_tests_properties(cli.study_local PROPERTIES TIMEOUT 300)
 add_test(NAME cli.memory_store
          COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/memory_store_test.py" $<TARGET_FILE:icedem>)
 set_tests_properties(cli.memory_store PROPERTIES TIMEOUT 120)
+# docs/integration.md's CI script, run from the document (icedem serve --db :memory:,
+# ready, a small job, its summary against a stored one).
+add_test(NAME docs.integration_script
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/integration_doc_test.py" $<TARGET_FILE:icedem>
+                 "${PROJECT_SOURCE_DIR}/docs/integration.md")
+set_tests_properties(docs.integration_script PROPERTIES TIMEOUT 180)
+# The Debian package: `--target package` on this build tree (in CI everything is built
+# by then, so this only packages), then unpacked into a temporary root (dpkg -x) whose
+# binary runs a preset.
+add_test(NAME package.build COMMAND "${CMAKE_COMMAND}" --build "${CMAKE_BINARY_DIR}" --target package)
+add_test(NAME package.deb_installs_and_runs
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh" "${CMAKE_BINARY_DIR}"
+                 $<TARGET_FILE:icedem>)
+set_tests_properties(package.build PROPERTIES FIXTURES_SETUP icedem_deb TIMEOUT 600)
+set_tests_properties(package.deb_installs_and_runs PROPERTIES FIXTURES_REQUIRED icedem_deb
+                                                              TIMEOUT 300)
