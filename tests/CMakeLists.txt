@@ -52,6 +52,14 @@ add_test(NAME deploy.nginx_config
                  "${PROJECT_SOURCE_DIR}/deploy/nginx/icedem.conf")
 set_tests_properties(deploy.manifests deploy.nginx_config
                      PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77)
+# Three `icedem serve --store postgresql://...` on a throwaway PostgreSQL cluster behind
+# Debian's nginx with deploy/nginx/icedem.conf: 300 jobs from 8 clients with one server
+# killed, then a database restart (about a minute); skipped without PostgreSQL or nginx.
+add_test(NAME server.several_servers_behind_nginx
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/server/multi_server_test.py"
+                 $<TARGET_FILE:icedem> "${PROJECT_SOURCE_DIR}/deploy/nginx/icedem.conf")
+set_tests_properties(server.several_servers_behind_nginx
+                     PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt")
   add_subdirectory(cli)
 endif()
