@@ -491,6 +491,20 @@ class HttpService::Session : public std::enable_shared_from_this<HttpService::Se
   State state_ = State::idle;
 };
 
+namespace {
+
+// The probes' answer once stop() was called (finalize() adds the Retry-After).
+void answer_stopping(HttpResponse& res, const std::string& server_id) {
+  res.status = 503;
+  res.set_content(api::dump_json({{"status", "stopping"},
+                                  {"version", kVersion},
+                                  {"server_id", server_id},
+                                  {"detail", "the server is shutting down"}}),
+                  "application/json");
+}
+
+}  // namespace
+
 // ---------------------------------------------------------------------------------
 
 HttpService::HttpService(ServiceOptions options, std::ostream& log)
@@ -507,15 +521,7 @@ HttpService::HttpService(ServiceOptions options, std::ostream& log)
   route("GET", "/v1/health/ready",
         [this](const HttpRequest&, HttpResponse& res) { answer_health(res, true); });
   route("GET", "/v1/health/live", [this](const HttpRequest&, HttpResponse& res) {
-    if (shutting_down_.load()) {
-      res.status = 503;
-      res.set_content(api::dump_json({{"status", "stopping"},
-                                      {"version", kVersion},
-                                      {"server_id", options_.server_id},
-                                      {"detail", "the server is shutting down"}}),
-                      "application/json");
-      return;
-    }
+    if (shutting_down_.load()) return answer_stopping(res, options_.server_id);
     res.set_content(
         api::dump_json(
             {{"status", "ok"}, {"version", kVersion}, {"server_id", options_.server_id}}),
@@ -531,15 +537,7 @@ void HttpService::answer_health(HttpResponse& res, bool ready_probe) {
   }
   // A stopping server takes no more work: the ready probe says so, so that a balancer
   // stops sending before the socket closes.
-  if (ready_probe && shutting_down_.load()) {
-    res.status = 503;
-    res.set_content(api::dump_json({{"status", "stopping"},
-                                    {"version", kVersion},
-                                    {"server_id", options_.server_id},
-                                    {"detail", "the server is shutting down"}}),
-                    "application/json");
-    return;
-  }
+  if (ready_probe && shutting_down_.load()) return answer_stopping(res, options_.server_id);
   const Status status = check ? check() : Status::Ok();
   nlohmann::json body = {{"status", status.ok() ? "ok" : "unavailable"}, {"version", kVersion}};
   if (ready_probe) body["server_id"] = options_.server_id;
