@@ -388,7 +388,7 @@ def main():
             assert s.alive(), s.output()
         rerun = sum(1 for j in jobs2.values() if j["attempts"] > 1)
         log(f"phase 2 ok: {len(ids2)} jobs complete across the database restart "
-            f"({rerun} ran again after losing their lease; 503s while down: {stats2.retries})")
+            f"({rerun} ran again after losing their lease; submissions retried: {stats2.retries})")
         for s in survivors:
             assert s.stop() == 0, s.output()
         print(f"PASS: {JOBS} jobs through nginx on 3 servers, one killed; a database restart")
