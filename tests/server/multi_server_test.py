@@ -346,12 +346,18 @@ def main():
             f"survivors ran {runs:.0f} of {JOBS}")
 
         # ---- 2. the database restarts while jobs run ----
-        # Ten times longer runs, so that some are still running when the database goes.
-        batch = {f"restart-{k}": None for k in range(20)}
+        # Longer runs, so that some are still unfinished when the database goes: about 2 s
+        # each in this build (phase 1 measured a short run's share of the wall time),
+        # submitted from the 8 clients at once.
+        per_job_s = elapsed * 3 * WORKERS / JOBS
+        long_s = DURATION_S * min(200.0, max(10.0, 2.0 / per_job_s))
+        batch = {}
         stats2 = Stats()
-        for k, key in enumerate(batch):
-            batch[key] = submit(nport, key, 5000 + k, stats2, time.monotonic() + 30,
-                                duration_s=10 * DURATION_S)
+        with concurrent.futures.ThreadPoolExecutor(CLIENTS) as pool:
+            futures = {f"restart-{k}": pool.submit(submit, nport, f"restart-{k}", 5000 + k,
+                                                   stats2, time.monotonic() + 30, long_s)
+                       for k in range(20)}
+            batch = {key: fu.result() for key, fu in futures.items()}
         ids_sql = ",".join(str(j) for j in batch.values())
         unfinished = int(pg.sql(f"SELECT count(*) FROM jobs WHERE id IN ({ids_sql}) "
                                 "AND status IN ('accepted', 'running')")[0][0])
