@@ -19,7 +19,7 @@ deb=${debs[0]}
 [ "$(dpkg-deb -f "$deb" Package)" = icedem ] || fail "Package is not icedem"
 [ "$(dpkg-deb -f "$deb" Version)" = "$version" ] || fail "Version $(dpkg-deb -f "$deb" Version), not $version"
 depends=$(dpkg-deb -f "$deb" Depends)
-for lib in libsqlite3-0 libssl3 libstdc++6; do
+for lib in libsqlite3-0 libssl3 libpq5 libstdc++6; do
   grep -q "$lib" <<<"$depends" || fail "Depends lacks $lib: $depends"
 done
 
