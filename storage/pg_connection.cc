@@ -31,6 +31,10 @@ bool transient_sqlstate(const std::string& code) {
 PgValue PgValue::text(std::string s) {
   PgValue v;
   v.data = std::move(s);
+  // Binary format, with its length: in text format libpq would stop at a NUL byte and
+  // store the rest of the value silently cut; sent whole, PostgreSQL refuses a NUL (or
+  // bad UTF-8) with SQLSTATE 22021, which is InvalidArgument.
+  v.binary = true;
   return v;
 }
 
@@ -131,10 +135,14 @@ Status PgConnection::ensure_connected() {
     PQreset(conn_);  // same parameters, a fresh connection
   } else {
     // Defaults first, then the URL (expanded in place of dbname), so that the URL's
-    // own connect_timeout or application_name win. Without a timeout a database host
-    // that drops packets would hold a caller for the kernel's TCP timeout (minutes).
-    const char* keys[] = {"connect_timeout", "application_name", "dbname", nullptr};
-    const char* values[] = {"5", "icedem", url_.c_str(), nullptr};
+    // own settings win. Without these a database host that vanished without closing
+    // its connections (a network cut, a failover) would hold a caller for the kernel's
+    // TCP timeouts (minutes to hours): 5 s to connect, and an open connection found
+    // dead within about 30 s (keepalives, and unacknowledged data after 30 s).
+    const char* keys[] = {
+        "connect_timeout",  "application_name", "keepalives_idle", "keepalives_interval",
+        "keepalives_count", "tcp_user_timeout", "dbname",          nullptr};
+    const char* values[] = {"5", "icedem", "10", "5", "3", "30000", url_.c_str(), nullptr};
     conn_ = PQconnectdbParams(keys, values, 1);
   }
   if (!conn_) return Status::Unavailable("cannot connect to PostgreSQL: out of memory");
