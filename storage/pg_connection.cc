@@ -10,8 +10,16 @@ namespace icedem::storage {
 namespace {
 
 // libpq prints NOTICEs (e.g. "relation ... already exists, skipping") to stderr: the
-// service's log is not the place for them.
-void ignore_notice(void*, const char*) {}
+// service's log is not the place for them. One kind matters: a FATAL that arrives while
+// the connection is idle is the server saying goodbye (a restart, a failover,
+// pg_terminate_backend), and libpq hands it here instead of closing the connection.
+void on_notice(void* said_goodbye, const PGresult* r) {
+  const char* severity = PQresultErrorField(r, PG_DIAG_SEVERITY_NONLOCALIZED);
+  if (severity != nullptr &&
+      (std::strcmp(severity, "FATAL") == 0 || std::strcmp(severity, "PANIC") == 0)) {
+    *static_cast<bool*>(said_goodbye) = true;
+  }
+}
 
 // The SQLSTATE classes that say "try again later" rather than "this is a bug"
 // (PostgreSQL's Appendix A: errcodes).
@@ -130,7 +138,21 @@ PgConnection::~PgConnection() {
 }
 
 Status PgConnection::ensure_connected() {
-  if (conn_ && PQstatus(conn_) == CONNECTION_OK) return Status::Ok();
+  if (conn_ && PQstatus(conn_) == CONNECTION_OK && PQtransactionStatus(conn_) == PQTRANS_IDLE) {
+    // An idle pooled connection still looks connected to libpq after the database
+    // restarted or dropped it: the server's goodbye (a FATAL message, then EOF) waits
+    // unread in the socket. Reading and parsing what is there (the socket is
+    // non-blocking: this returns at once when nothing is) finds such a connection
+    // *before* anything is sent on it, so it is replaced here and the caller's
+    // statement runs on a fresh one instead of failing with a 503. Inside a transaction
+    // nothing is replaced: a broken transaction must fail, never go on elsewhere.
+    const bool read = PQconsumeInput(conn_) == 1;
+    if (read) (void)PQisBusy(conn_);  // parses the input: a FATAL reaches on_notice
+    if (read && !said_goodbye_ && PQstatus(conn_) == CONNECTION_OK) return Status::Ok();
+  } else if (conn_ && PQstatus(conn_) == CONNECTION_OK) {
+    return Status::Ok();
+  }
+  said_goodbye_ = false;
   if (conn_) {
     PQreset(conn_);  // same parameters, a fresh connection
   } else {
@@ -151,7 +173,7 @@ Status PgConnection::ensure_connected() {
     while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
     return Status::Unavailable("cannot connect to PostgreSQL: " + msg);
   }
-  PQsetNoticeProcessor(conn_, ignore_notice, nullptr);
+  PQsetNoticeReceiver(conn_, on_notice, &said_goodbye_);
   return Status::Ok();
 }
 

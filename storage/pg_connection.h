@@ -94,6 +94,7 @@ class PgConnection {
   Status result_status(PGresult* r, const std::string& what);
   std::string url_;
   PGconn* conn_ = nullptr;
+  bool said_goodbye_ = false;  // the server sent FATAL while idle (see ensure_connected)
 };
 
 // BEGIN ... COMMIT on one connection; rolls back when destroyed before commit() (any

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -79,22 +80,28 @@ TEST_F(PostgresJobStoreTest, AnUnreachableDatabaseIsUnavailableWithoutTheUrl) {
   EXPECT_EQ(s.status().message().find("secret-pw"), std::string::npos) << s.status().message();
 }
 
-TEST_F(PostgresJobStoreTest, ALostConnectionIsUnavailableOnceThenReconnects) {
+TEST_F(PostgresJobStoreTest, ADroppedIdleConnectionIsReplacedBeforeUse) {
   // One connection, so that the one the server drops is the one the next call uses.
   auto store = open({.pool_size = 1});
   ASSERT_NE(store, nullptr);
   const int64_t id = store->create(new_job("{}"))->job.id;
-  // What a database restart or a failover does to every open connection.
+  // What a database restart or a failover does to every open connection; then wait
+  // until those backends have exited (so their goodbye is in our socket).
   backend_->text(
       "SELECT count(pg_terminate_backend(pid)) FROM pg_stat_activity "
       "WHERE datname = current_database() AND pid <> pg_backend_pid()");
-  auto lost = store->get(id);
-  ASSERT_FALSE(lost.ok());
-  EXPECT_EQ(lost.status().code(), StatusCode::kUnavailable) << lost.status().message();
-  // The next call connects again by itself.
-  auto again = store->get(id);
-  ASSERT_TRUE(again.ok()) << again.status().message();
-  EXPECT_EQ(again->status, kAccepted);
+  for (int k = 0; k < 500; ++k) {
+    if (backend_->text("SELECT count(*) FROM pg_stat_activity WHERE datname = "
+                       "current_database() AND pid <> pg_backend_pid()") == "0") {
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  // The dead connection is found before anything is sent on it: the call succeeds on a
+  // fresh one (before, it failed once with Unavailable: a 503 right after a restart).
+  auto after = store->get(id);
+  ASSERT_TRUE(after.ok()) << after.status().message();
+  EXPECT_EQ(after->status, kAccepted);
   EXPECT_TRUE(store->create(new_job("{}")).ok());
 }
 
