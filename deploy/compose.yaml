@@ -15,10 +15,13 @@ x-icedem: &icedem
   depends_on:
     postgres:
       condition: service_healthy
-  # The image's entrypoint is `icedem serve --host 0.0.0.0 --port 8080`; the command
-  # below adds the store. No tokens: only nginx is published, and it (or what is in front of it) must
+  # The image's entrypoint is `icedem serve --host 0.0.0.0 --port 8080`; it reads the
+  # store's URL from ICEDEM_STORE (never an argument: no password in the process list),
+  # and the command below adds the server id. No tokens: only nginx is published, and it (or what is in front of it) must
   # authenticate; give --tokens FILE (a mounted secret) to let icedem do it.
   stop_grace_period: 30s
+  environment:
+    ICEDEM_STORE: postgresql://icedem:${ICEDEM_DB_PASSWORD:?set ICEDEM_DB_PASSWORD}@postgres:5432/icedem
 
 services:
   postgres:
@@ -38,16 +41,13 @@ services:
 
   icedem-1:
     <<: *icedem
-    command: ["--store", "postgresql://icedem:${ICEDEM_DB_PASSWORD:?set ICEDEM_DB_PASSWORD}@postgres:5432/icedem",
-              "--server-id", "icedem-1", "--insecure-no-auth"]
+    command: ["--server-id", "icedem-1", "--insecure-no-auth"]
   icedem-2:
     <<: *icedem
-    command: ["--store", "postgresql://icedem:${ICEDEM_DB_PASSWORD:?set ICEDEM_DB_PASSWORD}@postgres:5432/icedem",
-              "--server-id", "icedem-2", "--insecure-no-auth"]
+    command: ["--server-id", "icedem-2", "--insecure-no-auth"]
   icedem-3:
     <<: *icedem
-    command: ["--store", "postgresql://icedem:${ICEDEM_DB_PASSWORD:?set ICEDEM_DB_PASSWORD}@postgres:5432/icedem",
-              "--server-id", "icedem-3", "--insecure-no-auth"]
+    command: ["--server-id", "icedem-3", "--insecure-no-auth"]
 
   nginx:
     image: nginx:1.24-bookworm

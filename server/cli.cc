@@ -6,6 +6,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <iomanip>
 #include <optional>
 #include <sstream>
@@ -214,6 +215,17 @@ std::optional<ServeArgs> parse_serve(const std::vector<std::string>& args, std::
     err << "icedem serve: give --db FILE (SQLite) or --store URL (PostgreSQL), not both\n";
     return std::nullopt;
   }
+  // ICEDEM_STORE stands for --store when neither option is given: a URL with a password
+  // then never shows in the process list (a container's environment from a Secret).
+  if (const char* env = std::getenv("ICEDEM_STORE");
+      env != nullptr && *env != '\0' && !a.db_given && a.store_url.empty()) {
+    if (!storage::PostgresJobStore::is_url(env)) {
+      err << "icedem serve: ICEDEM_STORE takes a postgres:// or postgresql:// URL, got '"
+          << api::excerpt(env, 12) << "'; unset it for the SQLite file (--db FILE)\n";
+      return std::nullopt;
+    }
+    a.store_url = env;
+  }
   if (a.tokens_path.empty() && !a.insecure_no_auth && !is_loopback_host(a.service.host)) {
     err << "icedem serve: --host " << a.service.host
         << " is reachable from other machines, and without --tokens anyone there could "
@@ -355,7 +367,8 @@ std::string usage_text() {
          "               [--lease-seconds S]\n"
          "      HTTP service (default 127.0.0.1:8080, SQLite store icedem.db,\n"
          "      one worker per core). --store postgresql://USER@HOST/DB keeps the jobs in\n"
-         "      PostgreSQL instead, shared by any number of servers (docs/storage.md).\n"
+         "      PostgreSQL instead, shared by any number of servers (docs/storage.md);\n"
+         "      without --db or --store, the environment's ICEDEM_STORE gives the URL.\n"
          "      SIGINT/SIGTERM stop it cleanly; jobs that were\n"
          "      running run again at the next start. --retain-days deletes finished\n"
          "      jobs and their results that many days after they finished (default:\n"

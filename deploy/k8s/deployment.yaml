@@ -40,10 +40,10 @@ spec:
           image: icedem:0.1.0
           imagePullPolicy: IfNotPresent
           # The image's entrypoint is `icedem serve --host 0.0.0.0 --port 8080`.
-          # $(VAR) is expanded by Kubernetes from the env below.
+          # $(VAR) is expanded by Kubernetes from the env below. The store's URL is
+          # not an argument: icedem reads ICEDEM_STORE itself, so the password stays out
+          # of the process list.
           args:
-            - --store
-            - $(ICEDEM_DATABASE_URL)
             - --server-id
             - $(POD_NAME)
             - --tokens
@@ -51,7 +51,7 @@ spec:
             - --workers
             - "2"
           env:
-            - name: ICEDEM_DATABASE_URL
+            - name: ICEDEM_STORE
               valueFrom:
                 secretKeyRef:
                   name: icedem-database

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -99,6 +100,26 @@ TEST(ServeCli, StoreTakesOnlyAPostgresUrlAndNotWithDb) {
   EXPECT_EQ(down.code, 1) << down.err;
   EXPECT_NE(down.err.find("cannot connect to PostgreSQL"), std::string::npos) << down.err;
   EXPECT_EQ(down.err.find("hunter2"), std::string::npos) << down.err;
+}
+
+TEST(ServeCli, TheEnvironmentsStoreStandsForAMissingStoreOption) {
+  // ICEDEM_STORE is read when neither --db nor --store is given: checked like --store,
+  // and used (an unreachable database: exit 1, no password printed).
+  ::setenv("ICEDEM_STORE", "jobs.db", 1);
+  const CliRun bad = run({"serve"});
+  EXPECT_EQ(bad.code, kExitUsage) << bad.err;
+  EXPECT_NE(bad.err.find("ICEDEM_STORE takes a postgres:// or postgresql:// URL"),
+            std::string::npos)
+      << bad.err;
+  ::setenv("ICEDEM_STORE", "postgres://icedem:hunter2@/icedem?host=/nonexistent-dir", 1);
+  const CliRun down = run({"serve"});
+  EXPECT_EQ(down.code, 1) << down.err;
+  EXPECT_NE(down.err.find("cannot connect to PostgreSQL"), std::string::npos) << down.err;
+  EXPECT_EQ(down.err.find("hunter2"), std::string::npos) << down.err;
+  // An explicit option wins: --store's own value is the one checked.
+  const CliRun option = run({"serve", "--store", "mysql://u@h/db"});
+  EXPECT_NE(option.err.find("--store takes"), std::string::npos) << option.err;
+  ::unsetenv("ICEDEM_STORE");
 }
 
 }  // namespace
