@@ -195,6 +195,29 @@ template <bool kChecked>
   return true;
 }
 
+// Whether every vertex of the working polygon `w` (coordinates relative to the pair's
+// origin o2) is outside the edge line of b from b[j] to b[j + 1] by more than
+// kSeparationMargin * size * |dir|_1, with the side values computed as clip_by_line
+// computes them. See the separating-line shortcut in clip_convex.
+constexpr double kSeparationMargin = 1e-10;
+[[gnu::always_inline]] inline bool wholly_outside(const Working& w, std::span<const Vec2> b, int j,
+                                                  V2 o2, double size) {
+  const int nb = static_cast<int>(b.size());
+  const V2 base = load2(&b[j].x) - o2;                                // b[j] - o
+  const V2 dir = (load2(&b[j + 1 == nb ? 0 : j + 1].x) - o2) - base;  // as in the clip loop
+  const V2 normal2{-dir[1], dir[0]};
+  V2 hi = splat(-std::numeric_limits<double>::infinity());
+  for (int k = 0; k < w.n; k += 2) {  // v[n] = v[0]: an odd count reads vertex 0 again
+    const V2 d0 = (w.at2(k) - base) * normal2;
+    const V2 d1 = (w.at2(k + 1) - base) * normal2;
+    const V2 sk = V2{d0[1], d1[1]} + V2{d0[0], d1[0]};
+    hi = sk > hi ? sk : hi;
+  }
+  const double margin = kSeparationMargin * size * (std::abs(dir[0]) + std::abs(dir[1]));
+  // A NaN side value fails the comparison: no shortcut.
+  return lane_bits(hi < splat(-margin)) == 3u;
+}
+
 // The core: clips a by b using the two buffers `buf`, fills `*result`, and returns the
 // buffer that holds the overlap polygon in coordinates relative to `*origin`, or
 // nullptr when the overlap has no area. box_a and box_b are the polygons' bounds;
@@ -267,13 +290,40 @@ template <bool kChecked>
     for (int j0 = 0; j0 < nb; j0 += 64) {
       const int j1 = std::min(nb, j0 + 64);
       uint64_t todo = 0;
+      // Per lane, the least distance from a's centre to an edge line of b (most outside)
+      // and the edge it was found at: the first candidate for a separating line below.
+      V2 nearest = splat(std::numeric_limits<double>::infinity());
+      M2 nearest_j{j0, j0 + 1};
+      M2 lane_j{j0, j0 + 1};
       for (int j = j0; j < j1; j += 2) {
         const V2 inv_len = load2(fb.inverse_length + j);
         const V2 dist =
             cx2 * load2(fb.normal_x + j) + cy2 * load2(fb.normal_y + j) - load2(fb.offset + j);
         todo |= uint64_t{~lane_bits(dist - clear2 > tilt2 * inv_len) & 3u} << (j - j0);
+        const M2 closer = dist < nearest;
+        nearest = closer ? dist : nearest;
+        nearest_j = closer ? lane_j : nearest_j;
+        lane_j += 2;
       }
       if (j1 - j0 < 64) todo &= (uint64_t{1} << (j1 - j0)) - 1;
+      // Separating-line shortcut. When a's centre is outside an edge line of b, a may lie
+      // wholly outside it, and then the plain clipping ends with nothing: at that line's
+      // pass the working polygon, made of a's vertices and of points interpolated
+      // between them, is wholly outside (the pass returns false), unless an earlier pass
+      // has already emptied it. So testing a's vertices against that line, with a margin
+      // far above the rounding of the interpolated points and of the side values (each
+      // a few ulps of the pair's size times |dir|, over at most 2 kMaxPolygonVertices
+      // levels of interpolation: about 2e-13 size |dir|), returns the plain result
+      // (zero) without the passes before it. In a dense pack most candidates that pass
+      // the circle test are neighbours a little apart, and this is their usual exit.
+      // Lane 1 past the last edge (odd count) holds no edge: lane 0 is then taken.
+      const int near0 = static_cast<int>(nearest_j[0]);
+      const int near1 = static_cast<int>(nearest_j[1]);
+      const bool lane1 = near1 < j1 && !(nearest[0] <= nearest[1]);
+      if ((lane1 ? nearest[1] : nearest[0]) < 0.0 &&
+          wholly_outside(*cur, b, lane1 ? near1 : near0, o2, size)) {
+        return nullptr;
+      }
       for (; todo != 0; todo &= todo - 1) {
         const int j = j0 + std::countr_zero(todo);
         const V2 base = load2(&b[j].x) - o2;                                // b[j] - o
