@@ -195,21 +195,23 @@ template <bool kChecked>
   return true;
 }
 
-// Whether every vertex of the working polygon `w` (coordinates relative to the pair's
-// origin o2) is outside the edge line of b from b[j] to b[j + 1] by more than
+// Whether every vertex of a (taken relative to the pair's origin o2, as the working
+// polygon holds it) is outside the edge line of b from b[j] to b[j + 1] by more than
 // kSeparationMargin * size * |dir|_1, with the side values computed as clip_by_line
 // computes them. See the separating-line shortcut in clip_convex.
 constexpr double kSeparationMargin = 1e-10;
-[[gnu::always_inline]] inline bool wholly_outside(const Working& w, std::span<const Vec2> b, int j,
-                                                  V2 o2, double size) {
+[[gnu::always_inline]] inline bool wholly_outside(std::span<const Vec2> a, std::span<const Vec2> b,
+                                                  int j, V2 o2, double size) {
+  const int na = static_cast<int>(a.size());
   const int nb = static_cast<int>(b.size());
   const V2 base = load2(&b[j].x) - o2;                                // b[j] - o
   const V2 dir = (load2(&b[j + 1 == nb ? 0 : j + 1].x) - o2) - base;  // as in the clip loop
   const V2 normal2{-dir[1], dir[0]};
   V2 hi = splat(-std::numeric_limits<double>::infinity());
-  for (int k = 0; k < w.n; k += 2) {  // v[n] = v[0]: an odd count reads vertex 0 again
-    const V2 d0 = (w.at2(k) - base) * normal2;
-    const V2 d1 = (w.at2(k + 1) - base) * normal2;
+  for (int k = 0; k < na; k += 2) {
+    // a[k] - o as the working polygon holds it; an odd count takes the last vertex twice.
+    const V2 d0 = ((load2(&a[k].x) - o2) - base) * normal2;
+    const V2 d1 = ((load2(&a[k + 1 < na ? k + 1 : k].x) - o2) - base) * normal2;
     const V2 sk = V2{d0[1], d1[1]} + V2{d0[0], d1[0]};
     hi = sk > hi ? sk : hi;
   }
@@ -270,12 +272,6 @@ constexpr double kSeparationMargin = 1e-10;
     // set when edge j (from b[j] to b[j + 1]) is to be clipped by.
     const PolygonFrame& fa = *frame_a;
     const PolygonFrame& fb = *frame_b;
-    for (int k = 0; k < na; ++k) {
-      cur->set(k, load2(&a[k].x) - o2);  // a[k] - o
-      cur->on_b[k] = 0;
-    }
-    cur->n = na;
-    cur->close();
     const Vec2 d = fa.origin - fb.origin;
     const double cx = fb.cos_yaw * d.x + fb.sin_yaw * d.y;  // a's centre in b's frame
     const double cy = fb.cos_yaw * d.y - fb.sin_yaw * d.x;
@@ -321,8 +317,16 @@ constexpr double kSeparationMargin = 1e-10;
       const int near1 = static_cast<int>(nearest_j[1]);
       const bool lane1 = near1 < j1 && !(nearest[0] <= nearest[1]);
       if ((lane1 ? nearest[1] : nearest[0]) < 0.0 &&
-          wholly_outside(*cur, b, lane1 ? near1 : near0, o2, size)) {
+          wholly_outside(a, b, lane1 ? near1 : near0, o2, size)) {
         return nullptr;
+      }
+      if (j0 == 0) {  // the working polygon, once the shortcut has not applied
+        for (int k = 0; k < na; ++k) {
+          cur->set(k, load2(&a[k].x) - o2);  // a[k] - o
+          cur->on_b[k] = 0;
+        }
+        cur->n = na;
+        cur->close();
       }
       for (; todo != 0; todo &= todo - 1) {
         const int j = j0 + std::countr_zero(todo);
