@@ -681,5 +681,58 @@ TEST(ClipOverloads, TouchingAndNearlyTouchingFramedBodies) {
   }
 }
 
+TEST(ClipOverloads, NeighboursALittleApartGiveThePlainResultBitForBit) {
+  // The separating-line shortcut of the framed clipper: pairs placed a signed gap apart
+  // along a random direction (the gap from 1e-14 of the size, within rounding, to a
+  // tenth of it, and overlaps of the same depths), near the origin and 1e5 m out, both
+  // argument orders: the framed result must be the plain one bit for bit, separated
+  // (zero) or not.
+  Rng rng(1515);
+  int apart = 0, touching = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double sa = rng.log_uniform(0.5, 50.0);
+    const double sb = sa * rng.log_uniform(0.3, 3.0);
+    const Poly la = RandomConvex(rng, {0.0, 0.0}, sa, 3, 16);
+    const Poly lb = rng.below(8) == 0 ? circle_polygon({0.0, 0.0}, sb, 64)
+                                      : RandomConvex(rng, {0.0, 0.0}, sb, 3, 16);
+    const double far = rng.below(4) == 0 ? 1e5 : 1e3;
+    const Vec2 ca{rng.uniform(-far, far), rng.uniform(-far, far)};
+    const double ang = rng.uniform(0.0, 2.0 * kPi);
+    const Vec2 u{std::cos(ang), std::sin(ang)};
+    const double yaw_a = rng.uniform(-4.0 * kPi, 4.0 * kPi);
+    const double yaw_b = rng.uniform(-4.0 * kPi, 4.0 * kPi);
+    const FramedBody a = Frame(la, ca, yaw_a);
+    // Support of a along u and of b along -u, b placed at ca: then shifted so that the
+    // gap between the two supports is `gap`, and in half the pairs sideways so that the
+    // two supporting vertices face each other (a negative gap is then an overlap).
+    const FramedBody b0 = Frame(lb, ca, yaw_b);
+    const Vec2 w = perp(u);
+    double a_max = -HUGE_VAL, b_min = HUGE_VAL, side = 0.0;
+    for (const Vec2 v : a.world) {
+      if (dot(v - ca, u) > a_max) a_max = dot(v - ca, u), side = dot(v - ca, w);
+    }
+    double b_side = 0.0;
+    for (const Vec2 v : b0.world) {
+      if (dot(v - ca, u) < b_min) b_min = dot(v - ca, u), b_side = dot(v - ca, w);
+    }
+    const double gap = (rng.below(2) == 0 ? 1.0 : -1.0) * std::max(sa, sb) *
+                       std::pow(10.0, rng.uniform(-14.0, -1.0));
+    const double sideways = rng.below(2) == 0 ? side - b_side : 0.0;
+    const FramedBody b = Frame(lb, ca + u * (a_max - b_min + gap) + w * sideways, yaw_b);
+    for (const bool swap : {false, true}) {
+      const FramedBody& p = swap ? b : a;
+      const FramedBody& q = swap ? a : b;
+      const Overlap plain = intersect_convex(p.world, q.world);
+      ExpectSameBits(plain, intersect_convex(p.world, q.world, p.box, q.box, p.frame, q.frame));
+      (plain.area > 0.0 ? touching : apart) += 1;
+      if (HasFailure()) return;
+    }
+  }
+  // Both outcomes are well represented: half the gaps are positive, and half the
+  // negative ones face a vertex of b to one of a.
+  EXPECT_GT(apart, 20000);
+  EXPECT_GT(touching, 8000);
+}
+
 }  // namespace
 }  // namespace icedem
