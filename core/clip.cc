@@ -242,6 +242,46 @@ constexpr double kSeparationMargin = 1e-10;
   *origin = o;
   const double size = std::max({box_a.hi.x - box_a.lo.x, box_a.hi.y - box_a.lo.y,
                                 box_b.hi.x - box_b.lo.x, box_b.hi.y - box_b.lo.y});
+  const V2 o2{o.x, o.y};
+
+  // With frames: the signed distance from a's centre (its frame's origin) to each edge
+  // line of b, positive inside, computed in b's frame, where the edge normals and
+  // offsets are constants: a rotation per pair and two multiplications per edge. Two
+  // at a time; dist[nb] (the lane past the last edge, nb odd) is not an edge.
+  double dist[kMaxPolygonVertices + 2];
+  if (frame_a != nullptr && frame_b != nullptr) {
+    const PolygonFrame& fb = *frame_b;
+    const Vec2 d = frame_a->origin - fb.origin;
+    const double cx = fb.cos_yaw * d.x + fb.sin_yaw * d.y;  // a's centre in b's frame
+    const double cy = fb.cos_yaw * d.y - fb.sin_yaw * d.x;
+    const V2 cx2 = splat(cx);
+    const V2 cy2 = splat(cy);
+    for (int j = 0; j < nb; j += 2) {
+      store2(dist + j,
+             cx2 * load2(fb.normal_x + j) + cy2 * load2(fb.normal_y + j) - load2(fb.offset + j));
+    }
+    // Separating-line shortcut. When a's centre is outside an edge line of b, a may lie
+    // wholly outside it, and then the plain clipping ends with nothing: at that line's
+    // pass the working polygon, made of a's vertices and of points interpolated
+    // between them, is wholly outside (the pass returns false), unless an earlier pass
+    // has already emptied it; neither edge test below skips such a line, as a is not
+    // inside it. So testing a's vertices against that line, with a margin far above
+    // the rounding of the interpolated points and of the side values (each a few ulps
+    // of the pair's size times |dir|, over at most 2 kMaxPolygonVertices levels of
+    // interpolation: about 2e-13 size |dir|), returns the plain result (zero) without
+    // the passes before it. In a dense pack most candidates that pass the circle test
+    // are neighbours a little apart, and this is their usual exit. The line tried is
+    // the one a's centre is farthest outside; any line would do for the exactness.
+    int nearest = 0;
+    double least = dist[0];
+    for (int j = 1; j < nb; ++j) {
+      const bool closer = dist[j] < least;
+      least = closer ? dist[j] : least;
+      nearest = closer ? j : nearest;
+    }
+    if (least < 0.0 && wholly_outside(a, b, nearest, o2, size)) return nullptr;
+  }
+
   // Largest coordinate magnitude: the input vertices are only known to its rounding.
   const double magnitude = std::max(
       {std::abs(box_a.lo.x), std::abs(box_a.lo.y), std::abs(box_a.hi.x), std::abs(box_a.hi.y),
@@ -249,7 +289,6 @@ constexpr double kSeparationMargin = 1e-10;
 
   Working* cur = &buf[0];
   Working* next = &buf[1];
-  const V2 o2{o.x, o.y};
   double s[kCapacity + 2];
 
   // An edge line of b that has all of a strictly on its inner side cannot cut the
@@ -261,73 +300,37 @@ constexpr double kSeparationMargin = 1e-10;
   constexpr double kUlps = 16.0 * kEpsilon;
   const double delta = frame_b != nullptr ? kUlps * (magnitude + size + frame_b->radius) : 0.0;
   if (frame_a != nullptr && frame_b != nullptr && delta * frame_b->max_inverse_length < 0.25) {
-    // a lies in the disk of its frame's radius about its frame's origin. The distance
-    // from that centre to each edge line of b is computed in b's frame, where the edge
-    // normals and offsets are constants: a rotation per pair and two multiplications
-    // per edge. The margin covers the rounding of everything computed here and of the
-    // vertices: each vertex of b (relative to o) is within delta of where the frame puts
-    // it, which moves its edge line by up to delta (1 + 4 r / length) at a distance r
-    // from the vertex (the direction of the edge turns by up to 4 delta / length).
+    // a lies in the disk of its frame's radius about its frame's origin, whose distance
+    // to each edge line of b is dist above. The margin covers the rounding of
+    // everything computed here and of the vertices: each vertex of b (relative to o) is
+    // within delta of where the frame puts it, which moves its edge line by up to
+    // delta (1 + 4 r / length) at a distance r from the vertex (the direction of the
+    // edge turns by up to 4 delta / length).
     // The test is made for 64 edges at a time, two at a time: bit j - j0 of `todo` is
     // set when edge j (from b[j] to b[j + 1]) is to be clipped by.
     const PolygonFrame& fa = *frame_a;
     const PolygonFrame& fb = *frame_b;
+    for (int k = 0; k < na; ++k) {
+      cur->set(k, load2(&a[k].x) - o2);  // a[k] - o
+      cur->on_b[k] = 0;
+    }
+    cur->n = na;
+    cur->close();
     const Vec2 d = fa.origin - fb.origin;
-    const double cx = fb.cos_yaw * d.x + fb.sin_yaw * d.y;  // a's centre in b's frame
-    const double cy = fb.cos_yaw * d.y - fb.sin_yaw * d.x;
     // Bounds the distance from a's centre to any vertex of b.
     const double reach = std::abs(d.x) + std::abs(d.y) + fb.radius;
     const double clear = fa.radius * (1.0 + 1e-9) + 1e-12 * size + delta +
                          kUlps * (magnitude + size + reach + fa.radius + fb.radius);
-    const V2 cx2 = splat(cx);
-    const V2 cy2 = splat(cy);
     const V2 clear2 = splat(clear);
     const V2 tilt2 = splat(4.0 * delta * reach);
     for (int j0 = 0; j0 < nb; j0 += 64) {
       const int j1 = std::min(nb, j0 + 64);
       uint64_t todo = 0;
-      // Per lane, the least distance from a's centre to an edge line of b (most outside)
-      // and the edge it was found at: the first candidate for a separating line below.
-      V2 nearest = splat(std::numeric_limits<double>::infinity());
-      M2 nearest_j{j0, j0 + 1};
-      M2 lane_j{j0, j0 + 1};
       for (int j = j0; j < j1; j += 2) {
         const V2 inv_len = load2(fb.inverse_length + j);
-        const V2 dist =
-            cx2 * load2(fb.normal_x + j) + cy2 * load2(fb.normal_y + j) - load2(fb.offset + j);
-        todo |= uint64_t{~lane_bits(dist - clear2 > tilt2 * inv_len) & 3u} << (j - j0);
-        const M2 closer = dist < nearest;
-        nearest = closer ? dist : nearest;
-        nearest_j = closer ? lane_j : nearest_j;
-        lane_j += 2;
+        todo |= uint64_t{~lane_bits(load2(dist + j) - clear2 > tilt2 * inv_len) & 3u} << (j - j0);
       }
       if (j1 - j0 < 64) todo &= (uint64_t{1} << (j1 - j0)) - 1;
-      // Separating-line shortcut. When a's centre is outside an edge line of b, a may lie
-      // wholly outside it, and then the plain clipping ends with nothing: at that line's
-      // pass the working polygon, made of a's vertices and of points interpolated
-      // between them, is wholly outside (the pass returns false), unless an earlier pass
-      // has already emptied it. So testing a's vertices against that line, with a margin
-      // far above the rounding of the interpolated points and of the side values (each
-      // a few ulps of the pair's size times |dir|, over at most 2 kMaxPolygonVertices
-      // levels of interpolation: about 2e-13 size |dir|), returns the plain result
-      // (zero) without the passes before it. In a dense pack most candidates that pass
-      // the circle test are neighbours a little apart, and this is their usual exit.
-      // Lane 1 past the last edge (odd count) holds no edge: lane 0 is then taken.
-      const int near0 = static_cast<int>(nearest_j[0]);
-      const int near1 = static_cast<int>(nearest_j[1]);
-      const bool lane1 = near1 < j1 && !(nearest[0] <= nearest[1]);
-      if ((lane1 ? nearest[1] : nearest[0]) < 0.0 &&
-          wholly_outside(a, b, lane1 ? near1 : near0, o2, size)) {
-        return nullptr;
-      }
-      if (j0 == 0) {  // the working polygon, once the shortcut has not applied
-        for (int k = 0; k < na; ++k) {
-          cur->set(k, load2(&a[k].x) - o2);  // a[k] - o
-          cur->on_b[k] = 0;
-        }
-        cur->n = na;
-        cur->close();
-      }
       for (; todo != 0; todo &= todo - 1) {
         const int j = j0 + std::countr_zero(todo);
         const V2 base = load2(&b[j].x) - o2;                                // b[j] - o
