@@ -191,5 +191,37 @@ void BM_Clip_Floe8_Floe8_Miss(benchmark::State& state) {
 }
 BENCHMARK(BM_Clip_Floe8_Floe8_Miss);
 
+// Neighbours in a dense pack: the floes' bounding circles overlap (the engine's circle
+// test passes them on) but the floes are a little apart. At 90% cover most candidate
+// pairs are like this; with frames the separating-line shortcut answers them.
+const std::vector<Pair>& near_miss_pairs() {
+  static const std::vector<Pair> pairs = [] {
+    Rng rng(15);
+    std::vector<Pair> out;
+    const Vec2 origin{4.0e3, -2.5e3};
+    while (static_cast<int>(out.size()) < kPairs) {
+      const double r = rng.uniform(3.0, 8.0);
+      const Vec2 d = direction(rng.uniform(0.0, 2.0 * std::numbers::pi));
+      Pair p{floe(rng, origin, r, 8), floe(rng, origin + d * (rng.uniform(1.6, 2.0) * r), r, 8)};
+      if (polygon_bounds(p.a).overlaps(polygon_bounds(p.b)) &&
+          intersect_convex(p.a, p.b).area == 0.0) {
+        out.push_back(std::move(p));
+      }
+    }
+    return out;
+  }();
+  return pairs;
+}
+
+void BM_Clip_Floe8_Floe8_NearMiss(benchmark::State& state) {
+  run(state, near_miss_pairs(), false);
+}
+BENCHMARK(BM_Clip_Floe8_Floe8_NearMiss);
+
+void BM_Clip_Floe8_Floe8_NearMiss_Framed(benchmark::State& state) {
+  run_framed(state, near_miss_pairs());
+}
+BENCHMARK(BM_Clip_Floe8_Floe8_NearMiss_Framed);
+
 }  // namespace
 }  // namespace icedem

@@ -32,15 +32,17 @@ ContactResult evaluate_contact(const ContactBody& i, const ContactBody& j,
   const bool i_first = i.outline.size() <= j.outline.size();
   const ContactBody& first = i_first ? i : j;
   const ContactBody& second = i_first ? j : i;
-  Overlap o;
-  if (first.box == nullptr || second.box == nullptr) {
-    o = intersect_convex(first.outline, second.outline);
-  } else if (first.frame == nullptr || second.frame == nullptr) {
-    o = intersect_convex(first.outline, second.outline, *first.box, *second.box);
-  } else {
-    o = intersect_convex(first.outline, second.outline, *first.box, *second.box, *first.frame,
-                         *second.frame);
-  }
+  // Initialised from the call (no default-constructed overlap assigned over).
+  const Overlap o = [&] {
+    if (first.box == nullptr || second.box == nullptr) {
+      return intersect_convex(first.outline, second.outline);
+    }
+    if (first.frame == nullptr || second.frame == nullptr) {
+      return intersect_convex(first.outline, second.outline, *first.box, *second.box);
+    }
+    return intersect_convex(first.outline, second.outline, *first.box, *second.box, *first.frame,
+                            *second.frame);
+  }();
   if (!(o.area > 0.0)) {
     *history = {};
     return {};
