@@ -226,8 +226,8 @@ constexpr double kSeparationMargin = 1e-10;
 // frame_a and frame_b their frames, or both null.
 [[gnu::always_inline]] inline const Working* clip_convex(
     std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a, const Aabb& box_b,
-    const PolygonFrame* frame_a, const PolygonFrame* frame_b, Overlap* result, Working (&buf)[2],
-    Vec2* origin) {
+    const PolygonFrame* frame_a, const PolygonFrame* frame_b, bool try_separation, Overlap* result,
+    Working (&buf)[2], Vec2* origin) {
   *result = Overlap{};
   const int na = static_cast<int>(a.size());
   const int nb = static_cast<int>(b.size());
@@ -279,7 +279,9 @@ constexpr double kSeparationMargin = 1e-10;
       least = closer ? dist[j] : least;
       nearest = closer ? j : nearest;
     }
-    if (least < 0.0 && wholly_outside(a, b, nearest, o2, size)) return nullptr;
+    if (try_separation && least < 0.0 && wholly_outside(a, b, nearest, o2, size)) {
+      return nullptr;
+    }
   }
 
   // Largest coordinate magnitude: the input vertices are only known to its rounding.
@@ -510,7 +512,8 @@ Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b) {
   if (!valid_sizes(a, b)) return result;
   Working buf[2];
   Vec2 origin;
-  clip_convex(a, b, polygon_bounds(a), polygon_bounds(b), nullptr, nullptr, &result, buf, &origin);
+  clip_convex(a, b, polygon_bounds(a), polygon_bounds(b), nullptr, nullptr, false, &result, buf,
+              &origin);
   return result;
 }
 
@@ -520,18 +523,18 @@ Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const
   if (!valid_sizes(a, b)) return result;
   Working buf[2];
   Vec2 origin;
-  clip_convex(a, b, box_a, box_b, nullptr, nullptr, &result, buf, &origin);
+  clip_convex(a, b, box_a, box_b, nullptr, nullptr, false, &result, buf, &origin);
   return result;
 }
 
 Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a,
                          const Aabb& box_b, const PolygonFrame& frame_a,
-                         const PolygonFrame& frame_b) {
+                         const PolygonFrame& frame_b, bool expect_contact) {
   Overlap result;
   if (!valid_sizes(a, b)) return result;
   Working buf[2];
   Vec2 origin;
-  clip_convex(a, b, box_a, box_b, &frame_a, &frame_b, &result, buf, &origin);
+  clip_convex(a, b, box_a, box_b, &frame_a, &frame_b, !expect_contact, &result, buf, &origin);
   return result;
 }
 
@@ -562,7 +565,7 @@ int intersect_convex_polygon(std::span<const Vec2> a, std::span<const Vec2> b, O
   Working buf[2];
   Vec2 origin;
   const Working* poly = clip_convex(a, b, polygon_bounds(a), polygon_bounds(b), nullptr, nullptr,
-                                    &result, buf, &origin);
+                                    false, &result, buf, &origin);
   if (overlap != nullptr) *overlap = result;
   if (poly == nullptr) return 0;
   const int n = std::min(poly->n, static_cast<int>(out.size()));

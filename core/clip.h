@@ -80,9 +80,12 @@ double polygon_frame_edges(std::span<const Vec2> local, double* normal_x, double
 // intersect_convex with the polygons' frames. REQUIRES: each world outline is its frame
 // applied to its local outline, up to a rounding of a few ulps of the coordinates (as
 // the engine computes them), and box_a, box_b are their bounds as above.
+// `expect_contact` is a hint: true (the pair touched at the previous step, say) skips
+// the test for a separating line that pays off only for pairs a little apart. The
+// result is the same bits either way; only the cost differs.
 Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a,
                          const Aabb& box_b, const PolygonFrame& frame_a,
-                         const PolygonFrame& frame_b);
+                         const PolygonFrame& frame_b, bool expect_contact = false);
 
 // As intersect_convex, and also writes the overlap polygon (counter-clockwise) into
 // `out`, returning its vertex count. REQUIRES: out.size() >= a.size() + b.size().

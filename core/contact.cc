@@ -40,8 +40,10 @@ ContactResult evaluate_contact(const ContactBody& i, const ContactBody& j,
     if (first.frame == nullptr || second.frame == nullptr) {
       return intersect_convex(first.outline, second.outline, *first.box, *second.box);
     }
+    // A pair that touched at the previous step most likely still does: the clipper's
+    // test for a separating line would be wasted on it (the result is the same).
     return intersect_convex(first.outline, second.outline, *first.box, *second.box, *first.frame,
-                            *second.frame);
+                            *second.frame, history->area_prev > 0.0);
   }();
   if (!(o.area > 0.0)) {
     *history = {};

@@ -724,6 +724,9 @@ TEST(ClipOverloads, NeighboursALittleApartGiveThePlainResultBitForBit) {
       const FramedBody& q = swap ? a : b;
       const Overlap plain = intersect_convex(p.world, q.world);
       ExpectSameBits(plain, intersect_convex(p.world, q.world, p.box, q.box, p.frame, q.frame));
+      // The hint that skips the separating-line test changes no bit either.
+      ExpectSameBits(plain,
+                     intersect_convex(p.world, q.world, p.box, q.box, p.frame, q.frame, true));
       (plain.area > 0.0 ? touching : apart) += 1;
       if (HasFailure()) return;
     }
