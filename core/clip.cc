@@ -195,14 +195,39 @@ template <bool kChecked>
   return true;
 }
 
+// Whether every vertex of a (taken relative to the pair's origin o2, as the working
+// polygon holds it) is outside the edge line of b from b[j] to b[j + 1] by more than
+// kSeparationMargin * size * |dir|_1, with the side values computed as clip_by_line
+// computes them. See the separating-line shortcut in clip_convex.
+constexpr double kSeparationMargin = 1e-10;
+[[gnu::always_inline]] inline bool wholly_outside(std::span<const Vec2> a, std::span<const Vec2> b,
+                                                  int j, V2 o2, double size) {
+  const int na = static_cast<int>(a.size());
+  const int nb = static_cast<int>(b.size());
+  const V2 base = load2(&b[j].x) - o2;                                // b[j] - o
+  const V2 dir = (load2(&b[j + 1 == nb ? 0 : j + 1].x) - o2) - base;  // as in the clip loop
+  const V2 normal2{-dir[1], dir[0]};
+  V2 hi = splat(-std::numeric_limits<double>::infinity());
+  for (int k = 0; k < na; k += 2) {
+    // a[k] - o as the working polygon holds it; an odd count takes the last vertex twice.
+    const V2 d0 = ((load2(&a[k].x) - o2) - base) * normal2;
+    const V2 d1 = ((load2(&a[k + 1 < na ? k + 1 : k].x) - o2) - base) * normal2;
+    const V2 sk = V2{d0[1], d1[1]} + V2{d0[0], d1[0]};
+    hi = sk > hi ? sk : hi;
+  }
+  const double margin = kSeparationMargin * size * (std::abs(dir[0]) + std::abs(dir[1]));
+  // A NaN side value fails the comparison: no shortcut.
+  return lane_bits(hi < splat(-margin)) == 3u;
+}
+
 // The core: clips a by b using the two buffers `buf`, fills `*result`, and returns the
 // buffer that holds the overlap polygon in coordinates relative to `*origin`, or
 // nullptr when the overlap has no area. box_a and box_b are the polygons' bounds;
 // frame_a and frame_b their frames, or both null.
 [[gnu::always_inline]] inline const Working* clip_convex(
     std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a, const Aabb& box_b,
-    const PolygonFrame* frame_a, const PolygonFrame* frame_b, Overlap* result, Working (&buf)[2],
-    Vec2* origin) {
+    const PolygonFrame* frame_a, const PolygonFrame* frame_b, bool try_separation, Overlap* result,
+    Working (&buf)[2], Vec2* origin) {
   *result = Overlap{};
   const int na = static_cast<int>(a.size());
   const int nb = static_cast<int>(b.size());
@@ -217,6 +242,48 @@ template <bool kChecked>
   *origin = o;
   const double size = std::max({box_a.hi.x - box_a.lo.x, box_a.hi.y - box_a.lo.y,
                                 box_b.hi.x - box_b.lo.x, box_b.hi.y - box_b.lo.y});
+  const V2 o2{o.x, o.y};
+
+  // With frames: the signed distance from a's centre (its frame's origin) to each edge
+  // line of b, positive inside, computed in b's frame, where the edge normals and
+  // offsets are constants: a rotation per pair and two multiplications per edge. Two
+  // at a time; dist[nb] (the lane past the last edge, nb odd) is not an edge.
+  double dist[kMaxPolygonVertices + 2];
+  if (frame_a != nullptr && frame_b != nullptr) {
+    const PolygonFrame& fb = *frame_b;
+    const Vec2 d = frame_a->origin - fb.origin;
+    const double cx = fb.cos_yaw * d.x + fb.sin_yaw * d.y;  // a's centre in b's frame
+    const double cy = fb.cos_yaw * d.y - fb.sin_yaw * d.x;
+    const V2 cx2 = splat(cx);
+    const V2 cy2 = splat(cy);
+    for (int j = 0; j < nb; j += 2) {
+      store2(dist + j,
+             cx2 * load2(fb.normal_x + j) + cy2 * load2(fb.normal_y + j) - load2(fb.offset + j));
+    }
+    // Separating-line shortcut. When a's centre is outside an edge line of b, a may lie
+    // wholly outside it, and then the plain clipping ends with nothing: at that line's
+    // pass the working polygon, made of a's vertices and of points interpolated
+    // between them, is wholly outside (the pass returns false), unless an earlier pass
+    // has already emptied it; neither edge test below skips such a line, as a is not
+    // inside it. So testing a's vertices against that line, with a margin far above
+    // the rounding of the interpolated points and of the side values (each a few ulps
+    // of the pair's size times |dir|, over at most 2 kMaxPolygonVertices levels of
+    // interpolation: about 2e-13 size |dir|), returns the plain result (zero) without
+    // the passes before it. In a dense pack most candidates that pass the circle test
+    // are neighbours a little apart, and this is their usual exit. The line tried is
+    // the one a's centre is farthest outside; any line would do for the exactness.
+    int nearest = 0;
+    double least = dist[0];
+    for (int j = 1; j < nb; ++j) {
+      const bool closer = dist[j] < least;
+      least = closer ? dist[j] : least;
+      nearest = closer ? j : nearest;
+    }
+    if (try_separation && least < 0.0 && wholly_outside(a, b, nearest, o2, size)) {
+      return nullptr;
+    }
+  }
+
   // Largest coordinate magnitude: the input vertices are only known to its rounding.
   const double magnitude = std::max(
       {std::abs(box_a.lo.x), std::abs(box_a.lo.y), std::abs(box_a.hi.x), std::abs(box_a.hi.y),
@@ -224,7 +291,6 @@ template <bool kChecked>
 
   Working* cur = &buf[0];
   Working* next = &buf[1];
-  const V2 o2{o.x, o.y};
   double s[kCapacity + 2];
 
   // An edge line of b that has all of a strictly on its inner side cannot cut the
@@ -236,13 +302,12 @@ template <bool kChecked>
   constexpr double kUlps = 16.0 * kEpsilon;
   const double delta = frame_b != nullptr ? kUlps * (magnitude + size + frame_b->radius) : 0.0;
   if (frame_a != nullptr && frame_b != nullptr && delta * frame_b->max_inverse_length < 0.25) {
-    // a lies in the disk of its frame's radius about its frame's origin. The distance
-    // from that centre to each edge line of b is computed in b's frame, where the edge
-    // normals and offsets are constants: a rotation per pair and two multiplications
-    // per edge. The margin covers the rounding of everything computed here and of the
-    // vertices: each vertex of b (relative to o) is within delta of where the frame puts
-    // it, which moves its edge line by up to delta (1 + 4 r / length) at a distance r
-    // from the vertex (the direction of the edge turns by up to 4 delta / length).
+    // a lies in the disk of its frame's radius about its frame's origin, whose distance
+    // to each edge line of b is dist above. The margin covers the rounding of
+    // everything computed here and of the vertices: each vertex of b (relative to o) is
+    // within delta of where the frame puts it, which moves its edge line by up to
+    // delta (1 + 4 r / length) at a distance r from the vertex (the direction of the
+    // edge turns by up to 4 delta / length).
     // The test is made for 64 edges at a time, two at a time: bit j - j0 of `todo` is
     // set when edge j (from b[j] to b[j + 1]) is to be clipped by.
     const PolygonFrame& fa = *frame_a;
@@ -254,14 +319,10 @@ template <bool kChecked>
     cur->n = na;
     cur->close();
     const Vec2 d = fa.origin - fb.origin;
-    const double cx = fb.cos_yaw * d.x + fb.sin_yaw * d.y;  // a's centre in b's frame
-    const double cy = fb.cos_yaw * d.y - fb.sin_yaw * d.x;
     // Bounds the distance from a's centre to any vertex of b.
     const double reach = std::abs(d.x) + std::abs(d.y) + fb.radius;
     const double clear = fa.radius * (1.0 + 1e-9) + 1e-12 * size + delta +
                          kUlps * (magnitude + size + reach + fa.radius + fb.radius);
-    const V2 cx2 = splat(cx);
-    const V2 cy2 = splat(cy);
     const V2 clear2 = splat(clear);
     const V2 tilt2 = splat(4.0 * delta * reach);
     for (int j0 = 0; j0 < nb; j0 += 64) {
@@ -269,9 +330,7 @@ template <bool kChecked>
       uint64_t todo = 0;
       for (int j = j0; j < j1; j += 2) {
         const V2 inv_len = load2(fb.inverse_length + j);
-        const V2 dist =
-            cx2 * load2(fb.normal_x + j) + cy2 * load2(fb.normal_y + j) - load2(fb.offset + j);
-        todo |= uint64_t{~lane_bits(dist - clear2 > tilt2 * inv_len) & 3u} << (j - j0);
+        todo |= uint64_t{~lane_bits(load2(dist + j) - clear2 > tilt2 * inv_len) & 3u} << (j - j0);
       }
       if (j1 - j0 < 64) todo &= (uint64_t{1} << (j1 - j0)) - 1;
       for (; todo != 0; todo &= todo - 1) {
@@ -453,7 +512,8 @@ Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b) {
   if (!valid_sizes(a, b)) return result;
   Working buf[2];
   Vec2 origin;
-  clip_convex(a, b, polygon_bounds(a), polygon_bounds(b), nullptr, nullptr, &result, buf, &origin);
+  clip_convex(a, b, polygon_bounds(a), polygon_bounds(b), nullptr, nullptr, false, &result, buf,
+              &origin);
   return result;
 }
 
@@ -463,18 +523,18 @@ Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const
   if (!valid_sizes(a, b)) return result;
   Working buf[2];
   Vec2 origin;
-  clip_convex(a, b, box_a, box_b, nullptr, nullptr, &result, buf, &origin);
+  clip_convex(a, b, box_a, box_b, nullptr, nullptr, false, &result, buf, &origin);
   return result;
 }
 
 Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a,
                          const Aabb& box_b, const PolygonFrame& frame_a,
-                         const PolygonFrame& frame_b) {
+                         const PolygonFrame& frame_b, bool expect_contact) {
   Overlap result;
   if (!valid_sizes(a, b)) return result;
   Working buf[2];
   Vec2 origin;
-  clip_convex(a, b, box_a, box_b, &frame_a, &frame_b, &result, buf, &origin);
+  clip_convex(a, b, box_a, box_b, &frame_a, &frame_b, !expect_contact, &result, buf, &origin);
   return result;
 }
 
@@ -505,7 +565,7 @@ int intersect_convex_polygon(std::span<const Vec2> a, std::span<const Vec2> b, O
   Working buf[2];
   Vec2 origin;
   const Working* poly = clip_convex(a, b, polygon_bounds(a), polygon_bounds(b), nullptr, nullptr,
-                                    &result, buf, &origin);
+                                    false, &result, buf, &origin);
   if (overlap != nullptr) *overlap = result;
   if (poly == nullptr) return 0;
   const int n = std::min(poly->n, static_cast<int>(out.size()));
