@@ -12,3 +12,10 @@ endif()
 # Coverage of the Gumbel fit's profile intervals by sample size (docs/studies.md).
 add_executable(gumbel_coverage gumbel_coverage.cc)
 target_link_libraries(gumbel_coverage PRIVATE icedem_core icedem_options)
+# The Box2D peer of the walled scenes (docs/performance.md, "Against Box2D"): only when
+# Box2D is installed (Debian: libbox2d-dev); nothing else needs it.
+find_package(box2d CONFIG QUIET)
+if(box2d_FOUND)
+  add_executable(box2d_peer box2d_peer.cc)
+  target_link_libraries(box2d_peer PRIVATE icedem_core icedem_options box2d::box2d)
+endif()

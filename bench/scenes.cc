@@ -1,54 +1,24 @@
 // Named benchmark scenes: whole simulations, timed end to end.
 //
-//   icedem_scenes [--list] [SCENE ...]      (no scene: drift-field)
+//   icedem_scenes [--duration S] [--list] [SCENE ...]      (no scene: drift-field)
 //
 // Each prints floes, steps, wall seconds, floe-steps per second, mean contacts per floe
 // and the process's peak resident memory. Timing uses the wall clock outside
-// World::step, which itself reads no clock.
+// World::step, which itself reads no clock. --duration S simulates S seconds instead
+// of the scene's own duration (a profiler's shorter look at a large scene). The scenes
+// are listed in scene_world.h.
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
-#include <functional>
 #include <string>
 #include <vector>
 
-#include "core/grid_field.h"
-#include "core/polygon.h"
-#include "core/world.h"
+#include "bench/scene_world.h"
 
-namespace icedem {
+namespace icedem::bench {
 namespace {
-
-struct SceneSpec {
-  const char* name;
-  const char* description;
-  Vec2 domain;              // walled box, m
-  int floes;                // target floe count
-  double coverage;          // area fraction
-  double duration_s;        // simulated time
-  double time_step_factor;  // of Eq. 15 (docs/model.md §7, and its note on stability)
-};
-
-const SceneSpec kScenes[] = {
-    {"drift-field",
-     "~600 floes (6-10 vertices, ~50 m) at 50% in a 1560 x 1180 m walled box drifting at "
-     "0.5 m/s against a fixed 70 m circle, E = 1 MPa, 3000 s",
-     {1560, 1180},
-     600,
-     0.5,
-     3000.0,
-     0.05},
-    {"drift-field-short", "drift-field for 300 s", {1560, 1180}, 600, 0.5, 300.0, 0.05},
-    {"large-field",
-     "~10,000 floes (~12 m) at 50% in the same box, 100 s",
-     {1560, 1180},
-     10000,
-     0.5,
-     100.0,
-     0.05},
-};
 
 long peak_rss_kib() {
   rusage u{};
@@ -57,36 +27,7 @@ long peak_rss_kib() {
 }
 
 void run_scene(const SceneSpec& spec) {
-  WorldParams params;
-  params.water.current_m_s = {0.5, 0.0};
-  params.water.field_concentration = spec.coverage;
-  World world(params);
-  const Vec2 hi = spec.domain;
-  const double wall = 20.0;
-  const Vec2 circle_centre{0.8 * hi.x, 0.5 * hi.y};
-  StructureSpec s;
-  s.outline = circle_polygon(circle_centre, 70.0);
-  s.mass_kg = 2.8e7;
-  s.yaw_inertia_kg_m2 = 1.64e9;
-  s.motion = Motion::kFixed;
-  world.add_structure(s).value();
-  world.add_wall({-wall, -wall}, {hi.x + wall, 0.0}).value();
-  world.add_wall({-wall, hi.y}, {hi.x + wall, hi.y + wall}).value();
-  world.add_wall({-wall, 0.0}, {0.0, hi.y}).value();
-  world.add_wall({hi.x, 0.0}, {hi.x + wall, hi.y}).value();
-
-  Rng rng(1);
-  const GridFieldSpec g{{0, 0}, hi, spec.floes, spec.coverage, 6, 10};
-  const Aabb keep_out = polygon_bounds(s.outline);
-  for (auto& outline : grid_field(g, rng)) {
-    if (polygon_bounds(outline).overlaps(keep_out)) continue;  // docs/model.md §3.6 exclusion
-    FloeSpec f;
-    f.outline = std::move(outline);
-    f.twist.velocity = params.water.current_m_s;
-    world.add_floe(f).value();
-  }
-  const double dt = world.stable_time_step(spec.time_step_factor);
-  if (!world.set_time_step(dt, 0.1, false).ok()) return;
+  World world = make_scene_world(spec);
   const auto steps = static_cast<int64_t>(spec.duration_s / world.time_step());
 
   double contact_sum = 0.0;
@@ -108,27 +49,29 @@ void run_scene(const SceneSpec& spec) {
 }
 
 }  // namespace
-}  // namespace icedem
+}  // namespace icedem::bench
 
 int main(int argc, char** argv) {
   std::vector<std::string> wanted(argv + 1, argv + argc);
+  double duration_s = 0.0;
+  if (wanted.size() >= 2 && wanted[0] == "--duration") {
+    duration_s = std::stod(wanted[1]);
+    wanted.erase(wanted.begin(), wanted.begin() + 2);
+  }
   if (!wanted.empty() && wanted[0] == "--list") {
-    for (const auto& s : icedem::kScenes) std::printf("%-18s %s\n", s.name, s.description);
+    for (const auto& s : icedem::bench::kScenes) std::printf("%-18s %s\n", s.name, s.description);
     return 0;
   }
   if (wanted.empty()) wanted.push_back("drift-field");
   for (const std::string& name : wanted) {
-    bool found = false;
-    for (const auto& s : icedem::kScenes) {
-      if (name == s.name) {
-        icedem::run_scene(s);
-        found = true;
-      }
-    }
-    if (!found) {
+    const icedem::bench::SceneSpec* found = icedem::bench::find_scene(name);
+    if (found == nullptr) {
       std::fprintf(stderr, "unknown scene '%s' (try --list)\n", name.c_str());
       return 2;
     }
+    icedem::bench::SceneSpec spec = *found;
+    if (duration_s > 0.0) spec.duration_s = duration_s;
+    icedem::bench::run_scene(spec);
   }
   return 0;
 }
