@@ -416,6 +416,10 @@ std::vector<FieldDef> build_table() {
       "Factor of the automatic (stable) time step, (0, 1].", {0.0, 1.0, true, false});
   b.field<&S::numerics, &NumericsSpec::force_time_step>(
       "/numerics", "force_time_step", kAll, "", "Accepts a time_step_s above the stability bound.");
+  b.field<&S::numerics, &NumericsSpec::spatial_order>(
+      "/numerics", "spatial_order", kDrift, "",
+      "Numbers the floes in spatial order for memory locality: faster in large fields, the "
+      "same physics, results that differ at the rounding level.");
 
   b.plain("", "floater", FieldKind::kObject, kM, "", "The moored floater.");
   b.field<&S::floater, &FloaterSpec::diameter_m>(

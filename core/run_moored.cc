@@ -17,6 +17,7 @@
 #include "core/mooring_build.h"
 #include "core/polygon.h"
 #include "core/run_internal.h"
+#include "core/spatial_order.h"
 
 // The floater and its mooring as the run builds them (core/mooring_build.h): public, so
 // that the validation's static offset curve is built by the same code.
@@ -280,6 +281,8 @@ Result<RunResult> run_moored(const Scenario& s, RunObserver* observer) {
   if (!field.ok()) return field.status();
   const std::vector<std::vector<Vec2>> obstacles = {floater.outline};
   exclude_overlapping(&*field, obstacles);
+  // A generated field only: explicit floes keep the indices their errors name.
+  if (s.numerics.spatial_order && s.ice.floes_m.empty()) sort_floes_spatially(&field->floes);
   if (Status st = add_floes(&world, field->floes, s.ice.thickness_m, s.ice.density_kg_m3,
                             s.added_mass, s.water.current_m_s, observer);
       !st.ok()) {

@@ -10,6 +10,7 @@
 
 #include "core/polygon.h"
 #include "core/run_internal.h"
+#include "core/spatial_order.h"
 #include "core/tow.h"
 
 namespace icedem::internal {
@@ -75,6 +76,8 @@ Result<RunResult> run_towed(const Scenario& s, RunObserver* observer) {
   }
   Result<IceField> field = make_field(s, field_lo, field_hi, observer);
   if (!field.ok()) return field.status();
+  // A generated field only: explicit floes keep the indices their errors name.
+  if (s.numerics.spatial_order && s.ice.floes_m.empty()) sort_floes_spatially(&field->floes);
   Status added = add_floes(&world, field->floes, s.ice.thickness_m, s.ice.density_kg_m3,
                            s.added_mass, {0.0, 0.0}, observer);
   if (!added.ok()) return added;

@@ -126,6 +126,9 @@ struct NumericsSpec {
   std::optional<double> time_step_s;  // absent: the automatic step
   double time_step_factor = 0.05;     // Eq. 15 factor (see docs/model.md on stability)
   bool force_time_step = false;       // accept a time_step_s above the bound
+  // Number the floes in spatial order at set-up (core/spatial_order.h): several times
+  // faster per floe-step in fields of 1e5 floes, the same physics, other bits.
+  bool spatial_order = false;
 };
 
 struct OutputSpec {
