@@ -134,22 +134,11 @@ void run_peer(const SceneSpec& spec) {
 }  // namespace icedem::bench
 
 int main(int argc, char** argv) {
-  std::vector<std::string> wanted(argv + 1, argv + argc);
-  double duration_s = 0.0;
-  if (wanted.size() >= 2 && wanted[0] == "--duration") {
-    duration_s = std::stod(wanted[1]);
-    wanted.erase(wanted.begin(), wanted.begin() + 2);
+  std::vector<icedem::bench::SceneSpec> specs;
+  if (!icedem::bench::scenes_from_args({argv + 1, argv + argc}, {"walled-50", "walled-90"},
+                                       &specs)) {
+    return 2;
   }
-  if (wanted.empty()) wanted = {"walled-50", "walled-90"};
-  for (const std::string& name : wanted) {
-    const icedem::bench::SceneSpec* found = icedem::bench::find_scene(name);
-    if (found == nullptr) {
-      std::fprintf(stderr, "unknown scene '%s' (see icedem_scenes --list)\n", name.c_str());
-      return 2;
-    }
-    icedem::bench::SceneSpec spec = *found;
-    if (duration_s > 0.0) spec.duration_s = duration_s;
-    icedem::bench::run_peer(spec);
-  }
+  for (const auto& spec : specs) icedem::bench::run_peer(spec);
   return 0;
 }

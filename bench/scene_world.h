@@ -3,6 +3,7 @@
 // same floes in another engine.
 #pragma once
 
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <utility>
@@ -106,6 +107,29 @@ inline const SceneSpec* find_scene(const std::string& name) {
     if (name == s.name) return &s;
   }
   return nullptr;
+}
+
+// The scenes a command line names: [--duration S] SCENE ..., or `defaults` when it
+// names none; --duration S sets every scene's simulated time to S seconds. Prints the
+// unknown name and returns false when there is one.
+inline bool scenes_from_args(std::vector<std::string> args, std::vector<std::string> defaults,
+                             std::vector<SceneSpec>* specs) {
+  double duration_s = 0.0;
+  if (args.size() >= 2 && args[0] == "--duration") {
+    duration_s = std::stod(args[1]);
+    args.erase(args.begin(), args.begin() + 2);
+  }
+  if (args.empty()) args = std::move(defaults);
+  for (const std::string& name : args) {
+    const SceneSpec* found = find_scene(name);
+    if (found == nullptr) {
+      std::fprintf(stderr, "unknown scene '%s' (icedem_scenes --list names them)\n", name.c_str());
+      return false;
+    }
+    specs->push_back(*found);
+    if (duration_s > 0.0) specs->back().duration_s = duration_s;
+  }
+  return true;
 }
 
 inline WorldParams scene_params(const SceneSpec& spec) {

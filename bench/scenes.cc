@@ -52,26 +52,13 @@ void run_scene(const SceneSpec& spec) {
 }  // namespace icedem::bench
 
 int main(int argc, char** argv) {
-  std::vector<std::string> wanted(argv + 1, argv + argc);
-  double duration_s = 0.0;
-  if (wanted.size() >= 2 && wanted[0] == "--duration") {
-    duration_s = std::stod(wanted[1]);
-    wanted.erase(wanted.begin(), wanted.begin() + 2);
-  }
-  if (!wanted.empty() && wanted[0] == "--list") {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  if (!args.empty() && args[0] == "--list") {
     for (const auto& s : icedem::bench::kScenes) std::printf("%-18s %s\n", s.name, s.description);
     return 0;
   }
-  if (wanted.empty()) wanted.push_back("drift-field");
-  for (const std::string& name : wanted) {
-    const icedem::bench::SceneSpec* found = icedem::bench::find_scene(name);
-    if (found == nullptr) {
-      std::fprintf(stderr, "unknown scene '%s' (try --list)\n", name.c_str());
-      return 2;
-    }
-    icedem::bench::SceneSpec spec = *found;
-    if (duration_s > 0.0) spec.duration_s = duration_s;
-    icedem::bench::run_scene(spec);
-  }
+  std::vector<icedem::bench::SceneSpec> specs;
+  if (!icedem::bench::scenes_from_args(args, {"drift-field"}, &specs)) return 2;
+  for (const auto& spec : specs) icedem::bench::run_scene(spec);
   return 0;
 }
