@@ -17,3 +17,10 @@ target_link_libraries(gumbel_coverage PRIVATE icedem_core icedem_options)
 add_executable(store_throughput store_throughput.cc)
 target_include_directories(store_throughput PRIVATE "${PROJECT_SOURCE_DIR}/tests")
 target_link_libraries(store_throughput PRIVATE icedem_storage Threads::Threads icedem_options)
+# The Box2D peer of the walled scenes (docs/performance.md, "Against Box2D"): only when
+# Box2D is installed (Debian: libbox2d-dev); nothing else needs it.
+find_package(box2d CONFIG QUIET)
+if(box2d_FOUND)
+  add_executable(box2d_peer box2d_peer.cc)
+  target_link_libraries(box2d_peer PRIVATE icedem_core icedem_options box2d::box2d)
+endif()
