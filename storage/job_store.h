@@ -235,6 +235,11 @@ class JobStore {
   virtual Result<std::string> summary(int64_t id) = 0;
   virtual Result<std::vector<StoredChannel>> series(int64_t id) = 0;
   virtual Result<std::string> frame(int64_t id, int index) = 0;
+  // Up to `max_bytes` (> 0) bytes of frame `index` from byte `offset_bytes` (>= 0): ""
+  // at or past the end. Concatenated slices are bit for bit frame(): a route streams a
+  // frame with them without holding it whole. NotFound as frame().
+  virtual Result<std::string> frame_slice(int64_t id, int index, int64_t offset_bytes,
+                                          int64_t max_bytes) = 0;
   virtual Result<int> frame_count(int64_t id) = 0;
 
   // Studies. create_study stores the study and all its jobs (accepted, name and tags of

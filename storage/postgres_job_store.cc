@@ -678,6 +678,29 @@ Result<std::string> PostgresJobStore::frame(int64_t id, int index) {
   return svg;
 }
 
+Result<std::string> PostgresJobStore::frame_slice(int64_t id, int index, int64_t offset_bytes,
+                                                  int64_t max_bytes) {
+  // substring() takes integer positions: a frame and a slice stay below 2 GiB.
+  constexpr int64_t kMaxPosition = 2147483647;
+  if (offset_bytes < 0 || max_bytes <= 0 || offset_bytes >= kMaxPosition) {
+    return Status::InvalidArgument(
+        "a frame slice needs 0 <= offset_bytes < 2^31 - 1 and max_bytes > 0");
+  }
+  PgPool::Lease c = pool_.acquire();
+  Result<PgResult> r = c->exec(
+      "SELECT substring(svg FROM $3::integer FOR $4::integer) "
+      "FROM job_frames WHERE job_id = $1 AND frame_index = $2",
+      {PgValue::int8(id), PgValue::int8(index), PgValue::int8(offset_bytes + 1),
+       PgValue::int8(std::min(max_bytes, kMaxPosition - offset_bytes))},
+      "cannot read frame " + std::to_string(index) + " of " + job_name(id));
+  if (!r.ok()) return r.status();
+  if (r->rows() == 0) {
+    if (Status s = require_result(*c, id); !s.ok()) return s;
+    return Status::NotFound(job_name(id) + " has no frame " + std::to_string(index));
+  }
+  return r->bytea_at(0, 0);
+}
+
 Result<int> PostgresJobStore::frame_count(int64_t id) {
   PgPool::Lease c = pool_.acquire();
   if (Status s = require_result(*c, id); !s.ok()) return s;

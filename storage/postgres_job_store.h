@@ -82,6 +82,8 @@ class PostgresJobStore : public JobStore {
   Result<std::string> summary(int64_t id) override;
   Result<std::vector<StoredChannel>> series(int64_t id) override;
   Result<std::string> frame(int64_t id, int index) override;
+  Result<std::string> frame_slice(int64_t id, int index, int64_t offset_bytes,
+                                  int64_t max_bytes) override;
   Result<int> frame_count(int64_t id) override;
   Result<StudyCreateOutcome> create_study(const NewStudy& study) override;
   Result<StudyRecord> get_study(int64_t id) override;

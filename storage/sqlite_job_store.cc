@@ -893,6 +893,33 @@ Result<std::string> SqliteJobStore::frame(int64_t id, int index) {
   return Status::NotFound(job_name(id) + " has no frame " + std::to_string(index));
 }
 
+Result<std::string> SqliteJobStore::frame_slice(int64_t id, int index, int64_t offset_bytes,
+                                                int64_t max_bytes) {
+  if (offset_bytes < 0 || max_bytes <= 0) {
+    return Status::InvalidArgument("a frame slice needs offset_bytes >= 0 and max_bytes > 0");
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  sqlite3* db = db_->handle();
+  {
+    // The svg is TEXT: substr() would count characters, on the BLOB it counts bytes.
+    Stmt s(db,
+           "SELECT substr(CAST(svg AS BLOB), ?3, ?4) FROM job_frames "
+           "WHERE job_id = ?1 AND frame_index = ?2");
+    s.bind(1, id).bind(2, static_cast<int64_t>(index)).bind(3, offset_bytes + 1).bind(4, max_bytes);
+    const int rc = s.step();
+    if (rc == SQLITE_ROW) {
+      const auto [p, n] = s.blob(0);
+      return n == 0 ? std::string() : std::string(reinterpret_cast<const char*>(p), n);
+    }
+    if (rc != SQLITE_DONE) {
+      return sqlite_status(db, rc,
+                           "cannot read frame " + std::to_string(index) + " of " + job_name(id));
+    }
+  }
+  if (Status st = require_result_locked(id); !st.ok()) return st;
+  return Status::NotFound(job_name(id) + " has no frame " + std::to_string(index));
+}
+
 Result<int> SqliteJobStore::frame_count(int64_t id) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (Status st = require_result_locked(id); !st.ok()) return st;

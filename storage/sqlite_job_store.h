@@ -102,6 +102,8 @@ class SqliteJobStore : public JobStore {
   Result<std::vector<StoredChannel>> series(int64_t id) override;
   // NotFound also for an index outside 0..frame_count-1.
   Result<std::string> frame(int64_t id, int index) override;
+  Result<std::string> frame_slice(int64_t id, int index, int64_t offset_bytes,
+                                  int64_t max_bytes) override;
   Result<int> frame_count(int64_t id) override;
 
   Result<StudyCreateOutcome> create_study(const NewStudy& study) override;

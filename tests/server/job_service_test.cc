@@ -85,6 +85,11 @@ class FaultyStore : public storage::JobStore {
     if (frames_fail) return Status::Unavailable("database is locked (injected)");
     return real_->frame(id, index);
   }
+  Result<std::string> frame_slice(int64_t id, int index, int64_t offset_bytes,
+                                  int64_t max_bytes) override {
+    if (frames_fail) return Status::Unavailable("database is locked (injected)");
+    return real_->frame_slice(id, index, offset_bytes, max_bytes);
+  }
   Result<int> frame_count(int64_t id) override {
     if (frame_count_fails) return Status::Internal("database disk image is malformed (injected)");
     return real_->frame_count(id);

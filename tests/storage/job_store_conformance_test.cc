@@ -446,6 +446,48 @@ TEST_P(JobStoreConformance, ResultsAppearTogetherWithSuccessAndRoundTripBitExact
             "9A9999999999B93F");  // 0.0, 0.1
 }
 
+TEST_P(JobStoreConformance, FrameSlicesConcatenateToTheWholeFrameBitForBit) {
+  const int64_t id = create();
+  claim("w");
+  // Two-byte UTF-8 characters, so that slices of odd sizes cut characters apart: the
+  // offsets are bytes, not characters. A NUL byte and bytes above 0x7f in the frame.
+  std::string big;
+  for (int i = 0; i < 30000; ++i)
+    big += i % 7 == 0 ? "\xc3\xbc" : std::string(1, static_cast<char>('a' + i % 26));
+  big += std::string(1, '\0') + "\xff<end/>";
+  JobResult result;
+  result.frames_svg = {"<svg/>", big};
+  ASSERT_TRUE(store_->complete(id, "w", result, at(70)).ok());
+  for (int k = 0; k < 2; ++k) {
+    const auto whole = store_->frame(id, k);
+    ASSERT_TRUE(whole.ok()) << whole.status().message();
+    for (const int64_t slice_bytes : {int64_t{1}, int64_t{7}, int64_t{4096}, int64_t{1} << 20}) {
+      if (slice_bytes == 1 && k == 1) continue;  // 30000 statements teach nothing more
+      std::string joined;
+      for (int64_t at_byte = 0;; at_byte += slice_bytes) {
+        const auto part = store_->frame_slice(id, k, at_byte, slice_bytes);
+        ASSERT_TRUE(part.ok()) << part.status().message();
+        ASSERT_LE(static_cast<int64_t>(part->size()), slice_bytes);
+        if (part->empty()) break;
+        joined += *part;
+      }
+      EXPECT_EQ(joined.size(), whole->size()) << "frame " << k << ", slices of " << slice_bytes;
+      EXPECT_TRUE(joined == *whole) << "frame " << k << ", slices of " << slice_bytes;
+    }
+  }
+  // A slice from the middle is those bytes of the frame; past the end it is empty.
+  const auto middle = store_->frame_slice(id, 1, 1001, 333);
+  ASSERT_TRUE(middle.ok());
+  EXPECT_EQ(*middle, big.substr(1001, 333));
+  const auto past = store_->frame_slice(id, 1, static_cast<int64_t>(big.size()) + 5, 10);
+  ASSERT_TRUE(past.ok());
+  EXPECT_EQ(*past, "");
+  EXPECT_EQ(store_->frame_slice(id, 2, 0, 10).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(store_->frame_slice(id + 999, 0, 0, 10).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(store_->frame_slice(id, 0, -1, 10).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(store_->frame_slice(id, 0, 0, 0).status().code(), StatusCode::kInvalidArgument);
+}
+
 TEST_P(JobStoreConformance, SuccessfulJobWithoutSeriesOrFramesHasEmptyResults) {
   const int64_t id = create();
   claim("w");
