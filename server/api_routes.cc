@@ -87,8 +87,12 @@ api::Problem no_result(const storage::JobRecord& j) {
                       {}};
 }
 
+// Bytes of a frame read from the store per slice, and so held per request.
+constexpr int64_t kFrameSliceBytes = int64_t{256} * 1024;
+
 // find_job, and then a job that has results: otherwise nullopt after the answer
 // (404 result-not-ready or no-result).
+
 std::optional<storage::JobRecord> find_successful_job(JobService& jobs, const Principal& who,
                                                       const HttpRequest& req, HttpResponse& res) {
   auto job = find_job(jobs, who, req, res);
@@ -471,15 +475,18 @@ void install_api_routes(HttpService& http, JobService& jobs, const Authenticator
             int k = -1;
             const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), k);
             if (ec != std::errc{} || end != digits.data() + digits.size()) k = -1;
-            Result<std::string> svg = jobs.store()->frame(job->id, k);
+            // The first slice answers the route's errors before any byte is sent; a
+            // frame larger than one slice streams the rest slice by slice.
+            storage::JobStore* store = jobs.store();
+            Result<std::string> first = store->frame_slice(job->id, k, 0, kFrameSliceBytes);
             // Only a frame that is not there is a 404; a store that cannot answer is
             // a 500/503 like on every other route, never "this job has 0 frames".
-            if (!svg.ok() && svg.status().code() != StatusCode::kNotFound) {
-              send_status(res, svg.status());
+            if (!first.ok() && first.status().code() != StatusCode::kNotFound) {
+              send_status(res, first.status());
               return;
             }
-            if (!svg.ok()) {
-              Result<int> n = jobs.store()->frame_count(job->id);
+            if (!first.ok()) {
+              Result<int> n = store->frame_count(job->id);
               if (!n.ok()) {
                 send_status(res, n.status());
                 return;
@@ -488,8 +495,30 @@ void install_api_routes(HttpService& http, JobService& jobs, const Authenticator
                                                std::to_string(*n) + " frames (0-based)"));
               return;
             }
-            res.set_content(*svg, "image/svg+xml");
-            res.set_header("ETag", body_etag(res.body));
+            // A job's frames never change once it succeeded (its id is never reused):
+            // the tag names the frame instead of hashing bytes not read yet.
+            res.set_header("ETag", body_etag("frame\n" + std::to_string(job->id) + "\n" +
+                                             job->finished + "\n" + std::to_string(k)));
+            if (static_cast<int64_t>(first->size()) < kFrameSliceBytes) {
+              res.set_content(std::move(*first), "image/svg+xml");
+              return;
+            }
+            res.set_header("Content-Type", "image/svg+xml");
+            res.body_source = [store, id = job->id, k, offset_bytes = int64_t{0},
+                               pending =
+                                   std::move(*first)](std::string* chunk) mutable -> Result<bool> {
+              if (!pending.empty()) {
+                offset_bytes = static_cast<int64_t>(pending.size());
+                *chunk = std::move(pending);
+                pending.clear();
+                return true;
+              }
+              Result<std::string> part = store->frame_slice(id, k, offset_bytes, kFrameSliceBytes);
+              if (!part.ok()) return part.status();
+              offset_bytes += static_cast<int64_t>(part->size());
+              *chunk = std::move(*part);
+              return static_cast<int64_t>(chunk->size()) == kFrameSliceBytes;
+            };
           });
   install_study_routes(http, jobs, auth);
   s.route("GET", "/v1/presets", [](const HttpRequest&, HttpResponse& res) {

@@ -13,12 +13,14 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
 #include "api/problem.h"
+#include "core/status.h"
 
 namespace icedem::server {
 
@@ -45,6 +47,14 @@ struct HttpResponse {
   // Content-Length, Connection and Transfer-Encoding are the service's: set here,
   // they are ignored.
   std::vector<std::pair<std::string, std::string>> headers;
+  // A body made piecewise, for answers too large to hold whole (a large frame). When
+  // set, `body` is not sent: HttpService calls it until it returns false, each call
+  // replacing *chunk with the next bytes (an empty chunk is skipped), and sends them
+  // with Transfer-Encoding: chunked (to HTTP/1.0 clients: gathered, Content-Length).
+  // Not called for HEAD and 304. An error after the head went out cannot become a
+  // problem any more: it is logged and the connection is aborted, so a client sees a
+  // truncated chunked body (no last chunk), never a wrong one.
+  std::function<Result<bool>(std::string* chunk)> body_source;
   // Appended to the request's access-log line, never sent (a problem's cause).
   std::string log_note;
 

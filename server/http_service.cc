@@ -10,6 +10,7 @@
 #include <boost/beast/http.hpp>
 #pragma GCC diagnostic pop
 #include <chrono>
+#include <cstdio>
 #include <ctime>
 #include <exception>
 #include <iomanip>
@@ -242,7 +243,50 @@ class HttpService::Exchange {
     const bool keep =
         parser_.keep_alive() && !stopping && served < service_.options_.keep_alive_max_requests;
     out_ = service_.answer(req_, res, keep, parser_.get().version(), elapsed_ms());
+    source_ = std::move(res.body_source);  // answer() left it only for a chunked body
     return keep ? Next::write_and_keep : Next::write_and_close;
+  }
+
+  enum class Piece { none, more, error };
+  // After out() was written: the next chunk of a streamed body into `out` (the last
+  // chunk once the source ends), `none` when nothing is left to write, `error` when
+  // the source failed (logged): the caller aborts the connection.
+  Piece next_piece(std::string& out) {
+    out.clear();
+    if (!source_) return Piece::none;
+    std::string chunk;
+    for (;;) {
+      Result<bool> more = Status::Internal("the body source threw");
+      try {
+        more = source_(&chunk);
+      } catch (const std::exception& e) {
+        more = Status::Internal(e.what());
+      }
+      if (!more.ok()) {
+        source_ = nullptr;
+        std::lock_guard<std::mutex> lock(service_.log_mutex_);
+        service_.log_ << utc_timestamp() << " error streaming " << api::excerpt(req_.method) << " "
+                      << api::excerpt(req_.path) << ": "
+                      << api::excerpt(more.status().message(), 512) << "; connection aborted"
+                      << std::endl;
+        return Piece::error;
+      }
+      if (!chunk.empty()) {
+        char size_hex[20];
+        std::snprintf(size_hex, sizeof size_hex, "%zx\r\n", chunk.size());
+        out.reserve(chunk.size() + 32);
+        out += size_hex;
+        out += chunk;
+        out += "\r\n";
+        if (!*more) out += "0\r\n\r\n";
+      } else if (!*more) {
+        out = "0\r\n\r\n";
+      } else {
+        continue;
+      }
+      if (!*more) source_ = nullptr;
+      return Piece::more;
+    }
   }
 
  private:
@@ -263,6 +307,7 @@ class HttpService::Exchange {
   HttpRequest req_;
   Clock::time_point t0_ = Clock::now();
   std::string out_;
+  std::function<Result<bool>(std::string*)> source_;  // a chunked body still to send
 };
 
 namespace {
@@ -445,11 +490,23 @@ class HttpService::Session : public std::enable_shared_from_this<HttpService::Se
   void write(std::string bytes, bool keep) {
     state_ = State::writing;
     out_ = std::move(bytes);
+    send(keep);
+  }
+
+  // Writes out_, then the chunks of a streamed body one at a time, each under the
+  // write deadline, so a client that stops reading is dropped, not waited for.
+  void send(bool keep) {
     stream_.expires_after(std::chrono::seconds(options().write_timeout_s));
     asio::async_write(stream_, asio::buffer(out_),
                       [self = shared_from_this(), keep](beast::error_code ec, size_t) {
                         if (ec || self->state_ == State::closed) return self->close_now();
                         self->out_.clear();
+                        if (self->exchange_) {
+                          using Piece = Exchange::Piece;
+                          const Piece p = self->exchange_->next_piece(self->out_);
+                          if (p == Piece::error) return self->close_now();
+                          if (p == Piece::more) return self->send(keep);
+                        }
                         if (keep && !self->stopping()) return self->read_head();
                         self->linger();
                       });
@@ -748,6 +805,7 @@ void HttpService::finalize(const HttpRequest& req, HttpResponse& res) const {
       none_match(req.get_header_value("If-None-Match"), res.get_header_value("ETag"))) {
     res.status = 304;
     res.body.clear();
+    res.body_source = nullptr;
     res.remove_header("Content-Type");
   }
   res.set_header("X-Content-Type-Options", "nosniff");
@@ -756,8 +814,12 @@ void HttpService::finalize(const HttpRequest& req, HttpResponse& res) const {
 std::string HttpService::answer(const HttpRequest& req, HttpResponse& res, bool keep_alive,
                                 unsigned version, double elapsed_ms) {
   finalize(req, res);
-  record(req, res, elapsed_ms);
   const bool no_body = res.status == 204 || res.status == 304;
+  if (res.body_source && !no_body && version < 11) gather_body(req, res);  // no chunking
+  // HEAD answers the head a GET would get: chunked, without the chunks.
+  const bool chunked = res.body_source && !no_body;
+  if (req.method == "HEAD") res.body_source = nullptr;
+  record(req, res, elapsed_ms);
   std::string reason(http::obsolete_reason(static_cast<http::status>(res.status)));
   if (reason.empty() || reason[0] == '<') reason = "Status";
   std::string out = "HTTP/1.1 " + std::to_string(res.status) + " " + reason + "\r\n";
@@ -768,7 +830,11 @@ std::string HttpService::answer(const HttpRequest& req, HttpResponse& res, bool 
     }
     out += name + ": " + value + "\r\n";
   }
-  if (!no_body) out += "Content-Length: " + std::to_string(res.body.size()) + "\r\n";
+  if (chunked) {
+    out += "Transfer-Encoding: chunked\r\n";  // the body follows in Exchange::next_piece
+  } else if (!no_body) {
+    out += "Content-Length: " + std::to_string(res.body.size()) + "\r\n";
+  }
   if (!keep_alive) {
     out += "Connection: close\r\n";
   } else if (version < 11) {
@@ -777,6 +843,31 @@ std::string HttpService::answer(const HttpRequest& req, HttpResponse& res, bool 
   out += "\r\n";
   if (!no_body && req.method != "HEAD") out += res.body;
   return out;
+}
+
+void HttpService::gather_body(const HttpRequest& req, HttpResponse& res) {
+  std::string chunk;
+  for (;;) {
+    Result<bool> more = Status::Internal("the body source threw");
+    try {
+      more = res.body_source(&chunk);
+    } catch (const std::exception& e) {
+      more = Status::Internal(e.what());
+    }
+    if (!more.ok()) {
+      {
+        std::lock_guard<std::mutex> lock(log_mutex_);
+        log_ << utc_timestamp() << " error streaming " << api::excerpt(req.method) << " "
+             << api::excerpt(req.path) << ": " << api::excerpt(more.status().message(), 512)
+             << std::endl;
+      }
+      res = problem_response(api::internal_error("the server failed while reading the answer"));
+      return;
+    }
+    res.body += chunk;
+    if (!*more) break;
+  }
+  res.body_source = nullptr;
 }
 
 void HttpService::record(const HttpRequest& req, const HttpResponse& res, double elapsed_ms) {
@@ -806,9 +897,16 @@ std::string HttpService::handle_bytes(std::string_view raw, const std::string& r
     for (Exchange::Next next = exchange.after_head(ec);;) {
       using Next = Exchange::Next;
       if (next == Next::close) return out;  // a connection would wait for its deadline
-      if (next == Next::write_and_close) return out + exchange.out();
-      if (next == Next::write_and_keep) {
+      if (next == Next::write_and_close || next == Next::write_and_keep) {
         out += exchange.out();
+        std::string piece;
+        for (;;) {
+          const Exchange::Piece p = exchange.next_piece(piece);
+          if (p == Exchange::Piece::error) return out;  // a connection is aborted here
+          if (p == Exchange::Piece::none) break;
+          out += piece;
+        }
+        if (next == Next::write_and_close) return out;
         break;
       }
       if (next == Next::dispatch) {

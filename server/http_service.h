@@ -152,6 +152,9 @@ class HttpService {
   std::string answer(const HttpRequest& req, HttpResponse& res, bool keep_alive, unsigned version,
                      double elapsed_ms);
   void record(const HttpRequest& req, const HttpResponse& res, double elapsed_ms);
+  // Pulls a streamed body whole into res.body (for an HTTP/1.0 client); a problem 500
+  // if the source fails.
+  void gather_body(const HttpRequest& req, HttpResponse& res);
   bool host_allowed(std::string_view host) const;
   void compute_allowed_hosts();
   void accept_next();

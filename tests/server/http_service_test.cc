@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -146,6 +147,7 @@ class RawConnection {
     EXPECT_TRUE(connected_) << "cannot connect to port " << port;
   }
   ~RawConnection() { close(fd_); }
+  int fd() const { return fd_; }
   RawConnection(const RawConnection&) = delete;
   RawConnection& operator=(const RawConnection&) = delete;
 
@@ -628,6 +630,135 @@ TEST(HttpService, IfNoneMatchOnAnETagGets304WithoutBody) {
   ASSERT_TRUE(changed);
   EXPECT_EQ(changed->status, 200);
   EXPECT_EQ(changed->body, "immutable result");
+}
+
+// A streamed body of `total_bytes` made of deterministic pseudo-random bytes in pieces
+// of `piece_bytes` (an empty piece every tenth call, which must not end the body),
+// and the same bytes whole, to compare against.
+struct StreamedBody {
+  std::string whole;
+  std::shared_ptr<int> calls = std::make_shared<int>(0);
+  StreamedBody(size_t total_bytes, size_t piece_bytes) : piece_bytes_(piece_bytes) {
+    uint32_t x = 2463534242u;
+    whole.resize(total_bytes);
+    for (char& c : whole) {
+      x ^= x << 13;
+      x ^= x >> 17;
+      x ^= x << 5;
+      c = static_cast<char>(x & 0xffu);
+    }
+  }
+  std::function<Result<bool>(std::string*)> source(size_t fail_at_bytes = SIZE_MAX) const {
+    return [whole = &whole, calls = calls, piece = piece_bytes_, fail_at_bytes,
+            at = size_t{0}](std::string* chunk) mutable -> Result<bool> {
+      ++*calls;
+      if (at >= fail_at_bytes) return Status::Unavailable("the store went away (injected)");
+      if (*calls % 10 == 0) {
+        chunk->clear();
+        return true;
+      }
+      *chunk = whole->substr(at, piece);
+      at += chunk->size();
+      return at < whole->size();
+    };
+  }
+
+ private:
+  size_t piece_bytes_;
+};
+
+TEST(HttpService, AStreamedBodyArrivesChunkedAndByteIdentical) {
+  const StreamedBody body(8u << 20, 65536 + 17);
+  RunningService svc({}, [&](HttpService& s) {
+    s.route("GET", "/big", [&](const HttpRequest&, HttpResponse& res) {
+      res.set_header("Content-Type", "application/octet-stream");
+      res.set_header("ETag", "\"big-1\"");
+      res.body_source = body.source();
+    });
+  });
+  httplib::Client client("127.0.0.1", svc.port());
+  auto got = client.Get("/big");
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->status, 200);
+  EXPECT_EQ(got->get_header_value("Transfer-Encoding"), "chunked");
+  EXPECT_FALSE(got->has_header("Content-Length"));
+  ASSERT_EQ(got->body.size(), body.whole.size());
+  EXPECT_TRUE(got->body == body.whole);
+  // Two answers on one kept-alive connection: the last chunk ended the first.
+  auto again = client.Get("/big");
+  ASSERT_TRUE(again);
+  EXPECT_TRUE(again->body == body.whole);
+
+  // HEAD and 304 give the head only and never pull the body.
+  const int calls_before = *body.calls;
+  auto head = client.Head("/big");
+  ASSERT_TRUE(head);
+  EXPECT_EQ(head->status, 200);
+  EXPECT_EQ(head->get_header_value("Transfer-Encoding"), "chunked");
+  EXPECT_TRUE(head->body.empty());
+  auto cached = client.Get("/big", {{"If-None-Match", "\"big-1\""}});
+  ASSERT_TRUE(cached);
+  EXPECT_EQ(cached->status, 304);
+  EXPECT_TRUE(cached->body.empty());
+  EXPECT_FALSE(cached->has_header("Transfer-Encoding"));
+  EXPECT_EQ(*body.calls, calls_before);
+  // The connection still serves whole bodies after all that.
+  auto health = client.Get("/v1/health");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->status, 200);
+}
+
+TEST(HttpService, AStreamThatFailsMidwayAbortsTheConnection) {
+  const StreamedBody body(1u << 20, 4096);
+  RunningService svc({}, [&](HttpService& s) {
+    s.route("GET", "/big",
+            [&](const HttpRequest&, HttpResponse& res) { res.body_source = body.source(300000); });
+  });
+  RawConnection c(svc.port());
+  c.send_all("GET /big HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  std::string received;
+  char buf[65536];
+  for (;;) {
+    const ssize_t n = recv(c.fd(), buf, sizeof buf, 0);
+    if (n <= 0) break;
+    received.append(buf, static_cast<size_t>(n));
+  }
+  ASSERT_EQ(received.rfind("HTTP/1.1 200", 0), 0u);
+  // Cut short: no last chunk, so no client can take the body for complete.
+  EXPECT_EQ(received.find("\r\n0\r\n\r\n"), std::string::npos);
+  EXPECT_LT(received.size(), body.whole.size());
+  EXPECT_NE(svc.log().find("error streaming GET /big"), std::string::npos) << svc.log();
+  // HTTP/1.0 has no chunked coding: the body is gathered, and a failure is a 500.
+  RawConnection old(svc.port());
+  old.send_all("GET /big HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n");
+  EXPECT_EQ(old.read_status(), 500);
+}
+
+TEST(HttpService, AClientThatStopsReadingAStreamIsDroppedAtTheWriteDeadline) {
+  // 64 MiB never fits the loopback socket buffers: the server must give up, not wait.
+  const StreamedBody body(64u << 20, 1u << 20);
+  ServiceOptions options;
+  options.write_timeout_s = 1;
+  RunningService svc(options, [&](HttpService& s) {
+    s.route("GET", "/big",
+            [&](const HttpRequest&, HttpResponse& res) { res.body_source = body.source(); });
+  });
+  RawConnection c(svc.port());
+  c.send_all("GET /big HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  // The session (and with it the source) is gone within a few write deadlines. The
+  // test's own copy of `calls` keeps the count, so count the session's references.
+  bool dropped = false;
+  for (int i = 0; i < 100 && !dropped; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    dropped = body.calls.use_count() == 1 && *body.calls > 0;
+  }
+  EXPECT_TRUE(dropped) << "the stream to a client that reads nothing is still open after 10 s";
+  EXPECT_LT(static_cast<int64_t>(*body.calls) * (1 << 20), int64_t{64} << 20);
+  // And the service answers others meanwhile and afterwards.
+  httplib::Client client("127.0.0.1", svc.port());
+  auto health = client.Get("/v1/health");
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->status, 200);
 }
 
 // Without TCP_NODELAY every kept-alive answer waited ~40 ms (Nagle against
