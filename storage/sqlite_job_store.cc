@@ -900,21 +900,35 @@ Result<std::string> SqliteJobStore::frame_slice(int64_t id, int index, int64_t o
   }
   std::lock_guard<std::mutex> lock(mutex_);
   sqlite3* db = db_->handle();
+  const std::string what = "cannot read frame " + std::to_string(index) + " of " + job_name(id);
+  int64_t rowid = 0;
   {
-    // The svg is TEXT: substr() would count characters, on the BLOB it counts bytes.
-    Stmt s(db,
-           "SELECT substr(CAST(svg AS BLOB), ?3, ?4) FROM job_frames "
-           "WHERE job_id = ?1 AND frame_index = ?2");
-    s.bind(1, id).bind(2, static_cast<int64_t>(index)).bind(3, offset_bytes + 1).bind(4, max_bytes);
+    Stmt s(db, "SELECT rowid FROM job_frames WHERE job_id = ?1 AND frame_index = ?2");
+    s.bind(1, id).bind(2, static_cast<int64_t>(index));
     const int rc = s.step();
-    if (rc == SQLITE_ROW) {
-      const auto [p, n] = s.blob(0);
-      return n == 0 ? std::string() : std::string(reinterpret_cast<const char*>(p), n);
+    if (rc != SQLITE_ROW && rc != SQLITE_DONE) return sqlite_status(db, rc, what);
+    rowid = rc == SQLITE_ROW ? s.int64(0) : 0;
+  }
+  if (rowid != 0) {
+    // Incremental blob I/O reads only the pages of the slice (the svg is TEXT; the
+    // handle reads its bytes as stored). substr() would load the whole value for
+    // every slice, quadratic in the frame's size.
+    sqlite3_blob* blob = nullptr;
+    int rc = sqlite3_blob_open(db, "main", "job_frames", "svg", rowid, 0, &blob);
+    if (rc != SQLITE_OK) {
+      sqlite3_blob_close(blob);
+      return sqlite_status(db, rc, what);
     }
-    if (rc != SQLITE_DONE) {
-      return sqlite_status(db, rc,
-                           "cannot read frame " + std::to_string(index) + " of " + job_name(id));
+    const int64_t size_bytes = sqlite3_blob_bytes(blob);
+    std::string out;
+    if (offset_bytes < size_bytes) {
+      out.resize(static_cast<size_t>(std::min(max_bytes, size_bytes - offset_bytes)));
+      rc = sqlite3_blob_read(blob, out.data(), static_cast<int>(out.size()),
+                             static_cast<int>(offset_bytes));
     }
+    sqlite3_blob_close(blob);
+    if (rc != SQLITE_OK) return sqlite_status(db, rc, what);
+    return out;
   }
   if (Status st = require_result_locked(id); !st.ok()) return st;
   return Status::NotFound(job_name(id) + " has no frame " + std::to_string(index));
