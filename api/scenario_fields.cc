@@ -407,7 +407,7 @@ std::vector<FieldDef> build_table() {
       "/contact", "damping", kAll, "",
       "Normal damping law: on the overlap area's rate, or on the normal velocity.");
 
-  b.plain("", "numerics", FieldKind::kObject, kAll, "", "The time step.");
+  b.plain("", "numerics", FieldKind::kObject, kAll, "", "The time step and the threads.");
   b.field<&S::numerics, &NumericsSpec::time_step_s>(
       "/numerics", "time_step_s", kAll, "s", "Fixed time step, s; null takes the automatic step.",
       kPositive);
@@ -416,6 +416,11 @@ std::vector<FieldDef> build_table() {
       "Factor of the automatic (stable) time step, (0, 1].", {0.0, 1.0, true, false});
   b.field<&S::numerics, &NumericsSpec::force_time_step>(
       "/numerics", "force_time_step", kAll, "", "Accepts a time_step_s above the stability bound.");
+  b.field<&S::numerics, &NumericsSpec::threads>(
+      "/numerics", "threads", kAll, "",
+      "Threads the run may use, at least 1. Changes no result (not part of a result's "
+      "identity); the service gives a job at most its --threads-per-job.",
+      closed(1, limits::kMaxThreads));
 
   b.plain("", "floater", FieldKind::kObject, kM, "", "The moored floater.");
   b.field<&S::floater, &FloaterSpec::diameter_m>(

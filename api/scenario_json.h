@@ -25,6 +25,9 @@ namespace icedem::api {
 // The limits of a scenario request: every array a client sends is bounded, and every
 // polygon checked, before a job is accepted (docs/scenarios.md, "Polygon rules").
 namespace limits {
+// numerics.threads: far above any machine's cores this service runs on; a count beyond
+// the caller's cap is simply capped (icedem run --threads, serve --threads-per-job).
+inline constexpr int kMaxThreads = 256;
 // Explicit floes (ice.floes_m). A generated floe has 4..~15 vertices; 64 draws a
 // circle-like floe finely, and keeps a floe-floe contact (clipped on stack buffers of
 // the two counts together) far below the engine's kMaxPolygonVertices per body.

@@ -17,12 +17,12 @@ int Series::index_of(const std::string& channel) const {
   return -1;
 }
 
-Result<RunResult> run_scenario(const Scenario& scenario, RunObserver* observer) {
+Result<RunResult> run_scenario(const Scenario& scenario, RunObserver* observer, TaskRunner* tasks) {
   switch (scenario.type) {
     case ScenarioType::kMoored:
-      return internal::run_moored(scenario, observer);
+      return internal::run_moored(scenario, observer, tasks);
     case ScenarioType::kTowed:
-      return internal::run_towed(scenario, observer);
+      return internal::run_towed(scenario, observer, tasks);
     case ScenarioType::kImpact:
       return internal::run_impact(scenario, observer);
   }

@@ -1,7 +1,8 @@
 // run_scenario(): builds the bodies of a resolved Scenario, steps the World and
 // gathers the series, the summary and the frames a user reads.
 //
-// Pure computation: no I/O, no clock, no threads. Progress and cancellation go
+// Pure computation: no I/O, no clock, starts no threads (the caller may hand it
+// some: `tasks` below). Progress and cancellation go
 // through a RunObserver the caller supplies (the CLI prints, the server stores and
 // checks a cancel flag); wall-clock figures are the caller's to add.
 #pragma once
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "core/catenary.h"
+#include "core/parallel.h"
 #include "core/scenario.h"
 #include "core/stats.h"
 #include "core/status.h"
@@ -121,7 +123,12 @@ class RunObserver {
 
 // Runs the scenario. REQUIRES: the scenario was validated by api/ (ranges hold); the
 // core still refuses what it cannot simulate with a Status naming the field.
-Result<RunResult> run_scenario(const Scenario& scenario, RunObserver* observer);
+// `tasks` (optional, the caller's) are the threads the world may spread a step over
+// (World::set_task_runner); the result is the same bits with or without them, so the
+// caller sizes it from numerics.threads and its own limits. An impact run's single
+// floe is always stepped serially.
+Result<RunResult> run_scenario(const Scenario& scenario, RunObserver* observer,
+                               TaskRunner* tasks = nullptr);
 
 // What a run will cost, estimated before any work starts (no field is generated),
 // for the service's guard rails. The time step follows the run's own rule (the same

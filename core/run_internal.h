@@ -170,8 +170,8 @@ Status run_structure(const Scenario& s, size_t rows, double dt_cap, World* world
 // with a valid law: a guard, not physics). The cost estimate's worst case too.
 inline constexpr int kMaxStepsPerImpact = 200000;
 
-Result<RunResult> run_moored(const Scenario& s, RunObserver* observer);
-Result<RunResult> run_towed(const Scenario& s, RunObserver* observer);
+Result<RunResult> run_moored(const Scenario& s, RunObserver* observer, TaskRunner* tasks);
+Result<RunResult> run_towed(const Scenario& s, RunObserver* observer, TaskRunner* tasks);
 Result<RunResult> run_impact(const Scenario& s, RunObserver* observer);
 
 }  // namespace icedem::internal

@@ -237,7 +237,7 @@ Result<double> moored_time_step_cap(const Scenario& s) {
   return period_cap_s(natural_period_s(s.floater.mass_kg, mooring->line_stiffness().kx_n_m));
 }
 
-Result<RunResult> run_moored(const Scenario& s, RunObserver* observer) {
+Result<RunResult> run_moored(const Scenario& s, RunObserver* observer, TaskRunner* tasks) {
   // Before any work: a series the run could not index is refused at once.
   Result<size_t> rows = series_rows(s);
   if (!rows.ok()) return rows.status();
@@ -256,6 +256,7 @@ Result<RunResult> run_moored(const Scenario& s, RunObserver* observer) {
   const bool moored = s.mooring.mode == MooringMode::kMoored;
 
   World world(world_params(s));
+  world.set_task_runner(tasks);
   StructureSpec floater;
   for (const Vec2& v : body) floater.outline.push_back(v + fs.initial_offset_m);
   floater.mass_kg = fs.mass_kg;

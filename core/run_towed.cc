@@ -27,7 +27,7 @@ double towed_time_step_cap(const Scenario& s) {
   return leg_period / 50.0;
 }
 
-Result<RunResult> run_towed(const Scenario& s, RunObserver* observer) {
+Result<RunResult> run_towed(const Scenario& s, RunObserver* observer, TaskRunner* tasks) {
   // Before any work: a series the run could not index is refused at once.
   Result<size_t> rows = series_rows(s);
   if (!rows.ok()) return rows.status();
@@ -38,6 +38,7 @@ Result<RunResult> run_towed(const Scenario& s, RunObserver* observer) {
   const Vec2 start{radius + 10.0, 0.0};
 
   World world(world_params(s));
+  world.set_task_runner(tasks);
   StructureSpec berg;
   berg.outline = circle_polygon(start, tw.iceberg_diameter_m);
   berg.mass_kg = towed_iceberg_mass_kg(s);

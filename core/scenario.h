@@ -126,6 +126,9 @@ struct NumericsSpec {
   std::optional<double> time_step_s;  // absent: the automatic step
   double time_step_factor = 0.05;     // Eq. 15 factor (see docs/model.md on stability)
   bool force_time_step = false;       // accept a time_step_s above the bound
+  // Threads the run may use (>= 1). Not part of the result: every count gives the same
+  // bits; the caller caps it (icedem run --threads, icedem serve --threads-per-job).
+  int threads = 1;
 };
 
 struct OutputSpec {

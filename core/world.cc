@@ -351,7 +351,6 @@ void World::compute_contact_forces() {
   next_history_keys_.resize(candidates);
   next_history_.resize(candidates);
   stats_ = {};
-  const ContactParams& cp = params_.contact;
   const double inv_dt = 1.0 / dt_;
   // Each body's side of a contact, once per body rather than once per pair. What only
   // changes with the arrays (outline, box, frame, ...) is set again when they may have
@@ -381,72 +380,46 @@ void World::compute_contact_forces() {
     body.velocity = {gx_[b].r[1] * inv_dt, gy_[b].r[1] * inv_dt};
     body.yaw_rate = gyaw_[b].r[1] * inv_dt;
   }
-  const uint64_t* const old_keys = history_keys_.data();
-  const size_t old_count = history_keys_.size();
-  size_t h = 0;
   size_t count = 0;
-  // In batches, so that an interruptible step asks its caller between two batches; the
-  // order of the pairs, and so every sum, is the plain loop's.
+  // In batches, so that an interruptible step asks its caller between two batches.
+  // Within a batch the chunks are evaluated on the task runner's threads, each into
+  // its own slots; then one serial pass sums the contacts and packs their records and
+  // histories, in the order of the pairs: every sum, and so every bit, is the plain
+  // loop's whatever the number of threads or chunks.
   const size_t pair_count = pairs_.size();
+  const size_t threads = task_runner_ != nullptr ? task_runner_->concurrency() : 1;
   for (size_t begin = 0; begin < pair_count; begin += kInterruptPairs) {
     if (begin > 0 && keep_going_ != nullptr && !(*keep_going_)()) {
       abandoned_ = true;
       return;
     }
     const size_t end = std::min(pair_count, begin + kInterruptPairs);
-    for (size_t p = begin; p < end; ++p) {
-      const BodyPair& pair = pairs_[p];
-      const BodyId i = pair.first, j = pair.second;
-      // Boxes overlap but the bounding circles do not: no contact, and no clipping. In a
-      // dense pack this rejects a good part of the candidates for one distance test.
-      const ContactBody& bi = contact_bodies_[i];
-      const ContactBody& bj = contact_bodies_[j];
-      const Vec2 ci = bi.centroid, cj = bj.centroid;
-      const double reach = radius_[i] + radius_[j];
-      if (kind_[i] != BodyKind::kWall && norm_squared(cj - ci) > reach * reach) continue;
-
-      const uint64_t key = pair_key(pair);
-      while (h < old_count && old_keys[h] < key) ++h;
-      ContactHistory* const history = &next_history_[count];
-      *history = h < old_count && old_keys[h] == key ? history_[h] : ContactHistory{};
-
-      // Pair constants: i < j and large bodies come first, so a floe is always j
-      // unless both are floes.
-      PairConstants pc;
-      if (kind_[i] == BodyKind::kFloe) {
-        pc = {std::min(thickness_[i], thickness_[j]), mass_[i] * mass_[j] / (mass_[i] + mass_[j]),
-              cp.friction_ice_ice};
-      } else if (kind_[i] == BodyKind::kStructure) {
-        const bool free = motion_[i] == Motion::kFree;
-        pc = {thickness_[i] > 0.0 ? thickness_[i] : thickness_[j],
-              free ? mass_[i] * mass_[j] / (mass_[i] + mass_[j]) : mass_[j],
-              cp.friction_ice_structure};
-      } else {
-        pc = {thickness_[j], mass_[j], cp.friction_ice_wall};
-      }
-      // Constructed in place: the result is written straight into the record.
-      ContactRecord* const record = ::new (&contacts_[count])
-          ContactRecord{i, j, evaluate_contact(bi, bj, pc, law_, dt_, history)};
-      const ContactResult& r = record->result;
-      if (!r.touching) continue;
-
-      next_history_keys_[count] = key;
-      ++count;
-      ++stats_.contacts;
-      stats_.invalid_contacts += r.valid ? 0 : 1;
-      stats_.capped_contacts += r.pressure_capped ? 1 : 0;
-      stats_.max_pressure_pa = std::max(stats_.max_pressure_pa, r.pressure_pa);
-
-      const Vec2 f = r.force_on_j;
-      const double mi = -cross(r.point - ci, f);
-      const double mj = cross(r.point - cj, f);
-      force_[i] -= f;
-      moment_[i] += mi;
-      force_[j] += f;
-      moment_[j] += mj;
-      if (is_large_[i]) {
-        contact_force_[i] -= f;
-        contact_moment_[i] += mi;
+    // A few chunks a thread, so that one thread's dense corner does not leave the
+    // others idle; not so small that handing them out costs more than a contact.
+    constexpr size_t kMinChunkPairs = 64;
+    const size_t chunks =
+        threads == 1 ? 1
+                     : std::max<size_t>(1, std::min(4 * threads, (end - begin) / kMinChunkPairs));
+    const size_t chunk_pairs = (end - begin + chunks - 1) / chunks;
+    if (chunk_contacts_.size() < chunks) chunk_contacts_.resize(chunks);
+    auto evaluate_chunk = [&](size_t c) {
+      const size_t from = begin + c * chunk_pairs;
+      chunk_contacts_[c] = evaluate_pairs(from, std::min(end, from + chunk_pairs));
+    };
+    if (chunks == 1) {
+      evaluate_chunk(0);
+    } else {
+      task_runner_->run(chunks, evaluate_chunk);
+    }
+    for (size_t c = 0; c < chunks; ++c) {
+      const size_t from = begin + c * chunk_pairs;
+      for (size_t slot = from; slot < from + chunk_contacts_[c]; ++slot, ++count) {
+        if (slot != count) {
+          contacts_[count] = contacts_[slot];
+          next_history_[count] = next_history_[slot];
+          next_history_keys_[count] = next_history_keys_[slot];
+        }
+        accumulate_contact(count);
       }
     }
   }
@@ -455,6 +428,80 @@ void World::compute_contact_forces() {
   next_history_.resize(count);
   history_keys_.swap(next_history_keys_);
   history_.swap(next_history_);
+}
+
+size_t World::evaluate_pairs(size_t begin, size_t end) {
+  const ContactParams& cp = params_.contact;
+  const uint64_t* const old_keys = history_keys_.data();
+  const size_t old_count = history_keys_.size();
+  // The old history is sorted by key, as the pairs are: find this range's start once,
+  // then walk along with the pairs.
+  size_t h = begin < end ? static_cast<size_t>(std::lower_bound(old_keys, old_keys + old_count,
+                                                                pair_key(pairs_[begin])) -
+                                               old_keys)
+                         : old_count;
+  size_t count = begin;
+  for (size_t p = begin; p < end; ++p) {
+    const BodyPair& pair = pairs_[p];
+    const BodyId i = pair.first, j = pair.second;
+    // Boxes overlap but the bounding circles do not: no contact, and no clipping. In a
+    // dense pack this rejects a good part of the candidates for one distance test.
+    const ContactBody& bi = contact_bodies_[i];
+    const ContactBody& bj = contact_bodies_[j];
+    const Vec2 ci = bi.centroid, cj = bj.centroid;
+    const double reach = radius_[i] + radius_[j];
+    if (kind_[i] != BodyKind::kWall && norm_squared(cj - ci) > reach * reach) continue;
+
+    const uint64_t key = pair_key(pair);
+    while (h < old_count && old_keys[h] < key) ++h;
+    ContactHistory* const history = &next_history_[count];
+    *history = h < old_count && old_keys[h] == key ? history_[h] : ContactHistory{};
+
+    // Pair constants: i < j and large bodies come first, so a floe is always j
+    // unless both are floes.
+    PairConstants pc;
+    if (kind_[i] == BodyKind::kFloe) {
+      pc = {std::min(thickness_[i], thickness_[j]), mass_[i] * mass_[j] / (mass_[i] + mass_[j]),
+            cp.friction_ice_ice};
+    } else if (kind_[i] == BodyKind::kStructure) {
+      const bool free = motion_[i] == Motion::kFree;
+      pc = {thickness_[i] > 0.0 ? thickness_[i] : thickness_[j],
+            free ? mass_[i] * mass_[j] / (mass_[i] + mass_[j]) : mass_[j],
+            cp.friction_ice_structure};
+    } else {
+      pc = {thickness_[j], mass_[j], cp.friction_ice_wall};
+    }
+    // Constructed in place: the result is written straight into the record. The slot
+    // of a pair that turns out not to touch is reused by the next.
+    const ContactRecord* const record = ::new (&contacts_[count])
+        ContactRecord{i, j, evaluate_contact(bi, bj, pc, law_, dt_, history)};
+    if (!record->result.touching) continue;
+    next_history_keys_[count] = key;
+    ++count;
+  }
+  return count - begin;
+}
+
+void World::accumulate_contact(size_t slot) {
+  const ContactRecord& record = contacts_[slot];
+  const BodyId i = record.i, j = record.j;
+  const ContactResult& r = record.result;
+  ++stats_.contacts;
+  stats_.invalid_contacts += r.valid ? 0 : 1;
+  stats_.capped_contacts += r.pressure_capped ? 1 : 0;
+  stats_.max_pressure_pa = std::max(stats_.max_pressure_pa, r.pressure_pa);
+
+  const Vec2 f = r.force_on_j;
+  const double mi = -cross(r.point - contact_bodies_[i].centroid, f);
+  const double mj = cross(r.point - contact_bodies_[j].centroid, f);
+  force_[i] -= f;
+  moment_[i] += mi;
+  force_[j] += f;
+  moment_[j] += mj;
+  if (is_large_[i]) {
+    contact_force_[i] -= f;
+    contact_moment_[i] += mi;
+  }
 }
 
 void World::compute_water_forces() {

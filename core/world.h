@@ -13,6 +13,11 @@
 // core/gear.h). A structure is free, fixed, or driven at a prescribed velocity. Walls
 // never move. A free structure may carry an ExternalLoad (mooring, towing lines).
 //
+// Threads: step() starts none, but it may spread the contact evaluation and the
+// per-body geometry over a TaskRunner (core/parallel.h) its caller hands it with
+// set_task_runner(). Each task writes only its own slots and one serial pass sums them
+// in the pairs' order, so the result is the same bits whatever the runner.
+//
 // Thread safety: a World is used by one thread at a time.
 #pragma once
 
@@ -27,6 +32,7 @@
 #include "core/broadphase.h"
 #include "core/contact.h"
 #include "core/gear.h"
+#include "core/parallel.h"
 #include "core/params.h"
 #include "core/polygon.h"
 #include "core/status.h"
@@ -125,6 +131,11 @@ class World {
   // REQUIRES: remove.size() == floe_count().
   int remove_floes(std::span<const uint8_t> remove);
 
+  // The threads step() may use (null, the default: the calling thread alone). The
+  // runner stays owned by the caller and must outlive the world's use of it. Changes
+  // no bit of any result.
+  void set_task_runner(TaskRunner* runner) { task_runner_ = runner; }
+
   // --- Time step (docs/model.md §7).
   // dt = factor * pi * sqrt(min over floes of m / (E h)); 0 when there is no floe.
   double stable_time_step(double factor) const;
@@ -204,6 +215,11 @@ class World {
   void predict();
   void update_geometry();
   void compute_contact_forces();
+  // Evaluates the candidates pairs_[begin, end): the touching ones' records, histories
+  // and keys go to the slots from `begin` on, in pair order; returns how many.
+  size_t evaluate_pairs(size_t begin, size_t end);
+  // Adds the contact in slot `slot` to the forces, moments, loads and stats_.
+  void accumulate_contact(size_t slot);
   void compute_water_forces();
   void compute_external_loads();
   void correct();
@@ -218,6 +234,7 @@ class World {
   bool needs_prime_ = true;                // the Gear accelerations must be set from the forces
   bool abandoned_ = false;                 // a step was interrupted part way: the state is unusable
   const KeepGoing* keep_going_ = nullptr;  // during an interruptible call, else null
+  TaskRunner* task_runner_ = nullptr;      // the caller's, or null (serial)
 
   // Per body (index = BodyId): one std::vector column each, listed once here. Every
   // column is visited by for_each_body_column(): add_body() appends a value-initialised
@@ -290,6 +307,7 @@ class World {
   // grows, so that the records are written in place (no copy per contact).
   std::vector<ContactRecord> contacts_;
   size_t contact_count_ = 0;
+  std::vector<size_t> chunk_contacts_;             // per chunk of a batch: touching pairs
   std::vector<ContactBody> contact_bodies_;        // per body, updated every step
   const Vec2* contact_bodies_vertices_ = nullptr;  // world_vertices_.data() they were set for
   StepStats stats_;

@@ -31,7 +31,7 @@ configure_file("${CMAKE_CURRENT_BINARY_DIR}/web_page_data.cc.new"
 list(APPEND ICEDEM_SERVER_SOURCES "${CMAKE_CURRENT_BINARY_DIR}/web_page_data.cc")
 
 add_library(icedem_server_lib STATIC ${ICEDEM_SERVER_SOURCES})
-target_link_libraries(icedem_server_lib PUBLIC icedem_api icedem_storage icedem_validation
+target_link_libraries(icedem_server_lib PUBLIC icedem_api icedem_storage icedem_validation icedem_thread_pool
                                                Boost::headers
                                                Threads::Threads icedem_options
                                         PRIVATE OpenSSL::Crypto)

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "api/problem.h"
+#include "api/scenario_json.h"
 #include "icedem/version.h"
 #include "server/api_routes.h"
 #include "server/auth.h"
@@ -49,6 +50,7 @@ struct ServeArgs {
   ServiceOptions service;
   std::string db_path = "icedem.db";
   int workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int threads_per_job = 1;  // --threads-per-job: numerics.threads is capped at it
   double max_cost = JobServiceOptions{}.max_cost;
   int max_queue = JobServiceOptions{}.max_queue;
   double max_job_memory_bytes = JobServiceOptions{}.max_job_memory_bytes;
@@ -105,6 +107,10 @@ std::optional<ServeArgs> parse_serve(const std::vector<std::string>& args, std::
       auto v = int_value(1, 256);
       if (!v) return std::nullopt;
       a.workers = *v;
+    } else if (flag == "--threads-per-job") {
+      auto v = int_value(1, api::limits::kMaxThreads);
+      if (!v) return std::nullopt;
+      a.threads_per_job = *v;
     } else if (flag == "--db") {
       auto v = value();
       if (!v) return std::nullopt;
@@ -202,6 +208,7 @@ int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   RealClock clock;
   JobServiceOptions job_options;
   job_options.workers = a->workers;
+  job_options.threads_per_job = a->threads_per_job;
   // No connection holds an io thread (the server is event-driven), but handlers run on
   // them and read the store while the workers write it: keep one more io thread than
   // workers so that answers never wait behind every worker's result write.
@@ -266,12 +273,14 @@ std::string usage_text() {
          "               [--max-cost FLOE_STEPS] [--max-queue N] [--max-body-bytes N]\n"
          "               [--retain-days DAYS] [--tokens FILE] [--insecure-no-auth]\n"
          "               [--allowed-hosts H1,H2] [--max-job-memory-bytes N]\n"
-         "               [--max-samples N] [--max-attempts N]\n"
+         "               [--max-samples N] [--max-attempts N] [--threads-per-job N]\n"
          "      HTTP service (default 127.0.0.1:8080, SQLite store icedem.db,\n"
-         "      one worker per core). SIGINT/SIGTERM stop it cleanly; jobs that were\n"
-         "      running run again at the next start. --retain-days deletes finished\n"
-         "      jobs and their results that many days after they finished (default:\n"
-         "      keep everything). --tokens FILE turns on bearer tokens (docs/api.md);\n"
+         "      one worker per core; a job steps on min(numerics.threads,\n"
+         "      --threads-per-job) threads, default 1). SIGINT/SIGTERM stop it\n"
+         "      cleanly; jobs that were running run again at the next start.\n"
+         "      --retain-days deletes finished jobs and their results that many days\n"
+         "      after they finished (default: keep everything). --tokens FILE turns on bearer "
+         "tokens (docs/api.md);\n"
          "      without it only a loopback --host is allowed, unless --insecure-no-auth.\n"
          "      --allowed-hosts lists the Host header values answered (default: the\n"
          "      loopback names, or any host when serving on 0.0.0.0). A job over a cost\n"
@@ -282,11 +291,12 @@ std::string usage_text() {
          "  icedem token new NAME [--role user|admin] [--max-queued N]\n"
          "      Print a fresh token (line 1) and its entry for the --tokens file (line 2;\n"
          "      defaults: role user, max_queued 100). The token is stored nowhere.\n"
-         "  icedem run SCENARIO.json [--out DIR] [--no-limits] [--estimate]\n"
+         "  icedem run SCENARIO.json [--out DIR] [--threads N] [--no-limits] [--estimate]\n"
          "      Run one job locally; writes DIR/summary.json, series.csv, scenario.json\n"
          "      and frames/*.svg (DIR defaults to SCENARIO.out). '-' reads standard input.\n"
          "      A job over the service's default cost limits is refused unless --no-limits;\n"
-         "      --estimate prints the cost estimate (JSON) and runs nothing.\n"
+         "      --estimate prints the cost estimate (JSON) and runs nothing. --threads N\n"
+         "      steps the run on N threads (default: numerics.threads); same result.\n"
          "  icedem presets [NAME]\n"
          "      List the presets, or print one as a scenario.\n"
          "  icedem study STUDY.json [--out DIR] [--threads N] [--no-limits]\n"

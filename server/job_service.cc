@@ -11,6 +11,7 @@
 #include "api/scenario_json.h"
 #include "api/study_json.h"
 #include "core/run.h"
+#include "core/threads/thread_pool.h"
 #include "server/cost_check.h"
 
 namespace icedem::server {
@@ -399,7 +400,9 @@ void JobService::run_job(const storage::JobRecord& job) {
   }
   StoreObserver observer(store_, clock_, job.id, options_.owner, options_.progress_interval_s,
                          options_.lease_s, cancel);
-  Result<RunResult> result = run_scenario(parsed.scenario, &observer);
+  ThreadPool pool(static_cast<size_t>(
+      std::clamp(parsed.scenario.numerics.threads, 1, std::max(1, options_.threads_per_job))));
+  Result<RunResult> result = run_scenario(parsed.scenario, &observer, &pool);
   const double wall = clock_->monotonic_s() - start;
   if (!result.ok()) {
     if (result.status().code() == StatusCode::kCancelled) {

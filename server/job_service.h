@@ -36,7 +36,11 @@
 namespace icedem::server {
 
 struct JobServiceOptions {
-  int workers = 2;                   // simulation threads, >= 1
+  int workers = 2;  // jobs run at once, >= 1
+  // The most threads one job may step on, >= 1: a job gets min(numerics.threads, this),
+  // so up to workers x threads_per_job threads simulate at once. Results do not depend
+  // on it (core/parallel.h).
+  int threads_per_job = 1;
   double lease_s = 120.0;            // a claimed job's lease, renewed with every progress write
   double progress_interval_s = 0.5;  // how often progress goes to the store
   double max_cost = 2.0e10;          // refuse jobs above this estimate (floes x steps)

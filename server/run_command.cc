@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include "api/result_json.h"
 #include "api/scenario_json.h"
 #include "core/run.h"
+#include "core/threads/thread_pool.h"
 #include "server/cost_check.h"
 
 namespace icedem::server {
@@ -83,8 +85,20 @@ int run_command(const std::vector<std::string>& args, std::ostream& out, std::os
   std::string out_dir;
   bool no_limits = false;
   bool estimate_only = false;
+  std::optional<int> threads;  // --threads: overrides numerics.threads
   for (size_t i = 1; i < args.size(); ++i) {
-    if (args[i] == "--no-limits") {
+    if (args[i] == "--threads") {
+      int n = 0;
+      const std::string v = i + 1 < args.size() ? args[++i] : "";
+      const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
+      if (ec != std::errc{} || end != v.data() + v.size() || n < 1 ||
+          n > api::limits::kMaxThreads) {
+        err << "icedem run: --threads must be a whole number in [1, " << api::limits::kMaxThreads
+            << "]\n";
+        return 2;
+      }
+      threads = n;
+    } else if (args[i] == "--no-limits") {
       no_limits = true;
     } else if (args[i] == "--estimate") {
       estimate_only = true;
@@ -175,7 +189,9 @@ int run_command(const std::vector<std::string>& args, std::ostream& out, std::os
   // instead of terminating (the service never gets here, its estimate refuses first).
   std::optional<Result<RunResult>> run;
   try {
-    run.emplace(run_scenario(parsed.scenario, &progress));
+    // The thread count changes no bit of the result, only how soon it comes.
+    ThreadPool pool(static_cast<size_t>(threads.value_or(parsed.scenario.numerics.threads)));
+    run.emplace(run_scenario(parsed.scenario, &progress, &pool));
   } catch (const std::bad_alloc&) {
     progress.done();
     err << "icedem run: out of memory: the run needs more memory than this machine gives it"

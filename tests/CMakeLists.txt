@@ -14,7 +14,7 @@ function(icedem_module_tests module)
                        PROPERTIES ENVIRONMENT "ICEDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
-icedem_module_tests(core icedem_core)
+icedem_module_tests(core icedem_core icedem_thread_pool)
 # core/ names bad inputs by FieldId; no JSON Pointer string literal may appear in it
 # (api/field_paths.cc maps the ids). The lexer's own check runs first.
 add_test(NAME core.no_json_pointers_self_test

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "core/run.h"
+#include "core/threads/thread_pool.h"
 #include "support/moored_scenarios.h"
 
 namespace icedem {
@@ -102,6 +103,30 @@ TEST(ScenarioMoored, ShortKullukRunHasLoadsAndOffsetsAndRepeatsExactly) {
   EXPECT_EQ(a->summary.ice_load->max, b->summary.ice_load->max);
   EXPECT_EQ(a->summary.mooring_load->p99, b->summary.mooring_load->p99);
   EXPECT_EQ(a->summary.offset->max_x_m, b->summary.offset->max_x_m);
+  ASSERT_EQ(a->series.samples(), b->series.samples());
+  for (size_t c = 0; c < a->series.columns.size(); ++c) {
+    EXPECT_EQ(a->series.columns[c], b->series.columns[c]) << a->series.channels[c];
+  }
+}
+
+// numerics.threads changes how a run is computed, never what: a moored run in ice on
+// two threads has the one-thread run's summary and series, bit for bit.
+TEST(ScenarioMoored, TwoThreadsGiveTheOneThreadSummaryAndSeries) {
+  Scenario s = test::small_field_moored(400.0, 150.0);
+  s.ice.concentration = 0.8;
+  s.output.frames = 0;
+  ThreadPool one(1), two(2);
+  Result<RunResult> a = run_scenario(s, nullptr, &one);
+  Result<RunResult> b = run_scenario(s, nullptr, &two);
+  ASSERT_TRUE(a.ok()) << a.status().ToString();
+  ASSERT_TRUE(b.ok()) << b.status().ToString();
+  EXPECT_GT(a->summary.ice_load->max, 0.0);  // the floater met the ice
+  EXPECT_EQ(a->summary.ice_load->max, b->summary.ice_load->max);
+  EXPECT_EQ(a->summary.ice_load->mean, b->summary.ice_load->mean);
+  EXPECT_EQ(a->summary.mooring_load->p99, b->summary.mooring_load->p99);
+  EXPECT_EQ(a->summary.offset->max_m, b->summary.offset->max_m);
+  EXPECT_EQ(a->summary.numerics.max_pressure_pa, b->summary.numerics.max_pressure_pa);
+  EXPECT_EQ(a->summary.numerics.invalid_contacts, b->summary.numerics.invalid_contacts);
   ASSERT_EQ(a->series.samples(), b->series.samples());
   for (size_t c = 0; c < a->series.columns.size(); ++c) {
     EXPECT_EQ(a->series.columns[c], b->series.columns[c]) << a->series.channels[c];

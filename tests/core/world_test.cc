@@ -12,6 +12,7 @@
 #include "core/grid_field.h"
 #include "core/ice_field.h"
 #include "core/polygon.h"
+#include "core/threads/thread_pool.h"
 #include "support/world_bodies.h"
 
 namespace icedem {
@@ -643,6 +644,62 @@ TEST(World, InterruptibleStepsAskBetweenBatchesAndOtherwiseChangeNoBit) {
   EXPECT_FALSE(stopped.step(yes));
   EXPECT_FALSE(stopped.prepare(yes));
   EXPECT_EQ(stop_calls, 1);
+}
+
+// The contacts of the last step as a comparable list: pair, force and point bits.
+std::vector<std::tuple<BodyId, BodyId, double, double, double, double>> contact_list(
+    const World& w) {
+  std::vector<std::tuple<BodyId, BodyId, double, double, double, double>> out;
+  for (const ContactRecord& c : w.contacts()) {
+    out.emplace_back(c.i, c.j, c.result.force_on_j.x, c.result.force_on_j.y, c.result.point.x,
+                     c.result.point.y);
+  }
+  return out;
+}
+
+// Threads inside one step: the golden world stepped on 1, 2 and 4 threads gives the
+// golden hash itself (the same constant as the serial test above), and the same
+// contacts, loads and statistics at the end: the thread count is not part of a result.
+TEST(World, GoldenDeterminismHashIsTheSameOnOneTwoAndFourThreads) {
+  World serial = golden_world();
+  for (int n = 0; n < 600; ++n) serial.step();
+  for (size_t threads : {1u, 2u, 4u}) {
+    ThreadPool pool(threads);
+    World w = golden_world();
+    w.set_task_runner(&pool);
+    for (int n = 0; n < 600; ++n) w.step();
+    EXPECT_EQ(hash_poses(w), 0xe53687228c3a2729ULL) << threads << " threads";
+    EXPECT_EQ(contact_list(w), contact_list(serial)) << threads << " threads";
+    EXPECT_EQ(w.contact_load(0).force.x, serial.contact_load(0).force.x);
+    EXPECT_EQ(w.contact_load(0).moment, serial.contact_load(0).moment);
+    EXPECT_EQ(w.stats().contacts, serial.stats().contacts);
+    EXPECT_EQ(w.stats().max_pressure_pa, serial.stats().max_pressure_pa);
+  }
+}
+
+// The dense pack has several batches of candidates (kInterruptPairs), each split in
+// chunks over the threads: an interruptible threaded step is still the plain serial
+// step bit for bit, asks its caller between batches, and stops when told to.
+TEST(World, ThreadedInterruptibleStepsMatchThePlainSerialStep) {
+  World plain = dense_pack();
+  World threaded = dense_pack();
+  ThreadPool pool(2);
+  threaded.set_task_runner(&pool);
+  int calls = 0;
+  const World::KeepGoing yes = [&] { return ++calls > 0; };
+  for (int n = 0; n < 3; ++n) {
+    plain.step();
+    EXPECT_TRUE(threaded.step(yes));
+  }
+  EXPECT_GE(calls, 3);
+  EXPECT_EQ(hash_poses(plain), hash_poses(threaded));
+  EXPECT_EQ(contact_list(plain), contact_list(threaded));
+
+  World stopped = dense_pack();
+  stopped.set_task_runner(&pool);
+  const World::KeepGoing no = [] { return false; };
+  EXPECT_FALSE(stopped.step(no));
+  EXPECT_TRUE(stopped.abandoned());
 }
 
 }  // namespace

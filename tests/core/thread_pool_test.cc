@@ -1,0 +1,77 @@
+#include "core/threads/thread_pool.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include "core/parallel.h"
+
+namespace icedem {
+namespace {
+
+// Every task index runs exactly once, for task counts below, at and above the thread
+// count, and the pool can be used again and again (each run a new generation).
+TEST(ThreadPool, RunsEveryTaskExactlyOnce) {
+  for (size_t threads : {1u, 2u, 4u}) {
+    ThreadPool pool(threads);
+    EXPECT_EQ(pool.concurrency(), threads);
+    for (size_t tasks : {0u, 1u, 2u, 3u, 7u, 1000u}) {
+      std::vector<std::atomic<int>> runs(tasks);
+      pool.run(tasks, [&](size_t t) { runs[t].fetch_add(1, std::memory_order_relaxed); });
+      for (size_t t = 0; t < tasks; ++t) EXPECT_EQ(runs[t].load(), 1) << threads << " " << t;
+    }
+  }
+}
+
+// Many short runs back to back, as a step makes them: every run's writes are complete
+// and visible when run() returns (sum by hand: 0 + 1 + ... + 63 = 2016 a run).
+TEST(ThreadPool, ManyShortRunsEachSeeAllTheirTasksDone) {
+  ThreadPool pool(3);
+  std::vector<long> slots(64);
+  long total = 0;
+  for (int round = 0; round < 1000; ++round) {
+    pool.run(slots.size(), [&](size_t t) { slots[t] = static_cast<long>(t); });
+    for (long v : slots) total += v;
+    std::fill(slots.begin(), slots.end(), -1000);
+  }
+  EXPECT_EQ(total, 1000L * 2016L);
+}
+
+// Two tasks that each wait for the other to have started can only both finish when
+// they run at the same time: a pool of two threads does run them together. (Bounded
+// wait, so that a pool that ran them one after the other fails instead of hanging.)
+TEST(ThreadPool, TwoThreadsRunTasksAtTheSameTime) {
+  ThreadPool pool(2);
+  std::atomic<int> started{0};
+  std::atomic<int> met{0};
+  pool.run(2, [&](size_t) {
+    started.fetch_add(1);
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (started.load() < 2 && std::chrono::steady_clock::now() < give_up) {
+      std::this_thread::yield();
+    }
+    if (started.load() == 2) met.fetch_add(1);
+  });
+  EXPECT_EQ(met.load(), 2);
+}
+
+TEST(SerialTaskRunner, RunsTheTasksInOrderOnTheCallingThread) {
+  SerialTaskRunner serial;
+  EXPECT_EQ(serial.concurrency(), 1u);
+  std::vector<size_t> order;
+  const std::thread::id caller = std::this_thread::get_id();
+  bool same_thread = true;
+  serial.run(5, [&](size_t t) {
+    order.push_back(t);
+    same_thread &= std::this_thread::get_id() == caller;
+  });
+  EXPECT_EQ(order, (std::vector<size_t>{0, 1, 2, 3, 4}));
+  EXPECT_TRUE(same_thread);
+}
+
+}  // namespace
+}  // namespace icedem
