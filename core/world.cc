@@ -287,9 +287,28 @@ Vec2 World::water_drag_force(BodyId b) const {
   return linear_drag_[b] * norm(u) * u;
 }
 
-void World::predict() {
+template <class F>
+void World::for_body_chunks(F&& f) {
+  // Below a few hundred bodies a chunk costs less than handing it to another thread.
+  constexpr size_t kMinChunkBodies = 256;
   const size_t n = kind_.size();
-  for (size_t b = 0; b < n; ++b) {
+  const size_t threads = task_runner_ != nullptr ? task_runner_->concurrency() : 1;
+  const size_t chunks = threads == 1 ? 1 : std::clamp<size_t>(n / kMinChunkBodies, 1, 2 * threads);
+  if (chunks == 1) {
+    f(size_t{0}, n);
+    return;
+  }
+  const size_t per_chunk = (n + chunks - 1) / chunks;
+  task_runner_->run(
+      chunks, [&](size_t c) { f(std::min(n, c * per_chunk), std::min(n, (c + 1) * per_chunk)); });
+}
+
+void World::predict() {
+  for_body_chunks([this](size_t from, size_t to) { predict(from, to); });
+}
+
+void World::predict(size_t from, size_t to) {
+  for (size_t b = from; b < to; ++b) {
     switch (motion_[b]) {
       case Motion::kFree:
         gx_[b].predict();
@@ -310,8 +329,11 @@ void World::predict() {
 }
 
 void World::update_geometry() {
-  const size_t n = kind_.size();
-  for (size_t b = 0; b < n; ++b) {
+  for_body_chunks([this](size_t from, size_t to) { update_geometry(from, to); });
+}
+
+void World::update_geometry(size_t from, size_t to) {
+  for (size_t b = from; b < to; ++b) {
     if (motion_[b] == Motion::kFixed) continue;  // walls and fixed structures never move
     const double yaw = gyaw_[b].r[0];
     const double cs = std::cos(yaw), sn = std::sin(yaw);
@@ -505,10 +527,13 @@ void World::accumulate_contact(size_t slot) {
 }
 
 void World::compute_water_forces() {
+  for_body_chunks([this](size_t from, size_t to) { compute_water_forces(from, to); });
+}
+
+void World::compute_water_forces(size_t from, size_t to) {
   const Vec2 current = params_.water.current_m_s;
   const double inv_dt = 1.0 / dt_;
-  const size_t n = kind_.size();
-  for (size_t b = 0; b < n; ++b) {
+  for (size_t b = from; b < to; ++b) {
     if (motion_[b] != Motion::kFree) continue;
     if (linear_drag_[b] != 0.0) {
       const Vec2 u = current - Vec2{gx_[b].r[1] * inv_dt, gy_[b].r[1] * inv_dt};
@@ -538,8 +563,11 @@ void World::compute_external_loads() {
 }
 
 void World::correct() {
-  const size_t n = kind_.size();
-  for (size_t b = 0; b < n; ++b) {
+  for_body_chunks([this](size_t from, size_t to) { correct(from, to); });
+}
+
+void World::correct(size_t from, size_t to) {
+  for (size_t b = from; b < to; ++b) {
     if (motion_[b] != Motion::kFree) continue;
     gx_[b].correct(force_[b].x * inv_mass_[b], dt_);
     gy_[b].correct(force_[b].y * inv_mass_[b], dt_);

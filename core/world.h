@@ -212,8 +212,16 @@ class World {
                           double thickness, Motion motion, const Twist& twist);
   void prime();
   void evaluate_forces();
+  // Calls f(from, to) on consecutive ranges of the bodies covering them all, in
+  // parallel on the task runner when there are enough bodies: for per-body work only
+  // (each body's bits are then the same whichever range or thread computes it).
+  template <class F>
+  void for_body_chunks(F&& f);
+  // The per-body steps, each over all bodies and over the bodies [from, to).
   void predict();
+  void predict(size_t from, size_t to);
   void update_geometry();
+  void update_geometry(size_t from, size_t to);
   void compute_contact_forces();
   // Evaluates the candidates pairs_[begin, end): the touching ones' records, histories
   // and keys go to the slots from `begin` on, in pair order; returns how many.
@@ -221,8 +229,10 @@ class World {
   // Adds the contact in slot `slot` to the forces, moments, loads and stats_.
   void accumulate_contact(size_t slot);
   void compute_water_forces();
+  void compute_water_forces(size_t from, size_t to);
   void compute_external_loads();
   void correct();
+  void correct(size_t from, size_t to);
 
   WorldParams params_;
   ContactLaw law_;
