@@ -12,6 +12,7 @@ endif()
 
 option(ICEDEM_WERROR "Treat compiler warnings as errors" ON)
 option(ICEDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ICEDEM_TSAN "Build with ThreadSanitizer (the threaded step and the service)" OFF)
 option(ICEDEM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ICEDEM_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(ICEDEM_FUZZ "Instrument everything for libFuzzer (clang) and build the fuzz/ targets" OFF)

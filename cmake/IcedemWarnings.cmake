@@ -9,6 +9,11 @@ target_compile_options(icedem_options INTERFACE
 if(ICEDEM_WERROR)
   target_compile_options(icedem_options INTERFACE -Werror)
 endif()
+if(ICEDEM_TSAN)
+  target_compile_options(icedem_options INTERFACE -fsanitize=thread -fno-omit-frame-pointer
+    -Wno-maybe-uninitialized)
+  target_link_options(icedem_options INTERFACE -fsanitize=thread)
+endif()
 if(ICEDEM_SANITIZE)
   # GCC 12's -Wmaybe-uninitialized reports false positives inside libstdc++ (std::regex,
   # std::function) once the sanitizers instrument it; the release build keeps the check.

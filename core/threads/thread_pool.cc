@@ -1,5 +1,6 @@
 #include "core/threads/thread_pool.h"
 
+#include <algorithm>
 #include <cassert>
 #include <mutex>
 
@@ -7,10 +8,11 @@ namespace icedem {
 
 namespace {
 
-// About 20-50 microseconds of spinning (a pause is some tens of cycles): longer than
-// the serial stretch between two run() calls of one step, far shorter than a
-// scheduler's time slice, so an idle pool costs little CPU.
-constexpr int kSpinIterations = 4000;
+// An idle worker first spins (the next run() of a step usually comes within tens of
+// microseconds), then yields its core to whoever is runnable (on a loaded machine the
+// thread that will call run() next), then sleeps.
+constexpr int kSpinIterations = 500;
+constexpr int kYieldIterations = 200;
 
 inline void cpu_relax() {
 #if defined(__x86_64__) || defined(__i386__)
@@ -18,38 +20,24 @@ inline void cpu_relax() {
 #endif
 }
 
+constexpr uint64_t kIndexBits = 20, kTaskBits = 20;
+constexpr uint64_t kFieldMask = (uint64_t{1} << kIndexBits) - 1;
+static_assert(kIndexBits == kTaskBits);
+
+uint64_t generation_of(uint64_t c) {
+  return c >> (kIndexBits + kTaskBits);
+}
+uint64_t tasks_of(uint64_t c) {
+  return (c >> kIndexBits) & kFieldMask;
+}
+uint64_t index_of(uint64_t c) {
+  return c & kFieldMask;
+}
+bool has_work(uint64_t c) {
+  return index_of(c) < tasks_of(c);
+}
+
 }  // namespace
-
-// Spins until `value` differs from `old`, then sleeps until it does; returns the new
-// value. Sleeping uses a mutex and a condition variable (portable, and the waits are
-// rare: a busy run() call comes back within the spin). No wake-up is
-// lost: a sleeper counts itself in sleepers_ before it looks at the value, and
-// notify() changes the value before it looks at sleepers_ (both sequentially
-// consistent), so one of the two sees the other.
-template <class T>
-T ThreadPool::wait_while_equal(const std::atomic<T>& value, T old) {
-  for (int k = 0; k < kSpinIterations; ++k) {
-    const T now = value.load(std::memory_order_acquire);
-    if (now != old) return now;
-    cpu_relax();
-  }
-  std::unique_lock<std::mutex> lock(mutex_);
-  sleepers_.fetch_add(1);
-  T now = value.load();
-  while (now == old) {
-    wake_.wait(lock);
-    now = value.load();
-  }
-  sleepers_.fetch_sub(1);
-  return now;
-}
-
-// Called after a value others may wait on has changed.
-void ThreadPool::notify() {
-  if (sleepers_.load() == 0) return;
-  { std::lock_guard<std::mutex> lock(mutex_); }
-  wake_.notify_all();
-}
 
 ThreadPool::ThreadPool(size_t threads) {
   assert(threads >= 1);
@@ -58,31 +46,63 @@ ThreadPool::ThreadPool(size_t threads) {
 }
 
 ThreadPool::~ThreadPool() {
-  stop_.store(true, std::memory_order_relaxed);
-  generation_.fetch_add(1);
+  stop_.store(true);
   notify();
   for (std::thread& w : workers_) w.join();
 }
 
-void ThreadPool::work() {
-  const TaskFunction& f = *job_;
+// The cursor holds the generation, the task count and the next task of the current
+// run in one word, so that a task is claimed by one compare-and-swap that also proves
+// the run is still the one the claimer read the job of: a worker late from an old run
+// can never take a task of a new one. The job pointer of generation g lives in
+// jobs_[g % 2], written before the cursor publishes g and rewritten only by g + 2,
+// which cannot start before every task of g has been claimed.
+bool ThreadPool::claim_and_run() {
+  uint64_t c = cursor_.load(std::memory_order_acquire);
   for (;;) {
-    const size_t t = next_task_.fetch_add(1, std::memory_order_relaxed);
-    if (t >= tasks_) return;
-    f(t);
+    if (!has_work(c)) return false;
+    const TaskFunction* job = jobs_[generation_of(c) & 1].load(std::memory_order_acquire);
+    if (cursor_.compare_exchange_weak(c, c + 1, std::memory_order_acq_rel,
+                                      std::memory_order_acquire)) {
+      (*job)(static_cast<size_t>(index_of(c)));
+      // The task's writes happen before run() sees the count (sequentially consistent,
+      // as the sleep protocol below needs).
+      done_.fetch_add(1);
+      if (waiting_.load() != 0) notify();
+      return true;
+    }
   }
 }
 
+void ThreadPool::notify() {
+  { std::lock_guard<std::mutex> lock(mutex_); }
+  wake_.notify_all();
+}
+
 void ThreadPool::worker_loop() {
-  // The generation the pool was built with, not a fresh load: run() may already have
-  // started the first job before this thread got here.
-  uint32_t seen = 0;
   for (;;) {
-    seen = wait_while_equal(generation_, seen);
-    if (stop_.load(std::memory_order_relaxed)) return;
-    work();
-    // Release: the tasks' writes happen before run() sees the count reach 0.
-    if (busy_workers_.fetch_sub(1) == 1) notify();
+    if (claim_and_run()) continue;
+    // Nothing to take: wait for a new run (the cursor changes) or the stop.
+    const uint64_t seen = cursor_.load(std::memory_order_acquire);
+    bool changed = false;
+    for (int k = 0; k < kSpinIterations + kYieldIterations && !changed; ++k) {
+      if (k < kSpinIterations) {
+        cpu_relax();
+      } else {
+        std::this_thread::yield();
+      }
+      changed = cursor_.load(std::memory_order_acquire) != seen || stop_.load();
+    }
+    if (!changed) {
+      // No wake-up is lost: a sleeper counts itself in waiting_ before it looks at the
+      // cursor, and run() moves the cursor before it looks at waiting_ (both
+      // sequentially consistent), so one of the two sees the other.
+      std::unique_lock<std::mutex> lock(mutex_);
+      waiting_.fetch_add(1);
+      while (cursor_.load() == seen && !stop_.load()) wake_.wait(lock);
+      waiting_.fetch_sub(1);
+    }
+    if (stop_.load()) return;
   }
 }
 
@@ -91,18 +111,31 @@ void ThreadPool::run(size_t tasks, TaskFunction f) {
     for (size_t t = 0; t < tasks; ++t) f(t);
     return;
   }
-  job_ = &f;
-  tasks_ = tasks;
-  next_task_.store(0, std::memory_order_relaxed);
-  busy_workers_.store(workers_.size(), std::memory_order_relaxed);
-  generation_.fetch_add(1);
-  notify();
-  work();
-  for (size_t busy = busy_workers_.load(std::memory_order_acquire); busy != 0;
-       busy = busy_workers_.load(std::memory_order_acquire)) {
-    wait_while_equal(busy_workers_, busy);
+  // More tasks than the cursor's field holds: in several runs.
+  constexpr size_t kMaxTasks = kFieldMask;
+  for (size_t first = 0; first < tasks; first += kMaxTasks) {
+    const size_t count = std::min(kMaxTasks, tasks - first);
+    auto shifted = [&](size_t t) { f(first + t); };
+    const TaskFunction part = shifted;
+    ++generation_;
+    jobs_[generation_ & 1].store(&part, std::memory_order_release);
+    done_.store(0, std::memory_order_relaxed);
+    cursor_.store(((generation_ & kFieldMask) << (kIndexBits + kTaskBits)) |
+                  (uint64_t{count} << kIndexBits));
+    if (waiting_.load() != 0) notify();
+    while (claim_and_run()) {
+    }
+    // The others' last tasks: spin, then sleep until the last one says it is done.
+    for (int k = 0; k < kSpinIterations && done_.load(std::memory_order_acquire) != count; ++k) {
+      cpu_relax();
+    }
+    if (done_.load(std::memory_order_acquire) != count) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      waiting_.fetch_add(1);
+      while (done_.load() != count) wake_.wait(lock);
+      waiting_.fetch_sub(1);
+    }
   }
-  job_ = nullptr;
 }
 
 }  // namespace icedem

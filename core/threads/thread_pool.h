@@ -2,10 +2,11 @@
 // callers of World (icedem run, the service's workers); World itself never starts one.
 //
 // ThreadPool(n) runs tasks on n threads: the caller of run() and n - 1 workers started
-// by the constructor and joined by the destructor. Tasks are handed out one at a time
-// from a shared counter, so a slow thread takes fewer. A step calls run() a few times,
-// thousands of times a second, so an idle worker first spins briefly (the next call
-// usually comes within microseconds) and only then sleeps.
+// by the constructor and joined by the destructor. Tasks are claimed one at a time
+// from a shared cursor, so a slow or descheduled thread takes fewer, and run() waits
+// only for tasks, never for a worker that has not woken up (on a loaded machine the
+// caller may well run every task itself). A step calls run() thousands of times a
+// second, so an idle worker first spins briefly, then yields, and only then sleeps.
 //
 // Thread safety: run() from one thread at a time.
 #pragma once
@@ -34,27 +35,22 @@ class ThreadPool final : public TaskRunner {
   void run(size_t tasks, TaskFunction f) override;
 
  private:
-  void work();
+  // Takes and runs one task of the current run; false when none is left.
+  bool claim_and_run();
   void worker_loop();
-  template <class T>
-  T wait_while_equal(const std::atomic<T>& value, T old);
   void notify();
 
   std::vector<std::thread> workers_;
-  // The job of the current generation: written by run() before it bumps generation_
-  // (release), read by the workers after they see the new generation (acquire).
-  const TaskFunction* job_ = nullptr;
-  size_t tasks_ = 0;
-  std::atomic<size_t> next_task_{0};
-  // Workers that have not yet finished with the current generation: run() returns only
-  // when it is 0, so no worker can still be taking tasks of an old job.
-  std::atomic<size_t> busy_workers_{0};
-  std::atomic<uint32_t> generation_{0};
+  uint64_t generation_ = 0;  // of the last run() (its caller's thread only)
+  // The current run: generation (top bits), task count, next task (claim_and_run).
+  std::atomic<uint64_t> cursor_{0};
+  std::atomic<const TaskFunction*> jobs_[2] = {nullptr, nullptr};
+  std::atomic<size_t> done_{0};  // tasks of the current run that have returned
   std::atomic<bool> stop_{false};
-  // Where a thread that has spun long enough sleeps (wait_while_equal).
+  // Where a thread that has waited long enough sleeps, and how many do.
   std::mutex mutex_;
   std::condition_variable wake_;
-  std::atomic<int> sleepers_{0};
+  std::atomic<int> waiting_{0};
 };
 
 }  // namespace icedem

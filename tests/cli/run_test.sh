@@ -32,6 +32,23 @@ assert r["floater"]["mass_kg"] == 2.8e7 and r["ice"]["field_length_m"] == 300, r
 PY
 grep -q 'progress 100%' "$work/progress" || fail "no progress lines on stderr"
 
+# --threads changes no bit of the result: the same run on two threads has the same
+# summary (wall-clock figures aside) and series; a bad count is refused.
+"$icedem" run "$work/job.json" --threads 2 --out "$work/out2" 2>/dev/null >/dev/null || fail "--threads 2 exited $?"
+cmp -s "$work/out/series.csv" "$work/out2/series.csv" || fail "--threads 2 changed the series"
+python3 - "$work/out" "$work/out2" <<'PY'
+import json, sys
+a, b = (json.load(open(d + "/summary.json")) for d in sys.argv[1:])
+for s in (a, b):
+    del s["numerics"]["wall_time_s"], s["numerics"]["floe_steps_per_s"]
+assert a == b, "--threads 2 changed the summary"
+PY
+for n in 0 -1 x 257; do
+  rc=0; "$icedem" run "$work/job.json" --threads "$n" --out "$work/bad_threads" 2>"$work/err" >/dev/null || rc=$?
+  [ "$rc" = 2 ] || fail "--threads $n exit $rc"
+  grep -q -- "--threads must be a whole number" "$work/err" || fail "--threads $n message: $(cat "$work/err")"
+done
+
 # Bad input: non-zero exit, problem+json on stderr listing the field.
 echo '{"type": "moored", "ice": {"concentration": 2}, "bogus": 1}' >"$work/bad.json"
 rc=0; "$icedem" run "$work/bad.json" --out "$work/bad" 2>"$work/err" >/dev/null || rc=$?
