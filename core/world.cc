@@ -289,8 +289,8 @@ Vec2 World::water_drag_force(BodyId b) const {
 
 template <class F>
 void World::for_body_chunks(F&& f) {
-  // Below about a thousand bodies a chunk costs less than handing it to another thread.
-  constexpr size_t kMinChunkBodies = 1024;
+  // Below a few hundred bodies a chunk costs less than handing it to another thread.
+  constexpr size_t kMinChunkBodies = 512;
   const size_t n = kind_.size();
   const size_t threads = task_runner_ != nullptr ? task_runner_->concurrency() : 1;
   const size_t chunks = threads == 1 ? 1 : std::clamp<size_t>(n / kMinChunkBodies, 1, 2 * threads);
