@@ -407,7 +407,7 @@ std::vector<FieldDef> build_table() {
       "/contact", "damping", kAll, "",
       "Normal damping law: on the overlap area's rate, or on the normal velocity.");
 
-  b.plain("", "numerics", FieldKind::kObject, kAll, "", "The time step.");
+  b.plain("", "numerics", FieldKind::kObject, kAll, "", "The time step and the threads.");
   b.field<&S::numerics, &NumericsSpec::time_step_s>(
       "/numerics", "time_step_s", kAll, "s", "Fixed time step, s; null takes the automatic step.",
       kPositive);
@@ -420,6 +420,11 @@ std::vector<FieldDef> build_table() {
       "/numerics", "spatial_order", kDrift, "",
       "Numbers the floes in spatial order for memory locality: faster in large fields, the "
       "same physics, results that differ at the rounding level.");
+  b.field<&S::numerics, &NumericsSpec::threads>(
+      "/numerics", "threads", kAll, "",
+      "Threads the run may use, at least 1. Changes no result (not part of a result's "
+      "identity); the service gives a job at most its --threads-per-job.",
+      closed(1, limits::kMaxThreads));
 
   b.plain("", "floater", FieldKind::kObject, kM, "", "The moored floater.");
   b.field<&S::floater, &FloaterSpec::diameter_m>(

@@ -129,6 +129,9 @@ struct NumericsSpec {
   // Number the floes in spatial order at set-up (core/spatial_order.h): several times
   // faster per floe-step in fields of 1e5 floes, the same physics, other bits.
   bool spatial_order = false;
+  // Threads the run may use (>= 1). Not part of the result: every count gives the same
+  // bits; the caller caps it (icedem run --threads, icedem serve --threads-per-job).
+  int threads = 1;
 };
 
 struct OutputSpec {

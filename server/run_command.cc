@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include "api/result_json.h"
 #include "api/scenario_json.h"
 #include "core/run.h"
+#include "core/threads/thread_pool.h"
 #include "server/command_args.h"
 #include "server/cost_check.h"
 
@@ -81,8 +83,24 @@ int run_command(const std::vector<std::string>& args, std::ostream& out, std::os
   options.flag("--no-limits", &no_limits);
   options.flag("--estimate", &estimate_only);
   options.value("--out", "a directory", &out_dir);
+  std::string threads_text;
+  bool threads_given = false;
+  options.value("--threads", "a whole number", &threads_text, &threads_given);
   options.input(&scenario_path);
   if (!options.parse(args, err)) return 2;
+  std::optional<int> threads;  // --threads: overrides numerics.threads
+  if (threads_given) {
+    int n = 0;
+    const auto [end, ec] =
+        std::from_chars(threads_text.data(), threads_text.data() + threads_text.size(), n);
+    if (ec != std::errc{} || end != threads_text.data() + threads_text.size() || n < 1 ||
+        n > api::limits::kMaxThreads) {
+      err << "icedem run: --threads must be a whole number in [1, " << api::limits::kMaxThreads
+          << "]\n";
+      return 2;
+    }
+    threads = n;
+  }
   std::string text;
   if (!read_input("run", "scenario", scenario_path, &text, err)) return 2;
   if (out_dir.empty()) out_dir = default_out_dir(scenario_path, "icedem-run");
@@ -137,7 +155,9 @@ int run_command(const std::vector<std::string>& args, std::ostream& out, std::os
   // instead of terminating (the service never gets here, its estimate refuses first).
   std::optional<Result<RunResult>> run;
   try {
-    run.emplace(run_scenario(parsed.scenario, &progress));
+    // The thread count changes no bit of the result, only how soon it comes.
+    ThreadPool pool(static_cast<size_t>(threads.value_or(parsed.scenario.numerics.threads)));
+    run.emplace(run_scenario(parsed.scenario, &progress, &pool));
   } catch (const std::bad_alloc&) {
     progress.done();
     err << "icedem run: out of memory: the run needs more memory than this machine gives it"
