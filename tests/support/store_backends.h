@@ -151,7 +151,12 @@ class PostgresBackend : public StoreBackend {
   // A fresh database on the shared cluster.
   explicit PostgresBackend(PgCluster* cluster) : cluster_(cluster), admin_(cluster->url()) {
     static std::atomic<int> counter{0};
-    db_ = "t" + std::to_string(getpid()) + "_" + std::to_string(counter++);
+    // Appended piece by piece: GCC 12 at -O2 warns falsely (-Wrestrict) on a
+    // "literal" + std::string chain here.
+    db_ = "t";
+    db_ += std::to_string(getpid());
+    db_ += '_';
+    db_ += std::to_string(counter++);
     admin_exec("DROP DATABASE IF EXISTS " + db_);
     admin_exec("CREATE DATABASE " + db_);
     raw_ = std::make_unique<storage::PgConnection>(url());
