@@ -416,10 +416,16 @@ std::vector<FieldDef> build_table() {
       "Factor of the automatic (stable) time step, (0, 1].", {0.0, 1.0, true, false});
   b.field<&S::numerics, &NumericsSpec::force_time_step>(
       "/numerics", "force_time_step", kAll, "", "Accepts a time_step_s above the stability bound.");
-  b.field<&S::numerics, &NumericsSpec::spatial_order>(
-      "/numerics", "spatial_order", kDrift, "",
-      "Numbers the floes in spatial order for memory locality: faster in large fields, the "
-      "same physics, results that differ at the rounding level.");
+  {
+    FieldDef& f = b.field<&S::numerics, &NumericsSpec::spatial_order>(
+        "/numerics", "spatial_order", kDrift, "",
+        "Numbers the floes in spatial order for memory locality: faster in large fields, the "
+        "same physics, results that differ at the rounding level.");
+    // false is accepted in an impact job too, so that one Numerics schema serves every
+    // type (clients know it by that name).
+    f.tolerated = kI;
+    f.tolerated_note = "(an impact job has no generated field to order)";
+  }
   b.field<&S::numerics, &NumericsSpec::threads>(
       "/numerics", "threads", kAll, "",
       "Threads the run may use, at least 1. Changes no result (not part of a result's "

@@ -87,8 +87,13 @@ api::Problem no_result(const storage::JobRecord& j) {
                       {}};
 }
 
-// Bytes of a frame read from the store per slice, and so held per request.
+// Bytes of a frame read from the store per slice, and so held per request: the first
+// slice (a frame smaller than it goes out whole), then each slice twice the last, up to
+// the largest. Growing, because a store may find a slice's start by walking the value
+// from its beginning (SQLite's overflow pages): with fixed slices a frame's cost would
+// grow with the square of its size (a 200 MB frame: 1.5 MB/s at 256 KiB slices).
 constexpr int64_t kFrameSliceBytes = int64_t{256} * 1024;
+constexpr int64_t kMaxFrameSliceBytes = int64_t{8} * 1024 * 1024;
 
 // find_job, and then a job that has results: otherwise nullopt after the answer
 // (404 result-not-ready or no-result).
@@ -511,20 +516,21 @@ void install_api_routes(HttpService& http, JobService& jobs, const Authenticator
               return;
             }
             res.set_header("Content-Type", "image/svg+xml");
-            res.body_source = [store, id = job->id, k, offset_bytes = int64_t{0},
-                               pending =
-                                   std::move(*first)](std::string* chunk) mutable -> Result<bool> {
+            res.body_source =
+                [store, id = job->id, k, offset_bytes = int64_t{0}, slice_bytes = kFrameSliceBytes,
+                 pending = std::move(*first)](std::string* chunk) mutable -> Result<bool> {
               if (!pending.empty()) {
                 offset_bytes = static_cast<int64_t>(pending.size());
                 *chunk = std::move(pending);
                 pending.clear();
                 return true;
               }
-              Result<std::string> part = store->frame_slice(id, k, offset_bytes, kFrameSliceBytes);
+              slice_bytes = std::min(2 * slice_bytes, kMaxFrameSliceBytes);
+              Result<std::string> part = store->frame_slice(id, k, offset_bytes, slice_bytes);
               if (!part.ok()) return part.status();
               offset_bytes += static_cast<int64_t>(part->size());
               *chunk = std::move(*part);
-              return static_cast<int64_t>(chunk->size()) == kFrameSliceBytes;
+              return static_cast<int64_t>(chunk->size()) == slice_bytes;
             };
           });
   install_study_routes(http, jobs, auth);

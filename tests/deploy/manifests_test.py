@@ -81,12 +81,12 @@ def check_k8s(docs_by_file):
         refs = [e for e in env.values() if dig(e, "valueFrom", "secretKeyRef", "name")]
         check(refs, f"{name}: no env from a secretKeyRef")
         args = [str(a) for a in c.get("args", [])]
-        check("--store" in args, f"{name}: no --store argument")
-        if "--store" in args and args.index("--store") + 1 < len(args):
-            url = args[args.index("--store") + 1]
-            m = re.fullmatch(r"\$\((\w+)\)", url)
-            check(m and m.group(1) in {e["name"] for e in refs},
-                  f"{name}: --store {url} is not the secret's variable")
+        # The store's URL comes from the Secret as ICEDEM_STORE (read by icedem itself),
+        # never as an argument (it would show in the process list).
+        check(dig(env.get("ICEDEM_STORE", {}), "valueFrom", "secretKeyRef", "name"),
+              f"{name}: ICEDEM_STORE is not taken from a secretKeyRef")
+        check("--store" not in args and "--db" not in args,
+              f"{name}: a store argument would override ICEDEM_STORE")
         check(not any("postgresql://" in a for a in args), f"{name}: a database URL in args")
         for mount in c.get("volumeMounts", []):
             vols = {v["name"] for v in dig(dep, "spec", "template", "spec", "volumes") or []}
@@ -127,8 +127,9 @@ def check_compose(doc):
     check(len(icedems) == 3, f"compose: {len(icedems)} icedem servers, not 3")
     for n in icedems:
         cmd = services[n].get("command", [])
-        check("--store" in cmd and any(str(c).startswith("postgresql://") for c in cmd),
-              f"compose: {n} has no --store postgresql://")
+        store = str((services[n].get("environment") or {}).get("ICEDEM_STORE", ""))
+        check(store.startswith("postgresql://") and "--store" not in cmd and "--db" not in cmd,
+              f"compose: {n} has no ICEDEM_STORE postgresql:// (and no store argument)")
         check("--server-id" in cmd and cmd[cmd.index("--server-id") + 1] == n,
               f"compose: {n}'s --server-id is not its name")
         check(services[n].get("image") or services[n].get("build"), f"compose: {n} no image")

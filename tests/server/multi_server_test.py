@@ -23,6 +23,7 @@ import datetime
 import glob
 import http.client
 import json
+import math
 import os
 import pwd
 import shutil
@@ -351,6 +352,8 @@ def main():
         # submitted from the 8 clients at once.
         per_job_s = elapsed * 3 * WORKERS / JOBS
         long_s = DURATION_S * min(200.0, max(10.0, 2.0 / per_job_s))
+        # A whole number of output intervals, so that the samples expected are exact.
+        long_s = INTERVAL_S * math.ceil(long_s / INTERVAL_S)
         batch = {}
         stats2 = Stats()
         with concurrent.futures.ThreadPoolExecutor(CLIENTS) as pool:
