@@ -44,6 +44,12 @@ inline V2 load2(const Vec2& p) {
   return v;
 }
 
+inline V2 load2u(const double* p) {
+  V2 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
 // Aabb::overlaps (touching counts) without short-circuit evaluation, so that all four
 // comparisons are made (two at a time with SSE2) and no branch depends on the outcome.
 inline std::size_t overlap_flag(const Aabb& a, const Aabb& b) {
@@ -144,6 +150,22 @@ void BroadPhase::find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t
     sorted_[slot] = small_[k];
     sorted_boxes_[slot] = boxes[small_[k]];
   }
+  // The same boxes as four coordinate arrays, so that one box is tested against two
+  // neighbours at once.
+  // Lowest box bottom per cell, for skipping the cells above (see below).
+  cell_lo_y_.assign(num_cells, kInf);
+  for (std::size_t k = 0; k < m; ++k) {
+    double& lo = cell_lo_y_[cell_of_[k]];
+    lo = std::min(lo, boxes[small_[k]].lo.y);
+  }
+  for (std::vector<double>* v : {&lo_x_, &lo_y_, &hi_x_, &hi_y_}) v->resize(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const Aabb& b = sorted_boxes_[k];
+    lo_x_[k] = b.lo.x;
+    lo_y_[k] = b.lo.y;
+    hi_x_[k] = b.hi.x;
+    hi_y_[k] = b.hi.y;
+  }
 
   // Candidate pairs are written to found_ unconditionally and kept by advancing the
   // count on overlap: the outcome of a box test is close to random, and a branch on it
@@ -168,10 +190,14 @@ void BroadPhase::find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t
       const uint32_t east_end = ix + 1 < nx ? cell_start_[c + 2] : end;
       uint32_t north_begin = 0;
       uint32_t north_end = 0;
+      double north_lo_y = kInf;  // lowest box bottom among the cells above
       if (iy + 1 < ny) {
         const std::size_t row = std::size_t{iy + 1} * nx;
         north_begin = cell_start_[row + (ix > 0 ? ix - 1 : 0)];
         north_end = cell_start_[row + std::min(ix + 1, nx - 1) + 1];
+        north_lo_y =
+            std::min(std::min(cell_lo_y_[row + (ix > 0 ? ix - 1 : 0)], cell_lo_y_[row + ix]),
+                     cell_lo_y_[row + std::min(ix + 1, nx - 1)]);
       }
       // Tests in this cell: sum over its b bodies k of (east_end - k - 1) + north size.
       const std::size_t b = end - begin;
@@ -183,14 +209,30 @@ void BroadPhase::find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t
       for (uint32_t k = begin; k < end; ++k) {
         const Aabb box = sorted_boxes_[k];
         const uint32_t body = sorted_[k];
-        for (uint32_t l = k + 1; l < east_end; ++l) {
-          out[found] = ordered_pair(body, sorted_[l]);
-          found += overlap_flag(box, sorted_boxes_[l]);
-        }
-        for (uint32_t l = north_begin; l < north_end; ++l) {
-          out[found] = ordered_pair(body, sorted_[l]);
-          found += overlap_flag(box, sorted_boxes_[l]);
-        }
+        const V2 ax0{box.lo.x, box.lo.x};
+        const V2 ay0{box.lo.y, box.lo.y};
+        const V2 ax1{box.hi.x, box.hi.x};
+        const V2 ay1{box.hi.y, box.hi.y};
+        // Aabb::overlaps (touching counts) of `box` with the neighbours [l, l_end): two
+        // at a time, each lane making the scalar comparisons (so the same outcome).
+        const auto test_range = [&](uint32_t l, const uint32_t l_end) {
+          for (; l + 2 <= l_end; l += 2) {
+            const auto hit = (ax0 <= load2u(&hi_x_[l])) & (load2u(&lo_x_[l]) <= ax1) &
+                             (ay0 <= load2u(&hi_y_[l])) & (load2u(&lo_y_[l]) <= ay1);
+            out[found] = ordered_pair(body, sorted_[l]);
+            found += static_cast<std::size_t>(hit[0] & 1);
+            out[found] = ordered_pair(body, sorted_[l + 1]);
+            found += static_cast<std::size_t>(hit[1] & 1);
+          }
+          if (l < l_end) {
+            out[found] = ordered_pair(body, sorted_[l]);
+            found += overlap_flag(box, sorted_boxes_[l]);
+          }
+        };
+        test_range(k + 1, east_end);
+        // A box ending below every box above cannot overlap any of them: skip the tests
+        // (a branch, taken for the floes in the lower part of their cell).
+        if (!(box.hi.y < north_lo_y)) test_range(north_begin, north_end);
       }
     }
   }

@@ -54,9 +54,12 @@ class BroadPhase {
   std::vector<uint32_t> cell_start_;  // prefix sums: bodies of cell c at [start[c], start[c+1])
   std::vector<uint32_t> sorted_;      // small body indices sorted by cell
   std::vector<Aabb> sorted_boxes_;    // their boxes, parallel to sorted_ (cache locality)
-  std::vector<BodyPair> found_;       // pairs in grid order (written branch-free)
-  std::vector<uint32_t> key_count_;   // counting-sort run starts over body indices
-  uint64_t box_tests_ = 0;            // box tests in the last call
+  std::vector<double> lo_x_, lo_y_;   // the same boxes' corners, one array per coordinate
+  std::vector<double> hi_x_, hi_y_;
+  std::vector<double> cell_lo_y_;    // per cell: the lowest lo.y of its boxes (inf if empty)
+  std::vector<BodyPair> found_;      // pairs in grid order (written branch-free)
+  std::vector<uint32_t> key_count_;  // counting-sort run starts over body indices
+  uint64_t box_tests_ = 0;           // box tests in the last call
 };
 
 // Reference: every overlapping pair by the all-pairs test, sorted. For tests only.
