@@ -1,6 +1,9 @@
 # End-to-end tests of the `icedem` executable as a user runs it.
 add_test(NAME cli.serve_health_and_sigterm
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/serve_sigterm_test.sh" $<TARGET_FILE:icedem>)
+add_test(NAME cli.series_streamed
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/series_stream_test.sh" $<TARGET_FILE:icedem>)
+set_tests_properties(cli.series_streamed PROPERTIES TIMEOUT 120)
 add_test(NAME cli.help_and_version
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/help_version_test.sh" $<TARGET_FILE:icedem>)
 set_tests_properties(cli.serve_health_and_sigterm cli.help_and_version PROPERTIES TIMEOUT 60)
