@@ -2,10 +2,14 @@
 // small result) per second, through the JobStore interface, on SQLite (a file in a
 // temporary folder) and on PostgreSQL (a throwaway cluster with PostgreSQL's durable
 // defaults, on the unix socket, or the database given with --pg URL). One process;
-// `--threads N` submitting and claiming threads (default 1). A benchmark, not a test:
-// docs/storage.md quotes its figures.
+// `--threads N` submitting and claiming threads (default 1). `--servers N` (PostgreSQL):
+// N stores on the one database, each with its own connection pool, as N servers have
+// (the threads take turns over them; the HTTP layer is left out, so these are the
+// store's own rates). A benchmark, not a test: docs/storage.md quotes its figures.
 //
-//   store_throughput [--jobs N] [--threads N] [--pg URL] [--only sqlite|postgres]
+//   store_throughput [--jobs N] [--threads N] [--servers N] [--pg URL]
+//                    [--only sqlite|postgres]
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -45,12 +49,13 @@ double timed(int threads, F per_thread) {
   return seconds_since(t0);
 }
 
-bool measure(const char* name, JobStore& store, int jobs, int threads) {
+bool measure(const char* name, const std::vector<JobStore*>& stores, int jobs, int threads) {
   JobResult result;
   result.summary_json = "{\"peak_load_N\":1}";
   result.series = {{"t_s", std::vector<double>(1200, 0.5)}, {"load_N", std::vector<double>(1200)}};
   std::atomic<bool> failed{false};
   const double submit_s = timed(threads, [&](int t) {
+    JobStore& store = *stores[static_cast<size_t>(t) % stores.size()];
     for (int k = t; k < jobs; k += threads) {
       NewJob j;
       j.scenario_json = kScenario;
@@ -59,26 +64,30 @@ bool measure(const char* name, JobStore& store, int jobs, int threads) {
       if (!store.create(j).ok()) failed = true;
     }
   });
-  const double claim_s = timed(threads, [&](int) {
+  const double claim_s = timed(threads, [&](int t) {
+    JobStore& store = *stores[static_cast<size_t>(t) % stores.size()];
+    const std::string worker = "bench-" + std::to_string(t % static_cast<int>(stores.size()));
     for (;;) {
-      auto c = store.claim("bench", kNow, kExpiry);
+      auto c = store.claim(worker, kNow, kExpiry);
       if (!c.ok()) {
         failed = true;
         return;
       }
       if (!c->has_value()) return;
-      if (!store.complete((*c)->id, "bench", result, kNow).ok()) failed = true;
+      if (!store.complete((*c)->id, worker, result, kNow).ok()) failed = true;
     }
   });
-  std::printf("%-10s threads %d  jobs %d  submitted %8.0f /s  claimed+completed %8.0f /s%s\n", name,
-              threads, jobs, jobs / submit_s, jobs / claim_s, failed ? "  (ERRORS)" : "");
+  std::printf(
+      "%-10s servers %zu  threads %d  jobs %d  submitted %8.0f /s  claimed+completed %8.0f /s%s\n",
+      name, stores.size(), threads, jobs, jobs / submit_s, jobs / claim_s,
+      failed ? "  (ERRORS)" : "");
   return !failed;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  int jobs = 2000, threads = 1;
+  int jobs = 2000, threads = 1, servers = 1;
   std::string pg_url, only;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
@@ -86,6 +95,8 @@ int main(int argc, char** argv) {
       jobs = std::atoi(argv[i + 1]);
     else if (flag == "--threads")
       threads = std::atoi(argv[i + 1]);
+    else if (flag == "--servers")
+      servers = std::max(1, std::atoi(argv[i + 1]));
     else if (flag == "--pg")
       pg_url = argv[i + 1];
     else if (flag == "--only")
@@ -102,7 +113,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "sqlite: %s\n", store.status().message().c_str());
         return 1;
       }
-      ok = measure("sqlite", **store, jobs, threads) && ok;
+      ok = measure("sqlite", {store->get()}, jobs, threads) && ok;
     }
     std::filesystem::remove_all(dir);
   }
@@ -117,13 +128,19 @@ int main(int argc, char** argv) {
       pg_url = cluster.url();
     }
     icedem::storage::PostgresJobStoreOptions options;
-    options.pool_size = threads + 1;
-    auto store = icedem::storage::PostgresJobStore::Open(pg_url, options);
-    if (!store.ok()) {
-      std::fprintf(stderr, "postgres: %s\n", store.status().message().c_str());
-      return 1;
+    options.pool_size = (threads + servers - 1) / servers + 1;
+    std::vector<std::unique_ptr<JobStore>> owned;
+    std::vector<JobStore*> stores;
+    for (int k = 0; k < servers; ++k) {
+      auto store = icedem::storage::PostgresJobStore::Open(pg_url, options);
+      if (!store.ok()) {
+        std::fprintf(stderr, "postgres: %s\n", store.status().message().c_str());
+        return 1;
+      }
+      owned.push_back(std::move(*store));
+      stores.push_back(owned.back().get());
     }
-    ok = measure("postgresql", **store, jobs, threads) && ok;
+    ok = measure("postgresql", stores, jobs, threads) && ok;
   }
   return ok ? 0 : 1;
 }
