@@ -429,8 +429,14 @@ void handle_series(JobService& jobs, const Principal& who, const HttpRequest& re
   std::string tag_text = "series\n" + std::to_string(job->id);
   tag_text += "\n" + job->finished + "\n" + format + "\n";
   for (int c : *channels) tag_text += std::to_string(c) + ",";
+  // The rows are a stride over a window, so its size, ends and stride name them (not
+  // every index: that string would grow with the series the streaming keeps out of
+  // memory).
   tag_text += "\n" + std::to_string(rows->size());
-  for (size_t k : *rows) tag_text += "," + std::to_string(k);
+  if (!rows->empty()) {
+    tag_text += "," + std::to_string(rows->front()) + "," + std::to_string(rows->back()) + "," +
+                std::to_string(q.every);
+  }
   auto text = std::make_shared<SeriesText>(series, std::move(*channels), std::move(*rows), csv);
   std::string first;
   const char* type = csv ? "text/csv" : "application/json";
