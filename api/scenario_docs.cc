@@ -14,13 +14,6 @@ namespace {
 
 using nlohmann::json;
 
-std::vector<ScenarioType> all_types() {
-  std::vector<ScenarioType> out;
-  for (const EnumValue& v : scenario_type_values())
-    out.push_back(static_cast<ScenarioType>(v.value));
-  return out;
-}
-
 // "/mooring/lines/*" -> "mooring.lines[]", "" -> "top level".
 std::string row_label(const std::string& object) {
   if (object.empty()) return "top level";
@@ -84,7 +77,7 @@ std::string valid_text(const FieldDef& f, TypeMask row_types) {
       return names;
     case FieldKind::kString:  // the preset: one for each type
       for (const PresetInfo& p : preset_list()) {
-        for (ScenarioType t : all_types()) {
+        for (ScenarioType t : scenario_types()) {
           if ((row_types & type_bit(t)) != 0 && p.type == scenario_type_name(t)) {
             names += (names.empty() ? "`" : ", `") + p.name + "`";
           }
@@ -115,7 +108,7 @@ std::string default_text(const FieldDef& f, TypeMask row_types) {
   if (f.kind == FieldKind::kObject || is_type_field(f)) return "";
   std::vector<std::pair<ScenarioType, json>> values;
   std::size_t with_field = 0;
-  for (ScenarioType t : all_types()) {
+  for (ScenarioType t : scenario_types()) {
     if ((row_types & f.types & type_bit(t)) == 0) continue;
     ++with_field;
     if (auto d = field_default(f, t)) values.emplace_back(t, std::move(*d));

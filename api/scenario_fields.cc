@@ -23,96 +23,61 @@ constexpr Bounds closed(double lo, double hi) {
   return {lo, hi, false, false};
 }
 
+// One value of an enum of the scenario and its public name.
+template <class E>
+struct Named {
+  const char* name;
+  E value;
+};
+
 // Every enum <-> string map of the scenario, declared once (the order is the order
 // messages list the choices in).
 template <class E>
-struct EnumNames;
-template <>
-struct EnumNames<ScenarioType> {
-  static const std::vector<EnumValue>& values() {
-    static const std::vector<EnumValue> v = {{"moored", static_cast<int>(ScenarioType::kMoored)},
-                                             {"towed", static_cast<int>(ScenarioType::kTowed)},
-                                             {"impact", static_cast<int>(ScenarioType::kImpact)}};
-    return v;
+std::vector<Named<E>> names() {
+  if constexpr (std::is_same_v<E, ScenarioType>) {
+    return {{"moored", E::kMoored}, {"towed", E::kTowed}, {"impact", E::kImpact}};
+  } else if constexpr (std::is_same_v<E, Sheltering>) {
+    return {{"reconstructed", E::kReconstructed}, {"none", E::kNone}};
+  } else if constexpr (std::is_same_v<E, LengthScale>) {
+    return {{"half_space", E::kHalfSpace}, {"centroid", E::kCentroid}};
+  } else if constexpr (std::is_same_v<E, NormalDamping>) {
+    return {{"area_rate", E::kAreaRate}, {"normal_velocity", E::kNormalVelocity}};
+  } else if constexpr (std::is_same_v<E, MooringMode>) {
+    return {{"moored", E::kMoored}, {"fixed", E::kFixed}, {"driven", E::kDriven}};
+  } else if constexpr (std::is_same_v<E, CurveRangePolicy>) {
+    return {{"error", E::kError}, {"extrapolate", E::kExtrapolate}};
+  } else if constexpr (std::is_same_v<E, ImpactOrientation>) {
+    return {{"random", E::kRandom}, {"edge", E::kEdge}, {"mixed", E::kMixed}};
+  } else {
+    static_assert(std::is_same_v<E, ImpactDrive>, "an enum of the scenario without names");
+    return {{"free", E::kFree}, {"current", E::kCurrent}};
   }
-};
-template <>
-struct EnumNames<Sheltering> {
-  static const std::vector<EnumValue>& values() {
-    static const std::vector<EnumValue> v = {
-        {"reconstructed", static_cast<int>(Sheltering::kReconstructed)},
-        {"none", static_cast<int>(Sheltering::kNone)}};
-    return v;
-  }
-};
-template <>
-struct EnumNames<LengthScale> {
-  static const std::vector<EnumValue>& values() {
-    static const std::vector<EnumValue> v = {
-        {"half_space", static_cast<int>(LengthScale::kHalfSpace)},
-        {"centroid", static_cast<int>(LengthScale::kCentroid)}};
-    return v;
-  }
-};
-template <>
-struct EnumNames<NormalDamping> {
-  static const std::vector<EnumValue>& values() {
-    static const std::vector<EnumValue> v = {
-        {"area_rate", static_cast<int>(NormalDamping::kAreaRate)},
-        {"normal_velocity", static_cast<int>(NormalDamping::kNormalVelocity)}};
-    return v;
-  }
-};
-template <>
-struct EnumNames<MooringMode> {
-  static const std::vector<EnumValue>& values() {
-    static const std::vector<EnumValue> v = {{"moored", static_cast<int>(MooringMode::kMoored)},
-                                             {"fixed", static_cast<int>(MooringMode::kFixed)},
-                                             {"driven", static_cast<int>(MooringMode::kDriven)}};
-    return v;
-  }
-};
-template <>
-struct EnumNames<CurveRangePolicy> {
-  static const std::vector<EnumValue>& values() {
-    static const std::vector<EnumValue> v = {
-        {"error", static_cast<int>(CurveRangePolicy::kError)},
-        {"extrapolate", static_cast<int>(CurveRangePolicy::kExtrapolate)}};
-    return v;
-  }
-};
-template <>
-struct EnumNames<ImpactOrientation> {
-  static const std::vector<EnumValue>& values() {
-    static const std::vector<EnumValue> v = {
-        {"random", static_cast<int>(ImpactOrientation::kRandom)},
-        {"edge", static_cast<int>(ImpactOrientation::kEdge)},
-        {"mixed", static_cast<int>(ImpactOrientation::kMixed)}};
-    return v;
-  }
-};
-template <>
-struct EnumNames<ImpactDrive> {
-  static const std::vector<EnumValue>& values() {
-    static const std::vector<EnumValue> v = {{"free", static_cast<int>(ImpactDrive::kFree)},
-                                             {"current", static_cast<int>(ImpactDrive::kCurrent)}};
-    return v;
-  }
-};
+}
+
+// The names as the field table holds them (enum values as ints), made once per enum.
+template <class E>
+const std::vector<EnumValue>& enum_values() {
+  static const std::vector<EnumValue> values = [] {
+    std::vector<EnumValue> out;
+    for (const Named<E>& n : names<E>()) out.push_back({n.name, static_cast<int>(n.value)});
+    return out;
+  }();
+  return values;
+}
 
 template <class E>
 const char* enum_name(E e) {
-  for (const EnumValue& v : EnumNames<E>::values()) {
+  for (const EnumValue& v : enum_values<E>()) {
     if (v.value == static_cast<int>(e)) return v.name;
   }
-  return EnumNames<E>::values().front().name;
+  return enum_values<E>().front().name;
 }
 template <class E>
 E enum_of(const std::string& name) {
-  for (const EnumValue& v : EnumNames<E>::values()) {
+  for (const EnumValue& v : enum_values<E>()) {
     if (name == v.name) return static_cast<E>(v.value);
   }
-  return static_cast<E>(EnumNames<E>::values().front().value);
+  return static_cast<E>(enum_values<E>().front().value);
 }
 
 json points_json(const std::vector<Vec2>& pts) {
@@ -205,7 +170,7 @@ constexpr FieldKind kind_for() {
 template <class T>
 std::vector<EnumValue> enum_values_for() {
   if constexpr (std::is_enum_v<T>) {
-    return EnumNames<T>::values();
+    return enum_values<T>();
   } else {
     return {};
   }
@@ -285,7 +250,7 @@ std::vector<FieldDef> build_table() {
     FieldDef& t = b.plain("", "type", FieldKind::kEnum, kAll, "",
                           "The kind of job: a moored floater in drifting ice, a towed iceberg "
                           "in an ice basin, or isolated floe impacts against a wall.");
-    t.enum_values = EnumNames<ScenarioType>::values();
+    t.enum_values = enum_values<ScenarioType>();
     t.access = {[](const Scenario& s) { return json(enum_name(s.type)); },
                 [](Scenario& s, const json& v) { s.type = enum_of<ScenarioType>(v); }};
   }
@@ -701,7 +666,13 @@ const FieldDef* find_field(const std::string& pointer) {
 }
 
 const std::vector<EnumValue>& scenario_type_values() {
-  return EnumNames<ScenarioType>::values();
+  return enum_values<ScenarioType>();
+}
+
+std::vector<ScenarioType> scenario_types() {
+  std::vector<ScenarioType> out;
+  for (const Named<ScenarioType>& t : names<ScenarioType>()) out.push_back(t.value);
+  return out;
 }
 
 std::optional<json> field_default_in_preset(const FieldDef& field, const std::string& preset) {

@@ -44,13 +44,6 @@ ScenarioType type_named(const std::string& name) {
   return ScenarioType::kMoored;
 }
 
-std::vector<ScenarioType> all_types() {
-  std::vector<ScenarioType> out;
-  for (const EnumValue& t : scenario_type_values())
-    out.push_back(static_cast<ScenarioType>(t.value));
-  return out;
-}
-
 // Whether the resolved document of a scenario of this type, with nothing explicit
 // (no floes, no polygon, no lines), has the field.
 bool in_default_document(const FieldDef& f, ScenarioType type) {
@@ -122,6 +115,17 @@ TEST(ScenarioFields, TableIsWellFormed) {
   }
 }
 
+// scenario_types() lists the "type" entry's values, each once, in its order.
+TEST(ScenarioFields, ScenarioTypesAreTheTypeEntrysValues) {
+  EXPECT_EQ(scenario_types(),
+            (std::vector<ScenarioType>{ScenarioType::kMoored, ScenarioType::kTowed,
+                                       ScenarioType::kImpact}));
+  ASSERT_EQ(scenario_type_values().size(), 3u);
+  EXPECT_STREQ(scenario_type_values()[0].name, "moored");
+  EXPECT_STREQ(scenario_type_values()[1].name, "towed");
+  EXPECT_STREQ(scenario_type_values()[2].name, "impact");
+}
+
 // Each preset file is a complete scenario of its type: every field the type has is
 // given (none left to the engine's in-class values), and it is valid.
 TEST(ScenarioFields, EveryPresetIsCompleteAndValid) {
@@ -146,11 +150,11 @@ TEST(ScenarioFields, EveryPresetIsCompleteAndValid) {
     expect_same_members(p.scenario, named.scenario, info.name);
     expect_round_trip(named, info.name);
   }
-  EXPECT_EQ(referenced.size(), all_types().size()) << "a type without a reference preset";
+  EXPECT_EQ(referenced.size(), scenario_types().size()) << "a type without a reference preset";
 }
 
 TEST(ScenarioFields, EveryFieldIsInTheResolvedDocumentWithItsDefault) {
-  for (const ScenarioType type : all_types()) {
+  for (const ScenarioType type : scenario_types()) {
     const ParsedScenario p =
         parse_scenario({{scenario_type_field().name, scenario_type_name(type)}});
     ASSERT_TRUE(p.ok()) << dump_errors(p);
@@ -241,7 +245,7 @@ json random_value(const FieldDef& f, const Scenario& base, std::mt19937_64& rng)
 TEST(ScenarioFields, RandomValidValuesOfEveryFieldReadBackFromTheWriter) {
   std::mt19937_64 rng(20261220);
   int checked = 0;
-  for (const ScenarioType type : all_types()) {
+  for (const ScenarioType type : scenario_types()) {
     const ParsedScenario base =
         parse_scenario({{scenario_type_field().name, scenario_type_name(type)}});
     ASSERT_TRUE(base.ok());
@@ -321,7 +325,7 @@ TEST(ScenarioFields, StructuredFieldsReadBackFromTheWriter) {
 // index), and the bound itself, when closed, is taken.
 TEST(ScenarioFields, RangesRefuseJustOutsideValuesAtTheFieldsPath) {
   int checked = 0;
-  for (const ScenarioType type : all_types()) {
+  for (const ScenarioType type : scenario_types()) {
     for (const FieldDef& f : scenario_fields()) {
       if (!f.applies_to(type) || is_element_field(f)) continue;
       const bool scalar = f.kind == FieldKind::kNumber || f.kind == FieldKind::kOptionalNumber ||
@@ -428,7 +432,7 @@ TEST(ScenarioFields, DefaultsOfANamedPresetAreItsOwnValues) {
 
 // A field a type does not have is an unknown field of that type's request.
 TEST(ScenarioFields, FieldsOfOtherTypesAreRefused) {
-  for (const ScenarioType type : all_types()) {
+  for (const ScenarioType type : scenario_types()) {
     for (const FieldDef& f : scenario_fields()) {
       if (f.applies_to(type) || is_element_field(f) || (f.tolerated & type_bit(type)) != 0)
         continue;
@@ -444,7 +448,7 @@ TEST(ScenarioFields, FieldsOfOtherTypesAreRefused) {
 }
 
 TEST(ScenarioFields, EveryEnumValueIsReadAndWrittenByItsName) {
-  for (const ScenarioType type : all_types()) {
+  for (const ScenarioType type : scenario_types()) {
     for (const FieldDef& f : scenario_fields()) {
       if (f.kind != FieldKind::kEnum || !f.applies_to(type) || &f == &scenario_type_field())
         continue;
