@@ -26,17 +26,10 @@ namespace {
 using api::FieldDef;
 using api::FieldKind;
 using api::is_type_field;
+using api::scenario_types;
 using api::TypeMask;
 using api::types_text;
 using nlohmann::json;
-
-std::vector<ScenarioType> all_types() {
-  std::vector<ScenarioType> out;
-  for (const api::EnumValue& v : api::scenario_type_values()) {
-    out.push_back(static_cast<ScenarioType>(v.value));
-  }
-  return out;
-}
 
 std::string type_name(ScenarioType t) {
   for (const api::EnumValue& v : api::scenario_type_values()) {
@@ -171,7 +164,7 @@ json point(const api::Bounds& b) {
 json preset_names(TypeMask types) {
   json names = json::array();
   for (const api::PresetInfo& p : api::preset_list()) {
-    for (ScenarioType t : all_types()) {
+    for (ScenarioType t : scenario_types()) {
       if ((types & api::type_bit(t)) != 0 && p.type == type_name(t)) names.push_back(p.name);
     }
   }
@@ -238,7 +231,7 @@ json value_schema(const FieldDef& f, ScenarioType type, TypeMask types, bool req
 std::vector<std::pair<ScenarioType, json>> defaults(const FieldDef& f, TypeMask types) {
   std::vector<std::pair<ScenarioType, json>> out;
   if (f.kind == FieldKind::kObject) return out;  // its fields have theirs
-  for (ScenarioType t : all_types()) {
+  for (ScenarioType t : scenario_types()) {
     if ((types & f.types & api::type_bit(t)) == 0) continue;
     if (auto d = api::field_default(f, t)) out.emplace_back(t, std::move(*d));
   }
@@ -250,7 +243,7 @@ std::vector<std::pair<ScenarioType, json>> defaults(const FieldDef& f, TypeMask 
 std::optional<json> common_default(const FieldDef& f, TypeMask types) {
   const auto all = defaults(f, types);
   std::size_t with_field = 0;
-  for (ScenarioType t : all_types()) {
+  for (ScenarioType t : scenario_types()) {
     if ((types & f.types & api::type_bit(t)) != 0) ++with_field;
   }
   if (all.empty() || all.size() != with_field) return std::nullopt;
@@ -402,13 +395,13 @@ std::string resolved_exceptions() {
 json root_schema(bool request) {
   json mapping = json::object();
   json one_of = json::array();
-  for (ScenarioType t : all_types()) {
+  for (ScenarioType t : scenario_types()) {
     const std::string name = scenario_schema_name("", t, request);
     mapping[type_name(t)] = schema_ref(name);
     one_of.push_back({{"$ref", schema_ref(name)}});
   }
   std::string presets;
-  for (ScenarioType t : all_types()) {
+  for (ScenarioType t : scenario_types()) {
     for (const api::PresetInfo& p : api::preset_list()) {
       if (p.type != type_name(t)) continue;
       presets += (presets.empty() ? "" : ", ") + type_name(t) + ": " + p.name;
@@ -462,7 +455,7 @@ json scenario_component_schemas() {
   out["ScenarioRequest"] = root_schema(true);
   for (const std::string& object : objects()) {
     for (bool request : {false, true}) {
-      for (ScenarioType t : all_types()) {
+      for (ScenarioType t : scenario_types()) {
         if ((object_types(object) & api::type_bit(t)) == 0) continue;
         const std::string name = scenario_schema_name(object, t, request);
         if (out.contains(name)) continue;  // a shared schema, made for its first type

@@ -47,14 +47,6 @@ const json& resolve(const json& schema) {
   return resolve(schemas[name]);
 }
 
-std::vector<ScenarioType> types() {
-  std::vector<ScenarioType> out;
-  for (const api::EnumValue& v : api::scenario_type_values()) {
-    out.push_back(static_cast<ScenarioType>(v.value));
-  }
-  return out;
-}
-
 std::string type_name(ScenarioType t) {
   return api::scenario_type_name(t);
 }
@@ -116,23 +108,24 @@ std::string json_type(FieldKind k) {
   return "?";
 }
 
-// The schema's range is exactly the table's bounds (no keyword for an infinite end).
+// One end of the schema's range is the table's: `keyword` ("minimum") holds `value` and
+// `exclusive` ("exclusiveMinimum") says whether it is open; neither for an infinite end.
+void expect_end(const json& s, bool has, double value, bool open, const std::string& keyword,
+                const std::string& exclusive) {
+  if (has) {
+    ASSERT_TRUE(s.contains(keyword)) << s.dump();
+    EXPECT_EQ(s[keyword].get<double>(), value);
+    EXPECT_EQ(s.value(exclusive, false), open);
+  } else {
+    EXPECT_FALSE(s.contains(keyword) || s.contains(exclusive)) << s.dump();
+  }
+}
+
+// The schema's range is exactly the table's bounds.
 void expect_bounds(const json& s, const api::Bounds& b, const std::string& where) {
   SCOPED_TRACE(where);
-  if (b.has_lo()) {
-    ASSERT_TRUE(s.contains("minimum")) << s.dump();
-    EXPECT_EQ(s["minimum"].get<double>(), b.lo);
-    EXPECT_EQ(s.value("exclusiveMinimum", false), b.lo_open);
-  } else {
-    EXPECT_FALSE(s.contains("minimum") || s.contains("exclusiveMinimum")) << s.dump();
-  }
-  if (b.has_hi()) {
-    ASSERT_TRUE(s.contains("maximum")) << s.dump();
-    EXPECT_EQ(s["maximum"].get<double>(), b.hi);
-    EXPECT_EQ(s.value("exclusiveMaximum", false), b.hi_open);
-  } else {
-    EXPECT_FALSE(s.contains("maximum") || s.contains("exclusiveMaximum")) << s.dump();
-  }
+  expect_end(s, b.has_lo(), b.lo, b.lo_open, "minimum", "exclusiveMinimum");
+  expect_end(s, b.has_hi(), b.hi, b.hi_open, "maximum", "exclusiveMaximum");
 }
 
 // A property of the document against its table entry, for one type.
@@ -147,7 +140,7 @@ void expect_field(const FieldDef& f, ScenarioType t, bool request) {
   // The types whose documents share this object's schema (Output serves moored and towed
   // jobs): a field is listed when one of them has it, required when all always do.
   std::vector<ScenarioType> sharing;
-  for (ScenarioType other : types()) {
+  for (ScenarioType other : api::scenario_types()) {
     if (object_schema(f.object, other, request) == object) sharing.push_back(other);
   }
   const auto any = [&](auto pred) { return std::any_of(sharing.begin(), sharing.end(), pred); };
@@ -276,7 +269,7 @@ void expect_field(const FieldDef& f, ScenarioType t, bool request) {
 TEST(OpenApiScenario, EveryFieldOfEveryTypeIsInTheRequestAndResolvedSchemas) {
   std::size_t checked = 0;
   for (const FieldDef& f : api::scenario_fields()) {
-    for (ScenarioType t : types()) {
+    for (ScenarioType t : api::scenario_types()) {
       if (!accepted(f, t)) continue;
       expect_field(f, t, true);
       expect_field(f, t, false);
@@ -310,7 +303,7 @@ void expect_only_table_fields(const json& schema, const std::string& at, Scenari
 
 TEST(OpenApiScenario, NoPropertyThatIsNotInTheFieldTable) {
   for (bool request : {true, false}) {
-    for (ScenarioType t : types()) {
+    for (ScenarioType t : api::scenario_types()) {
       std::set<std::string> seen;
       expect_only_table_fields(type_schema(t, request), "", t, seen);
       EXPECT_GE(seen.size(), 20u) << type_name(t);
