@@ -675,13 +675,6 @@ std::vector<ScenarioType> scenario_types() {
   return out;
 }
 
-std::vector<ScenarioType> scenario_types() {
-  std::vector<ScenarioType> out;
-  for (const EnumValue& v : scenario_type_values())
-    out.push_back(static_cast<ScenarioType>(v.value));
-  return out;
-}
-
 std::optional<json> field_default_in_preset(const FieldDef& field, const std::string& preset) {
   const std::string pointer = field.pointer();
   if (pointer.find("/*") != std::string::npos) return std::nullopt;

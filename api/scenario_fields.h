@@ -156,9 +156,6 @@ const std::vector<EnumValue>& scenario_type_values();
 // The same types as ScenarioType, in the same order.
 std::vector<ScenarioType> scenario_types();
 
-// Every scenario type, in the order of scenario_type_values().
-std::vector<ScenarioType> scenario_types();
-
 // The two entries that choose the base document: the type and the preset name.
 const FieldDef& scenario_type_field();
 const FieldDef& scenario_preset_field();
