@@ -11,6 +11,8 @@ namespace icedem::storage {
 namespace {
 
 using common::job_name;
+using common::kJobColumns;
+using common::kStudyColumns;
 using common::study_name;
 
 // Advisory lock keys (one 64-bit space per database, shared with any other
@@ -95,54 +97,50 @@ CREATE INDEX studies_submitted_by_id ON studies (submitted_by, id)
   return kMigrations;
 }
 
-// The columns of a JobRecord, in the order read_job() expects.
-const std::string kJobColumns =
-    "id, status, progress, message, created, started, finished, scenario_json, problem_json, "
-    "attempts, lease_owner, submitted_by, name, tags_json, study_id, study_point";
+// One row of a result, read by column (store_common's record readers take it).
+class PgRow {
+ public:
+  PgRow(const PgResult& r, int row) : r_(r), row_(row) {}
+  bool is_null(int col) const { return r_.is_null(row_, col); }
+  std::string text(int col) const { return r_.text(row_, col); }
+  int64_t int64(int col) const { return r_.int64(row_, col); }
+  double real(int col) const { return r_.real(row_, col); }
+
+ private:
+  const PgResult& r_;
+  int row_;
+};
 
 JobRecord read_job(const PgResult& r, int row) {
-  JobRecord j;
-  j.id = r.int64(row, 0);
-  j.status = r.text(row, 1);
-  j.progress = r.real(row, 2);
-  j.message = r.text(row, 3);
-  j.created = r.text(row, 4);
-  j.started = r.text(row, 5);
-  j.finished = r.text(row, 6);
-  j.scenario_json = r.text(row, 7);
-  j.problem_json = r.text(row, 8);
-  j.attempts = static_cast<int>(r.int64(row, 9));
-  j.lease_owner = r.text(row, 10);
-  j.submitted_by = r.text(row, 11);
-  j.name = r.text(row, 12);
-  j.tags_json = r.text(row, 13);
-  j.study_id = r.int64(row, 14);  // NULL reads as 0
-  j.study_point = r.is_null(row, 15) ? -1 : r.int64(row, 15);
-  return j;
+  return common::read_job(PgRow(r, row));
 }
 
-const std::string kStudyColumns = "id, name, tags_json, request_json, created, submitted_by, jobs";
-
 StudyRecord read_study(const PgResult& r, int row) {
-  StudyRecord s;
-  s.id = r.int64(row, 0);
-  s.name = r.text(row, 1);
-  s.tags_json = r.text(row, 2);
-  s.request_json = r.text(row, 3);
-  s.created = r.text(row, 4);
-  s.submitted_by = r.text(row, 5);
-  s.jobs = r.int64(row, 6);
-  return s;
+  return common::read_study(PgRow(r, row));
 }
 
 using Params = std::vector<PgValue>;
 
-Result<std::optional<JobRecord>> load(PgConnection& c, int64_t id) {
-  Result<PgResult> r = c.exec("SELECT " + kJobColumns + " FROM jobs WHERE id = $1",
-                              {PgValue::int8(id)}, "cannot read " + job_name(id));
+// The row of `table` (jobs or studies) with this id, read by `read`; nullopt when there
+// is none. `name` names the row in the error message.
+template <typename Record>
+Result<std::optional<Record>> load_by_id(PgConnection& c, const std::string& table,
+                                         const std::string& columns, int64_t id,
+                                         Record (*read)(const PgResult&, int),
+                                         const std::string& name) {
+  Result<PgResult> r = c.exec("SELECT " + columns + " FROM " + table + " WHERE id = $1",
+                              {PgValue::int8(id)}, "cannot read " + name);
   if (!r.ok()) return r.status();
-  if (r->rows() == 0) return std::optional<JobRecord>();
-  return std::optional<JobRecord>(read_job(*r, 0));
+  if (r->rows() == 0) return std::optional<Record>();
+  return std::optional<Record>(read(*r, 0));
+}
+
+Result<std::optional<JobRecord>> load(PgConnection& c, int64_t id) {
+  return load_by_id(c, "jobs", kJobColumns, id, read_job, job_name(id));
+}
+
+Result<std::optional<StudyRecord>> load_study(PgConnection& c, int64_t id) {
+  return load_by_id(c, "studies", kStudyColumns, id, read_study, study_name(id));
 }
 
 // A write guarded by `owner`'s lease: OK when it changed a row, otherwise why not.
@@ -334,10 +332,7 @@ Result<CreateOutcome> PostgresJobStore::create(const NewJob& job) {
 
 Result<JobRecord> PostgresJobStore::get(int64_t id) {
   PgPool::Lease c = pool_.acquire();
-  Result<std::optional<JobRecord>> job = load(*c, id);
-  if (!job.ok()) return job.status();
-  if (!job->has_value()) return Status::NotFound(job_name(id) + " not found");
-  return std::move(**job);
+  return common::found(load(*c, id), job_name(id));
 }
 
 Result<ListPage> PostgresJobStore::list(const ListQuery& query) {
@@ -364,10 +359,7 @@ Result<ListPage> PostgresJobStore::list(const ListQuery& query) {
   if (!r.ok()) return r.status();
   ListPage page;
   for (int i = 0; i < r->rows(); ++i) page.jobs.push_back(read_job(*r, i));
-  if (page.jobs.size() > static_cast<size_t>(query.limit)) {
-    page.jobs.pop_back();
-    page.next_before_id = page.jobs.back().id;
-  }
+  page.next_before_id = common::trim_page(page.jobs, query.limit);
   return page;
 }
 
@@ -504,11 +496,10 @@ Result<JobRecord> PostgresJobStore::dismiss(int64_t id, const std::string& now) 
       !r.ok()) {
     return r.status();
   }
-  Result<std::optional<JobRecord>> job = load(*c, id);
-  if (!job.ok()) return job.status();
-  if (!job->has_value()) return Status::NotFound(job_name(id) + " not found");
+  Result<JobRecord> job = common::found(load(*c, id), job_name(id));
+  if (!job.ok()) return job;
   if (Status s = txn.commit(); !s.ok()) return s;
-  return std::move(**job);
+  return job;
 }
 
 Result<int> PostgresJobStore::requeue_abandoned(const std::string& live_owner,
@@ -769,22 +760,17 @@ Result<StudyCreateOutcome> PostgresJobStore::create_study(const NewStudy& study)
       }
     }
   }
-  Result<PgResult> r = c->exec("SELECT " + kStudyColumns + " FROM studies WHERE id = $1",
-                               {PgValue::int8(id)}, "cannot read " + study_name(id));
-  if (!r.ok()) return r.status();
-  if (r->rows() != 1) return Status::Internal(study_name(id) + " vanished while created");
-  out.study = read_study(*r, 0);
+  Result<std::optional<StudyRecord>> stored = load_study(*c, id);
+  if (!stored.ok()) return stored.status();
+  if (!stored->has_value()) return Status::Internal(study_name(id) + " vanished while created");
+  out.study = std::move(**stored);
   if (Status s = txn.commit(); !s.ok()) return s;
   return out;
 }
 
 Result<StudyRecord> PostgresJobStore::get_study(int64_t id) {
   PgPool::Lease c = pool_.acquire();
-  Result<PgResult> r = c->exec("SELECT " + kStudyColumns + " FROM studies WHERE id = $1",
-                               {PgValue::int8(id)}, "cannot read " + study_name(id));
-  if (!r.ok()) return r.status();
-  if (r->rows() == 0) return Status::NotFound(study_name(id) + " not found");
-  return read_study(*r, 0);
+  return common::found(load_study(*c, id), study_name(id));
 }
 
 Result<StudyListPage> PostgresJobStore::list_studies(const StudyListQuery& query) {
@@ -805,31 +791,18 @@ Result<StudyListPage> PostgresJobStore::list_studies(const StudyListQuery& query
   if (!r.ok()) return r.status();
   StudyListPage page;
   for (int i = 0; i < r->rows(); ++i) page.studies.push_back(read_study(*r, i));
-  if (page.studies.size() > static_cast<size_t>(query.limit)) {
-    page.studies.pop_back();
-    page.next_before_id = page.studies.back().id;
-  }
+  page.next_before_id = common::trim_page(page.studies, query.limit);
   return page;
 }
 
 Result<std::vector<StudyJobRow>> PostgresJobStore::study_jobs(int64_t id) {
   PgPool::Lease c = pool_.acquire();
-  Result<PgResult> r = c->exec(
-      "SELECT id, study_point, status, progress, started, finished FROM jobs "
-      "WHERE study_id = $1 ORDER BY study_point, id",
-      {PgValue::int8(id)}, "cannot list the jobs of " + study_name(id));
+  Result<PgResult> r = c->exec("SELECT " + common::kStudyJobColumns +
+                                   " FROM jobs WHERE study_id = $1 ORDER BY study_point, id",
+                               {PgValue::int8(id)}, "cannot list the jobs of " + study_name(id));
   if (!r.ok()) return r.status();
   std::vector<StudyJobRow> rows;
-  for (int i = 0; i < r->rows(); ++i) {
-    StudyJobRow row;
-    row.job_id = r->int64(i, 0);
-    row.point = r->int64(i, 1);
-    row.status = r->text(i, 2);
-    row.progress = r->real(i, 3);
-    row.started = r->text(i, 4);
-    row.finished = r->text(i, 5);
-    rows.push_back(std::move(row));
-  }
+  for (int i = 0; i < r->rows(); ++i) rows.push_back(common::read_study_job(PgRow(*r, i)));
   return rows;
 }
 

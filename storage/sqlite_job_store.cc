@@ -21,6 +21,10 @@ namespace icedem::storage {
 namespace {
 
 using common::job_name;
+using common::kJobColumns;
+using common::kStudyColumns;
+using common::read_job;
+using common::read_study;
 using common::study_name;
 
 // The schema, one entry per version: entry k takes the file from user_version k to
@@ -147,11 +151,6 @@ CREATE INDEX jobs_study ON jobs (study_id, study_point, id) WHERE study_id IS NO
   return kMigrations;
 }
 
-// The columns of a JobRecord, in the order read_job() expects.
-#define ICEDEM_JOB_COLUMNS                                                                   \
-  "id, status, progress, message, created, started, finished, scenario_json, problem_json, " \
-  "attempts, lease_owner, submitted_by, name, tags_json, study_id, study_point"
-
 // A failed SQLite call as a Status: environment trouble (busy, I/O, full disk, ...) is
 // Unavailable and worth retrying; a violated constraint or a misused API is our bug.
 Status sqlite_status(sqlite3* db, int rc, const std::string& what) {
@@ -175,8 +174,8 @@ Status sqlite_status(sqlite3* db, int rc, const std::string& what) {
 // parameters and locals of the calling function.
 class Stmt {
  public:
-  Stmt(sqlite3* db, const char* sql) : db_(db) {
-    rc_ = sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr);
+  Stmt(sqlite3* db, const std::string& sql) : db_(db) {
+    rc_ = sqlite3_prepare_v2(db, sql.c_str(), static_cast<int>(sql.size() + 1), &stmt_, nullptr);
   }
   ~Stmt() { sqlite3_finalize(stmt_); }
   Stmt(const Stmt&) = delete;
@@ -281,7 +280,7 @@ Result<int> changes_in_write_txn(sqlite3* db, const std::string& sql, Bind bind,
   WriteTxn txn(db);
   if (Status st = txn.begin(); !st.ok()) return st;
   {
-    Stmt s(db, sql.c_str());
+    Stmt s(db, sql);
     bind(s);
     if (Status st = s.run(what); !st.ok()) return st;
   }
@@ -290,39 +289,22 @@ Result<int> changes_in_write_txn(sqlite3* db, const std::string& sql, Bind bind,
   return changed;
 }
 
-JobRecord read_job(const Stmt& s) {
-  JobRecord j;
-  j.id = s.int64(0);
-  j.status = s.text(1);
-  j.progress = s.real(2);
-  j.message = s.text(3);
-  j.created = s.text(4);
-  j.started = s.text(5);
-  j.finished = s.text(6);
-  j.scenario_json = s.text(7);
-  j.problem_json = s.text(8);
-  j.attempts = static_cast<int>(s.int64(9));
-  j.lease_owner = s.text(10);
-  j.submitted_by = s.text(11);
-  j.name = s.text(12);
-  j.tags_json = s.text(13);
-  j.study_id = s.int64(14);  // NULL reads as 0
-  j.study_point = s.is_null(15) ? -1 : s.int64(15);
-  return j;
+// The row of `table` (jobs or studies) with this id, read by `read`; nullopt when there
+// is none. `name` names the row in the error message.
+template <typename Record>
+Result<std::optional<Record>> load_by_id(sqlite3* db, const std::string& table,
+                                         const std::string& columns, int64_t id,
+                                         Record (*read)(const Stmt&), const std::string& name) {
+  Stmt s(db, "SELECT " + columns + " FROM " + table + " WHERE id = ?1");
+  s.bind(1, id);
+  const int rc = s.step();
+  if (rc == SQLITE_ROW) return std::optional<Record>(read(s));
+  if (rc == SQLITE_DONE) return std::optional<Record>();
+  return sqlite_status(db, rc, "cannot read " + name);
 }
 
-#define ICEDEM_STUDY_COLUMNS "id, name, tags_json, request_json, created, submitted_by, jobs"
-
-StudyRecord read_study(const Stmt& s) {
-  StudyRecord r;
-  r.id = s.int64(0);
-  r.name = s.text(1);
-  r.tags_json = s.text(2);
-  r.request_json = s.text(3);
-  r.created = s.text(4);
-  r.submitted_by = s.text(5);
-  r.jobs = s.int64(6);
-  return r;
+Result<std::optional<StudyRecord>> load_study(sqlite3* db, int64_t id) {
+  return load_by_id(db, "studies", kStudyColumns, id, read_study<Stmt>, study_name(id));
 }
 
 // The row an idempotency key names in `table` (jobs or studies) for this submitter:
@@ -334,7 +316,7 @@ Result<int64_t> find_idempotent(sqlite3* db, const char* table, const std::strin
   if (key.empty()) return int64_t{0};
   const std::string sql = std::string("SELECT id, request_hash FROM ") + table +
                           " WHERE submitted_by = ?1 AND idempotency_key = ?2";
-  Stmt s(db, sql.c_str());
+  Stmt s(db, sql);
   s.bind(1, submitted_by).bind(2, key);
   const int rc = s.step();
   if (rc == SQLITE_DONE) return int64_t{0};
@@ -459,13 +441,7 @@ SqliteJobStore::~SqliteJobStore() {
 // ---- helpers (mutex_ held) ----
 
 Result<std::optional<JobRecord>> SqliteJobStore::load_locked(int64_t id) {
-  sqlite3* db = db_->handle();
-  Stmt s(db, "SELECT " ICEDEM_JOB_COLUMNS " FROM jobs WHERE id = ?1");
-  s.bind(1, id);
-  const int rc = s.step();
-  if (rc == SQLITE_ROW) return std::optional<JobRecord>(read_job(s));
-  if (rc == SQLITE_DONE) return std::optional<JobRecord>();
-  return sqlite_status(db, rc, "cannot read " + job_name(id));
+  return load_by_id(db_->handle(), "jobs", kJobColumns, id, read_job<Stmt>, job_name(id));
 }
 
 // Why an UPDATE guarded by the lease changed nothing.
@@ -584,10 +560,7 @@ Result<CreateOutcome> SqliteJobStore::create(const NewJob& job) {
 
 Result<JobRecord> SqliteJobStore::get(int64_t id) {
   std::lock_guard<std::mutex> lock(mutex_);
-  Result<std::optional<JobRecord>> job = load_locked(id);
-  if (!job.ok()) return job.status();
-  if (!job->has_value()) return Status::NotFound(job_name(id) + " not found");
-  return std::move(**job);
+  return common::found(load_locked(id), job_name(id));
 }
 
 Result<ListPage> SqliteJobStore::list(const ListQuery& query) {
@@ -600,7 +573,7 @@ Result<ListPage> SqliteJobStore::list(const ListQuery& query) {
   const bool by_submitter = query.submitted_by.has_value();
   const bool by_study = query.study_id > 0;
   const bool by_tag = !query.tag.empty();
-  std::string sql = "SELECT " ICEDEM_JOB_COLUMNS " FROM jobs WHERE 1";
+  std::string sql = "SELECT " + kJobColumns + " FROM jobs WHERE 1";
   if (by_status) sql += " AND status = ?1";
   if (cursor) sql += " AND id < ?2";
   if (by_submitter) sql += " AND submitted_by = ?4";
@@ -611,7 +584,7 @@ Result<ListPage> SqliteJobStore::list(const ListQuery& query) {
 
   std::lock_guard<std::mutex> lock(mutex_);
   sqlite3* db = db_->handle();
-  Stmt s(db, sql.c_str());
+  Stmt s(db, sql);
   if (by_status) s.bind(1, query.status);
   if (cursor) s.bind(2, query.before_id);
   if (by_submitter) s.bind(4, *query.submitted_by);
@@ -622,10 +595,7 @@ Result<ListPage> SqliteJobStore::list(const ListQuery& query) {
   int rc;
   while ((rc = s.step()) == SQLITE_ROW) page.jobs.push_back(read_job(s));
   if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot list jobs");
-  if (page.jobs.size() > static_cast<size_t>(query.limit)) {
-    page.jobs.pop_back();
-    page.next_before_id = page.jobs.back().id;
-  }
+  page.next_before_id = common::trim_page(page.jobs, query.limit);
   return page;
 }
 
@@ -657,7 +627,8 @@ Result<std::optional<JobRecord>> SqliteJobStore::claim(const std::string& owner,
            "UPDATE jobs SET status = 'running', started = coalesce(started, ?1), "
            "attempts = attempts + 1, lease_owner = ?2, lease_expiry = ?3 "
            "WHERE id = (SELECT id FROM jobs WHERE status = 'accepted' ORDER BY id LIMIT 1) "
-           "RETURNING " ICEDEM_JOB_COLUMNS);
+           "RETURNING " +
+               kJobColumns);
     s.bind_or_null(1, now).bind(2, owner).bind(3, lease_expiry);
     int rc = s.step();
     if (rc == SQLITE_ROW) {
@@ -753,11 +724,10 @@ Result<JobRecord> SqliteJobStore::dismiss(int64_t id, const std::string& now) {
     s.bind_or_null(1, now).bind(2, id);
     if (Status st = s.run("cannot dismiss " + job_name(id)); !st.ok()) return st;
   }
-  Result<std::optional<JobRecord>> job = load_locked(id);
-  if (!job.ok()) return job.status();
-  if (!job->has_value()) return Status::NotFound(job_name(id) + " not found");
+  Result<JobRecord> job = common::found(load_locked(id), job_name(id));
+  if (!job.ok()) return job;
   if (Status st = txn.commit(); !st.ok()) return st;
-  return std::move(**job);
+  return job;
 }
 
 Result<int> SqliteJobStore::requeue_abandoned(const std::string& live_owner, const std::string& now,
@@ -789,7 +759,7 @@ Result<int> SqliteJobStore::requeue_where(const char* condition, const std::stri
         "'detail', printf(?4, attempts)), "
         "lease_owner = NULL, lease_expiry = NULL " +
         where + " AND attempts >= ?3";
-    Stmt s(db, sql.c_str());
+    Stmt s(db, sql);
     const std::string format = common::kAttemptsExhaustedFormat;  // bound without a copy
     s.bind(1, owner).bind(2, now).bind(3, static_cast<int64_t>(max_attempts)).bind(4, format);
     if (Status st = s.run("cannot fail exhausted jobs"); !st.ok()) return st;
@@ -803,7 +773,7 @@ Result<int> SqliteJobStore::requeue_where(const char* condition, const std::stri
         "message = 'requeued: the previous worker''s lease ended', "
         "lease_owner = NULL, lease_expiry = NULL " +
         where;
-    Stmt s(db, sql.c_str());
+    Stmt s(db, sql);
     s.bind(1, owner).bind(2, now);
     if (Status st = s.run("cannot requeue abandoned jobs"); !st.ok()) return st;
     requeued = sqlite3_changes(db);
@@ -945,8 +915,6 @@ Result<int> SqliteJobStore::frame_count(int64_t id) {
   return static_cast<int>(s.int64(0));
 }
 
-#undef ICEDEM_JOB_COLUMNS
-
 // ---- Studies ----
 
 Result<StudyCreateOutcome> SqliteJobStore::create_study(const NewStudy& study) {
@@ -1001,37 +969,28 @@ Result<StudyCreateOutcome> SqliteJobStore::create_study(const NewStudy& study) {
       s.reset();
     }
   }
-  {
-    Stmt s(db, "SELECT " ICEDEM_STUDY_COLUMNS " FROM studies WHERE id = ?1");
-    s.bind(1, id);
-    const int rc = s.step();
-    if (rc != SQLITE_ROW) return sqlite_status(db, rc, "cannot read " + study_name(id));
-    out.study = read_study(s);
-  }
+  Result<std::optional<StudyRecord>> stored = load_study(db, id);
+  if (!stored.ok()) return stored.status();
+  if (!stored->has_value()) return Status::Internal(study_name(id) + " vanished while created");
+  out.study = std::move(**stored);
   if (Status s = txn.commit(); !s.ok()) return s;
   return out;
 }
 
 Result<StudyRecord> SqliteJobStore::get_study(int64_t id) {
   std::lock_guard<std::mutex> lock(mutex_);
-  sqlite3* db = db_->handle();
-  Stmt s(db, "SELECT " ICEDEM_STUDY_COLUMNS " FROM studies WHERE id = ?1");
-  s.bind(1, id);
-  const int rc = s.step();
-  if (rc == SQLITE_ROW) return read_study(s);
-  if (rc == SQLITE_DONE) return Status::NotFound(study_name(id) + " not found");
-  return sqlite_status(db, rc, "cannot read " + study_name(id));
+  return common::found(load_study(db_->handle(), id), study_name(id));
 }
 
 Result<StudyListPage> SqliteJobStore::list_studies(const StudyListQuery& query) {
   if (Status st = common::check_study_list_query(query); !st.ok()) return st;
-  std::string sql = "SELECT " ICEDEM_STUDY_COLUMNS " FROM studies WHERE 1";
+  std::string sql = "SELECT " + kStudyColumns + " FROM studies WHERE 1";
   if (query.before_id > 0) sql += " AND id < ?2";
   if (query.submitted_by) sql += " AND submitted_by = ?3";
   sql += " ORDER BY id DESC LIMIT ?1";
   std::lock_guard<std::mutex> lock(mutex_);
   sqlite3* db = db_->handle();
-  Stmt s(db, sql.c_str());
+  Stmt s(db, sql);
   s.bind(1, static_cast<int64_t>(query.limit) + 1);
   if (query.before_id > 0) s.bind(2, query.before_id);
   if (query.submitted_by) s.bind(3, *query.submitted_by);
@@ -1039,32 +998,19 @@ Result<StudyListPage> SqliteJobStore::list_studies(const StudyListQuery& query) 
   int rc;
   while ((rc = s.step()) == SQLITE_ROW) page.studies.push_back(read_study(s));
   if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot list studies");
-  if (page.studies.size() > static_cast<size_t>(query.limit)) {
-    page.studies.pop_back();
-    page.next_before_id = page.studies.back().id;
-  }
+  page.next_before_id = common::trim_page(page.studies, query.limit);
   return page;
 }
 
 Result<std::vector<StudyJobRow>> SqliteJobStore::study_jobs(int64_t id) {
   std::lock_guard<std::mutex> lock(mutex_);
   sqlite3* db = db_->handle();
-  Stmt s(db,
-         "SELECT id, study_point, status, progress, started, finished FROM jobs "
-         "WHERE study_id = ?1 ORDER BY study_point, id");
+  Stmt s(db, "SELECT " + common::kStudyJobColumns +
+                 " FROM jobs WHERE study_id = ?1 ORDER BY study_point, id");
   s.bind(1, id);
   std::vector<StudyJobRow> rows;
   int rc;
-  while ((rc = s.step()) == SQLITE_ROW) {
-    StudyJobRow r;
-    r.job_id = s.int64(0);
-    r.point = s.int64(1);
-    r.status = s.text(2);
-    r.progress = s.real(3);
-    r.started = s.text(4);
-    r.finished = s.text(5);
-    rows.push_back(std::move(r));
-  }
+  while ((rc = s.step()) == SQLITE_ROW) rows.push_back(common::read_study_job(s));
   if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot list the jobs of " + study_name(id));
   return rows;
 }

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/status.h"
@@ -51,6 +52,83 @@ Status no_result(int64_t id, const std::optional<JobRecord>& job);
 inline constexpr const char* kAttemptsExhaustedFormat =
     "failed after %d attempts: the process running it ended each time before the job "
     "finished (the job may crash the service), so it is not run again";
+
+// The columns of a record, in the order its reader below takes them: both stores
+// name the same columns, so one list and one reader serve both.
+inline const std::string kJobColumns =
+    "id, status, progress, message, created, started, finished, scenario_json, problem_json, "
+    "attempts, lease_owner, submitted_by, name, tags_json, study_id, study_point";
+inline const std::string kStudyColumns =
+    "id, name, tags_json, request_json, created, submitted_by, jobs";
+inline const std::string kStudyJobColumns = "id, study_point, status, progress, started, finished";
+
+// The record in one result row of either store. `Row` reads a column by its index:
+// int64(col) (0 for NULL), real(col), text(col) ("" for NULL) and is_null(col).
+template <typename Row>
+JobRecord read_job(const Row& row) {
+  JobRecord j;
+  j.id = row.int64(0);
+  j.status = row.text(1);
+  j.progress = row.real(2);
+  j.message = row.text(3);
+  j.created = row.text(4);
+  j.started = row.text(5);
+  j.finished = row.text(6);
+  j.scenario_json = row.text(7);
+  j.problem_json = row.text(8);
+  j.attempts = static_cast<int>(row.int64(9));
+  j.lease_owner = row.text(10);
+  j.submitted_by = row.text(11);
+  j.name = row.text(12);
+  j.tags_json = row.text(13);
+  j.study_id = row.int64(14);  // NULL reads as 0
+  j.study_point = row.is_null(15) ? -1 : row.int64(15);
+  return j;
+}
+
+template <typename Row>
+StudyRecord read_study(const Row& row) {
+  StudyRecord s;
+  s.id = row.int64(0);
+  s.name = row.text(1);
+  s.tags_json = row.text(2);
+  s.request_json = row.text(3);
+  s.created = row.text(4);
+  s.submitted_by = row.text(5);
+  s.jobs = row.int64(6);
+  return s;
+}
+
+template <typename Row>
+StudyJobRow read_study_job(const Row& row) {
+  StudyJobRow r;
+  r.job_id = row.int64(0);
+  r.point = row.int64(1);
+  r.status = row.text(2);
+  r.progress = row.real(3);
+  r.started = row.text(4);
+  r.finished = row.text(5);
+  return r;
+}
+
+// What get(), dismiss() and get_study() answer after a look-up: the record, or
+// NotFound naming it ("job 7 not found") when there was none.
+template <typename Record>
+Result<Record> found(Result<std::optional<Record>> looked_up, const std::string& name) {
+  if (!looked_up.ok()) return looked_up.status();
+  if (!looked_up->has_value()) return Status::NotFound(name + " not found");
+  return std::move(**looked_up);
+}
+
+// A page of a list that asked for `limit` + 1 rows, newest first (the one more tells
+// whether there is a next page): keeps `limit` of them and returns the id the next
+// page starts before, 0 when this is the last page.
+template <typename Record>
+int64_t trim_page(std::vector<Record>& rows, int limit) {
+  if (rows.size() <= static_cast<size_t>(limit)) return 0;
+  rows.pop_back();
+  return rows.back().id;
+}
 
 // Series data: little-endian IEEE 754 binary64, 8 bytes per value, whatever the host
 // (bit for bit: NaN payloads, infinities and -0.0 survive).
