@@ -50,7 +50,7 @@ struct Harness {
   std::filesystem::path dir;
   icedem::server::RealClock clock;
   std::ostringstream log;
-  std::unique_ptr<icedem::storage::SqliteJobStore> store;
+  std::unique_ptr<icedem::storage::JobStore> store;
   std::unique_ptr<icedem::server::JobService> jobs;
   std::unique_ptr<HttpService> http;
 };

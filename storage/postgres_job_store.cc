@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <string>
 #include <utility>
+#include <vector>
 
+#include "storage/pg_connection.h"
 #include "storage/store_common.h"
 
 namespace icedem::storage {
@@ -221,6 +225,614 @@ Result<int> changed_rows(const Result<PgResult>& r) {
   return static_cast<int>(r->affected());
 }
 
+// The JobStore on a PostgreSQL database (storage/postgres_job_store.h). Each call
+// borrows one connection of pool_ for its duration.
+class PostgresStore final : public JobStore {
+ public:
+  PostgresStore(const std::string& url, const PostgresJobStoreOptions& options)
+      : pool_(url, options.pool_size), chunk_bytes_(options.read_chunk_bytes) {}
+
+  // Migrates the schema to schema_version() (PostgresJobStore::Open, once).
+  Status migrate() {
+    PgPool::Lease c = pool_.acquire();
+    // One transaction holds the migration lock, reads the version and applies what is
+    // missing: a second server starting at the same moment waits for the lock, then
+    // finds the schema current. DDL is transactional in PostgreSQL, so a failed
+    // migration leaves the previous version whole.
+    PgTransaction txn(*c);
+    if (Status s = txn.begin(); !s.ok()) return s;
+    if (Result<PgResult> r =
+            c->exec("SELECT pg_advisory_xact_lock($1)", {PgValue::int8(kMigrationLock)},
+                    "cannot take the migration lock");
+        !r.ok()) {
+      return r.status();
+    }
+    if (Status s =
+            c->exec_script("CREATE TABLE IF NOT EXISTS icedem_schema (version integer PRIMARY KEY, "
+                           "applied text NOT NULL)",
+                           "cannot create the schema table");
+        !s.ok()) {
+      return s;
+    }
+    Result<PgResult> v = c->exec("SELECT coalesce(max(version), 0) FROM icedem_schema", {},
+                                 "cannot read the schema");
+    if (!v.ok()) return v.status();
+    const int64_t current = v->int64(0, 0);
+    const int64_t target = PostgresJobStore::schema_version();
+    if (current > target) {
+      return Status::FailedPrecondition("the PostgreSQL job store has schema version " +
+                                        std::to_string(current) + ", newer than this build's " +
+                                        std::to_string(target) + " (upgrade icedem)");
+    }
+    for (int64_t k = current; k < target; ++k) {
+      if (Status s = c->exec_script(migrations()[static_cast<size_t>(k)],
+                                    "cannot migrate to schema version " + std::to_string(k + 1));
+          !s.ok()) {
+        return s;
+      }
+      if (Result<PgResult> r =
+              c->exec("INSERT INTO icedem_schema (version, applied) VALUES ($1, now()::text)",
+                      {PgValue::int8(k + 1)}, "cannot record the schema version");
+          !r.ok()) {
+        return r.status();
+      }
+    }
+    return txn.commit();
+  }
+
+  Result<CreateOutcome> create(const NewJob& job) override {
+    if (Status st = common::check_admission_limits(job.max_accepted, job.max_owner_active);
+        !st.ok()) {
+      return st;
+    }
+    PgPool::Lease c = pool_.acquire();
+    PgTransaction txn(*c);
+    if (Status s = txn.begin(); !s.ok()) return s;
+    if (Status s = admission_lock(*c, job.idempotency_key, job.max_accepted, job.max_owner_active);
+        !s.ok()) {
+      return s;
+    }
+    CreateOutcome out;
+    Result<int64_t> replay = find_idempotent(*c, "jobs", job.submitted_by, job.idempotency_key,
+                                             job.request_hash, job_name);
+    if (!replay.ok()) return replay.status();
+    int64_t id = *replay;
+    out.replayed = id != 0;
+    Result<Admission> admission = admit(*c, job.submitted_by, 1, job.max_accepted,
+                                        job.max_owner_active, out.replayed, &out.counted);
+    if (!admission.ok()) return admission.status();
+    out.admission = *admission;
+    if (out.admission != Admission::kAdmitted) return out;  // the transaction rolls back
+    Result<PgResult> r =
+        out.replayed
+            ? c->exec("SELECT " + kJobColumns + " FROM jobs WHERE id = $1", {PgValue::int8(id)},
+                      "cannot read " + job_name(id))
+            : c->exec(
+                  "INSERT INTO jobs (status, created, scenario_json, idempotency_key, "
+                  "request_hash, submitted_by, name, tags_json) "
+                  "VALUES ('accepted', $1, $2, $3, $4, $5, $6, $7) RETURNING " +
+                      kJobColumns,
+                  {PgValue::text(job.created), PgValue::text(job.scenario_json),
+                   PgValue::text_or_null(job.idempotency_key), PgValue::text(job.request_hash),
+                   PgValue::text(job.submitted_by), PgValue::text(job.name),
+                   PgValue::text(job.tags_json.empty() ? "[]" : job.tags_json)},
+                  "cannot store the job");
+    if (!r.ok()) return r.status();
+    if (r->rows() != 1) return Status::Internal(job_name(id) + " vanished while created");
+    out.job = read_job(*r, 0);
+    // Committed before the caller answers 201: an accepted job is never lost.
+    if (Status s = txn.commit(); !s.ok()) return s;
+    return out;
+  }
+
+  Result<JobRecord> get(int64_t id) override {
+    PgPool::Lease c = pool_.acquire();
+    return common::found(load(*c, id), job_name(id));
+  }
+
+  Result<ListPage> list(const ListQuery& query) override {
+    if (Status st = common::check_list_query(query); !st.ok()) return st;
+    // Fixed fragments, values bound: each combination can use its index.
+    Params params = {PgValue::int8(static_cast<int64_t>(query.limit) + 1)};
+    std::string sql = "SELECT " + kJobColumns + " FROM jobs WHERE true";
+    auto where = [&](const std::string& fragment, PgValue v) {
+      params.push_back(std::move(v));
+      sql += " AND " + fragment + std::to_string(params.size());
+    };
+    if (!query.status.empty()) where("status = $", PgValue::text(query.status));
+    if (query.before_id > 0) where("id < $", PgValue::int8(query.before_id));
+    if (query.submitted_by) where("submitted_by = $", PgValue::text(*query.submitted_by));
+    if (query.study_id > 0) where("study_id = $", PgValue::int8(query.study_id));
+    if (!query.tag.empty()) {
+      params.push_back(PgValue::text(query.tag));
+      sql += " AND tags_json::jsonb @> jsonb_build_array($" + std::to_string(params.size()) +
+             "::text)";
+    }
+    sql += " ORDER BY id DESC LIMIT $1";  // one more than asked: is there a next page?
+    PgPool::Lease c = pool_.acquire();
+    Result<PgResult> r = c->exec(sql, params, "cannot list jobs");
+    if (!r.ok()) return r.status();
+    ListPage page;
+    for (int i = 0; i < r->rows(); ++i) page.jobs.push_back(read_job(*r, i));
+    page.next_before_id = common::trim_page(page.jobs, query.limit);
+    return page;
+  }
+
+  Result<int64_t> count(const std::string& status) override {
+    if (Status st = common::check_count_status(status); !st.ok()) return st;
+    PgPool::Lease c = pool_.acquire();
+    Result<PgResult> r = status.empty()
+                             ? c->exec("SELECT count(*) FROM jobs", {}, "cannot count jobs")
+                             : c->exec("SELECT count(*) FROM jobs WHERE status = $1",
+                                       {PgValue::text(status)}, "cannot count jobs");
+    if (!r.ok()) return r.status();
+    return r->int64(0, 0);
+  }
+
+  Result<std::optional<JobRecord>> claim(const std::string& owner, const std::string& now,
+                                         const std::string& lease_expiry) override {
+    if (owner.empty()) return Status::InvalidArgument("the lease owner must not be empty");
+    if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
+    PgPool::Lease c = pool_.acquire();
+    // One statement: the oldest accepted job no other transaction is claiming right now
+    // (SKIP LOCKED: racing servers take the next one instead of waiting), leased.
+    Result<PgResult> r = c->exec(
+        "UPDATE jobs SET status = 'running', started = coalesce(started, $1), "
+        "attempts = attempts + 1, lease_owner = $2, lease_expiry = $3 "
+        "WHERE id = (SELECT id FROM jobs WHERE status = 'accepted' ORDER BY id LIMIT 1 "
+        "FOR UPDATE SKIP LOCKED) RETURNING " +
+            kJobColumns,
+        {PgValue::text_or_null(now), PgValue::text(owner), PgValue::text(lease_expiry)},
+        "cannot claim a job");
+    if (!r.ok()) return r.status();
+    if (r->rows() == 0) return std::optional<JobRecord>();
+    return std::optional<JobRecord>(read_job(*r, 0));
+  }
+
+  Status update_progress(int64_t id, const std::string& owner, double progress,
+                         const std::string& message, const std::string& lease_expiry) override {
+    if (std::isnan(progress)) return Status::InvalidArgument("progress is NaN");
+    if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
+    progress = std::clamp(progress, 0.0, 1.0);
+    PgPool::Lease c = pool_.acquire();
+    return lease_guarded(
+        *c, id, owner,
+        c->exec("UPDATE jobs SET progress = $1, message = $2, lease_expiry = $3 "
+                "WHERE id = $4 AND status = 'running' AND lease_owner = $5",
+                {PgValue::float8(progress), PgValue::text(message), PgValue::text(lease_expiry),
+                 PgValue::int8(id), PgValue::text(owner)},
+                "cannot update the progress of " + job_name(id)));
+  }
+
+  Status renew_lease(int64_t id, const std::string& owner,
+                     const std::string& lease_expiry) override {
+    if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
+    PgPool::Lease c = pool_.acquire();
+    return lease_guarded(
+        *c, id, owner,
+        c->exec("UPDATE jobs SET lease_expiry = $1 "
+                "WHERE id = $2 AND status = 'running' AND lease_owner = $3",
+                {PgValue::text(lease_expiry), PgValue::int8(id), PgValue::text(owner)},
+                "cannot renew the lease of " + job_name(id)));
+  }
+
+  Status complete(int64_t id, const std::string& owner, const JobResult& result,
+                  const std::string& now) override {
+    PgPool::Lease c = pool_.acquire();
+    PgTransaction txn(*c);
+    if (Status s = txn.begin(); !s.ok()) return s;
+    // The guard first: the row stays locked by this transaction until the commit, so a
+    // dismiss or requeue from another server waits and then finds the job finished.
+    Result<PgResult> guard = c->exec(
+        "UPDATE jobs SET status = 'successful', progress = 1, finished = $1, "
+        "lease_owner = NULL, lease_expiry = NULL "
+        "WHERE id = $2 AND status = 'running' AND lease_owner = $3",
+        {PgValue::text_or_null(now), PgValue::int8(id), PgValue::text(owner)},
+        "cannot complete " + job_name(id));
+    if (Status s = lease_guarded(*c, id, owner, guard); !s.ok()) return s;
+    // Any failure from here on returns before commit(): the status rolls back too.
+    if (Result<PgResult> r =
+            c->exec("INSERT INTO job_summaries (job_id, summary_json) VALUES ($1, $2)",
+                    {PgValue::int8(id), PgValue::text(result.summary_json)},
+                    "cannot store the summary of " + job_name(id));
+        !r.ok()) {
+      return r.status();
+    }
+    for (size_t k = 0; k < result.series.size(); ++k) {
+      const StoredChannel& ch = result.series[k];
+      const std::vector<unsigned char> data = common::encode_doubles(ch.values);
+      if (Result<PgResult> r = c->exec(
+              "INSERT INTO job_series (job_id, channel_index, name, data) VALUES ($1, $2, $3, $4)",
+              {PgValue::int8(id), PgValue::int8(static_cast<int64_t>(k)), PgValue::text(ch.name),
+               PgValue::bytes(data.data(), data.size())},
+              "cannot store series channel '" + ch.name + "' of " + job_name(id));
+          !r.ok()) {
+        return r.status();
+      }
+    }
+    for (size_t k = 0; k < result.frames_svg.size(); ++k) {
+      const std::string& svg = result.frames_svg[k];
+      if (Result<PgResult> r = c->exec(
+              "INSERT INTO job_frames (job_id, frame_index, svg) VALUES ($1, $2, $3)",
+              {PgValue::int8(id), PgValue::int8(static_cast<int64_t>(k)),
+               PgValue::bytes(reinterpret_cast<const unsigned char*>(svg.data()), svg.size())},
+              "cannot store frame " + std::to_string(k) + " of " + job_name(id));
+          !r.ok()) {
+        return r.status();
+      }
+    }
+    return txn.commit();
+  }
+
+  Status fail(int64_t id, const std::string& owner, const std::string& problem_json,
+              const std::string& message, const std::string& now) override {
+    PgPool::Lease c = pool_.acquire();
+    return lease_guarded(
+        *c, id, owner,
+        c->exec(
+            "UPDATE jobs SET status = 'failed', problem_json = $1, message = $2, finished = $3, "
+            "lease_owner = NULL, lease_expiry = NULL "
+            "WHERE id = $4 AND status = 'running' AND lease_owner = $5",
+            {PgValue::text_or_null(problem_json), PgValue::text(message),
+             PgValue::text_or_null(now), PgValue::int8(id), PgValue::text(owner)},
+            "cannot mark " + job_name(id) + " failed"));
+  }
+
+  Result<JobRecord> dismiss(int64_t id, const std::string& now) override {
+    PgPool::Lease c = pool_.acquire();
+    PgTransaction txn(*c);
+    if (Status s = txn.begin(); !s.ok()) return s;
+    if (Result<PgResult> r = c->exec(
+            "UPDATE jobs SET status = 'dismissed', finished = $1, message = 'dismissed', "
+            "lease_owner = NULL, lease_expiry = NULL "
+            "WHERE id = $2 AND status IN ('accepted', 'running')",
+            {PgValue::text_or_null(now), PgValue::int8(id)}, "cannot dismiss " + job_name(id));
+        !r.ok()) {
+      return r.status();
+    }
+    Result<JobRecord> job = common::found(load(*c, id), job_name(id));
+    if (!job.ok()) return job;
+    if (Status s = txn.commit(); !s.ok()) return s;
+    return job;
+  }
+
+  Result<int> requeue_abandoned(const std::string& live_owner, const std::string& now,
+                                int max_attempts) override {
+    return requeue_where("lease_owner IS DISTINCT FROM $4 OR lease_expiry < $1", live_owner, now,
+                         max_attempts);
+  }
+
+  Result<int> requeue_expired(const std::string& now, int max_attempts) override {
+    return requeue_where("lease_expiry < $1", "", now, max_attempts);
+  }
+
+  Result<int> release(const std::string& owner) override {
+    if (owner.empty()) return Status::InvalidArgument("the lease owner must not be empty");
+    PgPool::Lease c = pool_.acquire();
+    return changed_rows(
+        c->exec("UPDATE jobs SET status = 'accepted', progress = 0, "
+                "message = 'requeued: the service stopped', attempts = greatest(attempts - 1, 0), "
+                "lease_owner = NULL, lease_expiry = NULL "
+                "WHERE status = 'running' AND lease_owner = $1",
+                {PgValue::text(owner)}, "cannot release the jobs of '" + owner + "'"));
+  }
+
+  Result<int> purge_finished(const std::string& finished_before, int limit) override {
+    if (Status st = common::check_purge(finished_before, limit); !st.ok()) return st;
+    PgPool::Lease c = pool_.acquire();
+    // The results go with the job (ON DELETE CASCADE). SKIP LOCKED: two servers purging
+    // at once split the batch instead of queueing behind each other.
+    return changed_rows(c->exec(
+        "DELETE FROM jobs WHERE id IN (SELECT id FROM jobs "
+        "WHERE status IN ('successful', 'failed', 'dismissed') AND finished < $1 "
+        "ORDER BY finished LIMIT $2 FOR UPDATE SKIP LOCKED)",
+        {PgValue::text(finished_before), PgValue::int8(limit)}, "cannot purge finished jobs"));
+  }
+
+  Result<std::string> summary(int64_t id) override {
+    PgPool::Lease c = pool_.acquire();
+    Result<PgResult> r = c->exec("SELECT summary_json FROM job_summaries WHERE job_id = $1",
+                                 {PgValue::int8(id)}, "cannot read the summary of " + job_name(id));
+    if (!r.ok()) return r.status();
+    if (r->rows() > 0) return r->text(0, 0);
+    if (Status s = require_result(*c, id); !s.ok()) return s;
+    return Status::Internal("the summary of " + job_name(id) + " vanished");
+  }
+
+  Result<std::vector<StoredChannel>> series(int64_t id) override {
+    PgPool::Lease c = pool_.acquire();
+    // One snapshot for the list and every slice: a purge meanwhile cannot tear a read.
+    PgTransaction txn(*c);
+    if (Status s = txn.begin("BEGIN ISOLATION LEVEL REPEATABLE READ READ ONLY"); !s.ok()) return s;
+    if (Status s = require_result(*c, id); !s.ok()) return s;
+    // Channels up to one slice come with the list; longer ones are read in slices.
+    Result<PgResult> r = c->exec(
+        "SELECT channel_index, name, octet_length(data), "
+        "CASE WHEN octet_length(data) <= $2 THEN data END "
+        "FROM job_series WHERE job_id = $1 ORDER BY channel_index",
+        {PgValue::int8(id), PgValue::int8(chunk_bytes_)},
+        "cannot read the series of " + job_name(id));
+    if (!r.ok()) return r.status();
+    std::vector<StoredChannel> out;
+    for (int i = 0; i < r->rows(); ++i) {
+      StoredChannel ch;
+      ch.name = r->text(i, 1);
+      const int64_t size_bytes = r->int64(i, 2);
+      Result<std::string> bytes = size_bytes <= chunk_bytes_
+                                      ? Result<std::string>(r->bytea_at(i, 3))
+                                      : read_sliced(*c, "job_series", "data", "channel_index", id,
+                                                    r->int64(i, 0), size_bytes);
+      if (!bytes.ok()) return bytes.status();
+      if (bytes->size() % 8 != 0) {
+        return Status::Internal("series channel '" + ch.name + "' of " + job_name(id) + " has " +
+                                std::to_string(bytes->size()) +
+                                " bytes, not a whole number of doubles");
+      }
+      ch.values = common::decode_doubles(reinterpret_cast<const unsigned char*>(bytes->data()),
+                                         bytes->size());
+      out.push_back(std::move(ch));
+    }
+    if (Status s = txn.commit(); !s.ok()) return s;
+    return out;
+  }
+
+  Result<std::string> frame(int64_t id, int index) override {
+    PgPool::Lease c = pool_.acquire();
+    PgTransaction txn(*c);
+    if (Status s = txn.begin("BEGIN ISOLATION LEVEL REPEATABLE READ READ ONLY"); !s.ok()) return s;
+    Result<PgResult> r = c->exec(
+        "SELECT octet_length(svg), CASE WHEN octet_length(svg) <= $3 THEN svg END "
+        "FROM job_frames WHERE job_id = $1 AND frame_index = $2",
+        {PgValue::int8(id), PgValue::int8(index), PgValue::int8(chunk_bytes_)},
+        "cannot read frame " + std::to_string(index) + " of " + job_name(id));
+    if (!r.ok()) return r.status();
+    if (r->rows() == 0) {
+      if (Status s = require_result(*c, id); !s.ok()) return s;
+      return Status::NotFound(job_name(id) + " has no frame " + std::to_string(index));
+    }
+    const int64_t size_bytes = r->int64(0, 0);
+    Result<std::string> svg =
+        size_bytes <= chunk_bytes_
+            ? Result<std::string>(r->bytea_at(0, 1))
+            : read_sliced(*c, "job_frames", "svg", "frame_index", id, index, size_bytes);
+    if (!svg.ok()) return svg.status();
+    if (Status s = txn.commit(); !s.ok()) return s;
+    return svg;
+  }
+
+  Result<std::string> frame_slice(int64_t id, int index, int64_t offset_bytes,
+                                  int64_t max_bytes) override {
+    // substring() takes integer positions: a frame and a slice stay below 2 GiB.
+    constexpr int64_t kMaxPosition = 2147483647;
+    if (offset_bytes < 0 || max_bytes <= 0 || offset_bytes >= kMaxPosition) {
+      return Status::InvalidArgument(
+          "a frame slice needs 0 <= offset_bytes < 2^31 - 1 and max_bytes > 0");
+    }
+    PgPool::Lease c = pool_.acquire();
+    Result<PgResult> r = c->exec(
+        "SELECT substring(svg FROM $3::integer FOR $4::integer) "
+        "FROM job_frames WHERE job_id = $1 AND frame_index = $2",
+        {PgValue::int8(id), PgValue::int8(index), PgValue::int8(offset_bytes + 1),
+         PgValue::int8(std::min(max_bytes, kMaxPosition - offset_bytes))},
+        "cannot read frame " + std::to_string(index) + " of " + job_name(id));
+    if (!r.ok()) return r.status();
+    if (r->rows() == 0) {
+      if (Status s = require_result(*c, id); !s.ok()) return s;
+      return Status::NotFound(job_name(id) + " has no frame " + std::to_string(index));
+    }
+    return r->bytea_at(0, 0);
+  }
+
+  Result<int> frame_count(int64_t id) override {
+    PgPool::Lease c = pool_.acquire();
+    if (Status s = require_result(*c, id); !s.ok()) return s;
+    Result<PgResult> r = c->exec("SELECT count(*) FROM job_frames WHERE job_id = $1",
+                                 {PgValue::int8(id)}, "cannot count the frames of " + job_name(id));
+    if (!r.ok()) return r.status();
+    return static_cast<int>(r->int64(0, 0));
+  }
+
+  // ---- Studies ----
+
+  Result<StudyCreateOutcome> create_study(const NewStudy& study) override {
+    if (study.jobs.empty()) return Status::InvalidArgument("a study needs at least one job");
+    if (Status st = common::check_admission_limits(study.max_accepted, study.max_owner_active);
+        !st.ok()) {
+      return st;
+    }
+    PgPool::Lease c = pool_.acquire();
+    // One transaction: the key look-up, the counts, the study and every job (whole or
+    // not at all).
+    PgTransaction txn(*c);
+    if (Status s = txn.begin(); !s.ok()) return s;
+    if (Status s =
+            admission_lock(*c, study.idempotency_key, study.max_accepted, study.max_owner_active);
+        !s.ok()) {
+      return s;
+    }
+    StudyCreateOutcome out;
+    Result<int64_t> replay = find_idempotent(*c, "studies", study.submitted_by,
+                                             study.idempotency_key, study.request_hash, study_name);
+    if (!replay.ok()) return replay.status();
+    int64_t id = *replay;
+    out.replayed = id != 0;
+    const auto adding = static_cast<int64_t>(study.jobs.size());
+    Result<Admission> admission = admit(*c, study.submitted_by, adding, study.max_accepted,
+                                        study.max_owner_active, out.replayed, &out.counted);
+    if (!admission.ok()) return admission.status();
+    out.admission = *admission;
+    if (out.admission != Admission::kAdmitted) {
+      out.counted += adding;  // what the queue would then hold
+      return out;
+    }
+    const std::string tags = study.tags_json.empty() ? std::string("[]") : study.tags_json;
+    if (id == 0) {
+      Result<PgResult> r = c->exec(
+          "INSERT INTO studies (name, tags_json, request_json, created, submitted_by, "
+          "idempotency_key, request_hash, jobs) VALUES ($1, $2, $3, $4, $5, $6, $7, $8) RETURNING "
+          "id",
+          {PgValue::text(study.name), PgValue::text(tags), PgValue::text(study.request_json),
+           PgValue::text(study.created), PgValue::text(study.submitted_by),
+           PgValue::text_or_null(study.idempotency_key), PgValue::text(study.request_hash),
+           PgValue::int8(adding)},
+          "cannot store the study");
+      if (!r.ok()) return r.status();
+      id = r->int64(0, 0);
+      // Row by row in this transaction, in the study's order, so ids ascend with it.
+      for (size_t k = 0; k < study.jobs.size(); ++k) {
+        if (Result<PgResult> j = c->exec(
+                "INSERT INTO jobs (status, created, scenario_json, submitted_by, name, tags_json, "
+                "study_id, study_point) VALUES ('accepted', $1, $2, $3, $4, $5, $6, $7)",
+                {PgValue::text(study.created), PgValue::text(study.jobs[k].scenario_json),
+                 PgValue::text(study.submitted_by), PgValue::text(study.name), PgValue::text(tags),
+                 PgValue::int8(id), PgValue::int8(study.jobs[k].point)},
+                "cannot store a job of the study");
+            !j.ok()) {
+          return j.status();
+        }
+      }
+    }
+    Result<std::optional<StudyRecord>> stored = load_study(*c, id);
+    if (!stored.ok()) return stored.status();
+    if (!stored->has_value()) return Status::Internal(study_name(id) + " vanished while created");
+    out.study = std::move(**stored);
+    if (Status s = txn.commit(); !s.ok()) return s;
+    return out;
+  }
+
+  Result<StudyRecord> get_study(int64_t id) override {
+    PgPool::Lease c = pool_.acquire();
+    return common::found(load_study(*c, id), study_name(id));
+  }
+
+  Result<StudyListPage> list_studies(const StudyListQuery& query) override {
+    if (Status st = common::check_study_list_query(query); !st.ok()) return st;
+    Params params = {PgValue::int8(static_cast<int64_t>(query.limit) + 1)};
+    std::string sql = "SELECT " + kStudyColumns + " FROM studies WHERE true";
+    if (query.before_id > 0) {
+      params.push_back(PgValue::int8(query.before_id));
+      sql += " AND id < $" + std::to_string(params.size());
+    }
+    if (query.submitted_by) {
+      params.push_back(PgValue::text(*query.submitted_by));
+      sql += " AND submitted_by = $" + std::to_string(params.size());
+    }
+    sql += " ORDER BY id DESC LIMIT $1";
+    PgPool::Lease c = pool_.acquire();
+    Result<PgResult> r = c->exec(sql, params, "cannot list studies");
+    if (!r.ok()) return r.status();
+    StudyListPage page;
+    for (int i = 0; i < r->rows(); ++i) page.studies.push_back(read_study(*r, i));
+    page.next_before_id = common::trim_page(page.studies, query.limit);
+    return page;
+  }
+
+  Result<std::vector<StudyJobRow>> study_jobs(int64_t id) override {
+    PgPool::Lease c = pool_.acquire();
+    Result<PgResult> r = c->exec("SELECT " + common::kStudyJobColumns +
+                                     " FROM jobs WHERE study_id = $1 ORDER BY study_point, id",
+                                 {PgValue::int8(id)}, "cannot list the jobs of " + study_name(id));
+    if (!r.ok()) return r.status();
+    std::vector<StudyJobRow> rows;
+    for (int i = 0; i < r->rows(); ++i) rows.push_back(common::read_study_job(PgRow(*r, i)));
+    return rows;
+  }
+
+  Result<std::vector<int64_t>> dismiss_study(int64_t id, const std::string& now) override {
+    PgPool::Lease c = pool_.acquire();
+    PgTransaction txn(*c);
+    if (Status s = txn.begin(); !s.ok()) return s;
+    Result<PgResult> found = c->exec("SELECT 1 FROM studies WHERE id = $1", {PgValue::int8(id)},
+                                     "cannot read " + study_name(id));
+    if (!found.ok()) return found.status();
+    if (found->rows() == 0) return Status::NotFound(study_name(id) + " not found");
+    Result<PgResult> r = c->exec(
+        "UPDATE jobs SET status = 'dismissed', finished = $1, message = 'dismissed', "
+        "lease_owner = NULL, lease_expiry = NULL "
+        "WHERE study_id = $2 AND status IN ('accepted', 'running') RETURNING id",
+        {PgValue::text_or_null(now), PgValue::int8(id)},
+        "cannot dismiss the jobs of " + study_name(id));
+    if (!r.ok()) return r.status();
+    std::vector<int64_t> ids;
+    for (int i = 0; i < r->rows(); ++i) ids.push_back(r->int64(i, 0));
+    std::sort(ids.begin(), ids.end());
+    if (Status s = txn.commit(); !s.ok()) return s;
+    return ids;
+  }
+
+  bool shared_by_servers() const override { return true; }
+
+ private:
+  // requeue_*: running jobs matching `condition` (SQL over $1 = now, $4 = owner).
+  Result<int> requeue_where(const std::string& condition, const std::string& owner,
+                            const std::string& now, int max_attempts) {
+    if (Status st = common::check_requeue(now, max_attempts); !st.ok()) return st;
+    // Both statements take the same typed parameters ($1 now, $2 max_attempts, $3 the
+    // message format, $4 the live owner); a statement may leave some unused.
+    const Params params = {PgValue::text(now), PgValue::int8(max_attempts),
+                           PgValue::text(common::kAttemptsExhaustedFormat), PgValue::text(owner)};
+    PgPool::Lease c = pool_.acquire();
+    PgTransaction txn(*c);
+    if (Status s = txn.begin(); !s.ok()) return s;
+    // Fixed-width UTC stamps in the "C" collation: text order is time order.
+    const std::string where = "WHERE status = 'running' AND (" + condition + ")";
+    if (max_attempts > 0) {
+      // Poison jobs first, in the same transaction (as on SQLite). The problem+json is
+      // built from our own words and a number (no client text).
+      const std::string detail = "replace($3, '%d', attempts::text)";
+      if (Result<PgResult> r = c->exec(
+              "UPDATE jobs SET status = 'failed', finished = $1, progress = 0, message = " +
+                  detail +
+                  ", problem_json = json_build_object('type', '/problems/attempts-exhausted', "
+                  "'title', 'The job was started too many times', 'status', 500, 'detail', " +
+                  detail + ")::text, lease_owner = NULL, lease_expiry = NULL " + where +
+                  " AND attempts >= $2",
+              params, "cannot fail exhausted jobs");
+          !r.ok()) {
+        return r.status();
+      }
+    }
+    Result<int> requeued =
+        changed_rows(c->exec("UPDATE jobs SET status = 'accepted', progress = 0, "
+                             "message = 'requeued: the previous worker''s lease ended', "
+                             "lease_owner = NULL, lease_expiry = NULL " +
+                                 where,
+                             params, "cannot requeue abandoned jobs"));
+    if (!requeued.ok()) return requeued;
+    if (Status s = txn.commit(); !s.ok()) return s;
+    return requeued;
+  }
+
+  // One bytea value (series channel data or frame svg) read in slices; `size_bytes`
+  // from octet_length. The caller's transaction keeps one snapshot across slices.
+  Result<std::string> read_sliced(PgConnection& c, const std::string& table,
+                                  const std::string& column, const std::string& key_column,
+                                  int64_t id, int64_t index, int64_t size_bytes) {
+    std::string out;
+    out.reserve(static_cast<size_t>(size_bytes));
+    // substring() counts from 1. Each slice is one statement, so a 100 MB channel never
+    // sits whole in a libpq result (twice: hex text, then decoded) at once.
+    for (int64_t from = 0; from < size_bytes; from += chunk_bytes_) {
+      Result<PgResult> r =
+          c.exec("SELECT substring(" + column + " FROM $3::integer FOR $4::integer) FROM " + table +
+                     " WHERE job_id = $1 AND " + key_column + " = $2",
+                 {PgValue::int8(id), PgValue::int8(index), PgValue::int8(from + 1),
+                  PgValue::int8(chunk_bytes_)},
+                 "cannot read " + table + " of " + job_name(id));
+      if (!r.ok()) return r.status();
+      if (r->rows() != 1) return Status::Internal(table + " of " + job_name(id) + " vanished");
+      out += r->bytea_at(0, 0);
+    }
+    if (static_cast<int64_t>(out.size()) != size_bytes) {
+      return Status::Internal(table + " of " + job_name(id) + " changed while read");
+    }
+    return out;
+  }
+
+  PgPool pool_;
+  int chunk_bytes_;
+};
+
 }  // namespace
 
 int PostgresJobStore::schema_version() {
@@ -231,601 +843,15 @@ bool PostgresJobStore::is_url(const std::string& s) {
   return s.rfind("postgres://", 0) == 0 || s.rfind("postgresql://", 0) == 0;
 }
 
-Result<std::unique_ptr<PostgresJobStore>> PostgresJobStore::Open(
-    const std::string& url, const PostgresJobStoreOptions& options) {
+Result<std::unique_ptr<JobStore>> PostgresJobStore::Open(const std::string& url,
+                                                         const PostgresJobStoreOptions& options) {
   if (options.pool_size < 1) return Status::InvalidArgument("pool_size must be at least 1");
   if (options.read_chunk_bytes < 8) {
     return Status::InvalidArgument("read_chunk_bytes must be at least 8");
   }
-  std::unique_ptr<PostgresJobStore> store(new PostgresJobStore(url, options));
-  PgPool::Lease c = store->pool_.acquire();
-  // One transaction holds the migration lock, reads the version and applies what is
-  // missing: a second server starting at the same moment waits for the lock, then
-  // finds the schema current. DDL is transactional in PostgreSQL, so a failed
-  // migration leaves the previous version whole.
-  PgTransaction txn(*c);
-  if (Status s = txn.begin(); !s.ok()) return s;
-  if (Result<PgResult> r =
-          c->exec("SELECT pg_advisory_xact_lock($1)", {PgValue::int8(kMigrationLock)},
-                  "cannot take the migration lock");
-      !r.ok()) {
-    return r.status();
-  }
-  if (Status s =
-          c->exec_script("CREATE TABLE IF NOT EXISTS icedem_schema (version integer PRIMARY KEY, "
-                         "applied text NOT NULL)",
-                         "cannot create the schema table");
-      !s.ok()) {
-    return s;
-  }
-  Result<PgResult> v =
-      c->exec("SELECT coalesce(max(version), 0) FROM icedem_schema", {}, "cannot read the schema");
-  if (!v.ok()) return v.status();
-  const int64_t current = v->int64(0, 0);
-  const int64_t target = schema_version();
-  if (current > target) {
-    return Status::FailedPrecondition("the PostgreSQL job store has schema version " +
-                                      std::to_string(current) + ", newer than this build's " +
-                                      std::to_string(target) + " (upgrade icedem)");
-  }
-  for (int64_t k = current; k < target; ++k) {
-    if (Status s = c->exec_script(migrations()[static_cast<size_t>(k)],
-                                  "cannot migrate to schema version " + std::to_string(k + 1));
-        !s.ok()) {
-      return s;
-    }
-    if (Result<PgResult> r =
-            c->exec("INSERT INTO icedem_schema (version, applied) VALUES ($1, now()::text)",
-                    {PgValue::int8(k + 1)}, "cannot record the schema version");
-        !r.ok()) {
-      return r.status();
-    }
-  }
-  if (Status s = txn.commit(); !s.ok()) return s;
-  return store;
-}
-
-Result<CreateOutcome> PostgresJobStore::create(const NewJob& job) {
-  if (Status st = common::check_admission_limits(job.max_accepted, job.max_owner_active);
-      !st.ok()) {
-    return st;
-  }
-  PgPool::Lease c = pool_.acquire();
-  PgTransaction txn(*c);
-  if (Status s = txn.begin(); !s.ok()) return s;
-  if (Status s = admission_lock(*c, job.idempotency_key, job.max_accepted, job.max_owner_active);
-      !s.ok()) {
-    return s;
-  }
-  CreateOutcome out;
-  Result<int64_t> replay = find_idempotent(*c, "jobs", job.submitted_by, job.idempotency_key,
-                                           job.request_hash, job_name);
-  if (!replay.ok()) return replay.status();
-  int64_t id = *replay;
-  out.replayed = id != 0;
-  Result<Admission> admission = admit(*c, job.submitted_by, 1, job.max_accepted,
-                                      job.max_owner_active, out.replayed, &out.counted);
-  if (!admission.ok()) return admission.status();
-  out.admission = *admission;
-  if (out.admission != Admission::kAdmitted) return out;  // the transaction rolls back
-  Result<PgResult> r =
-      out.replayed
-          ? c->exec("SELECT " + kJobColumns + " FROM jobs WHERE id = $1", {PgValue::int8(id)},
-                    "cannot read " + job_name(id))
-          : c->exec(
-                "INSERT INTO jobs (status, created, scenario_json, idempotency_key, "
-                "request_hash, submitted_by, name, tags_json) "
-                "VALUES ('accepted', $1, $2, $3, $4, $5, $6, $7) RETURNING " +
-                    kJobColumns,
-                {PgValue::text(job.created), PgValue::text(job.scenario_json),
-                 PgValue::text_or_null(job.idempotency_key), PgValue::text(job.request_hash),
-                 PgValue::text(job.submitted_by), PgValue::text(job.name),
-                 PgValue::text(job.tags_json.empty() ? "[]" : job.tags_json)},
-                "cannot store the job");
-  if (!r.ok()) return r.status();
-  if (r->rows() != 1) return Status::Internal(job_name(id) + " vanished while created");
-  out.job = read_job(*r, 0);
-  // Committed before the caller answers 201: an accepted job is never lost.
-  if (Status s = txn.commit(); !s.ok()) return s;
-  return out;
-}
-
-Result<JobRecord> PostgresJobStore::get(int64_t id) {
-  PgPool::Lease c = pool_.acquire();
-  return common::found(load(*c, id), job_name(id));
-}
-
-Result<ListPage> PostgresJobStore::list(const ListQuery& query) {
-  if (Status st = common::check_list_query(query); !st.ok()) return st;
-  // Fixed fragments, values bound: each combination can use its index.
-  Params params = {PgValue::int8(static_cast<int64_t>(query.limit) + 1)};
-  std::string sql = "SELECT " + kJobColumns + " FROM jobs WHERE true";
-  auto where = [&](const std::string& fragment, PgValue v) {
-    params.push_back(std::move(v));
-    sql += " AND " + fragment + std::to_string(params.size());
-  };
-  if (!query.status.empty()) where("status = $", PgValue::text(query.status));
-  if (query.before_id > 0) where("id < $", PgValue::int8(query.before_id));
-  if (query.submitted_by) where("submitted_by = $", PgValue::text(*query.submitted_by));
-  if (query.study_id > 0) where("study_id = $", PgValue::int8(query.study_id));
-  if (!query.tag.empty()) {
-    params.push_back(PgValue::text(query.tag));
-    sql +=
-        " AND tags_json::jsonb @> jsonb_build_array($" + std::to_string(params.size()) + "::text)";
-  }
-  sql += " ORDER BY id DESC LIMIT $1";  // one more than asked: is there a next page?
-  PgPool::Lease c = pool_.acquire();
-  Result<PgResult> r = c->exec(sql, params, "cannot list jobs");
-  if (!r.ok()) return r.status();
-  ListPage page;
-  for (int i = 0; i < r->rows(); ++i) page.jobs.push_back(read_job(*r, i));
-  page.next_before_id = common::trim_page(page.jobs, query.limit);
-  return page;
-}
-
-Result<int64_t> PostgresJobStore::count(const std::string& status) {
-  if (Status st = common::check_count_status(status); !st.ok()) return st;
-  PgPool::Lease c = pool_.acquire();
-  Result<PgResult> r = status.empty()
-                           ? c->exec("SELECT count(*) FROM jobs", {}, "cannot count jobs")
-                           : c->exec("SELECT count(*) FROM jobs WHERE status = $1",
-                                     {PgValue::text(status)}, "cannot count jobs");
-  if (!r.ok()) return r.status();
-  return r->int64(0, 0);
-}
-
-Result<std::optional<JobRecord>> PostgresJobStore::claim(const std::string& owner,
-                                                         const std::string& now,
-                                                         const std::string& lease_expiry) {
-  if (owner.empty()) return Status::InvalidArgument("the lease owner must not be empty");
-  if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
-  PgPool::Lease c = pool_.acquire();
-  // One statement: the oldest accepted job no other transaction is claiming right now
-  // (SKIP LOCKED: racing servers take the next one instead of waiting), leased.
-  Result<PgResult> r = c->exec(
-      "UPDATE jobs SET status = 'running', started = coalesce(started, $1), "
-      "attempts = attempts + 1, lease_owner = $2, lease_expiry = $3 "
-      "WHERE id = (SELECT id FROM jobs WHERE status = 'accepted' ORDER BY id LIMIT 1 "
-      "FOR UPDATE SKIP LOCKED) RETURNING " +
-          kJobColumns,
-      {PgValue::text_or_null(now), PgValue::text(owner), PgValue::text(lease_expiry)},
-      "cannot claim a job");
-  if (!r.ok()) return r.status();
-  if (r->rows() == 0) return std::optional<JobRecord>();
-  return std::optional<JobRecord>(read_job(*r, 0));
-}
-
-Status PostgresJobStore::update_progress(int64_t id, const std::string& owner, double progress,
-                                         const std::string& message,
-                                         const std::string& lease_expiry) {
-  if (std::isnan(progress)) return Status::InvalidArgument("progress is NaN");
-  if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
-  progress = std::clamp(progress, 0.0, 1.0);
-  PgPool::Lease c = pool_.acquire();
-  return lease_guarded(
-      *c, id, owner,
-      c->exec("UPDATE jobs SET progress = $1, message = $2, lease_expiry = $3 "
-              "WHERE id = $4 AND status = 'running' AND lease_owner = $5",
-              {PgValue::float8(progress), PgValue::text(message), PgValue::text(lease_expiry),
-               PgValue::int8(id), PgValue::text(owner)},
-              "cannot update the progress of " + job_name(id)));
-}
-
-Status PostgresJobStore::renew_lease(int64_t id, const std::string& owner,
-                                     const std::string& lease_expiry) {
-  if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
-  PgPool::Lease c = pool_.acquire();
-  return lease_guarded(
-      *c, id, owner,
-      c->exec("UPDATE jobs SET lease_expiry = $1 "
-              "WHERE id = $2 AND status = 'running' AND lease_owner = $3",
-              {PgValue::text(lease_expiry), PgValue::int8(id), PgValue::text(owner)},
-              "cannot renew the lease of " + job_name(id)));
-}
-
-Status PostgresJobStore::complete(int64_t id, const std::string& owner, const JobResult& result,
-                                  const std::string& now) {
-  PgPool::Lease c = pool_.acquire();
-  PgTransaction txn(*c);
-  if (Status s = txn.begin(); !s.ok()) return s;
-  // The guard first: the row stays locked by this transaction until the commit, so a
-  // dismiss or requeue from another server waits and then finds the job finished.
-  Result<PgResult> guard = c->exec(
-      "UPDATE jobs SET status = 'successful', progress = 1, finished = $1, "
-      "lease_owner = NULL, lease_expiry = NULL "
-      "WHERE id = $2 AND status = 'running' AND lease_owner = $3",
-      {PgValue::text_or_null(now), PgValue::int8(id), PgValue::text(owner)},
-      "cannot complete " + job_name(id));
-  if (Status s = lease_guarded(*c, id, owner, guard); !s.ok()) return s;
-  // Any failure from here on returns before commit(): the status rolls back too.
-  if (Result<PgResult> r =
-          c->exec("INSERT INTO job_summaries (job_id, summary_json) VALUES ($1, $2)",
-                  {PgValue::int8(id), PgValue::text(result.summary_json)},
-                  "cannot store the summary of " + job_name(id));
-      !r.ok()) {
-    return r.status();
-  }
-  for (size_t k = 0; k < result.series.size(); ++k) {
-    const StoredChannel& ch = result.series[k];
-    const std::vector<unsigned char> data = common::encode_doubles(ch.values);
-    if (Result<PgResult> r = c->exec(
-            "INSERT INTO job_series (job_id, channel_index, name, data) VALUES ($1, $2, $3, $4)",
-            {PgValue::int8(id), PgValue::int8(static_cast<int64_t>(k)), PgValue::text(ch.name),
-             PgValue::bytes(data.data(), data.size())},
-            "cannot store series channel '" + ch.name + "' of " + job_name(id));
-        !r.ok()) {
-      return r.status();
-    }
-  }
-  for (size_t k = 0; k < result.frames_svg.size(); ++k) {
-    const std::string& svg = result.frames_svg[k];
-    if (Result<PgResult> r = c->exec(
-            "INSERT INTO job_frames (job_id, frame_index, svg) VALUES ($1, $2, $3)",
-            {PgValue::int8(id), PgValue::int8(static_cast<int64_t>(k)),
-             PgValue::bytes(reinterpret_cast<const unsigned char*>(svg.data()), svg.size())},
-            "cannot store frame " + std::to_string(k) + " of " + job_name(id));
-        !r.ok()) {
-      return r.status();
-    }
-  }
-  return txn.commit();
-}
-
-Status PostgresJobStore::fail(int64_t id, const std::string& owner, const std::string& problem_json,
-                              const std::string& message, const std::string& now) {
-  PgPool::Lease c = pool_.acquire();
-  return lease_guarded(
-      *c, id, owner,
-      c->exec("UPDATE jobs SET status = 'failed', problem_json = $1, message = $2, finished = $3, "
-              "lease_owner = NULL, lease_expiry = NULL "
-              "WHERE id = $4 AND status = 'running' AND lease_owner = $5",
-              {PgValue::text_or_null(problem_json), PgValue::text(message),
-               PgValue::text_or_null(now), PgValue::int8(id), PgValue::text(owner)},
-              "cannot mark " + job_name(id) + " failed"));
-}
-
-Result<JobRecord> PostgresJobStore::dismiss(int64_t id, const std::string& now) {
-  PgPool::Lease c = pool_.acquire();
-  PgTransaction txn(*c);
-  if (Status s = txn.begin(); !s.ok()) return s;
-  if (Result<PgResult> r = c->exec(
-          "UPDATE jobs SET status = 'dismissed', finished = $1, message = 'dismissed', "
-          "lease_owner = NULL, lease_expiry = NULL "
-          "WHERE id = $2 AND status IN ('accepted', 'running')",
-          {PgValue::text_or_null(now), PgValue::int8(id)}, "cannot dismiss " + job_name(id));
-      !r.ok()) {
-    return r.status();
-  }
-  Result<JobRecord> job = common::found(load(*c, id), job_name(id));
-  if (!job.ok()) return job;
-  if (Status s = txn.commit(); !s.ok()) return s;
-  return job;
-}
-
-Result<int> PostgresJobStore::requeue_abandoned(const std::string& live_owner,
-                                                const std::string& now, int max_attempts) {
-  return requeue_where("lease_owner IS DISTINCT FROM $4 OR lease_expiry < $1", live_owner, now,
-                       max_attempts);
-}
-
-Result<int> PostgresJobStore::requeue_expired(const std::string& now, int max_attempts) {
-  return requeue_where("lease_expiry < $1", "", now, max_attempts);
-}
-
-Result<int> PostgresJobStore::requeue_where(const std::string& condition, const std::string& owner,
-                                            const std::string& now, int max_attempts) {
-  if (Status st = common::check_requeue(now, max_attempts); !st.ok()) return st;
-  // Both statements take the same typed parameters ($1 now, $2 max_attempts, $3 the
-  // message format, $4 the live owner); a statement may leave some unused.
-  const Params params = {PgValue::text(now), PgValue::int8(max_attempts),
-                         PgValue::text(common::kAttemptsExhaustedFormat), PgValue::text(owner)};
-  PgPool::Lease c = pool_.acquire();
-  PgTransaction txn(*c);
-  if (Status s = txn.begin(); !s.ok()) return s;
-  // Fixed-width UTC stamps in the "C" collation: text order is time order.
-  const std::string where = "WHERE status = 'running' AND (" + condition + ")";
-  if (max_attempts > 0) {
-    // Poison jobs first, in the same transaction (as on SQLite). The problem+json is
-    // built from our own words and a number (no client text).
-    const std::string detail = "replace($3, '%d', attempts::text)";
-    if (Result<PgResult> r = c->exec(
-            "UPDATE jobs SET status = 'failed', finished = $1, progress = 0, message = " + detail +
-                ", problem_json = json_build_object('type', '/problems/attempts-exhausted', "
-                "'title', 'The job was started too many times', 'status', 500, 'detail', " +
-                detail + ")::text, lease_owner = NULL, lease_expiry = NULL " + where +
-                " AND attempts >= $2",
-            params, "cannot fail exhausted jobs");
-        !r.ok()) {
-      return r.status();
-    }
-  }
-  Result<int> requeued =
-      changed_rows(c->exec("UPDATE jobs SET status = 'accepted', progress = 0, "
-                           "message = 'requeued: the previous worker''s lease ended', "
-                           "lease_owner = NULL, lease_expiry = NULL " +
-                               where,
-                           params, "cannot requeue abandoned jobs"));
-  if (!requeued.ok()) return requeued;
-  if (Status s = txn.commit(); !s.ok()) return s;
-  return requeued;
-}
-
-Result<int> PostgresJobStore::release(const std::string& owner) {
-  if (owner.empty()) return Status::InvalidArgument("the lease owner must not be empty");
-  PgPool::Lease c = pool_.acquire();
-  return changed_rows(
-      c->exec("UPDATE jobs SET status = 'accepted', progress = 0, "
-              "message = 'requeued: the service stopped', attempts = greatest(attempts - 1, 0), "
-              "lease_owner = NULL, lease_expiry = NULL "
-              "WHERE status = 'running' AND lease_owner = $1",
-              {PgValue::text(owner)}, "cannot release the jobs of '" + owner + "'"));
-}
-
-Result<int> PostgresJobStore::purge_finished(const std::string& finished_before, int limit) {
-  if (Status st = common::check_purge(finished_before, limit); !st.ok()) return st;
-  PgPool::Lease c = pool_.acquire();
-  // The results go with the job (ON DELETE CASCADE). SKIP LOCKED: two servers purging
-  // at once split the batch instead of queueing behind each other.
-  return changed_rows(c->exec(
-      "DELETE FROM jobs WHERE id IN (SELECT id FROM jobs "
-      "WHERE status IN ('successful', 'failed', 'dismissed') AND finished < $1 "
-      "ORDER BY finished LIMIT $2 FOR UPDATE SKIP LOCKED)",
-      {PgValue::text(finished_before), PgValue::int8(limit)}, "cannot purge finished jobs"));
-}
-
-Result<std::string> PostgresJobStore::summary(int64_t id) {
-  PgPool::Lease c = pool_.acquire();
-  Result<PgResult> r = c->exec("SELECT summary_json FROM job_summaries WHERE job_id = $1",
-                               {PgValue::int8(id)}, "cannot read the summary of " + job_name(id));
-  if (!r.ok()) return r.status();
-  if (r->rows() > 0) return r->text(0, 0);
-  if (Status s = require_result(*c, id); !s.ok()) return s;
-  return Status::Internal("the summary of " + job_name(id) + " vanished");
-}
-
-Result<std::string> PostgresJobStore::read_sliced(PgConnection& c, const std::string& table,
-                                                  const std::string& column,
-                                                  const std::string& key_column, int64_t id,
-                                                  int64_t index, int64_t size_bytes) {
-  std::string out;
-  out.reserve(static_cast<size_t>(size_bytes));
-  // substring() counts from 1. Each slice is one statement, so a 100 MB channel never
-  // sits whole in a libpq result (twice: hex text, then decoded) at once.
-  for (int64_t from = 0; from < size_bytes; from += chunk_bytes_) {
-    Result<PgResult> r =
-        c.exec("SELECT substring(" + column + " FROM $3::integer FOR $4::integer) FROM " + table +
-                   " WHERE job_id = $1 AND " + key_column + " = $2",
-               {PgValue::int8(id), PgValue::int8(index), PgValue::int8(from + 1),
-                PgValue::int8(chunk_bytes_)},
-               "cannot read " + table + " of " + job_name(id));
-    if (!r.ok()) return r.status();
-    if (r->rows() != 1) return Status::Internal(table + " of " + job_name(id) + " vanished");
-    out += r->bytea_at(0, 0);
-  }
-  if (static_cast<int64_t>(out.size()) != size_bytes) {
-    return Status::Internal(table + " of " + job_name(id) + " changed while read");
-  }
-  return out;
-}
-
-Result<std::vector<StoredChannel>> PostgresJobStore::series(int64_t id) {
-  PgPool::Lease c = pool_.acquire();
-  // One snapshot for the list and every slice: a purge meanwhile cannot tear a read.
-  PgTransaction txn(*c);
-  if (Status s = txn.begin("BEGIN ISOLATION LEVEL REPEATABLE READ READ ONLY"); !s.ok()) return s;
-  if (Status s = require_result(*c, id); !s.ok()) return s;
-  // Channels up to one slice come with the list; longer ones are read in slices.
-  Result<PgResult> r = c->exec(
-      "SELECT channel_index, name, octet_length(data), "
-      "CASE WHEN octet_length(data) <= $2 THEN data END "
-      "FROM job_series WHERE job_id = $1 ORDER BY channel_index",
-      {PgValue::int8(id), PgValue::int8(chunk_bytes_)},
-      "cannot read the series of " + job_name(id));
-  if (!r.ok()) return r.status();
-  std::vector<StoredChannel> out;
-  for (int i = 0; i < r->rows(); ++i) {
-    StoredChannel ch;
-    ch.name = r->text(i, 1);
-    const int64_t size_bytes = r->int64(i, 2);
-    Result<std::string> bytes = size_bytes <= chunk_bytes_
-                                    ? Result<std::string>(r->bytea_at(i, 3))
-                                    : read_sliced(*c, "job_series", "data", "channel_index", id,
-                                                  r->int64(i, 0), size_bytes);
-    if (!bytes.ok()) return bytes.status();
-    if (bytes->size() % 8 != 0) {
-      return Status::Internal("series channel '" + ch.name + "' of " + job_name(id) + " has " +
-                              std::to_string(bytes->size()) +
-                              " bytes, not a whole number of doubles");
-    }
-    ch.values = common::decode_doubles(reinterpret_cast<const unsigned char*>(bytes->data()),
-                                       bytes->size());
-    out.push_back(std::move(ch));
-  }
-  if (Status s = txn.commit(); !s.ok()) return s;
-  return out;
-}
-
-Result<std::string> PostgresJobStore::frame(int64_t id, int index) {
-  PgPool::Lease c = pool_.acquire();
-  PgTransaction txn(*c);
-  if (Status s = txn.begin("BEGIN ISOLATION LEVEL REPEATABLE READ READ ONLY"); !s.ok()) return s;
-  Result<PgResult> r = c->exec(
-      "SELECT octet_length(svg), CASE WHEN octet_length(svg) <= $3 THEN svg END "
-      "FROM job_frames WHERE job_id = $1 AND frame_index = $2",
-      {PgValue::int8(id), PgValue::int8(index), PgValue::int8(chunk_bytes_)},
-      "cannot read frame " + std::to_string(index) + " of " + job_name(id));
-  if (!r.ok()) return r.status();
-  if (r->rows() == 0) {
-    if (Status s = require_result(*c, id); !s.ok()) return s;
-    return Status::NotFound(job_name(id) + " has no frame " + std::to_string(index));
-  }
-  const int64_t size_bytes = r->int64(0, 0);
-  Result<std::string> svg =
-      size_bytes <= chunk_bytes_
-          ? Result<std::string>(r->bytea_at(0, 1))
-          : read_sliced(*c, "job_frames", "svg", "frame_index", id, index, size_bytes);
-  if (!svg.ok()) return svg.status();
-  if (Status s = txn.commit(); !s.ok()) return s;
-  return svg;
-}
-
-Result<std::string> PostgresJobStore::frame_slice(int64_t id, int index, int64_t offset_bytes,
-                                                  int64_t max_bytes) {
-  // substring() takes integer positions: a frame and a slice stay below 2 GiB.
-  constexpr int64_t kMaxPosition = 2147483647;
-  if (offset_bytes < 0 || max_bytes <= 0 || offset_bytes >= kMaxPosition) {
-    return Status::InvalidArgument(
-        "a frame slice needs 0 <= offset_bytes < 2^31 - 1 and max_bytes > 0");
-  }
-  PgPool::Lease c = pool_.acquire();
-  Result<PgResult> r = c->exec(
-      "SELECT substring(svg FROM $3::integer FOR $4::integer) "
-      "FROM job_frames WHERE job_id = $1 AND frame_index = $2",
-      {PgValue::int8(id), PgValue::int8(index), PgValue::int8(offset_bytes + 1),
-       PgValue::int8(std::min(max_bytes, kMaxPosition - offset_bytes))},
-      "cannot read frame " + std::to_string(index) + " of " + job_name(id));
-  if (!r.ok()) return r.status();
-  if (r->rows() == 0) {
-    if (Status s = require_result(*c, id); !s.ok()) return s;
-    return Status::NotFound(job_name(id) + " has no frame " + std::to_string(index));
-  }
-  return r->bytea_at(0, 0);
-}
-
-Result<int> PostgresJobStore::frame_count(int64_t id) {
-  PgPool::Lease c = pool_.acquire();
-  if (Status s = require_result(*c, id); !s.ok()) return s;
-  Result<PgResult> r = c->exec("SELECT count(*) FROM job_frames WHERE job_id = $1",
-                               {PgValue::int8(id)}, "cannot count the frames of " + job_name(id));
-  if (!r.ok()) return r.status();
-  return static_cast<int>(r->int64(0, 0));
-}
-
-// ---- Studies ----
-
-Result<StudyCreateOutcome> PostgresJobStore::create_study(const NewStudy& study) {
-  if (study.jobs.empty()) return Status::InvalidArgument("a study needs at least one job");
-  if (Status st = common::check_admission_limits(study.max_accepted, study.max_owner_active);
-      !st.ok()) {
-    return st;
-  }
-  PgPool::Lease c = pool_.acquire();
-  // One transaction: the key look-up, the counts, the study and every job (whole or
-  // not at all).
-  PgTransaction txn(*c);
-  if (Status s = txn.begin(); !s.ok()) return s;
-  if (Status s =
-          admission_lock(*c, study.idempotency_key, study.max_accepted, study.max_owner_active);
-      !s.ok()) {
-    return s;
-  }
-  StudyCreateOutcome out;
-  Result<int64_t> replay = find_idempotent(*c, "studies", study.submitted_by, study.idempotency_key,
-                                           study.request_hash, study_name);
-  if (!replay.ok()) return replay.status();
-  int64_t id = *replay;
-  out.replayed = id != 0;
-  const auto adding = static_cast<int64_t>(study.jobs.size());
-  Result<Admission> admission = admit(*c, study.submitted_by, adding, study.max_accepted,
-                                      study.max_owner_active, out.replayed, &out.counted);
-  if (!admission.ok()) return admission.status();
-  out.admission = *admission;
-  if (out.admission != Admission::kAdmitted) {
-    out.counted += adding;  // what the queue would then hold
-    return out;
-  }
-  const std::string tags = study.tags_json.empty() ? std::string("[]") : study.tags_json;
-  if (id == 0) {
-    Result<PgResult> r = c->exec(
-        "INSERT INTO studies (name, tags_json, request_json, created, submitted_by, "
-        "idempotency_key, request_hash, jobs) VALUES ($1, $2, $3, $4, $5, $6, $7, $8) RETURNING id",
-        {PgValue::text(study.name), PgValue::text(tags), PgValue::text(study.request_json),
-         PgValue::text(study.created), PgValue::text(study.submitted_by),
-         PgValue::text_or_null(study.idempotency_key), PgValue::text(study.request_hash),
-         PgValue::int8(adding)},
-        "cannot store the study");
-    if (!r.ok()) return r.status();
-    id = r->int64(0, 0);
-    // Row by row in this transaction, in the study's order, so ids ascend with it.
-    for (size_t k = 0; k < study.jobs.size(); ++k) {
-      if (Result<PgResult> j = c->exec(
-              "INSERT INTO jobs (status, created, scenario_json, submitted_by, name, tags_json, "
-              "study_id, study_point) VALUES ('accepted', $1, $2, $3, $4, $5, $6, $7)",
-              {PgValue::text(study.created), PgValue::text(study.jobs[k].scenario_json),
-               PgValue::text(study.submitted_by), PgValue::text(study.name), PgValue::text(tags),
-               PgValue::int8(id), PgValue::int8(study.jobs[k].point)},
-              "cannot store a job of the study");
-          !j.ok()) {
-        return j.status();
-      }
-    }
-  }
-  Result<std::optional<StudyRecord>> stored = load_study(*c, id);
-  if (!stored.ok()) return stored.status();
-  if (!stored->has_value()) return Status::Internal(study_name(id) + " vanished while created");
-  out.study = std::move(**stored);
-  if (Status s = txn.commit(); !s.ok()) return s;
-  return out;
-}
-
-Result<StudyRecord> PostgresJobStore::get_study(int64_t id) {
-  PgPool::Lease c = pool_.acquire();
-  return common::found(load_study(*c, id), study_name(id));
-}
-
-Result<StudyListPage> PostgresJobStore::list_studies(const StudyListQuery& query) {
-  if (Status st = common::check_study_list_query(query); !st.ok()) return st;
-  Params params = {PgValue::int8(static_cast<int64_t>(query.limit) + 1)};
-  std::string sql = "SELECT " + kStudyColumns + " FROM studies WHERE true";
-  if (query.before_id > 0) {
-    params.push_back(PgValue::int8(query.before_id));
-    sql += " AND id < $" + std::to_string(params.size());
-  }
-  if (query.submitted_by) {
-    params.push_back(PgValue::text(*query.submitted_by));
-    sql += " AND submitted_by = $" + std::to_string(params.size());
-  }
-  sql += " ORDER BY id DESC LIMIT $1";
-  PgPool::Lease c = pool_.acquire();
-  Result<PgResult> r = c->exec(sql, params, "cannot list studies");
-  if (!r.ok()) return r.status();
-  StudyListPage page;
-  for (int i = 0; i < r->rows(); ++i) page.studies.push_back(read_study(*r, i));
-  page.next_before_id = common::trim_page(page.studies, query.limit);
-  return page;
-}
-
-Result<std::vector<StudyJobRow>> PostgresJobStore::study_jobs(int64_t id) {
-  PgPool::Lease c = pool_.acquire();
-  Result<PgResult> r = c->exec("SELECT " + common::kStudyJobColumns +
-                                   " FROM jobs WHERE study_id = $1 ORDER BY study_point, id",
-                               {PgValue::int8(id)}, "cannot list the jobs of " + study_name(id));
-  if (!r.ok()) return r.status();
-  std::vector<StudyJobRow> rows;
-  for (int i = 0; i < r->rows(); ++i) rows.push_back(common::read_study_job(PgRow(*r, i)));
-  return rows;
-}
-
-Result<std::vector<int64_t>> PostgresJobStore::dismiss_study(int64_t id, const std::string& now) {
-  PgPool::Lease c = pool_.acquire();
-  PgTransaction txn(*c);
-  if (Status s = txn.begin(); !s.ok()) return s;
-  Result<PgResult> found = c->exec("SELECT 1 FROM studies WHERE id = $1", {PgValue::int8(id)},
-                                   "cannot read " + study_name(id));
-  if (!found.ok()) return found.status();
-  if (found->rows() == 0) return Status::NotFound(study_name(id) + " not found");
-  Result<PgResult> r = c->exec(
-      "UPDATE jobs SET status = 'dismissed', finished = $1, message = 'dismissed', "
-      "lease_owner = NULL, lease_expiry = NULL "
-      "WHERE study_id = $2 AND status IN ('accepted', 'running') RETURNING id",
-      {PgValue::text_or_null(now), PgValue::int8(id)},
-      "cannot dismiss the jobs of " + study_name(id));
-  if (!r.ok()) return r.status();
-  std::vector<int64_t> ids;
-  for (int i = 0; i < r->rows(); ++i) ids.push_back(r->int64(i, 0));
-  std::sort(ids.begin(), ids.end());
-  if (Status s = txn.commit(); !s.ok()) return s;
-  return ids;
+  auto store = std::make_unique<PostgresStore>(url, options);
+  if (Status s = store->migrate(); !s.ok()) return s;
+  return std::unique_ptr<JobStore>(std::move(store));
 }
 
 }  // namespace icedem::storage

@@ -31,11 +31,9 @@
 
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "core/status.h"
 #include "storage/job_store.h"
-#include "storage/pg_connection.h"
 
 namespace icedem::storage {
 
@@ -46,8 +44,13 @@ struct PostgresJobStoreOptions {
   int read_chunk_bytes = 1 << 20;
 };
 
-class PostgresJobStore : public JobStore {
+// The PostgreSQL backend: the store is a JobStore defined in postgres_job_store.cc,
+// and it does what job_store.h says (as SqliteJobStore does, shared_by_servers() true),
+// so callers hold it as a JobStore.
+class PostgresJobStore {
  public:
+  PostgresJobStore() = delete;
+
   // The schema version this build writes (the number of migrations).
   static int schema_version();
   // True for a postgres:// or postgresql:// URL (what --store takes).
@@ -56,57 +59,8 @@ class PostgresJobStore : public JobStore {
   // Connects to `url` and migrates its schema to schema_version(). Unavailable when
   // the database cannot be reached; FailedPrecondition when its schema is newer than
   // this build's. The URL (which may hold a password) appears in no message.
-  static Result<std::unique_ptr<PostgresJobStore>> Open(
-      const std::string& url, const PostgresJobStoreOptions& options = {});
-
-  Result<CreateOutcome> create(const NewJob& job) override;
-  Result<JobRecord> get(int64_t id) override;
-  Result<ListPage> list(const ListQuery& query) override;
-  Result<int64_t> count(const std::string& status) override;
-  Result<std::optional<JobRecord>> claim(const std::string& owner, const std::string& now,
-                                         const std::string& lease_expiry) override;
-  Status update_progress(int64_t id, const std::string& owner, double progress,
-                         const std::string& message, const std::string& lease_expiry) override;
-  Status renew_lease(int64_t id, const std::string& owner,
-                     const std::string& lease_expiry) override;
-  Status complete(int64_t id, const std::string& owner, const JobResult& result,
-                  const std::string& now) override;
-  Status fail(int64_t id, const std::string& owner, const std::string& problem_json,
-              const std::string& message, const std::string& now) override;
-  Result<JobRecord> dismiss(int64_t id, const std::string& now) override;
-  Result<int> requeue_abandoned(const std::string& live_owner, const std::string& now,
-                                int max_attempts = 0) override;
-  Result<int> requeue_expired(const std::string& now, int max_attempts = 0) override;
-  Result<int> release(const std::string& owner) override;
-  Result<int> purge_finished(const std::string& finished_before, int limit) override;
-  Result<std::string> summary(int64_t id) override;
-  Result<std::vector<StoredChannel>> series(int64_t id) override;
-  Result<std::string> frame(int64_t id, int index) override;
-  Result<std::string> frame_slice(int64_t id, int index, int64_t offset_bytes,
-                                  int64_t max_bytes) override;
-  Result<int> frame_count(int64_t id) override;
-  Result<StudyCreateOutcome> create_study(const NewStudy& study) override;
-  Result<StudyRecord> get_study(int64_t id) override;
-  Result<StudyListPage> list_studies(const StudyListQuery& query) override;
-  Result<std::vector<StudyJobRow>> study_jobs(int64_t id) override;
-  Result<std::vector<int64_t>> dismiss_study(int64_t id, const std::string& now) override;
-  bool shared_by_servers() const override { return true; }
-
- private:
-  PostgresJobStore(const std::string& url, const PostgresJobStoreOptions& options)
-      : pool_(url, options.pool_size), chunk_bytes_(options.read_chunk_bytes) {}
-
-  // requeue_*: running jobs matching `condition` (SQL over $1 = now, $4 = owner).
-  Result<int> requeue_where(const std::string& condition, const std::string& owner,
-                            const std::string& now, int max_attempts);
-  // One bytea value (series channel data or frame svg) read in slices; `size_bytes`
-  // from octet_length. The caller's transaction keeps one snapshot across slices.
-  Result<std::string> read_sliced(PgConnection& c, const std::string& table,
-                                  const std::string& column, const std::string& key_column,
-                                  int64_t id, int64_t index, int64_t size_bytes);
-
-  PgPool pool_;
-  int chunk_bytes_;
+  static Result<std::unique_ptr<JobStore>> Open(const std::string& url,
+                                                const PostgresJobStoreOptions& options = {});
 };
 
 }  // namespace icedem::storage

@@ -11,9 +11,14 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
+#include "storage/sqlite_database.h"
 #include "storage/store_common.h"
 
 namespace icedem::storage {
@@ -357,18 +362,6 @@ Result<Admission> admit(sqlite3* db, const std::string& submitted_by, int64_t ad
                                counted);
 }
 
-}  // namespace
-
-int SqliteJobStore::schema_version() {
-  return static_cast<int>(migrations().size());
-}
-
-Result<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(const std::string& path) {
-  return Open(path, SqliteJobStoreOptions{});
-}
-
-namespace {
-
 // Takes the advisory lock of SqliteJobStoreOptions::exclusive and writes this process's
 // pid into the lock file (for the error message of the next one). Returns its fd.
 Result<int> lock_store_file(const std::string& path) {
@@ -401,10 +394,656 @@ Result<int> lock_store_file(const std::string& path) {
   return fd;
 }
 
+// The JobStore on one SQLite file (storage/sqlite_job_store.h). One connection, shared
+// and guarded by mutex_, which every member takes first: it also serialises the
+// multi-statement transactions.
+class SqliteStore final : public JobStore {
+ public:
+  SqliteStore(std::unique_ptr<SqliteDatabase> db, int lock_fd)
+      : db_(std::move(db)), lock_fd_(lock_fd) {}
+  SqliteStore(const SqliteStore&) = delete;
+  SqliteStore& operator=(const SqliteStore&) = delete;
+
+  ~SqliteStore() {
+    db_.reset();  // close the database before letting the next process in
+    if (lock_fd_ >= 0) ::close(lock_fd_);
+  }
+
+  // ---- JobStore ----
+
+  Result<CreateOutcome> create(const NewJob& job) override {
+    if (Status st = common::check_admission_limits(job.max_accepted, job.max_owner_active);
+        !st.ok()) {
+      return st;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    sqlite3* db = db_->handle();
+    // Everything below runs under the write lock (BEGIN IMMEDIATE): the key lookup, the
+    // admission counts and the insert see one state, so racing submissions, from this
+    // process or another, can neither both insert one key nor overshoot a limit.
+    WriteTxn txn(db);
+    if (Status s = txn.begin(); !s.ok()) return s;
+
+    CreateOutcome out;
+    Result<int64_t> replay = find_idempotent(db, "jobs", job.submitted_by, job.idempotency_key,
+                                             job.request_hash, job_name);
+    if (!replay.ok()) return replay.status();
+    int64_t id = *replay;
+    out.replayed = id != 0;
+    // Admission (a replay adds nothing, so it is never refused).
+    if (id == 0) {
+      Result<Admission> admission =
+          admit(db, job.submitted_by, 1, job.max_accepted, job.max_owner_active, &out.counted);
+      if (!admission.ok()) return admission.status();
+      out.admission = *admission;
+      if (out.admission != Admission::kAdmitted) return out;  // the transaction rolls back
+    }
+    // Bound without a copy (SQLITE_STATIC): it must outlive the statement.
+    const std::string tags = job.tags_json.empty() ? std::string("[]") : job.tags_json;
+    if (id == 0) {
+      Stmt s(db,
+             "INSERT INTO jobs (status, created, scenario_json, idempotency_key, request_hash, "
+             "submitted_by, name, tags_json) VALUES ('accepted', ?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+      s.bind(1, job.created).bind(2, job.scenario_json).bind_or_null(3, job.idempotency_key);
+      s.bind(4, job.request_hash).bind(5, job.submitted_by).bind(6, job.name);
+      s.bind(7, tags);
+      if (Status st = s.run("cannot store the job"); !st.ok()) return st;
+      id = sqlite3_last_insert_rowid(db);
+    }
+    Result<std::optional<JobRecord>> stored = load_locked(id);
+    if (!stored.ok()) return stored.status();
+    if (!stored->has_value()) return Status::Internal(job_name(id) + " vanished while created");
+    out.job = std::move(**stored);
+    if (Status s = txn.commit(); !s.ok()) return s;
+    return out;
+  }
+
+  Result<JobRecord> get(int64_t id) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return common::found(load_locked(id), job_name(id));
+  }
+
+  Result<ListPage> list(const ListQuery& query) override {
+    if (Status st = common::check_list_query(query); !st.ok()) return st;
+    // The statement is put together from fixed fragments (values are bound), so that
+    // each combination can use its index: the primary key for all jobs, (status, id)
+    // for one status, (submitted_by, id) for one submitter's.
+    const bool by_status = !query.status.empty();
+    const bool cursor = query.before_id > 0;
+    const bool by_submitter = query.submitted_by.has_value();
+    const bool by_study = query.study_id > 0;
+    const bool by_tag = !query.tag.empty();
+    std::string sql = "SELECT " + kJobColumns + " FROM jobs WHERE 1";
+    if (by_status) sql += " AND status = ?1";
+    if (cursor) sql += " AND id < ?2";
+    if (by_submitter) sql += " AND submitted_by = ?4";
+    if (by_study) sql += " AND study_id = ?5";
+    // Tags are few per job: a scan of each candidate's array (SQLite's JSON functions).
+    if (by_tag) sql += " AND EXISTS (SELECT 1 FROM json_each(jobs.tags_json) WHERE value = ?6)";
+    sql += " ORDER BY id DESC LIMIT ?3";
+
+    std::lock_guard<std::mutex> lock(mutex_);
+    sqlite3* db = db_->handle();
+    Stmt s(db, sql);
+    if (by_status) s.bind(1, query.status);
+    if (cursor) s.bind(2, query.before_id);
+    if (by_submitter) s.bind(4, *query.submitted_by);
+    if (by_study) s.bind(5, query.study_id);
+    if (by_tag) s.bind(6, query.tag);
+    s.bind(3, static_cast<int64_t>(query.limit) + 1);  // one more: is there a next page?
+    ListPage page;
+    int rc;
+    while ((rc = s.step()) == SQLITE_ROW) page.jobs.push_back(read_job(s));
+    if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot list jobs");
+    page.next_before_id = common::trim_page(page.jobs, query.limit);
+    return page;
+  }
+
+  Result<int64_t> count(const std::string& status) override {
+    if (Status st = common::check_count_status(status); !st.ok()) return st;
+    std::lock_guard<std::mutex> lock(mutex_);
+    sqlite3* db = db_->handle();
+    Stmt s(db, status.empty() ? "SELECT count(*) FROM jobs"
+                              : "SELECT count(*) FROM jobs WHERE status = ?1");
+    if (!status.empty()) s.bind(1, status);
+    const int rc = s.step();
+    if (rc != SQLITE_ROW) return sqlite_status(db, rc, "cannot count jobs");
+    return s.int64(0);
+  }
+
+  Result<std::optional<JobRecord>> claim(const std::string& owner, const std::string& now,
+                                         const std::string& lease_expiry) override {
+    if (owner.empty()) return Status::InvalidArgument("the lease owner must not be empty");
+    if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
+    std::lock_guard<std::mutex> lock(mutex_);
+    sqlite3* db = db_->handle();
+    WriteTxn txn(db);
+    if (Status st = txn.begin(); !st.ok()) return st;
+    std::optional<JobRecord> claimed;
+    {
+      // One statement picks the oldest accepted job and leases it.
+      Stmt s(db,
+             "UPDATE jobs SET status = 'running', started = coalesce(started, ?1), "
+             "attempts = attempts + 1, lease_owner = ?2, lease_expiry = ?3 "
+             "WHERE id = (SELECT id FROM jobs WHERE status = 'accepted' ORDER BY id LIMIT 1) "
+             "RETURNING " +
+                 kJobColumns);
+      s.bind_or_null(1, now).bind(2, owner).bind(3, lease_expiry);
+      int rc = s.step();
+      if (rc == SQLITE_ROW) {
+        claimed = read_job(s);
+        rc = s.step();
+      }
+      if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot claim a job");
+    }
+    if (Status st = txn.commit(); !st.ok()) return st;
+    return claimed;
+  }
+
+  Status update_progress(int64_t id, const std::string& owner, double progress,
+                         const std::string& message, const std::string& lease_expiry) override {
+    if (std::isnan(progress)) return Status::InvalidArgument("progress is NaN");
+    if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
+    progress = std::clamp(progress, 0.0, 1.0);
+    std::lock_guard<std::mutex> lock(mutex_);
+    return lease_guarded_locked(
+        id, owner,
+        changes_in_write_txn(
+            db_->handle(),
+            "UPDATE jobs SET progress = ?1, message = ?2, lease_expiry = ?3 "
+            "WHERE id = ?4 AND status = 'running' AND lease_owner = ?5",
+            [&](Stmt& s) {
+              s.bind(1, progress).bind(2, message).bind(3, lease_expiry).bind(4, id).bind(5, owner);
+            },
+            "cannot update the progress of " + job_name(id)));
+  }
+
+  Status renew_lease(int64_t id, const std::string& owner,
+                     const std::string& lease_expiry) override {
+    if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
+    std::lock_guard<std::mutex> lock(mutex_);
+    return lease_guarded_locked(
+        id, owner,
+        changes_in_write_txn(
+            db_->handle(),
+            "UPDATE jobs SET lease_expiry = ?1 WHERE id = ?2 AND status = 'running' AND "
+            "lease_owner "
+            "= ?3",
+            [&](Stmt& s) { s.bind(1, lease_expiry).bind(2, id).bind(3, owner); },
+            "cannot renew the lease of " + job_name(id)));
+  }
+
+  Status complete(int64_t id, const std::string& owner, const JobResult& result,
+                  const std::string& now) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sqlite3* db = db_->handle();
+    WriteTxn txn(db);
+    if (Status st = txn.begin(); !st.ok()) return st;
+    {
+      Stmt s(db,
+             "UPDATE jobs SET status = 'successful', progress = 1, finished = ?1, "
+             "lease_owner = NULL, lease_expiry = NULL "
+             "WHERE id = ?2 AND status = 'running' AND lease_owner = ?3");
+      s.bind_or_null(1, now).bind(2, id).bind(3, owner);
+      if (Status st = s.run("cannot complete " + job_name(id)); !st.ok()) return st;
+    }
+    if (sqlite3_changes(db) == 0) return lease_lost_locked(id, owner);
+    // Any failure from here on returns before commit(): txn rolls back the status too.
+    if (Status st = write_results_locked(id, result); !st.ok()) return st;
+    return txn.commit();
+  }
+
+  Status fail(int64_t id, const std::string& owner, const std::string& problem_json,
+              const std::string& message, const std::string& now) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return lease_guarded_locked(
+        id, owner,
+        changes_in_write_txn(
+            db_->handle(),
+            "UPDATE jobs SET status = 'failed', problem_json = ?1, message = ?2, finished = ?3, "
+            "lease_owner = NULL, lease_expiry = NULL "
+            "WHERE id = ?4 AND status = 'running' AND lease_owner = ?5",
+            [&](Stmt& s) {
+              s.bind_or_null(1, problem_json).bind(2, message).bind_or_null(3, now).bind(4, id);
+              s.bind(5, owner);
+            },
+            "cannot mark " + job_name(id) + " failed"));
+  }
+
+  Result<JobRecord> dismiss(int64_t id, const std::string& now) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sqlite3* db = db_->handle();
+    WriteTxn txn(db);
+    if (Status st = txn.begin(); !st.ok()) return st;
+    {
+      Stmt s(db,
+             "UPDATE jobs SET status = 'dismissed', finished = ?1, message = 'dismissed', "
+             "lease_owner = NULL, lease_expiry = NULL "
+             "WHERE id = ?2 AND status IN ('accepted', 'running')");
+      s.bind_or_null(1, now).bind(2, id);
+      if (Status st = s.run("cannot dismiss " + job_name(id)); !st.ok()) return st;
+    }
+    Result<JobRecord> job = common::found(load_locked(id), job_name(id));
+    if (!job.ok()) return job;
+    if (Status st = txn.commit(); !st.ok()) return st;
+    return job;
+  }
+
+  Result<int> requeue_abandoned(const std::string& live_owner, const std::string& now,
+                                int max_attempts) override {
+    return requeue_where("lease_owner IS NOT ?1 OR lease_expiry < ?2", live_owner, now,
+                         max_attempts);
+  }
+
+  Result<int> requeue_expired(const std::string& now, int max_attempts) override {
+    return requeue_where("lease_expiry < ?2", "", now, max_attempts);
+  }
+
+  Result<int> release(const std::string& owner) override {
+    if (owner.empty()) return Status::InvalidArgument("the lease owner must not be empty");
+    std::lock_guard<std::mutex> lock(mutex_);
+    return changes_in_write_txn(
+        db_->handle(),
+        "UPDATE jobs SET status = 'accepted', progress = 0, "
+        "message = 'requeued: the service stopped', attempts = max(attempts - 1, 0), "
+        "lease_owner = NULL, lease_expiry = NULL "
+        "WHERE status = 'running' AND lease_owner = ?1",
+        [&](Stmt& s) { s.bind(1, owner); }, "cannot release the jobs of '" + owner + "'");
+  }
+
+  Result<int> purge_finished(const std::string& finished_before, int limit) override {
+    if (Status st = common::check_purge(finished_before, limit); !st.ok()) return st;
+    std::lock_guard<std::mutex> lock(mutex_);
+    // The results go with the job (ON DELETE CASCADE). Bounded per call so that one
+    // purge never holds the write lock for long.
+    return changes_in_write_txn(
+        db_->handle(),
+        // INDEXED BY: the planner would rather use the status index, then sort every
+        // finished job for each batch; with the partial index the rows come in order.
+        "DELETE FROM jobs WHERE id IN (SELECT id FROM jobs INDEXED BY jobs_finished "
+        "WHERE status IN ('successful', 'failed', 'dismissed') AND finished < ?1 "
+        "ORDER BY finished LIMIT ?2)",
+        [&](Stmt& s) { s.bind(1, finished_before).bind(2, static_cast<int64_t>(limit)); },
+        "cannot purge finished jobs");
+  }
+
+  Result<std::string> summary(int64_t id) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sqlite3* db = db_->handle();
+    Stmt s(db, "SELECT summary_json FROM job_summaries WHERE job_id = ?1");
+    s.bind(1, id);
+    const int rc = s.step();
+    if (rc == SQLITE_ROW) return s.text(0);
+    if (rc != SQLITE_DONE)
+      return sqlite_status(db, rc, "cannot read the summary of " + job_name(id));
+    // No summary: say why (results go only with their job, so this cannot turn OK).
+    if (Status st = require_result_locked(id); !st.ok()) return st;
+    return Status::Internal("the summary of " + job_name(id) + " vanished");
+  }
+
+  Result<std::vector<StoredChannel>> series(int64_t id) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (Status st = require_result_locked(id); !st.ok()) return st;
+    sqlite3* db = db_->handle();
+    Stmt s(db, "SELECT name, data FROM job_series WHERE job_id = ?1 ORDER BY channel_index");
+    s.bind(1, id);
+    std::vector<StoredChannel> out;
+    int rc;
+    while ((rc = s.step()) == SQLITE_ROW) {
+      StoredChannel c;
+      c.name = s.text(0);
+      const auto [bytes, n] = s.blob(1);
+      if (n % 8 != 0) {
+        return Status::Internal("series channel '" + c.name + "' of " + job_name(id) + " has " +
+                                std::to_string(n) + " bytes, not a whole number of doubles");
+      }
+      c.values = common::decode_doubles(bytes, n);
+      out.push_back(std::move(c));
+    }
+    if (rc != SQLITE_DONE)
+      return sqlite_status(db, rc, "cannot read the series of " + job_name(id));
+    return out;
+  }
+
+  Result<std::string> frame(int64_t id, int index) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sqlite3* db = db_->handle();
+    {
+      Stmt s(db, "SELECT svg FROM job_frames WHERE job_id = ?1 AND frame_index = ?2");
+      s.bind(1, id).bind(2, static_cast<int64_t>(index));
+      const int rc = s.step();
+      if (rc == SQLITE_ROW) return s.text(0);
+      if (rc != SQLITE_DONE) {
+        return sqlite_status(db, rc,
+                             "cannot read frame " + std::to_string(index) + " of " + job_name(id));
+      }
+    }
+    if (Status st = require_result_locked(id); !st.ok()) return st;
+    return Status::NotFound(job_name(id) + " has no frame " + std::to_string(index));
+  }
+
+  Result<std::string> frame_slice(int64_t id, int index, int64_t offset_bytes,
+                                  int64_t max_bytes) override {
+    if (offset_bytes < 0 || max_bytes <= 0) {
+      return Status::InvalidArgument("a frame slice needs offset_bytes >= 0 and max_bytes > 0");
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    sqlite3* db = db_->handle();
+    const std::string what = "cannot read frame " + std::to_string(index) + " of " + job_name(id);
+    int64_t rowid = 0;
+    {
+      Stmt s(db, "SELECT rowid FROM job_frames WHERE job_id = ?1 AND frame_index = ?2");
+      s.bind(1, id).bind(2, static_cast<int64_t>(index));
+      const int rc = s.step();
+      if (rc != SQLITE_ROW && rc != SQLITE_DONE) return sqlite_status(db, rc, what);
+      rowid = rc == SQLITE_ROW ? s.int64(0) : 0;
+    }
+    if (rowid != 0) {
+      // Incremental blob I/O reads only the pages of the slice (the svg is TEXT; the
+      // handle reads its bytes as stored). substr() would load the whole value for
+      // every slice, quadratic in the frame's size.
+      sqlite3_blob* blob = nullptr;
+      int rc = sqlite3_blob_open(db, "main", "job_frames", "svg", rowid, 0, &blob);
+      if (rc != SQLITE_OK) {
+        sqlite3_blob_close(blob);
+        return sqlite_status(db, rc, what);
+      }
+      const int64_t size_bytes = sqlite3_blob_bytes(blob);
+      std::string out;
+      if (offset_bytes < size_bytes) {
+        out.resize(static_cast<size_t>(std::min(max_bytes, size_bytes - offset_bytes)));
+        rc = sqlite3_blob_read(blob, out.data(), static_cast<int>(out.size()),
+                               static_cast<int>(offset_bytes));
+      }
+      sqlite3_blob_close(blob);
+      if (rc != SQLITE_OK) return sqlite_status(db, rc, what);
+      return out;
+    }
+    if (Status st = require_result_locked(id); !st.ok()) return st;
+    return Status::NotFound(job_name(id) + " has no frame " + std::to_string(index));
+  }
+
+  Result<int> frame_count(int64_t id) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (Status st = require_result_locked(id); !st.ok()) return st;
+    sqlite3* db = db_->handle();
+    Stmt s(db, "SELECT count(*) FROM job_frames WHERE job_id = ?1");
+    s.bind(1, id);
+    const int rc = s.step();
+    if (rc != SQLITE_ROW)
+      return sqlite_status(db, rc, "cannot count the frames of " + job_name(id));
+    return static_cast<int>(s.int64(0));
+  }
+
+  // ---- Studies ----
+
+  Result<StudyCreateOutcome> create_study(const NewStudy& study) override {
+    if (study.jobs.empty()) return Status::InvalidArgument("a study needs at least one job");
+    if (Status st = common::check_admission_limits(study.max_accepted, study.max_owner_active);
+        !st.ok()) {
+      return st;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    sqlite3* db = db_->handle();
+    // One write transaction for the key lookup, the admission counts, the study and every
+    // job: a study is stored whole or not at all, and racing submissions see one state.
+    WriteTxn txn(db);
+    if (Status s = txn.begin(); !s.ok()) return s;
+    StudyCreateOutcome out;
+    Result<int64_t> replay = find_idempotent(db, "studies", study.submitted_by,
+                                             study.idempotency_key, study.request_hash, study_name);
+    if (!replay.ok()) return replay.status();
+    int64_t id = *replay;
+    out.replayed = id != 0;
+    const auto adding = static_cast<int64_t>(study.jobs.size());
+    if (id == 0) {
+      // The whole study must fit; counted says what the queue would then hold.
+      Result<Admission> admission = admit(db, study.submitted_by, adding, study.max_accepted,
+                                          study.max_owner_active, &out.counted);
+      if (!admission.ok()) return admission.status();
+      out.admission = *admission;
+      if (out.admission != Admission::kAdmitted) {
+        out.counted += adding;
+        return out;  // nothing written: the transaction rolls back
+      }
+    }
+    const std::string tags = study.tags_json.empty() ? std::string("[]") : study.tags_json;
+    if (id == 0) {
+      {
+        Stmt s(db,
+               "INSERT INTO studies (name, tags_json, request_json, created, submitted_by, "
+               "idempotency_key, request_hash, jobs) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+        s.bind(1, study.name).bind(2, tags).bind(3, study.request_json).bind(4, study.created);
+        s.bind(5, study.submitted_by).bind_or_null(6, study.idempotency_key);
+        s.bind(7, study.request_hash).bind(8, adding);
+        if (Status st = s.run("cannot store the study"); !st.ok()) return st;
+        id = sqlite3_last_insert_rowid(db);
+      }
+      Stmt s(db,
+             "INSERT INTO jobs (status, created, scenario_json, submitted_by, name, tags_json, "
+             "study_id, study_point) VALUES ('accepted', ?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+      for (const NewStudyJob& job : study.jobs) {
+        s.bind(1, study.created).bind(2, job.scenario_json).bind(3, study.submitted_by);
+        s.bind(4, study.name).bind(5, tags).bind(6, id).bind(7, job.point);
+        if (Status st = s.run("cannot store a job of the study"); !st.ok()) return st;
+        s.reset();
+      }
+    }
+    Result<std::optional<StudyRecord>> stored = load_study(db, id);
+    if (!stored.ok()) return stored.status();
+    if (!stored->has_value()) return Status::Internal(study_name(id) + " vanished while created");
+    out.study = std::move(**stored);
+    if (Status s = txn.commit(); !s.ok()) return s;
+    return out;
+  }
+
+  Result<StudyRecord> get_study(int64_t id) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return common::found(load_study(db_->handle(), id), study_name(id));
+  }
+
+  Result<StudyListPage> list_studies(const StudyListQuery& query) override {
+    if (Status st = common::check_study_list_query(query); !st.ok()) return st;
+    std::string sql = "SELECT " + kStudyColumns + " FROM studies WHERE 1";
+    if (query.before_id > 0) sql += " AND id < ?2";
+    if (query.submitted_by) sql += " AND submitted_by = ?3";
+    sql += " ORDER BY id DESC LIMIT ?1";
+    std::lock_guard<std::mutex> lock(mutex_);
+    sqlite3* db = db_->handle();
+    Stmt s(db, sql);
+    s.bind(1, static_cast<int64_t>(query.limit) + 1);
+    if (query.before_id > 0) s.bind(2, query.before_id);
+    if (query.submitted_by) s.bind(3, *query.submitted_by);
+    StudyListPage page;
+    int rc;
+    while ((rc = s.step()) == SQLITE_ROW) page.studies.push_back(read_study(s));
+    if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot list studies");
+    page.next_before_id = common::trim_page(page.studies, query.limit);
+    return page;
+  }
+
+  Result<std::vector<StudyJobRow>> study_jobs(int64_t id) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sqlite3* db = db_->handle();
+    Stmt s(db, "SELECT " + common::kStudyJobColumns +
+                   " FROM jobs WHERE study_id = ?1 ORDER BY study_point, id");
+    s.bind(1, id);
+    std::vector<StudyJobRow> rows;
+    int rc;
+    while ((rc = s.step()) == SQLITE_ROW) rows.push_back(common::read_study_job(s));
+    if (rc != SQLITE_DONE)
+      return sqlite_status(db, rc, "cannot list the jobs of " + study_name(id));
+    return rows;
+  }
+
+  Result<std::vector<int64_t>> dismiss_study(int64_t id, const std::string& now) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sqlite3* db = db_->handle();
+    WriteTxn txn(db);
+    if (Status st = txn.begin(); !st.ok()) return st;
+    {
+      Stmt s(db, "SELECT 1 FROM studies WHERE id = ?1");
+      s.bind(1, id);
+      const int rc = s.step();
+      if (rc == SQLITE_DONE) return Status::NotFound(study_name(id) + " not found");
+      if (rc != SQLITE_ROW) return sqlite_status(db, rc, "cannot read " + study_name(id));
+    }
+    std::vector<int64_t> ids;
+    {
+      Stmt s(db,
+             "SELECT id FROM jobs WHERE study_id = ?1 AND status IN ('accepted', 'running') "
+             "ORDER BY id");
+      s.bind(1, id);
+      int rc;
+      while ((rc = s.step()) == SQLITE_ROW) ids.push_back(s.int64(0));
+      if (rc != SQLITE_DONE)
+        return sqlite_status(db, rc, "cannot list the jobs of " + study_name(id));
+    }
+    {
+      Stmt s(db,
+             "UPDATE jobs SET status = 'dismissed', finished = ?1, message = 'dismissed', "
+             "lease_owner = NULL, lease_expiry = NULL "
+             "WHERE study_id = ?2 AND status IN ('accepted', 'running')");
+      s.bind_or_null(1, now).bind(2, id);
+      if (Status st = s.run("cannot dismiss the jobs of " + study_name(id)); !st.ok()) return st;
+    }
+    if (Status st = txn.commit(); !st.ok()) return st;
+    return ids;
+  }
+
+ private:
+  // ---- helpers (mutex_ held) ----
+
+  Result<std::optional<JobRecord>> load_locked(int64_t id) {
+    return load_by_id(db_->handle(), "jobs", kJobColumns, id, read_job<Stmt>, job_name(id));
+  }
+
+  // Why an UPDATE guarded by the lease changed nothing.
+  Status lease_guarded_locked(int64_t id, const std::string& owner, const Result<int>& changed) {
+    if (!changed.ok()) return changed.status();
+    if (*changed == 0) return lease_lost_locked(id, owner);
+    return Status::Ok();
+  }
+
+  Status lease_lost_locked(int64_t id, const std::string& owner) {
+    Result<std::optional<JobRecord>> job = load_locked(id);
+    if (!job.ok()) return job.status();
+    return common::lease_lost(id, owner, *job);
+  }
+
+  // OK when the job has results; NotFound (unknown job, or no result) otherwise.
+  Status require_result_locked(int64_t id) {
+    sqlite3* db = db_->handle();
+    Stmt s(db, "SELECT 1 FROM job_summaries WHERE job_id = ?1");
+    s.bind(1, id);
+    const int rc = s.step();
+    if (rc == SQLITE_ROW) return Status::Ok();
+    if (rc != SQLITE_DONE)
+      return sqlite_status(db, rc, "cannot read the result of " + job_name(id));
+    Result<std::optional<JobRecord>> job = load_locked(id);
+    if (!job.ok()) return job.status();
+    return common::no_result(id, *job);
+  }
+
+  Status write_results_locked(int64_t id, const JobResult& result) {
+    sqlite3* db = db_->handle();
+    {
+      Stmt s(db, "INSERT INTO job_summaries (job_id, summary_json) VALUES (?1, ?2)");
+      s.bind(1, id).bind(2, result.summary_json);
+      if (Status st = s.run("cannot store the summary of " + job_name(id)); !st.ok()) return st;
+    }
+    {
+      Stmt s(db,
+             "INSERT INTO job_series (job_id, channel_index, name, data) VALUES (?1, ?2, ?3, ?4)");
+      for (size_t c = 0; c < result.series.size(); ++c) {
+        const std::vector<unsigned char> data = common::encode_doubles(result.series[c].values);
+        s.bind(1, id)
+            .bind(2, static_cast<int64_t>(c))
+            .bind(3, result.series[c].name)
+            .bind_blob(4, data);
+        if (Status st = s.run("cannot store series channel '" + result.series[c].name + "' of " +
+                              job_name(id));
+            !st.ok()) {
+          return st;
+        }
+        s.reset();
+      }
+    }
+    {
+      Stmt s(db, "INSERT INTO job_frames (job_id, frame_index, svg) VALUES (?1, ?2, ?3)");
+      for (size_t k = 0; k < result.frames_svg.size(); ++k) {
+        s.bind(1, id).bind(2, static_cast<int64_t>(k)).bind(3, result.frames_svg[k]);
+        if (Status st = s.run("cannot store frame " + std::to_string(k) + " of " + job_name(id));
+            !st.ok()) {
+          return st;
+        }
+        s.reset();
+      }
+    }
+    return Status::Ok();
+  }
+
+  // requeue_*: running jobs matching `condition` (SQL over ?1 = owner, ?2 = now).
+  Result<int> requeue_where(const char* condition, const std::string& owner, const std::string& now,
+                            int max_attempts) {
+    if (Status st = common::check_requeue(now, max_attempts); !st.ok()) return st;
+    std::lock_guard<std::mutex> lock(mutex_);
+    sqlite3* db = db_->handle();
+    WriteTxn txn(db);
+    if (Status st = txn.begin(); !st.ok()) return st;
+    const std::string where = std::string("WHERE status = 'running' AND (") + condition + ")";
+    if (max_attempts > 0) {
+      // Poison jobs first, in the same transaction: each claim counted one attempt, and
+      // a job whose every claim ended with its process is not handed out again. The
+      // problem+json is built here from our own words and a number (no client text).
+      const std::string sql =
+          "UPDATE jobs SET status = 'failed', finished = ?2, progress = 0, "
+          "message = printf(?4, attempts), "
+          "problem_json = json_object('type', '/problems/attempts-exhausted', "
+          "'title', 'The job was started too many times', 'status', 500, "
+          "'detail', printf(?4, attempts)), "
+          "lease_owner = NULL, lease_expiry = NULL " +
+          where + " AND attempts >= ?3";
+      Stmt s(db, sql);
+      const std::string format = common::kAttemptsExhaustedFormat;  // bound without a copy
+      s.bind(1, owner).bind(2, now).bind(3, static_cast<int64_t>(max_attempts)).bind(4, format);
+      if (Status st = s.run("cannot fail exhausted jobs"); !st.ok()) return st;
+    }
+    // Time stamps are fixed-width UTC ISO 8601 ("...T06:02:33.123Z"): text order is
+    // time order.
+    int requeued = 0;
+    {
+      const std::string sql =
+          "UPDATE jobs SET status = 'accepted', progress = 0, "
+          "message = 'requeued: the previous worker''s lease ended', "
+          "lease_owner = NULL, lease_expiry = NULL " +
+          where;
+      Stmt s(db, sql);
+      s.bind(1, owner).bind(2, now);
+      if (Status st = s.run("cannot requeue abandoned jobs"); !st.ok()) return st;
+      requeued = sqlite3_changes(db);
+    }
+    if (Status st = txn.commit(); !st.ok()) return st;
+    return requeued;
+  }
+
+  std::mutex mutex_;
+  std::unique_ptr<SqliteDatabase> db_;
+  int lock_fd_ = -1;  // the exclusive lock's file descriptor, or -1
+};
+
 }  // namespace
 
-Result<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(const std::string& path,
-                                                             const SqliteJobStoreOptions& options) {
+int SqliteJobStore::schema_version() {
+  return static_cast<int>(migrations().size());
+}
+
+Result<std::unique_ptr<JobStore>> SqliteJobStore::Open(const std::string& path) {
+  return Open(path, SqliteJobStoreOptions{});
+}
+
+Result<std::unique_ptr<JobStore>> SqliteJobStore::Open(const std::string& path,
+                                                       const SqliteJobStoreOptions& options) {
   if (options.busy_timeout_ms < 0) {
     return Status::InvalidArgument("busy_timeout_ms must not be negative");
   }
@@ -430,624 +1069,7 @@ Result<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(const std::string& 
     release();
     return sqlite_status((*db)->handle(), rc, "cannot set the busy timeout");
   }
-  return std::unique_ptr<SqliteJobStore>(new SqliteJobStore(std::move(*db), lock_fd));
-}
-
-SqliteJobStore::~SqliteJobStore() {
-  db_.reset();  // close the database before letting the next process in
-  if (lock_fd_ >= 0) ::close(lock_fd_);
-}
-
-// ---- helpers (mutex_ held) ----
-
-Result<std::optional<JobRecord>> SqliteJobStore::load_locked(int64_t id) {
-  return load_by_id(db_->handle(), "jobs", kJobColumns, id, read_job<Stmt>, job_name(id));
-}
-
-// Why an UPDATE guarded by the lease changed nothing.
-Status SqliteJobStore::lease_guarded_locked(int64_t id, const std::string& owner,
-                                            const Result<int>& changed) {
-  if (!changed.ok()) return changed.status();
-  if (*changed == 0) return lease_lost_locked(id, owner);
-  return Status::Ok();
-}
-
-Status SqliteJobStore::lease_lost_locked(int64_t id, const std::string& owner) {
-  Result<std::optional<JobRecord>> job = load_locked(id);
-  if (!job.ok()) return job.status();
-  return common::lease_lost(id, owner, *job);
-}
-
-// OK when the job has results; NotFound (unknown job, or no result) otherwise.
-Status SqliteJobStore::require_result_locked(int64_t id) {
-  sqlite3* db = db_->handle();
-  Stmt s(db, "SELECT 1 FROM job_summaries WHERE job_id = ?1");
-  s.bind(1, id);
-  const int rc = s.step();
-  if (rc == SQLITE_ROW) return Status::Ok();
-  if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot read the result of " + job_name(id));
-  Result<std::optional<JobRecord>> job = load_locked(id);
-  if (!job.ok()) return job.status();
-  return common::no_result(id, *job);
-}
-
-Status SqliteJobStore::write_results_locked(int64_t id, const JobResult& result) {
-  sqlite3* db = db_->handle();
-  {
-    Stmt s(db, "INSERT INTO job_summaries (job_id, summary_json) VALUES (?1, ?2)");
-    s.bind(1, id).bind(2, result.summary_json);
-    if (Status st = s.run("cannot store the summary of " + job_name(id)); !st.ok()) return st;
-  }
-  {
-    Stmt s(db,
-           "INSERT INTO job_series (job_id, channel_index, name, data) VALUES (?1, ?2, ?3, ?4)");
-    for (size_t c = 0; c < result.series.size(); ++c) {
-      const std::vector<unsigned char> data = common::encode_doubles(result.series[c].values);
-      s.bind(1, id)
-          .bind(2, static_cast<int64_t>(c))
-          .bind(3, result.series[c].name)
-          .bind_blob(4, data);
-      if (Status st = s.run("cannot store series channel '" + result.series[c].name + "' of " +
-                            job_name(id));
-          !st.ok()) {
-        return st;
-      }
-      s.reset();
-    }
-  }
-  {
-    Stmt s(db, "INSERT INTO job_frames (job_id, frame_index, svg) VALUES (?1, ?2, ?3)");
-    for (size_t k = 0; k < result.frames_svg.size(); ++k) {
-      s.bind(1, id).bind(2, static_cast<int64_t>(k)).bind(3, result.frames_svg[k]);
-      if (Status st = s.run("cannot store frame " + std::to_string(k) + " of " + job_name(id));
-          !st.ok()) {
-        return st;
-      }
-      s.reset();
-    }
-  }
-  return Status::Ok();
-}
-
-// ---- JobStore ----
-
-Result<CreateOutcome> SqliteJobStore::create(const NewJob& job) {
-  if (Status st = common::check_admission_limits(job.max_accepted, job.max_owner_active);
-      !st.ok()) {
-    return st;
-  }
-  std::lock_guard<std::mutex> lock(mutex_);
-  sqlite3* db = db_->handle();
-  // Everything below runs under the write lock (BEGIN IMMEDIATE): the key lookup, the
-  // admission counts and the insert see one state, so racing submissions, from this
-  // process or another, can neither both insert one key nor overshoot a limit.
-  WriteTxn txn(db);
-  if (Status s = txn.begin(); !s.ok()) return s;
-
-  CreateOutcome out;
-  Result<int64_t> replay = find_idempotent(db, "jobs", job.submitted_by, job.idempotency_key,
-                                           job.request_hash, job_name);
-  if (!replay.ok()) return replay.status();
-  int64_t id = *replay;
-  out.replayed = id != 0;
-  // Admission (a replay adds nothing, so it is never refused).
-  if (id == 0) {
-    Result<Admission> admission =
-        admit(db, job.submitted_by, 1, job.max_accepted, job.max_owner_active, &out.counted);
-    if (!admission.ok()) return admission.status();
-    out.admission = *admission;
-    if (out.admission != Admission::kAdmitted) return out;  // the transaction rolls back
-  }
-  // Bound without a copy (SQLITE_STATIC): it must outlive the statement.
-  const std::string tags = job.tags_json.empty() ? std::string("[]") : job.tags_json;
-  if (id == 0) {
-    Stmt s(db,
-           "INSERT INTO jobs (status, created, scenario_json, idempotency_key, request_hash, "
-           "submitted_by, name, tags_json) VALUES ('accepted', ?1, ?2, ?3, ?4, ?5, ?6, ?7)");
-    s.bind(1, job.created).bind(2, job.scenario_json).bind_or_null(3, job.idempotency_key);
-    s.bind(4, job.request_hash).bind(5, job.submitted_by).bind(6, job.name);
-    s.bind(7, tags);
-    if (Status st = s.run("cannot store the job"); !st.ok()) return st;
-    id = sqlite3_last_insert_rowid(db);
-  }
-  Result<std::optional<JobRecord>> stored = load_locked(id);
-  if (!stored.ok()) return stored.status();
-  if (!stored->has_value()) return Status::Internal(job_name(id) + " vanished while created");
-  out.job = std::move(**stored);
-  if (Status s = txn.commit(); !s.ok()) return s;
-  return out;
-}
-
-Result<JobRecord> SqliteJobStore::get(int64_t id) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return common::found(load_locked(id), job_name(id));
-}
-
-Result<ListPage> SqliteJobStore::list(const ListQuery& query) {
-  if (Status st = common::check_list_query(query); !st.ok()) return st;
-  // The statement is put together from fixed fragments (values are bound), so that
-  // each combination can use its index: the primary key for all jobs, (status, id)
-  // for one status, (submitted_by, id) for one submitter's.
-  const bool by_status = !query.status.empty();
-  const bool cursor = query.before_id > 0;
-  const bool by_submitter = query.submitted_by.has_value();
-  const bool by_study = query.study_id > 0;
-  const bool by_tag = !query.tag.empty();
-  std::string sql = "SELECT " + kJobColumns + " FROM jobs WHERE 1";
-  if (by_status) sql += " AND status = ?1";
-  if (cursor) sql += " AND id < ?2";
-  if (by_submitter) sql += " AND submitted_by = ?4";
-  if (by_study) sql += " AND study_id = ?5";
-  // Tags are few per job: a scan of each candidate's array (SQLite's JSON functions).
-  if (by_tag) sql += " AND EXISTS (SELECT 1 FROM json_each(jobs.tags_json) WHERE value = ?6)";
-  sql += " ORDER BY id DESC LIMIT ?3";
-
-  std::lock_guard<std::mutex> lock(mutex_);
-  sqlite3* db = db_->handle();
-  Stmt s(db, sql);
-  if (by_status) s.bind(1, query.status);
-  if (cursor) s.bind(2, query.before_id);
-  if (by_submitter) s.bind(4, *query.submitted_by);
-  if (by_study) s.bind(5, query.study_id);
-  if (by_tag) s.bind(6, query.tag);
-  s.bind(3, static_cast<int64_t>(query.limit) + 1);  // one more: is there a next page?
-  ListPage page;
-  int rc;
-  while ((rc = s.step()) == SQLITE_ROW) page.jobs.push_back(read_job(s));
-  if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot list jobs");
-  page.next_before_id = common::trim_page(page.jobs, query.limit);
-  return page;
-}
-
-Result<int64_t> SqliteJobStore::count(const std::string& status) {
-  if (Status st = common::check_count_status(status); !st.ok()) return st;
-  std::lock_guard<std::mutex> lock(mutex_);
-  sqlite3* db = db_->handle();
-  Stmt s(db, status.empty() ? "SELECT count(*) FROM jobs"
-                            : "SELECT count(*) FROM jobs WHERE status = ?1");
-  if (!status.empty()) s.bind(1, status);
-  const int rc = s.step();
-  if (rc != SQLITE_ROW) return sqlite_status(db, rc, "cannot count jobs");
-  return s.int64(0);
-}
-
-Result<std::optional<JobRecord>> SqliteJobStore::claim(const std::string& owner,
-                                                       const std::string& now,
-                                                       const std::string& lease_expiry) {
-  if (owner.empty()) return Status::InvalidArgument("the lease owner must not be empty");
-  if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
-  std::lock_guard<std::mutex> lock(mutex_);
-  sqlite3* db = db_->handle();
-  WriteTxn txn(db);
-  if (Status st = txn.begin(); !st.ok()) return st;
-  std::optional<JobRecord> claimed;
-  {
-    // One statement picks the oldest accepted job and leases it.
-    Stmt s(db,
-           "UPDATE jobs SET status = 'running', started = coalesce(started, ?1), "
-           "attempts = attempts + 1, lease_owner = ?2, lease_expiry = ?3 "
-           "WHERE id = (SELECT id FROM jobs WHERE status = 'accepted' ORDER BY id LIMIT 1) "
-           "RETURNING " +
-               kJobColumns);
-    s.bind_or_null(1, now).bind(2, owner).bind(3, lease_expiry);
-    int rc = s.step();
-    if (rc == SQLITE_ROW) {
-      claimed = read_job(s);
-      rc = s.step();
-    }
-    if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot claim a job");
-  }
-  if (Status st = txn.commit(); !st.ok()) return st;
-  return claimed;
-}
-
-Status SqliteJobStore::update_progress(int64_t id, const std::string& owner, double progress,
-                                       const std::string& message,
-                                       const std::string& lease_expiry) {
-  if (std::isnan(progress)) return Status::InvalidArgument("progress is NaN");
-  if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
-  progress = std::clamp(progress, 0.0, 1.0);
-  std::lock_guard<std::mutex> lock(mutex_);
-  return lease_guarded_locked(
-      id, owner,
-      changes_in_write_txn(
-          db_->handle(),
-          "UPDATE jobs SET progress = ?1, message = ?2, lease_expiry = ?3 "
-          "WHERE id = ?4 AND status = 'running' AND lease_owner = ?5",
-          [&](Stmt& s) {
-            s.bind(1, progress).bind(2, message).bind(3, lease_expiry).bind(4, id).bind(5, owner);
-          },
-          "cannot update the progress of " + job_name(id)));
-}
-
-Status SqliteJobStore::renew_lease(int64_t id, const std::string& owner,
-                                   const std::string& lease_expiry) {
-  if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
-  std::lock_guard<std::mutex> lock(mutex_);
-  return lease_guarded_locked(
-      id, owner,
-      changes_in_write_txn(
-          db_->handle(),
-          "UPDATE jobs SET lease_expiry = ?1 WHERE id = ?2 AND status = 'running' AND lease_owner "
-          "= ?3",
-          [&](Stmt& s) { s.bind(1, lease_expiry).bind(2, id).bind(3, owner); },
-          "cannot renew the lease of " + job_name(id)));
-}
-
-Status SqliteJobStore::complete(int64_t id, const std::string& owner, const JobResult& result,
-                                const std::string& now) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  sqlite3* db = db_->handle();
-  WriteTxn txn(db);
-  if (Status st = txn.begin(); !st.ok()) return st;
-  {
-    Stmt s(db,
-           "UPDATE jobs SET status = 'successful', progress = 1, finished = ?1, "
-           "lease_owner = NULL, lease_expiry = NULL "
-           "WHERE id = ?2 AND status = 'running' AND lease_owner = ?3");
-    s.bind_or_null(1, now).bind(2, id).bind(3, owner);
-    if (Status st = s.run("cannot complete " + job_name(id)); !st.ok()) return st;
-  }
-  if (sqlite3_changes(db) == 0) return lease_lost_locked(id, owner);
-  // Any failure from here on returns before commit(): txn rolls back the status too.
-  if (Status st = write_results_locked(id, result); !st.ok()) return st;
-  return txn.commit();
-}
-
-Status SqliteJobStore::fail(int64_t id, const std::string& owner, const std::string& problem_json,
-                            const std::string& message, const std::string& now) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return lease_guarded_locked(
-      id, owner,
-      changes_in_write_txn(
-          db_->handle(),
-          "UPDATE jobs SET status = 'failed', problem_json = ?1, message = ?2, finished = ?3, "
-          "lease_owner = NULL, lease_expiry = NULL "
-          "WHERE id = ?4 AND status = 'running' AND lease_owner = ?5",
-          [&](Stmt& s) {
-            s.bind_or_null(1, problem_json).bind(2, message).bind_or_null(3, now).bind(4, id);
-            s.bind(5, owner);
-          },
-          "cannot mark " + job_name(id) + " failed"));
-}
-
-Result<JobRecord> SqliteJobStore::dismiss(int64_t id, const std::string& now) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  sqlite3* db = db_->handle();
-  WriteTxn txn(db);
-  if (Status st = txn.begin(); !st.ok()) return st;
-  {
-    Stmt s(db,
-           "UPDATE jobs SET status = 'dismissed', finished = ?1, message = 'dismissed', "
-           "lease_owner = NULL, lease_expiry = NULL "
-           "WHERE id = ?2 AND status IN ('accepted', 'running')");
-    s.bind_or_null(1, now).bind(2, id);
-    if (Status st = s.run("cannot dismiss " + job_name(id)); !st.ok()) return st;
-  }
-  Result<JobRecord> job = common::found(load_locked(id), job_name(id));
-  if (!job.ok()) return job;
-  if (Status st = txn.commit(); !st.ok()) return st;
-  return job;
-}
-
-Result<int> SqliteJobStore::requeue_abandoned(const std::string& live_owner, const std::string& now,
-                                              int max_attempts) {
-  return requeue_where("lease_owner IS NOT ?1 OR lease_expiry < ?2", live_owner, now, max_attempts);
-}
-
-Result<int> SqliteJobStore::requeue_expired(const std::string& now, int max_attempts) {
-  return requeue_where("lease_expiry < ?2", "", now, max_attempts);
-}
-
-Result<int> SqliteJobStore::requeue_where(const char* condition, const std::string& owner,
-                                          const std::string& now, int max_attempts) {
-  if (Status st = common::check_requeue(now, max_attempts); !st.ok()) return st;
-  std::lock_guard<std::mutex> lock(mutex_);
-  sqlite3* db = db_->handle();
-  WriteTxn txn(db);
-  if (Status st = txn.begin(); !st.ok()) return st;
-  const std::string where = std::string("WHERE status = 'running' AND (") + condition + ")";
-  if (max_attempts > 0) {
-    // Poison jobs first, in the same transaction: each claim counted one attempt, and
-    // a job whose every claim ended with its process is not handed out again. The
-    // problem+json is built here from our own words and a number (no client text).
-    const std::string sql =
-        "UPDATE jobs SET status = 'failed', finished = ?2, progress = 0, "
-        "message = printf(?4, attempts), "
-        "problem_json = json_object('type', '/problems/attempts-exhausted', "
-        "'title', 'The job was started too many times', 'status', 500, "
-        "'detail', printf(?4, attempts)), "
-        "lease_owner = NULL, lease_expiry = NULL " +
-        where + " AND attempts >= ?3";
-    Stmt s(db, sql);
-    const std::string format = common::kAttemptsExhaustedFormat;  // bound without a copy
-    s.bind(1, owner).bind(2, now).bind(3, static_cast<int64_t>(max_attempts)).bind(4, format);
-    if (Status st = s.run("cannot fail exhausted jobs"); !st.ok()) return st;
-  }
-  // Time stamps are fixed-width UTC ISO 8601 ("...T06:02:33.123Z"): text order is
-  // time order.
-  int requeued = 0;
-  {
-    const std::string sql =
-        "UPDATE jobs SET status = 'accepted', progress = 0, "
-        "message = 'requeued: the previous worker''s lease ended', "
-        "lease_owner = NULL, lease_expiry = NULL " +
-        where;
-    Stmt s(db, sql);
-    s.bind(1, owner).bind(2, now);
-    if (Status st = s.run("cannot requeue abandoned jobs"); !st.ok()) return st;
-    requeued = sqlite3_changes(db);
-  }
-  if (Status st = txn.commit(); !st.ok()) return st;
-  return requeued;
-}
-
-Result<int> SqliteJobStore::release(const std::string& owner) {
-  if (owner.empty()) return Status::InvalidArgument("the lease owner must not be empty");
-  std::lock_guard<std::mutex> lock(mutex_);
-  return changes_in_write_txn(
-      db_->handle(),
-      "UPDATE jobs SET status = 'accepted', progress = 0, "
-      "message = 'requeued: the service stopped', attempts = max(attempts - 1, 0), "
-      "lease_owner = NULL, lease_expiry = NULL "
-      "WHERE status = 'running' AND lease_owner = ?1",
-      [&](Stmt& s) { s.bind(1, owner); }, "cannot release the jobs of '" + owner + "'");
-}
-
-Result<int> SqliteJobStore::purge_finished(const std::string& finished_before, int limit) {
-  if (Status st = common::check_purge(finished_before, limit); !st.ok()) return st;
-  std::lock_guard<std::mutex> lock(mutex_);
-  // The results go with the job (ON DELETE CASCADE). Bounded per call so that one
-  // purge never holds the write lock for long.
-  return changes_in_write_txn(
-      db_->handle(),
-      // INDEXED BY: the planner would rather use the status index, then sort every
-      // finished job for each batch; with the partial index the rows come in order.
-      "DELETE FROM jobs WHERE id IN (SELECT id FROM jobs INDEXED BY jobs_finished "
-      "WHERE status IN ('successful', 'failed', 'dismissed') AND finished < ?1 "
-      "ORDER BY finished LIMIT ?2)",
-      [&](Stmt& s) { s.bind(1, finished_before).bind(2, static_cast<int64_t>(limit)); },
-      "cannot purge finished jobs");
-}
-
-Result<std::string> SqliteJobStore::summary(int64_t id) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  sqlite3* db = db_->handle();
-  Stmt s(db, "SELECT summary_json FROM job_summaries WHERE job_id = ?1");
-  s.bind(1, id);
-  const int rc = s.step();
-  if (rc == SQLITE_ROW) return s.text(0);
-  if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot read the summary of " + job_name(id));
-  // No summary: say why (results go only with their job, so this cannot turn OK).
-  if (Status st = require_result_locked(id); !st.ok()) return st;
-  return Status::Internal("the summary of " + job_name(id) + " vanished");
-}
-
-Result<std::vector<StoredChannel>> SqliteJobStore::series(int64_t id) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (Status st = require_result_locked(id); !st.ok()) return st;
-  sqlite3* db = db_->handle();
-  Stmt s(db, "SELECT name, data FROM job_series WHERE job_id = ?1 ORDER BY channel_index");
-  s.bind(1, id);
-  std::vector<StoredChannel> out;
-  int rc;
-  while ((rc = s.step()) == SQLITE_ROW) {
-    StoredChannel c;
-    c.name = s.text(0);
-    const auto [bytes, n] = s.blob(1);
-    if (n % 8 != 0) {
-      return Status::Internal("series channel '" + c.name + "' of " + job_name(id) + " has " +
-                              std::to_string(n) + " bytes, not a whole number of doubles");
-    }
-    c.values = common::decode_doubles(bytes, n);
-    out.push_back(std::move(c));
-  }
-  if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot read the series of " + job_name(id));
-  return out;
-}
-
-Result<std::string> SqliteJobStore::frame(int64_t id, int index) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  sqlite3* db = db_->handle();
-  {
-    Stmt s(db, "SELECT svg FROM job_frames WHERE job_id = ?1 AND frame_index = ?2");
-    s.bind(1, id).bind(2, static_cast<int64_t>(index));
-    const int rc = s.step();
-    if (rc == SQLITE_ROW) return s.text(0);
-    if (rc != SQLITE_DONE) {
-      return sqlite_status(db, rc,
-                           "cannot read frame " + std::to_string(index) + " of " + job_name(id));
-    }
-  }
-  if (Status st = require_result_locked(id); !st.ok()) return st;
-  return Status::NotFound(job_name(id) + " has no frame " + std::to_string(index));
-}
-
-Result<std::string> SqliteJobStore::frame_slice(int64_t id, int index, int64_t offset_bytes,
-                                                int64_t max_bytes) {
-  if (offset_bytes < 0 || max_bytes <= 0) {
-    return Status::InvalidArgument("a frame slice needs offset_bytes >= 0 and max_bytes > 0");
-  }
-  std::lock_guard<std::mutex> lock(mutex_);
-  sqlite3* db = db_->handle();
-  const std::string what = "cannot read frame " + std::to_string(index) + " of " + job_name(id);
-  int64_t rowid = 0;
-  {
-    Stmt s(db, "SELECT rowid FROM job_frames WHERE job_id = ?1 AND frame_index = ?2");
-    s.bind(1, id).bind(2, static_cast<int64_t>(index));
-    const int rc = s.step();
-    if (rc != SQLITE_ROW && rc != SQLITE_DONE) return sqlite_status(db, rc, what);
-    rowid = rc == SQLITE_ROW ? s.int64(0) : 0;
-  }
-  if (rowid != 0) {
-    // Incremental blob I/O reads only the pages of the slice (the svg is TEXT; the
-    // handle reads its bytes as stored). substr() would load the whole value for
-    // every slice, quadratic in the frame's size.
-    sqlite3_blob* blob = nullptr;
-    int rc = sqlite3_blob_open(db, "main", "job_frames", "svg", rowid, 0, &blob);
-    if (rc != SQLITE_OK) {
-      sqlite3_blob_close(blob);
-      return sqlite_status(db, rc, what);
-    }
-    const int64_t size_bytes = sqlite3_blob_bytes(blob);
-    std::string out;
-    if (offset_bytes < size_bytes) {
-      out.resize(static_cast<size_t>(std::min(max_bytes, size_bytes - offset_bytes)));
-      rc = sqlite3_blob_read(blob, out.data(), static_cast<int>(out.size()),
-                             static_cast<int>(offset_bytes));
-    }
-    sqlite3_blob_close(blob);
-    if (rc != SQLITE_OK) return sqlite_status(db, rc, what);
-    return out;
-  }
-  if (Status st = require_result_locked(id); !st.ok()) return st;
-  return Status::NotFound(job_name(id) + " has no frame " + std::to_string(index));
-}
-
-Result<int> SqliteJobStore::frame_count(int64_t id) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (Status st = require_result_locked(id); !st.ok()) return st;
-  sqlite3* db = db_->handle();
-  Stmt s(db, "SELECT count(*) FROM job_frames WHERE job_id = ?1");
-  s.bind(1, id);
-  const int rc = s.step();
-  if (rc != SQLITE_ROW) return sqlite_status(db, rc, "cannot count the frames of " + job_name(id));
-  return static_cast<int>(s.int64(0));
-}
-
-// ---- Studies ----
-
-Result<StudyCreateOutcome> SqliteJobStore::create_study(const NewStudy& study) {
-  if (study.jobs.empty()) return Status::InvalidArgument("a study needs at least one job");
-  if (Status st = common::check_admission_limits(study.max_accepted, study.max_owner_active);
-      !st.ok()) {
-    return st;
-  }
-  std::lock_guard<std::mutex> lock(mutex_);
-  sqlite3* db = db_->handle();
-  // One write transaction for the key lookup, the admission counts, the study and every
-  // job: a study is stored whole or not at all, and racing submissions see one state.
-  WriteTxn txn(db);
-  if (Status s = txn.begin(); !s.ok()) return s;
-  StudyCreateOutcome out;
-  Result<int64_t> replay = find_idempotent(db, "studies", study.submitted_by, study.idempotency_key,
-                                           study.request_hash, study_name);
-  if (!replay.ok()) return replay.status();
-  int64_t id = *replay;
-  out.replayed = id != 0;
-  const auto adding = static_cast<int64_t>(study.jobs.size());
-  if (id == 0) {
-    // The whole study must fit; counted says what the queue would then hold.
-    Result<Admission> admission = admit(db, study.submitted_by, adding, study.max_accepted,
-                                        study.max_owner_active, &out.counted);
-    if (!admission.ok()) return admission.status();
-    out.admission = *admission;
-    if (out.admission != Admission::kAdmitted) {
-      out.counted += adding;
-      return out;  // nothing written: the transaction rolls back
-    }
-  }
-  const std::string tags = study.tags_json.empty() ? std::string("[]") : study.tags_json;
-  if (id == 0) {
-    {
-      Stmt s(db,
-             "INSERT INTO studies (name, tags_json, request_json, created, submitted_by, "
-             "idempotency_key, request_hash, jobs) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
-      s.bind(1, study.name).bind(2, tags).bind(3, study.request_json).bind(4, study.created);
-      s.bind(5, study.submitted_by).bind_or_null(6, study.idempotency_key);
-      s.bind(7, study.request_hash).bind(8, adding);
-      if (Status st = s.run("cannot store the study"); !st.ok()) return st;
-      id = sqlite3_last_insert_rowid(db);
-    }
-    Stmt s(db,
-           "INSERT INTO jobs (status, created, scenario_json, submitted_by, name, tags_json, "
-           "study_id, study_point) VALUES ('accepted', ?1, ?2, ?3, ?4, ?5, ?6, ?7)");
-    for (const NewStudyJob& job : study.jobs) {
-      s.bind(1, study.created).bind(2, job.scenario_json).bind(3, study.submitted_by);
-      s.bind(4, study.name).bind(5, tags).bind(6, id).bind(7, job.point);
-      if (Status st = s.run("cannot store a job of the study"); !st.ok()) return st;
-      s.reset();
-    }
-  }
-  Result<std::optional<StudyRecord>> stored = load_study(db, id);
-  if (!stored.ok()) return stored.status();
-  if (!stored->has_value()) return Status::Internal(study_name(id) + " vanished while created");
-  out.study = std::move(**stored);
-  if (Status s = txn.commit(); !s.ok()) return s;
-  return out;
-}
-
-Result<StudyRecord> SqliteJobStore::get_study(int64_t id) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return common::found(load_study(db_->handle(), id), study_name(id));
-}
-
-Result<StudyListPage> SqliteJobStore::list_studies(const StudyListQuery& query) {
-  if (Status st = common::check_study_list_query(query); !st.ok()) return st;
-  std::string sql = "SELECT " + kStudyColumns + " FROM studies WHERE 1";
-  if (query.before_id > 0) sql += " AND id < ?2";
-  if (query.submitted_by) sql += " AND submitted_by = ?3";
-  sql += " ORDER BY id DESC LIMIT ?1";
-  std::lock_guard<std::mutex> lock(mutex_);
-  sqlite3* db = db_->handle();
-  Stmt s(db, sql);
-  s.bind(1, static_cast<int64_t>(query.limit) + 1);
-  if (query.before_id > 0) s.bind(2, query.before_id);
-  if (query.submitted_by) s.bind(3, *query.submitted_by);
-  StudyListPage page;
-  int rc;
-  while ((rc = s.step()) == SQLITE_ROW) page.studies.push_back(read_study(s));
-  if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot list studies");
-  page.next_before_id = common::trim_page(page.studies, query.limit);
-  return page;
-}
-
-Result<std::vector<StudyJobRow>> SqliteJobStore::study_jobs(int64_t id) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  sqlite3* db = db_->handle();
-  Stmt s(db, "SELECT " + common::kStudyJobColumns +
-                 " FROM jobs WHERE study_id = ?1 ORDER BY study_point, id");
-  s.bind(1, id);
-  std::vector<StudyJobRow> rows;
-  int rc;
-  while ((rc = s.step()) == SQLITE_ROW) rows.push_back(common::read_study_job(s));
-  if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot list the jobs of " + study_name(id));
-  return rows;
-}
-
-Result<std::vector<int64_t>> SqliteJobStore::dismiss_study(int64_t id, const std::string& now) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  sqlite3* db = db_->handle();
-  WriteTxn txn(db);
-  if (Status st = txn.begin(); !st.ok()) return st;
-  {
-    Stmt s(db, "SELECT 1 FROM studies WHERE id = ?1");
-    s.bind(1, id);
-    const int rc = s.step();
-    if (rc == SQLITE_DONE) return Status::NotFound(study_name(id) + " not found");
-    if (rc != SQLITE_ROW) return sqlite_status(db, rc, "cannot read " + study_name(id));
-  }
-  std::vector<int64_t> ids;
-  {
-    Stmt s(db,
-           "SELECT id FROM jobs WHERE study_id = ?1 AND status IN ('accepted', 'running') "
-           "ORDER BY id");
-    s.bind(1, id);
-    int rc;
-    while ((rc = s.step()) == SQLITE_ROW) ids.push_back(s.int64(0));
-    if (rc != SQLITE_DONE)
-      return sqlite_status(db, rc, "cannot list the jobs of " + study_name(id));
-  }
-  {
-    Stmt s(db,
-           "UPDATE jobs SET status = 'dismissed', finished = ?1, message = 'dismissed', "
-           "lease_owner = NULL, lease_expiry = NULL "
-           "WHERE study_id = ?2 AND status IN ('accepted', 'running')");
-    s.bind_or_null(1, now).bind(2, id);
-    if (Status st = s.run("cannot dismiss the jobs of " + study_name(id)); !st.ok()) return st;
-  }
-  if (Status st = txn.commit(); !st.ok()) return st;
-  return ids;
+  return std::unique_ptr<JobStore>(std::make_unique<SqliteStore>(std::move(*db), lock_fd));
 }
 
 }  // namespace icedem::storage

@@ -24,14 +24,10 @@
 #pragma once
 
 #include <memory>
-#include <mutex>
-#include <optional>
 #include <string>
-#include <vector>
 
 #include "core/status.h"
 #include "storage/job_store.h"
-#include "storage/sqlite_database.h"
 
 namespace icedem::storage {
 
@@ -49,8 +45,17 @@ struct SqliteJobStoreOptions {
   bool exclusive = false;
 };
 
-class SqliteJobStore : public JobStore {
+// The SQLite backend: the store is a JobStore defined in sqlite_job_store.cc, and it
+// does what job_store.h says and no more, so callers hold it as a JobStore. Beyond
+// that interface: update_progress() clamps `progress` to 0..1 (NaN is
+// InvalidArgument); complete() sets progress 1 and `finished`; dismiss() sets
+// `finished` and the message "dismissed"; a requeued or released job gets progress 0
+// and a message "requeued: ...", keeping `started` (and `attempts`, for requeue_*).
+// Series values come back bit for bit as stored (NaN payloads, infinities and -0.0).
+class SqliteJobStore {
  public:
+  SqliteJobStore() = delete;
+
   // The schema version this build writes (the number of migrations).
   static int schema_version();
 
@@ -58,79 +63,9 @@ class SqliteJobStore : public JobStore {
   // schema_version(). Unavailable when the file cannot be opened or migrated;
   // FailedPrecondition when its schema is newer than this build's, or when it is not
   // an SQLite database or is damaged (PRAGMA quick_check), the message naming the file.
-  static Result<std::unique_ptr<SqliteJobStore>> Open(const std::string& path);
-  static Result<std::unique_ptr<SqliteJobStore>> Open(const std::string& path,
-                                                      const SqliteJobStoreOptions& options);
-
-  ~SqliteJobStore() override;
-  SqliteJobStore(const SqliteJobStore&) = delete;
-  SqliteJobStore& operator=(const SqliteJobStore&) = delete;
-
-  Result<CreateOutcome> create(const NewJob& job) override;
-  Result<JobRecord> get(int64_t id) override;
-  // `status` "" = any; limit must be 1..1000.
-  Result<ListPage> list(const ListQuery& query) override;
-  // `status` "" = all jobs.
-  Result<int64_t> count(const std::string& status) override;
-
-  Result<std::optional<JobRecord>> claim(const std::string& owner, const std::string& now,
-                                         const std::string& lease_expiry) override;
-  // `progress` is clamped to 0..1 (NaN is InvalidArgument).
-  Status update_progress(int64_t id, const std::string& owner, double progress,
-                         const std::string& message, const std::string& lease_expiry) override;
-  Status renew_lease(int64_t id, const std::string& owner,
-                     const std::string& lease_expiry) override;
-  // Sets progress 1, `finished`, clears the lease; results and status in one transaction.
-  Status complete(int64_t id, const std::string& owner, const JobResult& result,
-                  const std::string& now) override;
-  Status fail(int64_t id, const std::string& owner, const std::string& problem_json,
-              const std::string& message, const std::string& now) override;
-  // Sets `finished`, the message "dismissed" and clears the lease.
-  Result<JobRecord> dismiss(int64_t id, const std::string& now) override;
-  // Requeued jobs get progress 0, no lease and the message "requeued: ..."; their
-  // `started` and `attempts` are kept (the next claim counts one more attempt).
-  Result<int> requeue_abandoned(const std::string& live_owner, const std::string& now,
-                                int max_attempts = 0) override;
-  Result<int> requeue_expired(const std::string& now, int max_attempts = 0) override;
-  // Released jobs get progress 0, no lease and the message "requeued: ...".
-  Result<int> release(const std::string& owner) override;
-  Result<int> purge_finished(const std::string& finished_before, int limit) override;
-
-  // Results exist only for successful jobs. Series values come back bit for bit as
-  // stored (NaN payloads, infinities and -0.0 included).
-  Result<std::string> summary(int64_t id) override;
-  Result<std::vector<StoredChannel>> series(int64_t id) override;
-  // NotFound also for an index outside 0..frame_count-1.
-  Result<std::string> frame(int64_t id, int index) override;
-  Result<std::string> frame_slice(int64_t id, int index, int64_t offset_bytes,
-                                  int64_t max_bytes) override;
-  Result<int> frame_count(int64_t id) override;
-
-  Result<StudyCreateOutcome> create_study(const NewStudy& study) override;
-  Result<StudyRecord> get_study(int64_t id) override;
-  Result<StudyListPage> list_studies(const StudyListQuery& query) override;
-  Result<std::vector<StudyJobRow>> study_jobs(int64_t id) override;
-  Result<std::vector<int64_t>> dismiss_study(int64_t id, const std::string& now) override;
-
- private:
-  SqliteJobStore(std::unique_ptr<SqliteDatabase> db, int lock_fd)
-      : db_(std::move(db)), lock_fd_(lock_fd) {}
-
-  // Helpers; the caller holds mutex_.
-  Result<std::optional<JobRecord>> load_locked(int64_t id);
-  Status lease_lost_locked(int64_t id, const std::string& owner);
-  // The outcome of a write guarded by `owner`'s lease that changed `changed` rows:
-  // OK for one, the reason the lease is gone for none, the error of a failed write.
-  Status lease_guarded_locked(int64_t id, const std::string& owner, const Result<int>& changed);
-  Status require_result_locked(int64_t id);
-  Status write_results_locked(int64_t id, const JobResult& result);
-  // requeue_*: running jobs matching `condition` (SQL over ?1 = owner, ?2 = now).
-  Result<int> requeue_where(const char* condition, const std::string& owner, const std::string& now,
-                            int max_attempts);
-
-  std::mutex mutex_;
-  std::unique_ptr<SqliteDatabase> db_;
-  int lock_fd_ = -1;  // the exclusive lock's file descriptor, or -1
+  static Result<std::unique_ptr<JobStore>> Open(const std::string& path);
+  static Result<std::unique_ptr<JobStore>> Open(const std::string& path,
+                                                const SqliteJobStoreOptions& options);
 };
 
 }  // namespace icedem::storage

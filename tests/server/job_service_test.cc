@@ -146,7 +146,7 @@ class JobServiceFaults : public ::testing::Test {
 
   std::filesystem::path dir_;
   RealClock clock_;
-  std::unique_ptr<storage::SqliteJobStore> real_;
+  std::unique_ptr<storage::JobStore> real_;
   std::unique_ptr<FaultyStore> faulty_;
 };
 

@@ -33,7 +33,7 @@ class PostgresJobStoreTest : public ::testing::Test {
     if (!cluster) GTEST_SKIP() << "PostgreSQL tests skipped: " << why;
     backend_ = std::make_unique<test::PostgresBackend>(cluster);
   }
-  std::unique_ptr<PostgresJobStore> open(const PostgresJobStoreOptions& options = {}) {
+  std::unique_ptr<JobStore> open(const PostgresJobStoreOptions& options = {}) {
     auto s = PostgresJobStore::Open(backend_->url(), options);
     EXPECT_TRUE(s.ok()) << s.status().message();
     return s.ok() ? std::move(*s) : nullptr;
@@ -182,7 +182,7 @@ TEST_F(PostgresJobStoreTest, TwoServersOnOneDatabaseNeverClaimTheSameJob) {
   std::multiset<int64_t> claimed;
   std::vector<std::thread> threads;
   for (int t = 0; t < 8; ++t) {
-    PostgresJobStore* store = t % 2 ? a.get() : b.get();
+    JobStore* store = t % 2 ? a.get() : b.get();
     threads.emplace_back([&, store, t] {
       for (;;) {
         auto c = store->claim("server-" + std::to_string(t % 2), at(1), at(3000));

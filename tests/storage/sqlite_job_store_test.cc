@@ -47,7 +47,7 @@ class SqliteJobStoreTest : public ::testing::Test {
     std::filesystem::remove_all(dir_);
   }
   std::string path() const { return (dir_ / "jobs.db").string(); }
-  std::unique_ptr<SqliteJobStore> open(const SqliteJobStoreOptions& options = {}) {
+  std::unique_ptr<JobStore> open(const SqliteJobStoreOptions& options = {}) {
     auto s = SqliteJobStore::Open(path(), options);
     EXPECT_TRUE(s.ok()) << s.status().message();
     return s.ok() ? std::move(*s) : nullptr;
@@ -75,7 +75,7 @@ class SqliteJobStoreTest : public ::testing::Test {
   }
 
   std::filesystem::path dir_;
-  std::unique_ptr<SqliteJobStore> store_;
+  std::unique_ptr<JobStore> store_;
 };
 
 // ---- create, get, list, count ----

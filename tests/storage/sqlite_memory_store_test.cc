@@ -28,7 +28,7 @@ class MemoryStoreTest : public ::testing::Test {
     std::filesystem::current_path(old_cwd_);
     std::filesystem::remove_all(dir_);
   }
-  static std::unique_ptr<SqliteJobStore> open_exclusive() {
+  static std::unique_ptr<JobStore> open_exclusive() {
     SqliteJobStoreOptions options;
     options.exclusive = true;  // as `icedem serve` opens its store
     auto s = SqliteJobStore::Open(":memory:", options);

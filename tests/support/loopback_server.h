@@ -75,14 +75,14 @@ class LoopbackServer {
     return c;
   }
   JobService& jobs() { return *jobs_; }
-  storage::SqliteJobStore& store() { return *store_; }
+  storage::JobStore& store() { return *store_; }
 
  private:
   std::filesystem::path dir_;
   RealClock clock_;
   std::ostringstream log_;
   std::optional<Authenticator> auth_;
-  std::unique_ptr<storage::SqliteJobStore> store_;
+  std::unique_ptr<storage::JobStore> store_;
   std::unique_ptr<JobService> jobs_;
   std::unique_ptr<HttpService> http_;
   std::thread thread_;
