@@ -125,6 +125,38 @@ StudyRecord read_study(const PgResult& r, int row) {
 
 using Params = std::vector<PgValue>;
 
+// Every row `sql` selects, read by `read`.
+template <typename Record>
+Result<std::vector<Record>> select_rows(PgConnection& c, const std::string& sql,
+                                        const std::vector<PgValue>& params,
+                                        Record (*read)(const PgRow&), const std::string& what) {
+  Result<PgResult> r = c.exec(sql, params, what);
+  if (!r.ok()) return r.status();
+  std::vector<Record> rows;
+  for (int i = 0; i < r->rows(); ++i) rows.push_back(read(PgRow(*r, i)));
+  return rows;
+}
+
+// A list's SELECT, put together from fixed fragments with bound values, so that each
+// combination can use its index. $1 is the limit, one more than asked: is there a
+// next page?
+class ListSelect {
+ public:
+  ListSelect(const std::string& select, int limit)
+      : sql_(select + " WHERE true"), params_{PgValue::int8(static_cast<int64_t>(limit) + 1)} {}
+  // Adds " AND " + `before` + the value's parameter + `after` ("id < $" gives "id < $2").
+  void where(const std::string& before, PgValue value, const std::string& after = "") {
+    params_.push_back(std::move(value));
+    sql_ += " AND " + before + std::to_string(params_.size()) + after;
+  }
+  std::string sql() const { return sql_ + " ORDER BY id DESC LIMIT $1"; }
+  const std::vector<PgValue>& params() const { return params_; }
+
+ private:
+  std::string sql_;
+  std::vector<PgValue> params_;
+};
+
 // The row of `table` (jobs or studies) with this id, read by `read`; nullopt when there
 // is none. `name` names the row in the error message.
 template <typename Record>
@@ -188,10 +220,8 @@ Result<int64_t> find_idempotent(PgConnection& c, const std::string& table,
 // Admission of `adding` new jobs (store_common's rule) on counts read in the caller's
 // transaction, which holds kAdmissionLock.
 Result<Admission> admit(PgConnection& c, const std::string& submitted_by, int64_t adding,
-                        int64_t max_accepted, int64_t max_owner_active, bool replayed,
-                        int64_t* counted) {
+                        int64_t max_accepted, int64_t max_owner_active, int64_t* counted) {
   int64_t accepted = 0, owner_active = 0;
-  if (replayed) return Admission::kAdmitted;  // a replay adds nothing
   if (max_accepted > 0) {
     Result<PgResult> r =
         c.exec("SELECT count(*) FROM jobs WHERE status = 'accepted'", {}, "cannot count the queue");
@@ -227,7 +257,7 @@ Result<int> changed_rows(const Result<PgResult>& r) {
 
 // The JobStore on a PostgreSQL database (storage/postgres_job_store.h). Each call
 // borrows one connection of pool_ for its duration.
-class PostgresStore final : public JobStore {
+class PostgresStore final : public common::RequeueingJobStore {
  public:
   PostgresStore(const std::string& url, const PostgresJobStoreOptions& options)
       : pool_(url, options.pool_size), chunk_bytes_(options.read_chunk_bytes) {}
@@ -281,48 +311,24 @@ class PostgresStore final : public JobStore {
   }
 
   Result<CreateOutcome> create(const NewJob& job) override {
-    if (Status st = common::check_admission_limits(job.max_accepted, job.max_owner_active);
-        !st.ok()) {
-      return st;
-    }
-    PgPool::Lease c = pool_.acquire();
-    PgTransaction txn(*c);
-    if (Status s = txn.begin(); !s.ok()) return s;
-    if (Status s = admission_lock(*c, job.idempotency_key, job.max_accepted, job.max_owner_active);
-        !s.ok()) {
-      return s;
-    }
-    CreateOutcome out;
-    Result<int64_t> replay = find_idempotent(*c, "jobs", job.submitted_by, job.idempotency_key,
-                                             job.request_hash, job_name);
-    if (!replay.ok()) return replay.status();
-    int64_t id = *replay;
-    out.replayed = id != 0;
-    Result<Admission> admission = admit(*c, job.submitted_by, 1, job.max_accepted,
-                                        job.max_owner_active, out.replayed, &out.counted);
-    if (!admission.ok()) return admission.status();
-    out.admission = *admission;
-    if (out.admission != Admission::kAdmitted) return out;  // the transaction rolls back
-    Result<PgResult> r =
-        out.replayed
-            ? c->exec("SELECT " + kJobColumns + " FROM jobs WHERE id = $1", {PgValue::int8(id)},
-                      "cannot read " + job_name(id))
-            : c->exec(
-                  "INSERT INTO jobs (status, created, scenario_json, idempotency_key, "
-                  "request_hash, submitted_by, name, tags_json) "
-                  "VALUES ('accepted', $1, $2, $3, $4, $5, $6, $7) RETURNING " +
-                      kJobColumns,
-                  {PgValue::text(job.created), PgValue::text(job.scenario_json),
-                   PgValue::text_or_null(job.idempotency_key), PgValue::text(job.request_hash),
-                   PgValue::text(job.submitted_by), PgValue::text(job.name),
-                   PgValue::text(job.tags_json.empty() ? "[]" : job.tags_json)},
-                  "cannot store the job");
-    if (!r.ok()) return r.status();
-    if (r->rows() != 1) return Status::Internal(job_name(id) + " vanished while created");
-    out.job = read_job(*r, 0);
-    // Committed before the caller answers 201: an accepted job is never lost.
-    if (Status s = txn.commit(); !s.ok()) return s;
-    return out;
+    return submit(
+        job, "jobs", job_name,
+        [&](PgConnection& c) -> Result<std::optional<JobRecord>> {
+          Result<PgResult> r = c.exec(
+              "INSERT INTO jobs (status, created, scenario_json, idempotency_key, request_hash, "
+              "submitted_by, name, tags_json) "
+              "VALUES ('accepted', $1, $2, $3, $4, $5, $6, $7) RETURNING " +
+                  kJobColumns,
+              {PgValue::text(job.created), PgValue::text(job.scenario_json),
+               PgValue::text_or_null(job.idempotency_key), PgValue::text(job.request_hash),
+               PgValue::text(job.submitted_by), PgValue::text(job.name),
+               PgValue::text(job.tags_json.empty() ? "[]" : job.tags_json)},
+              "cannot store the job");
+          if (!r.ok()) return r.status();
+          if (r->rows() != 1) return std::optional<JobRecord>();
+          return std::optional<JobRecord>(read_job(*r, 0));
+        },
+        load, &CreateOutcome::job);
   }
 
   Result<JobRecord> get(int64_t id) override {
@@ -332,30 +338,19 @@ class PostgresStore final : public JobStore {
 
   Result<ListPage> list(const ListQuery& query) override {
     if (Status st = common::check_list_query(query); !st.ok()) return st;
-    // Fixed fragments, values bound: each combination can use its index.
-    Params params = {PgValue::int8(static_cast<int64_t>(query.limit) + 1)};
-    std::string sql = "SELECT " + kJobColumns + " FROM jobs WHERE true";
-    auto where = [&](const std::string& fragment, PgValue v) {
-      params.push_back(std::move(v));
-      sql += " AND " + fragment + std::to_string(params.size());
-    };
-    if (!query.status.empty()) where("status = $", PgValue::text(query.status));
-    if (query.before_id > 0) where("id < $", PgValue::int8(query.before_id));
-    if (query.submitted_by) where("submitted_by = $", PgValue::text(*query.submitted_by));
-    if (query.study_id > 0) where("study_id = $", PgValue::int8(query.study_id));
+    ListSelect q("SELECT " + kJobColumns + " FROM jobs", query.limit);
+    if (!query.status.empty()) q.where("status = $", PgValue::text(query.status));
+    if (query.before_id > 0) q.where("id < $", PgValue::int8(query.before_id));
+    if (query.submitted_by) q.where("submitted_by = $", PgValue::text(*query.submitted_by));
+    if (query.study_id > 0) q.where("study_id = $", PgValue::int8(query.study_id));
     if (!query.tag.empty()) {
-      params.push_back(PgValue::text(query.tag));
-      sql += " AND tags_json::jsonb @> jsonb_build_array($" + std::to_string(params.size()) +
-             "::text)";
+      q.where("tags_json::jsonb @> jsonb_build_array($", PgValue::text(query.tag), "::text)");
     }
-    sql += " ORDER BY id DESC LIMIT $1";  // one more than asked: is there a next page?
     PgPool::Lease c = pool_.acquire();
-    Result<PgResult> r = c->exec(sql, params, "cannot list jobs");
-    if (!r.ok()) return r.status();
-    ListPage page;
-    for (int i = 0; i < r->rows(); ++i) page.jobs.push_back(read_job(*r, i));
-    page.next_before_id = common::trim_page(page.jobs, query.limit);
-    return page;
+    Result<std::vector<JobRecord>> rows =
+        select_rows(*c, q.sql(), q.params(), common::read_job<PgRow>, "cannot list jobs");
+    if (!rows.ok()) return rows.status();
+    return common::make_page(std::move(*rows), query.limit, &ListPage::jobs);
   }
 
   Result<int64_t> count(const std::string& status) override {
@@ -496,16 +491,6 @@ class PostgresStore final : public JobStore {
     return job;
   }
 
-  Result<int> requeue_abandoned(const std::string& live_owner, const std::string& now,
-                                int max_attempts) override {
-    return requeue_where("lease_owner IS DISTINCT FROM $4 OR lease_expiry < $1", live_owner, now,
-                         max_attempts);
-  }
-
-  Result<int> requeue_expired(const std::string& now, int max_attempts) override {
-    return requeue_where("lease_expiry < $1", "", now, max_attempts);
-  }
-
   Result<int> release(const std::string& owner) override {
     if (owner.empty()) return Status::InvalidArgument("the lease owner must not be empty");
     PgPool::Lease c = pool_.acquire();
@@ -635,69 +620,39 @@ class PostgresStore final : public JobStore {
   // ---- Studies ----
 
   Result<StudyCreateOutcome> create_study(const NewStudy& study) override {
-    if (study.jobs.empty()) return Status::InvalidArgument("a study needs at least one job");
-    if (Status st = common::check_admission_limits(study.max_accepted, study.max_owner_active);
-        !st.ok()) {
-      return st;
-    }
-    PgPool::Lease c = pool_.acquire();
-    // One transaction: the key look-up, the counts, the study and every job (whole or
-    // not at all).
-    PgTransaction txn(*c);
-    if (Status s = txn.begin(); !s.ok()) return s;
-    if (Status s =
-            admission_lock(*c, study.idempotency_key, study.max_accepted, study.max_owner_active);
-        !s.ok()) {
-      return s;
-    }
-    StudyCreateOutcome out;
-    Result<int64_t> replay = find_idempotent(*c, "studies", study.submitted_by,
-                                             study.idempotency_key, study.request_hash, study_name);
-    if (!replay.ok()) return replay.status();
-    int64_t id = *replay;
-    out.replayed = id != 0;
-    const auto adding = static_cast<int64_t>(study.jobs.size());
-    Result<Admission> admission = admit(*c, study.submitted_by, adding, study.max_accepted,
-                                        study.max_owner_active, out.replayed, &out.counted);
-    if (!admission.ok()) return admission.status();
-    out.admission = *admission;
-    if (out.admission != Admission::kAdmitted) {
-      out.counted += adding;  // what the queue would then hold
-      return out;
-    }
     const std::string tags = study.tags_json.empty() ? std::string("[]") : study.tags_json;
-    if (id == 0) {
-      Result<PgResult> r = c->exec(
-          "INSERT INTO studies (name, tags_json, request_json, created, submitted_by, "
-          "idempotency_key, request_hash, jobs) VALUES ($1, $2, $3, $4, $5, $6, $7, $8) RETURNING "
-          "id",
-          {PgValue::text(study.name), PgValue::text(tags), PgValue::text(study.request_json),
-           PgValue::text(study.created), PgValue::text(study.submitted_by),
-           PgValue::text_or_null(study.idempotency_key), PgValue::text(study.request_hash),
-           PgValue::int8(adding)},
-          "cannot store the study");
-      if (!r.ok()) return r.status();
-      id = r->int64(0, 0);
-      // Row by row in this transaction, in the study's order, so ids ascend with it.
-      for (size_t k = 0; k < study.jobs.size(); ++k) {
-        if (Result<PgResult> j = c->exec(
-                "INSERT INTO jobs (status, created, scenario_json, submitted_by, name, tags_json, "
-                "study_id, study_point) VALUES ('accepted', $1, $2, $3, $4, $5, $6, $7)",
-                {PgValue::text(study.created), PgValue::text(study.jobs[k].scenario_json),
-                 PgValue::text(study.submitted_by), PgValue::text(study.name), PgValue::text(tags),
-                 PgValue::int8(id), PgValue::int8(study.jobs[k].point)},
-                "cannot store a job of the study");
-            !j.ok()) {
-          return j.status();
-        }
-      }
-    }
-    Result<std::optional<StudyRecord>> stored = load_study(*c, id);
-    if (!stored.ok()) return stored.status();
-    if (!stored->has_value()) return Status::Internal(study_name(id) + " vanished while created");
-    out.study = std::move(**stored);
-    if (Status s = txn.commit(); !s.ok()) return s;
-    return out;
+    // The study and every job in the one transaction: whole or not at all.
+    return submit(
+        study, "studies", study_name,
+        [&](PgConnection& c) -> Result<std::optional<StudyRecord>> {
+          Result<PgResult> r = c.exec(
+              "INSERT INTO studies (name, tags_json, request_json, created, submitted_by, "
+              "idempotency_key, request_hash, jobs) "
+              "VALUES ($1, $2, $3, $4, $5, $6, $7, $8) RETURNING id",
+              {PgValue::text(study.name), PgValue::text(tags), PgValue::text(study.request_json),
+               PgValue::text(study.created), PgValue::text(study.submitted_by),
+               PgValue::text_or_null(study.idempotency_key), PgValue::text(study.request_hash),
+               PgValue::int8(common::jobs_added(study))},
+              "cannot store the study");
+          if (!r.ok()) return r.status();
+          const int64_t id = r->int64(0, 0);
+          // Row by row, in the study's order, so ids ascend with it.
+          for (const NewStudyJob& job : study.jobs) {
+            if (Result<PgResult> j =
+                    c.exec("INSERT INTO jobs (status, created, scenario_json, submitted_by, name, "
+                           "tags_json, study_id, study_point) "
+                           "VALUES ('accepted', $1, $2, $3, $4, $5, $6, $7)",
+                           {PgValue::text(study.created), PgValue::text(job.scenario_json),
+                            PgValue::text(study.submitted_by), PgValue::text(study.name),
+                            PgValue::text(tags), PgValue::int8(id), PgValue::int8(job.point)},
+                           "cannot store a job of the study");
+                !j.ok()) {
+              return j.status();
+            }
+          }
+          return load_study(c, id);
+        },
+        load_study, &StudyCreateOutcome::study);
   }
 
   Result<StudyRecord> get_study(int64_t id) override {
@@ -707,35 +662,23 @@ class PostgresStore final : public JobStore {
 
   Result<StudyListPage> list_studies(const StudyListQuery& query) override {
     if (Status st = common::check_study_list_query(query); !st.ok()) return st;
-    Params params = {PgValue::int8(static_cast<int64_t>(query.limit) + 1)};
-    std::string sql = "SELECT " + kStudyColumns + " FROM studies WHERE true";
-    if (query.before_id > 0) {
-      params.push_back(PgValue::int8(query.before_id));
-      sql += " AND id < $" + std::to_string(params.size());
-    }
-    if (query.submitted_by) {
-      params.push_back(PgValue::text(*query.submitted_by));
-      sql += " AND submitted_by = $" + std::to_string(params.size());
-    }
-    sql += " ORDER BY id DESC LIMIT $1";
+    ListSelect q("SELECT " + kStudyColumns + " FROM studies", query.limit);
+    if (query.before_id > 0) q.where("id < $", PgValue::int8(query.before_id));
+    if (query.submitted_by) q.where("submitted_by = $", PgValue::text(*query.submitted_by));
     PgPool::Lease c = pool_.acquire();
-    Result<PgResult> r = c->exec(sql, params, "cannot list studies");
-    if (!r.ok()) return r.status();
-    StudyListPage page;
-    for (int i = 0; i < r->rows(); ++i) page.studies.push_back(read_study(*r, i));
-    page.next_before_id = common::trim_page(page.studies, query.limit);
-    return page;
+    Result<std::vector<StudyRecord>> rows =
+        select_rows(*c, q.sql(), q.params(), common::read_study<PgRow>, "cannot list studies");
+    if (!rows.ok()) return rows.status();
+    return common::make_page(std::move(*rows), query.limit, &StudyListPage::studies);
   }
 
   Result<std::vector<StudyJobRow>> study_jobs(int64_t id) override {
     PgPool::Lease c = pool_.acquire();
-    Result<PgResult> r = c->exec("SELECT " + common::kStudyJobColumns +
-                                     " FROM jobs WHERE study_id = $1 ORDER BY study_point, id",
-                                 {PgValue::int8(id)}, "cannot list the jobs of " + study_name(id));
-    if (!r.ok()) return r.status();
-    std::vector<StudyJobRow> rows;
-    for (int i = 0; i < r->rows(); ++i) rows.push_back(common::read_study_job(PgRow(*r, i)));
-    return rows;
+    return select_rows(*c,
+                       "SELECT " + common::kStudyJobColumns +
+                           " FROM jobs WHERE study_id = $1 ORDER BY study_point, id",
+                       {PgValue::int8(id)}, common::read_study_job<PgRow>,
+                       "cannot list the jobs of " + study_name(id));
   }
 
   Result<std::vector<int64_t>> dismiss_study(int64_t id, const std::string& now) override {
@@ -763,10 +706,45 @@ class PostgresStore final : public JobStore {
   bool shared_by_servers() const override { return true; }
 
  private:
-  // requeue_*: running jobs matching `condition` (SQL over $1 = now, $4 = owner).
-  Result<int> requeue_where(const std::string& condition, const std::string& owner,
-                            const std::string& now, int max_attempts) {
-    if (Status st = common::check_requeue(now, max_attempts); !st.ok()) return st;
+  // create() and create_study(): common::submit in one transaction, over the rows of
+  // `table`, admitting its jobs_added(); `insert(c)` stores a new submission and gives the
+  // row stored. The admission lock serialises the key look-up and the counts across servers.
+  template <typename Submission, typename Insert, typename Record, typename Outcome>
+  Result<Outcome> submit(const Submission& sub, const std::string& table,
+                         std::string (*name)(int64_t), Insert insert,
+                         Result<std::optional<Record>> (*load)(PgConnection&, int64_t),
+                         Record Outcome::*record) {
+    if (Status st = common::check_submission(sub); !st.ok()) return st;
+    const int64_t adding = common::jobs_added(sub);
+    PgPool::Lease c = pool_.acquire();
+    PgTransaction txn(*c);
+    if (Status s = txn.begin(); !s.ok()) return s;
+    if (Status s = admission_lock(*c, sub.idempotency_key, sub.max_accepted, sub.max_owner_active);
+        !s.ok()) {
+      return s;
+    }
+    Result<Outcome> out = common::submit(
+        sub,
+        [&] {
+          return find_idempotent(*c, table, sub.submitted_by, sub.idempotency_key, sub.request_hash,
+                                 name);
+        },
+        [&](int64_t* counted) {
+          return admit(*c, sub.submitted_by, adding, sub.max_accepted, sub.max_owner_active,
+                       counted);
+        },
+        [&] { return insert(*c); }, [&](int64_t id) { return load(*c, id); }, record, name);
+    if (!out.ok()) return out;
+    // Committed before the caller answers 201: an accepted job is never lost.
+    if (Status s = txn.commit(); !s.ok()) return s;
+    return out;
+  }
+
+  Result<int> requeue(const std::string* live_owner, const std::string& now,
+                      int max_attempts) override {
+    const std::string owner = live_owner ? *live_owner : std::string();
+    const std::string condition =
+        live_owner ? "lease_owner IS DISTINCT FROM $4 OR lease_expiry < $1" : "lease_expiry < $1";
     // Both statements take the same typed parameters ($1 now, $2 max_attempts, $3 the
     // message format, $4 the live owner); a statement may leave some unused.
     const Params params = {PgValue::text(now), PgValue::int8(max_attempts),

@@ -277,21 +277,15 @@ class WriteTxn {
   bool active_ = false;
 };
 
-// Runs one statement in its own write transaction and returns how many rows it
-// changed; `bind` binds its parameters. The caller holds the store's mutex.
-template <typename Bind>
-Result<int> changes_in_write_txn(sqlite3* db, const std::string& sql, Bind bind,
-                                 const std::string& what) {
-  WriteTxn txn(db);
-  if (Status st = txn.begin(); !st.ok()) return st;
-  {
-    Stmt s(db, sql);
-    bind(s);
-    if (Status st = s.run(what); !st.ok()) return st;
-  }
-  const int changed = sqlite3_changes(db);
-  if (Status st = txn.commit(); !st.ok()) return st;
-  return changed;
+// Every row of `s`, read by `read`.
+template <typename Record>
+Result<std::vector<Record>> read_rows(sqlite3* db, Stmt& s, Record (*read)(const Stmt&),
+                                      const std::string& what) {
+  std::vector<Record> rows;
+  int rc;
+  while ((rc = s.step()) == SQLITE_ROW) rows.push_back(read(s));
+  if (rc != SQLITE_DONE) return sqlite_status(db, rc, what);
+  return rows;
 }
 
 // The row of `table` (jobs or studies) with this id, read by `read`; nullopt when there
@@ -306,6 +300,10 @@ Result<std::optional<Record>> load_by_id(sqlite3* db, const std::string& table,
   if (rc == SQLITE_ROW) return std::optional<Record>(read(s));
   if (rc == SQLITE_DONE) return std::optional<Record>();
   return sqlite_status(db, rc, "cannot read " + name);
+}
+
+Result<std::optional<JobRecord>> load_job(sqlite3* db, int64_t id) {
+  return load_by_id(db, "jobs", kJobColumns, id, read_job<Stmt>, job_name(id));
 }
 
 Result<std::optional<StudyRecord>> load_study(sqlite3* db, int64_t id) {
@@ -397,7 +395,7 @@ Result<int> lock_store_file(const std::string& path) {
 // The JobStore on one SQLite file (storage/sqlite_job_store.h). One connection, shared
 // and guarded by mutex_, which every member takes first: it also serialises the
 // multi-statement transactions.
-class SqliteStore final : public JobStore {
+class SqliteStore final : public common::RequeueingJobStore {
  public:
   SqliteStore(std::unique_ptr<SqliteDatabase> db, int lock_fd)
       : db_(std::move(db)), lock_fd_(lock_fd) {}
@@ -412,50 +410,21 @@ class SqliteStore final : public JobStore {
   // ---- JobStore ----
 
   Result<CreateOutcome> create(const NewJob& job) override {
-    if (Status st = common::check_admission_limits(job.max_accepted, job.max_owner_active);
-        !st.ok()) {
-      return st;
-    }
-    std::lock_guard<std::mutex> lock(mutex_);
-    sqlite3* db = db_->handle();
-    // Everything below runs under the write lock (BEGIN IMMEDIATE): the key lookup, the
-    // admission counts and the insert see one state, so racing submissions, from this
-    // process or another, can neither both insert one key nor overshoot a limit.
-    WriteTxn txn(db);
-    if (Status s = txn.begin(); !s.ok()) return s;
-
-    CreateOutcome out;
-    Result<int64_t> replay = find_idempotent(db, "jobs", job.submitted_by, job.idempotency_key,
-                                             job.request_hash, job_name);
-    if (!replay.ok()) return replay.status();
-    int64_t id = *replay;
-    out.replayed = id != 0;
-    // Admission (a replay adds nothing, so it is never refused).
-    if (id == 0) {
-      Result<Admission> admission =
-          admit(db, job.submitted_by, 1, job.max_accepted, job.max_owner_active, &out.counted);
-      if (!admission.ok()) return admission.status();
-      out.admission = *admission;
-      if (out.admission != Admission::kAdmitted) return out;  // the transaction rolls back
-    }
     // Bound without a copy (SQLITE_STATIC): it must outlive the statement.
     const std::string tags = job.tags_json.empty() ? std::string("[]") : job.tags_json;
-    if (id == 0) {
-      Stmt s(db,
-             "INSERT INTO jobs (status, created, scenario_json, idempotency_key, request_hash, "
-             "submitted_by, name, tags_json) VALUES ('accepted', ?1, ?2, ?3, ?4, ?5, ?6, ?7)");
-      s.bind(1, job.created).bind(2, job.scenario_json).bind_or_null(3, job.idempotency_key);
-      s.bind(4, job.request_hash).bind(5, job.submitted_by).bind(6, job.name);
-      s.bind(7, tags);
-      if (Status st = s.run("cannot store the job"); !st.ok()) return st;
-      id = sqlite3_last_insert_rowid(db);
-    }
-    Result<std::optional<JobRecord>> stored = load_locked(id);
-    if (!stored.ok()) return stored.status();
-    if (!stored->has_value()) return Status::Internal(job_name(id) + " vanished while created");
-    out.job = std::move(**stored);
-    if (Status s = txn.commit(); !s.ok()) return s;
-    return out;
+    return submit(
+        job, "jobs", job_name,
+        [&](sqlite3* db) -> Result<std::optional<JobRecord>> {
+          Stmt s(db,
+                 "INSERT INTO jobs (status, created, scenario_json, idempotency_key, request_hash, "
+                 "submitted_by, name, tags_json) VALUES ('accepted', ?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+          s.bind(1, job.created).bind(2, job.scenario_json).bind_or_null(3, job.idempotency_key);
+          s.bind(4, job.request_hash).bind(5, job.submitted_by).bind(6, job.name);
+          s.bind(7, tags);
+          if (Status st = s.run("cannot store the job"); !st.ok()) return st;
+          return load_job(db, sqlite3_last_insert_rowid(db));
+        },
+        load_job, &CreateOutcome::job);
   }
 
   Result<JobRecord> get(int64_t id) override {
@@ -491,12 +460,9 @@ class SqliteStore final : public JobStore {
     if (by_study) s.bind(5, query.study_id);
     if (by_tag) s.bind(6, query.tag);
     s.bind(3, static_cast<int64_t>(query.limit) + 1);  // one more: is there a next page?
-    ListPage page;
-    int rc;
-    while ((rc = s.step()) == SQLITE_ROW) page.jobs.push_back(read_job(s));
-    if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot list jobs");
-    page.next_before_id = common::trim_page(page.jobs, query.limit);
-    return page;
+    Result<std::vector<JobRecord>> rows = read_rows(db, s, read_job<Stmt>, "cannot list jobs");
+    if (!rows.ok()) return rows.status();
+    return common::make_page(std::move(*rows), query.limit, &ListPage::jobs);
   }
 
   Result<int64_t> count(const std::string& status) override {
@@ -515,12 +481,7 @@ class SqliteStore final : public JobStore {
                                          const std::string& lease_expiry) override {
     if (owner.empty()) return Status::InvalidArgument("the lease owner must not be empty");
     if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
-    std::lock_guard<std::mutex> lock(mutex_);
-    sqlite3* db = db_->handle();
-    WriteTxn txn(db);
-    if (Status st = txn.begin(); !st.ok()) return st;
-    std::optional<JobRecord> claimed;
-    {
+    return in_write_txn([&](sqlite3* db) -> Result<std::optional<JobRecord>> {
       // One statement picks the oldest accepted job and leases it.
       Stmt s(db,
              "UPDATE jobs SET status = 'running', started = coalesce(started, ?1), "
@@ -529,15 +490,15 @@ class SqliteStore final : public JobStore {
              "RETURNING " +
                  kJobColumns);
       s.bind_or_null(1, now).bind(2, owner).bind(3, lease_expiry);
+      std::optional<JobRecord> claimed;
       int rc = s.step();
       if (rc == SQLITE_ROW) {
         claimed = read_job(s);
         rc = s.step();
       }
       if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot claim a job");
-    }
-    if (Status st = txn.commit(); !st.ok()) return st;
-    return claimed;
+      return claimed;
+    });
   }
 
   Status update_progress(int64_t id, const std::string& owner, double progress,
@@ -545,105 +506,74 @@ class SqliteStore final : public JobStore {
     if (std::isnan(progress)) return Status::InvalidArgument("progress is NaN");
     if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
     progress = std::clamp(progress, 0.0, 1.0);
-    std::lock_guard<std::mutex> lock(mutex_);
-    return lease_guarded_locked(
+    return guarded_write(
         id, owner,
-        changes_in_write_txn(
-            db_->handle(),
-            "UPDATE jobs SET progress = ?1, message = ?2, lease_expiry = ?3 "
-            "WHERE id = ?4 AND status = 'running' AND lease_owner = ?5",
-            [&](Stmt& s) {
-              s.bind(1, progress).bind(2, message).bind(3, lease_expiry).bind(4, id).bind(5, owner);
-            },
-            "cannot update the progress of " + job_name(id)));
+        "UPDATE jobs SET progress = ?1, message = ?2, lease_expiry = ?3 "
+        "WHERE id = ?4 AND status = 'running' AND lease_owner = ?5",
+        [&](Stmt& s) {
+          s.bind(1, progress).bind(2, message).bind(3, lease_expiry).bind(4, id).bind(5, owner);
+        },
+        "cannot update the progress of " + job_name(id));
   }
 
   Status renew_lease(int64_t id, const std::string& owner,
                      const std::string& lease_expiry) override {
     if (lease_expiry.empty()) return Status::InvalidArgument("the lease expiry must not be empty");
-    std::lock_guard<std::mutex> lock(mutex_);
-    return lease_guarded_locked(
+    return guarded_write(
         id, owner,
-        changes_in_write_txn(
-            db_->handle(),
-            "UPDATE jobs SET lease_expiry = ?1 WHERE id = ?2 AND status = 'running' AND "
-            "lease_owner "
-            "= ?3",
-            [&](Stmt& s) { s.bind(1, lease_expiry).bind(2, id).bind(3, owner); },
-            "cannot renew the lease of " + job_name(id)));
+        "UPDATE jobs SET lease_expiry = ?1 WHERE id = ?2 AND status = 'running' AND lease_owner = "
+        "?3",
+        [&](Stmt& s) { s.bind(1, lease_expiry).bind(2, id).bind(3, owner); },
+        "cannot renew the lease of " + job_name(id));
   }
 
   Status complete(int64_t id, const std::string& owner, const JobResult& result,
                   const std::string& now) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    sqlite3* db = db_->handle();
-    WriteTxn txn(db);
-    if (Status st = txn.begin(); !st.ok()) return st;
-    {
-      Stmt s(db,
-             "UPDATE jobs SET status = 'successful', progress = 1, finished = ?1, "
-             "lease_owner = NULL, lease_expiry = NULL "
-             "WHERE id = ?2 AND status = 'running' AND lease_owner = ?3");
-      s.bind_or_null(1, now).bind(2, id).bind(3, owner);
-      if (Status st = s.run("cannot complete " + job_name(id)); !st.ok()) return st;
-    }
-    if (sqlite3_changes(db) == 0) return lease_lost_locked(id, owner);
-    // Any failure from here on returns before commit(): txn rolls back the status too.
-    if (Status st = write_results_locked(id, result); !st.ok()) return st;
-    return txn.commit();
+    return in_write_txn([&](sqlite3* db) {
+      if (Status st = guarded_update(
+              db, id, owner,
+              "UPDATE jobs SET status = 'successful', progress = 1, finished = ?1, "
+              "lease_owner = NULL, lease_expiry = NULL "
+              "WHERE id = ?2 AND status = 'running' AND lease_owner = ?3",
+              [&](Stmt& s) { s.bind_or_null(1, now).bind(2, id).bind(3, owner); },
+              "cannot complete " + job_name(id));
+          !st.ok()) {
+        return st;
+      }
+      // A failure from here on rolls back the status too.
+      return write_results_locked(id, result);
+    });
   }
 
   Status fail(int64_t id, const std::string& owner, const std::string& problem_json,
               const std::string& message, const std::string& now) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return lease_guarded_locked(
+    return guarded_write(
         id, owner,
-        changes_in_write_txn(
-            db_->handle(),
-            "UPDATE jobs SET status = 'failed', problem_json = ?1, message = ?2, finished = ?3, "
-            "lease_owner = NULL, lease_expiry = NULL "
-            "WHERE id = ?4 AND status = 'running' AND lease_owner = ?5",
-            [&](Stmt& s) {
-              s.bind_or_null(1, problem_json).bind(2, message).bind_or_null(3, now).bind(4, id);
-              s.bind(5, owner);
-            },
-            "cannot mark " + job_name(id) + " failed"));
+        "UPDATE jobs SET status = 'failed', problem_json = ?1, message = ?2, finished = ?3, "
+        "lease_owner = NULL, lease_expiry = NULL "
+        "WHERE id = ?4 AND status = 'running' AND lease_owner = ?5",
+        [&](Stmt& s) {
+          s.bind_or_null(1, problem_json).bind(2, message).bind_or_null(3, now).bind(4, id);
+          s.bind(5, owner);
+        },
+        "cannot mark " + job_name(id) + " failed");
   }
 
   Result<JobRecord> dismiss(int64_t id, const std::string& now) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    sqlite3* db = db_->handle();
-    WriteTxn txn(db);
-    if (Status st = txn.begin(); !st.ok()) return st;
-    {
+    return in_write_txn([&](sqlite3* db) -> Result<JobRecord> {
       Stmt s(db,
              "UPDATE jobs SET status = 'dismissed', finished = ?1, message = 'dismissed', "
              "lease_owner = NULL, lease_expiry = NULL "
              "WHERE id = ?2 AND status IN ('accepted', 'running')");
       s.bind_or_null(1, now).bind(2, id);
       if (Status st = s.run("cannot dismiss " + job_name(id)); !st.ok()) return st;
-    }
-    Result<JobRecord> job = common::found(load_locked(id), job_name(id));
-    if (!job.ok()) return job;
-    if (Status st = txn.commit(); !st.ok()) return st;
-    return job;
-  }
-
-  Result<int> requeue_abandoned(const std::string& live_owner, const std::string& now,
-                                int max_attempts) override {
-    return requeue_where("lease_owner IS NOT ?1 OR lease_expiry < ?2", live_owner, now,
-                         max_attempts);
-  }
-
-  Result<int> requeue_expired(const std::string& now, int max_attempts) override {
-    return requeue_where("lease_expiry < ?2", "", now, max_attempts);
+      return common::found(load_locked(id), job_name(id));
+    });
   }
 
   Result<int> release(const std::string& owner) override {
     if (owner.empty()) return Status::InvalidArgument("the lease owner must not be empty");
-    std::lock_guard<std::mutex> lock(mutex_);
-    return changes_in_write_txn(
-        db_->handle(),
+    return changes(
         "UPDATE jobs SET status = 'accepted', progress = 0, "
         "message = 'requeued: the service stopped', attempts = max(attempts - 1, 0), "
         "lease_owner = NULL, lease_expiry = NULL "
@@ -653,11 +583,9 @@ class SqliteStore final : public JobStore {
 
   Result<int> purge_finished(const std::string& finished_before, int limit) override {
     if (Status st = common::check_purge(finished_before, limit); !st.ok()) return st;
-    std::lock_guard<std::mutex> lock(mutex_);
     // The results go with the job (ON DELETE CASCADE). Bounded per call so that one
     // purge never holds the write lock for long.
-    return changes_in_write_txn(
-        db_->handle(),
+    return changes(
         // INDEXED BY: the planner would rather use the status index, then sort every
         // finished job for each batch; with the partial index the rows come in order.
         "DELETE FROM jobs WHERE id IN (SELECT id FROM jobs INDEXED BY jobs_finished "
@@ -778,63 +706,34 @@ class SqliteStore final : public JobStore {
   // ---- Studies ----
 
   Result<StudyCreateOutcome> create_study(const NewStudy& study) override {
-    if (study.jobs.empty()) return Status::InvalidArgument("a study needs at least one job");
-    if (Status st = common::check_admission_limits(study.max_accepted, study.max_owner_active);
-        !st.ok()) {
-      return st;
-    }
-    std::lock_guard<std::mutex> lock(mutex_);
-    sqlite3* db = db_->handle();
-    // One write transaction for the key lookup, the admission counts, the study and every
-    // job: a study is stored whole or not at all, and racing submissions see one state.
-    WriteTxn txn(db);
-    if (Status s = txn.begin(); !s.ok()) return s;
-    StudyCreateOutcome out;
-    Result<int64_t> replay = find_idempotent(db, "studies", study.submitted_by,
-                                             study.idempotency_key, study.request_hash, study_name);
-    if (!replay.ok()) return replay.status();
-    int64_t id = *replay;
-    out.replayed = id != 0;
-    const auto adding = static_cast<int64_t>(study.jobs.size());
-    if (id == 0) {
-      // The whole study must fit; counted says what the queue would then hold.
-      Result<Admission> admission = admit(db, study.submitted_by, adding, study.max_accepted,
-                                          study.max_owner_active, &out.counted);
-      if (!admission.ok()) return admission.status();
-      out.admission = *admission;
-      if (out.admission != Admission::kAdmitted) {
-        out.counted += adding;
-        return out;  // nothing written: the transaction rolls back
-      }
-    }
     const std::string tags = study.tags_json.empty() ? std::string("[]") : study.tags_json;
-    if (id == 0) {
-      {
-        Stmt s(db,
-               "INSERT INTO studies (name, tags_json, request_json, created, submitted_by, "
-               "idempotency_key, request_hash, jobs) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
-        s.bind(1, study.name).bind(2, tags).bind(3, study.request_json).bind(4, study.created);
-        s.bind(5, study.submitted_by).bind_or_null(6, study.idempotency_key);
-        s.bind(7, study.request_hash).bind(8, adding);
-        if (Status st = s.run("cannot store the study"); !st.ok()) return st;
-        id = sqlite3_last_insert_rowid(db);
-      }
-      Stmt s(db,
-             "INSERT INTO jobs (status, created, scenario_json, submitted_by, name, tags_json, "
-             "study_id, study_point) VALUES ('accepted', ?1, ?2, ?3, ?4, ?5, ?6, ?7)");
-      for (const NewStudyJob& job : study.jobs) {
-        s.bind(1, study.created).bind(2, job.scenario_json).bind(3, study.submitted_by);
-        s.bind(4, study.name).bind(5, tags).bind(6, id).bind(7, job.point);
-        if (Status st = s.run("cannot store a job of the study"); !st.ok()) return st;
-        s.reset();
-      }
-    }
-    Result<std::optional<StudyRecord>> stored = load_study(db, id);
-    if (!stored.ok()) return stored.status();
-    if (!stored->has_value()) return Status::Internal(study_name(id) + " vanished while created");
-    out.study = std::move(**stored);
-    if (Status s = txn.commit(); !s.ok()) return s;
-    return out;
+    // A study is stored whole or not at all: one transaction for it and every job.
+    return submit(
+        study, "studies", study_name,
+        [&](sqlite3* db) -> Result<std::optional<StudyRecord>> {
+          int64_t id = 0;
+          {
+            Stmt s(db,
+                   "INSERT INTO studies (name, tags_json, request_json, created, submitted_by, "
+                   "idempotency_key, request_hash, jobs) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+            s.bind(1, study.name).bind(2, tags).bind(3, study.request_json).bind(4, study.created);
+            s.bind(5, study.submitted_by).bind_or_null(6, study.idempotency_key);
+            s.bind(7, study.request_hash).bind(8, common::jobs_added(study));
+            if (Status st = s.run("cannot store the study"); !st.ok()) return st;
+            id = sqlite3_last_insert_rowid(db);
+          }
+          Stmt s(db,
+                 "INSERT INTO jobs (status, created, scenario_json, submitted_by, name, tags_json, "
+                 "study_id, study_point) VALUES ('accepted', ?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+          for (const NewStudyJob& job : study.jobs) {
+            s.bind(1, study.created).bind(2, job.scenario_json).bind(3, study.submitted_by);
+            s.bind(4, study.name).bind(5, tags).bind(6, id).bind(7, job.point);
+            if (Status st = s.run("cannot store a job of the study"); !st.ok()) return st;
+            s.reset();
+          }
+          return load_study(db, id);
+        },
+        load_study, &StudyCreateOutcome::study);
   }
 
   Result<StudyRecord> get_study(int64_t id) override {
@@ -854,12 +753,10 @@ class SqliteStore final : public JobStore {
     s.bind(1, static_cast<int64_t>(query.limit) + 1);
     if (query.before_id > 0) s.bind(2, query.before_id);
     if (query.submitted_by) s.bind(3, *query.submitted_by);
-    StudyListPage page;
-    int rc;
-    while ((rc = s.step()) == SQLITE_ROW) page.studies.push_back(read_study(s));
-    if (rc != SQLITE_DONE) return sqlite_status(db, rc, "cannot list studies");
-    page.next_before_id = common::trim_page(page.studies, query.limit);
-    return page;
+    Result<std::vector<StudyRecord>> rows =
+        read_rows(db, s, read_study<Stmt>, "cannot list studies");
+    if (!rows.ok()) return rows.status();
+    return common::make_page(std::move(*rows), query.limit, &StudyListPage::studies);
   }
 
   Result<std::vector<StudyJobRow>> study_jobs(int64_t id) override {
@@ -868,62 +765,116 @@ class SqliteStore final : public JobStore {
     Stmt s(db, "SELECT " + common::kStudyJobColumns +
                    " FROM jobs WHERE study_id = ?1 ORDER BY study_point, id");
     s.bind(1, id);
-    std::vector<StudyJobRow> rows;
-    int rc;
-    while ((rc = s.step()) == SQLITE_ROW) rows.push_back(common::read_study_job(s));
-    if (rc != SQLITE_DONE)
-      return sqlite_status(db, rc, "cannot list the jobs of " + study_name(id));
-    return rows;
+    return read_rows(db, s, common::read_study_job<Stmt>,
+                     "cannot list the jobs of " + study_name(id));
   }
 
   Result<std::vector<int64_t>> dismiss_study(int64_t id, const std::string& now) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    sqlite3* db = db_->handle();
-    WriteTxn txn(db);
-    if (Status st = txn.begin(); !st.ok()) return st;
-    {
-      Stmt s(db, "SELECT 1 FROM studies WHERE id = ?1");
-      s.bind(1, id);
-      const int rc = s.step();
-      if (rc == SQLITE_DONE) return Status::NotFound(study_name(id) + " not found");
-      if (rc != SQLITE_ROW) return sqlite_status(db, rc, "cannot read " + study_name(id));
-    }
-    std::vector<int64_t> ids;
-    {
-      Stmt s(db,
-             "SELECT id FROM jobs WHERE study_id = ?1 AND status IN ('accepted', 'running') "
-             "ORDER BY id");
-      s.bind(1, id);
-      int rc;
-      while ((rc = s.step()) == SQLITE_ROW) ids.push_back(s.int64(0));
-      if (rc != SQLITE_DONE)
-        return sqlite_status(db, rc, "cannot list the jobs of " + study_name(id));
-    }
-    {
+    return in_write_txn([&](sqlite3* db) -> Result<std::vector<int64_t>> {
+      {
+        Stmt s(db, "SELECT 1 FROM studies WHERE id = ?1");
+        s.bind(1, id);
+        const int rc = s.step();
+        if (rc == SQLITE_DONE) return Status::NotFound(study_name(id) + " not found");
+        if (rc != SQLITE_ROW) return sqlite_status(db, rc, "cannot read " + study_name(id));
+      }
+      std::vector<int64_t> ids;
+      {
+        Stmt s(db,
+               "SELECT id FROM jobs WHERE study_id = ?1 AND status IN ('accepted', 'running') "
+               "ORDER BY id");
+        s.bind(1, id);
+        int rc;
+        while ((rc = s.step()) == SQLITE_ROW) ids.push_back(s.int64(0));
+        if (rc != SQLITE_DONE)
+          return sqlite_status(db, rc, "cannot list the jobs of " + study_name(id));
+      }
       Stmt s(db,
              "UPDATE jobs SET status = 'dismissed', finished = ?1, message = 'dismissed', "
              "lease_owner = NULL, lease_expiry = NULL "
              "WHERE study_id = ?2 AND status IN ('accepted', 'running')");
       s.bind_or_null(1, now).bind(2, id);
       if (Status st = s.run("cannot dismiss the jobs of " + study_name(id)); !st.ok()) return st;
-    }
-    if (Status st = txn.commit(); !st.ok()) return st;
-    return ids;
+      return ids;
+    });
   }
 
  private:
+  // Runs `body(db)` in one write transaction under mutex_ and commits when it returns
+  // OK; an error rolls back all it wrote. BEGIN IMMEDIATE takes the write lock up
+  // front: what the body reads stays so until the commit, whoever else writes, from
+  // this process or another.
+  template <typename Body>
+  auto in_write_txn(Body body) -> decltype(body(nullptr)) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sqlite3* db = db_->handle();
+    WriteTxn txn(db);
+    if (Status st = txn.begin(); !st.ok()) return st;
+    auto result = body(db);
+    if (!result.ok()) return result;
+    if (Status st = txn.commit(); !st.ok()) return st;
+    return result;
+  }
+
+  // One statement in its own write transaction: how many rows it changed (`bind` binds
+  // its parameters).
+  template <typename Bind>
+  Result<int> changes(const std::string& sql, Bind bind, const std::string& what) {
+    return in_write_txn([&](sqlite3* db) -> Result<int> {
+      Stmt s(db, sql);
+      bind(s);
+      if (Status st = s.run(what); !st.ok()) return st;
+      return sqlite3_changes(db);
+    });
+  }
+
+  // create() and create_study(): common::submit in one write transaction, over the
+  // rows of `table`, admitting its jobs_added(); `insert(db)` stores a new submission and
+  // gives the row stored.
+  template <typename Submission, typename Insert, typename Record, typename Outcome>
+  Result<Outcome> submit(const Submission& sub, const char* table, std::string (*name)(int64_t),
+                         Insert insert, Result<std::optional<Record>> (*load)(sqlite3*, int64_t),
+                         Record Outcome::*record) {
+    if (Status st = common::check_submission(sub); !st.ok()) return st;
+    const int64_t adding = common::jobs_added(sub);
+    return in_write_txn([&](sqlite3* db) {
+      return common::submit(
+          sub,
+          [&] {
+            return find_idempotent(db, table, sub.submitted_by, sub.idempotency_key,
+                                   sub.request_hash, name);
+          },
+          [&](int64_t* counted) {
+            return admit(db, sub.submitted_by, adding, sub.max_accepted, sub.max_owner_active,
+                         counted);
+          },
+          [&] { return insert(db); }, [&](int64_t id) { return load(db, id); }, record, name);
+    });
+  }
+
   // ---- helpers (mutex_ held) ----
 
-  Result<std::optional<JobRecord>> load_locked(int64_t id) {
-    return load_by_id(db_->handle(), "jobs", kJobColumns, id, read_job<Stmt>, job_name(id));
-  }
-
-  // Why an UPDATE guarded by the lease changed nothing.
-  Status lease_guarded_locked(int64_t id, const std::string& owner, const Result<int>& changed) {
-    if (!changed.ok()) return changed.status();
-    if (*changed == 0) return lease_lost_locked(id, owner);
+  // An UPDATE of job `id` guarded by `owner`'s lease, in the caller's transaction: OK
+  // when it changed the row, otherwise why the lease is gone.
+  template <typename Bind>
+  Status guarded_update(sqlite3* db, int64_t id, const std::string& owner, const std::string& sql,
+                        Bind bind, const std::string& what) {
+    Stmt s(db, sql);
+    bind(s);
+    if (Status st = s.run(what); !st.ok()) return st;
+    if (sqlite3_changes(db) == 0) return lease_lost_locked(id, owner);
     return Status::Ok();
   }
+
+  // guarded_update() in its own write transaction (mutex_ not held).
+  template <typename Bind>
+  Status guarded_write(int64_t id, const std::string& owner, const std::string& sql, Bind bind,
+                       const std::string& what) {
+    return in_write_txn(
+        [&](sqlite3* db) { return guarded_update(db, id, owner, sql, bind, what); });
+  }
+
+  Result<std::optional<JobRecord>> load_locked(int64_t id) { return load_job(db_->handle(), id); }
 
   Status lease_lost_locked(int64_t id, const std::string& owner) {
     Result<std::optional<JobRecord>> job = load_locked(id);
@@ -983,48 +934,42 @@ class SqliteStore final : public JobStore {
     return Status::Ok();
   }
 
-  // requeue_*: running jobs matching `condition` (SQL over ?1 = owner, ?2 = now).
-  Result<int> requeue_where(const char* condition, const std::string& owner, const std::string& now,
-                            int max_attempts) {
-    if (Status st = common::check_requeue(now, max_attempts); !st.ok()) return st;
-    std::lock_guard<std::mutex> lock(mutex_);
-    sqlite3* db = db_->handle();
-    WriteTxn txn(db);
-    if (Status st = txn.begin(); !st.ok()) return st;
-    const std::string where = std::string("WHERE status = 'running' AND (") + condition + ")";
-    if (max_attempts > 0) {
-      // Poison jobs first, in the same transaction: each claim counted one attempt, and
-      // a job whose every claim ended with its process is not handed out again. The
-      // problem+json is built here from our own words and a number (no client text).
-      const std::string sql =
-          "UPDATE jobs SET status = 'failed', finished = ?2, progress = 0, "
-          "message = printf(?4, attempts), "
-          "problem_json = json_object('type', '/problems/attempts-exhausted', "
-          "'title', 'The job was started too many times', 'status', 500, "
-          "'detail', printf(?4, attempts)), "
-          "lease_owner = NULL, lease_expiry = NULL " +
-          where + " AND attempts >= ?3";
-      Stmt s(db, sql);
-      const std::string format = common::kAttemptsExhaustedFormat;  // bound without a copy
-      s.bind(1, owner).bind(2, now).bind(3, static_cast<int64_t>(max_attempts)).bind(4, format);
-      if (Status st = s.run("cannot fail exhausted jobs"); !st.ok()) return st;
-    }
-    // Time stamps are fixed-width UTC ISO 8601 ("...T06:02:33.123Z"): text order is
-    // time order.
-    int requeued = 0;
-    {
-      const std::string sql =
-          "UPDATE jobs SET status = 'accepted', progress = 0, "
-          "message = 'requeued: the previous worker''s lease ended', "
-          "lease_owner = NULL, lease_expiry = NULL " +
-          where;
-      Stmt s(db, sql);
+  Result<int> requeue(const std::string* live_owner, const std::string& now,
+                      int max_attempts) override {
+    // Bound without a copy (SQLITE_STATIC): ?1 the live owner, ?2 now.
+    const std::string owner = live_owner ? *live_owner : std::string();
+    const std::string where =
+        std::string("WHERE status = 'running' AND (") +
+        (live_owner ? "lease_owner IS NOT ?1 OR lease_expiry < ?2" : "lease_expiry < ?2") + ")";
+    return in_write_txn([&](sqlite3* db) -> Result<int> {
+      if (max_attempts > 0) {
+        // Poison jobs first, in the same transaction: each claim counted one attempt, and
+        // a job whose every claim ended with its process is not handed out again. The
+        // problem+json is built here from our own words and a number (no client text).
+        const std::string sql =
+            "UPDATE jobs SET status = 'failed', finished = ?2, progress = 0, "
+            "message = printf(?4, attempts), "
+            "problem_json = json_object('type', '/problems/attempts-exhausted', "
+            "'title', 'The job was started too many times', 'status', 500, "
+            "'detail', printf(?4, attempts)), "
+            "lease_owner = NULL, lease_expiry = NULL " +
+            where + " AND attempts >= ?3";
+        Stmt s(db, sql);
+        const std::string format = common::kAttemptsExhaustedFormat;  // bound without a copy
+        s.bind(1, owner).bind(2, now).bind(3, static_cast<int64_t>(max_attempts)).bind(4, format);
+        if (Status st = s.run("cannot fail exhausted jobs"); !st.ok()) return st;
+      }
+      // Time stamps are fixed-width UTC ISO 8601 ("...T06:02:33.123Z"): text order is
+      // time order.
+      Stmt s(db,
+             "UPDATE jobs SET status = 'accepted', progress = 0, "
+             "message = 'requeued: the previous worker''s lease ended', "
+             "lease_owner = NULL, lease_expiry = NULL " +
+                 where);
       s.bind(1, owner).bind(2, now);
       if (Status st = s.run("cannot requeue abandoned jobs"); !st.ok()) return st;
-      requeued = sqlite3_changes(db);
-    }
-    if (Status st = txn.commit(); !st.ok()) return st;
-    return requeued;
+      return sqlite3_changes(db);
+    });
   }
 
   std::mutex mutex_;

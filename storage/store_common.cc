@@ -70,6 +70,31 @@ Status check_requeue(const std::string& now, int max_attempts) {
   return Status::Ok();
 }
 
+Status check_submission(const NewJob& job) {
+  return check_admission_limits(job.max_accepted, job.max_owner_active);
+}
+
+Status check_submission(const NewStudy& study) {
+  if (study.jobs.empty()) return Status::InvalidArgument("a study needs at least one job");
+  return check_admission_limits(study.max_accepted, study.max_owner_active);
+}
+
+int64_t jobs_added(const NewJob&) {
+  return 1;
+}
+
+int64_t jobs_added(const NewStudy& study) {
+  return static_cast<int64_t>(study.jobs.size());
+}
+
+int64_t refused_count(const NewJob&, int64_t counted) {
+  return counted;
+}
+
+int64_t refused_count(const NewStudy& study, int64_t counted) {
+  return counted + jobs_added(study);
+}
+
 Admission admission_for(int64_t accepted, int64_t owner_active, int64_t adding,
                         int64_t max_accepted, int64_t max_owner_active, int64_t* counted) {
   if (max_accepted > 0 && accepted + adding > max_accepted) {

@@ -28,6 +28,17 @@ Status check_purge(const std::string& finished_before, int limit);
 Status check_admission_limits(int64_t max_accepted, int64_t max_owner_active);
 Status check_requeue(const std::string& now, int max_attempts);
 
+// A submission (NewJob, NewStudy): what create() or create_study() refuses before any
+// store is touched (InvalidArgument), how many accepted jobs it adds, and the count a
+// refusal reports, from the count that reached the limit: for a job that count, for a
+// study what the queue would then hold.
+Status check_submission(const NewJob& job);
+Status check_submission(const NewStudy& study);
+int64_t jobs_added(const NewJob& job);
+int64_t jobs_added(const NewStudy& study);
+int64_t refused_count(const NewJob& job, int64_t counted);
+int64_t refused_count(const NewStudy& study, int64_t counted);
+
 // The admission rule of NewJob/NewStudy: `adding` new accepted jobs for a submitter
 // with `owner_active` accepted + running jobs, on a queue of `accepted` accepted jobs.
 // kQueueFull when accepted + adding passes max_accepted, kQuotaExceeded when
@@ -120,15 +131,71 @@ Result<Record> found(Result<std::optional<Record>> looked_up, const std::string&
   return std::move(**looked_up);
 }
 
-// A page of a list that asked for `limit` + 1 rows, newest first (the one more tells
-// whether there is a next page): keeps `limit` of them and returns the id the next
-// page starts before, 0 when this is the last page.
-template <typename Record>
-int64_t trim_page(std::vector<Record>& rows, int limit) {
-  if (rows.size() <= static_cast<size_t>(limit)) return 0;
-  rows.pop_back();
-  return rows.back().id;
+// The rule of create() and create_study(), over one store's steps, which the caller runs
+// in one transaction: find() gives the id of the row the idempotency key already names
+// (0: none), and load(id) reads that row; a new submission of jobs_added(sub) jobs is
+// admit(&counted)-ed and,
+// when admitted, insert()-ed, which gives the row stored. The row goes to out.*record.
+// A replay adds nothing, so it is never refused; a refusal stores nothing.
+template <typename Submission, typename Outcome, typename Record, typename Find, typename Admit,
+          typename Insert, typename Load>
+Result<Outcome> submit(const Submission& sub, Find find, Admit admit, Insert insert, Load load,
+                       Record Outcome::*record, std::string (*name)(int64_t)) {
+  Outcome out;
+  Result<int64_t> id = find();
+  if (!id.ok()) return id.status();
+  out.replayed = *id != 0;
+  if (!out.replayed) {
+    Result<Admission> admission = admit(&out.counted);
+    if (!admission.ok()) return admission.status();
+    out.admission = *admission;
+    if (out.admission != Admission::kAdmitted) {
+      out.counted = refused_count(sub, out.counted);
+      return out;
+    }
+  }
+  Result<std::optional<Record>> stored = out.replayed ? load(*id) : insert();
+  if (!stored.ok()) return stored.status();
+  if (!stored->has_value()) return Status::Internal(name(*id) + " vanished while created");
+  out.*record = std::move(**stored);
+  return out;
 }
+
+// The page (ListPage, StudyListPage) of a list that asked for `limit` + 1 rows, newest
+// first (the one more tells whether there is a next page): `limit` of them in
+// page.*list, and the id the next page starts before (0 on the last page).
+template <typename Page, typename Record>
+Page make_page(std::vector<Record> rows, int limit, std::vector<Record> Page::*list) {
+  Page page;
+  if (rows.size() > static_cast<size_t>(limit)) {
+    rows.pop_back();
+    page.next_before_id = rows.back().id;
+  }
+  page.*list = std::move(rows);
+  return page;
+}
+
+// A JobStore whose requeue_abandoned() and requeue_expired() are one operation,
+// requeue(), with and without the owner test. Both stores are one.
+class RequeueingJobStore : public JobStore {
+ public:
+  Result<int> requeue_abandoned(const std::string& live_owner, const std::string& now,
+                                int max_attempts) final {
+    if (Status st = check_requeue(now, max_attempts); !st.ok()) return st;
+    return requeue(&live_owner, now, max_attempts);
+  }
+  Result<int> requeue_expired(const std::string& now, int max_attempts) final {
+    if (Status st = check_requeue(now, max_attempts); !st.ok()) return st;
+    return requeue(nullptr, now, max_attempts);
+  }
+
+ protected:
+  // Running jobs whose lease expired before `now` and, with a `live_owner`, those leased
+  // to any other owner go back to "accepted", poison jobs among them failing
+  // (max_attempts as in job_store.h). The arguments are checked.
+  virtual Result<int> requeue(const std::string* live_owner, const std::string& now,
+                              int max_attempts) = 0;
+};
 
 // Series data: little-endian IEEE 754 binary64, 8 bytes per value, whatever the host
 // (bit for bit: NaN payloads, infinities and -0.0 survive).
