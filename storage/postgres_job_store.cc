@@ -143,7 +143,9 @@ Result<std::vector<Record>> select_rows(PgConnection& c, const std::string& sql,
 class ListSelect {
  public:
   ListSelect(const std::string& select, int limit)
-      : sql_(select + " WHERE true"), params_{PgValue::int8(static_cast<int64_t>(limit) + 1)} {}
+      : sql_(select + " WHERE true"),
+        params_{PgValue::int8(static_cast<int64_t>(limit) + 1)},
+        limit_(limit) {}
   // Adds " AND " + `before` + the value's parameter + `after` ("id < $" gives "id < $2").
   void where(const std::string& before, PgValue value, const std::string& after = "") {
     params_.push_back(std::move(value));
@@ -151,11 +153,35 @@ class ListSelect {
   }
   std::string sql() const { return sql_ + " ORDER BY id DESC LIMIT $1"; }
   const std::vector<PgValue>& params() const { return params_; }
+  int limit() const { return limit_; }
 
  private:
   std::string sql_;
   std::vector<PgValue> params_;
+  int limit_;
 };
+
+// The statements of list() and list_studies(); InvalidArgument for a query they refuse.
+Result<ListSelect> job_list(const ListQuery& query) {
+  if (Status st = common::check_list_query(query); !st.ok()) return st;
+  ListSelect q("SELECT " + kJobColumns + " FROM jobs", query.limit);
+  if (!query.status.empty()) q.where("status = $", PgValue::text(query.status));
+  if (query.before_id > 0) q.where("id < $", PgValue::int8(query.before_id));
+  if (query.submitted_by) q.where("submitted_by = $", PgValue::text(*query.submitted_by));
+  if (query.study_id > 0) q.where("study_id = $", PgValue::int8(query.study_id));
+  if (!query.tag.empty()) {
+    q.where("tags_json::jsonb @> jsonb_build_array($", PgValue::text(query.tag), "::text)");
+  }
+  return q;
+}
+
+Result<ListSelect> study_list(const StudyListQuery& query) {
+  if (Status st = common::check_study_list_query(query); !st.ok()) return st;
+  ListSelect q("SELECT " + kStudyColumns + " FROM studies", query.limit);
+  if (query.before_id > 0) q.where("id < $", PgValue::int8(query.before_id));
+  if (query.submitted_by) q.where("submitted_by = $", PgValue::text(*query.submitted_by));
+  return q;
+}
 
 // The row of `table` (jobs or studies) with this id, read by `read`; nullopt when there
 // is none. `name` names the row in the error message.
@@ -337,20 +363,7 @@ class PostgresStore final : public common::RequeueingJobStore {
   }
 
   Result<ListPage> list(const ListQuery& query) override {
-    if (Status st = common::check_list_query(query); !st.ok()) return st;
-    ListSelect q("SELECT " + kJobColumns + " FROM jobs", query.limit);
-    if (!query.status.empty()) q.where("status = $", PgValue::text(query.status));
-    if (query.before_id > 0) q.where("id < $", PgValue::int8(query.before_id));
-    if (query.submitted_by) q.where("submitted_by = $", PgValue::text(*query.submitted_by));
-    if (query.study_id > 0) q.where("study_id = $", PgValue::int8(query.study_id));
-    if (!query.tag.empty()) {
-      q.where("tags_json::jsonb @> jsonb_build_array($", PgValue::text(query.tag), "::text)");
-    }
-    PgPool::Lease c = pool_.acquire();
-    Result<std::vector<JobRecord>> rows =
-        select_rows(*c, q.sql(), q.params(), common::read_job<PgRow>, "cannot list jobs");
-    if (!rows.ok()) return rows.status();
-    return common::make_page(std::move(*rows), query.limit, &ListPage::jobs);
+    return list_page(job_list(query), common::read_job<PgRow>, &ListPage::jobs, "cannot list jobs");
   }
 
   Result<int64_t> count(const std::string& status) override {
@@ -661,15 +674,8 @@ class PostgresStore final : public common::RequeueingJobStore {
   }
 
   Result<StudyListPage> list_studies(const StudyListQuery& query) override {
-    if (Status st = common::check_study_list_query(query); !st.ok()) return st;
-    ListSelect q("SELECT " + kStudyColumns + " FROM studies", query.limit);
-    if (query.before_id > 0) q.where("id < $", PgValue::int8(query.before_id));
-    if (query.submitted_by) q.where("submitted_by = $", PgValue::text(*query.submitted_by));
-    PgPool::Lease c = pool_.acquire();
-    Result<std::vector<StudyRecord>> rows =
-        select_rows(*c, q.sql(), q.params(), common::read_study<PgRow>, "cannot list studies");
-    if (!rows.ok()) return rows.status();
-    return common::make_page(std::move(*rows), query.limit, &StudyListPage::studies);
+    return list_page(study_list(query), common::read_study<PgRow>, &StudyListPage::studies,
+                     "cannot list studies");
   }
 
   Result<std::vector<StudyJobRow>> study_jobs(int64_t id) override {
@@ -706,6 +712,17 @@ class PostgresStore final : public common::RequeueingJobStore {
   bool shared_by_servers() const override { return true; }
 
  private:
+  // list() and list_studies(): the page `select` gives, its rows read by `read`.
+  template <typename Page, typename Record>
+  Result<Page> list_page(const Result<ListSelect>& select, Record (*read)(const PgRow&),
+                         std::vector<Record> Page::*list, const std::string& what) {
+    if (!select.ok()) return select.status();
+    PgPool::Lease c = pool_.acquire();
+    Result<std::vector<Record>> rows = select_rows(*c, select->sql(), select->params(), read, what);
+    if (!rows.ok()) return rows.status();
+    return common::make_page(std::move(*rows), select->limit(), list);
+  }
+
   // create() and create_study(): common::submit in one transaction, over the rows of
   // `table`, admitting its jobs_added(); `insert(c)` stores a new submission and gives the
   // row stored. The admission lock serialises the key look-up and the counts across servers.

@@ -277,6 +277,18 @@ class WriteTxn {
   bool active_ = false;
 };
 
+// Dismisses the accepted and running jobs `which` names (SQL over ?2 = id) at `now`:
+// finished then, the message "dismissed", no lease.
+Status dismiss_where(sqlite3* db, const std::string& which, int64_t id, const std::string& now,
+                     const std::string& what) {
+  Stmt s(db,
+         "UPDATE jobs SET status = 'dismissed', finished = ?1, message = 'dismissed', "
+         "lease_owner = NULL, lease_expiry = NULL WHERE " +
+             which + " AND status IN ('accepted', 'running')");
+  s.bind_or_null(1, now).bind(2, id);
+  return s.run(what);
+}
+
 // Every row of `s`, read by `read`.
 template <typename Record>
 Result<std::vector<Record>> read_rows(sqlite3* db, Stmt& s, Record (*read)(const Stmt&),
@@ -561,12 +573,10 @@ class SqliteStore final : public common::RequeueingJobStore {
 
   Result<JobRecord> dismiss(int64_t id, const std::string& now) override {
     return in_write_txn([&](sqlite3* db) -> Result<JobRecord> {
-      Stmt s(db,
-             "UPDATE jobs SET status = 'dismissed', finished = ?1, message = 'dismissed', "
-             "lease_owner = NULL, lease_expiry = NULL "
-             "WHERE id = ?2 AND status IN ('accepted', 'running')");
-      s.bind_or_null(1, now).bind(2, id);
-      if (Status st = s.run("cannot dismiss " + job_name(id)); !st.ok()) return st;
+      if (Status st = dismiss_where(db, "id = ?2", id, now, "cannot dismiss " + job_name(id));
+          !st.ok()) {
+        return st;
+      }
       return common::found(load_locked(id), job_name(id));
     });
   }
@@ -789,12 +799,11 @@ class SqliteStore final : public common::RequeueingJobStore {
         if (rc != SQLITE_DONE)
           return sqlite_status(db, rc, "cannot list the jobs of " + study_name(id));
       }
-      Stmt s(db,
-             "UPDATE jobs SET status = 'dismissed', finished = ?1, message = 'dismissed', "
-             "lease_owner = NULL, lease_expiry = NULL "
-             "WHERE study_id = ?2 AND status IN ('accepted', 'running')");
-      s.bind_or_null(1, now).bind(2, id);
-      if (Status st = s.run("cannot dismiss the jobs of " + study_name(id)); !st.ok()) return st;
+      if (Status st = dismiss_where(db, "study_id = ?2", id, now,
+                                    "cannot dismiss the jobs of " + study_name(id));
+          !st.ok()) {
+        return st;
+      }
       return ids;
     });
   }
