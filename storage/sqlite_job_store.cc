@@ -414,7 +414,7 @@ class SqliteStore final : public common::RequeueingJobStore {
   SqliteStore(const SqliteStore&) = delete;
   SqliteStore& operator=(const SqliteStore&) = delete;
 
-  ~SqliteStore() {
+  ~SqliteStore() override {
     db_.reset();  // close the database before letting the next process in
     if (lock_fd_ >= 0) ::close(lock_fd_);
   }
