@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/status.h"
@@ -26,6 +27,17 @@ Status check_study_list_query(const StudyListQuery& query);
 Status check_purge(const std::string& finished_before, int limit);
 Status check_admission_limits(int64_t max_accepted, int64_t max_owner_active);
 Status check_requeue(const std::string& now, int max_attempts);
+
+// A submission (NewJob, NewStudy): what create() or create_study() refuses before any
+// store is touched (InvalidArgument), how many accepted jobs it adds, and the count a
+// refusal reports, from the count that reached the limit: for a job that count, for a
+// study what the queue would then hold.
+Status check_submission(const NewJob& job);
+Status check_submission(const NewStudy& study);
+int64_t jobs_added(const NewJob& job);
+int64_t jobs_added(const NewStudy& study);
+int64_t refused_count(const NewJob& job, int64_t counted);
+int64_t refused_count(const NewStudy& study, int64_t counted);
 
 // The admission rule of NewJob/NewStudy: `adding` new accepted jobs for a submitter
 // with `owner_active` accepted + running jobs, on a queue of `accepted` accepted jobs.
@@ -51,6 +63,139 @@ Status no_result(int64_t id, const std::optional<JobRecord>& job);
 inline constexpr const char* kAttemptsExhaustedFormat =
     "failed after %d attempts: the process running it ended each time before the job "
     "finished (the job may crash the service), so it is not run again";
+
+// The columns of a record, in the order its reader below takes them: both stores
+// name the same columns, so one list and one reader serve both.
+inline const std::string kJobColumns =
+    "id, status, progress, message, created, started, finished, scenario_json, problem_json, "
+    "attempts, lease_owner, submitted_by, name, tags_json, study_id, study_point";
+inline const std::string kStudyColumns =
+    "id, name, tags_json, request_json, created, submitted_by, jobs";
+inline const std::string kStudyJobColumns = "id, study_point, status, progress, started, finished";
+
+// The record in one result row of either store. `Row` reads a column by its index:
+// int64(col) (0 for NULL), real(col), text(col) ("" for NULL) and is_null(col).
+template <typename Row>
+JobRecord read_job(const Row& row) {
+  JobRecord j;
+  j.id = row.int64(0);
+  j.status = row.text(1);
+  j.progress = row.real(2);
+  j.message = row.text(3);
+  j.created = row.text(4);
+  j.started = row.text(5);
+  j.finished = row.text(6);
+  j.scenario_json = row.text(7);
+  j.problem_json = row.text(8);
+  j.attempts = static_cast<int>(row.int64(9));
+  j.lease_owner = row.text(10);
+  j.submitted_by = row.text(11);
+  j.name = row.text(12);
+  j.tags_json = row.text(13);
+  j.study_id = row.int64(14);  // NULL reads as 0
+  j.study_point = row.is_null(15) ? -1 : row.int64(15);
+  return j;
+}
+
+template <typename Row>
+StudyRecord read_study(const Row& row) {
+  StudyRecord s;
+  s.id = row.int64(0);
+  s.name = row.text(1);
+  s.tags_json = row.text(2);
+  s.request_json = row.text(3);
+  s.created = row.text(4);
+  s.submitted_by = row.text(5);
+  s.jobs = row.int64(6);
+  return s;
+}
+
+template <typename Row>
+StudyJobRow read_study_job(const Row& row) {
+  StudyJobRow r;
+  r.job_id = row.int64(0);
+  r.point = row.int64(1);
+  r.status = row.text(2);
+  r.progress = row.real(3);
+  r.started = row.text(4);
+  r.finished = row.text(5);
+  return r;
+}
+
+// What get(), dismiss() and get_study() answer after a look-up: the record, or
+// NotFound naming it ("job 7 not found") when there was none.
+template <typename Record>
+Result<Record> found(Result<std::optional<Record>> looked_up, const std::string& name) {
+  if (!looked_up.ok()) return looked_up.status();
+  if (!looked_up->has_value()) return Status::NotFound(name + " not found");
+  return std::move(**looked_up);
+}
+
+// The rule of create() and create_study(), over one store's steps, which the caller runs
+// in one transaction: find() gives the id of the row the idempotency key already names
+// (0: none), and load(id) reads that row; a new submission of jobs_added(sub) jobs is
+// admit(&counted)-ed and,
+// when admitted, insert()-ed, which gives the row stored. The row goes to out.*record.
+// A replay adds nothing, so it is never refused; a refusal stores nothing.
+template <typename Submission, typename Outcome, typename Record, typename Find, typename Admit,
+          typename Insert, typename Load>
+Result<Outcome> submit(const Submission& sub, Find find, Admit admit, Insert insert, Load load,
+                       Record Outcome::*record, std::string (*name)(int64_t)) {
+  Outcome out;
+  Result<int64_t> id = find();
+  if (!id.ok()) return id.status();
+  out.replayed = *id != 0;
+  if (!out.replayed) {
+    Result<Admission> admission = admit(&out.counted);
+    if (!admission.ok()) return admission.status();
+    out.admission = *admission;
+    if (out.admission != Admission::kAdmitted) {
+      out.counted = refused_count(sub, out.counted);
+      return out;
+    }
+  }
+  Result<std::optional<Record>> stored = out.replayed ? load(*id) : insert();
+  if (!stored.ok()) return stored.status();
+  if (!stored->has_value()) return Status::Internal(name(*id) + " vanished while created");
+  out.*record = std::move(**stored);
+  return out;
+}
+
+// The page (ListPage, StudyListPage) of a list that asked for `limit` + 1 rows, newest
+// first (the one more tells whether there is a next page): `limit` of them in
+// page.*list, and the id the next page starts before (0 on the last page).
+template <typename Page, typename Record>
+Page make_page(std::vector<Record> rows, int limit, std::vector<Record> Page::*list) {
+  Page page;
+  if (rows.size() > static_cast<size_t>(limit)) {
+    rows.pop_back();
+    page.next_before_id = rows.back().id;
+  }
+  page.*list = std::move(rows);
+  return page;
+}
+
+// A JobStore whose requeue_abandoned() and requeue_expired() are one operation,
+// requeue(), with and without the owner test. Both stores are one.
+class RequeueingJobStore : public JobStore {
+ public:
+  Result<int> requeue_abandoned(const std::string& live_owner, const std::string& now,
+                                int max_attempts) final {
+    if (Status st = check_requeue(now, max_attempts); !st.ok()) return st;
+    return requeue(&live_owner, now, max_attempts);
+  }
+  Result<int> requeue_expired(const std::string& now, int max_attempts) final {
+    if (Status st = check_requeue(now, max_attempts); !st.ok()) return st;
+    return requeue(nullptr, now, max_attempts);
+  }
+
+ protected:
+  // Running jobs whose lease expired before `now` and, with a `live_owner`, those leased
+  // to any other owner go back to "accepted", poison jobs among them failing
+  // (max_attempts as in job_store.h). The arguments are checked.
+  virtual Result<int> requeue(const std::string* live_owner, const std::string& now,
+                              int max_attempts) = 0;
+};
 
 // Series data: little-endian IEEE 754 binary64, 8 bytes per value, whatever the host
 // (bit for bit: NaN payloads, infinities and -0.0 survive).
