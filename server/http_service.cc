@@ -435,15 +435,24 @@ class HttpService::Session : public std::enable_shared_from_this<HttpService::Se
   void start_head() {
     state_ = State::reading_head;
     exchange_.emplace(service_, remote_);
-    stream_.expires_after(std::chrono::seconds(options().header_timeout_s));
-    http::async_read_header(
-        stream_, buffer_, exchange_->parser(),
-        [self = shared_from_this()](beast::error_code ec, size_t) { self->on_head(ec); });
+    read_request(options().header_timeout_s, /*head_only=*/true,
+                 [this](beast::error_code ec) { step(exchange_->after_head(ec)); });
   }
 
-  void on_head(beast::error_code ec) {
-    if (state_ == State::closed) return;
-    step(exchange_->after_head(ec));
+  // Reads the request's head, or the rest of it, into the exchange's parser under a
+  // deadline of timeout_s; then `then(ec)`, unless the connection closed meanwhile
+  // (the handler holds the connection, `then` may use `this`).
+  template <typename Then>
+  void read_request(int timeout_s, bool head_only, Then then) {
+    stream_.expires_after(std::chrono::seconds(timeout_s));
+    auto done = [self = shared_from_this(), then](beast::error_code ec, size_t) {
+      if (self->state_ != State::closed) then(ec);
+    };
+    if (head_only) {
+      http::async_read_header(stream_, buffer_, exchange_->parser(), std::move(done));
+    } else {
+      http::async_read(stream_, buffer_, exchange_->parser(), std::move(done));
+    }
   }
 
   // Does what the exchange asks for next.
@@ -475,16 +484,10 @@ class HttpService::Session : public std::enable_shared_from_this<HttpService::Se
   }
 
   void read_body() {
-    stream_.expires_after(std::chrono::seconds(options().body_timeout_s));
-    http::async_read(
-        stream_, buffer_, exchange_->parser(),
-        [self = shared_from_this()](beast::error_code ec, size_t) { self->on_body(ec); });
-  }
-
-  void on_body(beast::error_code ec) {
-    if (state_ == State::closed) return;
-    state_ = State::handling;
-    step(exchange_->after_body(ec, served_, stopping()));
+    read_request(options().body_timeout_s, /*head_only=*/false, [this](beast::error_code ec) {
+      state_ = State::handling;
+      step(exchange_->after_body(ec, served_, stopping()));
+    });
   }
 
   void write(std::string bytes, bool keep) {
