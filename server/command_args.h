@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -41,6 +42,21 @@ class CommandArgs {
 // scenario file (or - for standard input)", "... cannot read <path>") and returns false.
 bool read_input(const std::string& command, const std::string& what, const std::string& path,
                 std::string* text, std::ostream& err);
+
+// The input read as read_input does and parsed by `parse` (api::parse_scenario_body,
+// api::parse_study_body) into *parsed. False after saying why on err: read_input's
+// words, or the problem `problem(*parsed)` gives, as JSON.
+template <typename Parsed, typename Problem>
+bool read_parsed(const std::string& command, const std::string& what, const std::string& path,
+                 Parsed (*parse)(std::string_view), Problem (*problem)(const Parsed&),
+                 Parsed* parsed, std::ostream& err) {
+  std::string text;
+  if (!read_input(command, what, path, &text, err)) return false;
+  *parsed = parse(text);
+  if (parsed->ok()) return true;
+  err << problem(*parsed).to_string() << "\n";
+  return false;
+}
 
 // Where results go when --out is not given: "<stem>.out" beside the working directory,
 // or `for_stdin` when the input is standard input.

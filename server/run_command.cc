@@ -101,15 +101,12 @@ int run_command(const std::vector<std::string>& args, std::ostream& out, std::os
     }
     threads = n;
   }
-  std::string text;
-  if (!read_input("run", "scenario", scenario_path, &text, err)) return 2;
-  if (out_dir.empty()) out_dir = default_out_dir(scenario_path, "icedem-run");
-
-  const api::ParsedScenario parsed = api::parse_scenario_body(text);
-  if (!parsed.ok()) {
-    err << api::scenario_problem(parsed).to_string() << "\n";
+  api::ParsedScenario parsed;
+  if (!read_parsed("run", "scenario", scenario_path, api::parse_scenario_body,
+                   api::scenario_problem, &parsed, err)) {
     return 2;
   }
+  if (out_dir.empty()) out_dir = default_out_dir(scenario_path, "icedem-run");
 
   if (estimate_only) {
     Result<CostEstimate> e = estimate_cost(parsed.scenario);

@@ -71,15 +71,12 @@ int study_command(const std::vector<std::string>& args, std::ostream& out, std::
       return 2;
     }
   }
-  std::string text;
-  if (!read_input("study", "study", path, &text, err)) return 2;
-  if (out_dir.empty()) out_dir = default_out_dir(path, "icedem-study");
-
-  const api::ParsedStudy study = api::parse_study_body(text);
-  if (!study.ok()) {
-    err << api::study_problem(study).to_string() << "\n";
+  api::ParsedStudy study;
+  if (!read_parsed("study", "study", path, api::parse_study_body, api::study_problem, &study,
+                   err)) {
     return 2;
   }
+  if (out_dir.empty()) out_dir = default_out_dir(path, "icedem-study");
   std::vector<validation::Job> jobs;
   for (const api::StudyJobSpec& j : study.jobs) {
     if (!no_limits) {
