@@ -47,12 +47,60 @@ api::Problem create_failure(const Status& status, const std::string& idempotency
   return api::from_status(status);
 }
 
-// 503 queue-full or 429 quota-exceeded, with what was counted.
-api::Problem admission_problem(storage::Admission admission, const std::string& queue_text,
-                               const std::string& quota_text) {
-  return admission == storage::Admission::kQueueFull
-             ? api::Problem{503, "queue-full", "Queue full", queue_text, {}}
-             : api::Problem{429, "quota-exceeded", "Quota exceeded", quota_text, {}};
+// True when the request parsed; else its problem (400 or 422: `problem(parsed)`) into
+// *out.
+template <typename Parsed>
+bool parsed_ok(const Parsed& parsed, api::Problem (*problem)(const Parsed&), Submission* out) {
+  if (parsed.ok()) return true;
+  out->problem = problem(parsed);
+  return false;
+}
+
+// 503 queue-full or 429 quota-exceeded for a refused job or, with `study_jobs` > 0, a
+// study of that many jobs, with what was counted (the queue's jobs, or the submitter's).
+api::Problem admission_problem(storage::Admission admission, int64_t counted,
+                               const Principal& submitter, size_t study_jobs, int max_queue) {
+  const std::string c = std::to_string(counted), n = std::to_string(study_jobs);
+  if (admission == storage::Admission::kQueueFull) {
+    return api::Problem{503,
+                        "queue-full",
+                        "Queue full",
+                        study_jobs == 0 ? "the queue holds " + c + " jobs; try again later"
+                                        : "the study's " + n + " jobs would make the queue " + c +
+                                              " jobs, more than its " + std::to_string(max_queue) +
+                                              "; try again later",
+                        {}};
+  }
+  return api::Problem{429,
+                      "quota-exceeded",
+                      "Quota exceeded",
+                      study_jobs == 0
+                          ? "'" + submitter.name + "' has " + c +
+                                " accepted or running jobs, its limit (max_queued); submit more "
+                                "when some have finished, or dismiss some"
+                          : "the study's " + n + " jobs would give '" + submitter.name + "' " + c +
+                                " accepted or running jobs, more than its limit (max_queued)",
+                      {}};
+}
+
+// The store's answer to a submission's insert: true when it took it (or had it stored
+// already: out->replayed); else the problem into *out, a failure (create_failure) or a
+// refusal (admission_problem, with a Retry-After).
+template <typename Outcome>
+bool taken(const Result<Outcome>& created, const std::string& idempotency_key,
+           const Principal& submitter, size_t study_jobs, int max_queue, Submission* out) {
+  if (!created.ok()) {
+    out->problem = create_failure(created.status(), idempotency_key, &out->cause);
+    return false;
+  }
+  if (created->admission != storage::Admission::kAdmitted) {
+    out->problem =
+        admission_problem(created->admission, created->counted, submitter, study_jobs, max_queue);
+    out->retry_after_s = 30;
+    return false;
+  }
+  out->replayed = created->replayed;
+  return true;
 }
 
 // What a job and a study are stored with alike: the request's identity (for the
@@ -158,11 +206,8 @@ SubmitResult JobService::submit(const std::string& body, const std::string& idem
   SubmitResult out;
   // 400 malformed-json for bytes that are not JSON we accept, 422 invalid-scenario
   // for fields (api::parse_scenario_body is the one parser of request bodies).
-  api::ParsedScenario parsed = api::parse_scenario_body(body);
-  if (!parsed.ok()) {
-    out.problem = api::scenario_problem(parsed);
-    return out;
-  }
+  const api::ParsedScenario parsed = api::parse_scenario_body(body);
+  if (!parsed_ok(parsed, api::scenario_problem, &out)) return out;
   if (auto costly = check_cost(parsed.scenario, cost_limits())) {
     out.problem = std::move(*costly);
     return out;
@@ -171,22 +216,8 @@ SubmitResult JobService::submit(const std::string& body, const std::string& idem
   job.scenario_json = parsed.resolved.dump();
   set_submission(&job, parsed.request, idempotency_key, submitter, stamp(), options_.max_queue);
   Result<storage::CreateOutcome> created = store_->create(job);
-  if (!created.ok()) {
-    out.problem = create_failure(created.status(), idempotency_key, &out.cause);
-    return out;
-  }
-  if (created->admission != storage::Admission::kAdmitted) {
-    const std::string n = std::to_string(created->counted);
-    out.problem = admission_problem(
-        created->admission, "the queue holds " + n + " jobs; try again later",
-        "'" + submitter.name + "' has " + n +
-            " accepted or running jobs, its limit (max_queued); submit more when some have "
-            "finished, or dismiss some");
-    out.retry_after_s = 30;
-    return out;
-  }
+  if (!taken(created, idempotency_key, submitter, 0, options_.max_queue, &out)) return out;
   out.job = created->job;
-  out.replayed = created->replayed;
   wake_.notify_one();
   return out;
 }
@@ -195,11 +226,8 @@ StudySubmitResult JobService::submit_study(const std::string& body,
                                            const std::string& idempotency_key,
                                            const Principal& submitter) {
   StudySubmitResult out;
-  api::ParsedStudy parsed = api::parse_study_body(body);
-  if (!parsed.ok()) {
-    out.problem = api::study_problem(parsed);
-    return out;
-  }
+  const api::ParsedStudy parsed = api::parse_study_body(body);
+  if (!parsed_ok(parsed, api::study_problem, &out)) return out;
   // Each job is held to a job's limits; the first that is over them names its point.
   for (const api::StudyJobSpec& job : parsed.jobs) {
     if (auto costly = check_cost(job.scenario, cost_limits())) {
@@ -231,24 +259,10 @@ StudySubmitResult JobService::submit_study(const std::string& body,
     study.jobs.push_back({job.resolved.dump(), static_cast<int64_t>(job.point)});
   }
   Result<storage::StudyCreateOutcome> created = store_->create_study(study);
-  if (!created.ok()) {
-    out.problem = create_failure(created.status(), idempotency_key, &out.cause);
-    return out;
-  }
-  if (created->admission != storage::Admission::kAdmitted) {
-    const std::string n = std::to_string(parsed.jobs.size());
-    const std::string counted = std::to_string(created->counted);
-    out.problem = admission_problem(
-        created->admission,
-        "the study's " + n + " jobs would make the queue " + counted + " jobs, more than its " +
-            std::to_string(options_.max_queue) + "; try again later",
-        "the study's " + n + " jobs would give '" + submitter.name + "' " + counted +
-            " accepted or running jobs, more than its limit (max_queued)");
-    out.retry_after_s = 30;
+  if (!taken(created, idempotency_key, submitter, parsed.jobs.size(), options_.max_queue, &out)) {
     return out;
   }
   out.study = created->study;
-  out.replayed = created->replayed;
   wake_.notify_all();
   return out;
 }

@@ -74,22 +74,23 @@ struct JobMetrics {
   int64_t run_seconds_count = 0;
 };
 
-// The outcome of a submission: the job, or the problem to answer with.
-struct SubmitResult {
-  std::optional<storage::JobRecord> job;
+// What a submission of a job or a study gives besides its record: the problem to
+// answer with when it was refused, or whether an earlier request stored it.
+struct Submission {
   bool replayed = false;
   std::optional<api::Problem> problem;
   int retry_after_s = 0;  // with a 503 or a 429
   std::string cause;      // for the log only (a store failure in SQLite's words)
 };
 
+// The outcome of a submission: the job, or the problem to answer with.
+struct SubmitResult : Submission {
+  std::optional<storage::JobRecord> job;
+};
+
 // The outcome of a study submission.
-struct StudySubmitResult {
+struct StudySubmitResult : Submission {
   std::optional<storage::StudyRecord> study;
-  bool replayed = false;
-  std::optional<api::Problem> problem;
-  int retry_after_s = 0;
-  std::string cause;
 };
 
 class JobService {
