@@ -6,6 +6,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include "api/series_text.h"
+
 namespace icedem::api {
 
 using nlohmann::json;
@@ -144,17 +146,7 @@ std::string format_number(double v) {
 std::string series_to_csv(const Series& series, const std::vector<int>& channels,
                           const std::vector<size_t>& rows) {
   std::string out;
-  for (size_t c = 0; c < channels.size(); ++c) {
-    out += (c ? "," : "") + series.channels[static_cast<size_t>(channels[c])];
-  }
-  out += "\n";
-  for (size_t k : rows) {
-    for (size_t c = 0; c < channels.size(); ++c) {
-      if (c) out += ",";
-      out += format_number(series.columns[static_cast<size_t>(channels[c])][k]);
-    }
-    out += "\n";
-  }
+  SeriesText(series, channels, rows, SeriesFormat::kCsv).append_rest(&out);
   return out;
 }
 

@@ -10,6 +10,7 @@
 #include "api/presets.h"
 #include "api/result_json.h"
 #include "api/scenario_json.h"
+#include "api/series_text.h"
 #include "api/study_json.h"
 #include "api/study_results.h"
 #include "icedem/version.h"
@@ -94,101 +95,6 @@ api::Problem no_result(const storage::JobRecord& j) {
 // grow with the square of its size (a 200 MB frame: 1.5 MB/s at 256 KiB slices).
 constexpr int64_t kFrameSliceBytes = int64_t{256} * 1024;
 constexpr int64_t kMaxFrameSliceBytes = int64_t{8} * 1024 * 1024;
-
-// A selection of a series written as CSV or JSON a piece at a time, so that one
-// request holds a piece of the text, not the whole text (about 2.5 times the stored
-// doubles). The bytes are those of api::series_to_csv and of the JSON body the route
-// built whole before (tests/server compare the two).
-class SeriesText {
- public:
-  static constexpr size_t kPieceBytes = 256 * 1024;
-
-  SeriesText(std::shared_ptr<const Series> series, std::vector<int> channels,
-             std::vector<size_t> rows, bool csv)
-      : series_(std::move(series)), ch_(std::move(channels)), rw_(std::move(rows)), csv_(csv) {}
-
-  // Replaces *out with the next piece (about kPieceBytes); false once it was the last.
-  bool next(std::string* out) {
-    out->clear();
-    if (!started_) {
-      started_ = true;
-      head(out);
-    }
-    while (out->size() < kPieceBytes && !done_) csv_ ? csv_row(out) : json_value(out);
-    return !done_;
-  }
-
- private:
-  const std::string& name(size_t c) const { return series_->channels[static_cast<size_t>(ch_[c])]; }
-  double value(size_t c, size_t k) const {
-    return series_->columns[static_cast<size_t>(ch_[c])][rw_[k]];
-  }
-  void head(std::string* out) const {
-    if (csv_) {
-      for (size_t c = 0; c < ch_.size(); ++c) {
-        if (c) *out += ',';
-        *out += name(c);
-      }
-      *out += '\n';
-      return;
-    }
-    json names = json::array(), units = json::object();
-    for (size_t c = 0; c < ch_.size(); ++c) {
-      names.push_back(name(c));
-      units[name(c)] = api::channel_unit(name(c));
-    }
-    *out += "{\"channels\":";
-    *out += api::dump_json(names);
-    *out += ",\"units\":";
-    *out += api::dump_json(units);
-    *out += ",\"samples\":";
-    *out += std::to_string(rw_.size());
-    *out += ",\"data\":{";
-  }
-  void csv_row(std::string* out) {
-    if (row_ == rw_.size()) {
-      done_ = true;
-      return;
-    }
-    for (size_t c = 0; c < ch_.size(); ++c) {
-      if (c) *out += ',';
-      *out += api::format_number(value(c, row_));
-    }
-    *out += '\n';
-    ++row_;
-  }
-  // JSON is column by column: "name":[v,v,...] for each channel, then "}}".
-  void json_value(std::string* out) {
-    if (channel_ == ch_.size()) {
-      *out += "}}";
-      done_ = true;
-      return;
-    }
-    if (row_ == 0 && !in_column_) {
-      if (channel_) *out += ',';
-      *out += api::dump_json(json(name(channel_)));
-      *out += ":[";
-      in_column_ = true;
-    }
-    if (row_ < rw_.size()) {
-      if (row_) *out += ',';
-      *out += api::format_number(value(channel_, row_));
-      ++row_;
-      return;
-    }
-    *out += ']';
-    in_column_ = false;
-    row_ = 0;
-    ++channel_;
-  }
-
-  std::shared_ptr<const Series> series_;
-  std::vector<int> ch_;
-  std::vector<size_t> rw_;
-  bool csv_;
-  bool started_ = false, done_ = false, in_column_ = false;
-  size_t channel_ = 0, row_ = 0;
-};
 
 // find_job, and then a job that has results: otherwise nullopt after the answer
 // (404 result-not-ready or no-result).
@@ -437,7 +343,9 @@ void handle_series(JobService& jobs, const Principal& who, const HttpRequest& re
     tag_text += "," + std::to_string(rows->front()) + "," + std::to_string(rows->back()) + "," +
                 std::to_string(q.every);
   }
-  auto text = std::make_shared<SeriesText>(series, std::move(*channels), std::move(*rows), csv);
+  auto text =
+      std::make_shared<api::SeriesText>(*series, std::move(*channels), std::move(*rows),
+                                        csv ? api::SeriesFormat::kCsv : api::SeriesFormat::kJson);
   std::string first;
   const char* type = csv ? "text/csv" : "application/json";
   if (!text->next(&first)) {
@@ -447,7 +355,9 @@ void handle_series(JobService& jobs, const Principal& who, const HttpRequest& re
   }
   res.set_header("Content-Type", type);
   res.set_header("ETag", body_etag(tag_text));
-  res.body_source = [text, pending = std::move(first)](std::string* chunk) mutable -> Result<bool> {
+  // The text reads the series: the source holds both.
+  res.body_source = [series, text,
+                     pending = std::move(first)](std::string* chunk) mutable -> Result<bool> {
     if (!pending.empty()) {
       *chunk = std::move(pending);
       pending.clear();
