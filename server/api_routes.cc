@@ -65,12 +65,6 @@ json job_json(const storage::JobRecord& j, bool with_scenario) {
   return out;
 }
 
-std::optional<storage::JobRecord> find_job(JobService& jobs, const Principal& who,
-                                           const HttpRequest& req, HttpResponse& res) {
-  return find_owned<storage::JobRecord>(
-      "job", [&jobs](int64_t id) { return jobs.store()->get(id); }, who, req, res);
-}
-
 // The problem for a result asked of a job that has none.
 api::Problem no_result(const storage::JobRecord& j) {
   if (j.status == storage::kAccepted || j.status == storage::kRunning) {
@@ -122,22 +116,13 @@ std::optional<double> parse_double(const std::string& s) {
 
 void handle_submit(JobService& jobs, const Principal& who, const HttpRequest& req,
                    HttpResponse& res) {
-  if (!is_json_content_type(req.get_header_value("Content-Type"))) {
-    send_problem(
-        res, api::unsupported_media_type("send the scenario as application/json (got '" +
-                                         api::excerpt(req.get_header_value("Content-Type")) +
-                                         "'); with curl use -H 'Content-Type: application/json'"));
+  if (!check_json_body(req, res, "the scenario",
+                       "; with curl use -H 'Content-Type: application/json'")) {
     return;
   }
   const SubmitResult r = jobs.submit(req.body, req.get_header_value("Idempotency-Key"), who);
-  if (r.problem) {
-    if (r.retry_after_s > 0) res.set_header("Retry-After", std::to_string(r.retry_after_s));
-    send_problem(res, *r.problem);
-    res.log_note = r.cause;
-    return;
-  }
-  res.set_header("Location", job_href(r.job->id));
-  if (r.replayed) res.set_header("Idempotent-Replayed", "true");
+  if (send_refusal(r, res)) return;
+  set_created(res, job_href(r.job->id), r.replayed);
   send_json(res, job_json(*r.job, true), 201);
 }
 
@@ -183,10 +168,7 @@ void handle_list(JobService& jobs, const Principal& who, const HttpRequest& req,
                                    std::to_string(api::study_limits::kMaxTagBytes) + " bytes"});
     }
   }
-  if (!errors.empty()) {
-    send_problem(res, invalid_query(errors));
-    return;
-  }
+  if (send_invalid_query(errors, res)) return;
   Result<storage::ListPage> page = jobs.store()->list(q);
   if (!page.ok()) {
     send_status(res, page.status());
@@ -194,19 +176,12 @@ void handle_list(JobService& jobs, const Principal& who, const HttpRequest& req,
   }
   json list = json::array();
   for (const auto& j : page->jobs) list.push_back(job_json(j, false));
-  auto href = [&](int64_t before) {
-    std::string h = "/v1/jobs?limit=" + std::to_string(q.limit);
-    if (!q.status.empty()) h += "&status=" + q.status;
-    if (req.has_param("owner") && q.submitted_by) h += "&owner=" + *q.submitted_by;
-    if (q.study_id > 0) h += "&study=" + std::to_string(q.study_id);
-    if (!q.tag.empty()) h += "&tag=" + percent_encode(q.tag);
-    if (before > 0) h += "&cursor=" + encode_cursor(before);
-    return h;
-  };
-  json links = json::array({{{"rel", "self"}, {"href", href(q.before_id)}}});
-  if (page->next_before_id > 0)
-    links.push_back({{"rel", "next"}, {"href", href(page->next_before_id)}});
-  send_json(res, {{"jobs", list}, {"links", links}});
+  std::string href = "/v1/jobs?limit=" + std::to_string(q.limit);
+  if (!q.status.empty()) href += "&status=" + q.status;
+  if (req.has_param("owner") && q.submitted_by) href += "&owner=" + *q.submitted_by;
+  if (q.study_id > 0) href += "&study=" + std::to_string(q.study_id);
+  if (!q.tag.empty()) href += "&tag=" + percent_encode(q.tag);
+  send_json(res, {{"jobs", list}, {"links", page_links(href, q.before_id, page->next_before_id)}});
 }
 
 // GET /v1/jobs/{id}/extremes?channel=&block_s=&exposure_s=: the Gumbel statistics of
@@ -234,10 +209,7 @@ void handle_extremes(JobService& jobs, const Principal& who, const HttpRequest& 
       exposure_s = *v;
     }
   }
-  if (!errors.empty()) {
-    send_problem(res, invalid_query(errors));
-    return;
-  }
+  if (send_invalid_query(errors, res)) return;
   Result<std::vector<storage::StoredChannel>> stored = jobs.store()->series(job->id);
   if (!stored.ok()) {
     send_status(res, stored.status());
@@ -323,10 +295,7 @@ void handle_series(JobService& jobs, const Principal& who, const HttpRequest& re
   std::string parameter;
   Result<std::vector<size_t>> rows = api::select_rows(*series, q, &parameter);
   if (!rows.ok()) errors.push_back({parameter, rows.status().message()});
-  if (!errors.empty()) {
-    send_problem(res, invalid_query(errors));
-    return;
-  }
+  if (send_invalid_query(errors, res)) return;
   // Written a piece at a time: a series that fits one piece goes out whole (with
   // Content-Length and a tag hashing its bytes, as always); a longer one is streamed
   // (chunked), tagged by what names it, since its bytes are not all made yet: the job's
@@ -364,6 +333,99 @@ void handle_series(JobService& jobs, const Principal& who, const HttpRequest& re
       return true;
     }
     return text->next(chunk);
+  };
+}
+
+void handle_get(JobService& jobs, const Principal& who, const HttpRequest& req, HttpResponse& res) {
+  if (const auto job = find_job(jobs, who, req, res)) send_json(res, job_json(*job, true));
+}
+
+void handle_dismiss(JobService& jobs, const Principal& who, const HttpRequest& req,
+                    HttpResponse& res) {
+  const auto job = find_job(jobs, who, req, res);
+  if (!job) return;
+  if (job->status != storage::kAccepted && job->status != storage::kRunning) {
+    send_problem(res, api::Problem{409,
+                                   "job-finished",
+                                   "Job already finished",
+                                   "job " + std::to_string(job->id) + " is " + job->status +
+                                       "; only accepted or running jobs can be dismissed",
+                                   {}});
+    return;
+  }
+  Result<storage::JobRecord> dismissed = jobs.cancel(job->id);
+  if (!dismissed.ok()) {
+    send_status(res, dismissed.status());
+    return;
+  }
+  send_json(res, job_json(*dismissed, true));
+}
+
+void handle_summary(JobService& jobs, const Principal& who, const HttpRequest& req,
+                    HttpResponse& res) {
+  const auto job = find_successful_job(jobs, who, req, res);
+  if (!job) return;
+  Result<std::string> summary = jobs.store()->summary(job->id);
+  if (!summary.ok()) {
+    send_status(res, summary.status());
+    return;
+  }
+  res.set_content(*summary, "application/json");
+  res.set_header("ETag", body_etag(res.body));
+}
+
+void handle_frame(JobService& jobs, const Principal& who, const HttpRequest& req,
+                  HttpResponse& res) {
+  const auto job = find_successful_job(jobs, who, req, res);
+  if (!job) return;
+  const std::string digits = req.matches[2];
+  int k = -1;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), k);
+  if (ec != std::errc{} || end != digits.data() + digits.size()) k = -1;
+  // The first slice answers the route's errors before any byte is sent; a
+  // frame larger than one slice streams the rest slice by slice.
+  storage::JobStore* store = jobs.store();
+  Result<std::string> first = store->frame_slice(job->id, k, 0, kFrameSliceBytes);
+  // Only a frame that is not there is a 404; a store that cannot answer is
+  // a 500/503 like on every other route, never "this job has 0 frames".
+  if (!first.ok() && first.status().code() != StatusCode::kNotFound) {
+    send_status(res, first.status());
+    return;
+  }
+  if (!first.ok()) {
+    Result<int> n = store->frame_count(job->id);
+    if (!n.ok()) {
+      send_status(res, n.status());
+      return;
+    }
+    send_problem(res, api::not_found("job " + std::to_string(job->id) + " has " +
+                                     std::to_string(*n) + " frames (0-based)"));
+    return;
+  }
+  // A job's frames never change once it succeeded (its id is never reused):
+  // the tag names the frame instead of hashing bytes not read yet.
+  res.set_header("ETag", body_etag("frame\n" + std::to_string(job->id) + "\n" + job->finished +
+                                   "\n" + std::to_string(k)));
+  if (static_cast<int64_t>(first->size()) < kFrameSliceBytes) {
+    res.set_content(std::move(*first), "image/svg+xml");
+    return;
+  }
+  res.set_header("Content-Type", "image/svg+xml");
+  res.body_source = [store, id = job->id, k, offset_bytes = int64_t{0},
+                     slice_bytes = kFrameSliceBytes,
+                     pending = std::move(*first)](std::string* chunk) mutable -> Result<bool> {
+    if (!pending.empty()) {
+      offset_bytes = static_cast<int64_t>(pending.size());
+      *chunk = std::move(pending);
+      pending.clear();
+      return true;
+    }
+    slice_bytes = std::min(2 * slice_bytes, kMaxFrameSliceBytes);
+    Result<std::string> part = store->frame_slice(id, k, offset_bytes, slice_bytes);
+    if (!part.ok()) return part.status();
+    offset_bytes += static_cast<int64_t>(part->size());
+    *chunk = std::move(*part);
+    return static_cast<int64_t>(chunk->size()) == slice_bytes;
   };
 }
 
@@ -423,125 +485,12 @@ void install_api_routes(HttpService& http, JobService& jobs) {
 
 void install_api_routes(HttpService& http, JobService& jobs, const Authenticator& auth) {
   HttpService& s = http;
-  s.route("POST", "/v1/jobs", [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-    const auto who = authorize(auth, req, res);
-    if (!who) return;
-    handle_submit(jobs, *who, req, res);
-  });
-  s.route("GET", "/v1/jobs", [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-    const auto who = authorize(auth, req, res);
-    if (!who) return;
-    handle_list(jobs, *who, req, res);
-  });
-  s.route("GET", R"(/v1/jobs/([^/]+))", [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-    const auto who = authorize(auth, req, res);
-    if (!who) return;
-    if (const auto job = find_job(jobs, *who, req, res)) send_json(res, job_json(*job, true));
-  });
-  s.route(
-      "DELETE", R"(/v1/jobs/([^/]+))", [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-        const auto who = authorize(auth, req, res);
-        if (!who) return;
-        const auto job = find_job(jobs, *who, req, res);
-        if (!job) return;
-        if (job->status != storage::kAccepted && job->status != storage::kRunning) {
-          send_problem(res, api::Problem{409,
-                                         "job-finished",
-                                         "Job already finished",
-                                         "job " + std::to_string(job->id) + " is " + job->status +
-                                             "; only accepted or running jobs can be dismissed",
-                                         {}});
-          return;
-        }
-        Result<storage::JobRecord> dismissed = jobs.cancel(job->id);
-        if (!dismissed.ok()) {
-          send_status(res, dismissed.status());
-          return;
-        }
-        send_json(res, job_json(*dismissed, true));
-      });
-  s.route("GET", R"(/v1/jobs/([^/]+)/summary)",
-          [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-            const auto who = authorize(auth, req, res);
-            if (!who) return;
-            const auto job = find_successful_job(jobs, *who, req, res);
-            if (!job) return;
-            Result<std::string> summary = jobs.store()->summary(job->id);
-            if (!summary.ok()) {
-              send_status(res, summary.status());
-              return;
-            }
-            res.set_content(*summary, "application/json");
-            res.set_header("ETag", body_etag(res.body));
-          });
-  s.route("GET", R"(/v1/jobs/([^/]+)/extremes)",
-          [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-            const auto who = authorize(auth, req, res);
-            if (!who) return;
-            handle_extremes(jobs, *who, req, res);
-          });
-  s.route("GET", R"(/v1/jobs/([^/]+)/series)",
-          [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-            const auto who = authorize(auth, req, res);
-            if (!who) return;
-            handle_series(jobs, *who, req, res);
-          });
-  s.route("GET", R"(/v1/jobs/([^/]+)/frames/(\d+)\.svg)",
-          [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-            const auto who = authorize(auth, req, res);
-            if (!who) return;
-            const auto job = find_successful_job(jobs, *who, req, res);
-            if (!job) return;
-            const std::string digits = req.matches[2];
-            int k = -1;
-            const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), k);
-            if (ec != std::errc{} || end != digits.data() + digits.size()) k = -1;
-            // The first slice answers the route's errors before any byte is sent; a
-            // frame larger than one slice streams the rest slice by slice.
-            storage::JobStore* store = jobs.store();
-            Result<std::string> first = store->frame_slice(job->id, k, 0, kFrameSliceBytes);
-            // Only a frame that is not there is a 404; a store that cannot answer is
-            // a 500/503 like on every other route, never "this job has 0 frames".
-            if (!first.ok() && first.status().code() != StatusCode::kNotFound) {
-              send_status(res, first.status());
-              return;
-            }
-            if (!first.ok()) {
-              Result<int> n = store->frame_count(job->id);
-              if (!n.ok()) {
-                send_status(res, n.status());
-                return;
-              }
-              send_problem(res, api::not_found("job " + std::to_string(job->id) + " has " +
-                                               std::to_string(*n) + " frames (0-based)"));
-              return;
-            }
-            // A job's frames never change once it succeeded (its id is never reused):
-            // the tag names the frame instead of hashing bytes not read yet.
-            res.set_header("ETag", body_etag("frame\n" + std::to_string(job->id) + "\n" +
-                                             job->finished + "\n" + std::to_string(k)));
-            if (static_cast<int64_t>(first->size()) < kFrameSliceBytes) {
-              res.set_content(std::move(*first), "image/svg+xml");
-              return;
-            }
-            res.set_header("Content-Type", "image/svg+xml");
-            res.body_source =
-                [store, id = job->id, k, offset_bytes = int64_t{0}, slice_bytes = kFrameSliceBytes,
-                 pending = std::move(*first)](std::string* chunk) mutable -> Result<bool> {
-              if (!pending.empty()) {
-                offset_bytes = static_cast<int64_t>(pending.size());
-                *chunk = std::move(pending);
-                pending.clear();
-                return true;
-              }
-              slice_bytes = std::min(2 * slice_bytes, kMaxFrameSliceBytes);
-              Result<std::string> part = store->frame_slice(id, k, offset_bytes, slice_bytes);
-              if (!part.ok()) return part.status();
-              offset_bytes += static_cast<int64_t>(part->size());
-              *chunk = std::move(*part);
-              return static_cast<int64_t>(chunk->size()) == slice_bytes;
-            };
-          });
+  install_collection(http, jobs, auth, "/v1/jobs",
+                     {handle_submit, handle_list, handle_get, handle_dismiss},
+                     {{"/summary", handle_summary},
+                      {"/extremes", handle_extremes},
+                      {"/series", handle_series},
+                      {R"(/frames/(\d+)\.svg)", handle_frame}});
   install_study_routes(http, jobs, auth);
   s.route("GET", "/v1/presets", [](const HttpRequest&, HttpResponse& res) {
     json list = json::array();

@@ -88,6 +88,12 @@ api::Problem invalid_query(const std::vector<api::FieldError>& errors) {
                       errors[0].path + " " + errors[0].message, errors};
 }
 
+bool send_invalid_query(const std::vector<api::FieldError>& errors, HttpResponse& res) {
+  if (errors.empty()) return false;
+  send_problem(res, invalid_query(errors));
+  return true;
+}
+
 bool is_json_content_type(const std::string& ct) {
   const std::string base = ct.substr(0, ct.find(';'));
   return base == "application/json" || base == "application/problem+json" ||
@@ -103,6 +109,93 @@ std::string encode_cursor(int64_t before) {
 std::optional<int64_t> decode_cursor(const std::string& c) {
   if (c.size() < 2 || c[0] != 'b') return std::nullopt;
   return parse_id(c.substr(1));
+}
+
+namespace {
+
+// find_job and find_study: the record `get` fetches by the id in the path.
+template <class Record>
+std::optional<Record> find_owned(const std::string& what,
+                                 Result<Record> (storage::JobStore::*get)(int64_t),
+                                 JobService& jobs, const Principal& who, const HttpRequest& req,
+                                 HttpResponse& res) {
+  const auto id = parse_id(req.matches[1]);
+  if (!id) {
+    send_problem(res, api::not_found("no " + what + " " + api::excerpt(req.matches[1])));
+    return std::nullopt;
+  }
+  Result<Record> record = (jobs.store()->*get)(*id);
+  if (record.ok() && !who.admin() && record->submitted_by != who.name) {
+    record = Status::NotFound("not " + who.name + "'s");
+  }
+  if (!record.ok()) {
+    if (record.status().code() == StatusCode::kNotFound) {
+      send_problem(res, api::not_found("no " + what + " " + std::to_string(*id)));
+    } else {
+      send_status(res, record.status());
+    }
+    return std::nullopt;
+  }
+  return std::move(*record);
+}
+
+}  // namespace
+
+std::optional<storage::JobRecord> find_job(JobService& jobs, const Principal& who,
+                                           const HttpRequest& req, HttpResponse& res) {
+  return find_owned("job", &storage::JobStore::get, jobs, who, req, res);
+}
+
+std::optional<storage::StudyRecord> find_study(JobService& jobs, const Principal& who,
+                                               const HttpRequest& req, HttpResponse& res) {
+  return find_owned("study", &storage::JobStore::get_study, jobs, who, req, res);
+}
+
+void install_collection(HttpService& http, JobService& jobs, const Authenticator& auth,
+                        const std::string& path, const CollectionRoutes& routes,
+                        const std::vector<std::pair<std::string, RouteHandle>>& parts) {
+  const auto route = [&](const char* method, const std::string& pattern, RouteHandle handle) {
+    http.route(method, pattern, [&jobs, &auth, handle](const HttpRequest& req, HttpResponse& res) {
+      if (const auto who = authorize(auth, req, res)) handle(jobs, *who, req, res);
+    });
+  };
+  const std::string item = path + R"(/([^/]+))";
+  route("POST", path, routes.submit);
+  route("GET", path, routes.list);
+  route("GET", item, routes.get);
+  route("DELETE", item, routes.dismiss);
+  for (const auto& [part, handle] : parts) route("GET", item + part, handle);
+}
+
+bool check_json_body(const HttpRequest& req, HttpResponse& res, const std::string& what,
+                     const std::string& hint) {
+  const std::string type = req.get_header_value("Content-Type");
+  if (is_json_content_type(type)) return true;
+  send_problem(res, api::unsupported_media_type("send " + what + " as application/json (got '" +
+                                                api::excerpt(type) + "')" + hint));
+  return false;
+}
+
+bool send_refusal(const Submission& r, HttpResponse& res) {
+  if (!r.problem) return false;
+  if (r.retry_after_s > 0) res.set_header("Retry-After", std::to_string(r.retry_after_s));
+  send_problem(res, *r.problem);
+  res.log_note = r.cause;
+  return true;
+}
+
+void set_created(HttpResponse& res, const std::string& location, bool replayed) {
+  res.set_header("Location", location);
+  if (replayed) res.set_header("Idempotent-Replayed", "true");
+}
+
+json page_links(const std::string& href_base, int64_t before_id, int64_t next_before_id) {
+  const auto href = [&](int64_t before) {
+    return before > 0 ? href_base + "&cursor=" + encode_cursor(before) : href_base;
+  };
+  json links = json::array({{{"rel", "self"}, {"href", href(before_id)}}});
+  if (next_before_id > 0) links.push_back({{"rel", "next"}, {"href", href(next_before_id)}});
+  return links;
 }
 
 }  // namespace icedem::server

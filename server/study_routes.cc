@@ -99,21 +99,19 @@ json study_json(const storage::StudyRecord& st, const std::vector<storage::Study
   return out;
 }
 
-std::optional<storage::StudyRecord> find_study(JobService& jobs, const Principal& who,
-                                               const HttpRequest& req, HttpResponse& res) {
-  return find_owned<storage::StudyRecord>(
-      "study", [&jobs](int64_t id) { return jobs.store()->get_study(id); }, who, req, res);
+// Now on the wall clock, in the seconds of iso8601_seconds (the jobs' stamps).
+double now_s() {
+  static RealClock clock;
+  return iso8601_seconds(iso8601(clock.now())).value_or(0.0);
 }
 
-void send_study(JobService& jobs, Clock& clock, const storage::StudyRecord& st, HttpResponse& res,
-                int status) {
+void send_study(JobService& jobs, const storage::StudyRecord& st, HttpResponse& res, int status) {
   Result<std::vector<storage::StudyJobRow>> rows = jobs.store()->study_jobs(st.id);
   if (!rows.ok()) {
     send_status(res, rows.status());
     return;
   }
-  const double now_s = iso8601_seconds(iso8601(clock.now())).value_or(0.0);
-  send_json(res, study_json(st, *rows, jobs.workers(), now_s, true), status);
+  send_json(res, study_json(st, *rows, jobs.workers(), now_s(), true), status);
 }
 
 // The results table of a study from its jobs' summaries.
@@ -174,135 +172,105 @@ bool wants_csv(const HttpRequest& req) {
   return req.get_header_value("Accept").find("text/csv") != std::string::npos;
 }
 
+void handle_submit(JobService& jobs, const Principal& who, const HttpRequest& req,
+                   HttpResponse& res) {
+  if (!check_json_body(req, res, "the study", "")) return;
+  const StudySubmitResult r =
+      jobs.submit_study(req.body, req.get_header_value("Idempotency-Key"), who);
+  if (send_refusal(r, res)) return;
+  set_created(res, study_href(r.study->id), r.replayed);
+  send_study(jobs, *r.study, res, 201);
+}
+
+void handle_list(JobService& jobs, const Principal& who, const HttpRequest& req,
+                 HttpResponse& res) {
+  storage::StudyListQuery q;
+  if (!who.admin()) q.submitted_by = who.name;
+  std::vector<api::FieldError> errors;
+  read_page_params(req, &q.limit, &q.before_id, &errors);
+  if (send_invalid_query(errors, res)) return;
+  Result<storage::StudyListPage> page = jobs.store()->list_studies(q);
+  if (!page.ok()) {
+    send_status(res, page.status());
+    return;
+  }
+  const double now = now_s();
+  json list = json::array();
+  for (const auto& st : page->studies) {
+    Result<std::vector<storage::StudyJobRow>> rows = jobs.store()->study_jobs(st.id);
+    if (!rows.ok()) {
+      send_status(res, rows.status());
+      return;
+    }
+    list.push_back(study_json(st, *rows, jobs.workers(), now, false));
+  }
+  const std::string href = "/v1/studies?limit=" + std::to_string(q.limit);
+  send_json(res,
+            {{"studies", list}, {"links", page_links(href, q.before_id, page->next_before_id)}});
+}
+
+void handle_get(JobService& jobs, const Principal& who, const HttpRequest& req, HttpResponse& res) {
+  if (const auto st = find_study(jobs, who, req, res)) send_study(jobs, *st, res, 200);
+}
+
+void handle_dismiss(JobService& jobs, const Principal& who, const HttpRequest& req,
+                    HttpResponse& res) {
+  const auto st = find_study(jobs, who, req, res);
+  if (!st) return;
+  Result<std::vector<int64_t>> dismissed = jobs.cancel_study(st->id);
+  if (!dismissed.ok()) {
+    send_status(res, dismissed.status());
+    return;
+  }
+  send_study(jobs, *st, res, 200);
+}
+
+void handle_results(JobService& jobs, const Principal& who, const HttpRequest& req,
+                    HttpResponse& res) {
+  const auto st = find_study(jobs, who, req, res);
+  if (!st) return;
+  const auto table = definition_and_results(jobs, *st, res);
+  if (!table) return;
+  const json& results = table->second;
+  if (wants_csv(req)) {
+    res.set_content(api::study_results_csv(results), "text/csv; charset=utf-8");
+    return;
+  }
+  json body = results;
+  body["study"] = std::to_string(st->id);
+  send_json(res, body);
+}
+
+void handle_plot(JobService& jobs, const Principal& who, const HttpRequest& req,
+                 HttpResponse& res) {
+  const auto st = find_study(jobs, who, req, res);
+  if (!st) return;
+  std::vector<api::FieldError> errors;
+  if (!req.has_param("x")) errors.push_back({"x", "is required: a field of the study"});
+  const std::string y = req.has_param("y") ? req.get_param_value("y") : "ice_load_n";
+  if (send_invalid_query(errors, res)) return;
+  const auto table = definition_and_results(jobs, *st, res);
+  if (!table) return;
+  Result<std::string> svg =
+      api::study_plot_svg(table->first, table->second, req.get_param_value("x"), y);
+  if (!svg.ok()) {
+    const std::string param = svg.status().message().rfind("x ", 0) == 0 ? "x" : "y";
+    send_problem(res, api::Problem{400,
+                                   "invalid-query",
+                                   "Invalid query parameters",
+                                   svg.status().message(),
+                                   {{param, svg.status().message()}}});
+    return;
+  }
+  res.set_content(*svg, "image/svg+xml");
+}
+
 }  // namespace
 
 void install_study_routes(HttpService& http, JobService& jobs, const Authenticator& auth) {
-  static RealClock clock;
-  http.route("POST", "/v1/studies", [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-    const auto who = authorize(auth, req, res);
-    if (!who) return;
-    if (!is_json_content_type(req.get_header_value("Content-Type"))) {
-      send_problem(res, api::unsupported_media_type(
-                            "send the study as application/json (got '" +
-                            api::excerpt(req.get_header_value("Content-Type")) + "')"));
-      return;
-    }
-    const StudySubmitResult r =
-        jobs.submit_study(req.body, req.get_header_value("Idempotency-Key"), *who);
-    if (r.problem) {
-      if (r.retry_after_s > 0) res.set_header("Retry-After", std::to_string(r.retry_after_s));
-      send_problem(res, *r.problem);
-      res.log_note = r.cause;
-      return;
-    }
-    res.set_header("Location", study_href(r.study->id));
-    if (r.replayed) res.set_header("Idempotent-Replayed", "true");
-    send_study(jobs, clock, *r.study, res, 201);
-  });
-  http.route("GET", "/v1/studies", [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-    const auto who = authorize(auth, req, res);
-    if (!who) return;
-    storage::StudyListQuery q;
-    if (!who->admin()) q.submitted_by = who->name;
-    std::vector<api::FieldError> errors;
-    read_page_params(req, &q.limit, &q.before_id, &errors);
-    if (!errors.empty()) {
-      send_problem(res, invalid_query(errors));
-      return;
-    }
-    Result<storage::StudyListPage> page = jobs.store()->list_studies(q);
-    if (!page.ok()) {
-      send_status(res, page.status());
-      return;
-    }
-    const double now_s = iso8601_seconds(iso8601(clock.now())).value_or(0.0);
-    json list = json::array();
-    for (const auto& st : page->studies) {
-      Result<std::vector<storage::StudyJobRow>> rows = jobs.store()->study_jobs(st.id);
-      if (!rows.ok()) {
-        send_status(res, rows.status());
-        return;
-      }
-      list.push_back(study_json(st, *rows, jobs.workers(), now_s, false));
-    }
-    auto href = [&](int64_t before) {
-      std::string h = "/v1/studies?limit=" + std::to_string(q.limit);
-      if (before > 0) h += "&cursor=" + encode_cursor(before);
-      return h;
-    };
-    json links = json::array({{{"rel", "self"}, {"href", href(q.before_id)}}});
-    if (page->next_before_id > 0) {
-      links.push_back({{"rel", "next"}, {"href", href(page->next_before_id)}});
-    }
-    send_json(res, {{"studies", list}, {"links", links}});
-  });
-  http.route("GET", R"(/v1/studies/([^/]+))",
-             [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-               const auto who = authorize(auth, req, res);
-               if (!who) return;
-               if (const auto st = find_study(jobs, *who, req, res)) {
-                 send_study(jobs, clock, *st, res, 200);
-               }
-             });
-  http.route("DELETE", R"(/v1/studies/([^/]+))",
-             [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-               const auto who = authorize(auth, req, res);
-               if (!who) return;
-               const auto st = find_study(jobs, *who, req, res);
-               if (!st) return;
-               Result<std::vector<int64_t>> dismissed = jobs.cancel_study(st->id);
-               if (!dismissed.ok()) {
-                 send_status(res, dismissed.status());
-                 return;
-               }
-               send_study(jobs, clock, *st, res, 200);
-             });
-  http.route("GET", R"(/v1/studies/([^/]+)/results)",
-             [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-               const auto who = authorize(auth, req, res);
-               if (!who) return;
-               const auto st = find_study(jobs, *who, req, res);
-               if (!st) return;
-               const auto table = definition_and_results(jobs, *st, res);
-               if (!table) return;
-               const json& results = table->second;
-               if (wants_csv(req)) {
-                 res.set_content(api::study_results_csv(results), "text/csv; charset=utf-8");
-                 return;
-               }
-               json body = results;
-               body["study"] = std::to_string(st->id);
-               send_json(res, body);
-             });
-  http.route("GET", R"(/v1/studies/([^/]+)/plot\.svg)",
-             [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-               const auto who = authorize(auth, req, res);
-               if (!who) return;
-               const auto st = find_study(jobs, *who, req, res);
-               if (!st) return;
-               std::vector<api::FieldError> errors;
-               if (!req.has_param("x"))
-                 errors.push_back({"x", "is required: a field of the study"});
-               const std::string y = req.has_param("y") ? req.get_param_value("y") : "ice_load_n";
-               if (!errors.empty()) {
-                 send_problem(res, invalid_query(errors));
-                 return;
-               }
-               const auto table = definition_and_results(jobs, *st, res);
-               if (!table) return;
-               Result<std::string> svg =
-                   api::study_plot_svg(table->first, table->second, req.get_param_value("x"), y);
-               if (!svg.ok()) {
-                 const std::string param = svg.status().message().rfind("x ", 0) == 0 ? "x" : "y";
-                 send_problem(res, api::Problem{400,
-                                                "invalid-query",
-                                                "Invalid query parameters",
-                                                svg.status().message(),
-                                                {{param, svg.status().message()}}});
-                 return;
-               }
-               res.set_content(*svg, "image/svg+xml");
-             });
+  install_collection(http, jobs, auth, "/v1/studies",
+                     {handle_submit, handle_list, handle_get, handle_dismiss},
+                     {{"/results", handle_results}, {R"(/plot\.svg)", handle_plot}});
 }
 
 }  // namespace icedem::server
