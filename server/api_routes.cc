@@ -10,6 +10,7 @@
 #include "api/presets.h"
 #include "api/result_json.h"
 #include "api/scenario_json.h"
+#include "api/series_text.h"
 #include "api/study_json.h"
 #include "api/study_results.h"
 #include "icedem/version.h"
@@ -64,12 +65,6 @@ json job_json(const storage::JobRecord& j, bool with_scenario) {
   return out;
 }
 
-std::optional<storage::JobRecord> find_job(JobService& jobs, const Principal& who,
-                                           const HttpRequest& req, HttpResponse& res) {
-  return find_owned<storage::JobRecord>(
-      "job", [&jobs](int64_t id) { return jobs.store()->get(id); }, who, req, res);
-}
-
 // The problem for a result asked of a job that has none.
 api::Problem no_result(const storage::JobRecord& j) {
   if (j.status == storage::kAccepted || j.status == storage::kRunning) {
@@ -94,101 +89,6 @@ api::Problem no_result(const storage::JobRecord& j) {
 // grow with the square of its size (a 200 MB frame: 1.5 MB/s at 256 KiB slices).
 constexpr int64_t kFrameSliceBytes = int64_t{256} * 1024;
 constexpr int64_t kMaxFrameSliceBytes = int64_t{8} * 1024 * 1024;
-
-// A selection of a series written as CSV or JSON a piece at a time, so that one
-// request holds a piece of the text, not the whole text (about 2.5 times the stored
-// doubles). The bytes are those of api::series_to_csv and of the JSON body the route
-// built whole before (tests/server compare the two).
-class SeriesText {
- public:
-  static constexpr size_t kPieceBytes = 256 * 1024;
-
-  SeriesText(std::shared_ptr<const Series> series, std::vector<int> channels,
-             std::vector<size_t> rows, bool csv)
-      : series_(std::move(series)), ch_(std::move(channels)), rw_(std::move(rows)), csv_(csv) {}
-
-  // Replaces *out with the next piece (about kPieceBytes); false once it was the last.
-  bool next(std::string* out) {
-    out->clear();
-    if (!started_) {
-      started_ = true;
-      head(out);
-    }
-    while (out->size() < kPieceBytes && !done_) csv_ ? csv_row(out) : json_value(out);
-    return !done_;
-  }
-
- private:
-  const std::string& name(size_t c) const { return series_->channels[static_cast<size_t>(ch_[c])]; }
-  double value(size_t c, size_t k) const {
-    return series_->columns[static_cast<size_t>(ch_[c])][rw_[k]];
-  }
-  void head(std::string* out) const {
-    if (csv_) {
-      for (size_t c = 0; c < ch_.size(); ++c) {
-        if (c) *out += ',';
-        *out += name(c);
-      }
-      *out += '\n';
-      return;
-    }
-    json names = json::array(), units = json::object();
-    for (size_t c = 0; c < ch_.size(); ++c) {
-      names.push_back(name(c));
-      units[name(c)] = api::channel_unit(name(c));
-    }
-    *out += "{\"channels\":";
-    *out += api::dump_json(names);
-    *out += ",\"units\":";
-    *out += api::dump_json(units);
-    *out += ",\"samples\":";
-    *out += std::to_string(rw_.size());
-    *out += ",\"data\":{";
-  }
-  void csv_row(std::string* out) {
-    if (row_ == rw_.size()) {
-      done_ = true;
-      return;
-    }
-    for (size_t c = 0; c < ch_.size(); ++c) {
-      if (c) *out += ',';
-      *out += api::format_number(value(c, row_));
-    }
-    *out += '\n';
-    ++row_;
-  }
-  // JSON is column by column: "name":[v,v,...] for each channel, then "}}".
-  void json_value(std::string* out) {
-    if (channel_ == ch_.size()) {
-      *out += "}}";
-      done_ = true;
-      return;
-    }
-    if (row_ == 0 && !in_column_) {
-      if (channel_) *out += ',';
-      *out += api::dump_json(json(name(channel_)));
-      *out += ":[";
-      in_column_ = true;
-    }
-    if (row_ < rw_.size()) {
-      if (row_) *out += ',';
-      *out += api::format_number(value(channel_, row_));
-      ++row_;
-      return;
-    }
-    *out += ']';
-    in_column_ = false;
-    row_ = 0;
-    ++channel_;
-  }
-
-  std::shared_ptr<const Series> series_;
-  std::vector<int> ch_;
-  std::vector<size_t> rw_;
-  bool csv_;
-  bool started_ = false, done_ = false, in_column_ = false;
-  size_t channel_ = 0, row_ = 0;
-};
 
 // find_job, and then a job that has results: otherwise nullopt after the answer
 // (404 result-not-ready or no-result).
@@ -216,22 +116,13 @@ std::optional<double> parse_double(const std::string& s) {
 
 void handle_submit(JobService& jobs, const Principal& who, const HttpRequest& req,
                    HttpResponse& res) {
-  if (!is_json_content_type(req.get_header_value("Content-Type"))) {
-    send_problem(
-        res, api::unsupported_media_type("send the scenario as application/json (got '" +
-                                         api::excerpt(req.get_header_value("Content-Type")) +
-                                         "'); with curl use -H 'Content-Type: application/json'"));
+  if (!check_json_body(req, res, "the scenario",
+                       "; with curl use -H 'Content-Type: application/json'")) {
     return;
   }
   const SubmitResult r = jobs.submit(req.body, req.get_header_value("Idempotency-Key"), who);
-  if (r.problem) {
-    if (r.retry_after_s > 0) res.set_header("Retry-After", std::to_string(r.retry_after_s));
-    send_problem(res, *r.problem);
-    res.log_note = r.cause;
-    return;
-  }
-  res.set_header("Location", job_href(r.job->id));
-  if (r.replayed) res.set_header("Idempotent-Replayed", "true");
+  if (send_refusal(r, res)) return;
+  set_created(res, job_href(r.job->id), r.replayed);
   send_json(res, job_json(*r.job, true), 201);
 }
 
@@ -277,10 +168,7 @@ void handle_list(JobService& jobs, const Principal& who, const HttpRequest& req,
                                    std::to_string(api::study_limits::kMaxTagBytes) + " bytes"});
     }
   }
-  if (!errors.empty()) {
-    send_problem(res, invalid_query(errors));
-    return;
-  }
+  if (send_invalid_query(errors, res)) return;
   Result<storage::ListPage> page = jobs.store()->list(q);
   if (!page.ok()) {
     send_status(res, page.status());
@@ -288,19 +176,12 @@ void handle_list(JobService& jobs, const Principal& who, const HttpRequest& req,
   }
   json list = json::array();
   for (const auto& j : page->jobs) list.push_back(job_json(j, false));
-  auto href = [&](int64_t before) {
-    std::string h = "/v1/jobs?limit=" + std::to_string(q.limit);
-    if (!q.status.empty()) h += "&status=" + q.status;
-    if (req.has_param("owner") && q.submitted_by) h += "&owner=" + *q.submitted_by;
-    if (q.study_id > 0) h += "&study=" + std::to_string(q.study_id);
-    if (!q.tag.empty()) h += "&tag=" + percent_encode(q.tag);
-    if (before > 0) h += "&cursor=" + encode_cursor(before);
-    return h;
-  };
-  json links = json::array({{{"rel", "self"}, {"href", href(q.before_id)}}});
-  if (page->next_before_id > 0)
-    links.push_back({{"rel", "next"}, {"href", href(page->next_before_id)}});
-  send_json(res, {{"jobs", list}, {"links", links}});
+  std::string href = "/v1/jobs?limit=" + std::to_string(q.limit);
+  if (!q.status.empty()) href += "&status=" + q.status;
+  if (req.has_param("owner") && q.submitted_by) href += "&owner=" + *q.submitted_by;
+  if (q.study_id > 0) href += "&study=" + std::to_string(q.study_id);
+  if (!q.tag.empty()) href += "&tag=" + percent_encode(q.tag);
+  send_json(res, {{"jobs", list}, {"links", page_links(href, q.before_id, page->next_before_id)}});
 }
 
 // GET /v1/jobs/{id}/extremes?channel=&block_s=&exposure_s=: the Gumbel statistics of
@@ -328,10 +209,7 @@ void handle_extremes(JobService& jobs, const Principal& who, const HttpRequest& 
       exposure_s = *v;
     }
   }
-  if (!errors.empty()) {
-    send_problem(res, invalid_query(errors));
-    return;
-  }
+  if (send_invalid_query(errors, res)) return;
   Result<std::vector<storage::StoredChannel>> stored = jobs.store()->series(job->id);
   if (!stored.ok()) {
     send_status(res, stored.status());
@@ -417,10 +295,7 @@ void handle_series(JobService& jobs, const Principal& who, const HttpRequest& re
   std::string parameter;
   Result<std::vector<size_t>> rows = api::select_rows(*series, q, &parameter);
   if (!rows.ok()) errors.push_back({parameter, rows.status().message()});
-  if (!errors.empty()) {
-    send_problem(res, invalid_query(errors));
-    return;
-  }
+  if (send_invalid_query(errors, res)) return;
   // Written a piece at a time: a series that fits one piece goes out whole (with
   // Content-Length and a tag hashing its bytes, as always); a longer one is streamed
   // (chunked), tagged by what names it, since its bytes are not all made yet: the job's
@@ -437,7 +312,9 @@ void handle_series(JobService& jobs, const Principal& who, const HttpRequest& re
     tag_text += "," + std::to_string(rows->front()) + "," + std::to_string(rows->back()) + "," +
                 std::to_string(q.every);
   }
-  auto text = std::make_shared<SeriesText>(series, std::move(*channels), std::move(*rows), csv);
+  auto text =
+      std::make_shared<api::SeriesText>(*series, std::move(*channels), std::move(*rows),
+                                        csv ? api::SeriesFormat::kCsv : api::SeriesFormat::kJson);
   std::string first;
   const char* type = csv ? "text/csv" : "application/json";
   if (!text->next(&first)) {
@@ -447,13 +324,108 @@ void handle_series(JobService& jobs, const Principal& who, const HttpRequest& re
   }
   res.set_header("Content-Type", type);
   res.set_header("ETag", body_etag(tag_text));
-  res.body_source = [text, pending = std::move(first)](std::string* chunk) mutable -> Result<bool> {
+  // The text reads the series: the source holds both.
+  res.body_source = [series, text,
+                     pending = std::move(first)](std::string* chunk) mutable -> Result<bool> {
     if (!pending.empty()) {
       *chunk = std::move(pending);
       pending.clear();
       return true;
     }
     return text->next(chunk);
+  };
+}
+
+void handle_get(JobService& jobs, const Principal& who, const HttpRequest& req, HttpResponse& res) {
+  if (const auto job = find_job(jobs, who, req, res)) send_json(res, job_json(*job, true));
+}
+
+void handle_dismiss(JobService& jobs, const Principal& who, const HttpRequest& req,
+                    HttpResponse& res) {
+  const auto job = find_job(jobs, who, req, res);
+  if (!job) return;
+  if (job->status != storage::kAccepted && job->status != storage::kRunning) {
+    send_problem(res, api::Problem{409,
+                                   "job-finished",
+                                   "Job already finished",
+                                   "job " + std::to_string(job->id) + " is " + job->status +
+                                       "; only accepted or running jobs can be dismissed",
+                                   {}});
+    return;
+  }
+  Result<storage::JobRecord> dismissed = jobs.cancel(job->id);
+  if (!dismissed.ok()) {
+    send_status(res, dismissed.status());
+    return;
+  }
+  send_json(res, job_json(*dismissed, true));
+}
+
+void handle_summary(JobService& jobs, const Principal& who, const HttpRequest& req,
+                    HttpResponse& res) {
+  const auto job = find_successful_job(jobs, who, req, res);
+  if (!job) return;
+  Result<std::string> summary = jobs.store()->summary(job->id);
+  if (!summary.ok()) {
+    send_status(res, summary.status());
+    return;
+  }
+  res.set_content(*summary, "application/json");
+  res.set_header("ETag", body_etag(res.body));
+}
+
+void handle_frame(JobService& jobs, const Principal& who, const HttpRequest& req,
+                  HttpResponse& res) {
+  const auto job = find_successful_job(jobs, who, req, res);
+  if (!job) return;
+  const std::string digits = req.matches[2];
+  int k = -1;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), k);
+  if (ec != std::errc{} || end != digits.data() + digits.size()) k = -1;
+  // The first slice answers the route's errors before any byte is sent; a
+  // frame larger than one slice streams the rest slice by slice.
+  storage::JobStore* store = jobs.store();
+  Result<std::string> first = store->frame_slice(job->id, k, 0, kFrameSliceBytes);
+  // Only a frame that is not there is a 404; a store that cannot answer is
+  // a 500/503 like on every other route, never "this job has 0 frames".
+  if (!first.ok() && first.status().code() != StatusCode::kNotFound) {
+    send_status(res, first.status());
+    return;
+  }
+  if (!first.ok()) {
+    Result<int> n = store->frame_count(job->id);
+    if (!n.ok()) {
+      send_status(res, n.status());
+      return;
+    }
+    send_problem(res, api::not_found("job " + std::to_string(job->id) + " has " +
+                                     std::to_string(*n) + " frames (0-based)"));
+    return;
+  }
+  // A job's frames never change once it succeeded (its id is never reused):
+  // the tag names the frame instead of hashing bytes not read yet.
+  res.set_header("ETag", body_etag("frame\n" + std::to_string(job->id) + "\n" + job->finished +
+                                   "\n" + std::to_string(k)));
+  if (static_cast<int64_t>(first->size()) < kFrameSliceBytes) {
+    res.set_content(std::move(*first), "image/svg+xml");
+    return;
+  }
+  res.set_header("Content-Type", "image/svg+xml");
+  res.body_source = [store, id = job->id, k, offset_bytes = int64_t{0},
+                     slice_bytes = kFrameSliceBytes,
+                     pending = std::move(*first)](std::string* chunk) mutable -> Result<bool> {
+    if (!pending.empty()) {
+      offset_bytes = static_cast<int64_t>(pending.size());
+      *chunk = std::move(pending);
+      pending.clear();
+      return true;
+    }
+    slice_bytes = std::min(2 * slice_bytes, kMaxFrameSliceBytes);
+    Result<std::string> part = store->frame_slice(id, k, offset_bytes, slice_bytes);
+    if (!part.ok()) return part.status();
+    offset_bytes += static_cast<int64_t>(part->size());
+    *chunk = std::move(*part);
+    return static_cast<int64_t>(chunk->size()) == slice_bytes;
   };
 }
 
@@ -513,125 +485,12 @@ void install_api_routes(HttpService& http, JobService& jobs) {
 
 void install_api_routes(HttpService& http, JobService& jobs, const Authenticator& auth) {
   HttpService& s = http;
-  s.route("POST", "/v1/jobs", [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-    const auto who = authorize(auth, req, res);
-    if (!who) return;
-    handle_submit(jobs, *who, req, res);
-  });
-  s.route("GET", "/v1/jobs", [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-    const auto who = authorize(auth, req, res);
-    if (!who) return;
-    handle_list(jobs, *who, req, res);
-  });
-  s.route("GET", R"(/v1/jobs/([^/]+))", [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-    const auto who = authorize(auth, req, res);
-    if (!who) return;
-    if (const auto job = find_job(jobs, *who, req, res)) send_json(res, job_json(*job, true));
-  });
-  s.route(
-      "DELETE", R"(/v1/jobs/([^/]+))", [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-        const auto who = authorize(auth, req, res);
-        if (!who) return;
-        const auto job = find_job(jobs, *who, req, res);
-        if (!job) return;
-        if (job->status != storage::kAccepted && job->status != storage::kRunning) {
-          send_problem(res, api::Problem{409,
-                                         "job-finished",
-                                         "Job already finished",
-                                         "job " + std::to_string(job->id) + " is " + job->status +
-                                             "; only accepted or running jobs can be dismissed",
-                                         {}});
-          return;
-        }
-        Result<storage::JobRecord> dismissed = jobs.cancel(job->id);
-        if (!dismissed.ok()) {
-          send_status(res, dismissed.status());
-          return;
-        }
-        send_json(res, job_json(*dismissed, true));
-      });
-  s.route("GET", R"(/v1/jobs/([^/]+)/summary)",
-          [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-            const auto who = authorize(auth, req, res);
-            if (!who) return;
-            const auto job = find_successful_job(jobs, *who, req, res);
-            if (!job) return;
-            Result<std::string> summary = jobs.store()->summary(job->id);
-            if (!summary.ok()) {
-              send_status(res, summary.status());
-              return;
-            }
-            res.set_content(*summary, "application/json");
-            res.set_header("ETag", body_etag(res.body));
-          });
-  s.route("GET", R"(/v1/jobs/([^/]+)/extremes)",
-          [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-            const auto who = authorize(auth, req, res);
-            if (!who) return;
-            handle_extremes(jobs, *who, req, res);
-          });
-  s.route("GET", R"(/v1/jobs/([^/]+)/series)",
-          [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-            const auto who = authorize(auth, req, res);
-            if (!who) return;
-            handle_series(jobs, *who, req, res);
-          });
-  s.route("GET", R"(/v1/jobs/([^/]+)/frames/(\d+)\.svg)",
-          [&jobs, &auth](const HttpRequest& req, HttpResponse& res) {
-            const auto who = authorize(auth, req, res);
-            if (!who) return;
-            const auto job = find_successful_job(jobs, *who, req, res);
-            if (!job) return;
-            const std::string digits = req.matches[2];
-            int k = -1;
-            const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), k);
-            if (ec != std::errc{} || end != digits.data() + digits.size()) k = -1;
-            // The first slice answers the route's errors before any byte is sent; a
-            // frame larger than one slice streams the rest slice by slice.
-            storage::JobStore* store = jobs.store();
-            Result<std::string> first = store->frame_slice(job->id, k, 0, kFrameSliceBytes);
-            // Only a frame that is not there is a 404; a store that cannot answer is
-            // a 500/503 like on every other route, never "this job has 0 frames".
-            if (!first.ok() && first.status().code() != StatusCode::kNotFound) {
-              send_status(res, first.status());
-              return;
-            }
-            if (!first.ok()) {
-              Result<int> n = store->frame_count(job->id);
-              if (!n.ok()) {
-                send_status(res, n.status());
-                return;
-              }
-              send_problem(res, api::not_found("job " + std::to_string(job->id) + " has " +
-                                               std::to_string(*n) + " frames (0-based)"));
-              return;
-            }
-            // A job's frames never change once it succeeded (its id is never reused):
-            // the tag names the frame instead of hashing bytes not read yet.
-            res.set_header("ETag", body_etag("frame\n" + std::to_string(job->id) + "\n" +
-                                             job->finished + "\n" + std::to_string(k)));
-            if (static_cast<int64_t>(first->size()) < kFrameSliceBytes) {
-              res.set_content(std::move(*first), "image/svg+xml");
-              return;
-            }
-            res.set_header("Content-Type", "image/svg+xml");
-            res.body_source =
-                [store, id = job->id, k, offset_bytes = int64_t{0}, slice_bytes = kFrameSliceBytes,
-                 pending = std::move(*first)](std::string* chunk) mutable -> Result<bool> {
-              if (!pending.empty()) {
-                offset_bytes = static_cast<int64_t>(pending.size());
-                *chunk = std::move(pending);
-                pending.clear();
-                return true;
-              }
-              slice_bytes = std::min(2 * slice_bytes, kMaxFrameSliceBytes);
-              Result<std::string> part = store->frame_slice(id, k, offset_bytes, slice_bytes);
-              if (!part.ok()) return part.status();
-              offset_bytes += static_cast<int64_t>(part->size());
-              *chunk = std::move(*part);
-              return static_cast<int64_t>(chunk->size()) == slice_bytes;
-            };
-          });
+  install_collection(http, jobs, auth, "/v1/jobs",
+                     {handle_submit, handle_list, handle_get, handle_dismiss},
+                     {{"/summary", handle_summary},
+                      {"/extremes", handle_extremes},
+                      {"/series", handle_series},
+                      {R"(/frames/(\d+)\.svg)", handle_frame}});
   install_study_routes(http, jobs, auth);
   s.route("GET", "/v1/presets", [](const HttpRequest&, HttpResponse& res) {
     json list = json::array();
