@@ -40,12 +40,28 @@ def load_references(icedem):
         PAPER_PEAK_MN[c["concentration"]] = tuple(v * 1e-6 for v in c["paper_band_n"])
     return ref
 
+# The changes tried on both the impact and the moored scenarios, one patch each; a row
+# names it with what it isolates in that scenario (shared() below).
+SHARED_PATCHES = {
+    "pressure cap off": {"contact": {"pressure_cap": False}},
+    "time step factor 0.1": {"numerics": {"time_step_factor": 0.1}},
+    "restitution 0.5": {"contact": {"restitution": 0.5}},
+    "wall length scale centroid": {"contact": {"wall_length_scale": "centroid"}},
+    "structure length scale half_space": {"contact": {"structure_length_scale": "half_space"}},
+    "damping normal_velocity": {"contact": {"damping": "normal_velocity"}},
+}
+
+
+def shared(name, what):
+    return (name, what, SHARED_PATCHES[name])
+
+
 # name, what it isolates, patch applied to the impact scenario (None: not an impact row)
 IMPACT_ROWS = [
     ("defaults", "as shipped", {}),
     ("orientation random", "headings drawn at random", {"impact": {"orientation": "random"}}),
     ("orientation mixed", "each impact edge or random", {"impact": {"orientation": "mixed"}}),
-    ("pressure cap off", "Eq. 7 not applied", {"contact": {"pressure_cap": False}}),
+    shared("pressure cap off", "Eq. 7 not applied"),
     ("start gap 0", "the first contact at a step's start", {"impact": {"start_gap_fraction": 0.0}}),
     ("start gap 0.1", "a tenth of the floe's size to fly", {"impact": {"start_gap_fraction": 0.1}}),
     ("energy 1e-6..1e-2 GJ", "the energies of field floes", {
@@ -64,15 +80,11 @@ IMPACT_ROWS = [
     ("kulluk field 90%", "the same from the 90% field", ("kulluk field", 0.9, "edge")),
     ("kulluk field 90% at random", "the same, random headings", ("kulluk field", 0.9, "random")),
     ("thickness 1 m", "one thickness", {"impact": {"min_thickness_m": 1.0, "max_thickness_m": 1.0}}),
-    ("time step factor 0.1", "dt = 0.1 pi sqrt(m/Eh) (docs/model.md §7)", {
-        "numerics": {"time_step_factor": 0.1}}),
-    ("restitution 0.5", "less damping (zeta_n 0.22)", {"contact": {"restitution": 0.5}}),
-    ("wall length scale centroid", "Eq. 3 with the wall's centroid, not l = 4 r_floe", {
-        "contact": {"wall_length_scale": "centroid"}}),
-    ("structure length scale half_space", "l = 4 r_floe against a structure (no wall here)", {
-        "contact": {"structure_length_scale": "half_space"}}),
-    ("damping normal_velocity", "2 zeta_n sqrt(k_n m*) v_n, k_n = E h l_c / l", {
-        "contact": {"damping": "normal_velocity"}}),
+    shared("time step factor 0.1", "dt = 0.1 pi sqrt(m/Eh) (docs/model.md §7)"),
+    shared("restitution 0.5", "less damping (zeta_n 0.22)"),
+    shared("wall length scale centroid", "Eq. 3 with the wall's centroid, not l = 4 r_floe"),
+    shared("structure length scale half_space", "l = 4 r_floe against a structure (no wall here)"),
+    shared("damping normal_velocity", "2 zeta_n sqrt(k_n m*) v_n, k_n = E h l_c / l"),
     ("drive current", "held speed: a current of the floe's speed pushes through the contact", {
         "impact": {"drive": "current"}}),
     ("drive current at random", "the same, random headings", {
@@ -83,18 +95,15 @@ IMPACT_ROWS = [
 
 MOORED_ROWS = [
     ("defaults", "as shipped", {}),
-    ("time step factor 0.1", "dt = 0.1 pi sqrt(m/Eh)", {"numerics": {"time_step_factor": 0.1}}),
+    shared("time step factor 0.1", "dt = 0.1 pi sqrt(m/Eh)"),
     ("sheltering none", "full form drag in the pack", {"water": {"sheltering": "none"}}),
-    ("pressure cap off", "Eq. 7 not applied", {"contact": {"pressure_cap": False}}),
+    shared("pressure cap off", "Eq. 7 not applied"),
     ("added mass 0", "C_m = 0", {"water": {"added_mass": 0.0}}),
     ("floater 128-gon", "a finer outline", {"floater": {"vertices": 128}}),
-    ("restitution 0.5", "less damping", {"contact": {"restitution": 0.5}}),
-    ("wall length scale centroid", "Eq. 3 with a wall's centroid (no wall here)", {
-        "contact": {"wall_length_scale": "centroid"}}),
-    ("structure length scale half_space", "l = 4 r_floe against the floater", {
-        "contact": {"structure_length_scale": "half_space"}}),
-    ("damping normal_velocity", "2 zeta_n sqrt(k_n m*) v_n, k_n = E h l_c / l", {
-        "contact": {"damping": "normal_velocity"}}),
+    shared("restitution 0.5", "less damping"),
+    shared("wall length scale centroid", "Eq. 3 with a wall's centroid (no wall here)"),
+    shared("structure length scale half_space", "l = 4 r_floe against the floater"),
+    shared("damping normal_velocity", "2 zeta_n sqrt(k_n m*) v_n, k_n = E h l_c / l"),
     ("mooring fixed", "the floater held still: no give on its mooring", {"mooring": {"mode": "fixed"}}),
     ("modulus 10 MPa", "sensitivity only, not a reading", {"contact": {"elastic_modulus_pa": 1e7}}),
 ]
