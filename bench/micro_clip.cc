@@ -128,100 +128,91 @@ void run_framed(benchmark::State& state, const std::vector<Pair>& pairs) {
   state.SetItemsProcessed(state.iterations());
 }
 
-// Two 8-gon floes in slight contact (the common case in a pack).
-void BM_Clip_Floe8_Floe8_Slight(benchmark::State& state) {
-  static const std::vector<Pair> pairs = floe_pairs(0.01);
-  run(state, pairs, false);
-}
-BENCHMARK(BM_Clip_Floe8_Floe8_Slight);
-
-// The same pairs as the engine clips them: with boxes and frames.
-void BM_Clip_Floe8_Floe8_Slight_Framed(benchmark::State& state) {
-  static const std::vector<Pair> pairs = floe_pairs(0.01);
-  run_framed(state, pairs);
-}
-BENCHMARK(BM_Clip_Floe8_Floe8_Slight_Framed);
-
-// Two 8-gon floes overlapping deeply (a ridging event; rare).
-void BM_Clip_Floe8_Floe8_Deep(benchmark::State& state) {
-  static const std::vector<Pair> pairs = floe_pairs(0.5);
-  run(state, pairs, false);
-}
-BENCHMARK(BM_Clip_Floe8_Floe8_Deep);
-
-// A floe against a 64-gon structure, floe first (the floe is clipped by 64 lines).
-void BM_Clip_Floe8_Structure64(benchmark::State& state) {
-  static const std::vector<Pair> pairs = structure_pairs();
-  run(state, pairs, false);
-}
-BENCHMARK(BM_Clip_Floe8_Structure64);
-
-// The same pairs as the engine clips them: with boxes and frames.
-void BM_Clip_Floe8_Structure64_Framed(benchmark::State& state) {
-  static const std::vector<Pair> pairs = structure_pairs();
-  run_framed(state, pairs);
-}
-BENCHMARK(BM_Clip_Floe8_Structure64_Framed);
-
-// The same pairs, structure first (the 64-gon is clipped by 8 lines).
-void BM_Clip_Structure64_Floe8(benchmark::State& state) {
-  static const std::vector<Pair> pairs = structure_pairs();
-  run(state, pairs, true);
-}
-BENCHMARK(BM_Clip_Structure64_Floe8);
-
-// Boxes overlap but the floes do not touch: a broad-phase candidate that is not a contact.
-void BM_Clip_Floe8_Floe8_Miss(benchmark::State& state) {
-  static const std::vector<Pair> pairs = [] {
-    Rng rng(3);
-    std::vector<Pair> out;
-    const Vec2 origin{4.0e3, -2.5e3};
-    while (static_cast<int>(out.size()) < kPairs) {
-      const double r = rng.uniform(3.0, 8.0);
-      // Along a diagonal the boxes of two round floes overlap while the floes miss.
-      const Vec2 d = direction(std::numbers::pi / 4.0 + rng.uniform(-0.1, 0.1));
-      Pair p{floe(rng, origin, r, 8), floe(rng, origin + d * (2.3 * r), r, 8)};
-      const Aabb ba = polygon_bounds(p.a);
-      const Aabb bb = polygon_bounds(p.b);
-      if (ba.overlaps(bb) && intersect_convex(p.a, p.b).area == 0.0) out.push_back(std::move(p));
+// Pairs of 8-gon floes whose boxes overlap but which do not touch: broad-phase candidates
+// that are not contacts. The second floe's centre lies `distance_of(rng)` radii from the
+// first's, at the angle `angle_of(rng)`; a draw whose floes touch or whose boxes miss is
+// dropped.
+std::vector<Pair> apart_pairs(uint64_t seed, double (*angle_of)(Rng&),
+                              double (*distance_of)(Rng&)) {
+  Rng rng(seed);
+  std::vector<Pair> out;
+  const Vec2 origin{4.0e3, -2.5e3};
+  while (static_cast<int>(out.size()) < kPairs) {
+    const double r = rng.uniform(3.0, 8.0);
+    const Vec2 d = direction(angle_of(rng));
+    std::vector<Vec2> a = floe(rng, origin, r, 8);
+    const double centres_m = distance_of(rng) * r;
+    Pair p{std::move(a), floe(rng, origin + d * centres_m, r, 8)};
+    if (polygon_bounds(p.a).overlaps(polygon_bounds(p.b)) &&
+        intersect_convex(p.a, p.b).area == 0.0) {
+      out.push_back(std::move(p));
     }
-    return out;
-  }();
-  run(state, pairs, false);
+  }
+  return out;
 }
-BENCHMARK(BM_Clip_Floe8_Floe8_Miss);
+
+// Along a diagonal the boxes of two round floes overlap while the floes miss.
+std::vector<Pair> miss_pairs() {
+  return apart_pairs(
+      3, [](Rng& rng) { return std::numbers::pi / 4.0 + rng.uniform(-0.1, 0.1); },
+      [](Rng&) { return 2.3; });
+}
 
 // Neighbours in a dense pack: the floes' bounding circles overlap (the engine's circle
 // test passes them on) but the floes are a little apart. At 90% cover most candidate
 // pairs are like this; with frames the separating-line shortcut answers them.
-const std::vector<Pair>& near_miss_pairs() {
-  static const std::vector<Pair> pairs = [] {
-    Rng rng(15);
-    std::vector<Pair> out;
-    const Vec2 origin{4.0e3, -2.5e3};
-    while (static_cast<int>(out.size()) < kPairs) {
-      const double r = rng.uniform(3.0, 8.0);
-      const Vec2 d = direction(rng.uniform(0.0, 2.0 * std::numbers::pi));
-      Pair p{floe(rng, origin, r, 8), floe(rng, origin + d * (rng.uniform(1.6, 2.0) * r), r, 8)};
-      if (polygon_bounds(p.a).overlaps(polygon_bounds(p.b)) &&
-          intersect_convex(p.a, p.b).area == 0.0) {
-        out.push_back(std::move(p));
-      }
-    }
-    return out;
-  }();
-  return pairs;
+std::vector<Pair> near_miss_pairs() {
+  return apart_pairs(
+      15, [](Rng& rng) { return rng.uniform(0.0, 2.0 * std::numbers::pi); },
+      [](Rng& rng) { return rng.uniform(1.6, 2.0); });
 }
 
-void BM_Clip_Floe8_Floe8_NearMiss(benchmark::State& state) {
-  run(state, near_miss_pairs(), false);
-}
-BENCHMARK(BM_Clip_Floe8_Floe8_NearMiss);
+// How a benchmark clips its pairs: a by b, b by a, or a by b with the boxes and frames the
+// engine holds (its fast paths).
+enum class Clip { kFirstBySecond, kSecondByFirst, kFramed };
 
-void BM_Clip_Floe8_Floe8_NearMiss_Framed(benchmark::State& state) {
-  run_framed(state, near_miss_pairs());
-}
-BENCHMARK(BM_Clip_Floe8_Floe8_NearMiss_Framed);
+struct Case {
+  const char* name;
+  std::vector<Pair> (*make_pairs)();
+  Clip clip;
+};
+
+const Case kCases[] = {
+    // Two 8-gon floes in slight contact (the common case in a pack).
+    {"BM_Clip_Floe8_Floe8_Slight", [] { return floe_pairs(0.01); }, Clip::kFirstBySecond},
+    // The same pairs as the engine clips them: with boxes and frames.
+    {"BM_Clip_Floe8_Floe8_Slight_Framed", [] { return floe_pairs(0.01); }, Clip::kFramed},
+    // Two 8-gon floes overlapping deeply (a ridging event; rare).
+    {"BM_Clip_Floe8_Floe8_Deep", [] { return floe_pairs(0.5); }, Clip::kFirstBySecond},
+    // A floe against a 64-gon structure, floe first (the floe is clipped by 64 lines).
+    {"BM_Clip_Floe8_Structure64", structure_pairs, Clip::kFirstBySecond},
+    // The same pairs as the engine clips them: with boxes and frames.
+    {"BM_Clip_Floe8_Structure64_Framed", structure_pairs, Clip::kFramed},
+    // The same pairs, structure first (the 64-gon is clipped by 8 lines).
+    {"BM_Clip_Structure64_Floe8", structure_pairs, Clip::kSecondByFirst},
+    // Boxes overlap but the floes do not touch: a broad-phase candidate that is not a contact.
+    {"BM_Clip_Floe8_Floe8_Miss", miss_pairs, Clip::kFirstBySecond},
+    // Neighbours a little apart in a dense pack, plain and with frames.
+    {"BM_Clip_Floe8_Floe8_NearMiss", near_miss_pairs, Clip::kFirstBySecond},
+    {"BM_Clip_Floe8_Floe8_NearMiss_Framed", near_miss_pairs, Clip::kFramed},
+};
+
+// Each case under its name, in the table's order; its pairs are made on its first run,
+// before the timed loop, and kept for the repetitions.
+[[maybe_unused]] const bool kRegistered = [] {
+  for (const Case& c : kCases) {
+    benchmark::RegisterBenchmark(c.name,
+                                 [c, pairs = std::vector<Pair>()](benchmark::State& state) mutable {
+                                   if (pairs.empty()) pairs = c.make_pairs();
+                                   if (c.clip == Clip::kFramed) {
+                                     run_framed(state, pairs);
+                                   } else {
+                                     run(state, pairs, c.clip == Clip::kSecondByFirst);
+                                   }
+                                 });
+  }
+  return true;
+}();
 
 }  // namespace
 }  // namespace icedem
