@@ -20,13 +20,14 @@ build before and after must be identical, the OpenAPI document excepted.
 import json
 import os
 import re
-import socket
-import subprocess
 import sys
 import tempfile
 import time
 import urllib.error
 import urllib.request
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "cli"))
+from icedem_server import Server  # noqa: E402  (`icedem serve` on a port it chooses)
 
 MASKS = [
     (re.compile(r'"(created|started|finished)":"[^"]*"'), r'"\1":"T"'),
@@ -34,12 +35,6 @@ MASKS = [
     (re.compile(r'icedem [0-9.]+\+[0-9a-f]+(-dirty)?'), "icedem V"),
     (re.compile(r'"(elapsed_s|wall_s|wall_time_s|floe_steps_per_s|run_time_s|runtime_s)":[0-9.eE+-]+'), r'"\1":0'),
 ]
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def request(base, method, path, body=None, ctype="application/json"):
@@ -100,17 +95,8 @@ def main():
     binary, out = sys.argv[1], sys.argv[2]
     os.makedirs(out, exist_ok=True)
     tmp = tempfile.mkdtemp(prefix="icedem-corpus-")
-    port = free_port()
-    server = subprocess.Popen(
-        [binary, "serve", "--port", str(port), "--db", os.path.join(tmp, "c.db"),
-         "--quiet", "--workers", "1"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    base = f"http://127.0.0.1:{port}"
-    for _ in range(100):
-        try:
-            request(base, "GET", "/v1/health")
-            break
-        except OSError:
-            time.sleep(0.1)
+    server = Server(binary, os.path.join(tmp, "c.db"), workers=1).start()
+    base = server.url
     count = 0
 
     def record(name, method, path, body=None, ctype="application/json"):
@@ -172,8 +158,7 @@ def main():
                           ("GET", "/v1/jobs/999999"), ("GET", "/v1/jobs?limit=x")]:
             record(f"method-{method}" + p.replace("/", "_"), method, p)
     finally:
-        server.terminate()
-        server.wait(timeout=30)
+        server.stop(timeout=30)
     print(f"{count} answers in {out}")
 
 

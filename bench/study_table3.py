@@ -12,18 +12,13 @@ figure with its spread; the printed time excludes the server's start and stop.
 import argparse
 import json
 import os
-import socket
-import subprocess
 import sys
 import tempfile
 import time
 import urllib.request
 
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "cli"))
+from icedem_server import Server  # noqa: E402  (`icedem serve` on a port it chooses)
 
 
 def call(base, method, path, body=None):
@@ -41,19 +36,9 @@ def main():
     ap.add_argument("--seeds", type=int, default=1)
     args = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="icedem-table3-")
-    port = free_port()
-    server = subprocess.Popen([args.icedem, "serve", "--port", str(port), "--db",
-                               os.path.join(tmp, "s.db"), "--quiet", "--workers",
-                               str(args.workers)], stdout=subprocess.DEVNULL,
-                              stderr=subprocess.DEVNULL)
-    base = f"http://127.0.0.1:{port}"
+    server = Server(args.icedem, os.path.join(tmp, "s.db"), workers=args.workers).start()
+    base = server.url
     try:
-        for _ in range(100):
-            try:
-                call(base, "GET", "/v1/health")
-                break
-            except OSError:
-                time.sleep(0.05)
         start = time.monotonic()
         study = call(base, "POST", "/v1/studies", {"preset": "table3", "seeds": args.seeds})
         while True:
@@ -65,8 +50,7 @@ def main():
         print(f"table3, {st['jobs']} jobs, {args.workers} workers: {st['status']} in {wall:.1f} s")
         return 0 if st["status"] == "successful" else 1
     finally:
-        server.terminate()
-        server.wait(timeout=60)
+        server.stop(timeout=60)
 
 
 if __name__ == "__main__":
