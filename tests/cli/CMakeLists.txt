@@ -1,43 +1,40 @@
 # End-to-end tests of the `icedem` executable as a user runs it.
-add_test(NAME cli.serve_health_and_sigterm
-         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/serve_sigterm_test.sh" $<TARGET_FILE:icedem>)
-add_test(NAME cli.series_streamed
-         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/series_stream_test.sh" $<TARGET_FILE:icedem>)
-set_tests_properties(cli.series_streamed PROPERTIES TIMEOUT 120)
-add_test(NAME cli.help_and_version
-         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/help_version_test.sh" $<TARGET_FILE:icedem>)
-set_tests_properties(cli.serve_health_and_sigterm cli.help_and_version PROPERTIES TIMEOUT 60)
-add_test(NAME cli.run_and_presets
-         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/run_test.sh" $<TARGET_FILE:icedem>)
-set_tests_properties(cli.run_and_presets PROPERTIES TIMEOUT 120)
-add_test(NAME cli.kill9_restart_same_results
-         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/restart_test.py" $<TARGET_FILE:icedem>)
-set_tests_properties(cli.kill9_restart_same_results PROPERTIES TIMEOUT 300)
+
+# icedem_cli_test(NAME TIMEOUT_S SCRIPT [ARGS...]): SCRIPT (a path under tests/) run against
+# the built executable, under bash for .sh and python3 otherwise, with $<TARGET_FILE:icedem>
+# as its first argument and then ARGS; it fails after TIMEOUT_S seconds.
+function(icedem_cli_test name timeout_s script)
+  get_filename_component(path "${script}" ABSOLUTE BASE_DIR "${PROJECT_SOURCE_DIR}/tests")
+  if(script MATCHES "\\.sh$")
+    set(interpreter bash)
+  else()
+    set(interpreter python3)
+  endif()
+  add_test(NAME ${name} COMMAND ${interpreter} "${path}" $<TARGET_FILE:icedem> ${ARGN})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout_s})
+endfunction()
+
+icedem_cli_test(cli.serve_health_and_sigterm 60 cli/serve_sigterm_test.sh)
+icedem_cli_test(cli.series_streamed 120 cli/series_stream_test.sh)
+icedem_cli_test(cli.help_and_version 60 cli/help_version_test.sh)
+icedem_cli_test(cli.run_and_presets 120 cli/run_test.sh)
+icedem_cli_test(cli.kill9_restart_same_results 300 cli/restart_test.py)
 # The Python client (clients/python) and clients/curl/submit-and-wait.sh against a
 # real `icedem serve` on a loopback port it chooses (tests/cli/icedem_server.py starts it).
-add_test(NAME clients.python_client_and_curl_script
-         COMMAND python3 "${PROJECT_SOURCE_DIR}/tests/clients/test_python_client.py" $<TARGET_FILE:icedem>)
-set_tests_properties(clients.python_client_and_curl_script PROPERTIES TIMEOUT 120)
+icedem_cli_test(clients.python_client_and_curl_script 120 clients/test_python_client.py)
 # clients/python installed offline into a temporary venv (pip --no-index
 # --no-build-isolation; Debian's python3-setuptools, python3-wheel and python3-venv, which
 # scripts/setup.sh --test installs), then its study calls and clients/curl/study.sh
 # against a real `icedem serve`; the DataFrame check skips, saying so, without pandas.
-add_test(NAME clients.python_package_and_study_script
-         COMMAND python3 "${PROJECT_SOURCE_DIR}/tests/clients/test_python_package.py" $<TARGET_FILE:icedem>)
-set_tests_properties(clients.python_package_and_study_script PROPERTIES TIMEOUT 300)
+icedem_cli_test(clients.python_package_and_study_script 300 clients/test_python_package.py)
 # `icedem validate --quick`: the reference cases of docs/model.md §6 meet their checks
 # (a few seconds in a release build; the timeout allows for sanitizer builds).
-add_test(NAME cli.validate_quick
-         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/validate_test.sh" $<TARGET_FILE:icedem>)
-set_tests_properties(cli.validate_quick PROPERTIES TIMEOUT 600)
+icedem_cli_test(cli.validate_quick 600 cli/validate_test.sh)
 # The web page in headless Chromium (scripts/setup.sh --test installs it; without it
 # the test is not registered, and configuring says so).
 find_program(ICEDEM_CHROMIUM NAMES chromium chromium-browser)
 if(ICEDEM_CHROMIUM)
-  add_test(NAME clients.web_page_in_chromium
-           COMMAND python3 "${PROJECT_SOURCE_DIR}/tests/clients/test_web_page.py"
-                   $<TARGET_FILE:icedem> "${ICEDEM_CHROMIUM}")
-  set_tests_properties(clients.web_page_in_chromium PROPERTIES TIMEOUT 300)
+  icedem_cli_test(clients.web_page_in_chromium 300 clients/test_web_page.py "${ICEDEM_CHROMIUM}")
 else()
   message(STATUS "chromium not found: the web page's browser test is not registered "
                  "(scripts/setup.sh --test installs it)")
@@ -46,16 +43,13 @@ endif()
 # partial request and refuse wrong ones under tsc. Needs node and npm (scripts/setup.sh
 # --test installs them) and, on its first run, the npm registry; skipped otherwise, saying
 # why. The packages are cached in the build tree, so reruns are offline.
-add_test(NAME clients.typescript_types
-         COMMAND python3 "${PROJECT_SOURCE_DIR}/tests/clients/test_typescript_client.py"
-                 $<TARGET_FILE:icedem> "${CMAKE_BINARY_DIR}/typescript-client")
-set_tests_properties(clients.typescript_types PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+icedem_cli_test(clients.typescript_types 900 clients/test_typescript_client.py
+                "${CMAKE_BINARY_DIR}/typescript-client")
 # The served OpenAPI document against an independent OpenAPI 3.0 validator
 # (openapi-spec-validator, pip); skipped, saying why, where python3 lacks it.
-add_test(NAME clients.openapi_spec_valid
-         COMMAND python3 "${PROJECT_SOURCE_DIR}/tests/clients/test_openapi_spec.py"
-                 $<TARGET_FILE:icedem>)
-set_tests_properties(clients.openapi_spec_valid PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+icedem_cli_test(clients.openapi_spec_valid 120 clients/test_openapi_spec.py)
+set_tests_properties(clients.typescript_types clients.openapi_spec_valid
+                     PROPERTIES SKIP_RETURN_CODE 77)
 # docs/api.md's scenario table is the one the field table gives (api/scenario_docs.h);
 # the failure says how to regenerate it.
 add_test(NAME docs.api_scenario_table
@@ -70,39 +64,24 @@ add_test(NAME cli.install_and_systemd_unit
 set_tests_properties(cli.install_and_systemd_unit PROPERTIES TIMEOUT 120)
 # `icedem token new` and `icedem serve --tokens` (bearer tokens), and the loopback rule
 # without tokens.
-add_test(NAME cli.tokens
-         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/token_test.py" $<TARGET_FILE:icedem>)
-set_tests_properties(cli.tokens PROPERTIES TIMEOUT 120)
+icedem_cli_test(cli.tokens 120 cli/token_test.py)
 # Crash, hang and starvation cases of hostile clients against a real `icedem serve` (each then
 # checks that the process is up and health answers within 1 s), and a damaged store
 # refused at start; under a minute.
-add_test(NAME cli.hostile_clients
-         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/hostile_test.py" $<TARGET_FILE:icedem>)
-set_tests_properties(cli.hostile_clients PROPERTIES TIMEOUT 600)
+icedem_cli_test(cli.hostile_clients 600 cli/hostile_test.py)
 # Cost limits and poison jobs on the real executable.
-add_test(NAME cli.cost_limits_and_poison_jobs
-         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/poison_limits_test.py" $<TARGET_FILE:icedem>)
-set_tests_properties(cli.cost_limits_and_poison_jobs PROPERTIES TIMEOUT 180)
+icedem_cli_test(cli.cost_limits_and_poison_jobs 180 cli/poison_limits_test.py)
 # The README's curl lines against a real `icedem serve`: they follow the job their POST made.
-add_test(NAME cli.readme_curl_lines
-         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/readme_curl_test.py" $<TARGET_FILE:icedem>
-                 "${PROJECT_SOURCE_DIR}/README.md")
-set_tests_properties(cli.readme_curl_lines PROPERTIES TIMEOUT 120)
+icedem_cli_test(cli.readme_curl_lines 120 cli/readme_curl_test.py "${PROJECT_SOURCE_DIR}/README.md")
 # `icedem study`: a local sweep's table equals its runs, whatever the thread count.
-add_test(NAME cli.study_local
-         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/study_test.py" $<TARGET_FILE:icedem>)
-set_tests_properties(cli.study_local PROPERTIES TIMEOUT 300)
+icedem_cli_test(cli.study_local 300 cli/study_test.py)
 # `icedem serve --db :memory:` (no file written, a job's summary as on a file store) and
 # the server id in the probes and /metrics.
-add_test(NAME cli.memory_store
-         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/memory_store_test.py" $<TARGET_FILE:icedem>)
-set_tests_properties(cli.memory_store PROPERTIES TIMEOUT 120)
+icedem_cli_test(cli.memory_store 120 cli/memory_store_test.py)
 # docs/integration.md's CI script, run from the document (icedem serve --db :memory:,
 # ready, a small job, its summary against a stored one).
-add_test(NAME docs.integration_script
-         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/integration_doc_test.py" $<TARGET_FILE:icedem>
-                 "${PROJECT_SOURCE_DIR}/docs/integration.md")
-set_tests_properties(docs.integration_script PROPERTIES TIMEOUT 180)
+icedem_cli_test(docs.integration_script 180 cli/integration_doc_test.py
+                "${PROJECT_SOURCE_DIR}/docs/integration.md")
 # The Debian package: `--target package` on this build tree (in CI everything is built
 # by then, so this only packages), then unpacked into a temporary root (dpkg -x) whose
 # binary runs a preset.
