@@ -42,6 +42,14 @@ int count_entries(const char* dir) {
   return n;
 }
 
+// The default options but for one field, e.g. with_option(&ServiceOptions::port, 0).
+template <class Field, class Value>
+ServiceOptions with_option(Field ServiceOptions::*field, Value value) {
+  ServiceOptions options;
+  options.*field = value;
+  return options;
+}
+
 class RunningService {
  public:
   explicit RunningService(ServiceOptions options = {},
@@ -71,29 +79,33 @@ class RunningService {
   Status listen_status_;
 };
 
+// GET `path`, which must answer `status` with `content_type`: its body parsed as JSON (a
+// failure and null where nothing answered; the caller's reads of it then fail too).
+nlohmann::json get_json(httplib::Client& client, const std::string& path, int status,
+                        const std::string& content_type) {
+  auto res = client.Get(path);
+  if (!res) {
+    ADD_FAILURE() << "GET " << path << ": no response";
+    return nullptr;
+  }
+  EXPECT_EQ(res->status, status) << path;
+  EXPECT_EQ(res->get_header_value("Content-Type"), content_type) << path;
+  return nlohmann::json::parse(res->body);
+}
+
 TEST(HttpService, HealthAnswersOkWithVersion) {
   RunningService svc;
   httplib::Client client("127.0.0.1", svc.port());
-  auto res = client.Get("/v1/health");
-  ASSERT_TRUE(res);
-  EXPECT_EQ(res->status, 200);
-  EXPECT_EQ(res->get_header_value("Content-Type"), "application/json");
-  const auto body = nlohmann::json::parse(res->body);
+  const auto body = get_json(client, "/v1/health", 200, "application/json");
   EXPECT_EQ(body.at("status"), "ok");
   EXPECT_EQ(body.at("version"), kVersion);
 }
 
 TEST(HttpService, LiveAndReadyProbesNameTheServer) {
-  ServiceOptions options;
-  options.server_id = "eu-1";
-  RunningService svc(options);
+  RunningService svc(with_option(&ServiceOptions::server_id, "eu-1"));
   httplib::Client client("127.0.0.1", svc.port());
   for (const char* path : {"/v1/health/live", "/v1/health/ready"}) {
-    auto res = client.Get(path);
-    ASSERT_TRUE(res) << path;
-    EXPECT_EQ(res->status, 200) << path;
-    EXPECT_EQ(res->get_header_value("Content-Type"), "application/json");
-    const auto body = nlohmann::json::parse(res->body);
+    const auto body = get_json(client, path, 200, "application/json");
     EXPECT_EQ(body.at("status"), "ok") << path;
     EXPECT_EQ(body.at("version"), kVersion);
     EXPECT_EQ(body.at("server_id"), "eu-1") << path;
@@ -151,11 +163,7 @@ TEST(HttpService, AStoppingServerIsNeitherLiveNorReady) {
 TEST(HttpService, UnknownRouteIsProblemJson404) {
   RunningService svc;
   httplib::Client client("127.0.0.1", svc.port());
-  auto res = client.Get("/v1/no-such-thing");
-  ASSERT_TRUE(res);
-  EXPECT_EQ(res->status, 404);
-  EXPECT_EQ(res->get_header_value("Content-Type"), "application/problem+json");
-  const auto body = nlohmann::json::parse(res->body);
+  const auto body = get_json(client, "/v1/no-such-thing", 404, "application/problem+json");
   EXPECT_EQ(body.at("status"), 404);
   EXPECT_EQ(body.at("type"), "/problems/not-found");
   EXPECT_EQ(body.at("title"), "Not found");
@@ -289,9 +297,7 @@ TEST(HttpService, RefusedBodiesNeverReachTheConnectionAsRequests) {
   // past whatever sits in front of the service). One refused for its declared size is
   // answered before its body is read, so its connection is closed after the answer.
   // The body is sent after the headers, as a slow client or a proxy would.
-  ServiceOptions options;
-  options.max_body_bytes = 1024;
-  RunningService svc(options);
+  RunningService svc(with_option(&ServiceOptions::max_body_bytes, 1024));
   const std::string smuggled = "GET /v1/smuggled HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
   for (const auto& [body, refused] :
        {std::pair<std::string, int>{smuggled, 405}, {smuggled + std::string(2000, ' '), 413}}) {
@@ -316,9 +322,7 @@ TEST(HttpService, RefusedBodiesNeverReachTheConnectionAsRequests) {
 }
 
 TEST(HttpService, OversizedBodyIs413Problem) {
-  ServiceOptions options;
-  options.max_body_bytes = 1024;
-  RunningService svc(options);
+  RunningService svc(with_option(&ServiceOptions::max_body_bytes, 1024));
   httplib::Client client("127.0.0.1", svc.port());
   auto res = client.Post("/v1/health", std::string(4096, 'x'), "application/json");
   ASSERT_TRUE(res);
@@ -335,9 +339,7 @@ void install_echo(HttpService& s) {
 }
 
 TEST(HttpService, ChunkedBodyIsAcceptedWithinTheLimitAnd413Beyond) {
-  ServiceOptions options;
-  options.max_body_bytes = 1024;
-  RunningService svc(options, install_echo);
+  RunningService svc(with_option(&ServiceOptions::max_body_bytes, 1024), install_echo);
   httplib::Client client("127.0.0.1", svc.port());
   auto chunked = [&](size_t bytes) {
     return client.Post(
@@ -417,9 +419,7 @@ TEST(HttpService, OverlongPathSegmentsAre404BeforeAnyRegex) {
 }
 
 TEST(HttpService, DeclaredOversizedBodyIs413BeforeItIsSent) {
-  ServiceOptions options;
-  options.max_body_bytes = 1024;
-  RunningService svc(options, install_echo);
+  RunningService svc(with_option(&ServiceOptions::max_body_bytes, 1024), install_echo);
   RawConnection c(svc.port());
   c.send_all("POST /echo HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 1000000000\r\n\r\n");
   EXPECT_EQ(c.read_status(), 413);  // no byte of the body was sent
@@ -427,9 +427,7 @@ TEST(HttpService, DeclaredOversizedBodyIs413BeforeItIsSent) {
 }
 
 TEST(HttpService, ExpectContinueGets100OnlyWhenTheHeadPasses) {
-  ServiceOptions options;
-  options.max_body_bytes = 1024;
-  RunningService svc(options, install_echo);
+  RunningService svc(with_option(&ServiceOptions::max_body_bytes, 1024), install_echo);
   {
     RawConnection c(svc.port());
     c.send_all(
@@ -802,9 +800,7 @@ TEST(HttpService, AStreamThatFailsMidwayAbortsTheConnection) {
 TEST(HttpService, AClientThatStopsReadingAStreamIsDroppedAtTheWriteDeadline) {
   // 64 MiB never fits the loopback socket buffers: the server must give up, not wait.
   const StreamedBody body(64u << 20, 1u << 20);
-  ServiceOptions options;
-  options.write_timeout_s = 1;
-  RunningService svc(options, [&](HttpService& s) {
+  RunningService svc(with_option(&ServiceOptions::write_timeout_s, 1), [&](HttpService& s) {
     s.route("GET", "/big",
             [&](const HttpRequest&, HttpResponse& res) { res.body_source = body.source(); });
   });
@@ -889,9 +885,7 @@ TEST(HttpService, SlowAndIdleClientsDoNotStarveOthers) {
 }
 
 TEST(HttpService, IdleKeepAliveConnectionsAreClosed) {
-  ServiceOptions options;
-  options.keep_alive_timeout_s = 1;
-  RunningService svc(options);
+  RunningService svc(with_option(&ServiceOptions::keep_alive_timeout_s, 1));
   RawConnection c(svc.port());
   c.send_all("GET /v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
   ASSERT_EQ(c.read_status(), 200);
@@ -899,9 +893,7 @@ TEST(HttpService, IdleKeepAliveConnectionsAreClosed) {
 }
 
 TEST(HttpService, ATrickledHeadIsCutAtItsDeadline) {
-  ServiceOptions options;
-  options.header_timeout_s = 1;
-  RunningService svc(options);
+  RunningService svc(with_option(&ServiceOptions::header_timeout_s, 1));
   RawConnection c(svc.port());
   c.send_all("GET /v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\n");
   bool closed = false;
@@ -915,9 +907,7 @@ TEST(HttpService, ATrickledHeadIsCutAtItsDeadline) {
 }
 
 TEST(HttpService, KeepAliveRequestCapClosesTheConnection) {
-  ServiceOptions options;
-  options.keep_alive_max_requests = 3;
-  RunningService svc(options);
+  RunningService svc(with_option(&ServiceOptions::keep_alive_max_requests, 3));
   RawConnection c(svc.port());
   for (int i = 0; i < 3; ++i) {
     c.send_all("GET /v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
@@ -928,9 +918,7 @@ TEST(HttpService, KeepAliveRequestCapClosesTheConnection) {
 }
 
 TEST(HttpService, ConnectionsBeyondTheCapGet503WithRetryAfter) {
-  ServiceOptions options;
-  options.max_connections = 2;
-  RunningService svc(options);
+  RunningService svc(with_option(&ServiceOptions::max_connections, 2));
   RawConnection a(svc.port()), b(svc.port());
   for (RawConnection* c : {&a, &b}) {
     c->send_all("GET /v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
@@ -974,9 +962,7 @@ TEST(HttpService, StopClosesIdleConnectionsAndFinishesInFlightRequests) {
 
 TEST(HttpService, HandleBytesRunsThePipelineWithoutASocket) {
   std::ostringstream log;
-  ServiceOptions options;
-  options.max_body_bytes = 1024;
-  HttpService service(options, log);
+  HttpService service(with_option(&ServiceOptions::max_body_bytes, 1024), log);
   install_echo(service);
   const std::string two =
       "GET /v1/health HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n"
