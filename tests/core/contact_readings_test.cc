@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "core/contact.h"
 #include "core/polygon.h"
@@ -31,17 +33,6 @@ constexpr double kDepth = 1.0;   // m, the overlap depth
 constexpr double kArea = 10.0;   // m^2, kSide * kDepth
 constexpr double kChord = 10.0;  // m, l_c: the floe's face inside the wall
 
-// The wall [0, 100] x [-50, 50] (centroid (50, 0)), and a square floe of side 10
-// edge-on into it 1 m deep: centred at (-4, 0), overlap [0, 1] x [-5, 5], whose centroid
-// (0.5, 0) lies r1 = 4.5 m from the floe's centroid and r2 = 49.5 m from the wall's.
-struct WallCase {
-  std::vector<Vec2> wall = rectangle_polygon({0.0, -50.0}, {100.0, 50.0});
-  std::vector<Vec2> floe = square({kDepth - kSide / 2, 0.0}, kSide);
-  ContactBody wall_body{wall, {50.0, 0.0}, {}, 0.0, 100.0 * 100.0, true};
-  ContactBody floe_body{floe, {kDepth - kSide / 2, 0.0}, {}, 0.0, kSide* kSide, false};
-  PairConstants pair{kH, kMass, 0.05};
-};
-
 ContactParams bare_law() {
   ContactParams p;
   p.elastic_modulus_pa = kE;
@@ -63,11 +54,43 @@ ContactResult evaluate_still(const ContactBody& i, const ContactBody& j, const P
   return evaluate_contact(i, j, pair, ContactLaw(p), kDt, &h);
 }
 
+// An obstacle, a wall (a half-space) or a structure, and a square floe of side kSide at
+// rest with its centroid at `floe_centre`, edge-on into it.
+struct ObstacleCase {
+  ObstacleCase(std::vector<Vec2> outline, Vec2 centroid, double area_m2, bool wall,
+               Vec2 floe_centre)
+      : obstacle(std::move(outline)),
+        floe(square(floe_centre, kSide)),
+        obstacle_body{obstacle, centroid, {}, 0.0, area_m2, wall, !wall},
+        floe_body{floe, floe_centre, {}, 0.0, kSide * kSide, false} {}
+  ObstacleCase(const ObstacleCase&) = delete;  // the bodies point into this case's outlines
+  ObstacleCase& operator=(const ObstacleCase&) = delete;
+
+  std::vector<Vec2> obstacle;
+  std::vector<Vec2> floe;
+  ContactBody obstacle_body;
+  ContactBody floe_body;
+  PairConstants pair{kH, kMass, 0.05};
+};
+
+// The obstacle's contact with the floe under `p`, with no area change since the last step.
+ContactResult still_contact(const ObstacleCase& c, const ContactParams& p) {
+  return evaluate_still(c.obstacle_body, c.floe_body, c.pair, p);
+}
+
+// The wall [0, 100] x [-50, 50] (centroid (50, 0)), and a square floe of side 10
+// edge-on into it 1 m deep: centred at (-4, 0), overlap [0, 1] x [-5, 5], whose centroid
+// (0.5, 0) lies r1 = 4.5 m from the floe's centroid and r2 = 49.5 m from the wall's.
+struct WallCase : ObstacleCase {
+  WallCase()
+      : ObstacleCase(rectangle_polygon({0.0, -50.0}, {100.0, 50.0}), {50.0, 0.0}, 100.0 * 100.0,
+                     true, {kDepth - kSide / 2, 0.0}) {}
+};
+
 TEST(ContactReadings, WallAsHalfSpaceUsesFourTimesTheFloesRadius) {
-  WallCase c;
   ContactParams p = bare_law();
   ASSERT_EQ(p.wall_length_scale, LengthScale::kHalfSpace);  // the default
-  const ContactResult r = evaluate_still(c.wall_body, c.floe_body, c.pair, p);
+  const ContactResult r = still_contact(WallCase{}, p);
   ASSERT_TRUE(r.touching);
   ASSERT_TRUE(r.valid);
   EXPECT_NEAR(r.area, kArea, 1e-9);
@@ -83,7 +106,7 @@ TEST(ContactReadings, WallWithItsCentroidUsesEquationThree) {
   WallCase c;
   ContactParams p = bare_law();
   p.wall_length_scale = LengthScale::kCentroid;
-  const ContactResult r = evaluate_still(c.wall_body, c.floe_body, c.pair, p);
+  const ContactResult r = still_contact(c, p);
   ASSERT_TRUE(r.touching);
   // l = 4 r1 r2 / (r1 + r2) = 4 * 4.5 * 49.5 / 54 = 16.5 m.
   const double l = 16.5;
@@ -91,26 +114,23 @@ TEST(ContactReadings, WallWithItsCentroidUsesEquationThree) {
   // The normal is still oriented by the floe, not the wall's far centroid.
   EXPECT_NEAR(r.normal.x, -1.0, 1e-12);
   // The same with the bodies the other way round: the force on j flips, not F_n.
-  const ContactResult swapped = evaluate_still(c.floe_body, c.wall_body, c.pair, p);
+  const ContactResult swapped = evaluate_still(c.floe_body, c.obstacle_body, c.pair, p);
   EXPECT_NEAR(swapped.normal_force, kE * kH * kArea / l, kRel * kE);
   EXPECT_NEAR(swapped.normal.x, 1.0, 1e-12);
 }
 
 // A structure 40 m square at the origin and the floe 1 m into its +x face: overlap
 // [19, 20] x [-5, 5], centroid (19.5, 0); r_structure = 19.5 m, r_floe = 4.5 m.
-struct StructureCase {
-  std::vector<Vec2> hull = square({0.0, 0.0}, 40.0);
-  std::vector<Vec2> floe = square({20.0 - kDepth + kSide / 2, 0.0}, kSide);
-  ContactBody hull_body{hull, {0.0, 0.0}, {}, 0.0, 1600.0, false, true};
-  ContactBody floe_body{floe, {20.0 - kDepth + kSide / 2, 0.0}, {}, 0.0, kSide* kSide, false};
-  PairConstants pair{kH, kMass, 0.05};
+struct StructureCase : ObstacleCase {
+  StructureCase()
+      : ObstacleCase(square({0.0, 0.0}, 40.0), {0.0, 0.0}, 1600.0, false,
+                     {20.0 - kDepth + kSide / 2, 0.0}) {}
 };
 
 TEST(ContactReadings, StructureWithItsCentroidUsesEquationThree) {
-  StructureCase c;
   ContactParams p = bare_law();
   ASSERT_EQ(p.structure_length_scale, LengthScale::kCentroid);  // the default
-  const ContactResult r = evaluate_still(c.hull_body, c.floe_body, c.pair, p);
+  const ContactResult r = still_contact(StructureCase{}, p);
   ASSERT_TRUE(r.touching);
   EXPECT_NEAR(r.area, kArea, 1e-9);
   // l = 4 * 19.5 * 4.5 / 24 = 14.625 m.
@@ -119,19 +139,17 @@ TEST(ContactReadings, StructureWithItsCentroidUsesEquationThree) {
 }
 
 TEST(ContactReadings, StructureAsHalfSpaceUsesFourTimesTheFloesRadius) {
-  StructureCase c;
   ContactParams p = bare_law();
   p.structure_length_scale = LengthScale::kHalfSpace;
-  const ContactResult r = evaluate_still(c.hull_body, c.floe_body, c.pair, p);
+  const ContactResult r = still_contact(StructureCase{}, p);
   ASSERT_TRUE(r.touching);
   EXPECT_NEAR(r.normal_force, kE * kH * kArea / (4.0 * 4.5), kRel * kE);
   // The structure's reading leaves a wall alone, and the wall's a structure.
-  WallCase w;
-  const ContactResult wall = evaluate_still(w.wall_body, w.floe_body, w.pair, p);
+  const ContactResult wall = still_contact(WallCase{}, p);
   EXPECT_NEAR(wall.normal_force, kE * kH * kArea / 18.0, kRel * kE);
   p.structure_length_scale = LengthScale::kCentroid;
   p.wall_length_scale = LengthScale::kCentroid;
-  const ContactResult hull = evaluate_still(c.hull_body, c.floe_body, c.pair, p);
+  const ContactResult hull = still_contact(StructureCase{}, p);
   EXPECT_NEAR(hull.normal_force, kE * kH * kArea / 14.625, kRel * kE);
 }
 
@@ -144,7 +162,7 @@ TEST(ContactReadings, AreaRateDampingIsEquationFour) {
   const double rate = 3.0;  // m^2/s: the area grew by l_c v dt over the step
   h.area_prev = kArea - rate * kDt;
   const ContactResult r =
-      evaluate_contact(c.wall_body, c.floe_body, c.pair, ContactLaw(p), kDt, &h);
+      evaluate_contact(c.obstacle_body, c.floe_body, c.pair, ContactLaw(p), kDt, &h);
   const double l = 18.0;
   const double spring = kE * kH * kArea / l;
   const double damp = 2.0 * zeta_from_restitution(0.1) * std::sqrt(kE * kH * kMass) / l * rate;
@@ -163,7 +181,7 @@ TEST(ContactReadings, NormalVelocityDampingUsesTheEdgeOnTangentStiffness) {
   // Approaching at 0.3 m/s; the history's area (no change) plays no part.
   c.floe_body.velocity = {v, 0.0};
   ContactHistory h = still();
-  ContactResult r = evaluate_contact(c.wall_body, c.floe_body, c.pair, ContactLaw(p), kDt, &h);
+  ContactResult r = evaluate_contact(c.obstacle_body, c.floe_body, c.pair, ContactLaw(p), kDt, &h);
   const double damp = 2.0 * zeta * std::sqrt(k_n * kMass) * v;
   EXPECT_NEAR(r.normal_force, spring + damp, 1e-12 * (spring + damp));
   EXPECT_NEAR(h.area_prev, kArea, 1e-9);  // still kept, for a switch of reading
@@ -172,17 +190,17 @@ TEST(ContactReadings, NormalVelocityDampingUsesTheEdgeOnTangentStiffness) {
   // its centroid moves c only along the chord: no normal speed from it.
   c.floe_body.velocity = {0.1, 0.0};
   c.floe_body.yaw_rate = 0.02;
-  c.wall_body.velocity = {-0.2, 0.0};
+  c.obstacle_body.velocity = {-0.2, 0.0};
   h = still();
-  r = evaluate_contact(c.wall_body, c.floe_body, c.pair, ContactLaw(p), kDt, &h);
+  r = evaluate_contact(c.obstacle_body, c.floe_body, c.pair, ContactLaw(p), kDt, &h);
   EXPECT_NEAR(r.normal_force, spring + damp, 1e-12 * (spring + damp));
 
   // Receding fast: the dashpot outweighs the spring and F_n clamps at 0 (Eq. 1a).
   c.floe_body.velocity = {-5.0, 0.0};
   c.floe_body.yaw_rate = 0.0;
-  c.wall_body.velocity = {};
+  c.obstacle_body.velocity = {};
   h = still();
-  r = evaluate_contact(c.wall_body, c.floe_body, c.pair, ContactLaw(p), kDt, &h);
+  r = evaluate_contact(c.obstacle_body, c.floe_body, c.pair, ContactLaw(p), kDt, &h);
   ASSERT_GT(2.0 * zeta * std::sqrt(k_n * kMass) * 5.0, spring);
   EXPECT_EQ(r.normal_force, 0.0);
 }
