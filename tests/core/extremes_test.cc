@@ -25,6 +25,21 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // kGumbelScaleTolerance. Both solve the same equations.
 constexpr double kScipyRelTol = 1e-6;
 
+// `n` draws of `law` from `rng`, in order.
+std::vector<double> draws(std::mt19937_64& rng, std::extreme_value_distribution<double>& law,
+                          std::size_t n) {
+  std::vector<double> x(n);
+  for (double& v : x) v = law(rng);
+  return x;
+}
+
+// `n` draws of the Gumbel law (location `mu`, scale `beta`) from a generator seeded `seed`.
+std::vector<double> gumbel_sample(std::uint64_t seed, double mu, double beta, std::size_t n) {
+  std::mt19937_64 rng(seed);
+  std::extreme_value_distribution<double> law(mu, beta);
+  return draws(rng, law, n);
+}
+
 struct Reference {
   double location, scale;
   std::vector<double> x;
@@ -66,10 +81,7 @@ TEST(Gumbel, MatchesScipyMaximumLikelihood) {
 
 TEST(Gumbel, FitSolvesTheLikelihoodEquations) {
   // d lnL / d mu = (n - sum e^-z) / beta = 0 and d lnL / d beta = 0 at the fit.
-  std::mt19937_64 rng(11);
-  std::extreme_value_distribution<double> law(3.0e5, 4.0e4);
-  std::vector<double> x(37);
-  for (double& v : x) v = law(rng);
+  const std::vector<double> x = gumbel_sample(11, 3.0e5, 4.0e4, 37);
   Result<GumbelFit> fit = fit_gumbel(x);
   ASSERT_TRUE(fit.ok());
   double sum_e = 0.0, sum_z = 0.0, sum_ze = 0.0;
@@ -94,8 +106,7 @@ TEST(Gumbel, StandardErrorsMatchTheSpreadOverRepeatedFits) {
   const int reps = 2000;
   double s_mu = 0.0, s_mu2 = 0.0, s_b = 0.0, s_b2 = 0.0, se_mu = 0.0, se_b = 0.0;
   for (int k = 0; k < reps; ++k) {
-    std::vector<double> x(40);
-    for (double& v : x) v = law(rng);
+    const std::vector<double> x = draws(rng, law, 40);
     Result<GumbelFit> fit = fit_gumbel(x);
     ASSERT_TRUE(fit.ok());
     s_mu += fit->location;
@@ -160,8 +171,7 @@ Coverage profile_coverage(std::size_t n, std::uint64_t seed) {
   const int trials = 1000;
   int in_mu = 0, in_beta = 0, in_level = 0;
   for (int k = 0; k < trials; ++k) {
-    std::vector<double> x(n);
-    for (double& v : x) v = law(rng);
+    const std::vector<double> x = draws(rng, law, n);
     Result<GumbelFit> fit = fit_gumbel(x);
     EXPECT_TRUE(fit.ok());
     Result<GumbelIntervals> ci = gumbel_profile_intervals(x, *fit, exposure, 0.95);
@@ -188,10 +198,7 @@ TEST(Gumbel, ProfileIntervalsCoverTheTruthAsOftenAsTheyClaim) {
 }
 
 TEST(Gumbel, ProfileIntervalEndsLieOnTheLikelihoodThreshold) {
-  std::mt19937_64 rng(3);
-  std::extreme_value_distribution<double> law(2.0, 0.5);
-  std::vector<double> x(8);
-  for (double& v : x) v = law(rng);
+  const std::vector<double> x = gumbel_sample(3, 2.0, 0.5, 8);
   Result<GumbelFit> fit = fit_gumbel(x);
   ASSERT_TRUE(fit.ok());
   Result<GumbelIntervals> ci = gumbel_profile_intervals(x, *fit, 20.0, 0.95);
