@@ -129,49 +129,52 @@ TEST(MooringCurve, InterpolatesAndAppliesThePolicyOutsideItsRange) {
 
 TEST(Mooring, CreateRejectsBadParameters) {
   const auto lines = radial_spread(4, 650.0, linear_curve(2e6, 5e5, 3.0));
-  const auto field_of = [](MooringParams p,
-                           MooringLineSource source = MooringLineSource::kExplicit) {
+  // The field Create's error names for the valid parameters with `edit` applied.
+  const auto field_after = [&lines](void (*edit)(MooringParams&),
+                                    MooringLineSource source = MooringLineSource::kExplicit) {
+    MooringParams p = params_for(lines);
+    edit(p);
     return Mooring::Create(std::move(p), source).status().field();
   };
-  MooringParams p = params_for(lines);
-  EXPECT_TRUE(Mooring::Create(p).ok());
-  p.stiffness_scale = 0.0;
-  EXPECT_EQ(field_of(p), FieldRef(FieldId::kMooringStiffnessScale));
-  p = params_for(lines);
-  p.damping_ratio = 1.0;
-  EXPECT_EQ(field_of(p), FieldRef(FieldId::kMooringDampingRatio));
-  p = params_for(lines);
-  p.kx_n_m = -1.0;
-  EXPECT_EQ(field_of(p), FieldRef(FieldId::kMooringKxNM));
-  p = params_for(lines);
-  p.lines[2].curve.tension_n[1] = 1.0;  // decreasing
-  EXPECT_EQ(field_of(p), (FieldRef{FieldId::kMooringLineCurve, 2}));
-  p = params_for(lines);
-  p.lines[1].anchor_m = p.lines[1].fairlead_m;
-  EXPECT_EQ(field_of(p), (FieldRef{FieldId::kMooringLineAnchorM, 1}));
-  EXPECT_EQ(field_of(params_for({})), FieldRef(FieldId::kMooringLines));
-  // The floater's mass and inertia are the floater's fields, not the mooring's.
-  p = params_for(lines);
-  p.mass_kg = 0.0;
-  EXPECT_EQ(field_of(p), FieldRef(FieldId::kFloaterMassKg));
-  p = params_for(lines);
-  p.yaw_inertia_kg_m2 = -1.0;
-  EXPECT_EQ(field_of(p), FieldRef(FieldId::kFloaterYawInertiaKgM2));
+  EXPECT_TRUE(Mooring::Create(params_for(lines)).ok());
+  const auto decreasing_curve = [](MooringParams& p) { p.lines[2].curve.tension_n[1] = 1.0; };
+  const auto anchor_at_fairlead = [](MooringParams& p) {
+    p.lines[1].anchor_m = p.lines[1].fairlead_m;
+  };
+  const auto no_lines = [](MooringParams& p) { p.lines.clear(); };
+  struct Spoilt {
+    void (*edit)(MooringParams&);
+    FieldRef field;
+  };
+  const Spoilt explicit_lines[] = {
+      {[](MooringParams& p) { p.stiffness_scale = 0.0; },
+       FieldRef(FieldId::kMooringStiffnessScale)},
+      {[](MooringParams& p) { p.damping_ratio = 1.0; }, FieldRef(FieldId::kMooringDampingRatio)},
+      {[](MooringParams& p) { p.kx_n_m = -1.0; }, FieldRef(FieldId::kMooringKxNM)},
+      {decreasing_curve, FieldRef{FieldId::kMooringLineCurve, 2}},
+      {anchor_at_fairlead, FieldRef{FieldId::kMooringLineAnchorM, 1}},
+      {no_lines, FieldRef(FieldId::kMooringLines)},
+      // The floater's mass and inertia are the floater's fields, not the mooring's.
+      {[](MooringParams& p) { p.mass_kg = 0.0; }, FieldRef(FieldId::kFloaterMassKg)},
+      {[](MooringParams& p) { p.yaw_inertia_kg_m2 = -1.0; },
+       FieldRef(FieldId::kFloaterYawInertiaKgM2)},
+  };
+  for (std::size_t k = 0; k < std::size(explicit_lines); ++k) {
+    EXPECT_EQ(field_after(explicit_lines[k].edit), explicit_lines[k].field) << "case " << k;
+  }
   // The reference position is no scenario field: the error names none.
-  p = params_for(lines);
+  MooringParams p = params_for(lines);
   p.reference_position_m = {std::nan(""), 0.0};
   const Status ref = Mooring::Create(p).status();
   EXPECT_EQ(ref.code(), StatusCode::kInvalidArgument);
   EXPECT_TRUE(ref.field().empty()) << ref.field();
   // A catenary spread's lines are not in the scenario: their errors name the catenary
   // (and an empty spread its line count), whatever the line.
-  p = params_for(lines);
-  p.lines[2].curve.tension_n[1] = 1.0;
-  EXPECT_EQ(field_of(p, MooringLineSource::kCatenarySpread), FieldRef(FieldId::kMooringCatenary));
-  p = params_for(lines);
-  p.lines[1].anchor_m = p.lines[1].fairlead_m;
-  EXPECT_EQ(field_of(p, MooringLineSource::kCatenarySpread), FieldRef(FieldId::kMooringCatenary));
-  EXPECT_EQ(field_of(params_for({}), MooringLineSource::kCatenarySpread),
+  EXPECT_EQ(field_after(decreasing_curve, MooringLineSource::kCatenarySpread),
+            FieldRef(FieldId::kMooringCatenary));
+  EXPECT_EQ(field_after(anchor_at_fairlead, MooringLineSource::kCatenarySpread),
+            FieldRef(FieldId::kMooringCatenary));
+  EXPECT_EQ(field_after(no_lines, MooringLineSource::kCatenarySpread),
             FieldRef(FieldId::kMooringCatenaryCount));
 }
 
