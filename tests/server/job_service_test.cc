@@ -143,6 +143,25 @@ class JobServiceFaults : public ::testing::Test {
     ADD_FAILURE() << "job " << submitted.job->id << " did not end";
     return {};
   }
+  struct Recovery {
+    int attempts;        // runs of the job
+    int complete_calls;  // result writes tried, failed ones included
+    int requeued;        // by the service's lease sweep
+  };
+  // Runs kSmallJob on a service with `options` while the store fails the first
+  // `failures` result writes: the job must end successful, as `expected` says, with its
+  // summary stored.
+  void expect_recovery(const JobServiceOptions& options, int failures, const Recovery& expected) {
+    JobService jobs(faulty_.get(), &clock_, options);
+    ASSERT_TRUE(jobs.start().ok());
+    faulty_->failures_left = failures;
+    const storage::JobRecord job = run_one(jobs);
+    EXPECT_EQ(job.status, storage::kSuccessful);
+    EXPECT_EQ(job.attempts, expected.attempts);
+    EXPECT_EQ(faulty_->complete_calls.load(), expected.complete_calls);
+    EXPECT_TRUE(real_->summary(job.id).ok());
+    EXPECT_EQ(jobs.metrics().requeued, expected.requeued);
+  }
 
   std::filesystem::path dir_;
   RealClock clock_;
@@ -153,15 +172,8 @@ class JobServiceFaults : public ::testing::Test {
 TEST_F(JobServiceFaults, AResultWriteThatFailsOnceIsRetried) {
   JobServiceOptions options;
   options.workers = 1;
-  JobService jobs(faulty_.get(), &clock_, options);
-  ASSERT_TRUE(jobs.start().ok());
-  faulty_->failures_left = 1;
-  const storage::JobRecord job = run_one(jobs);
-  EXPECT_EQ(job.status, storage::kSuccessful);
-  EXPECT_EQ(job.attempts, 1);  // the same run, written on the second try
-  EXPECT_EQ(faulty_->complete_calls.load(), 2);
-  EXPECT_TRUE(real_->summary(job.id).ok());
-  EXPECT_EQ(jobs.metrics().requeued, 0);
+  // The same run, written on the second try.
+  expect_recovery(options, 1, {.attempts = 1, .complete_calls = 2, .requeued = 0});
 }
 
 TEST_F(JobServiceFaults, AResultThatCannotBeWrittenRunsAgainAfterItsLease) {
@@ -169,15 +181,9 @@ TEST_F(JobServiceFaults, AResultThatCannotBeWrittenRunsAgainAfterItsLease) {
   options.workers = 1;
   options.lease_s = 1.0;  // the maintenance sweep runs every 0.25 s
   options.write_retries = 2;
-  JobService jobs(faulty_.get(), &clock_, options);
-  ASSERT_TRUE(jobs.start().ok());
-  faulty_->failures_left = 3;  // the first run's write and both its retries fail
-  const storage::JobRecord job = run_one(jobs);
-  EXPECT_EQ(job.status, storage::kSuccessful);
-  EXPECT_EQ(job.attempts, 2);  // requeued when the lease expired, then run again
-  EXPECT_EQ(faulty_->complete_calls.load(), 4);
-  EXPECT_TRUE(real_->summary(job.id).ok());
-  EXPECT_EQ(jobs.metrics().requeued, 1);
+  // The first run's write and both its retries fail: requeued when the lease expired,
+  // then run again.
+  expect_recovery(options, 3, {.attempts = 2, .complete_calls = 4, .requeued = 1});
 }
 
 TEST_F(JobServiceFaults, ARunningJobIsKeptByTheHeartbeatAloneAndNotRequeued) {
