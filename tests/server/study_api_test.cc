@@ -37,25 +37,12 @@ std::string small_study(const std::string& extra = "") {
 
 httplib::Result post_study(httplib::Client& c, const std::string& body,
                            const std::string& key = "") {
-  httplib::Headers h;
-  if (!key.empty()) h.emplace("Idempotency-Key", key);
-  return c.Post("/v1/studies", h, body, "application/json");
+  return post_json(c, "/v1/studies", body, key);
 }
 
 json wait_for_study(httplib::Client& c, const std::string& id, const std::set<std::string>& states,
                     double timeout_s = 120.0) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  json st;
-  while (std::chrono::steady_clock::now() < deadline) {
-    auto r = c.Get(("/v1/studies/" + id).c_str());
-    if (r && r->status == 200) {
-      st = json::parse(r->body);
-      if (states.count(st["status"].get<std::string>())) return st;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  ADD_FAILURE() << "study " << id << " did not reach the expected state: " << st.dump();
-  return st;
+  return wait_for_status(c, "/v1/studies/" + id, states, timeout_s, std::chrono::milliseconds(50));
 }
 
 TEST(StudyApi, ASweepRunsAsJobsAndGivesItsResultsTable) {

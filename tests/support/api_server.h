@@ -31,27 +31,41 @@ class ApiServer : public test::LoopbackServer {
       : LoopbackServer("icedem-api", {options, http_options, std::nullopt, true, 2}) {}
 };
 
-inline httplib::Result post_job(httplib::Client& c, const std::string& body,
-                                const std::string& key = "") {
+// POSTs `body` to `path`, with an Idempotency-Key when `key` is not empty.
+inline httplib::Result post_json(httplib::Client& c, const std::string& path,
+                                 const std::string& body, const std::string& key) {
   httplib::Headers h;
   if (!key.empty()) h.emplace("Idempotency-Key", key);
-  return c.Post("/v1/jobs", h, body, "application/json");
+  return c.Post(path, h, body, "application/json");
+}
+
+// GETs `path` (a job or a study) every `poll` until its status is one of `states`: its
+// last answer then, or after `timeout_s` a failure and the last answer seen.
+inline json wait_for_status(httplib::Client& c, const std::string& path,
+                            const std::set<std::string>& states, double timeout_s,
+                            std::chrono::milliseconds poll) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  json doc;
+  while (std::chrono::steady_clock::now() < deadline) {
+    auto r = c.Get(path.c_str());
+    if (r && r->status == 200) {
+      doc = json::parse(r->body);
+      if (states.count(doc["status"].get<std::string>())) return doc;
+    }
+    std::this_thread::sleep_for(poll);
+  }
+  ADD_FAILURE() << path << " did not reach the expected state: " << doc.dump();
+  return doc;
+}
+
+inline httplib::Result post_job(httplib::Client& c, const std::string& body,
+                                const std::string& key = "") {
+  return post_json(c, "/v1/jobs", body, key);
 }
 
 inline json wait_for(httplib::Client& c, const std::string& id, const std::set<std::string>& states,
                      double timeout_s = 60.0) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  json job;
-  while (std::chrono::steady_clock::now() < deadline) {
-    auto r = c.Get(("/v1/jobs/" + id).c_str());
-    if (r && r->status == 200) {
-      job = json::parse(r->body);
-      if (states.count(job["status"].get<std::string>())) return job;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  ADD_FAILURE() << "job " << id << " did not reach the expected state: " << job.dump();
-  return job;
+  return wait_for_status(c, "/v1/jobs/" + id, states, timeout_s, std::chrono::milliseconds(20));
 }
 
 // Submits kSmallJob and waits for it: its id once it succeeded, "" (and a failure)
