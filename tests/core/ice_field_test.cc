@@ -349,6 +349,19 @@ TEST(IceField, ExplicitFieldAcceptsAValidSet) {
   EXPECT_EQ(r->report.histogram.counts.front(), 1);
 }
 
+// explicit_ice_field's refusal of `floes`: it must name floe `index` and say `says`.
+Status expect_floe_refused(const std::vector<Poly>& floes, Vec2 lo, Vec2 hi, std::size_t index,
+                           const std::string& says) {
+  const Result<IceField> r = explicit_ice_field(floes, lo, hi);
+  if (r.ok()) {
+    ADD_FAILURE() << "accepted; floe " << index << " should have been refused (" << says << ")";
+    return Status::Ok();
+  }
+  EXPECT_EQ(r.status().field(), (FieldRef{FieldId::kIceFloesM, index}));
+  EXPECT_NE(r.status().message().find(says), std::string::npos) << r.status().message();
+  return r.status();
+}
+
 TEST(IceField, ExplicitFieldRejectsBadFloesWithTheirPath) {
   const Vec2 lo{0.0, 0.0};
   const Vec2 hi{50.0, 40.0};
@@ -356,37 +369,23 @@ TEST(IceField, ExplicitFieldRejectsBadFloesWithTheirPath) {
     // index and names the first offending pair in (later, earlier) index order.
     std::vector<Poly> floes = SquareLattice(5, 4);
     floes[7] = rectangle_polygon({28.0, 1.0}, {38.0, 9.0});
-    const Result<IceField> r = explicit_ice_field(floes, lo, hi);
-    ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
-    EXPECT_EQ(r.status().field(), (FieldRef{FieldId::kIceFloesM, 7}));
-    EXPECT_NE(r.status().message().find("floe 7 overlaps floe 2"), std::string::npos)
-        << r.status().message();
+    EXPECT_EQ(expect_floe_refused(floes, lo, hi, 7, "floe 7 overlaps floe 2").code(),
+              StatusCode::kInvalidArgument);
   }
   {  // A floe inside another (containment).
     std::vector<Poly> floes = SquareLattice(5, 4);
     floes.push_back(rectangle_polygon({12.0, 12.0}, {13.0, 13.0}));
-    const Result<IceField> r = explicit_ice_field(floes, lo, hi);
-    ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.status().field(), (FieldRef{FieldId::kIceFloesM, 20}));
-    EXPECT_NE(r.status().message().find("overlaps floe 6"), std::string::npos)
-        << r.status().message();
+    expect_floe_refused(floes, lo, hi, 20, "overlaps floe 6");
   }
   {  // Outside the domain.
     std::vector<Poly> floes = SquareLattice(5, 4);
     floes[12] = rectangle_polygon({45.0, 20.0}, {51.0, 25.0});
-    const Result<IceField> r = explicit_ice_field(floes, lo, hi);
-    ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.status().field(), (FieldRef{FieldId::kIceFloesM, 12}));
-    EXPECT_NE(r.status().message().find("inside"), std::string::npos) << r.status().message();
+    expect_floe_refused(floes, lo, hi, 12, "inside");
   }
   {  // Invalid polygon (clockwise).
     std::vector<Poly> floes = SquareLattice(5, 4);
     std::reverse(floes[5].begin(), floes[5].end());
-    const Result<IceField> r = explicit_ice_field(floes, lo, hi);
-    ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.status().field(), (FieldRef{FieldId::kIceFloesM, 5}));
-    EXPECT_NE(r.status().message().find("clockwise"), std::string::npos) << r.status().message();
+    expect_floe_refused(floes, lo, hi, 5, "clockwise");
   }
   {  // Bad domain.
     // The domain's extents are the ice field's length (x) and width (y).
@@ -407,21 +406,13 @@ TEST(IceField, ExplicitFieldScalesToManyFloes) {
   ASSERT_TRUE(ok.ok()) << ok.status().ToString();
   EXPECT_EQ(ok->report.floes, 40000);
   floes.push_back(rectangle_polygon({1990.5, 1990.5}, {1999.5, 1999.5}));
-  const Result<IceField> bad = explicit_ice_field(floes, {0.0, 0.0}, {2000.0, 2000.0});
-  ASSERT_FALSE(bad.ok());
-  EXPECT_EQ(bad.status().field(), (FieldRef{FieldId::kIceFloesM, 40000}));
-  EXPECT_NE(bad.status().message().find("overlaps floe 39999"), std::string::npos)
-      << bad.status().message();
+  expect_floe_refused(floes, {0.0, 0.0}, {2000.0, 2000.0}, 40000, "overlaps floe 39999");
   // One very large floe among small ones must not make the check quadratic or wrong.
   std::vector<Poly> mixed = SquareLattice(100, 100);
   mixed.push_back(rectangle_polygon({1001.0, 1.0}, {1999.0, 999.0}));
   EXPECT_TRUE(explicit_ice_field(mixed, {0.0, 0.0}, {2000.0, 1000.0}).ok());
   mixed.push_back(rectangle_polygon({1500.0, 500.0}, {1501.0, 501.0}));
-  const Result<IceField> inside = explicit_ice_field(mixed, {0.0, 0.0}, {2000.0, 1000.0});
-  ASSERT_FALSE(inside.ok());
-  EXPECT_EQ(inside.status().field(), (FieldRef{FieldId::kIceFloesM, 10001}));
-  EXPECT_NE(inside.status().message().find("overlaps floe 10000"), std::string::npos)
-      << inside.status().message();
+  expect_floe_refused(mixed, {0.0, 0.0}, {2000.0, 1000.0}, 10001, "overlaps floe 10000");
 }
 
 // --- Open water and bad input.
