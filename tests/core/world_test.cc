@@ -28,6 +28,22 @@ WorldParams still_water() {
   return p;
 }
 
+// Steps `world` until its time reaches `end_s`, calling `check(t)` after each step from
+// `from_s` on, and stops at the first fatal failure (an ASSERT in `check`); the number of
+// steps checked.
+template <class Check>
+int check_steps(World& world, double from_s, double end_s, const Check& check) {
+  int checked = 0;
+  while (world.time() < end_s && !::testing::Test::HasFatalFailure()) {
+    world.step();
+    const double t = world.time();
+    if (t < from_s) continue;
+    check(t);
+    ++checked;
+  }
+  return checked;
+}
+
 // A floe released at rest in a current: m du/dt = -k u^2 with u = V - v, so
 // v(t) = V - V / (1 + k V t / m) and x(t) = V t - (m / k) ln(1 + k V t / m).
 TEST(WorldHydrodynamics, FreeDriftFollowsTheQuadraticDragSolution) {
@@ -44,11 +60,7 @@ TEST(WorldHydrodynamics, FreeDriftFollowsTheQuadraticDragSolution) {
   const double D = world.size(b), A = world.area(b), h = 1.0;
   const double k = kWaterDensity * (0.5 * 1.0 * h * D + 0.002 * A);
   EXPECT_NEAR(world.water_drag_force(b).x, k * V * V, 1e-9 * k * V * V);
-  int checked = 0;
-  while (world.time() < 300.0) {
-    world.step();
-    const double t = world.time();
-    if (t < 20.0) continue;
+  const int checked = check_steps(world, 20.0, 300.0, [&](double t) {
     const double s = 1.0 + k * V * t / m;
     const double v_exact = V - V / s;
     const double x_exact = V * t - (m / k) * std::log(s);
@@ -56,8 +68,7 @@ TEST(WorldHydrodynamics, FreeDriftFollowsTheQuadraticDragSolution) {
     ASSERT_NEAR(world.twist(b).velocity.x, v_exact, 0.01 * v_exact) << "t = " << t;
     ASSERT_NEAR(world.pose(b).position.x, x_exact, 0.01 * x_exact) << "t = " << t;
     EXPECT_NEAR(world.pose(b).position.y, 0.0, 1e-9);
-    ++checked;
-  }
+  });
   EXPECT_GT(checked, 100);
 }
 
@@ -73,16 +84,11 @@ TEST(WorldHydrodynamics, SpinDownFollowsTheRotationalDragSolution) {
   ASSERT_TRUE(world.set_time_step(world.stable_time_step(0.1), 0.1, false).ok());
   const double J = world.yaw_inertia(b), D = world.size(b), w0 = 0.2;
   const double k = 0.5 * 1.0 * kWaterDensity * (1.0 * D) * std::pow(D / 2, 2) * (D / 4);
-  int checked = 0;
-  while (world.time() < 600.0) {
-    world.step();
-    const double t = world.time();
-    if (t < 5.0) continue;
+  const int checked = check_steps(world, 5.0, 600.0, [&](double t) {
     const double s = 1.0 + k * w0 * t / J;
     ASSERT_NEAR(world.twist(b).yaw_rate, w0 / s, 0.01 * w0 / s) << "t = " << t;
     ASSERT_NEAR(world.pose(b).yaw, (J / k) * std::log(s), 0.01 * (J / k) * std::log(s));
-    ++checked;
-  }
+  });
   EXPECT_GT(checked, 100);
   EXPECT_LT(world.twist(b).yaw_rate, 0.5 * w0);  // the test ran long enough to matter
 }
