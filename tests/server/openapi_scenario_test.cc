@@ -116,23 +116,24 @@ std::string json_type(FieldKind k) {
   return "?";
 }
 
+// One end of the schema's range: `keyword` with the end's value and `exclusive` with its
+// openness where the end is finite, neither where it is infinite.
+void expect_range_end(const json& s, bool finite, double end, bool open, const char* keyword,
+                      const char* exclusive) {
+  if (!finite) {
+    EXPECT_FALSE(s.contains(keyword) || s.contains(exclusive)) << s.dump();
+    return;
+  }
+  ASSERT_TRUE(s.contains(keyword)) << s.dump();
+  EXPECT_EQ(s[keyword].get<double>(), end);
+  EXPECT_EQ(s.value(exclusive, false), open);
+}
+
 // The schema's range is exactly the table's bounds (no keyword for an infinite end).
 void expect_bounds(const json& s, const api::Bounds& b, const std::string& where) {
   SCOPED_TRACE(where);
-  if (b.has_lo()) {
-    ASSERT_TRUE(s.contains("minimum")) << s.dump();
-    EXPECT_EQ(s["minimum"].get<double>(), b.lo);
-    EXPECT_EQ(s.value("exclusiveMinimum", false), b.lo_open);
-  } else {
-    EXPECT_FALSE(s.contains("minimum") || s.contains("exclusiveMinimum")) << s.dump();
-  }
-  if (b.has_hi()) {
-    ASSERT_TRUE(s.contains("maximum")) << s.dump();
-    EXPECT_EQ(s["maximum"].get<double>(), b.hi);
-    EXPECT_EQ(s.value("exclusiveMaximum", false), b.hi_open);
-  } else {
-    EXPECT_FALSE(s.contains("maximum") || s.contains("exclusiveMaximum")) << s.dump();
-  }
+  expect_range_end(s, b.has_lo(), b.lo, b.lo_open, "minimum", "exclusiveMinimum");
+  expect_range_end(s, b.has_hi(), b.hi, b.hi_open, "maximum", "exclusiveMaximum");
 }
 
 // A property of the document against its table entry, for one type.
