@@ -114,18 +114,13 @@ TEST_P(JobStoreConformance, ListsNewestFirstWithLimitCursorAndStatusFilter) {
   accepted.status = kAccepted;
   accepted.limit = 3;
   accepted.before_id = ids[10];  // only ids[5..9] qualify
-  auto a = store_->list(accepted);
-  ASSERT_TRUE(a.ok()) << a.status().message();
-  ASSERT_EQ(a->jobs.size(), 3u);
-  EXPECT_EQ(a->jobs[0].id, ids[9]);
-  EXPECT_EQ(a->jobs[2].id, ids[7]);
-  EXPECT_EQ(a->next_before_id, ids[7]);
-  accepted.before_id = a->next_before_id;
-  a = store_->list(accepted);
-  ASSERT_TRUE(a.ok());
-  ASSERT_EQ(a->jobs.size(), 2u);
-  EXPECT_EQ(a->jobs[1].id, ids[5]);
-  EXPECT_EQ(a->next_before_id, 0);
+  const Page a = list_page(accepted);
+  EXPECT_EQ(a.ids, (std::vector<int64_t>{ids[9], ids[8], ids[7]}));
+  EXPECT_EQ(a.next_before_id, ids[7]);
+  accepted.before_id = a.next_before_id;
+  const Page rest = list_page(accepted);
+  EXPECT_EQ(rest.ids, (std::vector<int64_t>{ids[6], ids[5]}));
+  EXPECT_EQ(rest.next_before_id, 0);
 }
 
 TEST_P(JobStoreConformance, ListAndCountRejectBadArguments) {
@@ -567,11 +562,8 @@ TEST_P(JobStoreConformance, RequeuesJobsOfDeadOwnersAndExpiredLeases) {
   ASSERT_TRUE(n.ok()) << n.status().message();
   EXPECT_EQ(*n, 2);
 
-  const JobRecord d = get(dead);
-  EXPECT_EQ(d.status, kAccepted);
+  const JobRecord d = expect_back_in_queue(dead, 1);
   EXPECT_EQ(d.progress, 0.0);
-  EXPECT_EQ(d.lease_owner, "");
-  EXPECT_EQ(d.attempts, 1);
   EXPECT_EQ(d.started, at(10));
   EXPECT_EQ(get(expired).status, kAccepted);
   EXPECT_EQ(get(live).status, kRunning);
@@ -705,17 +697,12 @@ TEST_P(JobStoreConformance, ListFiltersBySubmitterAndRecordsIt) {
   ListQuery q;
   q.submitted_by = "alice";
   q.limit = 2;
-  auto p = store_->list(q);
-  ASSERT_TRUE(p.ok()) << p.status().message();
-  ASSERT_EQ(p->jobs.size(), 2u);
-  EXPECT_EQ(p->jobs[0].id, alice[2]);
-  EXPECT_EQ(p->jobs[1].id, alice[1]);
-  q.before_id = p->next_before_id;
-  p = store_->list(q);
-  ASSERT_TRUE(p.ok());
-  ASSERT_EQ(p->jobs.size(), 1u);
-  EXPECT_EQ(p->jobs[0].id, alice[0]);
-  EXPECT_EQ(p->next_before_id, 0);
+  const Page p = list_page(q);
+  EXPECT_EQ(p.ids, (std::vector<int64_t>{alice[2], alice[1]}));
+  q.before_id = p.next_before_id;
+  const Page rest = list_page(q);
+  EXPECT_EQ(rest.ids, std::vector<int64_t>{alice[0]});
+  EXPECT_EQ(rest.next_before_id, 0);
 
   ListQuery running;
   running.submitted_by = "bob";

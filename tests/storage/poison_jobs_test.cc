@@ -79,10 +79,7 @@ TEST_P(PoisonJobs, ReleaseRequeuesTheOwnersRunningJobsWithoutCountingTheClaim) {
   auto n = store_->release("me");
   ASSERT_TRUE(n.ok()) << n.status().message();
   EXPECT_EQ(*n, 1);
-  const JobRecord j = get(mine);
-  EXPECT_EQ(j.status, kAccepted);
-  EXPECT_EQ(j.attempts, 0);
-  EXPECT_EQ(j.lease_owner, "");
+  expect_back_in_queue(mine, 0);
   EXPECT_EQ(get(theirs).status, kRunning);
   EXPECT_EQ(get(queued).status, kAccepted);
   // Stopping many times never brings a job to its limit.

@@ -20,6 +20,7 @@
 #include <mutex>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "storage/job_store.h"
 #include "storage/pg_connection.h"
@@ -260,6 +261,30 @@ class JobStoreSuite : public ::testing::TestWithParam<Backend> {
     auto n = store_->count(status);
     EXPECT_TRUE(n.ok()) << n.status().message();
     return n.ok() ? *n : -1;
+  }
+  // One page of a listing: the ids in the order listed, and the cursor to the next page
+  // (0: none).
+  struct Page {
+    std::vector<int64_t> ids;
+    int64_t next_before_id = -1;
+  };
+  Page list_page(const storage::ListQuery& q) {
+    auto p = store_->list(q);
+    EXPECT_TRUE(p.ok()) << p.status().message();
+    Page page;
+    if (!p.ok()) return page;
+    for (const storage::JobRecord& j : p->jobs) page.ids.push_back(j.id);
+    page.next_before_id = p->next_before_id;
+    return page;
+  }
+  // Job `id` back in the queue (accepted, owned by nobody) after `attempts` counted runs;
+  // its record, for the caller's further checks.
+  storage::JobRecord expect_back_in_queue(int64_t id, int attempts) {
+    const storage::JobRecord j = get(id);
+    EXPECT_EQ(j.status, storage::kAccepted) << "job " << id;
+    EXPECT_EQ(j.lease_owner, "") << "job " << id;
+    EXPECT_EQ(j.attempts, attempts) << "job " << id;
+    return j;
   }
 
   std::unique_ptr<StoreBackend> backend_;
