@@ -349,17 +349,18 @@ TEST(IceField, ExplicitFieldAcceptsAValidSet) {
   EXPECT_EQ(r->report.histogram.counts.front(), 1);
 }
 
-// explicit_ice_field's refusal of `floes`: it must name floe `index` and say `says`.
-Status expect_floe_refused(const std::vector<Poly>& floes, Vec2 lo, Vec2 hi, std::size_t index,
-                           const std::string& says) {
+// explicit_ice_field's refusal of `floes`: it must name floe `index` and say `says`. Its
+// code, for the callers that check it.
+StatusCode expect_floe_refused(const std::vector<Poly>& floes, Vec2 lo, Vec2 hi, std::size_t index,
+                               const std::string& says) {
   const Result<IceField> r = explicit_ice_field(floes, lo, hi);
   if (r.ok()) {
     ADD_FAILURE() << "accepted; floe " << index << " should have been refused (" << says << ")";
-    return Status::Ok();
+    return StatusCode::kOk;
   }
   EXPECT_EQ(r.status().field(), (FieldRef{FieldId::kIceFloesM, index}));
   EXPECT_NE(r.status().message().find(says), std::string::npos) << r.status().message();
-  return r.status();
+  return r.status().code();
 }
 
 TEST(IceField, ExplicitFieldRejectsBadFloesWithTheirPath) {
@@ -369,7 +370,7 @@ TEST(IceField, ExplicitFieldRejectsBadFloesWithTheirPath) {
     // index and names the first offending pair in (later, earlier) index order.
     std::vector<Poly> floes = SquareLattice(5, 4);
     floes[7] = rectangle_polygon({28.0, 1.0}, {38.0, 9.0});
-    EXPECT_EQ(expect_floe_refused(floes, lo, hi, 7, "floe 7 overlaps floe 2").code(),
+    EXPECT_EQ(expect_floe_refused(floes, lo, hi, 7, "floe 7 overlaps floe 2"),
               StatusCode::kInvalidArgument);
   }
   {  // A floe inside another (containment).
