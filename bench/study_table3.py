@@ -6,7 +6,7 @@ the POST to the last result (docs/performance.md, "A whole study").
 
     python3 bench/study_table3.py build/release/server/icedem [--workers 2] [--seeds 1]
 
-Exits 1 if a job did not succeed. Time it as a whole command with farm-bench for a
+Exits 1 if a job did not succeed. Time it as a whole command (several runs) for a
 figure with its spread; the printed time excludes the server's start and stop.
 """
 import argparse
