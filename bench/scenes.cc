@@ -2,11 +2,11 @@
 //
 //   icedem_scenes [--duration S] [--list] [SCENE ...]      (no scene: drift-field)
 //
-// Each prints floes, steps, wall seconds, floe-steps per second, mean contacts per floe
-// and the process's peak resident memory. Timing uses the wall clock outside
-// World::step, which itself reads no clock. --duration S simulates S seconds instead
-// of the scene's own duration (a profiler's shorter look at a large scene). The scenes
-// are listed in scene_world.h.
+// Each prints floes, steps, wall seconds, floe-steps per second, mean contacts per floe,
+// the process's peak resident memory and how often the broad phase rebuilt its
+// candidate list. Timing uses the wall clock outside World::step, which itself reads no
+// clock. --duration S simulates S seconds instead of the scene's own duration (a
+// profiler's shorter look at a large scene). The scenes are listed in scene_world.h.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -42,10 +42,11 @@ void run_scene(const SceneSpec& spec) {
   const double floe_steps = floes * static_cast<double>(steps);
   std::printf(
       "%-18s floes %6.0f  steps %7lld  dt %.4f s  wall %8.3f s  floe-steps/s %10.0f  "
-      "contacts/floe %.3f  ice load %.3g N  peak RSS %ld MiB\n",
+      "contacts/floe %.3f  ice load %.3g N  peak RSS %ld MiB  broad-phase rebuilds %llu\n",
       spec.name, floes, static_cast<long long>(steps), world.time_step(), wall_s,
       floe_steps / wall_s, contact_sum / std::max(1.0, static_cast<double>(steps)) / floes,
-      norm(world.contact_load(0).force), peak_rss_kib() / 1024);
+      norm(world.contact_load(0).force), peak_rss_kib() / 1024,
+      static_cast<unsigned long long>(world.broad_phase().rebuilds()));
 }
 
 }  // namespace

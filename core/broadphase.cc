@@ -297,6 +297,109 @@ void BroadPhase::find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t
   }
 }
 
+namespace {
+
+// The margin is this fraction of the mean small-body box side. Measured on the kulluk
+// preset (50 m floes drifting at about 0.5 m/s, steps of about 0.06 s; docs/performance.md):
+// the candidates grow with m/D (the neighbours within 2m of a floe's box), the rebuilds
+// fall as D/m, and near 0.05 (2.5 m for 50 m floes, some 80 steps of drift between
+// rebuilds) the sum of the two is near its minimum and flat.
+constexpr double kSkinFraction = 0.05;
+
+// Below this many candidates a chunk of the filter costs less than handing it to a
+// thread (a candidate is a box test, some ten instructions).
+constexpr std::size_t kMinChunkCandidates = 8192;
+
+}  // namespace
+
+bool SkinBroadPhase::still_valid(std::span<const Aabb> boxes,
+                                 std::span<const uint8_t> is_large) const {
+  const std::size_t n = boxes.size();
+  if (grown_.size() != n || is_large_.size() != n) return false;
+  if (n > 0 && std::memcmp(is_large_.data(), is_large.data(), n) != 0) return false;
+  // In blocks, without a branch inside one: nearly every call passes, and a failing one
+  // stops at the end of its block.
+  constexpr std::size_t kBlock = 256;
+  for (std::size_t begin = 0; begin < n; begin += kBlock) {
+    const std::size_t end = std::min(n, begin + kBlock);
+    unsigned inside = 1;
+    for (std::size_t k = begin; k < end; ++k) {
+      const Aabb& b = boxes[k];
+      const Aabb& g = grown_[k];
+      inside &= static_cast<unsigned>(g.lo.x <= b.lo.x) & static_cast<unsigned>(g.lo.y <= b.lo.y) &
+                static_cast<unsigned>(b.hi.x <= g.hi.x) & static_cast<unsigned>(b.hi.y <= g.hi.y);
+    }
+    if (inside == 0) return false;
+  }
+  return true;
+}
+
+void SkinBroadPhase::rebuild(std::span<const Aabb> boxes, std::span<const uint8_t> is_large) {
+  ++rebuilds_;
+  const std::size_t n = boxes.size();
+  double side_sum = 0.0;
+  std::size_t small = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (is_large[k] != 0) continue;
+    side_sum += (boxes[k].hi.x - boxes[k].lo.x) + (boxes[k].hi.y - boxes[k].lo.y);
+    ++small;
+  }
+  // No small body: no pair either way, and m = 0 keeps the grown boxes the boxes.
+  margin_m_ = small > 0 ? kSkinFraction * side_sum / (2.0 * static_cast<double>(small)) : 0.0;
+  // lo - m <= lo and hi + m >= hi for any finite m >= 0, rounding included: each box
+  // lies in its grown box at the rebuild itself.
+  grown_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    grown_[k] = {{boxes[k].lo.x - margin_m_, boxes[k].lo.y - margin_m_},
+                 {boxes[k].hi.x + margin_m_, boxes[k].hi.y + margin_m_}};
+  }
+  is_large_.assign(is_large.begin(), is_large.end());
+  grid_.find_pairs(grown_, is_large_, &candidates_);
+}
+
+void SkinBroadPhase::find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t> is_large,
+                                std::vector<BodyPair>* pairs, TaskRunner* runner) {
+  assert(boxes.size() == is_large.size());
+  ++calls_;
+  if (!still_valid(boxes, is_large)) rebuild(boxes, is_large);
+
+  // Every candidate is written to its slot and kept by advancing the count when the
+  // boxes overlap (the grid's test, branch-free), so the kept ones stay in order.
+  const std::size_t count = candidates_.size();
+  pairs->resize(count);
+  const auto filter = [&](std::size_t from, std::size_t to) {
+    BodyPair* const out = pairs->data() + from;
+    std::size_t kept = 0;
+    for (std::size_t k = from; k < to; ++k) {
+      const BodyPair p = candidates_[k];
+      out[kept] = p;
+      kept += overlap_flag(boxes[p.first], boxes[p.second]);
+    }
+    return kept;
+  };
+  const std::size_t threads = runner != nullptr ? runner->concurrency() : 1;
+  const std::size_t chunks =
+      threads == 1 ? 1 : std::clamp<std::size_t>(count / kMinChunkCandidates, 1, 2 * threads);
+  if (chunks == 1) {
+    pairs->resize(filter(0, count));
+    return;
+  }
+  // Each chunk compacts its own range in place; the ranges are then joined in order.
+  const std::size_t per_chunk = (count + chunks - 1) / chunks;
+  chunk_found_.resize(chunks);
+  runner->run(chunks, [&](std::size_t c) {
+    chunk_found_[c] = filter(std::min(count, c * per_chunk), std::min(count, (c + 1) * per_chunk));
+  });
+  BodyPair* const out = pairs->data();
+  std::size_t kept = chunk_found_[0];
+  for (std::size_t c = 1; c < chunks; ++c) {
+    const std::size_t from = std::min(count, c * per_chunk);
+    std::memmove(out + kept, out + from, chunk_found_[c] * sizeof(BodyPair));
+    kept += chunk_found_[c];
+  }
+  pairs->resize(kept);
+}
+
 std::vector<BodyPair> find_pairs_brute_force(std::span<const Aabb> boxes,
                                              std::span<const uint8_t> is_large) {
   assert(boxes.size() == is_large.size());

@@ -17,6 +17,7 @@
 #include <span>
 #include <vector>
 
+#include "core/parallel.h"
 #include "core/polygon.h"
 
 namespace icedem {
@@ -60,6 +61,50 @@ class BroadPhase {
   std::vector<BodyPair> found_;      // pairs in grid order (written branch-free)
   std::vector<uint32_t> key_count_;  // counting-sort run starts over body indices
   uint64_t box_tests_ = 0;           // box tests in the last call
+};
+
+// The same pairs as BroadPhase, from a candidate (Verlet, or skin) list that is kept
+// from step to step. At a rebuild every box is grown by a margin m on each side, the
+// grid finds the pairs of grown boxes (the candidates, sorted) and each body's grown
+// box is kept. At a later call, if every body's box still lies inside its kept grown
+// box (and the small/large marks are unchanged), every overlapping pair is among the
+// candidates (A overlaps B, A inside A', B inside B' => A' overlaps B'), so the
+// candidates that pass the grid's own box test are exactly the grid's pairs, in the
+// same sorted order: the same bits, whatever happened before. Otherwise it rebuilds.
+// The call then costs a containment test per body and a box test per candidate,
+// instead of the grid's sort and neighbourhood tests, until a body has moved or turned
+// by about m. Large bodies are grown and tested the same way (a wall never moves, a
+// moored structure slowly).
+//
+// Thread safety: used by one thread at a time (it hands chunks to the runner itself).
+class SkinBroadPhase {
+ public:
+  // Writes into `pairs` exactly what BroadPhase::find_pairs(boxes, is_large, pairs)
+  // would. With a runner, the candidate filter runs in chunks on its threads, each chunk
+  // into its own slots, joined in chunk order (the same result for any thread count).
+  // REQUIRES: as BroadPhase::find_pairs.
+  void find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t> is_large,
+                  std::vector<BodyPair>* pairs, TaskRunner* runner = nullptr);
+
+  uint64_t calls() const { return calls_; }
+  uint64_t rebuilds() const { return rebuilds_; }
+  // Candidates kept since the last rebuild, and the margin they were found with, m.
+  std::size_t candidate_count() const { return candidates_.size(); }
+  double margin_m() const { return margin_m_; }
+
+ private:
+  // Every box inside its kept grown box, and the same marks.
+  bool still_valid(std::span<const Aabb> boxes, std::span<const uint8_t> is_large) const;
+  void rebuild(std::span<const Aabb> boxes, std::span<const uint8_t> is_large);
+
+  BroadPhase grid_;
+  std::vector<Aabb> grown_;               // per body: its box at the last rebuild, grown by m
+  std::vector<uint8_t> is_large_;         // the marks at the last rebuild
+  std::vector<BodyPair> candidates_;      // pairs of grown boxes, sorted
+  std::vector<std::size_t> chunk_found_;  // per chunk of the filter: pairs kept
+  double margin_m_ = 0.0;
+  uint64_t calls_ = 0;
+  uint64_t rebuilds_ = 0;
 };
 
 // Reference: every overlapping pair by the all-pairs test, sorted. For tests only.

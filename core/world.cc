@@ -365,7 +365,7 @@ void World::update_geometry(size_t from, size_t to) {
 }
 
 void World::compute_contact_forces() {
-  broad_phase_.find_pairs(boxes_, is_large_, &pairs_);
+  broad_phase_.find_pairs(boxes_, is_large_, &pairs_, task_runner_);
   // Room for every candidate to be a contact: records and histories are written in
   // place, and the slot of a pair that turns out not to touch is reused by the next.
   const size_t candidates = pairs_.size();

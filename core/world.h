@@ -203,6 +203,8 @@ class World {
   Wrench contact_load(BodyId b) const { return {contact_force_[b], contact_moment_[b]}; }
   Wrench external_load(BodyId b) const { return {external_force_[b], external_moment_[b]}; }
   const StepStats& stats() const { return stats_; }
+  // The broad phase: how often it rebuilt its candidate list (a cost, not a result).
+  const SkinBroadPhase& broad_phase() const { return broad_phase_; }
   std::span<const ContactRecord> contacts() const { return {contacts_.data(), contact_count_}; }
   const WorldParams& params() const { return params_; }
   Vec2 water_drag_force(BodyId b) const;
@@ -305,7 +307,7 @@ class World {
 
   // Contacts: candidate pairs of this step and the history of the touching pairs,
   // both sorted by pair, merged in one pass each step.
-  BroadPhase broad_phase_;
+  SkinBroadPhase broad_phase_;  // the grid's pairs, from a list kept across steps
   std::vector<BodyPair> pairs_;
   // A pair as one sortable key: first in the high half, second in the low half.
   static uint64_t pair_key(BodyPair p) {

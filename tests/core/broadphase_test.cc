@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/parallel.h"
 #include "core/random.h"
 
 namespace icedem {
@@ -416,6 +417,141 @@ TEST(BroadPhase, BoxTestsCountLargeBodiesAgainstEverySmallOne) {
   // cells, so just bound it).
   EXPECT_GE(bp.last_box_tests(), 20u);
   EXPECT_LE(bp.last_box_tests(), 20u + 45u);
+}
+
+// ---------------------------------------------------------------- candidate list
+
+// A runner that says it has `threads` threads and runs the tasks in reverse order on
+// the calling thread: a result that depended on chunking or task order would differ.
+class ReversedTaskRunner final : public TaskRunner {
+ public:
+  explicit ReversedTaskRunner(std::size_t threads) : threads_(threads) {}
+  std::size_t concurrency() const override { return threads_; }
+  void run(std::size_t tasks, TaskFunction f) override {
+    for (std::size_t t = tasks; t-- > 0;) f(t);
+  }
+
+ private:
+  std::size_t threads_;
+};
+
+// A drifting pack: a structure and four walls first (as World numbers them), then `n`
+// floe boxes of 20-80 m, each floe moving with its own velocity and growing or
+// shrinking its box a little (a turning floe), the structure drifting slowly, the
+// walls fixed.
+struct MovingField {
+  Field field;
+  std::vector<Vec2> velocity_m_s;
+
+  MovingField(int n, uint64_t seed) {
+    Rng rng(seed);
+    add_structure_and_walls(&field);
+    velocity_m_s = {{0.1, 0.05}, {0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}};
+    add_floes(&field, &rng, n, 20.0, 80.0, kDomainX, kDomainY);
+    while (velocity_m_s.size() < field.boxes.size()) {
+      velocity_m_s.push_back({rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)});
+    }
+  }
+  void advance(double dt_s, Rng* rng) {
+    for (std::size_t k = 0; k < field.boxes.size(); ++k) {
+      Aabb& b = field.boxes[k];
+      const Vec2 d = dt_s * velocity_m_s[k];
+      const double turn = field.is_large[k] != 0 ? 0.0 : rng->uniform(-0.01, 0.01);
+      b.lo = b.lo + d - Vec2{turn, turn};
+      b.hi = b.hi + d + Vec2{turn, turn};
+    }
+  }
+};
+
+TEST(SkinBroadPhase, EqualsGridAndBruteForceOnEveryStepOfAMovingPack) {
+  MovingField moving(1500, 71);
+  Rng rng(72);
+  SkinBroadPhase skin;
+  BroadPhase grid;
+  std::vector<BodyPair> from_skin, from_grid;
+  constexpr int kSteps = 400;
+  constexpr double kDt = 0.25;  // s: 0.25 m a step at 1 m/s, a margin's worth in ~10 steps
+  for (int step = 0; step < kSteps; ++step) {
+    moving.advance(kDt, &rng);
+    const Field& f = moving.field;
+    skin.find_pairs(f.boxes, f.is_large, &from_skin);
+    grid.find_pairs(f.boxes, f.is_large, &from_grid);
+    ASSERT_EQ(from_skin, from_grid) << "step " << step;
+    if (step % 50 == 0) {
+      ASSERT_EQ(from_skin, find_pairs_brute_force(f.boxes, f.is_large)) << "step " << step;
+    }
+  }
+  // The list was both kept and rebuilt: the mean box side is 50 m, so the margin
+  // (5% of it) is 2.5 m, which a floe at up to sqrt(2) m/s leaves after at least
+  // 2.5 / (sqrt(2) * 0.25) ~ 7 steps; the fastest of 1,500 floes sets the pace.
+  EXPECT_EQ(skin.calls(), uint64_t{kSteps});
+  EXPECT_GT(skin.rebuilds(), uint64_t{kSteps / 20});
+  EXPECT_LT(skin.rebuilds(), uint64_t{kSteps / 4});
+  EXPECT_NEAR(skin.margin_m(), 2.5, 0.1);
+  EXPECT_GT(skin.candidate_count(), from_grid.size());
+}
+
+TEST(SkinBroadPhase, ChunkedFilterGivesTheSameList) {
+  MovingField moving(4000, 81);
+  Rng rng(82);
+  SkinBroadPhase serial, chunked;
+  ReversedTaskRunner runner(3);
+  std::vector<BodyPair> a, b;
+  for (int step = 0; step < 40; ++step) {
+    moving.advance(0.25, &rng);
+    serial.find_pairs(moving.field.boxes, moving.field.is_large, &a);
+    chunked.find_pairs(moving.field.boxes, moving.field.is_large, &b, &runner);
+    ASSERT_EQ(a, b) << "step " << step;
+  }
+  // Enough candidates for several chunks (at least 2 x 8192), so chunks were joined.
+  EXPECT_GT(chunked.candidate_count(), std::size_t{2 * 8192});
+  EXPECT_EQ(a, find_pairs_brute_force(moving.field.boxes, moving.field.is_large));
+}
+
+TEST(SkinBroadPhase, RebuildsWhenABodyJumpsOrTheBodiesChange) {
+  Field f;
+  f.add(0, 0, 10, 10);
+  f.add(20, 0, 30, 10);
+  f.add(0, 20, 10, 30);
+  SkinBroadPhase skin;
+  std::vector<BodyPair> pairs;
+  skin.find_pairs(f.boxes, f.is_large, &pairs);
+  EXPECT_TRUE(pairs.empty());
+  EXPECT_EQ(skin.rebuilds(), 1u);
+  EXPECT_DOUBLE_EQ(skin.margin_m(), 0.5);  // 5% of the 10 m sides
+
+  // Within the margin: kept, and the pair that now touches is found from the list.
+  f.boxes[1] = {{10.0, 0.0}, {20.0, 10.0}};  // was 20-30: too far, jumped 10 m
+  skin.find_pairs(f.boxes, f.is_large, &pairs);
+  EXPECT_EQ(skin.rebuilds(), 2u);
+  EXPECT_EQ(pairs, (std::vector<BodyPair>{{0, 1}}));
+  f.boxes[1] = {{10.4, 0.0}, {20.4, 10.0}};  // 0.4 m: inside the grown box
+  skin.find_pairs(f.boxes, f.is_large, &pairs);
+  EXPECT_EQ(skin.rebuilds(), 2u);
+  EXPECT_TRUE(pairs.empty());
+  f.boxes[1] = {{10.0, 0.0}, {20.0, 10.0}};  // back to touching (touching counts)
+  skin.find_pairs(f.boxes, f.is_large, &pairs);
+  EXPECT_EQ(skin.rebuilds(), 2u);
+  EXPECT_EQ(pairs, (std::vector<BodyPair>{{0, 1}}));
+
+  // Marks changed: 0 and 1 both large now, a pair never reported.
+  f.is_large[0] = 1;
+  f.is_large[1] = 1;
+  skin.find_pairs(f.boxes, f.is_large, &pairs);
+  EXPECT_EQ(skin.rebuilds(), 3u);
+  EXPECT_TRUE(pairs.empty());
+
+  // A body more (or fewer): rebuilt.
+  f.add(5, 5, 25, 25);
+  skin.find_pairs(f.boxes, f.is_large, &pairs);
+  EXPECT_EQ(skin.rebuilds(), 4u);
+  EXPECT_EQ(pairs, find_pairs_brute_force(f.boxes, f.is_large));
+  EXPECT_EQ(pairs.size(), 3u);  // the new floe touches all three
+
+  // No bodies at all.
+  const Field empty;
+  skin.find_pairs(empty.boxes, empty.is_large, &pairs);
+  EXPECT_TRUE(pairs.empty());
 }
 
 }  // namespace
