@@ -299,11 +299,11 @@ void BroadPhase::find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t
 
 namespace {
 
-// The margin is this fraction of the mean small-body box side. Measured on the kulluk
-// preset (50 m floes drifting at about 0.5 m/s, steps of about 0.06 s; docs/performance.md):
-// the candidates grow with m/D (the neighbours within 2m of a floe's box), the rebuilds
-// fall as D/m, and near 0.05 (2.5 m for 50 m floes, some 80 steps of drift between
-// rebuilds) the sum of the two is near its minimum and flat.
+// The margin is this fraction of the mean small-body box side. The candidates grow
+// with m/D (the neighbours within 2m of a floe's box) and the rebuilds fall as D/m;
+// for the kulluk preset's 50 m floes (a rebuild every 58 steps at c = 0.9) the sum is
+// near its minimum and flat: callgrind over 300 s at c = 0.9 counts 12.81e9 / 12.79e9
+// / 12.84e9 instructions at 0.025 / 0.05 / 0.1 (167 / 84 / 43 rebuilds in 4,842 steps).
 constexpr double kSkinFraction = 0.05;
 
 // Below this many candidates a chunk of the filter costs less than handing it to a
