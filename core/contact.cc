@@ -19,10 +19,7 @@ Vec2 unit_or(Vec2 v, Vec2 fallback) {
 
 }  // namespace
 
-ContactResult evaluate_contact(const ContactBody& i, const ContactBody& j,
-                               const PairConstants& pair, const ContactLaw& law, double dt,
-                               ContactHistory* history) {
-  const ContactParams& params = law.params;
+Overlap contact_overlap(const ContactBody& i, const ContactBody& j, bool expect_contact) {
   // The clipper clips the first polygon by the edge lines of the second, skipping the
   // lines that cannot cut it: it is cheaper with the polygon of fewer vertices first
   // (the floe against a 64-gon structure). Putting a wall second whatever the counts
@@ -32,24 +29,33 @@ ContactResult evaluate_contact(const ContactBody& i, const ContactBody& j,
   const bool i_first = i.outline.size() <= j.outline.size();
   const ContactBody& first = i_first ? i : j;
   const ContactBody& second = i_first ? j : i;
-  // Initialised from the call (no default-constructed overlap assigned over).
-  const Overlap o = [&] {
-    if (first.box == nullptr || second.box == nullptr) {
-      return intersect_convex(first.outline, second.outline);
-    }
-    if (first.frame == nullptr || second.frame == nullptr) {
-      return intersect_convex(first.outline, second.outline, *first.box, *second.box);
-    }
-    // A pair that touched at the previous step most likely still does: the clipper's
-    // test for a separating line would be wasted on it (the result is the same).
-    return intersect_convex(first.outline, second.outline, *first.box, *second.box, *first.frame,
-                            *second.frame, history->area_prev > 0.0);
-  }();
+  if (first.box == nullptr || second.box == nullptr) {
+    return intersect_convex(first.outline, second.outline);
+  }
+  if (first.frame == nullptr || second.frame == nullptr) {
+    return intersect_convex(first.outline, second.outline, *first.box, *second.box);
+  }
+  return intersect_convex(first.outline, second.outline, *first.box, *second.box, *first.frame,
+                          *second.frame, expect_contact);
+}
+
+ContactResult evaluate_contact(const ContactBody& i, const ContactBody& j,
+                               const PairConstants& pair, const ContactLaw& law, double dt,
+                               ContactHistory* history) {
+  // A pair that touched at the previous step most likely still does: the clipper's
+  // test for a separating line would be wasted on it (the result is the same).
+  const Overlap o = contact_overlap(i, j, history->area_prev > 0.0);
   if (!(o.area > 0.0)) {
     *history = {};
     return {};
   }
+  return contact_law(i, j, o, pair, law, dt, history);
+}
 
+ContactResult contact_law(const ContactBody& i, const ContactBody& j, const Overlap& o,
+                          const PairConstants& pair, const ContactLaw& law, double dt,
+                          ContactHistory* history) {
+  const ContactParams& params = law.params;
   // Normal and tangent (item 2). n points from i into j: we orient it with the smaller
   // body's centroid, which lies close behind the overlap (a wall's centroid can be a
   // kilometre away and says nothing about the side it was hit on).

@@ -89,4 +89,16 @@ ContactResult evaluate_contact(const ContactBody& i, const ContactBody& j,
                                const PairConstants& pair, const ContactLaw& law, double dt,
                                ContactHistory* history);
 
+// evaluate_contact in its two halves, for a caller that has most of its candidate pairs
+// apart (a dense pack): it can clip first, and resolve the pair's constants, fetch its
+// history and write a result only for the pairs that touch. Together they give
+// evaluate_contact's result and history to the bit.
+// The overlap of i and j; `expect_contact` is the clipper's hint (clip.h): pass
+// history.area_prev > 0, as evaluate_contact does.
+Overlap contact_overlap(const ContactBody& i, const ContactBody& j, bool expect_contact);
+// The law given that overlap, updating `history` in place. REQUIRES: o.area > 0.
+ContactResult contact_law(const ContactBody& i, const ContactBody& j, const Overlap& o,
+                          const PairConstants& pair, const ContactLaw& law, double dt,
+                          ContactHistory* history);
+
 }  // namespace icedem

@@ -422,17 +422,19 @@ void World::compute_contact_forces() {
     const size_t chunks =
         threads == 1 ? 1
                      : std::max<size_t>(1, std::min(4 * threads, (end - begin) / kMinChunkPairs));
+    if (chunks == 1) {
+      // One chunk: evaluated straight into the next free slots and summed as it goes,
+      // in the same order as the pass below (so the same bits), without writing the
+      // records to one place and reading them back, or moving them, in a second loop.
+      count += evaluate_pairs<true>(begin, end, count);
+      continue;
+    }
     const size_t chunk_pairs = (end - begin + chunks - 1) / chunks;
     if (chunk_contacts_.size() < chunks) chunk_contacts_.resize(chunks);
-    auto evaluate_chunk = [&](size_t c) {
+    task_runner_->run(chunks, [&](size_t c) {
       const size_t from = begin + c * chunk_pairs;
-      chunk_contacts_[c] = evaluate_pairs(from, std::min(end, from + chunk_pairs));
-    };
-    if (chunks == 1) {
-      evaluate_chunk(0);
-    } else {
-      task_runner_->run(chunks, evaluate_chunk);
-    }
+      chunk_contacts_[c] = evaluate_pairs<false>(from, std::min(end, from + chunk_pairs), from);
+    });
     for (size_t c = 0; c < chunks; ++c) {
       const size_t from = begin + c * chunk_pairs;
       for (size_t slot = from; slot < from + chunk_contacts_[c]; ++slot, ++count) {
@@ -452,7 +454,8 @@ void World::compute_contact_forces() {
   history_.swap(next_history_);
 }
 
-size_t World::evaluate_pairs(size_t begin, size_t end) {
+template <bool kAccumulate>
+size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot) {
   const ContactParams& cp = params_.contact;
   const uint64_t* const old_keys = history_keys_.data();
   const size_t old_count = history_keys_.size();
@@ -462,7 +465,7 @@ size_t World::evaluate_pairs(size_t begin, size_t end) {
                                                                 pair_key(pairs_[begin])) -
                                                old_keys)
                          : old_count;
-  size_t count = begin;
+  size_t count = first_slot;
   for (size_t p = begin; p < end; ++p) {
     const BodyPair& pair = pairs_[p];
     const BodyId i = pair.first, j = pair.second;
@@ -476,8 +479,12 @@ size_t World::evaluate_pairs(size_t begin, size_t end) {
 
     const uint64_t key = pair_key(pair);
     while (h < old_count && old_keys[h] < key) ++h;
-    ContactHistory* const history = &next_history_[count];
-    *history = h < old_count && old_keys[h] == key ? history_[h] : ContactHistory{};
+    const ContactHistory* const old = h < old_count && old_keys[h] == key ? &history_[h] : nullptr;
+    // evaluate_contact in its halves: most candidates that get this far do not touch,
+    // and for them nothing more is computed or written (no pair constants, no history
+    // copy, no zeroed result). A stored history always has area_prev > 0.
+    const Overlap o = contact_overlap(bi, bj, old != nullptr && old->area_prev > 0.0);
+    if (!(o.area > 0.0)) continue;
 
     // Pair constants: i < j and large bodies come first, so a floe is always j
     // unless both are floes.
@@ -493,15 +500,15 @@ size_t World::evaluate_pairs(size_t begin, size_t end) {
     } else {
       pc = {thickness_[j], mass_[j], cp.friction_ice_wall};
     }
-    // Constructed in place: the result is written straight into the record. The slot
-    // of a pair that turns out not to touch is reused by the next.
-    const ContactRecord* const record = ::new (&contacts_[count])
-        ContactRecord{i, j, evaluate_contact(bi, bj, pc, law_, dt_, history)};
-    if (!record->result.touching) continue;
+    ContactHistory* const history = &next_history_[count];
+    *history = old != nullptr ? *old : ContactHistory{};
+    // Constructed in place: the result is written straight into the record.
+    ::new (&contacts_[count]) ContactRecord{i, j, contact_law(bi, bj, o, pc, law_, dt_, history)};
     next_history_keys_[count] = key;
+    if constexpr (kAccumulate) accumulate_contact(count);
     ++count;
   }
-  return count - begin;
+  return count - first_slot;
 }
 
 void World::accumulate_contact(size_t slot) {

@@ -224,8 +224,10 @@ class World {
   void update_geometry(size_t from, size_t to);
   void compute_contact_forces();
   // Evaluates the candidates pairs_[begin, end): the touching ones' records, histories
-  // and keys go to the slots from `begin` on, in pair order; returns how many.
-  size_t evaluate_pairs(size_t begin, size_t end);
+  // and keys go to the slots from `first_slot` (<= begin) on, in pair order; returns how
+  // many. kAccumulate: also adds each to the sums (accumulate_contact) as it goes.
+  template <bool kAccumulate>
+  size_t evaluate_pairs(size_t begin, size_t end, size_t first_slot);
   // Adds the contact in slot `slot` to the forces, moments, loads and stats_.
   void accumulate_contact(size_t slot);
   void compute_water_forces();

@@ -1,0 +1,111 @@
+// World evaluates a contact in its two halves (contact_overlap, then contact_law only
+// for the pairs that touch); the plain evaluate_contact is the reference. The two must
+// agree to the bit on the result and on the updated history, touching or not.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <random>
+
+#include "core/contact.h"
+#include "core/polygon.h"
+
+namespace icedem {
+namespace {
+
+// A double in [lo, hi) from 53 random bits (the same on every standard library, unlike
+// std::uniform_real_distribution).
+double uniform(std::mt19937_64& g, double lo, double hi) {
+  return lo + (hi - lo) * static_cast<double>(g() >> 11) * 0x1p-53;
+}
+
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+bool same_bits(Vec2 a, Vec2 b) {
+  return same_bits(a.x, b.x) && same_bits(a.y, b.y);
+}
+
+void expect_same(const ContactResult& a, const ContactResult& b) {
+  EXPECT_EQ(a.touching, b.touching);
+  EXPECT_EQ(a.valid, b.valid);
+  EXPECT_EQ(a.pressure_capped, b.pressure_capped);
+  EXPECT_TRUE(same_bits(a.point, b.point));
+  EXPECT_TRUE(same_bits(a.normal, b.normal));
+  EXPECT_TRUE(same_bits(a.tangent, b.tangent));
+  EXPECT_TRUE(same_bits(a.area, b.area));
+  EXPECT_TRUE(same_bits(a.contact_length, b.contact_length));
+  EXPECT_TRUE(same_bits(a.normal_force, b.normal_force));
+  EXPECT_TRUE(same_bits(a.tangential_force, b.tangential_force));
+  EXPECT_TRUE(same_bits(a.pressure_pa, b.pressure_pa));
+  EXPECT_TRUE(same_bits(a.force_on_j, b.force_on_j));
+}
+
+// What World::evaluate_pairs does with the halves: a pair that does not overlap gets no
+// result and loses its history.
+ContactResult by_halves(const ContactBody& i, const ContactBody& j, const PairConstants& pair,
+                        const ContactLaw& law, double dt, ContactHistory* history) {
+  const Overlap o = contact_overlap(i, j, history->area_prev > 0.0);
+  if (!(o.area > 0.0)) {
+    *history = {};
+    return {};
+  }
+  return contact_law(i, j, o, pair, law, dt, history);
+}
+
+TEST(ContactHalves, OverlapThenLawIsEvaluateContactToTheBit) {
+  std::mt19937_64 g(20261221);
+  ContactParams capped;  // the defaults: pressure cap on, area-rate damping
+  ContactParams velocity = capped;
+  velocity.damping = NormalDamping::kNormalVelocity;
+  velocity.pressure_cp_pa = 1e3;  // so that the cap acts in some of the pairs
+  const ContactLaw laws[] = {ContactLaw(capped), ContactLaw(velocity)};
+  constexpr int kPairs = 4000;
+  int touching = 0;
+  for (int k = 0; k < kPairs; ++k) {
+    // Two floes some 20-60 m across, far from the origin as in a field, at distances
+    // from deep overlap to a little apart.
+    const Vec2 ci{uniform(g, -1e4, 1e4), uniform(g, -1e4, 1e4)};
+    const double ri = uniform(g, 10.0, 30.0), rj = uniform(g, 10.0, 30.0);
+    const double gap = uniform(g, 0.3, 1.1) * (ri + rj);
+    const double dir = uniform(g, 0.0, 6.283185307179586);
+    const Vec2 cj = ci + gap * Vec2{std::cos(dir), std::sin(dir)};
+    const std::vector<Vec2> pi =
+        regular_polygon(ci, ri, 3 + static_cast<int>(g() % 8), uniform(g, 0.0, 1.0));
+    const std::vector<Vec2> pj =
+        regular_polygon(cj, rj, 3 + static_cast<int>(g() % 8), uniform(g, 0.0, 1.0));
+    const Aabb box_i = polygon_bounds(pi), box_j = polygon_bounds(pj);
+    ContactBody bi{pi,
+                   polygon_centroid(pi),
+                   {uniform(g, -1, 1), uniform(g, -1, 1)},
+                   uniform(g, -0.1, 0.1),
+                   polygon_area(pi)};
+    ContactBody bj{pj,
+                   polygon_centroid(pj),
+                   {uniform(g, -1, 1), uniform(g, -1, 1)},
+                   uniform(g, -0.1, 0.1),
+                   polygon_area(pj)};
+    if (k % 2 == 0) {  // both clipper entries that take no frame
+      bi.box = &box_i;
+      bj.box = &box_j;
+    }
+    const PairConstants pair{1.0, uniform(g, 1e5, 1e6), 0.3};
+    const ContactLaw& law = laws[k % 3 == 0 ? 1 : 0];
+    // A pair new this step, or one with a history (area and spring) from the last.
+    ContactHistory old;
+    if (k % 4 != 0) old = {{uniform(g, -1e5, 1e5), uniform(g, -1e5, 1e5)}, uniform(g, 0.0, 50.0)};
+    ContactHistory h_plain = old, h_halves = old;
+    const ContactResult plain = evaluate_contact(bi, bj, pair, law, 0.01, &h_plain);
+    const ContactResult halves = by_halves(bi, bj, pair, law, 0.01, &h_halves);
+    expect_same(plain, halves);
+    EXPECT_TRUE(same_bits(h_plain.tangential_spring, h_halves.tangential_spring));
+    EXPECT_TRUE(same_bits(h_plain.area_prev, h_halves.area_prev));
+    touching += plain.touching ? 1 : 0;
+  }
+  // Both branches well exercised: touching pairs and pairs apart.
+  EXPECT_GT(touching, kPairs / 5);
+  EXPECT_LT(touching, kPairs * 4 / 5);
+}
+
+}  // namespace
+}  // namespace icedem
