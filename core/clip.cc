@@ -195,27 +195,29 @@ template <bool kChecked>
   return true;
 }
 
-// Whether every vertex of a (taken relative to the pair's origin o2, as the working
-// polygon holds it) is outside the edge line of b from b[j] to b[j + 1] by more than
-// kSeparationMargin * size * |dir|_1, with the side values computed as clip_by_line
-// computes them. See the separating-line shortcut in clip_convex.
+// Whether every vertex of a is outside the edge line of b from b[j] to b[j + 1] by more
+// than size * (kSeparationMargin * |dir|_1 + kSeparationTilt * size), the side values
+// computed as clip_by_line computes them but from the world coordinates directly, with
+// no pair origin. See the separating-line shortcut in clip_convex for the margin.
 constexpr double kSeparationMargin = 1e-10;
+constexpr double kSeparationTilt = 1e-13;
 [[gnu::always_inline]] inline bool wholly_outside(std::span<const Vec2> a, std::span<const Vec2> b,
-                                                  int j, V2 o2, double size) {
+                                                  int j, double size) {
   const int na = static_cast<int>(a.size());
   const int nb = static_cast<int>(b.size());
-  const V2 base = load2(&b[j].x) - o2;                                // b[j] - o
-  const V2 dir = (load2(&b[j + 1 == nb ? 0 : j + 1].x) - o2) - base;  // as in the clip loop
+  const V2 base = load2(&b[j].x);
+  const V2 dir = load2(&b[j + 1 == nb ? 0 : j + 1].x) - base;
   const V2 normal2{-dir[1], dir[0]};
   V2 hi = splat(-std::numeric_limits<double>::infinity());
   for (int k = 0; k < na; k += 2) {
-    // a[k] - o as the working polygon holds it; an odd count takes the last vertex twice.
-    const V2 d0 = ((load2(&a[k].x) - o2) - base) * normal2;
-    const V2 d1 = ((load2(&a[k + 1 < na ? k + 1 : k].x) - o2) - base) * normal2;
+    // An odd count takes the last vertex twice.
+    const V2 d0 = (load2(&a[k].x) - base) * normal2;
+    const V2 d1 = (load2(&a[k + 1 < na ? k + 1 : k].x) - base) * normal2;
     const V2 sk = V2{d0[1], d1[1]} + V2{d0[0], d1[0]};
     hi = sk > hi ? sk : hi;
   }
-  const double margin = kSeparationMargin * size * (std::abs(dir[0]) + std::abs(dir[1]));
+  const double margin =
+      size * (kSeparationMargin * (std::abs(dir[0]) + std::abs(dir[1])) + kSeparationTilt * size);
   // A NaN side value fails the comparison: no shortcut.
   return lane_bits(hi < splat(-margin)) == 3u;
 }
@@ -237,12 +239,8 @@ constexpr double kSeparationMargin = 1e-10;
         box_b.lo.y <= box_a.hi.y)) {
     return nullptr;
   }
-  const Vec2 o{0.5 * (std::max(box_a.lo.x, box_b.lo.x) + std::min(box_a.hi.x, box_b.hi.x)),
-               0.5 * (std::max(box_a.lo.y, box_b.lo.y) + std::min(box_a.hi.y, box_b.hi.y))};
-  *origin = o;
   const double size = std::max({box_a.hi.x - box_a.lo.x, box_a.hi.y - box_a.lo.y,
                                 box_b.hi.x - box_b.lo.x, box_b.hi.y - box_b.lo.y});
-  const V2 o2{o.x, o.y};
 
   // With frames: the signed distance from a's centre (its frame's origin) to each edge
   // line of b, positive inside, computed in b's frame, where the edge normals and
@@ -256,33 +254,57 @@ constexpr double kSeparationMargin = 1e-10;
     const double cy = fb.cos_yaw * d.y - fb.sin_yaw * d.x;
     const V2 cx2 = splat(cx);
     const V2 cy2 = splat(cy);
-    for (int j = 0; j < nb; j += 2) {
-      store2(dist + j,
-             cx2 * load2(fb.normal_x + j) + cy2 * load2(fb.normal_y + j) - load2(fb.offset + j));
+    // The least distance is tracked along, two lanes at a time (a NaN is never less);
+    // the lane past the last edge (nb odd) is left out of it.
+    V2 lo = splat(std::numeric_limits<double>::infinity());
+    int j = 0;
+    for (; j + 1 < nb; j += 2) {
+      const V2 dj =
+          cx2 * load2(fb.normal_x + j) + cy2 * load2(fb.normal_y + j) - load2(fb.offset + j);
+      store2(dist + j, dj);
+      lo = dj < lo ? dj : lo;
     }
+    if (j < nb) {
+      const V2 dj =
+          cx2 * load2(fb.normal_x + j) + cy2 * load2(fb.normal_y + j) - load2(fb.offset + j);
+      store2(dist + j, dj);
+      lo = splat(dj[0]) < lo ? splat(dj[0]) : lo;
+    }
+    const double least = lo[1] < lo[0] ? lo[1] : lo[0];
     // Separating-line shortcut. When a's centre is outside an edge line of b, a may lie
     // wholly outside it, and then the plain clipping ends with nothing: at that line's
     // pass the working polygon, made of a's vertices and of points interpolated
     // between them, is wholly outside (the pass returns false), unless an earlier pass
     // has already emptied it; neither edge test below skips such a line, as a is not
     // inside it. So testing a's vertices against that line, with a margin far above
-    // the rounding of the interpolated points and of the side values (each a few ulps
-    // of the pair's size times |dir|, over at most 2 kMaxPolygonVertices levels of
-    // interpolation: about 2e-13 size |dir|), returns the plain result (zero) without
-    // the passes before it. In a dense pack most candidates that pass the circle test
-    // are neighbours a little apart, and this is their usual exit. The line tried is
-    // the one a's centre is farthest outside; any line would do for the exactness.
-    int nearest = 0;
-    double least = dist[0];
-    for (int j = 1; j < nb; ++j) {
-      const bool closer = dist[j] < least;
-      least = closer ? dist[j] : least;
-      nearest = closer ? j : nearest;
-    }
-    if (try_separation && least < 0.0 && wholly_outside(a, b, nearest, o2, size)) {
-      return nullptr;
+    // the rounding of the plain clipper's side values, returns the plain result (zero)
+    // without the passes before it. The boxes overlap here, so every point and every
+    // difference of points in either computation is within 2 size of the others, and
+    // each subtraction is off by at most an ulp of that. The plain clipper's side value
+    // of a working vertex is then off from the exact one for the world line by
+    // (interpolated points: a few ulps of size over at most 2 kMaxPolygonVertices
+    // levels, about 2e-13 size) |dir| plus, as its dir is the difference of two
+    // rounded vertices relative to the pair's origin, a few ulps of size times |p -
+    // base| (below 1e-14 size^2); the side value here, from world differences (each
+    // exact by Sterbenz unless within an ulp of size of its true value), is off by a
+    // few ulps of size |dir|. kSeparationMargin and kSeparationTilt are 100 times
+    // those bounds or more. (The tests detect the shortcut taken with a margin of
+    // -1e-12 size |dir|_1.) In a dense pack most candidates that pass the circle test
+    // are neighbours a little apart, and this is their usual exit: computing the pair's
+    // origin only after it saves that for them. The line tried is the one a's centre
+    // is farthest outside; any line would do for the exactness.
+    if (try_separation && least < 0.0) {
+      // least < 0 is one of dist[0 .. nb - 1]: the search stops there.
+      int nearest = 0;
+      while (dist[nearest] != least) ++nearest;
+      if (wholly_outside(a, b, nearest, size)) return nullptr;
     }
   }
+
+  const Vec2 o{0.5 * (std::max(box_a.lo.x, box_b.lo.x) + std::min(box_a.hi.x, box_b.hi.x)),
+               0.5 * (std::max(box_a.lo.y, box_b.lo.y) + std::min(box_a.hi.y, box_b.hi.y))};
+  *origin = o;
+  const V2 o2{o.x, o.y};
 
   // Largest coordinate magnitude: the input vertices are only known to its rounding.
   const double magnitude = std::max(

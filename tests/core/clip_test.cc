@@ -737,5 +737,86 @@ TEST(ClipOverloads, NeighboursALittleApartGiveThePlainResultBitForBit) {
   EXPECT_GT(touching, 8000);
 }
 
+// A corner of `p` cut off at a fraction t of its two edges: a short edge (t times the
+// neighbouring edges' lengths) whose direction is known to few digits when t is small.
+Poly CornerCut(const Poly& p, std::size_t k, double t) {
+  const std::size_t n = p.size();
+  const Vec2 prev = p[(k + n - 1) % n], v = p[k], next = p[(k + 1) % n];
+  Poly q;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i != k) {
+      q.push_back(p[i]);
+      continue;
+    }
+    q.push_back(v + (prev - v) * t);
+    q.push_back(v + (next - v) * t);
+  }
+  return q;
+}
+
+TEST(ClipOverloads, ThinLargeAndShortEdgedNeighboursGiveThePlainResultBitForBit) {
+  // The separating-line shortcut again, on the outlines where its margins are tightest:
+  // thin slivers (aspect down to 1e-3), large outlines (up to 5 km, a wall), corners cut
+  // to edges 1e-7 of the size, and pairs placed about the origin (coordinates of either
+  // sign, where a difference of coordinates is not exact) as well as 1e3 and 1e5 m out.
+  // Gaps from within rounding to a tenth of the size, both signs, both argument orders,
+  // with and without the hint. The result must be the plain clipper's bit for bit.
+  Rng rng(4242);
+  int apart = 0, touching = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double sa = rng.log_uniform(0.5, 5000.0);
+    const double sb = sa * rng.log_uniform(0.1, 10.0);
+    const auto shape = [&](double scale) {
+      Poly p = RandomConvex(rng, {0.0, 0.0}, scale, 3, 16);
+      const uint64_t kind = rng.below(4);
+      if (kind == 1) {
+        const double squash = std::pow(10.0, rng.uniform(-3.0, -1.0));
+        for (Vec2& v : p) v.y *= squash;
+      } else if (kind == 2) {
+        p = CornerCut(p, rng.below(p.size()), std::pow(10.0, rng.uniform(-7.0, -3.0)));
+      }
+      return p;
+    };
+    const Poly la = shape(sa);
+    const Poly lb = shape(sb);
+    if (!validate_convex_polygon(la).ok() || !validate_convex_polygon(lb).ok()) continue;
+    const uint64_t where = rng.below(3);
+    const double far = where == 0 ? 0.5 * (sa + sb) : where == 1 ? 1e3 : 1e5;
+    const Vec2 ca{rng.uniform(-far, far), rng.uniform(-far, far)};
+    const double ang = rng.uniform(0.0, 2.0 * kPi);
+    const Vec2 u{std::cos(ang), std::sin(ang)};
+    const double yaw_a = rng.uniform(-4.0 * kPi, 4.0 * kPi);
+    const double yaw_b = rng.uniform(-4.0 * kPi, 4.0 * kPi);
+    const FramedBody a = Frame(la, ca, yaw_a);
+    // b placed so that its support along -u is `gap` beyond a's support along u (as in
+    // the test above), half the time sideways so that the supporting vertices face.
+    const FramedBody b0 = Frame(lb, ca, yaw_b);
+    const Vec2 w = perp(u);
+    double a_max = -HUGE_VAL, b_min = HUGE_VAL, side = 0.0, b_side = 0.0;
+    for (const Vec2 v : a.world) {
+      if (dot(v - ca, u) > a_max) a_max = dot(v - ca, u), side = dot(v - ca, w);
+    }
+    for (const Vec2 v : b0.world) {
+      if (dot(v - ca, u) < b_min) b_min = dot(v - ca, u), b_side = dot(v - ca, w);
+    }
+    const double gap = (rng.below(2) == 0 ? 1.0 : -1.0) * std::max(sa, sb) *
+                       std::pow(10.0, rng.uniform(-15.0, -1.0));
+    const double sideways = rng.below(2) == 0 ? side - b_side : 0.0;
+    const FramedBody b = Frame(lb, ca + u * (a_max - b_min + gap) + w * sideways, yaw_b);
+    for (const bool swap : {false, true}) {
+      const FramedBody& p = swap ? b : a;
+      const FramedBody& q = swap ? a : b;
+      const Overlap plain = intersect_convex(p.world, q.world);
+      ExpectSameBits(plain, intersect_convex(p.world, q.world, p.box, q.box, p.frame, q.frame));
+      ExpectSameBits(plain,
+                     intersect_convex(p.world, q.world, p.box, q.box, p.frame, q.frame, true));
+      (plain.area > 0.0 ? touching : apart) += 1;
+      if (HasFailure()) return;
+    }
+  }
+  EXPECT_GT(apart, 15000);
+  EXPECT_GT(touching, 6000);
+}
+
 }  // namespace
 }  // namespace icedem
