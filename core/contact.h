@@ -95,7 +95,27 @@ ContactResult evaluate_contact(const ContactBody& i, const ContactBody& j,
 // evaluate_contact's result and history to the bit.
 // The overlap of i and j; `expect_contact` is the clipper's hint (clip.h): pass
 // history.area_prev > 0, as evaluate_contact does.
-Overlap contact_overlap(const ContactBody& i, const ContactBody& j, bool expect_contact);
+// Inline: it runs for every candidate pair, most of which it rejects in a few hundred
+// instructions, and the call itself was a tenth of that.
+inline Overlap contact_overlap(const ContactBody& i, const ContactBody& j, bool expect_contact) {
+  // The clipper clips the first polygon by the edge lines of the second, skipping the
+  // lines that cannot cut it: it is cheaper with the polygon of fewer vertices first
+  // (the floe against a 64-gon structure). Putting a wall second whatever the counts
+  // would save a little more (2% on drift-field) but changes wall contacts at the
+  // rounding level, and with them every trajectory of a chaotic pack: not worth the
+  // published numbers. The chord's orientation does not matter here, n is oriented below.
+  const bool i_first = i.outline.size() <= j.outline.size();
+  const ContactBody& first = i_first ? i : j;
+  const ContactBody& second = i_first ? j : i;
+  if (first.box == nullptr || second.box == nullptr) {
+    return intersect_convex(first.outline, second.outline);
+  }
+  if (first.frame == nullptr || second.frame == nullptr) {
+    return intersect_convex(first.outline, second.outline, *first.box, *second.box);
+  }
+  return intersect_convex(first.outline, second.outline, *first.box, *second.box, *first.frame,
+                          *second.frame, expect_contact);
+}
 // The law given that overlap, updating `history` in place. REQUIRES: o.area > 0.
 ContactResult contact_law(const ContactBody& i, const ContactBody& j, const Overlap& o,
                           const PairConstants& pair, const ContactLaw& law, double dt,
