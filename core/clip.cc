@@ -209,13 +209,15 @@ constexpr double kSeparationTilt = 1e-13;
   const V2 dir = load2(&b[j + 1 == nb ? 0 : j + 1].x) - base;
   const V2 normal2{-dir[1], dir[0]};
   V2 hi = splat(-std::numeric_limits<double>::infinity());
-  for (int k = 0; k < na; k += 2) {
-    // An odd count takes the last vertex twice.
-    const V2 d0 = (load2(&a[k].x) - base) * normal2;
-    const V2 d1 = (load2(&a[k + 1 < na ? k + 1 : k].x) - base) * normal2;
+  const auto side = [&](int k0, int k1) {
+    const V2 d0 = (load2(&a[k0].x) - base) * normal2;
+    const V2 d1 = (load2(&a[k1].x) - base) * normal2;
     const V2 sk = V2{d0[1], d1[1]} + V2{d0[0], d1[0]};
     hi = sk > hi ? sk : hi;
-  }
+  };
+  const int pairs_end = na & ~1;
+  for (int k = 0; k < pairs_end; k += 2) side(k, k + 1);
+  if (pairs_end < na) side(na - 1, na - 1);  // an odd count takes the last vertex twice
   const double margin =
       size * (kSeparationMargin * (std::abs(dir[0]) + std::abs(dir[1])) + kSeparationTilt * size);
   // A NaN side value fails the comparison: no shortcut.
@@ -257,14 +259,15 @@ constexpr double kSeparationTilt = 1e-13;
     // The least distance is tracked along, two lanes at a time (a NaN is never less);
     // the lane past the last edge (nb odd) is left out of it.
     V2 lo = splat(std::numeric_limits<double>::infinity());
-    int j = 0;
-    for (; j + 1 < nb; j += 2) {
+    const int pairs_end = nb & ~1;
+    for (int j = 0; j < pairs_end; j += 2) {
       const V2 dj =
           cx2 * load2(fb.normal_x + j) + cy2 * load2(fb.normal_y + j) - load2(fb.offset + j);
       store2(dist + j, dj);
       lo = dj < lo ? dj : lo;
     }
-    if (j < nb) {
+    if (pairs_end < nb) {
+      const int j = pairs_end;
       const V2 dj =
           cx2 * load2(fb.normal_x + j) + cy2 * load2(fb.normal_y + j) - load2(fb.offset + j);
       store2(dist + j, dj);
@@ -296,7 +299,7 @@ constexpr double kSeparationTilt = 1e-13;
     if (try_separation && least < 0.0) {
       // least < 0 is one of dist[0 .. nb - 1]: the search stops there.
       int nearest = 0;
-      while (dist[nearest] != least) ++nearest;
+      while (!(dist[nearest] <= least)) ++nearest;
       if (wholly_outside(a, b, nearest, size)) return nullptr;
     }
   }
