@@ -224,22 +224,20 @@ constexpr double kSeparationTilt = 1e-13;
   return lane_bits(hi < splat(-margin)) == 3u;
 }
 
-// The core: clips a by b using the two buffers `buf`, fills `*result`, and returns the
-// buffer that holds the overlap polygon in coordinates relative to `*origin`, or
-// nullptr when the overlap has no area. box_a and box_b are the polygons' bounds;
-// frame_a and frame_b their frames, or both null.
-[[gnu::always_inline]] inline const Working* clip_convex(
-    std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a, const Aabb& box_b,
-    const PolygonFrame* frame_a, const PolygonFrame* frame_b, bool try_separation, Overlap* result,
-    Working (&buf)[2], Vec2* origin) {
-  *result = Overlap{};
-  const int na = static_cast<int>(a.size());
+// The first stage of the framed clipper, on its own so that the pairs it settles (most
+// candidates of a dense pack) do not pay for the set-up of the clipping proper: fills
+// dist (kMaxPolygonVertices + 2 elements) for clip_convex and returns true when the
+// overlap is empty for sure (boxes apart, or the separating-line shortcut below).
+[[gnu::always_inline]] inline bool frame_distances(std::span<const Vec2> a, std::span<const Vec2> b,
+                                                   const Aabb& box_a, const Aabb& box_b,
+                                                   const PolygonFrame* frame_a,
+                                                   const PolygonFrame* frame_b, bool try_separation,
+                                                   double* dist) {
   const int nb = static_cast<int>(b.size());
-
-  // Quick rejection on the bounding boxes.
+  // The boxes' test, as in clip_convex.
   if (!(box_a.lo.x <= box_b.hi.x && box_b.lo.x <= box_a.hi.x && box_a.lo.y <= box_b.hi.y &&
         box_b.lo.y <= box_a.hi.y)) {
-    return nullptr;
+    return true;
   }
   const double size = std::max({box_a.hi.x - box_a.lo.x, box_a.hi.y - box_a.lo.y,
                                 box_b.hi.x - box_b.lo.x, box_b.hi.y - box_b.lo.y});
@@ -248,8 +246,7 @@ constexpr double kSeparationTilt = 1e-13;
   // line of b, positive inside, computed in b's frame, where the edge normals and
   // offsets are constants: a rotation per pair and two multiplications per edge. Two
   // at a time; dist[nb] (the lane past the last edge, nb odd) is not an edge.
-  double dist[kMaxPolygonVertices + 2];
-  if (frame_a != nullptr && frame_b != nullptr) {
+  {
     const PolygonFrame& fb = *frame_b;
     const Vec2 d = frame_a->origin - fb.origin;
     const double cx = fb.cos_yaw * d.x + fb.sin_yaw * d.y;  // a's centre in b's frame
@@ -300,9 +297,33 @@ constexpr double kSeparationTilt = 1e-13;
       // least < 0 is one of dist[0 .. nb - 1]: the search stops there.
       int nearest = 0;
       while (!(dist[nearest] <= least)) ++nearest;
-      if (wholly_outside(a, b, nearest, size)) return nullptr;
+      if (wholly_outside(a, b, nearest, size)) return true;
     }
   }
+
+  return false;
+}
+
+// The core: clips a by b using the two buffers `buf`, fills `*result`, and returns the
+// buffer that holds the overlap polygon in coordinates relative to `*origin`, or
+// nullptr when the overlap has no area. box_a and box_b are the polygons' bounds;
+// frame_a and frame_b their frames, or both null; with frames, dist as
+// frame_distances leaves it.
+[[gnu::always_inline]] inline const Working* clip_convex(
+    std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a, const Aabb& box_b,
+    const PolygonFrame* frame_a, const PolygonFrame* frame_b, const double* dist, Overlap* result,
+    Working (&buf)[2], Vec2* origin) {
+  *result = Overlap{};
+  const int na = static_cast<int>(a.size());
+  const int nb = static_cast<int>(b.size());
+
+  // Quick rejection on the bounding boxes.
+  if (!(box_a.lo.x <= box_b.hi.x && box_b.lo.x <= box_a.hi.x && box_a.lo.y <= box_b.hi.y &&
+        box_b.lo.y <= box_a.hi.y)) {
+    return nullptr;
+  }
+  const double size = std::max({box_a.hi.x - box_a.lo.x, box_a.hi.y - box_a.lo.y,
+                                box_b.hi.x - box_b.lo.x, box_b.hi.y - box_b.lo.y});
 
   const Vec2 o{0.5 * (std::max(box_a.lo.x, box_b.lo.x) + std::min(box_a.hi.x, box_b.hi.x)),
                0.5 * (std::max(box_a.lo.y, box_b.lo.y) + std::min(box_a.hi.y, box_b.hi.y))};
@@ -530,6 +551,19 @@ bool valid_sizes(std::span<const Vec2> a, std::span<const Vec2> b) {
          b.size() <= kMaxPolygonVertices;
 }
 
+// The clipping proper for the framed overload, out of line: see frame_distances.
+[[gnu::noinline]] Overlap clip_framed(std::span<const Vec2> a, std::span<const Vec2> b,
+                                      const Aabb& box_a, const Aabb& box_b,
+                                      const PolygonFrame& frame_a, const PolygonFrame& frame_b,
+                                      const double* dist) {
+  Overlap result;
+  if (!valid_sizes(a, b)) return result;  // checked by the caller; tells the compiler so
+  Working buf[2];
+  Vec2 origin;
+  clip_convex(a, b, box_a, box_b, &frame_a, &frame_b, dist, &result, buf, &origin);
+  return result;
+}
+
 }  // namespace
 
 Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b) {
@@ -537,7 +571,7 @@ Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b) {
   if (!valid_sizes(a, b)) return result;
   Working buf[2];
   Vec2 origin;
-  clip_convex(a, b, polygon_bounds(a), polygon_bounds(b), nullptr, nullptr, false, &result, buf,
+  clip_convex(a, b, polygon_bounds(a), polygon_bounds(b), nullptr, nullptr, nullptr, &result, buf,
               &origin);
   return result;
 }
@@ -548,19 +582,17 @@ Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const
   if (!valid_sizes(a, b)) return result;
   Working buf[2];
   Vec2 origin;
-  clip_convex(a, b, box_a, box_b, nullptr, nullptr, false, &result, buf, &origin);
+  clip_convex(a, b, box_a, box_b, nullptr, nullptr, nullptr, &result, buf, &origin);
   return result;
 }
 
 Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a,
                          const Aabb& box_b, const PolygonFrame& frame_a,
                          const PolygonFrame& frame_b, bool expect_contact) {
-  Overlap result;
-  if (!valid_sizes(a, b)) return result;
-  Working buf[2];
-  Vec2 origin;
-  clip_convex(a, b, box_a, box_b, &frame_a, &frame_b, !expect_contact, &result, buf, &origin);
-  return result;
+  if (!valid_sizes(a, b)) return {};
+  double dist[kMaxPolygonVertices + 2];
+  if (frame_distances(a, b, box_a, box_b, &frame_a, &frame_b, !expect_contact, dist)) return {};
+  return clip_framed(a, b, box_a, box_b, frame_a, frame_b, dist);
 }
 
 double polygon_frame_edges(std::span<const Vec2> local, double* normal_x, double* normal_y,
@@ -590,7 +622,7 @@ int intersect_convex_polygon(std::span<const Vec2> a, std::span<const Vec2> b, O
   Working buf[2];
   Vec2 origin;
   const Working* poly = clip_convex(a, b, polygon_bounds(a), polygon_bounds(b), nullptr, nullptr,
-                                    false, &result, buf, &origin);
+                                    nullptr, &result, buf, &origin);
   if (overlap != nullptr) *overlap = result;
   if (poly == nullptr) return 0;
   const int n = std::min(poly->n, static_cast<int>(out.size()));
