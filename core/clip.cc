@@ -224,6 +224,16 @@ constexpr double kSeparationTilt = 1e-13;
   return lane_bits(hi < splat(-margin)) == 3u;
 }
 
+// Whether the boxes overlap or touch (a NaN bound: no).
+inline bool boxes_meet(const Aabb& a, const Aabb& b) {
+  return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y;
+}
+
+// The pair's size: the largest extent of the two boxes.
+inline double pair_size(const Aabb& a, const Aabb& b) {
+  return std::max({a.hi.x - a.lo.x, a.hi.y - a.lo.y, b.hi.x - b.lo.x, b.hi.y - b.lo.y});
+}
+
 // The first stage of the framed clipper, on its own so that the pairs it settles (most
 // candidates of a dense pack) do not pay for the set-up of the clipping proper: fills
 // dist (kMaxPolygonVertices + 2 elements) for clip_convex and returns true when the
@@ -234,13 +244,8 @@ constexpr double kSeparationTilt = 1e-13;
                                                    const PolygonFrame* frame_b, bool try_separation,
                                                    double* dist) {
   const int nb = static_cast<int>(b.size());
-  // The boxes' test, as in clip_convex.
-  if (!(box_a.lo.x <= box_b.hi.x && box_b.lo.x <= box_a.hi.x && box_a.lo.y <= box_b.hi.y &&
-        box_b.lo.y <= box_a.hi.y)) {
-    return true;
-  }
-  const double size = std::max({box_a.hi.x - box_a.lo.x, box_a.hi.y - box_a.lo.y,
-                                box_b.hi.x - box_b.lo.x, box_b.hi.y - box_b.lo.y});
+  if (!boxes_meet(box_a, box_b)) return true;
+  const double size = pair_size(box_a, box_b);
 
   // With frames: the signed distance from a's centre (its frame's origin) to each edge
   // line of b, positive inside, computed in b's frame, where the edge normals and
@@ -288,8 +293,8 @@ constexpr double kSeparationTilt = 1e-13;
     // base| (below 1e-14 size^2); the side value here, from world differences (each
     // exact by Sterbenz unless within an ulp of size of its true value), is off by a
     // few ulps of size |dir|. kSeparationMargin and kSeparationTilt are 100 times
-    // those bounds or more. (The tests detect the shortcut taken with a margin of
-    // -1e-12 size |dir|_1.) In a dense pack most candidates that pass the circle test
+    // those bounds or more. (The tests catch the shortcut taken with a margin of
+    // -1e-13 size |dir|_1.) In a dense pack most candidates that pass the circle test
     // are neighbours a little apart, and this is their usual exit: computing the pair's
     // origin only after it saves that for them. The line tried is the one a's centre
     // is farthest outside; any line would do for the exactness.
@@ -318,12 +323,8 @@ constexpr double kSeparationTilt = 1e-13;
   const int nb = static_cast<int>(b.size());
 
   // Quick rejection on the bounding boxes.
-  if (!(box_a.lo.x <= box_b.hi.x && box_b.lo.x <= box_a.hi.x && box_a.lo.y <= box_b.hi.y &&
-        box_b.lo.y <= box_a.hi.y)) {
-    return nullptr;
-  }
-  const double size = std::max({box_a.hi.x - box_a.lo.x, box_a.hi.y - box_a.lo.y,
-                                box_b.hi.x - box_b.lo.x, box_b.hi.y - box_b.lo.y});
+  if (!boxes_meet(box_a, box_b)) return nullptr;
+  const double size = pair_size(box_a, box_b);
 
   const Vec2 o{0.5 * (std::max(box_a.lo.x, box_b.lo.x) + std::min(box_a.hi.x, box_b.hi.x)),
                0.5 * (std::max(box_a.lo.y, box_b.lo.y) + std::min(box_a.hi.y, box_b.hi.y))};

@@ -681,6 +681,40 @@ TEST(ClipOverloads, TouchingAndNearlyTouchingFramedBodies) {
   }
 }
 
+// b, given by its outline lb about its origin and its yaw, placed so that its support
+// along -u is `gap` beyond the support along u of a (whose origin is its centre), and
+// with `face` moved sideways so that the two supporting vertices face each other (a
+// negative gap is then an overlap).
+FramedBody PlacedBeyond(const FramedBody& a, const Poly& lb, double yaw_b, Vec2 u, double gap,
+                        bool face) {
+  const Vec2 ca = a.frame.origin;
+  const FramedBody b0 = Frame(lb, ca, yaw_b);
+  const Vec2 w = perp(u);
+  double a_max = -HUGE_VAL, b_min = HUGE_VAL, side = 0.0, b_side = 0.0;
+  for (const Vec2 v : a.world) {
+    if (dot(v - ca, u) > a_max) a_max = dot(v - ca, u), side = dot(v - ca, w);
+  }
+  for (const Vec2 v : b0.world) {
+    if (dot(v - ca, u) < b_min) b_min = dot(v - ca, u), b_side = dot(v - ca, w);
+  }
+  const double sideways = face ? side - b_side : 0.0;
+  return Frame(lb, ca + u * (a_max - b_min + gap) + w * sideways, yaw_b);
+}
+
+// The framed clipper against the plain one, both argument orders, with and without the
+// hint that skips the separating-line test (it changes no bit either); counts the
+// outcomes.
+void ExpectFramedSameBits(const FramedBody& a, const FramedBody& b, int* apart, int* touching) {
+  for (const bool swap : {false, true}) {
+    const FramedBody& p = swap ? b : a;
+    const FramedBody& q = swap ? a : b;
+    const Overlap plain = intersect_convex(p.world, q.world);
+    ExpectSameBits(plain, intersect_convex(p.world, q.world, p.box, q.box, p.frame, q.frame));
+    ExpectSameBits(plain, intersect_convex(p.world, q.world, p.box, q.box, p.frame, q.frame, true));
+    ++*(plain.area > 0.0 ? touching : apart);
+  }
+}
+
 TEST(ClipOverloads, NeighboursALittleApartGiveThePlainResultBitForBit) {
   // The separating-line shortcut of the framed clipper: pairs placed a signed gap apart
   // along a random direction (the gap from 1e-14 of the size, within rounding, to a
@@ -702,34 +736,11 @@ TEST(ClipOverloads, NeighboursALittleApartGiveThePlainResultBitForBit) {
     const double yaw_a = rng.uniform(-4.0 * kPi, 4.0 * kPi);
     const double yaw_b = rng.uniform(-4.0 * kPi, 4.0 * kPi);
     const FramedBody a = Frame(la, ca, yaw_a);
-    // Support of a along u and of b along -u, b placed at ca: then shifted so that the
-    // gap between the two supports is `gap`, and in half the pairs sideways so that the
-    // two supporting vertices face each other (a negative gap is then an overlap).
-    const FramedBody b0 = Frame(lb, ca, yaw_b);
-    const Vec2 w = perp(u);
-    double a_max = -HUGE_VAL, b_min = HUGE_VAL, side = 0.0;
-    for (const Vec2 v : a.world) {
-      if (dot(v - ca, u) > a_max) a_max = dot(v - ca, u), side = dot(v - ca, w);
-    }
-    double b_side = 0.0;
-    for (const Vec2 v : b0.world) {
-      if (dot(v - ca, u) < b_min) b_min = dot(v - ca, u), b_side = dot(v - ca, w);
-    }
     const double gap = (rng.below(2) == 0 ? 1.0 : -1.0) * std::max(sa, sb) *
                        std::pow(10.0, rng.uniform(-14.0, -1.0));
-    const double sideways = rng.below(2) == 0 ? side - b_side : 0.0;
-    const FramedBody b = Frame(lb, ca + u * (a_max - b_min + gap) + w * sideways, yaw_b);
-    for (const bool swap : {false, true}) {
-      const FramedBody& p = swap ? b : a;
-      const FramedBody& q = swap ? a : b;
-      const Overlap plain = intersect_convex(p.world, q.world);
-      ExpectSameBits(plain, intersect_convex(p.world, q.world, p.box, q.box, p.frame, q.frame));
-      // The hint that skips the separating-line test changes no bit either.
-      ExpectSameBits(plain,
-                     intersect_convex(p.world, q.world, p.box, q.box, p.frame, q.frame, true));
-      (plain.area > 0.0 ? touching : apart) += 1;
-      if (HasFailure()) return;
-    }
+    const FramedBody b = PlacedBeyond(a, lb, yaw_b, u, gap, rng.below(2) == 0);
+    ExpectFramedSameBits(a, b, &apart, &touching);
+    if (HasFailure()) return;
   }
   // Both outcomes are well represented: half the gaps are positive, and half the
   // negative ones face a vertex of b to one of a.
@@ -788,31 +799,11 @@ TEST(ClipOverloads, ThinLargeAndShortEdgedNeighboursGiveThePlainResultBitForBit)
     const double yaw_a = rng.uniform(-4.0 * kPi, 4.0 * kPi);
     const double yaw_b = rng.uniform(-4.0 * kPi, 4.0 * kPi);
     const FramedBody a = Frame(la, ca, yaw_a);
-    // b placed so that its support along -u is `gap` beyond a's support along u (as in
-    // the test above), half the time sideways so that the supporting vertices face.
-    const FramedBody b0 = Frame(lb, ca, yaw_b);
-    const Vec2 w = perp(u);
-    double a_max = -HUGE_VAL, b_min = HUGE_VAL, side = 0.0, b_side = 0.0;
-    for (const Vec2 v : a.world) {
-      if (dot(v - ca, u) > a_max) a_max = dot(v - ca, u), side = dot(v - ca, w);
-    }
-    for (const Vec2 v : b0.world) {
-      if (dot(v - ca, u) < b_min) b_min = dot(v - ca, u), b_side = dot(v - ca, w);
-    }
     const double gap = (rng.below(2) == 0 ? 1.0 : -1.0) * std::max(sa, sb) *
                        std::pow(10.0, rng.uniform(-15.0, -1.0));
-    const double sideways = rng.below(2) == 0 ? side - b_side : 0.0;
-    const FramedBody b = Frame(lb, ca + u * (a_max - b_min + gap) + w * sideways, yaw_b);
-    for (const bool swap : {false, true}) {
-      const FramedBody& p = swap ? b : a;
-      const FramedBody& q = swap ? a : b;
-      const Overlap plain = intersect_convex(p.world, q.world);
-      ExpectSameBits(plain, intersect_convex(p.world, q.world, p.box, q.box, p.frame, q.frame));
-      ExpectSameBits(plain,
-                     intersect_convex(p.world, q.world, p.box, q.box, p.frame, q.frame, true));
-      (plain.area > 0.0 ? touching : apart) += 1;
-      if (HasFailure()) return;
-    }
+    const FramedBody b = PlacedBeyond(a, lb, yaw_b, u, gap, rng.below(2) == 0);
+    ExpectFramedSameBits(a, b, &apart, &touching);
+    if (HasFailure()) return;
   }
   EXPECT_GT(apart, 15000);
   EXPECT_GT(touching, 6000);
