@@ -715,6 +715,23 @@ void ExpectFramedSameBits(const FramedBody& a, const FramedBody& b, int* apart, 
   }
 }
 
+// Places b beyond a at random: a's centre uniform in [-far, far]^2, a direction, both
+// yaws, and a gap of either sign of size * 10^U(min_decade, -1) (overlapping for a
+// negative one), then expects the framed result to be the plain one bit for bit.
+void ExpectRandomPlacementSameBits(Rng& rng, const Poly& la, const Poly& lb, double size,
+                                   double far, double min_decade, int* apart, int* touching) {
+  const Vec2 ca{rng.uniform(-far, far), rng.uniform(-far, far)};
+  const double ang = rng.uniform(0.0, 2.0 * kPi);
+  const Vec2 u{std::cos(ang), std::sin(ang)};
+  const double yaw_a = rng.uniform(-4.0 * kPi, 4.0 * kPi);
+  const double yaw_b = rng.uniform(-4.0 * kPi, 4.0 * kPi);
+  const FramedBody a = Frame(la, ca, yaw_a);
+  const double gap =
+      (rng.below(2) == 0 ? 1.0 : -1.0) * size * std::pow(10.0, rng.uniform(min_decade, -1.0));
+  const FramedBody b = PlacedBeyond(a, lb, yaw_b, u, gap, rng.below(2) == 0);
+  ExpectFramedSameBits(a, b, apart, touching);
+}
+
 TEST(ClipOverloads, NeighboursALittleApartGiveThePlainResultBitForBit) {
   // The separating-line shortcut of the framed clipper: pairs placed a signed gap apart
   // along a random direction (the gap from 1e-14 of the size, within rounding, to a
@@ -730,16 +747,7 @@ TEST(ClipOverloads, NeighboursALittleApartGiveThePlainResultBitForBit) {
     const Poly lb = rng.below(8) == 0 ? circle_polygon({0.0, 0.0}, sb, 64)
                                       : RandomConvex(rng, {0.0, 0.0}, sb, 3, 16);
     const double far = rng.below(4) == 0 ? 1e5 : 1e3;
-    const Vec2 ca{rng.uniform(-far, far), rng.uniform(-far, far)};
-    const double ang = rng.uniform(0.0, 2.0 * kPi);
-    const Vec2 u{std::cos(ang), std::sin(ang)};
-    const double yaw_a = rng.uniform(-4.0 * kPi, 4.0 * kPi);
-    const double yaw_b = rng.uniform(-4.0 * kPi, 4.0 * kPi);
-    const FramedBody a = Frame(la, ca, yaw_a);
-    const double gap = (rng.below(2) == 0 ? 1.0 : -1.0) * std::max(sa, sb) *
-                       std::pow(10.0, rng.uniform(-14.0, -1.0));
-    const FramedBody b = PlacedBeyond(a, lb, yaw_b, u, gap, rng.below(2) == 0);
-    ExpectFramedSameBits(a, b, &apart, &touching);
+    ExpectRandomPlacementSameBits(rng, la, lb, std::max(sa, sb), far, -14.0, &apart, &touching);
     if (HasFailure()) return;
   }
   // Both outcomes are well represented: half the gaps are positive, and half the
@@ -793,16 +801,7 @@ TEST(ClipOverloads, ThinLargeAndShortEdgedNeighboursGiveThePlainResultBitForBit)
     if (!validate_convex_polygon(la).ok() || !validate_convex_polygon(lb).ok()) continue;
     const uint64_t where = rng.below(3);
     const double far = where == 0 ? 0.5 * (sa + sb) : where == 1 ? 1e3 : 1e5;
-    const Vec2 ca{rng.uniform(-far, far), rng.uniform(-far, far)};
-    const double ang = rng.uniform(0.0, 2.0 * kPi);
-    const Vec2 u{std::cos(ang), std::sin(ang)};
-    const double yaw_a = rng.uniform(-4.0 * kPi, 4.0 * kPi);
-    const double yaw_b = rng.uniform(-4.0 * kPi, 4.0 * kPi);
-    const FramedBody a = Frame(la, ca, yaw_a);
-    const double gap = (rng.below(2) == 0 ? 1.0 : -1.0) * std::max(sa, sb) *
-                       std::pow(10.0, rng.uniform(-15.0, -1.0));
-    const FramedBody b = PlacedBeyond(a, lb, yaw_b, u, gap, rng.below(2) == 0);
-    ExpectFramedSameBits(a, b, &apart, &touching);
+    ExpectRandomPlacementSameBits(rng, la, lb, std::max(sa, sb), far, -15.0, &apart, &touching);
     if (HasFailure()) return;
   }
   EXPECT_GT(apart, 15000);
