@@ -65,9 +65,10 @@ long double ExtendedArea(const Poly& a, const Poly& b) {
     long double x, y;
   };
   std::vector<V> cur;
-  for (const Vec2 v : a) cur.push_back({v.x, v.y});
+  for (const Vec2 v : a)
+    cur.push_back({static_cast<long double>(v.x), static_cast<long double>(v.y)});
   for (std::size_t j = 0; j < b.size() && !cur.empty(); ++j) {
-    const V o{b[j].x, b[j].y};
+    const V o{static_cast<long double>(b[j].x), static_cast<long double>(b[j].y)};
     const Vec2 e = b[(j + 1) % b.size()];
     const V d{static_cast<long double>(e.x) - o.x, static_cast<long double>(e.y) - o.y};
     const auto side = [&](V p) { return d.x * (p.y - o.y) - d.y * (p.x - o.x); };
