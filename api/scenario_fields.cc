@@ -238,6 +238,13 @@ class TableBuilder {
   std::vector<FieldDef> fields_;
 };
 
+// Makes the bool `f` accepted, as false only, in the jobs of `types` too (see
+// FieldDef::tolerated); `note` ends the refusal of true.
+void tolerate(FieldDef& f, TypeMask types, const char* note) {
+  f.tolerated = types;
+  f.tolerated_note = note;
+}
+
 // Types of the fields of a floe field (no ice field in an impact run).
 constexpr TypeMask kDrift = kMooredBit | kTowedBit;
 constexpr TypeMask kM = kMooredBit, kT = kTowedBit, kI = kImpactBit, kAll = kAllTypes;
@@ -270,14 +277,11 @@ std::vector<FieldDef> build_table() {
   b.field<&S::output, &OutputSpec::frames>("/output", "frames", kDrift, "",
                                            "Number of SVG snapshots spread over the run.",
                                            closed(0, 1000));
-  {
-    FieldDef& f = b.field<&S::output, &OutputSpec::line_tensions>(
-        "/output", "line_tensions", kM, "",
-        "Adds the series channels line_K_tension_n, the fairlead tension of every mooring "
-        "line, N.");
-    f.tolerated = kT;
-    f.tolerated_note = "(a towed job's legs are in tow_force_n)";
-  }
+  tolerate(b.field<&S::output, &OutputSpec::line_tensions>(
+               "/output", "line_tensions", kM, "",
+               "Adds the series channels line_K_tension_n, the fairlead tension of every "
+               "mooring line, N."),
+           kT, "(a towed job's legs are in tow_force_n)");
 
   b.plain("", "ice", FieldKind::kObject, kAll, "", "The ice: the floe field and its material.");
   b.field<&S::ice, &IceSpec::concentration>(
@@ -381,16 +385,13 @@ std::vector<FieldDef> build_table() {
       "Factor of the automatic (stable) time step, (0, 1].", {0.0, 1.0, true, false});
   b.field<&S::numerics, &NumericsSpec::force_time_step>(
       "/numerics", "force_time_step", kAll, "", "Accepts a time_step_s above the stability bound.");
-  {
-    FieldDef& f = b.field<&S::numerics, &NumericsSpec::spatial_order>(
-        "/numerics", "spatial_order", kDrift, "",
-        "Numbers the floes in spatial order for memory locality: faster in large fields, the "
-        "same physics, results that differ at the rounding level.");
-    // false is accepted in an impact job too, so that one Numerics schema serves every
-    // type (clients know it by that name).
-    f.tolerated = kI;
-    f.tolerated_note = "(an impact job has no generated field to order)";
-  }
+  // false is accepted in an impact job too, so that one Numerics schema serves every
+  // type (clients know it by that name).
+  tolerate(b.field<&S::numerics, &NumericsSpec::spatial_order>(
+               "/numerics", "spatial_order", kDrift, "",
+               "Numbers the floes in spatial order for memory locality: faster in large "
+               "fields, the same physics, results that differ at the rounding level."),
+           kI, "(an impact job has no generated field to order)");
   b.field<&S::numerics, &NumericsSpec::threads>(
       "/numerics", "threads", kAll, "",
       "Threads the run may use, at least 1. Changes no result (not part of a result's "
