@@ -193,11 +193,11 @@ void BroadPhase::find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t
       double north_lo_y = kInf;  // lowest box bottom among the cells above
       if (iy + 1 < ny) {
         const std::size_t row = std::size_t{iy + 1} * nx;
-        north_begin = cell_start_[row + (ix > 0 ? ix - 1 : 0)];
-        north_end = cell_start_[row + std::min(ix + 1, nx - 1) + 1];
-        north_lo_y =
-            std::min(std::min(cell_lo_y_[row + (ix > 0 ? ix - 1 : 0)], cell_lo_y_[row + ix]),
-                     cell_lo_y_[row + std::min(ix + 1, nx - 1)]);
+        const std::size_t west = row + (ix > 0 ? ix - 1 : 0);
+        const std::size_t east = row + std::min(ix + 1, nx - 1);
+        north_begin = cell_start_[west];
+        north_end = cell_start_[east + 1];
+        north_lo_y = std::min(std::min(cell_lo_y_[west], cell_lo_y_[row + ix]), cell_lo_y_[east]);
       }
       // Tests in this cell: sum over its b bodies k of (east_end - k - 1) + north size.
       const std::size_t b = end - begin;
@@ -231,8 +231,13 @@ void BroadPhase::find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t
         };
         test_range(k + 1, east_end);
         // A box ending below every box above cannot overlap any of them: skip the tests
-        // (a branch, taken for the floes in the lower part of their cell).
-        if (!(box.hi.y < north_lo_y)) test_range(north_begin, north_end);
+        // (a branch, taken for the floes in the lower part of their cell), and do not
+        // count them (make_room above reserved for them all).
+        if (!(box.hi.y < north_lo_y)) {
+          test_range(north_begin, north_end);
+        } else {
+          tests -= north_end - north_begin;
+        }
       }
     }
   }

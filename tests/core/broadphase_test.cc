@@ -520,11 +520,12 @@ TEST(SkinBroadPhase, RebuildsWhenABodyJumpsOrTheBodiesChange) {
   EXPECT_EQ(skin.rebuilds(), 1u);
   EXPECT_DOUBLE_EQ(skin.margin_m(), 0.5);  // 5% of the 10 m sides
 
-  // Within the margin: kept, and the pair that now touches is found from the list.
+  // Beyond the margin: rebuilt, and the pair that now touches is found.
   f.boxes[1] = {{10.0, 0.0}, {20.0, 10.0}};  // was 20-30: too far, jumped 10 m
   skin.find_pairs(f.boxes, f.is_large, &pairs);
   EXPECT_EQ(skin.rebuilds(), 2u);
   EXPECT_EQ(pairs, (std::vector<BodyPair>{{0, 1}}));
+  // Within the margin: kept, and the pair is found from the list.
   f.boxes[1] = {{10.4, 0.0}, {20.4, 10.0}};  // 0.4 m: inside the grown box
   skin.find_pairs(f.boxes, f.is_large, &pairs);
   EXPECT_EQ(skin.rebuilds(), 2u);
