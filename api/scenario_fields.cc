@@ -670,10 +670,13 @@ const std::vector<EnumValue>& scenario_type_values() {
   return enum_values<ScenarioType>();
 }
 
-std::vector<ScenarioType> scenario_types() {
-  std::vector<ScenarioType> out;
-  for (const Named<ScenarioType>& t : names<ScenarioType>()) out.push_back(t.value);
-  return out;
+const std::vector<ScenarioType>& scenario_types() {
+  static const std::vector<ScenarioType> types = [] {
+    std::vector<ScenarioType> out;
+    for (const Named<ScenarioType>& t : names<ScenarioType>()) out.push_back(t.value);
+    return out;
+  }();
+  return types;
 }
 
 std::optional<json> field_default_in_preset(const FieldDef& field, const std::string& preset) {

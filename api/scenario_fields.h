@@ -154,7 +154,7 @@ std::string describe_bounds(const Bounds& bounds);
 // The scenario types and their public names (the enum values of the "type" entry).
 const std::vector<EnumValue>& scenario_type_values();
 // The same types as ScenarioType, in the same order.
-std::vector<ScenarioType> scenario_types();
+const std::vector<ScenarioType>& scenario_types();
 
 // The two entries that choose the base document: the type and the preset name.
 const FieldDef& scenario_type_field();

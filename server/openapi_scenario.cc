@@ -31,11 +31,9 @@ using api::TypeMask;
 using api::types_text;
 using nlohmann::json;
 
+// The type's public name, as a std::string for the concatenations below.
 std::string type_name(ScenarioType t) {
-  for (const api::EnumValue& v : api::scenario_type_values()) {
-    if (v.value == static_cast<int>(t)) return v.name;
-  }
-  throw std::logic_error("a scenario type without a name");
+  return api::scenario_type_name(t);
 }
 
 // "line_tensions" -> "LineTensions".
