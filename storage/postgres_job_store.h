@@ -45,8 +45,8 @@ struct PostgresJobStoreOptions {
 };
 
 // The PostgreSQL backend: the store is a JobStore defined in postgres_job_store.cc,
-// and it does what job_store.h says (as SqliteJobStore does, shared_by_servers() true),
-// so callers hold it as a JobStore.
+// and it does what job_store.h says, as SqliteJobStore does (unlike it, its
+// shared_by_servers() is true), so callers hold it as a JobStore.
 class PostgresJobStore {
  public:
   PostgresJobStore() = delete;

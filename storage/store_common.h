@@ -156,7 +156,11 @@ Result<Outcome> submit(const Submission& sub, Find find, Admit admit, Insert ins
   }
   Result<std::optional<Record>> stored = out.replayed ? load(*id) : insert();
   if (!stored.ok()) return stored.status();
-  if (!stored->has_value()) return Status::Internal(name(*id) + " vanished while created");
+  if (!stored->has_value()) {
+    // A new row has no id until it is read back: name the replayed one only.
+    return Status::Internal((out.replayed ? name(*id) : std::string("the new row")) +
+                            " vanished while created");
+  }
   out.*record = std::move(**stored);
   return out;
 }
