@@ -54,8 +54,8 @@ PY
 tag=$(tr -d '\r' <"$work/json.h" | awk 'tolower($1)=="etag:"{print $2}')
 code=$(curl -s -o /dev/null -w '%{http_code}' -H "If-None-Match: $tag" "$base$loc/series")
 [ "$code" = 304 ] || fail "If-None-Match gave $code"
-size=$(curl -s -I "$base$loc/series" -o /dev/null -w '%{size_download}')
-[ "$size" = 0 ] || fail "HEAD sent $size bytes of body"
+head_tag=$(curl -s -I "$base$loc/series" | tr -d '\r' | awk 'tolower($1)=="etag:"{print $2}')
+[ -n "$tag" ] && [ "$head_tag" = "$tag" ] || fail "HEAD's ETag '$head_tag' is not GET's '$tag'"
 curl -fsS -D "$work/small.h" "$base$loc/series?channels=t_s&every=1000" -o "$work/small.json"
 tr -d '\r' <"$work/small.h" | grep -qi '^content-length:' || fail "a short selection was not sent whole"
 echo "PASS"
