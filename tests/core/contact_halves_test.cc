@@ -1,6 +1,8 @@
 // World evaluates a contact in its two halves (contact_overlap, then contact_law only
-// for the pairs that touch); the plain evaluate_contact is the reference. The two must
-// agree to the bit on the result and on the updated history, touching or not.
+// for the pairs that touch) on bodies with boxes; evaluate_contact on the same bodies
+// without boxes (the plain clipper) is the reference. The two must agree to the bit on
+// the result and on the updated history, touching or not. (World's framed path is
+// checked against the plain clipper in clip_test.cc and, whole, by the golden hash.)
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -85,10 +87,12 @@ TEST(ContactHalves, OverlapThenLawIsEvaluateContactToTheBit) {
                    {uniform(g, -1, 1), uniform(g, -1, 1)},
                    uniform(g, -0.1, 0.1),
                    polygon_area(pj)};
-    if (k % 2 == 0) {  // both clipper entries that take no frame
-      bi.box = &box_i;
-      bj.box = &box_j;
-    }
+    // The reference clips with the plain clipper (no boxes); the halves, as World does,
+    // with the boxes (the clipper's box entry): so the reference is not the code under
+    // test written again.
+    ContactBody boxed_i = bi, boxed_j = bj;
+    boxed_i.box = &box_i;
+    boxed_j.box = &box_j;
     const PairConstants pair{1.0, uniform(g, 1e5, 1e6), 0.3};
     const ContactLaw& law = laws[k % 3 == 0 ? 1 : 0];
     // A pair new this step, or one with a history (area and spring) from the last.
@@ -96,7 +100,7 @@ TEST(ContactHalves, OverlapThenLawIsEvaluateContactToTheBit) {
     if (k % 4 != 0) old = {{uniform(g, -1e5, 1e5), uniform(g, -1e5, 1e5)}, uniform(g, 0.0, 50.0)};
     ContactHistory h_plain = old, h_halves = old;
     const ContactResult plain = evaluate_contact(bi, bj, pair, law, 0.01, &h_plain);
-    const ContactResult halves = by_halves(bi, bj, pair, law, 0.01, &h_halves);
+    const ContactResult halves = by_halves(boxed_i, boxed_j, pair, law, 0.01, &h_halves);
     expect_same(plain, halves);
     EXPECT_TRUE(same_bits(h_plain.tangential_spring, h_halves.tangential_spring));
     EXPECT_TRUE(same_bits(h_plain.area_prev, h_halves.area_prev));
