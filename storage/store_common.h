@@ -73,52 +73,70 @@ inline const std::string kStudyColumns =
     "id, name, tags_json, request_json, created, submitted_by, jobs";
 inline const std::string kStudyJobColumns = "id, study_point, status, progress, started, finished";
 
-// The record in one result row of either store. `Row` reads a column by its index:
-// int64(col) (0 for NULL), real(col), text(col) ("" for NULL) and is_null(col).
+// Reading a result row column by column. `Row` reads a column by its index: int64(col)
+// (0 for NULL), real(col), text(col) ("" for NULL) and is_null(col).
+namespace columns {
+
+template <typename Row>
+void read(const Row& row, int col, int64_t& v) {
+  v = row.int64(col);
+}
+template <typename Row>
+void read(const Row& row, int col, int& v) {
+  v = static_cast<int>(row.int64(col));
+}
+template <typename Row>
+void read(const Row& row, int col, double& v) {
+  v = row.real(col);
+}
+template <typename Row>
+void read(const Row& row, int col, std::string& v) {
+  v = row.text(col);
+}
+
+// An integer column whose NULL reads as `if_null` rather than 0.
+struct NullAs {
+  int64_t if_null;
+  int64_t& value;
+};
+template <typename Row>
+void read(const Row& row, int col, NullAs v) {
+  v.value = row.is_null(col) ? v.if_null : row.int64(col);
+}
+
+}  // namespace columns
+
+// Reads column 0, 1, 2, ... of `row` into the fields, in their order, each by its
+// type (columns::read).
+template <typename Row, typename... Fields>
+void read_columns(const Row& row, Fields&&... fields) {
+  int col = 0;
+  (columns::read(row, col++, fields), ...);  // a fold over ',': left to right
+}
+
+// The record in one result row of either store, its columns in the order of its list
+// above.
 template <typename Row>
 JobRecord read_job(const Row& row) {
   JobRecord j;
-  j.id = row.int64(0);
-  j.status = row.text(1);
-  j.progress = row.real(2);
-  j.message = row.text(3);
-  j.created = row.text(4);
-  j.started = row.text(5);
-  j.finished = row.text(6);
-  j.scenario_json = row.text(7);
-  j.problem_json = row.text(8);
-  j.attempts = static_cast<int>(row.int64(9));
-  j.lease_owner = row.text(10);
-  j.submitted_by = row.text(11);
-  j.name = row.text(12);
-  j.tags_json = row.text(13);
-  j.study_id = row.int64(14);  // NULL reads as 0
-  j.study_point = row.is_null(15) ? -1 : row.int64(15);
+  // A NULL study_id (no study) reads as 0, a NULL study_point as -1 (job_store.h).
+  read_columns(row, j.id, j.status, j.progress, j.message, j.created, j.started, j.finished,
+               j.scenario_json, j.problem_json, j.attempts, j.lease_owner, j.submitted_by, j.name,
+               j.tags_json, j.study_id, columns::NullAs{-1, j.study_point});
   return j;
 }
 
 template <typename Row>
 StudyRecord read_study(const Row& row) {
   StudyRecord s;
-  s.id = row.int64(0);
-  s.name = row.text(1);
-  s.tags_json = row.text(2);
-  s.request_json = row.text(3);
-  s.created = row.text(4);
-  s.submitted_by = row.text(5);
-  s.jobs = row.int64(6);
+  read_columns(row, s.id, s.name, s.tags_json, s.request_json, s.created, s.submitted_by, s.jobs);
   return s;
 }
 
 template <typename Row>
 StudyJobRow read_study_job(const Row& row) {
   StudyJobRow r;
-  r.job_id = row.int64(0);
-  r.point = row.int64(1);
-  r.status = row.text(2);
-  r.progress = row.real(3);
-  r.started = row.text(4);
-  r.finished = row.text(5);
+  read_columns(row, r.job_id, r.point, r.status, r.progress, r.started, r.finished);
   return r;
 }
 
