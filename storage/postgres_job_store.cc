@@ -137,6 +137,24 @@ Result<std::vector<Record>> select_rows(PgConnection& c, const std::string& sql,
   return rows;
 }
 
+int64_t read_id(const PgRow& row) {
+  return row.int64(0);
+}
+
+// Dismisses the accepted and running jobs `which` names (SQL over $2 = id) at `now`:
+// finished then, the message "dismissed", no lease. The ids dismissed, ascending.
+Result<std::vector<int64_t>> dismiss_where(PgConnection& c, const std::string& which, int64_t id,
+                                           const std::string& now, const std::string& what) {
+  Result<std::vector<int64_t>> ids =
+      select_rows(c,
+                  "UPDATE jobs SET status = 'dismissed', finished = $1, message = 'dismissed', "
+                  "lease_owner = NULL, lease_expiry = NULL WHERE " +
+                      which + " AND status IN ('accepted', 'running') RETURNING id",
+                  {PgValue::text_or_null(now), PgValue::int8(id)}, read_id, what);
+  if (ids.ok()) std::sort(ids->begin(), ids->end());
+  return ids;
+}
+
 // A list's SELECT, put together from fixed fragments with bound values, so that each
 // combination can use its index. $1 is the limit, one more than asked: is there a
 // next page?
@@ -203,6 +221,55 @@ Result<std::optional<JobRecord>> load(PgConnection& c, int64_t id) {
 
 Result<std::optional<StudyRecord>> load_study(PgConnection& c, int64_t id) {
   return load_by_id(c, "studies", kStudyColumns, id, read_study, study_name(id));
+}
+
+// create()'s new row, an accepted job, as stored.
+Result<std::optional<JobRecord>> insert_job(PgConnection& c, const NewJob& job) {
+  Result<PgResult> r = c.exec(
+      "INSERT INTO jobs (status, created, scenario_json, idempotency_key, request_hash, "
+      "submitted_by, name, tags_json) "
+      "VALUES ('accepted', $1, $2, $3, $4, $5, $6, $7) RETURNING " +
+          kJobColumns,
+      {PgValue::text(job.created), PgValue::text(job.scenario_json),
+       PgValue::text_or_null(job.idempotency_key), PgValue::text(job.request_hash),
+       PgValue::text(job.submitted_by), PgValue::text(job.name),
+       PgValue::text(job.tags_json.empty() ? "[]" : job.tags_json)},
+      "cannot store the job");
+  if (!r.ok()) return r.status();
+  if (r->rows() != 1) return std::optional<JobRecord>();
+  return std::optional<JobRecord>(read_job(*r, 0));
+}
+
+// create_study()'s new rows: the study and every job of it (accepted), in the caller's
+// transaction, so whole or not at all. The study as stored.
+Result<std::optional<StudyRecord>> insert_study(PgConnection& c, const NewStudy& study) {
+  const std::string tags = study.tags_json.empty() ? std::string("[]") : study.tags_json;
+  Result<PgResult> r = c.exec(
+      "INSERT INTO studies (name, tags_json, request_json, created, submitted_by, "
+      "idempotency_key, request_hash, jobs) "
+      "VALUES ($1, $2, $3, $4, $5, $6, $7, $8) RETURNING id",
+      {PgValue::text(study.name), PgValue::text(tags), PgValue::text(study.request_json),
+       PgValue::text(study.created), PgValue::text(study.submitted_by),
+       PgValue::text_or_null(study.idempotency_key), PgValue::text(study.request_hash),
+       PgValue::int8(common::jobs_added(study))},
+      "cannot store the study");
+  if (!r.ok()) return r.status();
+  const int64_t id = r->int64(0, 0);
+  // Row by row, in the study's order, so ids ascend with it.
+  for (const NewStudyJob& job : study.jobs) {
+    if (Result<PgResult> j =
+            c.exec("INSERT INTO jobs (status, created, scenario_json, submitted_by, name, "
+                   "tags_json, study_id, study_point) "
+                   "VALUES ('accepted', $1, $2, $3, $4, $5, $6, $7)",
+                   {PgValue::text(study.created), PgValue::text(job.scenario_json),
+                    PgValue::text(study.submitted_by), PgValue::text(study.name),
+                    PgValue::text(tags), PgValue::int8(id), PgValue::int8(job.point)},
+                   "cannot store a job of the study");
+        !j.ok()) {
+      return j.status();
+    }
+  }
+  return load_study(c, id);
 }
 
 // A write guarded by `owner`'s lease: OK when it changed a row, otherwise why not.
@@ -337,24 +404,7 @@ class PostgresStore final : public common::RequeueingJobStore {
   }
 
   Result<CreateOutcome> create(const NewJob& job) override {
-    return submit(
-        job, "jobs", job_name,
-        [&](PgConnection& c) -> Result<std::optional<JobRecord>> {
-          Result<PgResult> r = c.exec(
-              "INSERT INTO jobs (status, created, scenario_json, idempotency_key, request_hash, "
-              "submitted_by, name, tags_json) "
-              "VALUES ('accepted', $1, $2, $3, $4, $5, $6, $7) RETURNING " +
-                  kJobColumns,
-              {PgValue::text(job.created), PgValue::text(job.scenario_json),
-               PgValue::text_or_null(job.idempotency_key), PgValue::text(job.request_hash),
-               PgValue::text(job.submitted_by), PgValue::text(job.name),
-               PgValue::text(job.tags_json.empty() ? "[]" : job.tags_json)},
-              "cannot store the job");
-          if (!r.ok()) return r.status();
-          if (r->rows() != 1) return std::optional<JobRecord>();
-          return std::optional<JobRecord>(read_job(*r, 0));
-        },
-        load, &CreateOutcome::job);
+    return submit(job, "jobs", job_name, insert_job, load, &CreateOutcome::job);
   }
 
   Result<JobRecord> get(int64_t id) override {
@@ -490,13 +540,10 @@ class PostgresStore final : public common::RequeueingJobStore {
     PgPool::Lease c = pool_.acquire();
     PgTransaction txn(*c);
     if (Status s = txn.begin(); !s.ok()) return s;
-    if (Result<PgResult> r = c->exec(
-            "UPDATE jobs SET status = 'dismissed', finished = $1, message = 'dismissed', "
-            "lease_owner = NULL, lease_expiry = NULL "
-            "WHERE id = $2 AND status IN ('accepted', 'running')",
-            {PgValue::text_or_null(now), PgValue::int8(id)}, "cannot dismiss " + job_name(id));
-        !r.ok()) {
-      return r.status();
+    if (Result<std::vector<int64_t>> dismissed =
+            dismiss_where(*c, "id = $2", id, now, "cannot dismiss " + job_name(id));
+        !dismissed.ok()) {
+      return dismissed.status();
     }
     Result<JobRecord> job = common::found(load(*c, id), job_name(id));
     if (!job.ok()) return job;
@@ -633,39 +680,8 @@ class PostgresStore final : public common::RequeueingJobStore {
   // ---- Studies ----
 
   Result<StudyCreateOutcome> create_study(const NewStudy& study) override {
-    const std::string tags = study.tags_json.empty() ? std::string("[]") : study.tags_json;
-    // The study and every job in the one transaction: whole or not at all.
-    return submit(
-        study, "studies", study_name,
-        [&](PgConnection& c) -> Result<std::optional<StudyRecord>> {
-          Result<PgResult> r = c.exec(
-              "INSERT INTO studies (name, tags_json, request_json, created, submitted_by, "
-              "idempotency_key, request_hash, jobs) "
-              "VALUES ($1, $2, $3, $4, $5, $6, $7, $8) RETURNING id",
-              {PgValue::text(study.name), PgValue::text(tags), PgValue::text(study.request_json),
-               PgValue::text(study.created), PgValue::text(study.submitted_by),
-               PgValue::text_or_null(study.idempotency_key), PgValue::text(study.request_hash),
-               PgValue::int8(common::jobs_added(study))},
-              "cannot store the study");
-          if (!r.ok()) return r.status();
-          const int64_t id = r->int64(0, 0);
-          // Row by row, in the study's order, so ids ascend with it.
-          for (const NewStudyJob& job : study.jobs) {
-            if (Result<PgResult> j =
-                    c.exec("INSERT INTO jobs (status, created, scenario_json, submitted_by, name, "
-                           "tags_json, study_id, study_point) "
-                           "VALUES ('accepted', $1, $2, $3, $4, $5, $6, $7)",
-                           {PgValue::text(study.created), PgValue::text(job.scenario_json),
-                            PgValue::text(study.submitted_by), PgValue::text(study.name),
-                            PgValue::text(tags), PgValue::int8(id), PgValue::int8(job.point)},
-                           "cannot store a job of the study");
-                !j.ok()) {
-              return j.status();
-            }
-          }
-          return load_study(c, id);
-        },
-        load_study, &StudyCreateOutcome::study);
+    return submit(study, "studies", study_name, insert_study, load_study,
+                  &StudyCreateOutcome::study);
   }
 
   Result<StudyRecord> get_study(int64_t id) override {
@@ -695,16 +711,9 @@ class PostgresStore final : public common::RequeueingJobStore {
                                      "cannot read " + study_name(id));
     if (!found.ok()) return found.status();
     if (found->rows() == 0) return Status::NotFound(study_name(id) + " not found");
-    Result<PgResult> r = c->exec(
-        "UPDATE jobs SET status = 'dismissed', finished = $1, message = 'dismissed', "
-        "lease_owner = NULL, lease_expiry = NULL "
-        "WHERE study_id = $2 AND status IN ('accepted', 'running') RETURNING id",
-        {PgValue::text_or_null(now), PgValue::int8(id)},
-        "cannot dismiss the jobs of " + study_name(id));
-    if (!r.ok()) return r.status();
-    std::vector<int64_t> ids;
-    for (int i = 0; i < r->rows(); ++i) ids.push_back(r->int64(i, 0));
-    std::sort(ids.begin(), ids.end());
+    Result<std::vector<int64_t>> ids =
+        dismiss_where(*c, "study_id = $2", id, now, "cannot dismiss the jobs of " + study_name(id));
+    if (!ids.ok()) return ids;
     if (Status s = txn.commit(); !s.ok()) return s;
     return ids;
   }
@@ -724,11 +733,13 @@ class PostgresStore final : public common::RequeueingJobStore {
   }
 
   // create() and create_study(): common::submit in one transaction, over the rows of
-  // `table`, admitting its jobs_added(); `insert(c)` stores a new submission and gives the
-  // row stored. The admission lock serialises the key look-up and the counts across servers.
-  template <typename Submission, typename Insert, typename Record, typename Outcome>
+  // `table`, admitting its jobs_added(); `insert(c, sub)` stores a new submission and gives
+  // the row stored. The admission lock serialises the key look-up and the counts across
+  // servers.
+  template <typename Submission, typename Record, typename Outcome>
   Result<Outcome> submit(const Submission& sub, const std::string& table,
-                         std::string (*name)(int64_t), Insert insert,
+                         std::string (*name)(int64_t),
+                         Result<std::optional<Record>> (*insert)(PgConnection&, const Submission&),
                          Result<std::optional<Record>> (*load)(PgConnection&, int64_t),
                          Record Outcome::*record) {
     if (Status st = common::check_submission(sub); !st.ok()) return st;
@@ -750,7 +761,7 @@ class PostgresStore final : public common::RequeueingJobStore {
           return admit(*c, sub.submitted_by, adding, sub.max_accepted, sub.max_owner_active,
                        counted);
         },
-        [&] { return insert(*c); }, [&](int64_t id) { return load(*c, id); }, record, name);
+        [&] { return insert(*c, sub); }, [&](int64_t id) { return load(*c, id); }, record, name);
     if (!out.ok()) return out;
     // Committed before the caller answers 201: an accepted job is never lost.
     if (Status s = txn.commit(); !s.ok()) return s;
