@@ -137,6 +137,7 @@ Result<std::vector<Record>> select_rows(PgConnection& c, const std::string& sql,
   return rows;
 }
 
+// The id a statement RETURNING id gives in each row.
 int64_t read_id(const PgRow& row) {
   return row.int64(0);
 }
