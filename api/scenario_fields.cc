@@ -211,6 +211,19 @@ class TableBuilder {
     fields_.push_back(std::move(f));
     return fields_.back();
   }
+  // One end of a range: its name and its description.
+  struct End {
+    const char* name;
+    const char* description;
+  };
+  // A range given as two sibling fields bound to Object's members Lo and Hi, with the
+  // same types, unit and bounds: the upper end must be at least the lower one (the
+  // order rule is FieldDef::compare_to on the upper end).
+  template <auto Object, auto Lo, auto Hi>
+  void range(const char* object, TypeMask types, const char* unit, Bounds bounds, End lo, End hi) {
+    field<Object, Lo>(object, lo.name, types, unit, lo.description, bounds);
+    field<Object, Hi>(object, hi.name, types, unit, hi.description, bounds).compare_to = lo.name;
+  }
   // A field of each mooring line, bound to MooringLineSpec's member M.
   template <auto M>
   FieldDef& line(const char* name, const char* unit, const char* description, Bounds bounds = {}) {
@@ -581,32 +594,22 @@ std::vector<FieldDef> build_table() {
       "/impact", "orientation", kI, "",
       "How a floe meets the wall: at a random heading, longest edge flat against it, or "
       "either with equal odds.");
-  b.field<&S::impact, &ImpactSpec::min_energy_gj>(
-      "/impact", "min_energy_gj", kI, "GJ",
-      "Lower end of the kinetic energy range (drawn log-uniformly), GJ.", kPositive);
-  b.field<&S::impact, &ImpactSpec::max_energy_gj>("/impact", "max_energy_gj", kI, "GJ",
-                                                  "Upper end of the kinetic energy range, GJ.",
-                                                  kPositive)
-      .compare_to = "min_energy_gj";
-  b.field<&S::impact, &ImpactSpec::min_size_m>(
-      "/impact", "min_size_m", kI, "m", "Smallest floe mean caliper diameter, m.", kPositive);
-  b.field<&S::impact, &ImpactSpec::max_size_m>("/impact", "max_size_m", kI, "m",
-                                               "Largest floe mean caliper diameter, m.", kPositive)
-      .compare_to = "min_size_m";
-  b.field<&S::impact, &ImpactSpec::min_thickness_m>(
-      "/impact", "min_thickness_m", kI, "m",
-      "Lower end of the floe thickness range (drawn log-uniformly), m.", kPositive);
-  b.field<&S::impact, &ImpactSpec::max_thickness_m>("/impact", "max_thickness_m", kI, "m",
-                                                    "Upper end of the floe thickness range, m.",
-                                                    kPositive)
-      .compare_to = "min_thickness_m";
-  b.field<&S::impact, &ImpactSpec::min_speed_m_s>(
-      "/impact", "min_speed_m_s", kI, "m/s",
-      "Lower end of the impact speed range (drawn log-uniformly), m/s.", kPositive);
-  b.field<&S::impact, &ImpactSpec::max_speed_m_s>("/impact", "max_speed_m_s", kI, "m/s",
-                                                  "Upper end of the impact speed range, m/s.",
-                                                  kPositive)
-      .compare_to = "min_speed_m_s";
+  // The ranges an impact is drawn from.
+  b.range<&S::impact, &ImpactSpec::min_energy_gj, &ImpactSpec::max_energy_gj>(
+      "/impact", kI, "GJ", kPositive,
+      {"min_energy_gj", "Lower end of the kinetic energy range (drawn log-uniformly), GJ."},
+      {"max_energy_gj", "Upper end of the kinetic energy range, GJ."});
+  b.range<&S::impact, &ImpactSpec::min_size_m, &ImpactSpec::max_size_m>(
+      "/impact", kI, "m", kPositive, {"min_size_m", "Smallest floe mean caliper diameter, m."},
+      {"max_size_m", "Largest floe mean caliper diameter, m."});
+  b.range<&S::impact, &ImpactSpec::min_thickness_m, &ImpactSpec::max_thickness_m>(
+      "/impact", kI, "m", kPositive,
+      {"min_thickness_m", "Lower end of the floe thickness range (drawn log-uniformly), m."},
+      {"max_thickness_m", "Upper end of the floe thickness range, m."});
+  b.range<&S::impact, &ImpactSpec::min_speed_m_s, &ImpactSpec::max_speed_m_s>(
+      "/impact", kI, "m/s", kPositive,
+      {"min_speed_m_s", "Lower end of the impact speed range (drawn log-uniformly), m/s."},
+      {"max_speed_m_s", "Upper end of the impact speed range, m/s."});
   b.field<&S::impact, &ImpactSpec::start_gap_fraction>(
       "/impact", "start_gap_fraction", kI, "",
       "Start gap between floe and wall as a fraction of the floe's size, [0, 0.1].",
