@@ -371,13 +371,11 @@ Result<RunResult> run_moored(const Scenario& s, RunObserver* observer, TaskRunne
 namespace icedem {
 
 CatenaryLine catenary_line(const CatenarySpec& spec) {
-  CatenaryLine line;
-  line.length_m = spec.length_m;
-  line.ea_n = spec.ea_n;
-  line.weight_n_m = spec.wet_weight_n_m;
-  line.height_m = spec.water_depth_m;
-  line.seabed_friction = spec.seabed_friction;
-  return line;
+  return {.length_m = spec.length_m,
+          .ea_n = spec.ea_n,
+          .weight_n_m = spec.wet_weight_n_m,
+          .height_m = spec.water_depth_m,
+          .seabed_friction = spec.seabed_friction};
 }
 
 }  // namespace icedem
