@@ -211,6 +211,18 @@ class TableBuilder {
     fields_.push_back(std::move(f));
     return fields_.back();
   }
+  // Polygon outlines in metres (a kPoints outline, or a kPolygons list of them): every
+  // coordinate within kCoordinate, min_vertices..max_vertices an outline, and absent
+  // from the resolved document when there are none.
+  template <auto... Ms>
+  FieldDef& outline(const char* object, const char* name, TypeMask types, const char* description,
+                    std::size_t min_vertices, std::size_t max_vertices) {
+    FieldDef& f = field<Ms...>(object, name, types, "m", description, kCoordinate);
+    f.min_items = min_vertices;
+    f.max_items = max_vertices;
+    f.omitted_when_empty = true;
+    return f;
+  }
   // One end of a range: its name and its description.
   struct End {
     const char* name;
@@ -317,16 +329,11 @@ std::vector<FieldDef> build_table() {
   b.field<&S::ice, &IceSpec::tessellations>(
       "/ice", "tessellations", kAll, "",
       "Voronoi tessellations of the generated field (1 plain, 2 one relaxation).", closed(1, 100));
-  {
-    FieldDef& f = b.field<&S::ice, &IceSpec::floes_m>(
-        "/ice", "floes_m", kDrift, "m",
-        "Explicit floes replacing the generated field: convex counter-clockwise polygons "
-        "of [x, y] vertices in the world frame, m.",
-        kCoordinate);
-    f.min_items = limits::kMinFloeVertices;
-    f.max_items = limits::kMaxFloeVertices;
-    f.omitted_when_empty = true;
-  }
+  b.outline<&S::ice, &IceSpec::floes_m>(
+      "/ice", "floes_m", kDrift,
+      "Explicit floes replacing the generated field: convex counter-clockwise polygons "
+      "of [x, y] vertices in the world frame, m.",
+      limits::kMinFloeVertices, limits::kMaxFloeVertices);
 
   b.plain("", "water", FieldKind::kObject, kDrift, "", "The water and its drag on the floes.");
   b.field<&S::water, &WaterParams::current_m_s>("/water", "current_m_s", kDrift, "m/s",
@@ -418,15 +425,12 @@ std::vector<FieldDef> build_table() {
        kPositive)
       .alternative = "polygon_m";
   {
-    FieldDef& f = b.field<&S::floater, &FloaterSpec::polygon_m>(
-        "/floater", "polygon_m", kM, "m",
+    FieldDef& f = b.outline<&S::floater, &FloaterSpec::polygon_m>(
+        "/floater", "polygon_m", kM,
         "Floater outline instead of the circle: a convex counter-clockwise polygon of "
         "[x, y] vertices in the body frame, m.",
-        kCoordinate);
-    f.min_items = limits::kMinFloaterVertices;
-    f.max_items = limits::kMaxFloaterVertices;
+        limits::kMinFloaterVertices, limits::kMaxFloaterVertices);
     f.alternative = "diameter_m";
-    f.omitted_when_empty = true;
     f.polygon = true;
   }
   b.field<&S::floater, &FloaterSpec::vertices>(
