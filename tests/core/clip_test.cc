@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include "core/polygon.h"
@@ -733,28 +734,53 @@ void ExpectRandomPlacementSameBits(Rng& rng, const Poly& la, const Poly& lb, dou
   ExpectFramedSameBits(a, b, apart, touching);
 }
 
+// A pair of outlines to place (in their own frames), the size their gap scales with and
+// how far out a's centre may be.
+struct Neighbours {
+  Poly a, b;
+  double size = 0.0, far = 0.0;
+};
+struct Outcomes {
+  int apart = 0, touching = 0;
+};
+
+// 20000 trials of ExpectRandomPlacementSameBits on the pairs `draw(rng)` gives (nothing:
+// the trial is skipped), gaps down to 10^min_decade of the size; stops at the first
+// failure.
+template <class Draw>
+Outcomes PlaceNeighbours(uint64_t seed, double min_decade, Draw draw) {
+  Rng rng(seed);
+  Outcomes n;
+  for (int i = 0; i < 20000; ++i) {
+    const std::optional<Neighbours> p = draw(rng);
+    if (!p) continue;
+    ExpectRandomPlacementSameBits(rng, p->a, p->b, p->size, p->far, min_decade, &n.apart,
+                                  &n.touching);
+    if (::testing::Test::HasFailure()) break;
+  }
+  return n;
+}
+
 TEST(ClipOverloads, NeighboursALittleApartGiveThePlainResultBitForBit) {
   // The separating-line shortcut of the framed clipper: pairs placed a signed gap apart
   // along a random direction (the gap from 1e-14 of the size, within rounding, to a
   // tenth of it, and overlaps of the same depths), near the origin and 1e5 m out, both
   // argument orders: the framed result must be the plain one bit for bit, separated
   // (zero) or not.
-  Rng rng(1515);
-  int apart = 0, touching = 0;
-  for (int i = 0; i < 20000; ++i) {
+  const Outcomes n = PlaceNeighbours(1515, -14.0, [](Rng& rng) -> std::optional<Neighbours> {
     const double sa = rng.log_uniform(0.5, 50.0);
     const double sb = sa * rng.log_uniform(0.3, 3.0);
-    const Poly la = RandomConvex(rng, {0.0, 0.0}, sa, 3, 16);
-    const Poly lb = rng.below(8) == 0 ? circle_polygon({0.0, 0.0}, sb, 64)
-                                      : RandomConvex(rng, {0.0, 0.0}, sb, 3, 16);
+    Poly la = RandomConvex(rng, {0.0, 0.0}, sa, 3, 16);
+    Poly lb = rng.below(8) == 0 ? circle_polygon({0.0, 0.0}, sb, 64)
+                                : RandomConvex(rng, {0.0, 0.0}, sb, 3, 16);
     const double far = rng.below(4) == 0 ? 1e5 : 1e3;
-    ExpectRandomPlacementSameBits(rng, la, lb, std::max(sa, sb), far, -14.0, &apart, &touching);
-    if (HasFailure()) return;
-  }
+    return Neighbours{std::move(la), std::move(lb), std::max(sa, sb), far};
+  });
+  if (HasFailure()) return;
   // Both outcomes are well represented: half the gaps are positive, and half the
   // negative ones face a vertex of b to one of a.
-  EXPECT_GT(apart, 20000);
-  EXPECT_GT(touching, 8000);
+  EXPECT_GT(n.apart, 20000);
+  EXPECT_GT(n.touching, 8000);
 }
 
 // A corner of `p` cut off at a fraction t of its two edges: a short edge (t times the
@@ -781,9 +807,7 @@ TEST(ClipOverloads, ThinLargeAndShortEdgedNeighboursGiveThePlainResultBitForBit)
   // sign, where a difference of coordinates is not exact) as well as 1e3 and 1e5 m out.
   // Gaps from within rounding to a tenth of the size, both signs, both argument orders,
   // with and without the hint. The result must be the plain clipper's bit for bit.
-  Rng rng(4242);
-  int apart = 0, touching = 0;
-  for (int i = 0; i < 20000; ++i) {
+  const Outcomes n = PlaceNeighbours(4242, -15.0, [](Rng& rng) -> std::optional<Neighbours> {
     const double sa = rng.log_uniform(0.5, 5000.0);
     const double sb = sa * rng.log_uniform(0.1, 10.0);
     const auto shape = [&](double scale) {
@@ -797,16 +821,16 @@ TEST(ClipOverloads, ThinLargeAndShortEdgedNeighboursGiveThePlainResultBitForBit)
       }
       return p;
     };
-    const Poly la = shape(sa);
-    const Poly lb = shape(sb);
-    if (!validate_convex_polygon(la).ok() || !validate_convex_polygon(lb).ok()) continue;
+    Poly la = shape(sa);
+    Poly lb = shape(sb);
+    if (!validate_convex_polygon(la).ok() || !validate_convex_polygon(lb).ok()) return {};
     const uint64_t where = rng.below(3);
     const double far = where == 0 ? 0.5 * (sa + sb) : where == 1 ? 1e3 : 1e5;
-    ExpectRandomPlacementSameBits(rng, la, lb, std::max(sa, sb), far, -15.0, &apart, &touching);
-    if (HasFailure()) return;
-  }
-  EXPECT_GT(apart, 15000);
-  EXPECT_GT(touching, 6000);
+    return Neighbours{std::move(la), std::move(lb), std::max(sa, sb), far};
+  });
+  if (HasFailure()) return;
+  EXPECT_GT(n.apart, 15000);
+  EXPECT_GT(n.touching, 6000);
 }
 
 }  // namespace
