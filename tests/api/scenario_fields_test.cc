@@ -115,6 +115,22 @@ TEST(ScenarioFields, TableIsWellFormed) {
   }
 }
 
+// The ranges an impact is drawn from: an upper end below its lower end is refused at
+// the upper end, worded with the lower end's name; equal ends are a valid range.
+TEST(ScenarioFields, ImpactRangesRefuseAnUpperEndBelowTheLowerOne) {
+  for (const std::string quantity : {"energy_gj", "size_m", "thickness_m", "speed_m_s"}) {
+    const std::string lo = "min_" + quantity, hi = "max_" + quantity;
+    json request = {{"type", "impact"}, {"impact", {{lo, 1.0}, {hi, 0.5}}}};
+    const ParsedScenario below = parse_scenario(request);
+    ASSERT_EQ(below.errors.size(), 1u) << hi << "\n" << dump_errors(below);
+    EXPECT_EQ(below.errors[0].path, "/impact/" + hi);
+    EXPECT_EQ(below.errors[0].message, "must be >= " + lo);
+    request["impact"][hi] = 1.0;
+    const ParsedScenario equal = parse_scenario(request);
+    EXPECT_TRUE(equal.ok()) << hi << "\n" << dump_errors(equal);
+  }
+}
+
 // scenario_types() lists the "type" entry's values, each once, in its order.
 TEST(ScenarioFields, ScenarioTypesAreTheTypeEntrysValues) {
   EXPECT_EQ(scenario_types(),
