@@ -362,40 +362,45 @@ void SkinBroadPhase::rebuild(std::span<const Aabb> boxes, std::span<const uint8_
   grid_.find_pairs(grown_, is_large_, &candidates_);
 }
 
-void SkinBroadPhase::find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t> is_large,
-                                std::vector<BodyPair>* pairs, TaskRunner* runner) {
+void SkinBroadPhase::update(std::span<const Aabb> boxes, std::span<const uint8_t> is_large) {
   assert(boxes.size() == is_large.size());
   ++calls_;
   if (!still_valid(boxes, is_large)) rebuild(boxes, is_large);
+}
 
-  // Every candidate is written to its slot and kept by advancing the count when the
-  // boxes overlap (the grid's test, branch-free), so the kept ones stay in order.
+// Every candidate is written to its slot and kept by advancing the count when the
+// boxes overlap (the grid's test, branch-free), so the kept ones stay in order.
+std::size_t SkinBroadPhase::filter(std::span<const Aabb> boxes, std::size_t from, std::size_t to,
+                                   BodyPair* out) const {
+  std::size_t kept = 0;
+  for (std::size_t k = from; k < to; ++k) {
+    const BodyPair p = candidates_[k];
+    out[kept] = p;
+    kept += overlap_flag(boxes[p.first], boxes[p.second]);
+  }
+  return kept;
+}
+
+void SkinBroadPhase::find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t> is_large,
+                                std::vector<BodyPair>* pairs, TaskRunner* runner) {
+  update(boxes, is_large);
   const std::size_t count = candidates_.size();
   pairs->resize(count);
-  const auto filter = [&](std::size_t from, std::size_t to) {
-    BodyPair* const out = pairs->data() + from;
-    std::size_t kept = 0;
-    for (std::size_t k = from; k < to; ++k) {
-      const BodyPair p = candidates_[k];
-      out[kept] = p;
-      kept += overlap_flag(boxes[p.first], boxes[p.second]);
-    }
-    return kept;
-  };
   const std::size_t threads = runner != nullptr ? runner->concurrency() : 1;
   const std::size_t chunks =
       threads == 1 ? 1 : std::clamp<std::size_t>(count / kMinChunkCandidates, 1, 2 * threads);
   if (chunks == 1) {
-    pairs->resize(filter(0, count));
+    pairs->resize(filter(boxes, 0, count, pairs->data()));
     return;
   }
   // Each chunk compacts its own range in place; the ranges are then joined in order.
   const std::size_t per_chunk = (count + chunks - 1) / chunks;
   chunk_found_.resize(chunks);
-  runner->run(chunks, [&](std::size_t c) {
-    chunk_found_[c] = filter(std::min(count, c * per_chunk), std::min(count, (c + 1) * per_chunk));
-  });
   BodyPair* const out = pairs->data();
+  runner->run(chunks, [&](std::size_t c) {
+    const std::size_t from = std::min(count, c * per_chunk);
+    chunk_found_[c] = filter(boxes, from, std::min(count, (c + 1) * per_chunk), out + from);
+  });
   std::size_t kept = chunk_found_[0];
   for (std::size_t c = 1; c < chunks; ++c) {
     const std::size_t from = std::min(count, c * per_chunk);

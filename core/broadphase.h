@@ -86,6 +86,19 @@ class SkinBroadPhase {
   void find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t> is_large,
                   std::vector<BodyPair>* pairs, TaskRunner* runner = nullptr);
 
+  // find_pairs in its two halves, for a caller that filters and uses the pairs in the
+  // same pieces (World filters a range of candidates and evaluates its pairs on one
+  // thread). update() makes the candidate list good for `boxes` (rebuilding it when a
+  // box left its grown box or a mark changed); filter() then writes the candidates
+  // [from, to) whose boxes overlap to `out`, in order, and returns how many. Joined in
+  // order over consecutive ranges covering [0, candidate_count()), the filtered pieces
+  // are find_pairs' pairs. `out` needs room for to - from pairs: each candidate is
+  // written there before the test decides whether the next one overwrites it.
+  // REQUIRES: as find_pairs, and filter's boxes are update's.
+  void update(std::span<const Aabb> boxes, std::span<const uint8_t> is_large);
+  std::size_t filter(std::span<const Aabb> boxes, std::size_t from, std::size_t to,
+                     BodyPair* out) const;
+
   uint64_t calls() const { return calls_; }
   uint64_t rebuilds() const { return rebuilds_; }
   // Candidates kept since the last rebuild, and the margin they were found with, m.

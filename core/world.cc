@@ -200,7 +200,7 @@ int World::remove_floes(std::span<const uint8_t> remove) {
 
   // The remap is monotonic, so the surviving history stays sorted.
   size_t kept = 0;
-  for (size_t k = 0; k < history_keys_.size(); ++k) {
+  for (size_t k = 0; k < history_count_; ++k) {
     const uint32_t a = new_index[history_keys_[k] >> 32];
     const uint32_t c = new_index[history_keys_[k] & UINT32_MAX];
     if (a == UINT32_MAX || c == UINT32_MAX) continue;
@@ -208,8 +208,7 @@ int World::remove_floes(std::span<const uint8_t> remove) {
     history_[kept] = history_[k];
     ++kept;
   }
-  history_keys_.resize(kept);
-  history_.resize(kept);
+  history_count_ = kept;
   contacts_.clear();
   contact_count_ = 0;
   assert(columns_have_body_count());
@@ -303,80 +302,59 @@ void World::for_body_chunks(F&& f) {
       chunks, [&](size_t c) { f(std::min(n, c * per_chunk), std::min(n, (c + 1) * per_chunk)); });
 }
 
-void World::predict() {
-  for_body_chunks([this](size_t from, size_t to) { predict(from, to); });
-}
-
-void World::predict(size_t from, size_t to) {
-  for (size_t b = from; b < to; ++b) {
-    switch (motion_[b]) {
-      case Motion::kFree:
-        gx_[b].predict();
-        gy_[b].predict();
-        gyaw_[b].predict();
-        break;
-      case Motion::kDriven: {
-        const Twist& tw = driven_twist_[b];
-        gx_[b].r = {gx_[b].r[0] + tw.velocity.x * dt_, tw.velocity.x * dt_, 0, 0, 0, 0};
-        gy_[b].r = {gy_[b].r[0] + tw.velocity.y * dt_, tw.velocity.y * dt_, 0, 0, 0, 0};
-        gyaw_[b].r = {gyaw_[b].r[0] + tw.yaw_rate * dt_, tw.yaw_rate * dt_, 0, 0, 0, 0};
-        break;
-      }
-      case Motion::kFixed:
-        break;
+void World::predict_body(size_t b) {
+  switch (motion_[b]) {
+    case Motion::kFree:
+      gx_[b].predict();
+      gy_[b].predict();
+      gyaw_[b].predict();
+      break;
+    case Motion::kDriven: {
+      const Twist& tw = driven_twist_[b];
+      gx_[b].r = {gx_[b].r[0] + tw.velocity.x * dt_, tw.velocity.x * dt_, 0, 0, 0, 0};
+      gy_[b].r = {gy_[b].r[0] + tw.velocity.y * dt_, tw.velocity.y * dt_, 0, 0, 0, 0};
+      gyaw_[b].r = {gyaw_[b].r[0] + tw.yaw_rate * dt_, tw.yaw_rate * dt_, 0, 0, 0, 0};
+      break;
     }
+    case Motion::kFixed:
+      break;
   }
 }
 
-void World::update_geometry() {
-  for_body_chunks([this](size_t from, size_t to) { update_geometry(from, to); });
-}
-
-void World::update_geometry(size_t from, size_t to) {
-  for (size_t b = from; b < to; ++b) {
-    if (motion_[b] == Motion::kFixed) continue;  // walls and fixed structures never move
-    const double yaw = gyaw_[b].r[0];
-    const double cs = std::cos(yaw), sn = std::sin(yaw);
-    const Vec2* local = local_vertices_.data() + vertex_begin_[b];
-    Vec2* world = world_vertices_.data() + vertex_begin_[b];
-    // Both coordinates at once: x = p.x + cs lx - sn ly and y = p.y + sn lx - (-cs) ly,
-    // the same operations in the same order (and y the same bits, a - (-b) being a + b)
-    // as the scalar p + rotate(l, cs, sn); the box takes the first of equal values, as
-    // std::min and std::max do.
-    const V2 p{gx_[b].r[0], gy_[b].r[0]};
-    frames_[b].origin = {p[0], p[1]};
-    frames_[b].cos_yaw = cs;
-    frames_[b].sin_yaw = sn;
-    const V2 cs_sn{cs, sn};
-    const V2 sn_mcs{sn, -cs};
-    V2 lo{HUGE_VAL, HUGE_VAL};
-    V2 hi{-HUGE_VAL, -HUGE_VAL};
-    const uint32_t count = vertex_count_[b];
-    for (uint32_t k = 0; k < count; ++k) {
-      const V2 lx{local[k].x, local[k].x};
-      const V2 ly{local[k].y, local[k].y};
-      const V2 v = (p + cs_sn * lx) - sn_mcs * ly;
-      world[k] = {v[0], v[1]};
-      lo = v < lo ? v : lo;
-      hi = hi < v ? v : hi;
-    }
-    boxes_[b] = {{lo[0], lo[1]}, {hi[0], hi[1]}};
+void World::place_body(size_t b) {
+  if (motion_[b] == Motion::kFixed) return;  // walls and fixed structures never move
+  const double yaw = gyaw_[b].r[0];
+  const double cs = std::cos(yaw), sn = std::sin(yaw);
+  const Vec2* local = local_vertices_.data() + vertex_begin_[b];
+  Vec2* world = world_vertices_.data() + vertex_begin_[b];
+  // Both coordinates at once: x = p.x + cs lx - sn ly and y = p.y + sn lx - (-cs) ly,
+  // the same operations in the same order (and y the same bits, a - (-b) being a + b)
+  // as the scalar p + rotate(l, cs, sn); the box takes the first of equal values, as
+  // std::min and std::max do.
+  const V2 p{gx_[b].r[0], gy_[b].r[0]};
+  frames_[b].origin = {p[0], p[1]};
+  frames_[b].cos_yaw = cs;
+  frames_[b].sin_yaw = sn;
+  const V2 cs_sn{cs, sn};
+  const V2 sn_mcs{sn, -cs};
+  V2 lo{HUGE_VAL, HUGE_VAL};
+  V2 hi{-HUGE_VAL, -HUGE_VAL};
+  const uint32_t count = vertex_count_[b];
+  for (uint32_t k = 0; k < count; ++k) {
+    const V2 lx{local[k].x, local[k].x};
+    const V2 ly{local[k].y, local[k].y};
+    const V2 v = (p + cs_sn * lx) - sn_mcs * ly;
+    world[k] = {v[0], v[1]};
+    lo = v < lo ? v : lo;
+    hi = hi < v ? v : hi;
   }
+  boxes_[b] = {{lo[0], lo[1]}, {hi[0], hi[1]}};
 }
 
-void World::compute_contact_forces() {
-  broad_phase_.find_pairs(boxes_, is_large_, &pairs_, task_runner_);
-  // Room for every candidate to be a contact: records and histories are written in
-  // place, and the slot of a pair that turns out not to touch is reused by the next.
-  const size_t candidates = pairs_.size();
-  if (contacts_.size() < candidates) contacts_.resize(candidates);
-  next_history_keys_.resize(candidates);
-  next_history_.resize(candidates);
-  stats_ = {};
-  const double inv_dt = 1.0 / dt_;
-  // Each body's side of a contact, once per body rather than once per pair. What only
-  // changes with the arrays (outline, box, frame, ...) is set again when they may have
-  // moved: after bodies were added or removed, or in a copy of the World.
+void World::start_evaluation(bool predict) {
+  // What a body's side of a contact keeps pointing at (outline, box, frame, ...) is
+  // set again when the arrays may have moved: after bodies were added or removed, or
+  // in a copy of the World.
   const size_t bodies = kind_.size();
   if (contact_bodies_.size() != bodies || contact_bodies_vertices_ != world_vertices_.data()) {
     contact_bodies_.resize(bodies);
@@ -396,47 +374,82 @@ void World::compute_contact_forces() {
     }
     contact_bodies_vertices_ = world_vertices_.data();
   }
-  for (size_t b = 0; b < bodies; ++b) {
-    ContactBody& body = contact_bodies_[b];
-    body.centroid = {gx_[b].r[0], gy_[b].r[0]};
-    body.velocity = {gx_[b].r[1] * inv_dt, gy_[b].r[1] * inv_dt};
-    body.yaw_rate = gyaw_[b].r[1] * inv_dt;
+  // One pass over the bodies (one hand-over to the threads, each body's columns read
+  // once): every step here is per body and reads only that body, so the bits are the
+  // separate passes' whichever range or thread does a body.
+  const double inv_dt = 1.0 / dt_;
+  for_body_chunks([this, predict, inv_dt](size_t from, size_t to) {
+    for (size_t b = from; b < to; ++b) {
+      if (predict) predict_body(b);
+      place_body(b);
+      ContactBody& body = contact_bodies_[b];
+      body.centroid = {gx_[b].r[0], gy_[b].r[0]};
+      body.velocity = {gx_[b].r[1] * inv_dt, gy_[b].r[1] * inv_dt};
+      body.yaw_rate = gyaw_[b].r[1] * inv_dt;
+      force_[b] = {};
+      moment_[b] = 0.0;
+    }
+  });
+  for (size_t b = 0; b < first_floe_; ++b) {
+    contact_force_[b] = {};
+    contact_moment_[b] = 0.0;
   }
+}
+
+void World::compute_contact_forces() {
+  broad_phase_.update(boxes_, is_large_);
+  // Room for every candidate to be a pair and a contact: pairs, records and histories
+  // are written in place, and the slot of one that is dropped is reused by the next.
+  // The buffers only grow (no value-initialising of a step's worth of slots each
+  // step); the counts say how much of each is this step's.
+  const size_t candidates = broad_phase_.candidate_count();
+  if (pairs_.size() < candidates) pairs_.resize(candidates);
+  if (contacts_.size() < candidates) contacts_.resize(candidates);
+  if (next_history_.size() < candidates) {
+    next_history_keys_.resize(candidates);
+    next_history_.resize(candidates);
+  }
+  stats_ = {};
   size_t count = 0;
-  // In batches, so that an interruptible step asks its caller between two batches.
-  // Within a batch the chunks are evaluated on the task runner's threads, each into
-  // its own slots; then one serial pass sums the contacts and packs their records and
-  // histories, in the order of the pairs: every sum, and so every bit, is the plain
-  // loop's whatever the number of threads or chunks.
-  const size_t pair_count = pairs_.size();
+  // In batches of candidates, so that an interruptible step asks its caller between
+  // two batches. Within a batch each chunk filters its candidates (the broad phase's
+  // box test) into their own pair slots and evaluates those pairs into its own contact
+  // slots, on the task runner's threads; then one serial pass sums the contacts and
+  // packs their records and histories, in the order of the pairs: every sum, and so
+  // every bit, is the plain loop's whatever the number of threads or chunks.
   const size_t threads = task_runner_ != nullptr ? task_runner_->concurrency() : 1;
-  for (size_t begin = 0; begin < pair_count; begin += kInterruptPairs) {
+  BodyPair* const pairs = pairs_.data();
+  for (size_t begin = 0; begin < candidates; begin += kInterruptPairs) {
     if (begin > 0 && keep_going_ != nullptr && !(*keep_going_)()) {
       abandoned_ = true;
       return;
     }
-    const size_t end = std::min(pair_count, begin + kInterruptPairs);
+    const size_t end = std::min(candidates, begin + kInterruptPairs);
     // A few chunks a thread, so that one thread's dense corner does not leave the
     // others idle; not so small that handing them out costs more than a contact.
-    constexpr size_t kMinChunkPairs = 64;
+    constexpr size_t kMinChunkCandidates = 128;
     const size_t chunks =
-        threads == 1 ? 1
-                     : std::max<size_t>(1, std::min(4 * threads, (end - begin) / kMinChunkPairs));
+        threads == 1
+            ? 1
+            : std::max<size_t>(1, std::min(4 * threads, (end - begin) / kMinChunkCandidates));
     if (chunks == 1) {
       // One chunk: evaluated straight into the next free slots and summed as it goes,
       // in the same order as the pass below (so the same bits), without writing the
       // records to one place and reading them back, or moving them, in a second loop.
-      count += evaluate_pairs<true>(begin, end, count);
+      const size_t kept = broad_phase_.filter(boxes_, begin, end, pairs + begin);
+      count += evaluate_pairs<true>(begin, begin + kept, count);
       continue;
     }
-    const size_t chunk_pairs = (end - begin + chunks - 1) / chunks;
+    const size_t chunk_candidates = (end - begin + chunks - 1) / chunks;
     if (chunk_contacts_.size() < chunks) chunk_contacts_.resize(chunks);
     task_runner_->run(chunks, [&](size_t c) {
-      const size_t from = begin + c * chunk_pairs;
-      chunk_contacts_[c] = evaluate_pairs<false>(from, std::min(end, from + chunk_pairs), from);
+      const size_t from = std::min(end, begin + c * chunk_candidates);
+      const size_t kept =
+          broad_phase_.filter(boxes_, from, std::min(end, from + chunk_candidates), pairs + from);
+      chunk_contacts_[c] = evaluate_pairs<false>(from, from + kept, from);
     });
     for (size_t c = 0; c < chunks; ++c) {
-      const size_t from = begin + c * chunk_pairs;
+      const size_t from = std::min(end, begin + c * chunk_candidates);
       for (size_t slot = from; slot < from + chunk_contacts_[c]; ++slot, ++count) {
         if (slot != count) {
           contacts_[count] = contacts_[slot];
@@ -448,17 +461,16 @@ void World::compute_contact_forces() {
     }
   }
   contact_count_ = count;
-  next_history_keys_.resize(count);
-  next_history_.resize(count);
   history_keys_.swap(next_history_keys_);
   history_.swap(next_history_);
+  history_count_ = count;
 }
 
 template <bool kAccumulate>
 size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot) {
   const ContactParams& cp = params_.contact;
   const uint64_t* const old_keys = history_keys_.data();
-  const size_t old_count = history_keys_.size();
+  const size_t old_count = history_count_;
   // The old history is sorted by key, as the pairs are: find this range's start once,
   // then walk along with the pairs.
   size_t h = begin < end ? static_cast<size_t>(std::lower_bound(old_keys, old_keys + old_count,
@@ -533,23 +545,15 @@ void World::accumulate_contact(size_t slot) {
   }
 }
 
-void World::compute_water_forces() {
-  for_body_chunks([this](size_t from, size_t to) { compute_water_forces(from, to); });
-}
-
-void World::compute_water_forces(size_t from, size_t to) {
-  const Vec2 current = params_.water.current_m_s;
-  const double inv_dt = 1.0 / dt_;
-  for (size_t b = from; b < to; ++b) {
-    if (motion_[b] != Motion::kFree) continue;
-    if (linear_drag_[b] != 0.0) {
-      const Vec2 u = current - Vec2{gx_[b].r[1] * inv_dt, gy_[b].r[1] * inv_dt};
-      force_[b] += linear_drag_[b] * norm(u) * u;
-    }
-    if (spin_drag_[b] != 0.0) {
-      const double w = gyaw_[b].r[1] * inv_dt;
-      moment_[b] -= spin_drag_[b] * std::abs(w) * w;
-    }
+void World::add_water_force(size_t b, double inv_dt) {
+  if (motion_[b] != Motion::kFree) return;
+  if (linear_drag_[b] != 0.0) {
+    const Vec2 u = params_.water.current_m_s - Vec2{gx_[b].r[1] * inv_dt, gy_[b].r[1] * inv_dt};
+    force_[b] += linear_drag_[b] * norm(u) * u;
+  }
+  if (spin_drag_[b] != 0.0) {
+    const double w = gyaw_[b].r[1] * inv_dt;
+    moment_[b] -= spin_drag_[b] * std::abs(w) * w;
   }
 }
 
@@ -569,29 +573,35 @@ void World::compute_external_loads() {
   }
 }
 
-void World::correct() {
-  for_body_chunks([this](size_t from, size_t to) { correct(from, to); });
+void World::correct_body(size_t b) {
+  if (motion_[b] != Motion::kFree) return;
+  gx_[b].correct(force_[b].x * inv_mass_[b], dt_);
+  gy_[b].correct(force_[b].y * inv_mass_[b], dt_);
+  gyaw_[b].correct(moment_[b] * inv_inertia_[b], dt_);
 }
 
-void World::correct(size_t from, size_t to) {
-  for (size_t b = from; b < to; ++b) {
-    if (motion_[b] != Motion::kFree) continue;
-    gx_[b].correct(force_[b].x * inv_mass_[b], dt_);
-    gy_[b].correct(force_[b].y * inv_mass_[b], dt_);
-    gyaw_[b].correct(moment_[b] * inv_inertia_[b], dt_);
-  }
+void World::finish_step() {
+  // A body's force is its contact sum, then the water's, then (structures) the
+  // external load's, added in that order as in evaluate_forces(); the structures come
+  // first, on this thread (the external loads are the caller's objects), and the floes,
+  // which have no external load, then get their water force and correction in one pass.
+  const double inv_dt = 1.0 / dt_;
+  for (size_t b = 0; b < first_floe_; ++b) add_water_force(b, inv_dt);
+  compute_external_loads();
+  for (size_t b = 0; b < first_floe_; ++b) correct_body(b);
+  for_body_chunks([this, inv_dt](size_t from, size_t to) {
+    for (size_t b = std::max(from, first_floe_); b < to; ++b) {
+      add_water_force(b, inv_dt);
+      correct_body(b);
+    }
+  });
 }
 
 void World::evaluate_forces() {
-  std::fill(force_.begin(), force_.end(), Vec2{});
-  std::fill(moment_.begin(), moment_.end(), 0.0);
-  for (size_t b = 0; b < first_floe_; ++b) {
-    contact_force_[b] = {};
-    contact_moment_[b] = 0.0;
-  }
   compute_contact_forces();
   if (abandoned_) return;
-  compute_water_forces();
+  const double inv_dt = 1.0 / dt_;
+  for (size_t b = 0; b < kind_.size(); ++b) add_water_force(b, inv_dt);
   compute_external_loads();
 }
 
@@ -600,7 +610,7 @@ void World::evaluate_forces() {
 // change. Evaluating the forces at the initial state and setting r[2] from them (as
 // Allen & Tildesley advise) removes that start-up error.
 void World::prime() {
-  update_geometry();
+  start_evaluation(false);
   time_ -= dt_;  // external loads see the current time, not the next step's
   evaluate_forces();
   time_ += dt_;
@@ -640,13 +650,12 @@ bool World::step(const KeepGoing& keep_going) {
   keep_going_ = keep_going ? &keep_going : nullptr;
   if (needs_prime_) prime();
   if (!abandoned_) {
-    predict();
-    update_geometry();
-    evaluate_forces();
+    start_evaluation(true);
+    compute_contact_forces();
   }
   keep_going_ = nullptr;
   if (abandoned_) return false;
-  correct();
+  finish_step();
   time_ += dt_;
   ++steps_;
   return true;

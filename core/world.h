@@ -213,17 +213,20 @@ class World {
   Result<BodyId> add_body(BodyKind kind, std::span<const Vec2> outline, double mass, double inertia,
                           double thickness, Motion motion, const Twist& twist);
   void prime();
+  // Before a force evaluation, in one pass over the bodies: predicts them (`predict`:
+  // a step's, not the start-up evaluation's), places their outlines, frames and boxes,
+  // sets their side of a contact and clears their force sums.
+  void start_evaluation(bool predict);
+  // The forces at the placed state: contacts, water, external loads.
   void evaluate_forces();
   // Calls f(from, to) on consecutive ranges of the bodies covering them all, in
   // parallel on the task runner when there are enough bodies: for per-body work only
   // (each body's bits are then the same whichever range or thread computes it).
   template <class F>
   void for_body_chunks(F&& f);
-  // The per-body steps, each over all bodies and over the bodies [from, to).
-  void predict();
-  void predict(size_t from, size_t to);
-  void update_geometry();
-  void update_geometry(size_t from, size_t to);
+  // The per-body steps, of one body.
+  void predict_body(size_t b);
+  void place_body(size_t b);  // outline, frame and box at the body's (predicted) pose
   void compute_contact_forces();
   // Evaluates the candidates pairs_[begin, end): the touching ones' records, histories
   // and keys go to the slots from `first_slot` (<= begin) on, in pair order; returns how
@@ -232,11 +235,13 @@ class World {
   size_t evaluate_pairs(size_t begin, size_t end, size_t first_slot);
   // Adds the contact in slot `slot` to the forces, moments, loads and stats_.
   void accumulate_contact(size_t slot);
-  void compute_water_forces();
-  void compute_water_forces(size_t from, size_t to);
+  // Adds the water's drag force and moment to a free body's sums (inv_dt = 1 / dt_).
+  void add_water_force(size_t b, double inv_dt);
   void compute_external_loads();
-  void correct();
-  void correct(size_t from, size_t to);
+  void correct_body(size_t b);
+  // After a step's contact forces: the water's and the external loads, and the
+  // correction of every free body.
+  void finish_step();
 
   WorldParams params_;
   ContactLaw law_;
@@ -315,8 +320,10 @@ class World {
   static uint64_t pair_key(BodyPair p) {
     return uint64_t{p.first} << 32 | p.second;
   }
+  // The buffers only grow: the first history_count_ of history_ are the last step's.
   std::vector<uint64_t> history_keys_, next_history_keys_;
   std::vector<ContactHistory> history_, next_history_;
+  size_t history_count_ = 0;
   // The contacts of the last step are the first contact_count_ records; the vector only
   // grows, so that the records are written in place (no copy per contact).
   std::vector<ContactRecord> contacts_;
