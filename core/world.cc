@@ -211,6 +211,7 @@ int World::remove_floes(std::span<const uint8_t> remove) {
   history_count_ = kept;
   contacts_.clear();
   contact_count_ = 0;
+  contact_runs_.clear();
   assert(columns_have_body_count());
   return removed;
 }
@@ -302,7 +303,7 @@ void World::for_body_chunks(F&& f) {
       chunks, [&](size_t c) { f(std::min(n, c * per_chunk), std::min(n, (c + 1) * per_chunk)); });
 }
 
-void World::predict_body(size_t b) {
+[[gnu::always_inline]] inline void World::predict_body(size_t b) {
   switch (motion_[b]) {
     case Motion::kFree:
       gx_[b].predict();
@@ -321,7 +322,7 @@ void World::predict_body(size_t b) {
   }
 }
 
-void World::place_body(size_t b) {
+[[gnu::always_inline]] inline void World::place_body(size_t b) {
   if (motion_[b] == Motion::kFixed) return;  // walls and fixed structures never move
   const double yaw = gyaw_[b].r[0];
   const double cs = std::cos(yaw), sn = std::sin(yaw);
@@ -410,13 +411,19 @@ void World::compute_contact_forces() {
     next_history_.resize(candidates);
   }
   stats_ = {};
+  contact_runs_.clear();
+  contacts_gathered_ = false;
   size_t count = 0;
   // In batches of candidates, so that an interruptible step asks its caller between
-  // two batches. Within a batch each chunk filters its candidates (the broad phase's
-  // box test) into their own pair slots and evaluates those pairs into its own contact
-  // slots, on the task runner's threads; then one serial pass sums the contacts and
-  // packs their records and histories, in the order of the pairs: every sum, and so
-  // every bit, is the plain loop's whatever the number of threads or chunks.
+  // two batches.
+  //
+  // On one thread each batch is filtered into its own pair slots and evaluated straight
+  // into the next free contact slots, summed as it goes. On threads each chunk of a
+  // batch filters its candidates into their own pair slots and evaluates those pairs
+  // into its own contact slots (from its first candidate's on); then one serial pass
+  // sums the contacts in the pairs' order and packs the histories (the next step
+  // searches them), leaving the records where they are. Every sum, and so every bit,
+  // is the one-thread loop's whatever the number of threads or chunks.
   const size_t threads = task_runner_ != nullptr ? task_runner_->concurrency() : 1;
   BodyPair* const pairs = pairs_.data();
   for (size_t begin = 0; begin < candidates; begin += kInterruptPairs) {
@@ -425,21 +432,16 @@ void World::compute_contact_forces() {
       return;
     }
     const size_t end = std::min(candidates, begin + kInterruptPairs);
-    // A few chunks a thread, so that one thread's dense corner does not leave the
-    // others idle; not so small that handing them out costs more than a contact.
-    constexpr size_t kMinChunkCandidates = 128;
-    const size_t chunks =
-        threads == 1
-            ? 1
-            : std::max<size_t>(1, std::min(4 * threads, (end - begin) / kMinChunkCandidates));
-    if (chunks == 1) {
-      // One chunk: evaluated straight into the next free slots and summed as it goes,
-      // in the same order as the pass below (so the same bits), without writing the
-      // records to one place and reading them back, or moving them, in a second loop.
+    if (threads == 1) {
       const size_t kept = broad_phase_.filter(boxes_, begin, end, pairs + begin);
       count += evaluate_pairs<true>(begin, begin + kept, count);
       continue;
     }
+    // A few chunks a thread, so that one thread's dense corner does not leave the
+    // others idle; not so small that handing them out costs more than a contact.
+    constexpr size_t kMinChunkCandidates = 128;
+    const size_t chunks =
+        std::max<size_t>(1, std::min(4 * threads, (end - begin) / kMinChunkCandidates));
     const size_t chunk_candidates = (end - begin + chunks - 1) / chunks;
     if (chunk_contacts_.size() < chunks) chunk_contacts_.resize(chunks);
     task_runner_->run(chunks, [&](size_t c) {
@@ -450,20 +452,38 @@ void World::compute_contact_forces() {
     });
     for (size_t c = 0; c < chunks; ++c) {
       const size_t from = std::min(end, begin + c * chunk_candidates);
+      if (chunk_contacts_[c] == 0) continue;
+      contact_runs_.push_back({from, chunk_contacts_[c]});
       for (size_t slot = from; slot < from + chunk_contacts_[c]; ++slot, ++count) {
         if (slot != count) {
-          contacts_[count] = contacts_[slot];
           next_history_[count] = next_history_[slot];
           next_history_keys_[count] = next_history_keys_[slot];
         }
-        accumulate_contact(count);
+        accumulate_contact(slot);
       }
     }
   }
+  if (threads == 1 && count > 0) contact_runs_.push_back({0, count});
   contact_count_ = count;
   history_keys_.swap(next_history_keys_);
   history_.swap(next_history_);
   history_count_ = count;
+}
+
+std::span<const ContactRecord> World::contacts() const {
+  if (contact_runs_.size() <= 1) {
+    return {contacts_.data() + (contact_runs_.empty() ? 0 : contact_runs_[0].first),
+            contact_count_};
+  }
+  if (!contacts_gathered_) {
+    gathered_contacts_.clear();
+    for (const SlotRun& run : contact_runs_) {
+      gathered_contacts_.insert(gathered_contacts_.end(), contacts_.begin() + run.first,
+                                contacts_.begin() + run.first + run.count);
+    }
+    contacts_gathered_ = true;
+  }
+  return gathered_contacts_;
 }
 
 template <bool kAccumulate>
@@ -545,7 +565,7 @@ void World::accumulate_contact(size_t slot) {
   }
 }
 
-void World::add_water_force(size_t b, double inv_dt) {
+[[gnu::always_inline]] inline void World::add_water_force(size_t b, double inv_dt) {
   if (motion_[b] != Motion::kFree) return;
   if (linear_drag_[b] != 0.0) {
     const Vec2 u = params_.water.current_m_s - Vec2{gx_[b].r[1] * inv_dt, gy_[b].r[1] * inv_dt};
@@ -573,7 +593,7 @@ void World::compute_external_loads() {
   }
 }
 
-void World::correct_body(size_t b) {
+[[gnu::always_inline]] inline void World::correct_body(size_t b) {
   if (motion_[b] != Motion::kFree) return;
   gx_[b].correct(force_[b].x * inv_mass_[b], dt_);
   gy_[b].correct(force_[b].y * inv_mass_[b], dt_);

@@ -205,7 +205,9 @@ class World {
   const StepStats& stats() const { return stats_; }
   // The broad phase: how often it rebuilt its candidate list (a cost, not a result).
   const SkinBroadPhase& broad_phase() const { return broad_phase_; }
-  std::span<const ContactRecord> contacts() const { return {contacts_.data(), contact_count_}; }
+  // The contacts of the last step, in the pairs' order. On threads a step leaves them
+  // where each chunk wrote them; the first call after such a step gathers them.
+  std::span<const ContactRecord> contacts() const;
   const WorldParams& params() const { return params_; }
   Vec2 water_drag_force(BodyId b) const;
 
@@ -324,10 +326,18 @@ class World {
   std::vector<uint64_t> history_keys_, next_history_keys_;
   std::vector<ContactHistory> history_, next_history_;
   size_t history_count_ = 0;
-  // The contacts of the last step are the first contact_count_ records; the vector only
-  // grows, so that the records are written in place (no copy per contact).
+  // The records of the last step's contacts: contact_runs_ are the (first slot, count)
+  // of each run of them, in order; the vector only grows, so that the records are
+  // written in place. They are not moved into one run after a threaded step (nothing
+  // in a step reads them again; contacts() gathers them into gathered_contacts_).
   std::vector<ContactRecord> contacts_;
   size_t contact_count_ = 0;
+  struct SlotRun {
+    size_t first, count;
+  };
+  std::vector<SlotRun> contact_runs_;
+  mutable std::vector<ContactRecord> gathered_contacts_;
+  mutable bool contacts_gathered_ = false;
   std::vector<size_t> chunk_contacts_;             // per chunk of a batch: touching pairs
   std::vector<ContactBody> contact_bodies_;        // per body, updated every step
   const Vec2* contact_bodies_vertices_ = nullptr;  // world_vertices_.data() they were set for
