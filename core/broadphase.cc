@@ -317,16 +317,19 @@ constexpr std::size_t kMinChunkCandidates = 8192;
 
 }  // namespace
 
-bool SkinBroadPhase::still_valid(std::span<const Aabb> boxes,
-                                 std::span<const uint8_t> is_large) const {
-  const std::size_t n = boxes.size();
+bool SkinBroadPhase::same_bodies(std::span<const uint8_t> is_large) const {
+  const std::size_t n = is_large.size();
   if (grown_.size() != n || is_large_.size() != n) return false;
-  if (n > 0 && std::memcmp(is_large_.data(), is_large.data(), n) != 0) return false;
+  return n == 0 || std::memcmp(is_large_.data(), is_large.data(), n) == 0;
+}
+
+bool SkinBroadPhase::keeps(std::span<const Aabb> boxes, std::size_t from, std::size_t to) const {
+  if (to > grown_.size()) return false;
   // In blocks, without a branch inside one: nearly every call passes, and a failing one
   // stops at the end of its block.
   constexpr std::size_t kBlock = 256;
-  for (std::size_t begin = 0; begin < n; begin += kBlock) {
-    const std::size_t end = std::min(n, begin + kBlock);
+  for (std::size_t begin = from; begin < to; begin += kBlock) {
+    const std::size_t end = std::min(to, begin + kBlock);
     unsigned inside = 1;
     for (std::size_t k = begin; k < end; ++k) {
       const Aabb& b = boxes[k];
@@ -337,6 +340,11 @@ bool SkinBroadPhase::still_valid(std::span<const Aabb> boxes,
     if (inside == 0) return false;
   }
   return true;
+}
+
+bool SkinBroadPhase::still_valid(std::span<const Aabb> boxes,
+                                 std::span<const uint8_t> is_large) const {
+  return same_bodies(is_large) && keeps(boxes, 0, boxes.size());
 }
 
 void SkinBroadPhase::rebuild(std::span<const Aabb> boxes, std::span<const uint8_t> is_large) {
@@ -366,6 +374,13 @@ void SkinBroadPhase::update(std::span<const Aabb> boxes, std::span<const uint8_t
   assert(boxes.size() == is_large.size());
   ++calls_;
   if (!still_valid(boxes, is_large)) rebuild(boxes, is_large);
+}
+
+void SkinBroadPhase::update(std::span<const Aabb> boxes, std::span<const uint8_t> is_large,
+                            bool every_box_kept) {
+  assert(boxes.size() == is_large.size());
+  ++calls_;
+  if (!every_box_kept || !same_bodies(is_large)) rebuild(boxes, is_large);
 }
 
 // Every candidate is written to its slot and kept by advancing the count when the

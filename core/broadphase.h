@@ -96,6 +96,12 @@ class SkinBroadPhase {
   // written there before the test decides whether the next one overwrites it.
   // REQUIRES: as find_pairs, and filter's boxes are update's.
   void update(std::span<const Aabb> boxes, std::span<const uint8_t> is_large);
+  // update() for a caller that has asked keeps() of every body itself, in a pass over
+  // its bodies it makes anyway: `every_box_kept` is the AND of the answers.
+  void update(std::span<const Aabb> boxes, std::span<const uint8_t> is_large, bool every_box_kept);
+  // Whether the boxes of bodies [from, to) lie in their boxes kept at the last rebuild,
+  // grown by m (false if any of them came after it).
+  bool keeps(std::span<const Aabb> boxes, std::size_t from, std::size_t to) const;
   std::size_t filter(std::span<const Aabb> boxes, std::size_t from, std::size_t to,
                      BodyPair* out) const;
 
@@ -108,6 +114,8 @@ class SkinBroadPhase {
  private:
   // Every box inside its kept grown box, and the same marks.
   bool still_valid(std::span<const Aabb> boxes, std::span<const uint8_t> is_large) const;
+  // The same bodies with the same marks as at the last rebuild.
+  bool same_bodies(std::span<const uint8_t> is_large) const;
   void rebuild(std::span<const Aabb> boxes, std::span<const uint8_t> is_large);
 
   BroadPhase grid_;

@@ -1,6 +1,7 @@
 #include "core/world.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <cmath>
 #include <new>
@@ -378,8 +379,11 @@ void World::start_evaluation(bool predict) {
   // One pass over the bodies (one hand-over to the threads, each body's columns read
   // once): every step here is per body and reads only that body, so the bits are the
   // separate passes' whichever range or thread does a body.
+  // The broad phase's test that its candidate list still holds is made here too, on
+  // each placed box (it is an AND over the bodies, the same whatever the chunks).
   const double inv_dt = 1.0 / dt_;
-  for_body_chunks([this, predict, inv_dt](size_t from, size_t to) {
+  std::atomic<bool> every_box_kept{true};
+  for_body_chunks([this, predict, inv_dt, &every_box_kept](size_t from, size_t to) {
     for (size_t b = from; b < to; ++b) {
       if (predict) predict_body(b);
       place_body(b);
@@ -390,7 +394,11 @@ void World::start_evaluation(bool predict) {
       force_[b] = {};
       moment_[b] = 0.0;
     }
+    if (!broad_phase_.keeps(boxes_, from, to)) {
+      every_box_kept.store(false, std::memory_order_relaxed);
+    }
   });
+  every_box_kept_ = every_box_kept.load(std::memory_order_relaxed);
   for (size_t b = 0; b < first_floe_; ++b) {
     contact_force_[b] = {};
     contact_moment_[b] = 0.0;
@@ -398,7 +406,7 @@ void World::start_evaluation(bool predict) {
 }
 
 void World::compute_contact_forces() {
-  broad_phase_.update(boxes_, is_large_);
+  broad_phase_.update(boxes_, is_large_, every_box_kept_);
   // Room for every candidate to be a pair and a contact: pairs, records and histories
   // are written in place, and the slot of one that is dropped is reused by the next.
   // The buffers only grow (no value-initialising of a step's worth of slots each

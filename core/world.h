@@ -316,7 +316,8 @@ class World {
 
   // Contacts: candidate pairs of this step and the history of the touching pairs,
   // both sorted by pair, merged in one pass each step.
-  SkinBroadPhase broad_phase_;  // the grid's pairs, from a list kept across steps
+  SkinBroadPhase broad_phase_;   // the grid's pairs, from a list kept across steps
+  bool every_box_kept_ = false;  // by the last start_evaluation: the list still holds
   std::vector<BodyPair> pairs_;
   // A pair as one sortable key: first in the high half, second in the low half.
   static uint64_t pair_key(BodyPair p) {
