@@ -293,7 +293,7 @@ void World::for_body_chunks(F&& f) {
   // Below a few hundred bodies a chunk costs less than handing it to another thread.
   constexpr size_t kMinChunkBodies = 512;
   const size_t n = kind_.size();
-  const size_t threads = task_runner_ != nullptr ? task_runner_->concurrency() : 1;
+  const size_t threads = step_threads();
   const size_t chunks = threads == 1 ? 1 : std::clamp<size_t>(n / kMinChunkBodies, 1, 2 * threads);
   if (chunks == 1) {
     f(size_t{0}, n);
@@ -432,7 +432,7 @@ void World::compute_contact_forces() {
   // sums the contacts in the pairs' order and packs the histories (the next step
   // searches them), leaving the records where they are. Every sum, and so every bit,
   // is the one-thread loop's whatever the number of threads or chunks.
-  const size_t threads = task_runner_ != nullptr ? task_runner_->concurrency() : 1;
+  const size_t threads = step_threads();
   BodyPair* const pairs = pairs_.data();
   for (size_t begin = 0; begin < candidates; begin += kInterruptPairs) {
     if (begin > 0 && keep_going_ != nullptr && !(*keep_going_)()) {

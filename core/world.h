@@ -14,9 +14,10 @@
 // never move. A free structure may carry an ExternalLoad (mooring, towing lines).
 //
 // Threads: step() starts none, but it may spread the contact evaluation and the
-// per-body geometry over a TaskRunner (core/parallel.h) its caller hands it with
-// set_task_runner(). Each task writes only its own slots and one serial pass sums them
-// in the pairs' order, so the result is the same bits whatever the runner.
+// per-body passes over a TaskRunner (core/parallel.h) its caller hands it with
+// set_task_runner() (fields of 10,000 bodies and more). Each task writes only its own
+// slots and one serial pass sums them in the pairs' order, so the result is the same
+// bits whatever the runner.
 //
 // Thread safety: a World is used by one thread at a time.
 #pragma once
@@ -134,7 +135,18 @@ class World {
   // The threads step() may use (null, the default: the calling thread alone). The
   // runner stays owned by the caller and must outlive the world's use of it. Changes
   // no bit of any result.
-  void set_task_runner(TaskRunner* runner) { task_runner_ = runner; }
+  //
+  // A world of fewer than `min_bodies` bodies is stepped on the calling thread all the
+  // same. A step of a small field is short (about 150 us for 1,200 floes), and a thread
+  // that works on bodies another core has just written waits on that core's cache:
+  // measured on two cores, 1,226 floes ran 1.8 times slower on two threads than on one,
+  // 10,100 floes as fast, 30,000 floes 1.45 times faster (docs/performance.md, "Threads
+  // inside a step"). Tests pass 0 to spread any world.
+  static constexpr size_t kMinThreadedBodies = 10'000;
+  void set_task_runner(TaskRunner* runner, size_t min_bodies = kMinThreadedBodies) {
+    task_runner_ = runner;
+    min_threaded_bodies_ = min_bodies;
+  }
 
   // --- Time step (docs/model.md §7).
   // dt = factor * pi * sqrt(min over floes of m / (E h)); 0 when there is no floe.
@@ -256,6 +268,14 @@ class World {
   bool abandoned_ = false;                 // a step was interrupted part way: the state is unusable
   const KeepGoing* keep_going_ = nullptr;  // during an interruptible call, else null
   TaskRunner* task_runner_ = nullptr;      // the caller's, or null (serial)
+  size_t min_threaded_bodies_ = kMinThreadedBodies;
+  // How many threads this step spreads its work over: 1 without a runner or below
+  // min_threaded_bodies_.
+  size_t step_threads() const {
+    return task_runner_ != nullptr && kind_.size() >= min_threaded_bodies_
+               ? task_runner_->concurrency()
+               : 1;
+  }
 
   // Per body (index = BodyId): one std::vector column each, listed once here. Every
   // column is visited by for_each_body_column(): add_body() appends a value-initialised

@@ -672,7 +672,7 @@ TEST(World, GoldenDeterminismHashIsTheSameOnOneTwoAndFourThreads) {
   for (size_t threads : {1u, 2u, 4u}) {
     ThreadPool pool(threads);
     World w = golden_world();
-    w.set_task_runner(&pool);
+    w.set_task_runner(&pool, 0);  // spread although the golden world is small
     for (int n = 0; n < 600; ++n) w.step();
     EXPECT_EQ(hash_poses(w), 0xe53687228c3a2729ULL) << threads << " threads";
     EXPECT_EQ(contact_list(w), contact_list(serial)) << threads << " threads";
@@ -681,6 +681,47 @@ TEST(World, GoldenDeterminismHashIsTheSameOnOneTwoAndFourThreads) {
     EXPECT_EQ(w.stats().contacts, serial.stats().contacts);
     EXPECT_EQ(w.stats().max_pressure_pa, serial.stats().max_pressure_pa);
   }
+}
+
+// A runner that says it has two threads, runs every task on the caller's, and counts
+// the runs it was handed.
+class CountingRunner final : public TaskRunner {
+ public:
+  size_t concurrency() const override { return 2; }
+  void run(size_t tasks, TaskFunction f) override {
+    ++runs;
+    for (size_t t = 0; t < tasks; ++t) f(t);
+  }
+  int runs = 0;
+};
+
+// Below World::kMinThreadedBodies a step keeps to the calling thread (a runner is not
+// handed a single piece of it); from there on, or with the bound lowered, it spreads.
+// The bits are the same either way.
+TEST(World, StepsSpreadOverThreadsOnlyFromTheBodyCountSet) {
+  World serial = golden_world();
+  ASSERT_LT(serial.body_count(), World::kMinThreadedBodies);
+  CountingRunner small_runner, lowered_runner;
+  World small = golden_world();
+  small.set_task_runner(&small_runner);
+  World lowered = golden_world();
+  lowered.set_task_runner(&lowered_runner, 0);
+  for (int n = 0; n < 20; ++n) {
+    serial.step();
+    small.step();
+    lowered.step();
+  }
+  EXPECT_EQ(small_runner.runs, 0);
+  EXPECT_GT(lowered_runner.runs, 20);
+  EXPECT_EQ(hash_poses(small), hash_poses(serial));
+  EXPECT_EQ(hash_poses(lowered), hash_poses(serial));
+
+  CountingRunner dense_runner;
+  World dense = dense_pack();
+  ASSERT_GE(dense.body_count(), World::kMinThreadedBodies);
+  dense.set_task_runner(&dense_runner);
+  dense.step();
+  EXPECT_GT(dense_runner.runs, 0);
 }
 
 // The dense pack has several batches of candidates (kInterruptPairs), each split in
