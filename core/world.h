@@ -14,9 +14,10 @@
 // never move. A free structure may carry an ExternalLoad (mooring, towing lines).
 //
 // Threads: step() starts none, but it may spread the contact evaluation and the
-// per-body geometry over a TaskRunner (core/parallel.h) its caller hands it with
-// set_task_runner(). Each task writes only its own slots and one serial pass sums them
-// in the pairs' order, so the result is the same bits whatever the runner.
+// per-body passes over a TaskRunner (core/parallel.h) its caller hands it with
+// set_task_runner() (fields of 10,000 bodies and more). Each task writes only its own
+// slots and one serial pass sums them in the pairs' order, so the result is the same
+// bits whatever the runner.
 //
 // Thread safety: a World is used by one thread at a time.
 #pragma once
@@ -134,7 +135,18 @@ class World {
   // The threads step() may use (null, the default: the calling thread alone). The
   // runner stays owned by the caller and must outlive the world's use of it. Changes
   // no bit of any result.
-  void set_task_runner(TaskRunner* runner) { task_runner_ = runner; }
+  //
+  // A world of fewer than `min_bodies` bodies is stepped on the calling thread all the
+  // same. A step of a small field is short (about 150 us for 1,200 floes), and a thread
+  // that works on bodies another core has just written waits on that core's cache:
+  // measured on two cores, 1,226 floes ran 1.8 times slower on two threads than on one,
+  // 10,100 floes as fast, 30,000 floes 1.45 times faster (docs/performance.md, "Threads
+  // inside a step"). Tests pass 0 to spread any world.
+  static constexpr size_t kMinThreadedBodies = 10'000;
+  void set_task_runner(TaskRunner* runner, size_t min_bodies = kMinThreadedBodies) {
+    task_runner_ = runner;
+    min_threaded_bodies_ = min_bodies;
+  }
 
   // --- Time step (docs/model.md §7).
   // dt = factor * pi * sqrt(min over floes of m / (E h)); 0 when there is no floe.
@@ -205,7 +217,9 @@ class World {
   const StepStats& stats() const { return stats_; }
   // The broad phase: how often it rebuilt its candidate list (a cost, not a result).
   const SkinBroadPhase& broad_phase() const { return broad_phase_; }
-  std::span<const ContactRecord> contacts() const { return {contacts_.data(), contact_count_}; }
+  // The contacts of the last step, in the pairs' order. On threads a step leaves them
+  // where each chunk wrote them; the first call after such a step gathers them.
+  std::span<const ContactRecord> contacts() const;
   const WorldParams& params() const { return params_; }
   Vec2 water_drag_force(BodyId b) const;
 
@@ -213,17 +227,20 @@ class World {
   Result<BodyId> add_body(BodyKind kind, std::span<const Vec2> outline, double mass, double inertia,
                           double thickness, Motion motion, const Twist& twist);
   void prime();
+  // Before a force evaluation, in one pass over the bodies: predicts them (`predict`:
+  // a step's, not the start-up evaluation's), places their outlines, frames and boxes,
+  // sets their side of a contact and clears their force sums.
+  void start_evaluation(bool predict);
+  // The forces at the placed state: contacts, water, external loads.
   void evaluate_forces();
   // Calls f(from, to) on consecutive ranges of the bodies covering them all, in
   // parallel on the task runner when there are enough bodies: for per-body work only
   // (each body's bits are then the same whichever range or thread computes it).
   template <class F>
   void for_body_chunks(F&& f);
-  // The per-body steps, each over all bodies and over the bodies [from, to).
-  void predict();
-  void predict(size_t from, size_t to);
-  void update_geometry();
-  void update_geometry(size_t from, size_t to);
+  // The per-body steps, of one body.
+  void predict_body(size_t b);
+  void place_body(size_t b);  // outline, frame and box at the body's (predicted) pose
   void compute_contact_forces();
   // Evaluates the candidates pairs_[begin, end): the touching ones' records, histories
   // and keys go to the slots from `first_slot` (<= begin) on, in pair order; returns how
@@ -232,11 +249,13 @@ class World {
   size_t evaluate_pairs(size_t begin, size_t end, size_t first_slot);
   // Adds the contact in slot `slot` to the forces, moments, loads and stats_.
   void accumulate_contact(size_t slot);
-  void compute_water_forces();
-  void compute_water_forces(size_t from, size_t to);
+  // Adds the water's drag force and moment to a free body's sums (inv_dt = 1 / dt_).
+  void add_water_force(size_t b, double inv_dt);
   void compute_external_loads();
-  void correct();
-  void correct(size_t from, size_t to);
+  void correct_body(size_t b);
+  // After a step's contact forces: the water's and the external loads, and the
+  // correction of every free body.
+  void finish_step();
 
   WorldParams params_;
   ContactLaw law_;
@@ -249,6 +268,14 @@ class World {
   bool abandoned_ = false;                 // a step was interrupted part way: the state is unusable
   const KeepGoing* keep_going_ = nullptr;  // during an interruptible call, else null
   TaskRunner* task_runner_ = nullptr;      // the caller's, or null (serial)
+  size_t min_threaded_bodies_ = kMinThreadedBodies;
+  // How many threads this step spreads its work over: 1 without a runner or below
+  // min_threaded_bodies_.
+  size_t step_threads() const {
+    return task_runner_ != nullptr && kind_.size() >= min_threaded_bodies_
+               ? task_runner_->concurrency()
+               : 1;
+  }
 
   // Per body (index = BodyId): one std::vector column each, listed once here. Every
   // column is visited by for_each_body_column(): add_body() appends a value-initialised
@@ -309,18 +336,29 @@ class World {
 
   // Contacts: candidate pairs of this step and the history of the touching pairs,
   // both sorted by pair, merged in one pass each step.
-  SkinBroadPhase broad_phase_;  // the grid's pairs, from a list kept across steps
+  SkinBroadPhase broad_phase_;   // the grid's pairs, from a list kept across steps
+  bool every_box_kept_ = false;  // by the last start_evaluation: the list still holds
   std::vector<BodyPair> pairs_;
   // A pair as one sortable key: first in the high half, second in the low half.
   static uint64_t pair_key(BodyPair p) {
     return uint64_t{p.first} << 32 | p.second;
   }
+  // The buffers only grow: the first history_count_ of history_ are the last step's.
   std::vector<uint64_t> history_keys_, next_history_keys_;
   std::vector<ContactHistory> history_, next_history_;
-  // The contacts of the last step are the first contact_count_ records; the vector only
-  // grows, so that the records are written in place (no copy per contact).
+  size_t history_count_ = 0;
+  // The records of the last step's contacts: contact_runs_ are the (first slot, count)
+  // of each run of them, in order; the vector only grows, so that the records are
+  // written in place. They are not moved into one run after a threaded step (nothing
+  // in a step reads them again; contacts() gathers them into gathered_contacts_).
   std::vector<ContactRecord> contacts_;
   size_t contact_count_ = 0;
+  struct SlotRun {
+    size_t first, count;
+  };
+  std::vector<SlotRun> contact_runs_;
+  mutable std::vector<ContactRecord> gathered_contacts_;
+  mutable bool contacts_gathered_ = false;
   std::vector<size_t> chunk_contacts_;             // per chunk of a batch: touching pairs
   std::vector<ContactBody> contact_bodies_;        // per body, updated every step
   const Vec2* contact_bodies_vertices_ = nullptr;  // world_vertices_.data() they were set for
