@@ -364,20 +364,33 @@ void SkinBroadPhase::rebuild(std::span<const Aabb> boxes, std::span<const uint8_
 
 void SkinBroadPhase::find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t> is_large,
                                 std::vector<BodyPair>* pairs, TaskRunner* runner) {
+  const std::span<const BodyPair> found = find_pairs(boxes, is_large, runner);
+  pairs->assign(found.begin(), found.end());
+}
+
+std::span<const BodyPair> SkinBroadPhase::find_pairs(std::span<const Aabb> boxes,
+                                                     std::span<const uint8_t> is_large,
+                                                     TaskRunner* runner) {
   assert(boxes.size() == is_large.size());
   ++calls_;
   if (!still_valid(boxes, is_large)) rebuild(boxes, is_large);
 
   // Every candidate is written to its slot and kept by advancing the count when the
-  // boxes overlap (the grid's test, branch-free), so the kept ones stay in order.
+  // boxes overlap (the grid's test, branch-free), so the kept ones stay in order. The
+  // buffers only grow: what lies past the kept pairs is never read.
   const std::size_t count = candidates_.size();
-  pairs->resize(count);
+  if (kept_.size() < count) {
+    kept_.resize(count);
+    kept_candidate_.resize(count);
+  }
   const auto filter = [&](std::size_t from, std::size_t to) {
-    BodyPair* const out = pairs->data() + from;
+    BodyPair* const out = kept_.data() + from;
+    uint32_t* const out_index = kept_candidate_.data() + from;
     std::size_t kept = 0;
     for (std::size_t k = from; k < to; ++k) {
       const BodyPair p = candidates_[k];
       out[kept] = p;
+      out_index[kept] = static_cast<uint32_t>(k);
       kept += overlap_flag(boxes[p.first], boxes[p.second]);
     }
     return kept;
@@ -386,8 +399,8 @@ void SkinBroadPhase::find_pairs(std::span<const Aabb> boxes, std::span<const uin
   const std::size_t chunks =
       threads == 1 ? 1 : std::clamp<std::size_t>(count / kMinChunkCandidates, 1, 2 * threads);
   if (chunks == 1) {
-    pairs->resize(filter(0, count));
-    return;
+    kept_count_ = filter(0, count);
+    return {kept_.data(), kept_count_};
   }
   // Each chunk compacts its own range in place; the ranges are then joined in order.
   const std::size_t per_chunk = (count + chunks - 1) / chunks;
@@ -395,14 +408,16 @@ void SkinBroadPhase::find_pairs(std::span<const Aabb> boxes, std::span<const uin
   runner->run(chunks, [&](std::size_t c) {
     chunk_found_[c] = filter(std::min(count, c * per_chunk), std::min(count, (c + 1) * per_chunk));
   });
-  BodyPair* const out = pairs->data();
   std::size_t kept = chunk_found_[0];
   for (std::size_t c = 1; c < chunks; ++c) {
     const std::size_t from = std::min(count, c * per_chunk);
-    std::memmove(out + kept, out + from, chunk_found_[c] * sizeof(BodyPair));
+    std::memmove(kept_.data() + kept, kept_.data() + from, chunk_found_[c] * sizeof(BodyPair));
+    std::memmove(kept_candidate_.data() + kept, kept_candidate_.data() + from,
+                 chunk_found_[c] * sizeof(uint32_t));
     kept += chunk_found_[c];
   }
-  pairs->resize(kept);
+  kept_count_ = kept;
+  return {kept_.data(), kept_count_};
 }
 
 std::vector<BodyPair> find_pairs_brute_force(std::span<const Aabb> boxes,

@@ -86,6 +86,19 @@ class SkinBroadPhase {
   void find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t> is_large,
                   std::vector<BodyPair>* pairs, TaskRunner* runner = nullptr);
 
+  // The same pairs, in buffers of the broad phase's own that are neither cleared nor
+  // copied from one call to the next (valid until the next call), and with each pair
+  // its place in the candidate list, in pair_candidates(): the pair is candidates()[that
+  // place]. A place names the same pair from one call to the next until rebuilds()
+  // changes, so a caller can keep what it learns about a pair (the clipper's memory of
+  // a separating line, say) in an array of candidate_count() elements.
+  std::span<const BodyPair> find_pairs(std::span<const Aabb> boxes,
+                                       std::span<const uint8_t> is_large, TaskRunner* runner);
+  std::span<const uint32_t> pair_candidates() const {
+    return {kept_candidate_.data(), kept_count_};
+  }
+  std::span<const BodyPair> candidates() const { return candidates_; }
+
   uint64_t calls() const { return calls_; }
   uint64_t rebuilds() const { return rebuilds_; }
   // Candidates kept since the last rebuild, and the margin they were found with, m.
@@ -98,9 +111,14 @@ class SkinBroadPhase {
   void rebuild(std::span<const Aabb> boxes, std::span<const uint8_t> is_large);
 
   BroadPhase grid_;
-  std::vector<Aabb> grown_;               // per body: its box at the last rebuild, grown by m
-  std::vector<uint8_t> is_large_;         // the marks at the last rebuild
-  std::vector<BodyPair> candidates_;      // pairs of grown boxes, sorted
+  std::vector<Aabb> grown_;           // per body: its box at the last rebuild, grown by m
+  std::vector<uint8_t> is_large_;     // the marks at the last rebuild
+  std::vector<BodyPair> candidates_;  // pairs of grown boxes, sorted
+  // The last call's pairs and their places in candidates_: the first kept_count_
+  // elements (the vectors only grow, so that they are not cleared at every call).
+  std::vector<BodyPair> kept_;
+  std::vector<uint32_t> kept_candidate_;
+  std::size_t kept_count_ = 0;
   std::vector<std::size_t> chunk_found_;  // per chunk of the filter: pairs kept
   double margin_m_ = 0.0;
   uint64_t calls_ = 0;

@@ -237,23 +237,33 @@ inline double pair_size(const Aabb& a, const Aabb& b) {
 // The first stage of the framed clipper, on its own so that the pairs it settles (most
 // candidates of a dense pack) do not pay for the set-up of the clipping proper: fills
 // dist (kMaxPolygonVertices + 2 elements) for clip_convex and returns true when the
-// overlap is empty for sure (boxes apart, or the separating-line shortcut below).
+// overlap is empty for sure (the separating-line shortcut below). `size` is the pair's
+// (pair_size), the boxes meet. `separating_edge` is the caller's memory (clip.h), or null.
 [[gnu::always_inline]] inline bool frame_distances(std::span<const Vec2> a, std::span<const Vec2> b,
-                                                   const Aabb& box_a, const Aabb& box_b,
-                                                   const PolygonFrame* frame_a,
-                                                   const PolygonFrame* frame_b, bool try_separation,
-                                                   double* dist) {
+                                                   double size, const PolygonFrame& frame_a,
+                                                   const PolygonFrame& frame_b, bool try_separation,
+                                                   uint8_t* separating_edge, double* dist) {
   const int nb = static_cast<int>(b.size());
-  if (!boxes_meet(box_a, box_b)) return true;
-  const double size = pair_size(box_a, box_b);
+  // Warm start: the line that proved the pair apart at the previous call most likely
+  // still does (neighbours in a pack move little in a step), and the test below is a
+  // proof whichever line it is given (see the shortcut), so it is tried before the
+  // distances that choose a line are computed. A memory past b's edges (kNoEdgeOfB, or
+  // one of another pair) is not tried; one that no longer proves anything costs only
+  // this test, and is forgotten below.
+  int remembered = -1;
+  if (try_separation && separating_edge != nullptr) {
+    remembered = static_cast<int>(*separating_edge) - 1;
+    if (remembered >= nb) remembered = -1;
+    if (remembered >= 0 && wholly_outside(a, b, remembered, size)) return true;
+  }
 
   // With frames: the signed distance from a's centre (its frame's origin) to each edge
   // line of b, positive inside, computed in b's frame, where the edge normals and
   // offsets are constants: a rotation per pair and two multiplications per edge. Two
   // at a time; dist[nb] (the lane past the last edge, nb odd) is not an edge.
   {
-    const PolygonFrame& fb = *frame_b;
-    const Vec2 d = frame_a->origin - fb.origin;
+    const PolygonFrame& fb = frame_b;
+    const Vec2 d = frame_a.origin - fb.origin;
     const double cx = fb.cos_yaw * d.x + fb.sin_yaw * d.y;  // a's centre in b's frame
     const double cy = fb.cos_yaw * d.y - fb.sin_yaw * d.x;
     const V2 cx2 = splat(cx);
@@ -302,29 +312,47 @@ inline double pair_size(const Aabb& a, const Aabb& b) {
       // least < 0 is one of dist[0 .. nb - 1]: the search stops there.
       int nearest = 0;
       while (!(dist[nearest] <= least)) ++nearest;
-      if (wholly_outside(a, b, nearest, size)) return true;
+      if (nearest != remembered && wholly_outside(a, b, nearest, size)) {
+        if (separating_edge != nullptr) *separating_edge = static_cast<uint8_t>(nearest + 1);
+        return true;
+      }
     }
   }
-
+  if (remembered >= 0) *separating_edge = 0;
   return false;
 }
 
-// The core: clips a by b using the two buffers `buf`, fills `*result`, and returns the
-// buffer that holds the overlap polygon in coordinates relative to `*origin`, or
-// nullptr when the overlap has no area. box_a and box_b are the polygons' bounds;
-// frame_a and frame_b their frames, or both null; with frames, dist as
-// frame_distances leaves it.
+// The separating-edge memory (clip.h) of a pair that the search found no edge of b for.
+constexpr uint8_t kNoEdgeOfB = 255;
+static_assert(kMaxPolygonVertices < kNoEdgeOfB, "an edge's memory is 1 + its index");
+
+// For a pair that the plain clipping finds apart although the line a's centre is
+// farthest outside of did not prove it: 1 + the first edge of b whose line does
+// (wholly_outside), else kNoEdgeOfB. Such a pair costs a whole clipping at every call
+// until one of its lines is remembered (a's vertex reaching past that nearest line, the
+// pair separated along another); a pair that only an edge of a separates is marked so
+// that it is not searched again.
+[[gnu::noinline]] uint8_t separating_edge_of(std::span<const Vec2> a, std::span<const Vec2> b,
+                                             double size) {
+  const int nb = static_cast<int>(b.size());
+  for (int j = 0; j < nb; ++j) {
+    if (wholly_outside(a, b, j, size)) return static_cast<uint8_t>(j + 1);
+  }
+  return kNoEdgeOfB;
+}
+
+// The core: clips a by b using the two buffers `buf`, fills `*result` (which the caller
+// has zeroed), and returns the buffer that holds the overlap polygon in coordinates
+// relative to `*origin`, or nullptr when the overlap has no area. box_a and box_b are
+// the polygons' bounds, which meet (boxes_meet: the callers reject the pairs whose
+// boxes are apart), and size is pair_size of them; frame_a and frame_b their frames, or
+// both null; with frames, dist as frame_distances leaves it.
 [[gnu::always_inline]] inline const Working* clip_convex(
     std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a, const Aabb& box_b,
-    const PolygonFrame* frame_a, const PolygonFrame* frame_b, const double* dist, Overlap* result,
-    Working (&buf)[2], Vec2* origin) {
-  *result = Overlap{};
+    double size, const PolygonFrame* frame_a, const PolygonFrame* frame_b, const double* dist,
+    Overlap* result, Working (&buf)[2], Vec2* origin) {
   const int na = static_cast<int>(a.size());
   const int nb = static_cast<int>(b.size());
-
-  // Quick rejection on the bounding boxes.
-  if (!boxes_meet(box_a, box_b)) return nullptr;
-  const double size = pair_size(box_a, box_b);
 
   const Vec2 o{0.5 * (std::max(box_a.lo.x, box_b.lo.x) + std::min(box_a.hi.x, box_b.hi.x)),
                0.5 * (std::max(box_a.lo.y, box_b.lo.y) + std::min(box_a.hi.y, box_b.hi.y))};
@@ -554,15 +582,23 @@ bool valid_sizes(std::span<const Vec2> a, std::span<const Vec2> b) {
 
 // The clipping proper for the framed overload, out of line: see frame_distances.
 [[gnu::noinline]] Overlap clip_framed(std::span<const Vec2> a, std::span<const Vec2> b,
-                                      const Aabb& box_a, const Aabb& box_b,
+                                      const Aabb& box_a, const Aabb& box_b, double size,
                                       const PolygonFrame& frame_a, const PolygonFrame& frame_b,
                                       const double* dist) {
   Overlap result;
   if (!valid_sizes(a, b)) return result;  // checked by the caller; tells the compiler so
   Working buf[2];
   Vec2 origin;
-  clip_convex(a, b, box_a, box_b, &frame_a, &frame_b, dist, &result, buf, &origin);
+  clip_convex(a, b, box_a, box_b, size, &frame_a, &frame_b, dist, &result, buf, &origin);
   return result;
+}
+
+// The unframed overloads' clipping (into a zeroed *result), boxes apart rejected first.
+const Working* clip_boxed(std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a,
+                          const Aabb& box_b, Overlap* result, Working (&buf)[2], Vec2* origin) {
+  if (!boxes_meet(box_a, box_b)) return nullptr;
+  return clip_convex(a, b, box_a, box_b, pair_size(box_a, box_b), nullptr, nullptr, nullptr, result,
+                     buf, origin);
 }
 
 }  // namespace
@@ -572,8 +608,7 @@ Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b) {
   if (!valid_sizes(a, b)) return result;
   Working buf[2];
   Vec2 origin;
-  clip_convex(a, b, polygon_bounds(a), polygon_bounds(b), nullptr, nullptr, nullptr, &result, buf,
-              &origin);
+  clip_boxed(a, b, polygon_bounds(a), polygon_bounds(b), &result, buf, &origin);
   return result;
 }
 
@@ -583,17 +618,28 @@ Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const
   if (!valid_sizes(a, b)) return result;
   Working buf[2];
   Vec2 origin;
-  clip_convex(a, b, box_a, box_b, nullptr, nullptr, nullptr, &result, buf, &origin);
+  clip_boxed(a, b, box_a, box_b, &result, buf, &origin);
   return result;
 }
 
 Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a,
                          const Aabb& box_b, const PolygonFrame& frame_a,
-                         const PolygonFrame& frame_b, bool expect_contact) {
-  if (!valid_sizes(a, b)) return {};
+                         const PolygonFrame& frame_b, bool expect_contact,
+                         uint8_t* separating_edge) {
+  if (!valid_sizes(a, b) || !boxes_meet(box_a, box_b)) return {};
+  const double size = pair_size(box_a, box_b);
   double dist[kMaxPolygonVertices + 2];
-  if (frame_distances(a, b, box_a, box_b, &frame_a, &frame_b, !expect_contact, dist)) return {};
-  return clip_framed(a, b, box_a, box_b, frame_a, frame_b, dist);
+  if (frame_distances(a, b, size, frame_a, frame_b, !expect_contact, separating_edge, dist)) {
+    return {};
+  }
+  const Overlap result = clip_framed(a, b, box_a, box_b, size, frame_a, frame_b, dist);
+  // Empty, with no line remembered (frame_distances forgets one that fails), and not
+  // searched before: find a line for the next call.
+  if (!expect_contact && separating_edge != nullptr && *separating_edge == 0 &&
+      !(result.area > 0.0)) {
+    *separating_edge = separating_edge_of(a, b, size);
+  }
+  return result;
 }
 
 double polygon_frame_edges(std::span<const Vec2> local, double* normal_x, double* normal_y,
@@ -622,8 +668,8 @@ int intersect_convex_polygon(std::span<const Vec2> a, std::span<const Vec2> b, O
   }
   Working buf[2];
   Vec2 origin;
-  const Working* poly = clip_convex(a, b, polygon_bounds(a), polygon_bounds(b), nullptr, nullptr,
-                                    nullptr, &result, buf, &origin);
+  const Working* poly =
+      clip_boxed(a, b, polygon_bounds(a), polygon_bounds(b), &result, buf, &origin);
   if (overlap != nullptr) *overlap = result;
   if (poly == nullptr) return 0;
   const int n = std::min(poly->n, static_cast<int>(out.size()));

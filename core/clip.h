@@ -11,6 +11,7 @@
 // Thread safety: pure function.
 #pragma once
 
+#include <cstdint>
 #include <span>
 
 #include "core/polygon.h"
@@ -83,9 +84,15 @@ double polygon_frame_edges(std::span<const Vec2> local, double* normal_x, double
 // `expect_contact` is a hint: true (the pair touched at the previous step, say) skips
 // the test for a separating line that pays off only for pairs a little apart. The
 // result is the same bits either way; only the cost differs.
+// `separating_edge`, when not null, is the caller's memory of the pair from one call to
+// the next (the same a and b, in the same order): 0, or 1 + the index of the edge of b
+// whose line last proved the pair apart. That line is tried first, before the others
+// are looked at, and the memory is updated. The result is the same bits whatever it
+// holds (a line is only ever taken when it proves what the plain clipping finds).
 Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a,
                          const Aabb& box_b, const PolygonFrame& frame_a,
-                         const PolygonFrame& frame_b, bool expect_contact = false);
+                         const PolygonFrame& frame_b, bool expect_contact = false,
+                         uint8_t* separating_edge = nullptr);
 
 // As intersect_convex, and also writes the overlap polygon (counter-clockwise) into
 // `out`, returning its vertex count. REQUIRES: out.size() >= a.size() + b.size().

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <span>
 
 #include "core/clip.h"
@@ -94,10 +95,13 @@ ContactResult evaluate_contact(const ContactBody& i, const ContactBody& j,
 // history and write a result only for the pairs that touch. Together they give
 // evaluate_contact's result and history to the bit.
 // The overlap of i and j; `expect_contact` is the clipper's hint (clip.h): pass
-// history.area_prev > 0, as evaluate_contact does.
+// history.area_prev > 0, as evaluate_contact does. `separating_edge` is the framed
+// clipper's memory of the pair (clip.h), kept by the caller for the pair (i, j) from
+// one step to the next, or null; like the hint, it changes no bit of the result.
 // Inline: it runs for every candidate pair, most of which it rejects in a few hundred
 // instructions, and the call itself was a tenth of that.
-inline Overlap contact_overlap(const ContactBody& i, const ContactBody& j, bool expect_contact) {
+inline Overlap contact_overlap(const ContactBody& i, const ContactBody& j, bool expect_contact,
+                               uint8_t* separating_edge = nullptr) {
   // The clipper clips the first polygon by the edge lines of the second, skipping the
   // lines that cannot cut it: it is cheaper with the polygon of fewer vertices first
   // (the floe against a 64-gon structure). Putting a wall second whatever the counts
@@ -114,7 +118,7 @@ inline Overlap contact_overlap(const ContactBody& i, const ContactBody& j, bool 
     return intersect_convex(first.outline, second.outline, *first.box, *second.box);
   }
   return intersect_convex(first.outline, second.outline, *first.box, *second.box, *first.frame,
-                          *second.frame, expect_contact);
+                          *second.frame, expect_contact, separating_edge);
 }
 // The law given that overlap, updating `history` in place. REQUIRES: o.area > 0.
 ContactResult contact_law(const ContactBody& i, const ContactBody& j, const Overlap& o,

@@ -200,7 +200,7 @@ int World::remove_floes(std::span<const uint8_t> remove) {
 
   // The remap is monotonic, so the surviving history stays sorted.
   size_t kept = 0;
-  for (size_t k = 0; k < history_keys_.size(); ++k) {
+  for (size_t k = 0; k < history_count_; ++k) {
     const uint32_t a = new_index[history_keys_[k] >> 32];
     const uint32_t c = new_index[history_keys_[k] & UINT32_MAX];
     if (a == UINT32_MAX || c == UINT32_MAX) continue;
@@ -208,8 +208,7 @@ int World::remove_floes(std::span<const uint8_t> remove) {
     history_[kept] = history_[k];
     ++kept;
   }
-  history_keys_.resize(kept);
-  history_.resize(kept);
+  history_count_ = kept;
   contacts_.clear();
   contact_count_ = 0;
   assert(columns_have_body_count());
@@ -365,13 +364,21 @@ void World::update_geometry(size_t from, size_t to) {
 }
 
 void World::compute_contact_forces() {
-  broad_phase_.find_pairs(boxes_, is_large_, &pairs_, task_runner_);
+  pairs_ = broad_phase_.find_pairs(boxes_, is_large_, task_runner_);
+  pair_candidates_ = broad_phase_.pair_candidates();
+  if (separating_edge_rebuilds_ != broad_phase_.rebuilds() ||
+      separating_edge_.size() != broad_phase_.candidate_count()) {
+    separating_edge_.assign(broad_phase_.candidate_count(), 0);
+    separating_edge_rebuilds_ = broad_phase_.rebuilds();
+  }
   // Room for every candidate to be a contact: records and histories are written in
   // place, and the slot of a pair that turns out not to touch is reused by the next.
   const size_t candidates = pairs_.size();
   if (contacts_.size() < candidates) contacts_.resize(candidates);
-  next_history_keys_.resize(candidates);
-  next_history_.resize(candidates);
+  if (next_history_.size() < candidates) {
+    next_history_keys_.resize(candidates);
+    next_history_.resize(candidates);
+  }
   stats_ = {};
   const double inv_dt = 1.0 / dt_;
   // Each body's side of a contact, once per body rather than once per pair. What only
@@ -448,8 +455,7 @@ void World::compute_contact_forces() {
     }
   }
   contact_count_ = count;
-  next_history_keys_.resize(count);
-  next_history_.resize(count);
+  history_count_ = count;
   history_keys_.swap(next_history_keys_);
   history_.swap(next_history_);
 }
@@ -458,7 +464,7 @@ template <bool kAccumulate>
 size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot) {
   const ContactParams& cp = params_.contact;
   const uint64_t* const old_keys = history_keys_.data();
-  const size_t old_count = history_keys_.size();
+  const size_t old_count = history_count_;
   // The old history is sorted by key, as the pairs are: find this range's start once,
   // then walk along with the pairs.
   size_t h = begin < end ? static_cast<size_t>(std::lower_bound(old_keys, old_keys + old_count,
@@ -483,7 +489,8 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot) {
     // evaluate_contact in its halves: most candidates that get this far do not touch,
     // and for them nothing more is computed or written (no pair constants, no history
     // copy, no zeroed result). A stored history always has area_prev > 0.
-    const Overlap o = contact_overlap(bi, bj, old != nullptr && old->area_prev > 0.0);
+    const Overlap o = contact_overlap(bi, bj, old != nullptr && old->area_prev > 0.0,
+                                      &separating_edge_[pair_candidates_[p]]);
     if (!(o.area > 0.0)) continue;
 
     // Pair constants: i < j and large bodies come first, so a floe is always j

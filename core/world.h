@@ -310,13 +310,25 @@ class World {
   // Contacts: candidate pairs of this step and the history of the touching pairs,
   // both sorted by pair, merged in one pass each step.
   SkinBroadPhase broad_phase_;  // the grid's pairs, from a list kept across steps
-  std::vector<BodyPair> pairs_;
+  // This step's candidate pairs and their places in the broad phase's kept list (its
+  // buffers, set at the start of each contact evaluation).
+  std::span<const BodyPair> pairs_;
+  std::span<const uint32_t> pair_candidates_;
+  // Per place in the broad phase's kept list: the clipper's memory of the pair's
+  // separating line (clip.h), from one step to the next; set to 0 at each rebuild of
+  // the list (separating_edge_rebuilds_ is the broad phase's rebuilds() it was set for).
+  // It changes no bit of any result, only what the clipper tries first.
+  std::vector<uint8_t> separating_edge_;
+  uint64_t separating_edge_rebuilds_ = 0;
   // A pair as one sortable key: first in the high half, second in the low half.
   static uint64_t pair_key(BodyPair p) {
     return uint64_t{p.first} << 32 | p.second;
   }
+  // The history is the first history_count_ elements: the vectors only grow, so that
+  // they are not cleared up to the candidate count at every step.
   std::vector<uint64_t> history_keys_, next_history_keys_;
   std::vector<ContactHistory> history_, next_history_;
+  size_t history_count_ = 0;
   // The contacts of the last step are the first contact_count_ records; the vector only
   // grows, so that the records are written in place (no copy per contact).
   std::vector<ContactRecord> contacts_;

@@ -6,7 +6,10 @@
 #include <cmath>
 #include <cstdint>
 #include <iterator>
+#include <map>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/parallel.h"
@@ -506,6 +509,52 @@ TEST(SkinBroadPhase, ChunkedFilterGivesTheSameList) {
   // Enough candidates for several chunks (at least 2 x 8192), so chunks were joined.
   EXPECT_GT(chunked.candidate_count(), std::size_t{2 * 8192});
   EXPECT_EQ(a, find_pairs_brute_force(moving.field.boxes, moving.field.is_large));
+}
+
+TEST(SkinBroadPhase, OwnBuffersGiveTheSamePairsAndTheirPlacesInTheList) {
+  // The overload that leaves the pairs in the broad phase's own buffers (World's): the
+  // same pairs as the vector overload, serial and chunked, and each pair's place names
+  // it in the candidate list, the same place from step to step until a rebuild.
+  MovingField moving(4000, 91);
+  Rng rng(92);
+  SkinBroadPhase reference, serial, chunked;
+  ReversedTaskRunner runner(3);
+  std::vector<BodyPair> want;
+  std::map<std::pair<uint32_t, uint32_t>, uint32_t> place_of;  // since the last rebuild
+  uint64_t rebuilds = 0;
+  int kept_places = 0;
+  for (int step = 0; step < 40; ++step) {
+    moving.advance(0.25, &rng);
+    const Field& f = moving.field;
+    reference.find_pairs(f.boxes, f.is_large, &want);
+    for (SkinBroadPhase* skin : {&serial, &chunked}) {
+      const std::span<const BodyPair> got =
+          skin->find_pairs(f.boxes, f.is_large, skin == &chunked ? &runner : nullptr);
+      ASSERT_EQ(std::vector<BodyPair>(got.begin(), got.end()), want) << "step " << step;
+      const std::span<const uint32_t> places = skin->pair_candidates();
+      ASSERT_EQ(places.size(), got.size());
+      for (std::size_t k = 0; k < got.size(); ++k) {
+        ASSERT_LT(places[k], skin->candidate_count());
+        ASSERT_EQ(skin->candidates()[places[k]], got[k]) << "step " << step;
+      }
+    }
+    // Between rebuilds a pair keeps its place (checked on the serial one).
+    if (serial.rebuilds() != rebuilds) {
+      place_of.clear();
+      rebuilds = serial.rebuilds();
+    }
+    const std::span<const uint32_t> places = serial.pair_candidates();
+    for (std::size_t k = 0; k < want.size(); ++k) {
+      const auto [it, inserted] = place_of.try_emplace({want[k].first, want[k].second}, places[k]);
+      if (!inserted) {
+        ASSERT_EQ(it->second, places[k]) << "step " << step;
+        ++kept_places;
+      }
+    }
+  }
+  EXPECT_GT(chunked.candidate_count(), std::size_t{2 * 8192});  // chunks were joined
+  EXPECT_GT(kept_places, 10000);                                // places compared across steps
+  EXPECT_GT(serial.rebuilds(), 1u);
 }
 
 TEST(SkinBroadPhase, RebuildsWhenABodyJumpsOrTheBodiesChange) {

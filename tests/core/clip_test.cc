@@ -757,6 +757,114 @@ TEST(ClipOverloads, NeighboursALittleApartGiveThePlainResultBitForBit) {
   EXPECT_GT(touching, 8000);
 }
 
+// The framed clipper with a separating-edge memory, as World keeps one per pair: each
+// value it may hold (none, every edge of q, "no edge of q", one past q's edges as
+// another pair's memory would be), each followed by a second call with what the first
+// left, with and without the contact hint: every result is the plain one bit for bit.
+// Counts the pairs apart with boxes that meet (`boxed_apart`), those whose first call
+// from an empty memory left one set (`set`) and, of those, to an edge of q (`edges`).
+void ExpectRememberedEdgeSameBits(const FramedBody& p, const FramedBody& q, int* boxed_apart,
+                                  int* set, int* edges) {
+  const Overlap plain = intersect_convex(p.world, q.world);
+  const int nq = static_cast<int>(q.world.size());
+  std::vector<int> values{0, 255, nq + 1};
+  for (int j = 1; j <= nq; ++j) values.push_back(j);
+  for (const bool hint : {false, true}) {
+    for (const int value : values) {
+      uint8_t memory = static_cast<uint8_t>(value);
+      for (int call = 0; call < 2; ++call) {
+        ExpectSameBits(plain, intersect_convex(p.world, q.world, p.box, q.box, p.frame, q.frame,
+                                               hint, &memory));
+        if (!hint && value == 0 && call == 0 && plain.area == 0.0 && p.box.overlaps(q.box)) {
+          ++*boxed_apart;
+          *set += memory != 0 ? 1 : 0;
+          *edges += memory >= 1 && memory <= nq ? 1 : 0;
+        }
+      }
+    }
+  }
+}
+
+TEST(ClipOverloads, RememberedSeparatingEdgeGivesThePlainResultBitForBit) {
+  // Neighbours a signed gap apart as in the tests above (slivers and 64-gons among
+  // them), both argument orders, every memory value: a remembered line is only a line
+  // to try first, so no value may change a bit.
+  Rng rng(2115);
+  int apart = 0, touching = 0, boxed_apart = 0, set = 0, edges = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const double sa = rng.log_uniform(0.5, 500.0);
+    const double sb = sa * rng.log_uniform(0.3, 3.0);
+    Poly la = RandomConvex(rng, {0.0, 0.0}, sa, 3, 16);
+    if (rng.below(4) == 0) {
+      for (Vec2& v : la) v.y *= std::pow(10.0, rng.uniform(-3.0, -1.0));
+    }
+    const Poly lb = rng.below(8) == 0 ? circle_polygon({0.0, 0.0}, sb, 64)
+                                      : RandomConvex(rng, {0.0, 0.0}, sb, 3, 16);
+    const double far = rng.below(4) == 0 ? 1e5 : 1e3;
+    const Vec2 ca{rng.uniform(-far, far), rng.uniform(-far, far)};
+    const double ang = rng.uniform(0.0, 2.0 * kPi);
+    const Vec2 u{std::cos(ang), std::sin(ang)};
+    const FramedBody a = Frame(la, ca, rng.uniform(-4.0 * kPi, 4.0 * kPi));
+    const double size = std::max(sa, sb);
+    const double gap =
+        (rng.below(2) == 0 ? 1.0 : -1.0) * size * std::pow(10.0, rng.uniform(-15.0, -1.0));
+    const FramedBody b =
+        PlacedBeyond(a, lb, rng.uniform(-4.0 * kPi, 4.0 * kPi), u, gap, rng.below(2) == 0);
+    for (const bool swap : {false, true}) {
+      const FramedBody& p = swap ? b : a;
+      const FramedBody& q = swap ? a : b;
+      ExpectRememberedEdgeSameBits(p, q, &boxed_apart, &set, &edges);
+      ++*(intersect_convex(p.world, q.world).area > 0.0 ? &touching : &apart);
+      if (HasFailure()) return;
+    }
+  }
+  EXPECT_GT(apart, 2000);
+  EXPECT_GT(touching, 1000);
+  // Every pair apart whose boxes meet leaves its memory set, by the shortcut or by the
+  // search after the clipping, to an edge of q or to "no edge of q"; most to an edge
+  // (the rest are apart by less than the shortcut's margin, or along an edge of p).
+  EXPECT_EQ(set, boxed_apart);
+  EXPECT_GT(edges, boxed_apart / 2);
+}
+
+TEST(ClipOverloads, RememberedSeparatingEdgeAlongAPathThroughContact) {
+  // One memory kept along a path, as World keeps it from step to step: b approaches a,
+  // overlaps it, turns and leaves again in steps from 1e-12 of the size to a tenth, so
+  // that the remembered line goes stale, is forgotten and found again. Every call gives
+  // the plain result bit for bit.
+  Rng rng(2116);
+  int apart = 0, touching = 0;
+  for (int path = 0; path < 200; ++path) {
+    const double s = rng.log_uniform(1.0, 100.0);
+    const Poly la = RandomConvex(rng, {0.0, 0.0}, s, 3, 12);
+    const Poly lb = RandomConvex(rng, {0.0, 0.0}, s * rng.log_uniform(0.5, 2.0), 3, 12);
+    const double far = rng.below(2) == 0 ? 1e5 : 1e2;
+    const FramedBody a =
+        Frame(la, {rng.uniform(-far, far), rng.uniform(-far, far)}, rng.uniform(-kPi, kPi));
+    const double ang = rng.uniform(0.0, 2.0 * kPi);
+    const Vec2 u{std::cos(ang), std::sin(ang)};
+    const double yaw0 = rng.uniform(-kPi, kPi);
+    const double step = s * std::pow(10.0, rng.uniform(-12.0, -1.0));
+    uint8_t forward = 0, backward = 0;  // the memories of (a, b) and of (b, a)
+    for (int k = -40; k <= 40; ++k) {
+      // The gap goes from 20 steps to -20 steps and back.
+      const double gap = step * (std::abs(k) - 20.0);
+      const FramedBody b = PlacedBeyond(a, lb, yaw0 + 1e-3 * k, u, gap, path % 2 == 0);
+      const Overlap plain = intersect_convex(a.world, b.world);
+      const bool hint = plain.area > 0.0 && k % 3 == 0;  // a hint that is sometimes right
+      ExpectSameBits(plain, intersect_convex(a.world, b.world, a.box, b.box, a.frame, b.frame, hint,
+                                             &forward));
+      ExpectSameBits(
+          intersect_convex(b.world, a.world),
+          intersect_convex(b.world, a.world, b.box, a.box, b.frame, a.frame, false, &backward));
+      ++*(plain.area > 0.0 ? &touching : &apart);
+      if (HasFailure()) return;
+    }
+  }
+  EXPECT_GT(apart, 8000);
+  EXPECT_GT(touching, 3000);
+}
+
 // A corner of `p` cut off at a fraction t of its two edges: a short edge (t times the
 // neighbouring edges' lengths) whose direction is known to few digits when t is small.
 Poly CornerCut(const Poly& p, std::size_t k, double t) {
