@@ -224,9 +224,11 @@ constexpr double kSeparationTilt = 1e-13;
   return lane_bits(hi < splat(-margin)) == 3u;
 }
 
-// Whether the boxes overlap or touch (a NaN bound: no).
+// Whether the boxes overlap or touch (a NaN bound: no). The four comparisons two at a
+// time, with no branch between them (they are the same comparisons, so the same answer).
 inline bool boxes_meet(const Aabb& a, const Aabb& b) {
-  return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y;
+  const M2 meet = (load2(&a.lo.x) <= load2(&b.hi.x)) & (load2(&b.lo.x) <= load2(&a.hi.x));
+  return lane_bits(meet) == 3u;
 }
 
 // The pair's size: the largest extent of the two boxes.
@@ -626,6 +628,18 @@ Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const
                          const Aabb& box_b, const PolygonFrame& frame_a,
                          const PolygonFrame& frame_b, bool expect_contact,
                          uint8_t* separating_edge) {
+  return intersect_convex(FramedPolygon{a, &box_a, &frame_a}, FramedPolygon{b, &box_b, &frame_b},
+                          expect_contact, separating_edge);
+}
+
+Overlap intersect_convex(const FramedPolygon& pa, const FramedPolygon& pb, bool expect_contact,
+                         uint8_t* separating_edge) {
+  const std::span<const Vec2> a = pa.outline;
+  const std::span<const Vec2> b = pb.outline;
+  const Aabb& box_a = *pa.box;
+  const Aabb& box_b = *pb.box;
+  const PolygonFrame& frame_a = *pa.frame;
+  const PolygonFrame& frame_b = *pb.frame;
   if (!valid_sizes(a, b) || !boxes_meet(box_a, box_b)) return {};
   const double size = pair_size(box_a, box_b);
   double dist[kMaxPolygonVertices + 2];

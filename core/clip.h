@@ -94,6 +94,20 @@ Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const
                          const PolygonFrame& frame_b, bool expect_contact = false,
                          uint8_t* separating_edge = nullptr);
 
+// A polygon as the engine keeps it for the framed overload: its world outline, its
+// bounding box and its frame (REQUIRES as there).
+struct FramedPolygon {
+  std::span<const Vec2> outline;
+  const Aabb* box = nullptr;
+  const PolygonFrame* frame = nullptr;
+};
+
+// The framed overload, each polygon's three parts in one struct: the engine calls it for
+// every candidate pair, and passing two pointers costs a fraction of passing the ten
+// words of the parts. The same result, bit for bit.
+Overlap intersect_convex(const FramedPolygon& a, const FramedPolygon& b,
+                         bool expect_contact = false, uint8_t* separating_edge = nullptr);
+
 // As intersect_convex, and also writes the overlap polygon (counter-clockwise) into
 // `out`, returning its vertex count. REQUIRES: out.size() >= a.size() + b.size().
 int intersect_convex_polygon(std::span<const Vec2> a, std::span<const Vec2> b, Overlap* overlap,

@@ -100,7 +100,9 @@ ContactResult evaluate_contact(const ContactBody& i, const ContactBody& j,
 // one step to the next, or null; like the hint, it changes no bit of the result.
 // Inline: it runs for every candidate pair, most of which it rejects in a few hundred
 // instructions, and the call itself was a tenth of that.
-inline Overlap contact_overlap(const ContactBody& i, const ContactBody& j, bool expect_contact,
+// The same for bodies with boxes and frames, given as the clipper's FramedPolygon (World
+// keeps one per body: the cheapest form to pass).
+inline Overlap contact_overlap(const FramedPolygon& i, const FramedPolygon& j, bool expect_contact,
                                uint8_t* separating_edge = nullptr) {
   // The clipper clips the first polygon by the edge lines of the second, skipping the
   // lines that cannot cut it: it is cheaper with the polygon of fewer vertices first
@@ -109,16 +111,23 @@ inline Overlap contact_overlap(const ContactBody& i, const ContactBody& j, bool 
   // rounding level, and with them every trajectory of a chaotic pack: not worth the
   // published numbers. The chord's orientation does not matter here, n is oriented below.
   const bool i_first = i.outline.size() <= j.outline.size();
+  return intersect_convex(i_first ? i : j, i_first ? j : i, expect_contact, separating_edge);
+}
+inline Overlap contact_overlap(const ContactBody& i, const ContactBody& j, bool expect_contact,
+                               uint8_t* separating_edge = nullptr) {
+  if (i.box != nullptr && j.box != nullptr && i.frame != nullptr && j.frame != nullptr) {
+    return contact_overlap(FramedPolygon{i.outline, i.box, i.frame},
+                           FramedPolygon{j.outline, j.box, j.frame}, expect_contact,
+                           separating_edge);
+  }
+  // The order as above.
+  const bool i_first = i.outline.size() <= j.outline.size();
   const ContactBody& first = i_first ? i : j;
   const ContactBody& second = i_first ? j : i;
   if (first.box == nullptr || second.box == nullptr) {
     return intersect_convex(first.outline, second.outline);
   }
-  if (first.frame == nullptr || second.frame == nullptr) {
-    return intersect_convex(first.outline, second.outline, *first.box, *second.box);
-  }
-  return intersect_convex(first.outline, second.outline, *first.box, *second.box, *first.frame,
-                          *second.frame, expect_contact, separating_edge);
+  return intersect_convex(first.outline, second.outline, *first.box, *second.box);
 }
 // The law given that overlap, updating `history` in place. REQUIRES: o.area > 0.
 ContactResult contact_law(const ContactBody& i, const ContactBody& j, const Overlap& o,

@@ -56,4 +56,24 @@ struct Gear6 {
   }
 };
 
+// predict() of two coordinates at once (a body's x and y), two doubles per instruction
+// (a GNU vector extension: SSE2 on x86-64, plain scalar code elsewhere). Each lane does
+// predict()'s operations in predict()'s order, so both come out the same bits as two
+// calls of it; the pair takes about a quarter fewer instructions.
+inline void predict_pair(Gear6& x, Gear6& y) {
+  using V2 = double __attribute__((vector_size(16)));
+  const auto splat = [](double d) { return V2{d, d}; };
+  V2 r[6];
+  for (int k = 0; k < 6; ++k) r[k] = V2{x.r[k], y.r[k]};
+  r[0] += r[1] + r[2] + r[3] + r[4] + r[5];
+  r[1] += splat(2.0) * r[2] + splat(3.0) * r[3] + splat(4.0) * r[4] + splat(5.0) * r[5];
+  r[2] += splat(3.0) * r[3] + splat(6.0) * r[4] + splat(10.0) * r[5];
+  r[3] += splat(4.0) * r[4] + splat(10.0) * r[5];
+  r[4] += splat(5.0) * r[5];
+  for (int k = 0; k < 5; ++k) {
+    x.r[k] = r[k][0];
+    y.r[k] = r[k][1];
+  }
+}
+
 }  // namespace icedem

@@ -310,8 +310,7 @@ void World::predict(size_t from, size_t to) {
   for (size_t b = from; b < to; ++b) {
     switch (motion_[b]) {
       case Motion::kFree:
-        gx_[b].predict();
-        gy_[b].predict();
+        predict_pair(gx_[b], gy_[b]);
         gyaw_[b].predict();
         break;
       case Motion::kDriven: {
@@ -387,6 +386,7 @@ void World::compute_contact_forces() {
   const size_t bodies = kind_.size();
   if (contact_bodies_.size() != bodies || contact_bodies_vertices_ != world_vertices_.data()) {
     contact_bodies_.resize(bodies);
+    framed_polygons_.resize(bodies);
     for (size_t b = 0; b < bodies; ++b) {
       const uint32_t k = vertex_begin_[b];
       frames_[b].normal_x = edge_nx_.data() + k;
@@ -400,6 +400,7 @@ void World::compute_contact_forces() {
       body.structure = kind_[b] == BodyKind::kStructure;
       body.box = &boxes_[b];
       body.frame = &frames_[b];
+      framed_polygons_[b] = {body.outline, body.box, body.frame};
     }
     contact_bodies_vertices_ = world_vertices_.data();
   }
@@ -489,7 +490,8 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot) {
     // evaluate_contact in its halves: most candidates that get this far do not touch,
     // and for them nothing more is computed or written (no pair constants, no history
     // copy, no zeroed result). A stored history always has area_prev > 0.
-    const Overlap o = contact_overlap(bi, bj, old != nullptr && old->area_prev > 0.0,
+    const Overlap o = contact_overlap(framed_polygons_[i], framed_polygons_[j],
+                                      old != nullptr && old->area_prev > 0.0,
                                       &separating_edge_[pair_candidates_[p]]);
     if (!(o.area > 0.0)) continue;
 

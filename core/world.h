@@ -335,6 +335,7 @@ class World {
   size_t contact_count_ = 0;
   std::vector<size_t> chunk_contacts_;             // per chunk of a batch: touching pairs
   std::vector<ContactBody> contact_bodies_;        // per body, updated every step
+  std::vector<FramedPolygon> framed_polygons_;     // per body, its outline, box and frame
   const Vec2* contact_bodies_vertices_ = nullptr;  // world_vertices_.data() they were set for
   StepStats stats_;
 };

@@ -5,9 +5,11 @@
 // checked against the plain clipper in clip_test.cc and, whole, by the golden hash.)
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <random>
+#include <vector>
 
 #include "core/contact.h"
 #include "core/polygon.h"
@@ -54,6 +56,43 @@ ContactResult by_halves(const ContactBody& i, const ContactBody& j, const PairCo
   }
   return contact_law(i, j, o, pair, law, dt, history);
 }
+
+// The same with World's form of the overlap half: the bodies as the clipper's
+// FramedPolygon, with the separating-edge memory World keeps for the pair.
+ContactResult by_framed_halves(const ContactBody& i, const ContactBody& j, const FramedPolygon& fi,
+                               const FramedPolygon& fj, const PairConstants& pair,
+                               const ContactLaw& law, double dt, ContactHistory* history,
+                               uint8_t* memory) {
+  const Overlap o = contact_overlap(fi, fj, history->area_prev > 0.0, memory);
+  if (!(o.area > 0.0)) {
+    *history = {};
+    return {};
+  }
+  return contact_law(i, j, o, pair, law, dt, history);
+}
+
+// A frame for an outline given in the world: origin at its centroid, no rotation, as
+// World::add_body sets one up (local outline = world outline - centroid).
+struct Framed {
+  std::vector<Vec2> local;
+  std::vector<double> nx, ny, offset, inverse_length;  // one element of padding each
+  PolygonFrame frame;
+  explicit Framed(const std::vector<Vec2>& world) {
+    const Vec2 c = polygon_centroid(world);
+    for (const Vec2 v : world) {
+      local.push_back(v - c);
+      frame.radius = std::max(frame.radius, norm(v - c));
+    }
+    for (auto* v : {&nx, &ny, &offset, &inverse_length}) v->assign(world.size() + 1, 0.0);
+    frame.origin = c;
+    frame.max_inverse_length =
+        polygon_frame_edges(local, nx.data(), ny.data(), offset.data(), inverse_length.data());
+    frame.normal_x = nx.data();
+    frame.normal_y = ny.data();
+    frame.offset = offset.data();
+    frame.inverse_length = inverse_length.data();
+  }
+};
 
 TEST(ContactHalves, OverlapThenLawIsEvaluateContactToTheBit) {
   std::mt19937_64 g(20261221);
@@ -104,6 +143,19 @@ TEST(ContactHalves, OverlapThenLawIsEvaluateContactToTheBit) {
     expect_same(plain, halves);
     EXPECT_TRUE(same_bits(h_plain.tangential_spring, h_halves.tangential_spring));
     EXPECT_TRUE(same_bits(h_plain.area_prev, h_halves.area_prev));
+    // World's form: framed polygons and the pair's memory, called twice (the second
+    // call with what the first left in the memory and in a copy of the old history).
+    const Framed fi(pi), fj(pj);
+    const FramedPolygon framed_i{pi, &box_i, &fi.frame}, framed_j{pj, &box_j, &fj.frame};
+    uint8_t memory = 0;
+    for (int call = 0; call < 2; ++call) {
+      ContactHistory h_framed = old;
+      const ContactResult framed =
+          by_framed_halves(bi, bj, framed_i, framed_j, pair, law, 0.01, &h_framed, &memory);
+      expect_same(plain, framed);
+      EXPECT_TRUE(same_bits(h_plain.tangential_spring, h_framed.tangential_spring));
+      EXPECT_TRUE(same_bits(h_plain.area_prev, h_framed.area_prev));
+    }
     touching += plain.touching ? 1 : 0;
   }
   // Both branches well exercised: touching pairs and pairs apart.

@@ -3,8 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numbers>
+#include <random>
 
 namespace icedem {
 namespace {
@@ -60,6 +64,43 @@ TEST(Gear, RescaleKeepsThePhysicalDerivatives) {
   EXPECT_DOUBLE_EQ(g.velocity(0.05), v);
   EXPECT_DOUBLE_EQ(g.acceleration(0.05), a);
   EXPECT_DOUBLE_EQ(g.r[5], 0.00006 / 32.0);
+}
+
+// predict_pair is World's form of two predict() calls (a body's x and y): the same
+// bits, on states of every scale and sign, zeros of both signs, subnormals, infinities
+// and NaN among them.
+TEST(Gear, PredictPairIsTwoPredictsBitForBit) {
+  std::mt19937_64 g(1515);
+  const double special[] = {0.0,
+                            -0.0,
+                            5e-324,
+                            -5e-324,
+                            1e308,
+                            -1e308,
+                            std::numeric_limits<double>::infinity(),
+                            std::numeric_limits<double>::quiet_NaN()};
+  const auto value = [&] {
+    if (g() % 8 == 0) return special[g() % 8];
+    const double mantissa = static_cast<double>(g() >> 11) * 0x1p-53 - 0.5;
+    return std::ldexp(mantissa, static_cast<int>(g() % 120) - 60);
+  };
+  for (int k = 0; k < 20000; ++k) {
+    Gear6 x, y;
+    for (int i = 0; i < 6; ++i) {
+      x.r[static_cast<std::size_t>(i)] = value();
+      y.r[static_cast<std::size_t>(i)] = value();
+    }
+    Gear6 px = x, py = y;
+    x.predict();
+    y.predict();
+    predict_pair(px, py);
+    for (std::size_t i = 0; i < 6; ++i) {
+      ASSERT_EQ(std::bit_cast<uint64_t>(x.r[i]), std::bit_cast<uint64_t>(px.r[i]))
+          << k << " x " << i;
+      ASSERT_EQ(std::bit_cast<uint64_t>(y.r[i]), std::bit_cast<uint64_t>(py.r[i]))
+          << k << " y " << i;
+    }
+  }
 }
 
 }  // namespace
