@@ -227,8 +227,13 @@ constexpr double kSeparationTilt = 1e-13;
 // Whether the boxes overlap or touch (a NaN bound: no). The four comparisons two at a
 // time, with no branch between them (they are the same comparisons, so the same answer).
 inline bool boxes_meet(const Aabb& a, const Aabb& b) {
-  const M2 meet = (load2(&a.lo.x) <= load2(&b.hi.x)) & (load2(&b.lo.x) <= load2(&a.hi.x));
-  return lane_bits(meet) == 3u;
+#if defined(__SSE2__)
+  const __m128d meet = _mm_and_pd(_mm_cmple_pd(_mm_loadu_pd(&a.lo.x), _mm_loadu_pd(&b.hi.x)),
+                                  _mm_cmple_pd(_mm_loadu_pd(&b.lo.x), _mm_loadu_pd(&a.hi.x)));
+  return _mm_movemask_pd(meet) == 3;
+#else
+  return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y;
+#endif
 }
 
 // The pair's size: the largest extent of the two boxes.
