@@ -334,11 +334,13 @@ constexpr uint8_t kNoEdgeOfB = 255;
 static_assert(kMaxPolygonVertices < kNoEdgeOfB, "an edge's memory is 1 + its index");
 
 // For a pair that the plain clipping finds apart although the line a's centre is
-// farthest outside of did not prove it: 1 + the first edge of b whose line does
-// (wholly_outside), else kNoEdgeOfB. Such a pair costs a whole clipping at every call
-// until one of its lines is remembered (a's vertex reaching past that nearest line, the
-// pair separated along another); a pair that only an edge of a separates is marked so
-// that it is not searched again.
+// farthest outside of did not prove it (a vertex of a reaches past that line, the pair
+// being apart along another): 1 + the first edge of b whose line does (wholly_outside),
+// else kNoEdgeOfB. Such a pair cost a whole clipping at every call; with a line
+// remembered it costs one test. A pair that no line of b proves apart (apart along an
+// edge of a only, or by less than the shortcut's margin) is marked so that it is not
+// searched again while the caller keeps the memory (World: until the next rebuild of
+// its candidate list).
 [[gnu::noinline]] uint8_t separating_edge_of(std::span<const Vec2> a, std::span<const Vec2> b,
                                              double size) {
   const int nb = static_cast<int>(b.size());

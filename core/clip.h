@@ -85,10 +85,11 @@ double polygon_frame_edges(std::span<const Vec2> local, double* normal_x, double
 // the test for a separating line that pays off only for pairs a little apart. The
 // result is the same bits either way; only the cost differs.
 // `separating_edge`, when not null, is the caller's memory of the pair from one call to
-// the next (the same a and b, in the same order): 0, or 1 + the index of the edge of b
-// whose line last proved the pair apart. That line is tried first, before the others
-// are looked at, and the memory is updated. The result is the same bits whatever it
-// holds (a line is only ever taken when it proves what the plain clipping finds).
+// the next (the same a and b, in the same order; start it at 0): 1 + the index of the
+// edge of b whose line last proved the pair apart, 255 when a search found no edge of b
+// that does, else 0. That line is tried first, before the others are looked at, and
+// the memory is updated. The result is the same bits whatever it holds (a line is only
+// ever taken when it proves what the plain clipping finds).
 Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a,
                          const Aabb& box_b, const PolygonFrame& frame_a,
                          const PolygonFrame& frame_b, bool expect_contact = false,
