@@ -100,8 +100,9 @@ ContactResult evaluate_contact(const ContactBody& i, const ContactBody& j,
 // one step to the next, or null; like the hint, it changes no bit of the result.
 // Inline: it runs for every candidate pair, most of which it rejects in a few hundred
 // instructions, and the call itself was a tenth of that.
-// The same for bodies with boxes and frames, given as the clipper's FramedPolygon (World
-// keeps one per body: the cheapest form to pass).
+// This form takes bodies with boxes and frames as the clipper's FramedPolygon (World
+// keeps one per body: the cheapest form to pass); the ContactBody form below calls it
+// when both bodies have them.
 inline Overlap contact_overlap(const FramedPolygon& i, const FramedPolygon& j, bool expect_contact,
                                uint8_t* separating_edge = nullptr) {
   // The clipper clips the first polygon by the edge lines of the second, skipping the
@@ -120,7 +121,7 @@ inline Overlap contact_overlap(const ContactBody& i, const ContactBody& j, bool 
                            FramedPolygon{j.outline, j.box, j.frame}, expect_contact,
                            separating_edge);
   }
-  // The order as above.
+  // Without frames: the plain or the boxed clipper, the order chosen as above.
   const bool i_first = i.outline.size() <= j.outline.size();
   const ContactBody& first = i_first ? i : j;
   const ContactBody& second = i_first ? j : i;
