@@ -68,7 +68,14 @@ TEST(Gear, RescaleKeepsThePhysicalDerivatives) {
 
 // predict_pair is World's form of two predict() calls (a body's x and y): the same
 // bits, on states of every scale and sign, zeros of both signs, subnormals, infinities
-// and NaN among them.
+// and NaN among them. A NaN result need only be a NaN on both sides: which operand's NaN
+// an x86 addition passes on depends on the operand order the compiler picks for a
+// commutative + or *, not on the arithmetic (a -O0 build differs there).
+bool SameValue(double a, double b) {
+  return (std::isnan(a) && std::isnan(b)) ||
+         std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b);
+}
+
 TEST(Gear, PredictPairIsTwoPredictsBitForBit) {
   std::mt19937_64 g(1515);
   const double special[] = {0.0,
@@ -95,10 +102,10 @@ TEST(Gear, PredictPairIsTwoPredictsBitForBit) {
     y.predict();
     predict_pair(px, py);
     for (std::size_t i = 0; i < 6; ++i) {
-      ASSERT_EQ(std::bit_cast<uint64_t>(x.r[i]), std::bit_cast<uint64_t>(px.r[i]))
-          << k << " x " << i;
-      ASSERT_EQ(std::bit_cast<uint64_t>(y.r[i]), std::bit_cast<uint64_t>(py.r[i]))
-          << k << " y " << i;
+      ASSERT_TRUE(SameValue(x.r[i], px.r[i]))
+          << k << " x " << i << ": " << x.r[i] << " vs " << px.r[i];
+      ASSERT_TRUE(SameValue(y.r[i], py.r[i]))
+          << k << " y " << i << ": " << y.r[i] << " vs " << py.r[i];
     }
   }
 }
