@@ -86,14 +86,29 @@ class SkinBroadPhase {
   void find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t> is_large,
                   std::vector<BodyPair>* pairs, TaskRunner* runner = nullptr);
 
+  // The same pairs, in buffers of the broad phase's own that are neither cleared nor
+  // copied from one call to the next (valid until the next call), and with each pair
+  // its place in the candidate list, in pair_candidates(): the pair is candidates()[that
+  // place]. A place names the same pair from one call to the next until rebuilds()
+  // changes, so a caller can keep what it learns about a pair (the clipper's memory of
+  // a separating line, say) in an array of candidate_count() elements.
+  std::span<const BodyPair> find_pairs(std::span<const Aabb> boxes,
+                                       std::span<const uint8_t> is_large, TaskRunner* runner);
+  std::span<const uint32_t> pair_candidates() const {
+    return {kept_candidate_.data(), kept_count_};
+  }
+  std::span<const BodyPair> candidates() const { return candidates_; }
+
   // find_pairs in its two halves, for a caller that filters and uses the pairs in the
   // same pieces (World filters a range of candidates and evaluates its pairs on one
   // thread). update() makes the candidate list good for `boxes` (rebuilding it when a
   // box left its grown box or a mark changed); filter() then writes the candidates
-  // [from, to) whose boxes overlap to `out`, in order, and returns how many. Joined in
-  // order over consecutive ranges covering [0, candidate_count()), the filtered pieces
-  // are find_pairs' pairs. `out` needs room for to - from pairs: each candidate is
-  // written there before the test decides whether the next one overwrites it.
+  // [from, to) whose boxes overlap to `out`, in order, with their places in the
+  // candidate list to `out_place`, and returns how many. Joined in order over
+  // consecutive ranges covering [0, candidate_count()), the filtered pieces are
+  // find_pairs' pairs and pair_candidates(). `out` and `out_place` need room for
+  // to - from elements: each candidate is written there before the test decides
+  // whether the next one overwrites it.
   // REQUIRES: as find_pairs, and filter's boxes are update's.
   void update(std::span<const Aabb> boxes, std::span<const uint8_t> is_large);
   // update() for a caller that has asked keeps() of every body itself, in a pass over
@@ -102,8 +117,8 @@ class SkinBroadPhase {
   // Whether the boxes of bodies [from, to) lie in their boxes kept at the last rebuild,
   // grown by m (false if any of them came after it).
   bool keeps(std::span<const Aabb> boxes, std::size_t from, std::size_t to) const;
-  std::size_t filter(std::span<const Aabb> boxes, std::size_t from, std::size_t to,
-                     BodyPair* out) const;
+  std::size_t filter(std::span<const Aabb> boxes, std::size_t from, std::size_t to, BodyPair* out,
+                     uint32_t* out_place) const;
 
   uint64_t calls() const { return calls_; }
   uint64_t rebuilds() const { return rebuilds_; }
@@ -119,9 +134,14 @@ class SkinBroadPhase {
   void rebuild(std::span<const Aabb> boxes, std::span<const uint8_t> is_large);
 
   BroadPhase grid_;
-  std::vector<Aabb> grown_;               // per body: its box at the last rebuild, grown by m
-  std::vector<uint8_t> is_large_;         // the marks at the last rebuild
-  std::vector<BodyPair> candidates_;      // pairs of grown boxes, sorted
+  std::vector<Aabb> grown_;           // per body: its box at the last rebuild, grown by m
+  std::vector<uint8_t> is_large_;     // the marks at the last rebuild
+  std::vector<BodyPair> candidates_;  // pairs of grown boxes, sorted
+  // The last call's pairs and their places in candidates_: the first kept_count_
+  // elements (the vectors only grow, so that they are not cleared at every call).
+  std::vector<BodyPair> kept_;
+  std::vector<uint32_t> kept_candidate_;
+  std::size_t kept_count_ = 0;
   std::vector<std::size_t> chunk_found_;  // per chunk of the filter: pairs kept
   double margin_m_ = 0.0;
   uint64_t calls_ = 0;

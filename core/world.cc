@@ -307,8 +307,7 @@ void World::for_body_chunks(F&& f) {
 [[gnu::always_inline]] inline void World::predict_body(size_t b) {
   switch (motion_[b]) {
     case Motion::kFree:
-      gx_[b].predict();
-      gy_[b].predict();
+      predict_pair(gx_[b], gy_[b]);
       gyaw_[b].predict();
       break;
     case Motion::kDriven: {
@@ -360,6 +359,7 @@ void World::start_evaluation(bool predict) {
   const size_t bodies = kind_.size();
   if (contact_bodies_.size() != bodies || contact_bodies_vertices_ != world_vertices_.data()) {
     contact_bodies_.resize(bodies);
+    framed_polygons_.resize(bodies);
     for (size_t b = 0; b < bodies; ++b) {
       const uint32_t k = vertex_begin_[b];
       frames_[b].normal_x = edge_nx_.data() + k;
@@ -373,6 +373,7 @@ void World::start_evaluation(bool predict) {
       body.structure = kind_[b] == BodyKind::kStructure;
       body.box = &boxes_[b];
       body.frame = &frames_[b];
+      framed_polygons_[b] = {body.outline, body.box, body.frame};
     }
     contact_bodies_vertices_ = world_vertices_.data();
   }
@@ -412,7 +413,15 @@ void World::compute_contact_forces() {
   // The buffers only grow (no value-initialising of a step's worth of slots each
   // step); the counts say how much of each is this step's.
   const size_t candidates = broad_phase_.candidate_count();
-  if (pairs_.size() < candidates) pairs_.resize(candidates);
+  if (separating_edge_rebuilds_ != broad_phase_.rebuilds() ||
+      separating_edge_.size() != candidates) {
+    separating_edge_.assign(candidates, 0);
+    separating_edge_rebuilds_ = broad_phase_.rebuilds();
+  }
+  if (pairs_.size() < candidates) {
+    pairs_.resize(candidates);
+    pair_places_.resize(candidates);
+  }
   if (contacts_.size() < candidates) contacts_.resize(candidates);
   if (next_history_.size() < candidates) {
     next_history_keys_.resize(candidates);
@@ -434,6 +443,7 @@ void World::compute_contact_forces() {
   // is the one-thread loop's whatever the number of threads or chunks.
   const size_t threads = step_threads();
   BodyPair* const pairs = pairs_.data();
+  uint32_t* const places = pair_places_.data();
   for (size_t begin = 0; begin < candidates; begin += kInterruptPairs) {
     if (begin > 0 && keep_going_ != nullptr && !(*keep_going_)()) {
       abandoned_ = true;
@@ -441,7 +451,7 @@ void World::compute_contact_forces() {
     }
     const size_t end = std::min(candidates, begin + kInterruptPairs);
     if (threads == 1) {
-      const size_t kept = broad_phase_.filter(boxes_, begin, end, pairs + begin);
+      const size_t kept = broad_phase_.filter(boxes_, begin, end, pairs + begin, places + begin);
       count += evaluate_pairs<true>(begin, begin + kept, count);
       continue;
     }
@@ -454,8 +464,8 @@ void World::compute_contact_forces() {
     if (chunk_contacts_.size() < chunks) chunk_contacts_.resize(chunks);
     task_runner_->run(chunks, [&](size_t c) {
       const size_t from = std::min(end, begin + c * chunk_candidates);
-      const size_t kept =
-          broad_phase_.filter(boxes_, from, std::min(end, from + chunk_candidates), pairs + from);
+      const size_t kept = broad_phase_.filter(boxes_, from, std::min(end, from + chunk_candidates),
+                                              pairs + from, places + from);
       chunk_contacts_[c] = evaluate_pairs<false>(from, from + kept, from);
     });
     for (size_t c = 0; c < chunks; ++c) {
@@ -523,7 +533,9 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot) {
     // evaluate_contact in its halves: most candidates that get this far do not touch,
     // and for them nothing more is computed or written (no pair constants, no history
     // copy, no zeroed result). A stored history always has area_prev > 0.
-    const Overlap o = contact_overlap(bi, bj, old != nullptr && old->area_prev > 0.0);
+    const Overlap o =
+        contact_overlap(framed_polygons_[i], framed_polygons_[j],
+                        old != nullptr && old->area_prev > 0.0, &separating_edge_[pair_places_[p]]);
     if (!(o.area > 0.0)) continue;
 
     // Pair constants: i < j and large bodies come first, so a floe is always j

@@ -338,7 +338,16 @@ class World {
   // both sorted by pair, merged in one pass each step.
   SkinBroadPhase broad_phase_;   // the grid's pairs, from a list kept across steps
   bool every_box_kept_ = false;  // by the last start_evaluation: the list still holds
+  // This step's pairs, and each one's place in the broad phase's candidate list: in
+  // place in slots as long as that list, each chunk from its first candidate's on.
   std::vector<BodyPair> pairs_;
+  std::vector<uint32_t> pair_places_;
+  // Per place in the broad phase's kept list: the clipper's memory of the pair's
+  // separating line (clip.h), from one step to the next; set to 0 at each rebuild of
+  // the list (separating_edge_rebuilds_ is the broad phase's rebuilds() it was set for).
+  // It changes no bit of any result, only what the clipper tries first.
+  std::vector<uint8_t> separating_edge_;
+  uint64_t separating_edge_rebuilds_ = 0;
   // A pair as one sortable key: first in the high half, second in the low half.
   static uint64_t pair_key(BodyPair p) {
     return uint64_t{p.first} << 32 | p.second;
@@ -361,6 +370,7 @@ class World {
   mutable bool contacts_gathered_ = false;
   std::vector<size_t> chunk_contacts_;             // per chunk of a batch: touching pairs
   std::vector<ContactBody> contact_bodies_;        // per body, updated every step
+  std::vector<FramedPolygon> framed_polygons_;     // per body, its outline, box and frame
   const Vec2* contact_bodies_vertices_ = nullptr;  // world_vertices_.data() they were set for
   StepStats stats_;
 };
