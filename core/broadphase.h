@@ -76,7 +76,9 @@ class BroadPhase {
 // by about m. Large bodies are grown and tested the same way (a wall never moves, a
 // moored structure slowly).
 //
-// Thread safety: used by one thread at a time (it hands chunks to the runner itself).
+// Thread safety: used by one thread at a time (find_pairs hands chunks to the runner
+// itself), except that keeps() and filter(), which only read, may run on several
+// threads at once between two calls of update().
 class SkinBroadPhase {
  public:
   // Writes into `pairs` exactly what BroadPhase::find_pairs(boxes, is_large, pairs)

@@ -8,7 +8,8 @@
 //
 // Boost.Geometry is the reference this is tested against (tests/core/clip_test.cc).
 //
-// Thread safety: pure function.
+// Thread safety: pure functions, but for the framed overloads' `separating_edge`, the
+// caller's memory of a pair, which they update (one thread a pair).
 #pragma once
 
 #include <cstdint>

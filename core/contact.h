@@ -114,12 +114,10 @@ inline Overlap contact_overlap(const FramedPolygon& i, const FramedPolygon& j, b
   const bool i_first = i.outline.size() <= j.outline.size();
   return intersect_convex(i_first ? i : j, i_first ? j : i, expect_contact, separating_edge);
 }
-inline Overlap contact_overlap(const ContactBody& i, const ContactBody& j, bool expect_contact,
-                               uint8_t* separating_edge = nullptr) {
+inline Overlap contact_overlap(const ContactBody& i, const ContactBody& j, bool expect_contact) {
   if (i.box != nullptr && j.box != nullptr && i.frame != nullptr && j.frame != nullptr) {
     return contact_overlap(FramedPolygon{i.outline, i.box, i.frame},
-                           FramedPolygon{j.outline, j.box, j.frame}, expect_contact,
-                           separating_edge);
+                           FramedPolygon{j.outline, j.box, j.frame}, expect_contact);
   }
   // Without frames: the plain or the boxed clipper, the order chosen as above.
   const bool i_first = i.outline.size() <= j.outline.size();

@@ -210,9 +210,11 @@ int World::remove_floes(std::span<const uint8_t> remove) {
     ++kept;
   }
   history_count_ = kept;
-  contacts_.clear();
   contact_count_ = 0;
   contact_runs_.clear();
+  // The body arrays were rebuilt: the contact sides' pointers are set again at the next
+  // evaluation (the new vertex array could sit where a freed one was).
+  contact_bodies_vertices_ = nullptr;
   assert(columns_have_body_count());
   return removed;
 }
@@ -381,7 +383,8 @@ void World::start_evaluation(bool predict) {
   // once): every step here is per body and reads only that body, so the bits are the
   // separate passes' whichever range or thread does a body.
   // The broad phase's test that its candidate list still holds is made here too, on
-  // each placed box (it is an AND over the bodies, the same whatever the chunks).
+  // each placed box: an AND over the bodies, the same whatever the chunks. It is the
+  // one value the chunks share, a flag any of them may only clear.
   const double inv_dt = 1.0 / dt_;
   std::atomic<bool> every_box_kept{true};
   for_body_chunks([this, predict, inv_dt, &every_box_kept](size_t from, size_t to) {
@@ -428,6 +431,7 @@ void World::compute_contact_forces() {
     next_history_.resize(candidates);
   }
   stats_ = {};
+  contact_count_ = 0;  // an abandoned step leaves no contacts to read
   contact_runs_.clear();
   contacts_gathered_ = false;
   size_t count = 0;

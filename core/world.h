@@ -218,7 +218,8 @@ class World {
   // The broad phase: how often it rebuilt its candidate list (a cost, not a result).
   const SkinBroadPhase& broad_phase() const { return broad_phase_; }
   // The contacts of the last step, in the pairs' order. On threads a step leaves them
-  // where each chunk wrote them; the first call after such a step gathers them.
+  // where each chunk wrote them; the first call after such a step gathers them (into
+  // the World: const, but not to be called from two threads at once).
   std::span<const ContactRecord> contacts() const;
   const WorldParams& params() const { return params_; }
   Vec2 water_drag_force(BodyId b) const;
@@ -342,7 +343,7 @@ class World {
   // place in slots as long as that list, each chunk from its first candidate's on.
   std::vector<BodyPair> pairs_;
   std::vector<uint32_t> pair_places_;
-  // Per place in the broad phase's kept list: the clipper's memory of the pair's
+  // Per place in the broad phase's candidate list: the clipper's memory of the pair's
   // separating line (clip.h), from one step to the next; set to 0 at each rebuild of
   // the list (separating_edge_rebuilds_ is the broad phase's rebuilds() it was set for).
   // It changes no bit of any result, only what the clipper tries first.

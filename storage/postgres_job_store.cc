@@ -143,14 +143,15 @@ int64_t read_id(const PgRow& row) {
 }
 
 // Dismisses the accepted and running jobs `which` names (SQL over $2 = id) at `now`:
-// finished then, the message "dismissed", no lease. The ids dismissed, ascending.
+// finished then, the message "dismissed", no lease. The ids dismissed, ascending
+// (dismiss() of one job ignores them: RETURNING one id or none costs nothing there).
 Result<std::vector<int64_t>> dismiss_where(PgConnection& c, const std::string& which, int64_t id,
                                            const std::string& now, const std::string& what) {
   Result<std::vector<int64_t>> ids =
       select_rows(c,
                   "UPDATE jobs SET status = 'dismissed', finished = $1, message = 'dismissed', "
-                  "lease_owner = NULL, lease_expiry = NULL WHERE " +
-                      which + " AND status IN ('accepted', 'running') RETURNING id",
+                  "lease_owner = NULL, lease_expiry = NULL WHERE (" +
+                      which + ") AND status IN ('accepted', 'running') RETURNING id",
                   {PgValue::text_or_null(now), PgValue::int8(id)}, read_id, what);
   if (ids.ok()) std::sort(ids->begin(), ids->end());
   return ids;

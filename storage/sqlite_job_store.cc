@@ -283,8 +283,8 @@ Status dismiss_where(sqlite3* db, const std::string& which, int64_t id, const st
                      const std::string& what) {
   Stmt s(db,
          "UPDATE jobs SET status = 'dismissed', finished = ?1, message = 'dismissed', "
-         "lease_owner = NULL, lease_expiry = NULL WHERE " +
-             which + " AND status IN ('accepted', 'running')");
+         "lease_owner = NULL, lease_expiry = NULL WHERE (" +
+             which + ") AND status IN ('accepted', 'running')");
   s.bind_or_null(1, now).bind(2, id);
   return s.run(what);
 }

@@ -512,7 +512,7 @@ TEST(SkinBroadPhase, ChunkedFilterGivesTheSameList) {
 }
 
 TEST(SkinBroadPhase, OwnBuffersGiveTheSamePairsAndTheirPlacesInTheList) {
-  // The overload that leaves the pairs in the broad phase's own buffers (World's): the
+  // The overload that leaves the pairs in the broad phase's own buffers: the
   // same pairs as the vector overload, serial and chunked, and each pair's place names
   // it in the candidate list, the same place from step to step until a rebuild.
   MovingField moving(4000, 91);
@@ -555,6 +555,79 @@ TEST(SkinBroadPhase, OwnBuffersGiveTheSamePairsAndTheirPlacesInTheList) {
   EXPECT_GT(chunked.candidate_count(), std::size_t{2 * 8192});  // chunks were joined
   EXPECT_GT(kept_places, 10000);                                // places compared across steps
   EXPECT_GT(serial.rebuilds(), 1u);
+}
+
+// World's use of the halves: keeps() asked over consecutive ranges of the bodies and
+// ANDed, update() given the answer, filter() run over consecutive ranges of the
+// candidates and the pieces joined in order. Each step's pairs and places are the brute
+// force's, including a step where one body jumps (only its range's keeps() sees it), a
+// step where a mark changes while every box is kept, and one with fewer bodies.
+std::vector<BodyPair> pieces(const SkinBroadPhase& skin, const Field& f, std::size_t piece,
+                             std::vector<uint32_t>* places) {
+  const std::size_t count = skin.candidate_count();
+  std::vector<BodyPair> pairs(count);
+  places->assign(count, 0);
+  std::size_t kept = 0;
+  for (std::size_t from = 0; from < count; from += piece) {
+    std::vector<BodyPair> part(piece);
+    std::vector<uint32_t> part_places(piece);
+    const std::size_t n =
+        skin.filter(f.boxes, from, std::min(count, from + piece), part.data(), part_places.data());
+    std::copy(part.begin(), part.begin() + static_cast<std::ptrdiff_t>(n), pairs.begin() + kept);
+    std::copy(part_places.begin(), part_places.begin() + static_cast<std::ptrdiff_t>(n),
+              places->begin() + kept);
+    kept += n;
+  }
+  pairs.resize(kept);
+  places->resize(kept);
+  return pairs;
+}
+
+bool kept_in_ranges(const SkinBroadPhase& skin, const Field& f, std::size_t range) {
+  bool every = true;
+  for (std::size_t from = 0; from < f.boxes.size(); from += range) {
+    every = skin.keeps(f.boxes, from, std::min(f.boxes.size(), from + range)) && every;
+  }
+  return every;
+}
+
+TEST(SkinBroadPhase, RangesOfKeepsAndFilterGiveTheBruteForcePairs) {
+  MovingField moving(1500, 93);
+  Rng rng(94);
+  SkinBroadPhase skin;
+  std::vector<uint32_t> places;
+  uint64_t rebuilds_seen = 0;
+  for (int step = 0; step < 30; ++step) {
+    moving.advance(0.25, &rng);
+    Field& f = moving.field;
+    if (step == 10) {
+      // One floe jumps far: only the range that holds it answers false.
+      const std::size_t k = f.boxes.size() / 3;
+      f.boxes[k].lo = f.boxes[k].lo + Vec2{500.0, 0.0};
+      f.boxes[k].hi = f.boxes[k].hi + Vec2{500.0, 0.0};
+      EXPECT_FALSE(kept_in_ranges(skin, f, 256));
+    }
+    if (step == 20) f.is_large[f.boxes.size() - 1] = 1;  // a mark changes, boxes kept
+    const uint64_t before = skin.rebuilds();
+    skin.update(f.boxes, f.is_large, kept_in_ranges(skin, f, 256));
+    if (step == 10 || step == 20) {
+      EXPECT_EQ(skin.rebuilds(), before + 1) << "step " << step;
+    }
+    rebuilds_seen = skin.rebuilds();
+    const std::vector<BodyPair> got = pieces(skin, f, 700, &places);
+    ASSERT_EQ(got, find_pairs_brute_force(f.boxes, f.is_large)) << "step " << step;
+    for (std::size_t k = 0; k < got.size(); ++k) ASSERT_EQ(skin.candidates()[places[k]], got[k]);
+  }
+  EXPECT_GT(rebuilds_seen, 2u);
+  // Fewer bodies than at the last rebuild: a range past the kept boxes is not kept.
+  Field fewer = moving.field;
+  fewer.boxes.pop_back();
+  fewer.is_large.pop_back();
+  EXPECT_FALSE(skin.keeps(moving.field.boxes, 0, moving.field.boxes.size() + 1));
+  const uint64_t before = skin.rebuilds();
+  skin.update(fewer.boxes, fewer.is_large, kept_in_ranges(skin, fewer, 256));
+  EXPECT_EQ(skin.rebuilds(), before + 1);
+  EXPECT_EQ(pieces(skin, fewer, 700, &places), find_pairs_brute_force(fewer.boxes, fewer.is_large));
 }
 
 TEST(SkinBroadPhase, RebuildsWhenABodyJumpsOrTheBodiesChange) {

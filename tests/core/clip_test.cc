@@ -595,7 +595,7 @@ struct FramedBody {
   std::vector<double> nx, ny, offset, inverse_length;  // one element of padding each
 };
 
-// World vertices computed the way World::update_geometry does it (p + rotate(l)).
+// World vertices computed the way World::place_body does it (p + rotate(l)).
 FramedBody Frame(const Poly& local, Vec2 origin, double yaw) {
   FramedBody f;
   f.local = local;

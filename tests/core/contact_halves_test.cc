@@ -126,9 +126,9 @@ TEST(ContactHalves, OverlapThenLawIsEvaluateContactToTheBit) {
                    {uniform(g, -1, 1), uniform(g, -1, 1)},
                    uniform(g, -0.1, 0.1),
                    polygon_area(pj)};
-    // The reference clips with the plain clipper (no boxes); the halves, as World does,
-    // with the boxes (the clipper's box entry): so the reference is not the code under
-    // test written again.
+    // The reference clips with the plain clipper (no boxes); the halves with the boxes
+    // (the clipper's box entry), and World's form below with the framed clipper: so the
+    // reference is not the code under test written again.
     ContactBody boxed_i = bi, boxed_j = bj;
     boxed_i.box = &box_i;
     boxed_j.box = &box_j;

@@ -40,7 +40,9 @@ class NamedRow {
   bool is_null(int col) const { return nulls_.count(name(col)) > 0; }
   std::string text(int col) const { return is_null(col) ? "" : name(col); }
   int64_t int64(int col) const { return is_null(col) ? 0 : kFirstNumber + col; }
-  double real(int col) const { return static_cast<double>(int64(col)); }
+  // A quarter more than the column's number: a real column read as an integer (which
+  // would truncate a stored progress) does not read as the number it should.
+  double real(int col) const { return is_null(col) ? 0.0 : static_cast<double>(int64(col)) + 0.25; }
 
   // How many of the columns have been read (each once or more).
   size_t columns_read() const { return read_.size(); }
@@ -89,7 +91,7 @@ void expect_read(const NamedRow& row, const std::string& text_columns,
 TEST(StoreCommon, ReadJobReadsEachMemberFromTheColumnOfItsName) {
   const NamedRow row(kJobColumns);
   const JobRecord j = read_job(row);
-  EXPECT_DOUBLE_EQ(j.progress, static_cast<double>(row.number("progress")));
+  EXPECT_DOUBLE_EQ(j.progress, static_cast<double>(row.number("progress")) + 0.25);
   expect_read(row,
               "status message created started finished scenario_json problem_json lease_owner "
               "submitted_by name tags_json",
@@ -116,7 +118,7 @@ TEST(StoreCommon, ReadStudyReadsEachMemberFromTheColumnOfItsName) {
 TEST(StoreCommon, ReadStudyJobReadsEachMemberFromTheColumnOfItsName) {
   const NamedRow row(kStudyJobColumns);
   const StudyJobRow r = read_study_job(row);
-  EXPECT_DOUBLE_EQ(r.progress, static_cast<double>(row.number("progress")));
+  EXPECT_DOUBLE_EQ(r.progress, static_cast<double>(row.number("progress")) + 0.25);
   expect_read(row, "status started finished", {r.status, r.started, r.finished}, "id study_point",
               {r.job_id, r.point});
 }
