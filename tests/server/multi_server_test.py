@@ -23,7 +23,6 @@ import datetime
 import glob
 import http.client
 import json
-import math
 import os
 import pwd
 import shutil
@@ -48,6 +47,7 @@ LEASE_S = 3.0
 WORKERS = 2
 # A short job: a small field for 10 s, 21 samples per channel, 2 frames.
 DURATION_S, INTERVAL_S, FRAMES = 10.0, 0.5, 2
+LONG_S = 300.0  # phase 2's jobs (a whole number of output intervals)
 JOB = {"type": "moored", "duration_s": DURATION_S,
        "output": {"interval_s": INTERVAL_S, "frames": FRAMES},
        "ice": {"field_length_m": 300, "field_width_m": 300}}
@@ -102,8 +102,12 @@ class PgCluster:
                               capture_output=True, text=True, timeout=120)
 
     def start(self):
+        # fsync off is safe here (an immediate stop kills the processes, not the
+        # machine: what reached the kernel survives), synchronous_commit off is not: a
+        # commit then returns before its WAL leaves the server's memory, and the
+        # immediate stop of phase 2 lost jobs the service had answered 201 for.
         opts = (f"-p {self.port} -k {self.dir} -c listen_addresses='' -c fsync=off "
-                "-c synchronous_commit=off -c full_page_writes=off -c max_connections=100")
+                "-c full_page_writes=off -c max_connections=100")
         r = self.pg_ctl("-w", "-t", "60", "-l", os.path.join(self.dir, "log"), "-o", opts, "start")
         assert r.returncode == 0, f"pg_ctl start: {r.stdout}{r.stderr}"
         self.started = True
@@ -154,10 +158,12 @@ class Stats:
             self.retries[what] = self.retries.get(what, 0) + 1
 
 
-def submit(port, key, seed, stats, deadline, duration_s=DURATION_S):
+def submit(port, key, seed, stats, deadline, duration_s=DURATION_S, ice=None):
     """POST through nginx until 201 (or the deadline): the job's id. Retries a refused
     or broken connection and 502/503 with the same key (replayed, never a second job)."""
     body = dict(JOB, seed=seed, duration_s=duration_s)
+    if ice is not None:
+        body["ice"] = ice
     while True:
         assert time.monotonic() < deadline, f"{key}: not accepted in time ({stats.retries})"
         try:
@@ -347,18 +353,18 @@ def main():
             f"survivors ran {runs:.0f} of {JOBS}")
 
         # ---- 2. the database restarts while jobs run ----
-        # Longer runs, so that some are still unfinished when the database goes: about 2 s
-        # each in this build (phase 1 measured a short run's share of the wall time),
-        # submitted from the 8 clients at once.
-        per_job_s = elapsed * 3 * WORKERS / JOBS
-        long_s = DURATION_S * min(200.0, max(10.0, 2.0 / per_job_s))
-        # A whole number of output intervals, so that the samples expected are exact.
-        long_s = INTERVAL_S * math.ceil(long_s / INTERVAL_S)
+        # Longer runs, so that some are still unfinished when the database goes, submitted
+        # from the 8 clients at once: a dense pack (90% over the default field, some 1,200
+        # floes) for LONG_S, about a second of simulation each in the release build and
+        # more under the sanitizers. (Not the short job run longer: its small field drifts
+        # empty, so that 200 times its duration took 8 ms, and the batch could be done
+        # before the count below.)
         batch = {}
         stats2 = Stats()
         with concurrent.futures.ThreadPoolExecutor(CLIENTS) as pool:
             futures = {f"restart-{k}": pool.submit(submit, nport, f"restart-{k}", 5000 + k,
-                                                   stats2, time.monotonic() + 30, long_s)
+                                                   stats2, time.monotonic() + 30, LONG_S,
+                                                   {"concentration": 0.9})
                        for k in range(20)}
             batch = {key: fu.result() for key, fu in futures.items()}
         ids_sql = ",".join(str(j) for j in batch.values())
