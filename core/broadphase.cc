@@ -311,10 +311,6 @@ namespace {
 // / 12.84e9 instructions at 0.025 / 0.05 / 0.1 (167 / 84 / 43 rebuilds in 4,842 steps).
 constexpr double kSkinFraction = 0.05;
 
-// Below this many candidates a chunk of the filter costs less than handing it to a
-// thread (a candidate is a box test, some ten instructions).
-constexpr std::size_t kMinChunkCandidates = 8192;
-
 }  // namespace
 
 bool SkinBroadPhase::same_bodies(std::span<const uint8_t> is_large) const {
@@ -385,59 +381,29 @@ void SkinBroadPhase::update(std::span<const Aabb> boxes, std::span<const uint8_t
 
 // Every candidate is written to its slot and kept by advancing the count when the
 // boxes overlap (the grid's test, branch-free), so the kept ones stay in order.
-std::size_t SkinBroadPhase::filter(std::span<const Aabb> boxes, std::size_t from, std::size_t to,
-                                   BodyPair* out, uint32_t* out_place) const {
+template <bool kPlaces>
+std::size_t SkinBroadPhase::filter_into(std::span<const Aabb> boxes, std::size_t from,
+                                        std::size_t to, BodyPair* out, uint32_t* out_place) const {
   std::size_t kept = 0;
   for (std::size_t k = from; k < to; ++k) {
     const BodyPair p = candidates_[k];
     out[kept] = p;
-    out_place[kept] = static_cast<uint32_t>(k);
+    if constexpr (kPlaces) out_place[kept] = static_cast<uint32_t>(k);
     kept += overlap_flag(boxes[p.first], boxes[p.second]);
   }
   return kept;
 }
-
-void SkinBroadPhase::find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t> is_large,
-                                std::vector<BodyPair>* pairs, TaskRunner* runner) {
-  const std::span<const BodyPair> found = find_pairs(boxes, is_large, runner);
-  pairs->assign(found.begin(), found.end());
+std::size_t SkinBroadPhase::filter(std::span<const Aabb> boxes, std::size_t from, std::size_t to,
+                                   BodyPair* out, uint32_t* out_place) const {
+  return filter_into<true>(boxes, from, to, out, out_place);
 }
 
-std::span<const BodyPair> SkinBroadPhase::find_pairs(std::span<const Aabb> boxes,
-                                                     std::span<const uint8_t> is_large,
-                                                     TaskRunner* runner) {
+void SkinBroadPhase::find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t> is_large,
+                                std::vector<BodyPair>* pairs) {
   update(boxes, is_large);
-  // The buffers only grow: what lies past the kept pairs is never read.
   const std::size_t count = candidates_.size();
-  if (kept_.size() < count) {
-    kept_.resize(count);
-    kept_candidate_.resize(count);
-  }
-  const std::size_t threads = runner != nullptr ? runner->concurrency() : 1;
-  const std::size_t chunks =
-      threads == 1 ? 1 : std::clamp<std::size_t>(count / kMinChunkCandidates, 1, 2 * threads);
-  if (chunks == 1) {
-    kept_count_ = filter(boxes, 0, count, kept_.data(), kept_candidate_.data());
-    return {kept_.data(), kept_count_};
-  }
-  // Each chunk compacts its own range in place; the ranges are then joined in order.
-  const std::size_t per_chunk = (count + chunks - 1) / chunks;
-  chunk_found_.resize(chunks);
-  runner->run(chunks, [&](std::size_t c) {
-    const std::size_t from = std::min(count, c * per_chunk);
-    chunk_found_[c] = filter(boxes, from, std::min(count, (c + 1) * per_chunk), kept_.data() + from,
-                             kept_candidate_.data() + from);
-  });
-  std::size_t kept = chunk_found_[0];
-  for (std::size_t c = 1; c < chunks; ++c) {
-    const std::size_t from = std::min(count, c * per_chunk);
-    std::memmove(kept_.data() + kept, kept_.data() + from, chunk_found_[c] * sizeof(BodyPair));
-    std::memmove(kept_candidate_.data() + kept, kept_candidate_.data() + from,
-                 chunk_found_[c] * sizeof(uint32_t));
-    kept += chunk_found_[c];
-  }
-  kept_count_ = kept;
-  return {kept_.data(), kept_count_};
+  pairs->resize(count);
+  pairs->resize(filter_into<false>(boxes, 0, count, pairs->data(), nullptr));
 }
 
 std::vector<BodyPair> find_pairs_brute_force(std::span<const Aabb> boxes,

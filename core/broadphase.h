@@ -17,7 +17,6 @@
 #include <span>
 #include <vector>
 
-#include "core/parallel.h"
 #include "core/polygon.h"
 
 namespace icedem {
@@ -76,29 +75,17 @@ class BroadPhase {
 // by about m. Large bodies are grown and tested the same way (a wall never moves, a
 // moored structure slowly).
 //
-// Thread safety: used by one thread at a time (find_pairs hands chunks to the runner
-// itself), except that keeps() and filter(), which only read, may run on several
-// threads at once between two calls of update().
+// Thread safety: used by one thread at a time, except that keeps() and filter(), which
+// only read, may run on several threads at once between two calls of update().
 class SkinBroadPhase {
  public:
   // Writes into `pairs` exactly what BroadPhase::find_pairs(boxes, is_large, pairs)
-  // would. With a runner, the candidate filter runs in chunks on its threads, each chunk
-  // into its own slots, joined in chunk order (the same result for any thread count).
-  // REQUIRES: as BroadPhase::find_pairs.
+  // would. REQUIRES: as BroadPhase::find_pairs.
   void find_pairs(std::span<const Aabb> boxes, std::span<const uint8_t> is_large,
-                  std::vector<BodyPair>* pairs, TaskRunner* runner = nullptr);
-
-  // The same pairs, in buffers of the broad phase's own that are neither cleared nor
-  // copied from one call to the next (valid until the next call), and with each pair
-  // its place in the candidate list, in pair_candidates(): the pair is candidates()[that
-  // place]. A place names the same pair from one call to the next until rebuilds()
-  // changes, so a caller can keep what it learns about a pair (the clipper's memory of
-  // a separating line, say) in an array of candidate_count() elements.
-  std::span<const BodyPair> find_pairs(std::span<const Aabb> boxes,
-                                       std::span<const uint8_t> is_large, TaskRunner* runner);
-  std::span<const uint32_t> pair_candidates() const {
-    return {kept_candidate_.data(), kept_count_};
-  }
+                  std::vector<BodyPair>* pairs);
+  // The candidate list since the last rebuild: a place in it names the same pair from
+  // one call to the next until rebuilds() changes, so a caller can keep what it learns
+  // about a pair (the clipper's memory of a separating line, say) by its place.
   std::span<const BodyPair> candidates() const { return candidates_; }
 
   // find_pairs in its two halves, for a caller that filters and uses the pairs in the
@@ -134,17 +121,15 @@ class SkinBroadPhase {
   // The same bodies with the same marks as at the last rebuild.
   bool same_bodies(std::span<const uint8_t> is_large) const;
   void rebuild(std::span<const Aabb> boxes, std::span<const uint8_t> is_large);
+  // filter(), with the places written only when kPlaces (find_pairs has no use for them).
+  template <bool kPlaces>
+  std::size_t filter_into(std::span<const Aabb> boxes, std::size_t from, std::size_t to,
+                          BodyPair* out, uint32_t* out_place) const;
 
   BroadPhase grid_;
   std::vector<Aabb> grown_;           // per body: its box at the last rebuild, grown by m
   std::vector<uint8_t> is_large_;     // the marks at the last rebuild
   std::vector<BodyPair> candidates_;  // pairs of grown boxes, sorted
-  // The last call's pairs and their places in candidates_: the first kept_count_
-  // elements (the vectors only grow, so that they are not cleared at every call).
-  std::vector<BodyPair> kept_;
-  std::vector<uint32_t> kept_candidate_;
-  std::size_t kept_count_ = 0;
-  std::vector<std::size_t> chunk_found_;  // per chunk of the filter: pairs kept
   double margin_m_ = 0.0;
   uint64_t calls_ = 0;
   uint64_t rebuilds_ = 0;

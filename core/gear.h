@@ -21,19 +21,26 @@ namespace icedem {
 inline constexpr std::array<double, 6> kGearCorrector = {3.0 / 16.0,  251.0 / 360.0, 1.0,
                                                          11.0 / 18.0, 1.0 / 6.0,     1.0 / 60.0};
 
+// Gear's predictor on six scaled values r[0..5] of an arithmetic type T (double, or a GNU
+// vector of doubles whose lanes are separate coordinates: a scalar operand is then
+// applied to every lane). One form for both, so that every lane does the scalar
+// operations in the same order and comes out the same bits.
+template <class T>
+inline void pascal_predict(T* r) {
+  r[0] += r[1] + r[2] + r[3] + r[4] + r[5];
+  r[1] += 2.0 * r[2] + 3.0 * r[3] + 4.0 * r[4] + 5.0 * r[5];
+  r[2] += 3.0 * r[3] + 6.0 * r[4] + 10.0 * r[5];
+  r[3] += 4.0 * r[4] + 10.0 * r[5];
+  r[4] += 5.0 * r[5];
+}
+
 struct Gear6 {
   std::array<double, 6> r{};  // scaled derivatives; r[0] is the coordinate itself
 
   // Written out rather than as a Pascal matrix times the vector (Eigen): the matrix form
   // sums in another order (75% of states differ in some bit) and took 41% more
   // instructions (docs/architecture.md, "Libraries").
-  void predict() {
-    r[0] += r[1] + r[2] + r[3] + r[4] + r[5];
-    r[1] += 2.0 * r[2] + 3.0 * r[3] + 4.0 * r[4] + 5.0 * r[5];
-    r[2] += 3.0 * r[3] + 6.0 * r[4] + 10.0 * r[5];
-    r[3] += 4.0 * r[4] + 10.0 * r[5];
-    r[4] += 5.0 * r[5];
-  }
+  void predict() { pascal_predict(r.data()); }
   // `acceleration` evaluated at the predicted state; REQUIRES: predict() just ran.
   void correct(double acceleration, double dt) {
     const double delta = 0.5 * dt * dt * acceleration - r[2];
@@ -62,14 +69,9 @@ struct Gear6 {
 // calls of it; the pair takes about a quarter fewer instructions.
 inline void predict_pair(Gear6& x, Gear6& y) {
   using V2 = double __attribute__((vector_size(16)));
-  const auto splat = [](double d) { return V2{d, d}; };
   V2 r[6];
   for (int k = 0; k < 6; ++k) r[k] = V2{x.r[k], y.r[k]};
-  r[0] += r[1] + r[2] + r[3] + r[4] + r[5];
-  r[1] += splat(2.0) * r[2] + splat(3.0) * r[3] + splat(4.0) * r[4] + splat(5.0) * r[5];
-  r[2] += splat(3.0) * r[3] + splat(6.0) * r[4] + splat(10.0) * r[5];
-  r[3] += splat(4.0) * r[4] + splat(10.0) * r[5];
-  r[4] += splat(5.0) * r[5];
+  pascal_predict(r);
   for (int k = 0; k < 5; ++k) {
     x.r[k] = r[k][0];
     y.r[k] = r[k][1];

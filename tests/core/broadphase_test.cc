@@ -7,12 +7,10 @@
 #include <cstdint>
 #include <iterator>
 #include <map>
-#include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "core/parallel.h"
 #include "core/random.h"
 
 namespace icedem {
@@ -424,20 +422,6 @@ TEST(BroadPhase, BoxTestsCountLargeBodiesAgainstEverySmallOne) {
 
 // ---------------------------------------------------------------- candidate list
 
-// A runner that says it has `threads` threads and runs the tasks in reverse order on
-// the calling thread: a result that depended on chunking or task order would differ.
-class ReversedTaskRunner final : public TaskRunner {
- public:
-  explicit ReversedTaskRunner(std::size_t threads) : threads_(threads) {}
-  std::size_t concurrency() const override { return threads_; }
-  void run(std::size_t tasks, TaskFunction f) override {
-    for (std::size_t t = tasks; t-- > 0;) f(t);
-  }
-
- private:
-  std::size_t threads_;
-};
-
 // A drifting pack: a structure and four walls first (as World numbers them), then `n`
 // floe boxes of 20-80 m, each floe moving with its own velocity and growing or
 // shrinking its box a little (a turning floe), the structure drifting slowly, the
@@ -492,69 +476,6 @@ TEST(SkinBroadPhase, EqualsGridAndBruteForceOnEveryStepOfAMovingPack) {
   EXPECT_LT(skin.rebuilds(), uint64_t{kSteps / 4});
   EXPECT_NEAR(skin.margin_m(), 2.5, 0.1);
   EXPECT_GT(skin.candidate_count(), from_grid.size());
-}
-
-TEST(SkinBroadPhase, ChunkedFilterGivesTheSameList) {
-  MovingField moving(4000, 81);
-  Rng rng(82);
-  SkinBroadPhase serial, chunked;
-  ReversedTaskRunner runner(3);
-  std::vector<BodyPair> a, b;
-  for (int step = 0; step < 40; ++step) {
-    moving.advance(0.25, &rng);
-    serial.find_pairs(moving.field.boxes, moving.field.is_large, &a);
-    chunked.find_pairs(moving.field.boxes, moving.field.is_large, &b, &runner);
-    ASSERT_EQ(a, b) << "step " << step;
-  }
-  // Enough candidates for several chunks (at least 2 x 8192), so chunks were joined.
-  EXPECT_GT(chunked.candidate_count(), std::size_t{2 * 8192});
-  EXPECT_EQ(a, find_pairs_brute_force(moving.field.boxes, moving.field.is_large));
-}
-
-TEST(SkinBroadPhase, OwnBuffersGiveTheSamePairsAndTheirPlacesInTheList) {
-  // The overload that leaves the pairs in the broad phase's own buffers: the
-  // same pairs as the vector overload, serial and chunked, and each pair's place names
-  // it in the candidate list, the same place from step to step until a rebuild.
-  MovingField moving(4000, 91);
-  Rng rng(92);
-  SkinBroadPhase reference, serial, chunked;
-  ReversedTaskRunner runner(3);
-  std::vector<BodyPair> want;
-  std::map<std::pair<uint32_t, uint32_t>, uint32_t> place_of;  // since the last rebuild
-  uint64_t rebuilds = 0;
-  int kept_places = 0;
-  for (int step = 0; step < 40; ++step) {
-    moving.advance(0.25, &rng);
-    const Field& f = moving.field;
-    reference.find_pairs(f.boxes, f.is_large, &want);
-    for (SkinBroadPhase* skin : {&serial, &chunked}) {
-      const std::span<const BodyPair> got =
-          skin->find_pairs(f.boxes, f.is_large, skin == &chunked ? &runner : nullptr);
-      ASSERT_EQ(std::vector<BodyPair>(got.begin(), got.end()), want) << "step " << step;
-      const std::span<const uint32_t> places = skin->pair_candidates();
-      ASSERT_EQ(places.size(), got.size());
-      for (std::size_t k = 0; k < got.size(); ++k) {
-        ASSERT_LT(places[k], skin->candidate_count());
-        ASSERT_EQ(skin->candidates()[places[k]], got[k]) << "step " << step;
-      }
-    }
-    // Between rebuilds a pair keeps its place (checked on the serial one).
-    if (serial.rebuilds() != rebuilds) {
-      place_of.clear();
-      rebuilds = serial.rebuilds();
-    }
-    const std::span<const uint32_t> places = serial.pair_candidates();
-    for (std::size_t k = 0; k < want.size(); ++k) {
-      const auto [it, inserted] = place_of.try_emplace({want[k].first, want[k].second}, places[k]);
-      if (!inserted) {
-        ASSERT_EQ(it->second, places[k]) << "step " << step;
-        ++kept_places;
-      }
-    }
-  }
-  EXPECT_GT(chunked.candidate_count(), std::size_t{2 * 8192});  // chunks were joined
-  EXPECT_GT(kept_places, 10000);                                // places compared across steps
-  EXPECT_GT(serial.rebuilds(), 1u);
 }
 
 // World's use of the halves: keeps() asked over consecutive ranges of the bodies and
@@ -628,6 +549,41 @@ TEST(SkinBroadPhase, RangesOfKeepsAndFilterGiveTheBruteForcePairs) {
   skin.update(fewer.boxes, fewer.is_large, kept_in_ranges(skin, fewer, 256));
   EXPECT_EQ(skin.rebuilds(), before + 1);
   EXPECT_EQ(pieces(skin, fewer, 700, &places), find_pairs_brute_force(fewer.boxes, fewer.is_large));
+}
+
+// A pair keeps its place in the candidate list from step to step until a rebuild (what
+// World's memory of separating lines relies on), and the pieces give the same pairs
+// whatever their size.
+TEST(SkinBroadPhase, APairKeepsItsPlaceUntilARebuild) {
+  MovingField moving(4000, 91);
+  Rng rng(92);
+  SkinBroadPhase skin;
+  std::vector<uint32_t> places, other_places;
+  std::map<std::pair<uint32_t, uint32_t>, uint32_t> place_of;  // since the last rebuild
+  uint64_t rebuilds = 0;
+  int kept_places = 0;
+  for (int step = 0; step < 40; ++step) {
+    moving.advance(0.25, &rng);
+    const Field& f = moving.field;
+    skin.update(f.boxes, f.is_large);
+    const std::vector<BodyPair> got = pieces(skin, f, skin.candidate_count() + 1, &places);
+    ASSERT_EQ(pieces(skin, f, 8192, &other_places), got) << "step " << step;
+    ASSERT_EQ(other_places, places) << "step " << step;
+    if (skin.rebuilds() != rebuilds) {
+      place_of.clear();
+      rebuilds = skin.rebuilds();
+    }
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      const auto [it, inserted] = place_of.try_emplace({got[k].first, got[k].second}, places[k]);
+      if (!inserted) {
+        ASSERT_EQ(it->second, places[k]) << "step " << step;
+        ++kept_places;
+      }
+    }
+  }
+  EXPECT_GT(skin.candidate_count(), std::size_t{2 * 8192});  // several pieces of 8192
+  EXPECT_GT(kept_places, 10000);                             // places compared across steps
+  EXPECT_GT(skin.rebuilds(), 1u);
 }
 
 TEST(SkinBroadPhase, RebuildsWhenABodyJumpsOrTheBodiesChange) {
