@@ -6,80 +6,11 @@ namespace icedem {
 
 const char* field_id_name(FieldId id) {
   switch (id) {
-    case FieldId::kNone:
-      return "kNone";
-    case FieldId::kType:
-      return "kType";
-    case FieldId::kDurationS:
-      return "kDurationS";
-    case FieldId::kIceConcentration:
-      return "kIceConcentration";
-    case FieldId::kIceMeanFloeSizeM:
-      return "kIceMeanFloeSizeM";
-    case FieldId::kIceFieldLengthM:
-      return "kIceFieldLengthM";
-    case FieldId::kIceFieldWidthM:
-      return "kIceFieldWidthM";
-    case FieldId::kIceTessellations:
-      return "kIceTessellations";
-    case FieldId::kIceFloesM:
-      return "kIceFloesM";
-    case FieldId::kFloaterDiameterM:
-      return "kFloaterDiameterM";
-    case FieldId::kFloaterPolygonM:
-      return "kFloaterPolygonM";
-    case FieldId::kFloaterMassKg:
-      return "kFloaterMassKg";
-    case FieldId::kFloaterYawInertiaKgM2:
-      return "kFloaterYawInertiaKgM2";
-    case FieldId::kMooringLines:
-      return "kMooringLines";
-    case FieldId::kMooringLineFairleadM:
-      return "kMooringLineFairleadM";
-    case FieldId::kMooringLineAnchorM:
-      return "kMooringLineAnchorM";
-    case FieldId::kMooringLineCurve:
-      return "kMooringLineCurve";
-    case FieldId::kMooringStiffnessScale:
-      return "kMooringStiffnessScale";
-    case FieldId::kMooringDampingRatio:
-      return "kMooringDampingRatio";
-    case FieldId::kMooringKxNM:
-      return "kMooringKxNM";
-    case FieldId::kMooringKyNM:
-      return "kMooringKyNM";
-    case FieldId::kMooringKrotNmRad:
-      return "kMooringKrotNmRad";
-    case FieldId::kMooringCatenary:
-      return "kMooringCatenary";
-    case FieldId::kMooringCatenaryCount:
-      return "kMooringCatenaryCount";
-    case FieldId::kMooringCatenaryWaterDepthM:
-      return "kMooringCatenaryWaterDepthM";
-    case FieldId::kMooringCatenaryLengthM:
-      return "kMooringCatenaryLengthM";
-    case FieldId::kMooringCatenaryEaN:
-      return "kMooringCatenaryEaN";
-    case FieldId::kMooringCatenaryWetWeightNM:
-      return "kMooringCatenaryWetWeightNM";
-    case FieldId::kMooringCatenaryPretensionN:
-      return "kMooringCatenaryPretensionN";
-    case FieldId::kMooringCatenaryFirstHeadingDeg:
-      return "kMooringCatenaryFirstHeadingDeg";
-    case FieldId::kMooringCatenarySeabedFriction:
-      return "kMooringCatenarySeabedFriction";
-    case FieldId::kTow:
-      return "kTow";
-    case FieldId::kTowSpeedSchedule:
-      return "kTowSpeedSchedule";
-    case FieldId::kTowBasinLengthM:
-      return "kTowBasinLengthM";
-    case FieldId::kTowBasinWidthM:
-      return "kTowBasinWidthM";
-    case FieldId::kNumericsTimeStepS:
-      return "kNumericsTimeStepS";
-    case FieldId::kOutputIntervalS:
-      return "kOutputIntervalS";
+#define ICEDEM_FIELD_ID_CASE(name) \
+  case FieldId::name:              \
+    return #name;
+    ICEDEM_FIELD_IDS(ICEDEM_FIELD_ID_CASE)
+#undef ICEDEM_FIELD_ID_CASE
   }
   return "kUnknown";
 }

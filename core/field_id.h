@@ -17,49 +17,56 @@
 
 namespace icedem {
 
+// Every FieldId, in order, named once: the enum and field_id_name() are both drawn from
+// this list, so that an enumerator cannot be added to one and forgotten in the other.
+#define ICEDEM_FIELD_IDS(X)                                                       \
+  X(kNone) /* the error is about no one field (a Status with no field) */         \
+  X(kType)                                                                        \
+  X(kDurationS)                                                                   \
+  /* Scenario::ice */                                                             \
+  X(kIceConcentration)                                                            \
+  X(kIceMeanFloeSizeM)                                                            \
+  X(kIceFieldLengthM)                                                             \
+  X(kIceFieldWidthM)                                                              \
+  X(kIceTessellations)                                                            \
+  X(kIceFloesM) /* the list; index: the floe, sub-index: its vertex */            \
+  /* Scenario::floater */                                                         \
+  X(kFloaterDiameterM)                                                            \
+  X(kFloaterPolygonM) /* the outline as a whole */                                \
+  X(kFloaterMassKg)                                                               \
+  X(kFloaterYawInertiaKgM2)                                                       \
+  /* Scenario::mooring */                                                         \
+  X(kMooringLines)         /* the list of explicit lines as a whole */            \
+  X(kMooringLineFairleadM) /* index: the line */                                  \
+  X(kMooringLineAnchorM)   /* index: the line */                                  \
+  X(kMooringLineCurve)     /* index: the line (sub-index: the curve's point) */   \
+  X(kMooringStiffnessScale)                                                       \
+  X(kMooringDampingRatio)                                                         \
+  X(kMooringKxNM)                                                                 \
+  X(kMooringKyNM)                                                                 \
+  X(kMooringKrotNmRad)                                                            \
+  X(kMooringCatenary) /* the catenary spread as a whole */                        \
+  X(kMooringCatenaryCount)                                                        \
+  X(kMooringCatenaryWaterDepthM)                                                  \
+  X(kMooringCatenaryLengthM)                                                      \
+  X(kMooringCatenaryEaN)                                                          \
+  X(kMooringCatenaryWetWeightNM)                                                  \
+  X(kMooringCatenaryPretensionN)                                                  \
+  X(kMooringCatenaryFirstHeadingDeg)                                              \
+  X(kMooringCatenarySeabedFriction)                                               \
+  /* Scenario::tow */                                                             \
+  X(kTow)              /* the tow as a whole */                                   \
+  X(kTowSpeedSchedule) /* index: the point, sub-index: 0 its time, 1 its speed */ \
+  X(kTowBasinLengthM)                                                             \
+  X(kTowBasinWidthM)                                                              \
+  /* Scenario::numerics, Scenario::output */                                      \
+  X(kNumericsTimeStepS)                                                           \
+  X(kOutputIntervalS)
+
 enum class FieldId {
-  kNone,  // the error is about no one field (a Status with no field)
-  kType,
-  kDurationS,
-  // Scenario::ice
-  kIceConcentration,
-  kIceMeanFloeSizeM,
-  kIceFieldLengthM,
-  kIceFieldWidthM,
-  kIceTessellations,
-  kIceFloesM,  // the list; index: the floe, sub-index: its vertex
-  // Scenario::floater
-  kFloaterDiameterM,
-  kFloaterPolygonM,  // the outline as a whole
-  kFloaterMassKg,
-  kFloaterYawInertiaKgM2,
-  // Scenario::mooring
-  kMooringLines,          // the list of explicit lines as a whole
-  kMooringLineFairleadM,  // index: the line
-  kMooringLineAnchorM,    // index: the line
-  kMooringLineCurve,      // index: the line (sub-index: the curve's point)
-  kMooringStiffnessScale,
-  kMooringDampingRatio,
-  kMooringKxNM,
-  kMooringKyNM,
-  kMooringKrotNmRad,
-  kMooringCatenary,  // the catenary spread as a whole
-  kMooringCatenaryCount,
-  kMooringCatenaryWaterDepthM,
-  kMooringCatenaryLengthM,
-  kMooringCatenaryEaN,
-  kMooringCatenaryWetWeightNM,
-  kMooringCatenaryPretensionN,
-  kMooringCatenaryFirstHeadingDeg,
-  kMooringCatenarySeabedFriction,
-  // Scenario::tow
-  kTow,               // the tow as a whole
-  kTowSpeedSchedule,  // index: the point, sub-index: 0 its time, 1 its speed
-  kTowBasinLengthM,
-  kTowBasinWidthM,
-  // Scenario::numerics, Scenario::output
-  kNumericsTimeStepS,
-  kOutputIntervalS,
+#define ICEDEM_FIELD_ID_ENUMERATOR(name) name,
+  ICEDEM_FIELD_IDS(ICEDEM_FIELD_ID_ENUMERATOR)
+#undef ICEDEM_FIELD_ID_ENUMERATOR
 };
 
 // The enumerator's name ("kIceFloesM"), for diagnostics (Status::ToString); not a path.

@@ -68,9 +68,6 @@ class [[nodiscard]] Status {
   FieldRef field_;
 };
 
-// The name of a code, e.g. "invalid argument".
-const char* status_code_name(StatusCode code);
-
 // A number as a Status message quotes it: printf's %.Ng with `significant_digits`
 // digits (shortest form, no trailing zeros).
 std::string message_number(double v, int significant_digits);

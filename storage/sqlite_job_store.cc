@@ -32,16 +32,11 @@ using common::read_job;
 using common::read_study;
 using common::study_name;
 
-// The schema, one entry per version: entry k takes the file from user_version k to
-// k + 1 (SqliteDatabase::Open runs each in its own BEGIN IMMEDIATE transaction). A
-// released entry is never edited; a change of schema is a new entry appended here and
-// described in docs/storage.md.
-const std::vector<std::string>& migrations() {
-  static const std::vector<std::string> kMigrations = {
-      // 1: jobs, their results, the queue index.
-      R"sql(
-CREATE TABLE jobs (
-  id              INTEGER PRIMARY KEY AUTOINCREMENT,
+// The columns of jobs that migration 3's rebuild keeps as migration 1 made them (all
+// but idempotency_key, whose column-level UNIQUE goes), and the table's lease rule:
+// written once, so that the rebuilt table cannot differ from the original by accident.
+// Part of released migrations: never edited (see below).
+const std::string kJobColumnsV1 = R"sql(  id              INTEGER PRIMARY KEY AUTOINCREMENT,
   status          TEXT    NOT NULL
                   CHECK (status IN ('accepted', 'running', 'successful', 'failed', 'dismissed')),
   progress        REAL    NOT NULL DEFAULT 0 CHECK (progress >= 0 AND progress <= 1),
@@ -54,9 +49,24 @@ CREATE TABLE jobs (
   attempts        INTEGER NOT NULL DEFAULT 0,
   lease_owner     TEXT,
   lease_expiry    TEXT,
-  idempotency_key TEXT UNIQUE,
+)sql";
+const std::string kJobsRunningHoldsLease =
+    R"sql(  CHECK ((status = 'running') = (lease_owner IS NOT NULL AND lease_expiry IS NOT NULL)))sql";
+
+// The schema, one entry per version: entry k takes the file from user_version k to
+// k + 1 (SqliteDatabase::Open runs each in its own BEGIN IMMEDIATE transaction). A
+// released entry is never edited; a change of schema is a new entry appended here and
+// described in docs/storage.md.
+const std::vector<std::string>& migrations() {
+  static const std::vector<std::string> kMigrations = {
+      // 1: jobs, their results, the queue index.
+      R"sql(
+CREATE TABLE jobs (
+)sql" + kJobColumnsV1 +
+          R"sql(  idempotency_key TEXT UNIQUE,
   request_hash    TEXT,
-  CHECK ((status = 'running') = (lease_owner IS NOT NULL AND lease_expiry IS NOT NULL))
+)sql" + kJobsRunningHoldsLease +
+          R"sql(
 );
 CREATE INDEX jobs_status_id ON jobs (status, id);
 CREATE TABLE job_summaries (
@@ -92,23 +102,12 @@ CREATE INDEX jobs_finished ON jobs (finished)
       // thing.
       R"sql(
 CREATE TABLE jobs_v3 (
-  id              INTEGER PRIMARY KEY AUTOINCREMENT,
-  status          TEXT    NOT NULL
-                  CHECK (status IN ('accepted', 'running', 'successful', 'failed', 'dismissed')),
-  progress        REAL    NOT NULL DEFAULT 0 CHECK (progress >= 0 AND progress <= 1),
-  message         TEXT    NOT NULL DEFAULT '',
-  created         TEXT    NOT NULL,
-  started         TEXT,
-  finished        TEXT,
-  scenario_json   TEXT    NOT NULL,
-  problem_json    TEXT,
-  attempts        INTEGER NOT NULL DEFAULT 0,
-  lease_owner     TEXT,
-  lease_expiry    TEXT,
-  idempotency_key TEXT,
+)sql" + kJobColumnsV1 +
+          R"sql(  idempotency_key TEXT,
   request_hash    TEXT,
   submitted_by    TEXT    NOT NULL DEFAULT '',
-  CHECK ((status = 'running') = (lease_owner IS NOT NULL AND lease_expiry IS NOT NULL)),
+)sql" + kJobsRunningHoldsLease +
+          R"sql(,
   UNIQUE (submitted_by, idempotency_key)
 );
 INSERT INTO jobs_v3 (id, status, progress, message, created, started, finished, scenario_json,
