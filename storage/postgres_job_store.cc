@@ -235,7 +235,7 @@ Result<std::optional<JobRecord>> insert_job(PgConnection& c, const NewJob& job) 
       {PgValue::text(job.created), PgValue::text(job.scenario_json),
        PgValue::text_or_null(job.idempotency_key), PgValue::text(job.request_hash),
        PgValue::text(job.submitted_by), PgValue::text(job.name),
-       PgValue::text(job.tags_json.empty() ? "[]" : job.tags_json)},
+       PgValue::text(common::stored_tags(job.tags_json))},
       "cannot store the job");
   if (!r.ok()) return r.status();
   if (r->rows() != 1) return std::optional<JobRecord>();
@@ -245,7 +245,7 @@ Result<std::optional<JobRecord>> insert_job(PgConnection& c, const NewJob& job) 
 // create_study()'s new rows: the study and every job of it (accepted), in the caller's
 // transaction, so whole or not at all. The study as stored.
 Result<std::optional<StudyRecord>> insert_study(PgConnection& c, const NewStudy& study) {
-  const std::string tags = study.tags_json.empty() ? std::string("[]") : study.tags_json;
+  const std::string& tags = common::stored_tags(study.tags_json);
   Result<PgResult> r = c.exec(
       "INSERT INTO studies (name, tags_json, request_json, created, submitted_by, "
       "idempotency_key, request_hash, jobs) "

@@ -30,6 +30,7 @@ using common::kJobColumns;
 using common::kStudyColumns;
 using common::read_job;
 using common::read_study;
+using common::stored_tags;
 using common::study_name;
 
 // The columns of jobs that migration 3's rebuild keeps as migration 1 made them (all
@@ -422,7 +423,7 @@ class SqliteStore final : public common::RequeueingJobStore {
 
   Result<CreateOutcome> create(const NewJob& job) override {
     // Bound without a copy (SQLITE_STATIC): it must outlive the statement.
-    const std::string tags = job.tags_json.empty() ? std::string("[]") : job.tags_json;
+    const std::string& tags = stored_tags(job.tags_json);
     return submit(
         job, "jobs", job_name,
         [&](sqlite3* db) -> Result<std::optional<JobRecord>> {
@@ -715,7 +716,7 @@ class SqliteStore final : public common::RequeueingJobStore {
   // ---- Studies ----
 
   Result<StudyCreateOutcome> create_study(const NewStudy& study) override {
-    const std::string tags = study.tags_json.empty() ? std::string("[]") : study.tags_json;
+    const std::string& tags = stored_tags(study.tags_json);
     // A study is stored whole or not at all: one transaction for it and every job.
     return submit(
         study, "studies", study_name,

@@ -64,6 +64,15 @@ inline constexpr const char* kAttemptsExhaustedFormat =
     "failed after %d attempts: the process running it ended each time before the job "
     "finished (the job may crash the service), so it is not run again";
 
+// A job's or a study's tags as stored: NewJob and NewStudy say "[]" for none, and an
+// empty string (a caller that set none at all) is stored as that too. A reference into
+// `tags_json` or to a constant, never to a temporary, so that a store may bind it
+// without a copy for as long as `tags_json` lives.
+inline const std::string& stored_tags(const std::string& tags_json) {
+  static const std::string kNoTags = "[]";
+  return tags_json.empty() ? kNoTags : tags_json;
+}
+
 // The columns of a record, in the order its reader below takes them: both stores
 // name the same columns, so one list and one reader serve both.
 inline const std::string kJobColumns =

@@ -927,6 +927,36 @@ TEST_P(JobStoreConformance, AStudyIsStoredWithAllItsJobsAsOrdinaryQueuedJobs) {
   EXPECT_EQ(store_->create_study(new_study(0, 0)).status().code(), StatusCode::kInvalidArgument);
 }
 
+// A caller that sets no tags at all (an empty string, not "[]") stores the empty list,
+// for a job and for a study and its jobs alike: the list filter by tag reads them as JSON.
+TEST_P(JobStoreConformance, EmptyTagsAreStoredAsTheEmptyList) {
+  NewJob j = new_job(R"({"type":"moored"})");
+  j.tags_json.clear();
+  auto c = store_->create(j);
+  ASSERT_TRUE(c.ok()) << c.status().message();
+  EXPECT_EQ(get(c->job.id).tags_json, "[]");
+
+  NewStudy s = new_study(1, 2);
+  s.tags_json.clear();
+  auto made = store_->create_study(s);
+  ASSERT_TRUE(made.ok()) << made.status().message();
+  ASSERT_EQ(made->admission, Admission::kAdmitted);
+  auto again = store_->get_study(made->study.id);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->tags_json, "[]");
+  auto rows = store_->study_jobs(made->study.id);
+  ASSERT_TRUE(rows.ok()) << rows.status().message();
+  ASSERT_EQ(rows->size(), 2u);
+  for (const auto& row : *rows) EXPECT_EQ(get(row.job_id).tags_json, "[]");
+
+  ListQuery by_tag;
+  by_tag.tag = "c";
+  by_tag.limit = 100;
+  auto page = store_->list(by_tag);
+  ASSERT_TRUE(page.ok()) << page.status().message();
+  EXPECT_EQ(page->jobs.size(), 0u);
+}
+
 TEST_P(JobStoreConformance, AStudyTheQueueCannotHoldIsRefusedWholeAndStoresNothing) {
   create();
   create();
