@@ -211,31 +211,6 @@ class TableBuilder {
     fields_.push_back(std::move(f));
     return fields_.back();
   }
-  // Polygon outlines in metres (a kPoints outline, or a kPolygons list of them): every
-  // coordinate within kCoordinate, min_vertices..max_vertices an outline, and absent
-  // from the resolved document when there are none.
-  template <auto... Ms>
-  FieldDef& outline(const char* object, const char* name, TypeMask types, const char* description,
-                    std::size_t min_vertices, std::size_t max_vertices) {
-    FieldDef& f = field<Ms...>(object, name, types, "m", description, kCoordinate);
-    f.min_items = min_vertices;
-    f.max_items = max_vertices;
-    f.omitted_when_empty = true;
-    return f;
-  }
-  // One end of a range: its name and its description.
-  struct End {
-    const char* name;
-    const char* description;
-  };
-  // A range given as two sibling fields bound to Object's members Lo and Hi, with the
-  // same types, unit and bounds: the upper end must be at least the lower one (the
-  // order rule is FieldDef::compare_to on the upper end).
-  template <auto Object, auto Lo, auto Hi>
-  void range(const char* object, TypeMask types, const char* unit, Bounds bounds, End lo, End hi) {
-    field<Object, Lo>(object, lo.name, types, unit, lo.description, bounds);
-    field<Object, Hi>(object, hi.name, types, unit, hi.description, bounds).compare_to = lo.name;
-  }
   // A field of each mooring line, bound to MooringLineSpec's member M.
   template <auto M>
   FieldDef& line(const char* name, const char* unit, const char* description, Bounds bounds = {}) {
@@ -261,6 +236,51 @@ class TableBuilder {
 
  private:
   std::vector<FieldDef> fields_;
+};
+
+// The fields of one object of the scenario: the object is bound to the Scenario members
+// Os... (&S::ice, or &S::floater, &FloaterSpec::drag) and written at the JSON Pointer
+// `path`, both said once here rather than again in each field; a field then names only
+// its member of the object's struct.
+template <auto... Os>
+class ObjectFields {
+ public:
+  ObjectFields(TableBuilder& b, const char* path) : b_(b), path_(path) {}
+
+  template <auto M>
+  FieldDef& field(const char* name, TypeMask types, const char* unit, const char* description,
+                  Bounds bounds = {}) const {
+    return b_.field<Os..., M>(path_, name, types, unit, description, bounds);
+  }
+  // Polygon outlines in metres (a kPoints outline, or a kPolygons list of them): every
+  // coordinate within kCoordinate, min_vertices..max_vertices an outline, and absent
+  // from the resolved document when there are none.
+  template <auto M>
+  FieldDef& outline(const char* name, TypeMask types, const char* description,
+                    std::size_t min_vertices, std::size_t max_vertices) const {
+    FieldDef& f = field<M>(name, types, "m", description, kCoordinate);
+    f.min_items = min_vertices;
+    f.max_items = max_vertices;
+    f.omitted_when_empty = true;
+    return f;
+  }
+  // One end of a range: its name and its description.
+  struct End {
+    const char* name;
+    const char* description;
+  };
+  // A range given as two sibling fields bound to the members Lo and Hi, with the same
+  // types, unit and bounds: the upper end must be at least the lower one (the order
+  // rule is FieldDef::compare_to on the upper end).
+  template <auto Lo, auto Hi>
+  void range(TypeMask types, const char* unit, Bounds bounds, End lo, End hi) const {
+    field<Lo>(lo.name, types, unit, lo.description, bounds);
+    field<Hi>(hi.name, types, unit, hi.description, bounds).compare_to = lo.name;
+  }
+
+ private:
+  TableBuilder& b_;
+  const char* path_;
 };
 
 // Makes the bool `f` accepted, as false only, in the jobs of `types` too (see
@@ -295,191 +315,186 @@ std::vector<FieldDef> build_table() {
   b.field<&S::duration_s>("", "duration_s", kDrift, "s", "Simulated time of the run, s.",
                           {0.0, 1e6, true, false});
   b.plain("", "output", FieldKind::kObject, kDrift, "", "What the run records.");
-  b.field<&S::output, &OutputSpec::interval_s>(
-      "/output", "interval_s", kDrift, "s",
+  const ObjectFields<&S::output> output(b, "/output");
+  output.field<&OutputSpec::interval_s>(
+      "interval_s", kDrift, "s",
       "Sampling interval of the time series, s (interpolated between steps).",
       {limits::kMinOutputIntervalS, 1e6});
-  b.field<&S::output, &OutputSpec::frames>("/output", "frames", kDrift, "",
-                                           "Number of SVG snapshots spread over the run.",
-                                           closed(0, 1000));
-  tolerate(b.field<&S::output, &OutputSpec::line_tensions>(
-               "/output", "line_tensions", kM, "",
+  output.field<&OutputSpec::frames>(
+      "frames", kDrift, "", "Number of SVG snapshots spread over the run.", closed(0, 1000));
+  tolerate(output.field<&OutputSpec::line_tensions>(
+               "line_tensions", kM, "",
                "Adds the series channels line_K_tension_n, the fairlead tension of every "
                "mooring line, N."),
            kT, "(a towed job's legs are in tow_force_n)");
 
   b.plain("", "ice", FieldKind::kObject, kAll, "", "The ice: the floe field and its material.");
-  b.field<&S::ice, &IceSpec::concentration>(
-      "/ice", "concentration", kDrift, "",
+  const ObjectFields<&S::ice> ice(b, "/ice");
+  ice.field<&IceSpec::concentration>(
+      "concentration", kDrift, "",
       "Target area fraction of the generated ice field, [0, 1); 0 is open water.",
       {0.0, 1.0, false, true});
-  b.field<&S::ice, &IceSpec::thickness_m>("/ice", "thickness_m", kDrift, "m",
-                                          "Thickness of every floe, m.", kPositive);
-  b.field<&S::ice, &IceSpec::mean_floe_size_m>(
-      "/ice", "mean_floe_size_m", kDrift, "m",
-      "Requested mean caliper diameter of the generated floes, m.", kPositive);
-  b.field<&S::ice, &IceSpec::field_length_m>("/ice", "field_length_m", kM, "m",
-                                             "Length of the ice field along the drift (x), m.",
-                                             kPositive);
-  b.field<&S::ice, &IceSpec::field_width_m>("/ice", "field_width_m", kM, "m",
-                                            "Width of the ice field across the drift (y), m.",
-                                            kPositive);
-  b.field<&S::ice, &IceSpec::density_kg_m3>("/ice", "density_kg_m3", kAll, "kg/m^3",
-                                            "Density of the ice, kg/m^3.", closed(100.0, 1025.0));
-  b.field<&S::ice, &IceSpec::tessellations>(
-      "/ice", "tessellations", kAll, "",
+  ice.field<&IceSpec::thickness_m>("thickness_m", kDrift, "m", "Thickness of every floe, m.",
+                                   kPositive);
+  ice.field<&IceSpec::mean_floe_size_m>(
+      "mean_floe_size_m", kDrift, "m", "Requested mean caliper diameter of the generated floes, m.",
+      kPositive);
+  ice.field<&IceSpec::field_length_m>("field_length_m", kM, "m",
+                                      "Length of the ice field along the drift (x), m.", kPositive);
+  ice.field<&IceSpec::field_width_m>("field_width_m", kM, "m",
+                                     "Width of the ice field across the drift (y), m.", kPositive);
+  ice.field<&IceSpec::density_kg_m3>("density_kg_m3", kAll, "kg/m^3", "Density of the ice, kg/m^3.",
+                                     closed(100.0, 1025.0));
+  ice.field<&IceSpec::tessellations>(
+      "tessellations", kAll, "",
       "Voronoi tessellations of the generated field (1 plain, 2 one relaxation).", closed(1, 100));
-  b.outline<&S::ice, &IceSpec::floes_m>(
-      "/ice", "floes_m", kDrift,
+  ice.outline<&IceSpec::floes_m>(
+      "floes_m", kDrift,
       "Explicit floes replacing the generated field: convex counter-clockwise polygons "
       "of [x, y] vertices in the world frame, m.",
       limits::kMinFloeVertices, limits::kMaxFloeVertices);
 
   b.plain("", "water", FieldKind::kObject, kDrift, "", "The water and its drag on the floes.");
-  b.field<&S::water, &WaterParams::current_m_s>("/water", "current_m_s", kDrift, "m/s",
-                                                "Current (drift) velocity [x, y], m/s.",
-                                                closed(-20.0, 20.0));
-  b.field<&S::water, &WaterParams::density_kg_m3>("/water", "density_kg_m3", kDrift, "kg/m^3",
-                                                  "Density of the water, kg/m^3.",
-                                                  closed(500.0, 2000.0));
-  b.field<&S::water, &WaterParams::form_drag>(
-      "/water", "form_drag", kDrift, "", "Form drag coefficient C_f of the floes.", kNonNegative);
-  b.field<&S::water, &WaterParams::skin_drag>(
-      "/water", "skin_drag", kDrift, "", "Skin drag coefficient C_s of the floes.", kNonNegative);
-  b.field<&S::water, &WaterParams::rotational_drag>("/water", "rotational_drag", kDrift, "",
-                                                    "Rotational drag coefficient C_r of the floes.",
-                                                    kNonNegative);
+  const ObjectFields<&S::water> water(b, "/water");
+  water.field<&WaterParams::current_m_s>(
+      "current_m_s", kDrift, "m/s", "Current (drift) velocity [x, y], m/s.", closed(-20.0, 20.0));
+  water.field<&WaterParams::density_kg_m3>("density_kg_m3", kDrift, "kg/m^3",
+                                           "Density of the water, kg/m^3.", closed(500.0, 2000.0));
+  water.field<&WaterParams::form_drag>("form_drag", kDrift, "",
+                                       "Form drag coefficient C_f of the floes.", kNonNegative);
+  water.field<&WaterParams::skin_drag>("skin_drag", kDrift, "",
+                                       "Skin drag coefficient C_s of the floes.", kNonNegative);
+  water.field<&WaterParams::rotational_drag>(
+      "rotational_drag", kDrift, "", "Rotational drag coefficient C_r of the floes.", kNonNegative);
   b.field<&S::added_mass>("/water", "added_mass", kDrift, "",
                           "Added mass coefficient C_m of the floes.", closed(0.0, 10.0));
-  b.field<&S::water, &WaterParams::sheltering>(
-      "/water", "sheltering", kDrift, "",
+  water.field<&WaterParams::sheltering>(
+      "sheltering", kDrift, "",
       "Sheltering of the floes' form drag by their neighbours: reconstructed S(c), or none.");
-  b.field<&S::water, &WaterParams::drag>("/water", "drag", kDrift, "",
-                                         "false switches every water force off.");
+  water.field<&WaterParams::drag>("drag", kDrift, "", "false switches every water force off.");
 
   b.plain("", "contact", FieldKind::kObject, kAll, "", "The contact model.");
-  b.field<&S::contact, &ContactParams::elastic_modulus_pa>(
-      "/contact", "elastic_modulus_pa", kAll, "Pa",
+  const ObjectFields<&S::contact> contact(b, "/contact");
+  contact.field<&ContactParams::elastic_modulus_pa>(
+      "elastic_modulus_pa", kAll, "Pa",
       "Elastic modulus E of the contact law (a calibrated stiffness), Pa.", kPositive);
-  b.field<&S::contact, &ContactParams::stiffness_ratio>(
-      "/contact", "stiffness_ratio", kAll, "",
-      "Ratio eta of the tangential to the normal contact stiffness.", kPositive);
-  b.field<&S::contact, &ContactParams::restitution>(
-      "/contact", "restitution", kAll, "",
-      "Coefficient of restitution e, which sets the normal damping ratio.",
+  contact.field<&ContactParams::stiffness_ratio>(
+      "stiffness_ratio", kAll, "", "Ratio eta of the tangential to the normal contact stiffness.",
+      kPositive);
+  contact.field<&ContactParams::restitution>(
+      "restitution", kAll, "", "Coefficient of restitution e, which sets the normal damping ratio.",
       {0.0, 1.0, true, false});
-  b.field<&S::contact, &ContactParams::friction_ice_ice>("/contact", "friction_ice_ice", kAll, "",
-                                                         "Friction coefficient between floes.",
-                                                         kNonNegative);
-  b.field<&S::contact, &ContactParams::friction_ice_structure>(
-      "/contact", "friction_ice_structure", kAll, "",
-      "Friction coefficient between a floe and the structure.", kNonNegative);
-  b.field<&S::contact, &ContactParams::friction_ice_wall>(
-      "/contact", "friction_ice_wall", kAll, "", "Friction coefficient between a floe and a wall.",
+  contact.field<&ContactParams::friction_ice_ice>(
+      "friction_ice_ice", kAll, "", "Friction coefficient between floes.", kNonNegative);
+  contact.field<&ContactParams::friction_ice_structure>(
+      "friction_ice_structure", kAll, "", "Friction coefficient between a floe and the structure.",
       kNonNegative);
-  b.field<&S::contact, &ContactParams::pressure_cp_pa>(
-      "/contact", "pressure_cp_pa", kAll, "Pa",
-      "Coefficient C_P of the pressure-area cap p = C_P A^D_P, Pa.", kPositive);
-  b.field<&S::contact, &ContactParams::pressure_dp>(
-      "/contact", "pressure_dp", kAll, "", "Exponent D_P of the pressure-area cap, (-1, 0].",
-      {-1.0, 0.0, true, false});
-  b.field<&S::contact, &ContactParams::pressure_cap>(
-      "/contact", "pressure_cap", kAll, "", "Applies the pressure-area cap to contact forces.");
-  b.field<&S::contact, &ContactParams::wall_length_scale>(
-      "/contact", "wall_length_scale", kAll, "",
+  contact.field<&ContactParams::friction_ice_wall>(
+      "friction_ice_wall", kAll, "", "Friction coefficient between a floe and a wall.",
+      kNonNegative);
+  contact.field<&ContactParams::pressure_cp_pa>(
+      "pressure_cp_pa", kAll, "Pa", "Coefficient C_P of the pressure-area cap p = C_P A^D_P, Pa.",
+      kPositive);
+  contact.field<&ContactParams::pressure_dp>("pressure_dp", kAll, "",
+                                             "Exponent D_P of the pressure-area cap, (-1, 0].",
+                                             {-1.0, 0.0, true, false});
+  contact.field<&ContactParams::pressure_cap>("pressure_cap", kAll, "",
+                                              "Applies the pressure-area cap to contact forces.");
+  contact.field<&ContactParams::wall_length_scale>(
+      "wall_length_scale", kAll, "",
       "How the contact length scale reads a wall: as a half-space or from the centroid.");
-  b.field<&S::contact, &ContactParams::structure_length_scale>(
-      "/contact", "structure_length_scale", kAll, "",
+  contact.field<&ContactParams::structure_length_scale>(
+      "structure_length_scale", kAll, "",
       "How the contact length scale reads the structure: as a half-space or from the "
       "centroid.");
-  b.field<&S::contact, &ContactParams::damping>(
-      "/contact", "damping", kAll, "",
+  contact.field<&ContactParams::damping>(
+      "damping", kAll, "",
       "Normal damping law: on the overlap area's rate, or on the normal velocity.");
 
   b.plain("", "numerics", FieldKind::kObject, kAll, "", "The time step and the threads.");
-  b.field<&S::numerics, &NumericsSpec::time_step_s>(
-      "/numerics", "time_step_s", kAll, "s", "Fixed time step, s; null takes the automatic step.",
-      kPositive);
-  b.field<&S::numerics, &NumericsSpec::time_step_factor>(
-      "/numerics", "time_step_factor", kAll, "",
-      "Factor of the automatic (stable) time step, (0, 1].", {0.0, 1.0, true, false});
-  b.field<&S::numerics, &NumericsSpec::force_time_step>(
-      "/numerics", "force_time_step", kAll, "", "Accepts a time_step_s above the stability bound.");
+  const ObjectFields<&S::numerics> numerics(b, "/numerics");
+  numerics.field<&NumericsSpec::time_step_s>(
+      "time_step_s", kAll, "s", "Fixed time step, s; null takes the automatic step.", kPositive);
+  numerics.field<&NumericsSpec::time_step_factor>(
+      "time_step_factor", kAll, "", "Factor of the automatic (stable) time step, (0, 1].",
+      {0.0, 1.0, true, false});
+  numerics.field<&NumericsSpec::force_time_step>(
+      "force_time_step", kAll, "", "Accepts a time_step_s above the stability bound.");
   // false is accepted in an impact job too, so that one Numerics schema serves every
   // type (clients know it by that name).
-  tolerate(b.field<&S::numerics, &NumericsSpec::spatial_order>(
-               "/numerics", "spatial_order", kDrift, "",
+  tolerate(numerics.field<&NumericsSpec::spatial_order>(
+               "spatial_order", kDrift, "",
                "Numbers the floes in spatial order for memory locality: faster in large "
                "fields, the same physics, results that differ at the rounding level."),
            kI, "(an impact job has no generated field to order)");
-  b.field<&S::numerics, &NumericsSpec::threads>(
-      "/numerics", "threads", kAll, "",
+  numerics.field<&NumericsSpec::threads>(
+      "threads", kAll, "",
       "Threads the run may use, at least 1. Changes no result (not part of a result's "
       "identity); the service gives a job at most its --threads-per-job. A field of fewer "
       "than 10,000 bodies steps on one thread all the same (two were slower there).",
       closed(1, limits::kMaxThreads));
 
   b.plain("", "floater", FieldKind::kObject, kM, "", "The moored floater.");
-  b.field<&S::floater, &FloaterSpec::diameter_m>(
-       "/floater", "diameter_m", kM, "m",
-       "Waterline diameter of the circular floater (a regular polygon of equal area), m.",
-       kPositive)
+  const ObjectFields<&S::floater> floater(b, "/floater");
+  floater
+      .field<&FloaterSpec::diameter_m>(
+          "diameter_m", kM, "m",
+          "Waterline diameter of the circular floater (a regular polygon of equal area), m.",
+          kPositive)
       .alternative = "polygon_m";
   {
-    FieldDef& f = b.outline<&S::floater, &FloaterSpec::polygon_m>(
-        "/floater", "polygon_m", kM,
+    FieldDef& f = floater.outline<&FloaterSpec::polygon_m>(
+        "polygon_m", kM,
         "Floater outline instead of the circle: a convex counter-clockwise polygon of "
         "[x, y] vertices in the body frame, m.",
         limits::kMinFloaterVertices, limits::kMaxFloaterVertices);
     f.alternative = "diameter_m";
     f.polygon = true;
   }
-  b.field<&S::floater, &FloaterSpec::vertices>(
-      "/floater", "vertices", kM, "", "Vertices of the polygon that draws the circular floater.",
-      closed(8, 128));
-  b.field<&S::floater, &FloaterSpec::mass_kg>("/floater", "mass_kg", kM, "kg",
-                                              "Mass of the floater, kg.", kPositive);
-  b.field<&S::floater, &FloaterSpec::yaw_inertia_kg_m2>(
-      "/floater", "yaw_inertia_kg_m2", kM, "kg m^2",
-      "Yaw moment of inertia of the floater, kg m^2.", kPositive);
-  b.field<&S::floater, &FloaterSpec::initial_offset_m>(
-      "/floater", "initial_offset_m", kM, "m",
-      "Start offset [x, y] from the mooring's equilibrium, m.", closed(-1000.0, 1000.0));
-  b.field<&S::floater, &FloaterSpec::drive_velocity_m_s>(
-      "/floater", "drive_velocity_m_s", kM, "m/s",
+  floater.field<&FloaterSpec::vertices>("vertices", kM, "",
+                                        "Vertices of the polygon that draws the circular floater.",
+                                        closed(8, 128));
+  floater.field<&FloaterSpec::mass_kg>("mass_kg", kM, "kg", "Mass of the floater, kg.", kPositive);
+  floater.field<&FloaterSpec::yaw_inertia_kg_m2>("yaw_inertia_kg_m2", kM, "kg m^2",
+                                                 "Yaw moment of inertia of the floater, kg m^2.",
+                                                 kPositive);
+  floater.field<&FloaterSpec::initial_offset_m>(
+      "initial_offset_m", kM, "m", "Start offset [x, y] from the mooring's equilibrium, m.",
+      closed(-1000.0, 1000.0));
+  floater.field<&FloaterSpec::drive_velocity_m_s>(
+      "drive_velocity_m_s", kM, "m/s",
       "Prescribed velocity [x, y] in mooring mode \"driven\", m/s.", closed(-20.0, 20.0));
   b.plain("/floater", "drag", FieldKind::kObject, kM, "", "Water drag on the floater.");
-  b.field<&S::floater, &FloaterSpec::drag, &StructureDrag::enabled>(
-      "/floater/drag", "enabled", kM, "", "Applies water drag to the floater.");
-  b.field<&S::floater, &FloaterSpec::drag, &StructureDrag::form_drag>(
-      "/floater/drag", "form_drag", kM, "", "Form drag coefficient C_f of the floater.",
-      kNonNegative);
-  b.field<&S::floater, &FloaterSpec::drag, &StructureDrag::draft_m>(
-      "/floater/drag", "draft_m", kM, "m", "Submerged depth the drag acts on, m.", kNonNegative);
-  b.field<&S::floater, &FloaterSpec::drag, &StructureDrag::width_m>(
-      "/floater/drag", "width_m", kM, "m", "Width facing the flow, m.", kNonNegative);
+  const ObjectFields<&S::floater, &FloaterSpec::drag> drag(b, "/floater/drag");
+  drag.field<&StructureDrag::enabled>("enabled", kM, "", "Applies water drag to the floater.");
+  drag.field<&StructureDrag::form_drag>("form_drag", kM, "",
+                                        "Form drag coefficient C_f of the floater.", kNonNegative);
+  drag.field<&StructureDrag::draft_m>("draft_m", kM, "m", "Submerged depth the drag acts on, m.",
+                                      kNonNegative);
+  drag.field<&StructureDrag::width_m>("width_m", kM, "m", "Width facing the flow, m.",
+                                      kNonNegative);
 
   b.plain("", "mooring", FieldKind::kObject, kM, "", "The floater's mooring.");
-  b.field<&S::mooring, &MooringSpec::mode>(
-      "/mooring", "mode", kM, "",
+  const ObjectFields<&S::mooring> mooring(b, "/mooring");
+  mooring.field<&MooringSpec::mode>(
+      "mode", kM, "",
       "moored: free on its lines; fixed: held still; driven: moved at "
       "floater.drive_velocity_m_s.");
-  b.field<&S::mooring, &MooringSpec::stiffness_scale>(
-      "/mooring", "stiffness_scale", kM, "", "Factor on every line's stiffness.", kPositive);
-  b.field<&S::mooring, &MooringSpec::damping_ratio>("/mooring", "damping_ratio", kM, "",
-                                                    "Damping ratio of the mooring, [0, 1).",
-                                                    {0.0, 1.0, false, true});
-  b.field<&S::mooring, &MooringSpec::kx_n_m>(
-      "/mooring", "kx_n_m", kM, "N/m",
+  mooring.field<&MooringSpec::stiffness_scale>("stiffness_scale", kM, "",
+                                               "Factor on every line's stiffness.", kPositive);
+  mooring.field<&MooringSpec::damping_ratio>(
+      "damping_ratio", kM, "", "Damping ratio of the mooring, [0, 1).", {0.0, 1.0, false, true});
+  mooring.field<&MooringSpec::kx_n_m>(
+      "kx_n_m", kM, "N/m",
       "Surge stiffness the mooring damping is computed from, N/m; null derives it.", kPositive);
-  b.field<&S::mooring, &MooringSpec::ky_n_m>(
-      "/mooring", "ky_n_m", kM, "N/m",
+  mooring.field<&MooringSpec::ky_n_m>(
+      "ky_n_m", kM, "N/m",
       "Sway stiffness the mooring damping is computed from, N/m; null derives it.", kPositive);
-  b.field<&S::mooring, &MooringSpec::krot_nm_rad>(
-      "/mooring", "krot_nm_rad", kM, "N m/rad",
+  mooring.field<&MooringSpec::krot_nm_rad>(
+      "krot_nm_rad", kM, "N m/rad",
       "Yaw stiffness the mooring damping is computed from, N m/rad; null derives it.", kPositive);
-  b.field<&S::mooring, &MooringSpec::out_of_range>(
-      "/mooring", "out_of_range", kM, "",
+  mooring.field<&MooringSpec::out_of_range>(
+      "out_of_range", kM, "",
       "A line offset beyond its curve: fail the run (error) or extrapolate the last segment.");
   {
     FieldDef& f = b.plain("/mooring", "lines", FieldKind::kObjectArray, kM, "",
@@ -517,49 +532,48 @@ std::vector<FieldDef> build_table() {
   b.plain("/mooring", "catenary", FieldKind::kObject, kM, "",
           "A spread of identical catenary lines at equal headings.")
       .alternative = "lines";
-  b.field<&S::mooring, &MooringSpec::catenary, &CatenarySpec::count>(
-      "/mooring/catenary", "count", kM, "", "Number of lines.", closed(3, 64));
-  b.field<&S::mooring, &MooringSpec::catenary, &CatenarySpec::water_depth_m>(
-      "/mooring/catenary", "water_depth_m", kM, "m", "Fairlead height above the seabed, m.",
-      kPositive);
+  const ObjectFields<&S::mooring, &MooringSpec::catenary> catenary(b, "/mooring/catenary");
+  catenary.field<&CatenarySpec::count>("count", kM, "", "Number of lines.", closed(3, 64));
+  catenary.field<&CatenarySpec::water_depth_m>("water_depth_m", kM, "m",
+                                               "Fairlead height above the seabed, m.", kPositive);
   {
-    FieldDef& f = b.field<&S::mooring, &MooringSpec::catenary, &CatenarySpec::length_m>(
-        "/mooring/catenary", "length_m", kM, "m", "Unstretched length of each line, m.", kPositive);
+    FieldDef& f = catenary.field<&CatenarySpec::length_m>(
+        "length_m", kM, "m", "Unstretched length of each line, m.", kPositive);
     f.compare_to = "water_depth_m";
     f.compare_strict = true;
     f.compare_note = "(the line must reach the seabed)";
   }
-  b.field<&S::mooring, &MooringSpec::catenary, &CatenarySpec::ea_n>(
-      "/mooring/catenary", "ea_n", kM, "N", "Axial rigidity EA of each line, N.", kPositive);
-  b.field<&S::mooring, &MooringSpec::catenary, &CatenarySpec::wet_weight_n_m>(
-      "/mooring/catenary", "wet_weight_n_m", kM, "N/m", "Weight in water per length, N/m.",
-      kPositive);
-  b.field<&S::mooring, &MooringSpec::catenary, &CatenarySpec::pretension_n>(
-      "/mooring/catenary", "pretension_n", kM, "N",
-      "Horizontal tension of each line at zero offset, N.", kPositive);
-  b.field<&S::mooring, &MooringSpec::catenary, &CatenarySpec::first_heading_deg>(
-      "/mooring/catenary", "first_heading_deg", kM, "deg",
-      "Heading of the first line, degrees from +x.", closed(-360.0, 360.0));
-  b.field<&S::mooring, &MooringSpec::catenary, &CatenarySpec::seabed_friction>(
-      "/mooring/catenary", "seabed_friction", kM, "",
-      "Seabed friction coefficient C_B of the grounded line.", kNonNegative);
-  b.field<&S::mooring, &MooringSpec::catenary, &CatenarySpec::mbl_n>(
-      "/mooring/catenary", "mbl_n", kM, "N",
+  catenary.field<&CatenarySpec::ea_n>("ea_n", kM, "N", "Axial rigidity EA of each line, N.",
+                                      kPositive);
+  catenary.field<&CatenarySpec::wet_weight_n_m>("wet_weight_n_m", kM, "N/m",
+                                                "Weight in water per length, N/m.", kPositive);
+  catenary.field<&CatenarySpec::pretension_n>(
+      "pretension_n", kM, "N", "Horizontal tension of each line at zero offset, N.", kPositive);
+  catenary.field<&CatenarySpec::first_heading_deg>("first_heading_deg", kM, "deg",
+                                                   "Heading of the first line, degrees from +x.",
+                                                   closed(-360.0, 360.0));
+  catenary.field<&CatenarySpec::seabed_friction>(
+      "seabed_friction", kM, "", "Seabed friction coefficient C_B of the grounded line.",
+      kNonNegative);
+  catenary.field<&CatenarySpec::mbl_n>(
+      "mbl_n", kM, "N",
       "Minimum breaking load of each line, N; null: no safety factor is reported.", kPositive);
 
   b.plain("", "layout", FieldKind::kObject, kM, "", "Where the ice starts and leaves.");
-  b.field<&S::layout, &LayoutSpec::upstream_gap_m>(
-      "/layout", "upstream_gap_m", kM, "m",
+  const ObjectFields<&S::layout> layout(b, "/layout");
+  layout.field<&LayoutSpec::upstream_gap_m>(
+      "upstream_gap_m", kM, "m",
       "Gap between the ice field's downstream edge and the floater's upstream side, m.",
       kNonNegative);
-  b.field<&S::layout, &LayoutSpec::outflow_distance_m>(
-      "/layout", "outflow_distance_m", kM, "m", "Floes this far past the floater leave the run, m.",
-      kPositive);
+  layout.field<&LayoutSpec::outflow_distance_m>("outflow_distance_m", kM, "m",
+                                                "Floes this far past the floater leave the run, m.",
+                                                kPositive);
 
   b.plain("", "tow", FieldKind::kObject, kT, "", "The towed iceberg and its basin.");
+  const ObjectFields<&S::tow> tow(b, "/tow");
   {
-    FieldDef& f = b.field<&S::tow, &TowSpec::speed_schedule>(
-        "/tow", "speed_schedule", kT, "s, m/s",
+    FieldDef& f = tow.field<&TowSpec::speed_schedule>(
+        "speed_schedule", kT, "s, m/s",
         "Carriage speed: piecewise linear [time_s, speed_m_s] pairs, times strictly "
         "increasing, held after the last.",
         closed(-1e7, 1e7));
@@ -567,60 +581,59 @@ std::vector<FieldDef> build_table() {
     f.max_items = limits::kMaxSpeedSchedulePoints;
     f.x_increasing_message = "times must be strictly increasing";
   }
-  b.field<&S::tow, &TowSpec::line_stiffness_n_m>(
-      "/tow", "line_stiffness_n_m", kT, "N/m", "Axial stiffness of each tow leg, N/m.", kPositive);
-  b.field<&S::tow, &TowSpec::line_length_m>("/tow", "line_length_m", kT, "m",
-                                            "Unstretched length of each tow leg, m.", kPositive);
-  b.field<&S::tow, &TowSpec::leg_angle_deg>("/tow", "leg_angle_deg", kT, "deg",
-                                            "Angle of each leg from the lateral (y) axis, degrees.",
-                                            {0.0, 90.0, true, false});
-  b.field<&S::tow, &TowSpec::iceberg_diameter_m>(
-      "/tow", "iceberg_diameter_m", kT, "m", "Waterline diameter of the iceberg, m.", kPositive);
-  b.field<&S::tow, &TowSpec::iceberg_thickness_m>("/tow", "iceberg_thickness_m", kT, "m",
-                                                  "Draft of the iceberg for drag and contact, m.",
-                                                  kPositive);
-  b.field<&S::tow, &TowSpec::iceberg_density_kg_m3>("/tow", "iceberg_density_kg_m3", kT, "kg/m^3",
-                                                    "Density of the iceberg, kg/m^3.", kPositive);
-  b.field<&S::tow, &TowSpec::form_drag>("/tow", "form_drag", kT, "",
-                                        "Form drag coefficient C_f of the iceberg.", kNonNegative);
+  tow.field<&TowSpec::line_stiffness_n_m>("line_stiffness_n_m", kT, "N/m",
+                                          "Axial stiffness of each tow leg, N/m.", kPositive);
+  tow.field<&TowSpec::line_length_m>("line_length_m", kT, "m",
+                                     "Unstretched length of each tow leg, m.", kPositive);
+  tow.field<&TowSpec::leg_angle_deg>("leg_angle_deg", kT, "deg",
+                                     "Angle of each leg from the lateral (y) axis, degrees.",
+                                     {0.0, 90.0, true, false});
+  tow.field<&TowSpec::iceberg_diameter_m>("iceberg_diameter_m", kT, "m",
+                                          "Waterline diameter of the iceberg, m.", kPositive);
+  tow.field<&TowSpec::iceberg_thickness_m>(
+      "iceberg_thickness_m", kT, "m", "Draft of the iceberg for drag and contact, m.", kPositive);
+  tow.field<&TowSpec::iceberg_density_kg_m3>("iceberg_density_kg_m3", kT, "kg/m^3",
+                                             "Density of the iceberg, kg/m^3.", kPositive);
+  tow.field<&TowSpec::form_drag>("form_drag", kT, "", "Form drag coefficient C_f of the iceberg.",
+                                 kNonNegative);
   {
-    FieldDef& f = b.field<&S::tow, &TowSpec::basin_width_m>(
-        "/tow", "basin_width_m", kT, "m", "Width of the basin between its walls, m.", kPositive);
+    FieldDef& f = tow.field<&TowSpec::basin_width_m>(
+        "basin_width_m", kT, "m", "Width of the basin between its walls, m.", kPositive);
     f.compare_to = "iceberg_diameter_m";
     f.compare_strict = true;
   }
-  b.field<&S::tow, &TowSpec::basin_length_m>("/tow", "basin_length_m", kT, "m",
-                                             "Length of the basin, m.", kPositive);
+  tow.field<&TowSpec::basin_length_m>("basin_length_m", kT, "m", "Length of the basin, m.",
+                                      kPositive);
 
   b.plain("", "impact", FieldKind::kObject, kI, "", "The isolated floe impacts.");
-  b.field<&S::impact, &ImpactSpec::count>("/impact", "count", kI, "", "Number of impacts.",
-                                          closed(1, 100000));
-  b.field<&S::impact, &ImpactSpec::orientation>(
-      "/impact", "orientation", kI, "",
+  const ObjectFields<&S::impact> impact(b, "/impact");
+  impact.field<&ImpactSpec::count>("count", kI, "", "Number of impacts.", closed(1, 100000));
+  impact.field<&ImpactSpec::orientation>(
+      "orientation", kI, "",
       "How a floe meets the wall: at a random heading, longest edge flat against it, or "
       "either with equal odds.");
   // The ranges an impact is drawn from.
-  b.range<&S::impact, &ImpactSpec::min_energy_gj, &ImpactSpec::max_energy_gj>(
-      "/impact", kI, "GJ", kPositive,
+  impact.range<&ImpactSpec::min_energy_gj, &ImpactSpec::max_energy_gj>(
+      kI, "GJ", kPositive,
       {"min_energy_gj", "Lower end of the kinetic energy range (drawn log-uniformly), GJ."},
       {"max_energy_gj", "Upper end of the kinetic energy range, GJ."});
-  b.range<&S::impact, &ImpactSpec::min_size_m, &ImpactSpec::max_size_m>(
-      "/impact", kI, "m", kPositive, {"min_size_m", "Smallest floe mean caliper diameter, m."},
+  impact.range<&ImpactSpec::min_size_m, &ImpactSpec::max_size_m>(
+      kI, "m", kPositive, {"min_size_m", "Smallest floe mean caliper diameter, m."},
       {"max_size_m", "Largest floe mean caliper diameter, m."});
-  b.range<&S::impact, &ImpactSpec::min_thickness_m, &ImpactSpec::max_thickness_m>(
-      "/impact", kI, "m", kPositive,
+  impact.range<&ImpactSpec::min_thickness_m, &ImpactSpec::max_thickness_m>(
+      kI, "m", kPositive,
       {"min_thickness_m", "Lower end of the floe thickness range (drawn log-uniformly), m."},
       {"max_thickness_m", "Upper end of the floe thickness range, m."});
-  b.range<&S::impact, &ImpactSpec::min_speed_m_s, &ImpactSpec::max_speed_m_s>(
-      "/impact", kI, "m/s", kPositive,
+  impact.range<&ImpactSpec::min_speed_m_s, &ImpactSpec::max_speed_m_s>(
+      kI, "m/s", kPositive,
       {"min_speed_m_s", "Lower end of the impact speed range (drawn log-uniformly), m/s."},
       {"max_speed_m_s", "Upper end of the impact speed range, m/s."});
-  b.field<&S::impact, &ImpactSpec::start_gap_fraction>(
-      "/impact", "start_gap_fraction", kI, "",
+  impact.field<&ImpactSpec::start_gap_fraction>(
+      "start_gap_fraction", kI, "",
       "Start gap between floe and wall as a fraction of the floe's size, [0, 0.1].",
       closed(0.0, 0.1));
-  b.field<&S::impact, &ImpactSpec::drive>(
-      "/impact", "drive", kI, "",
+  impact.field<&ImpactSpec::drive>(
+      "drive", kI, "",
       "How a floe is driven: in free flight without water, or held at its speed by a "
       "current of that speed that keeps pushing through the contact.");
   return b.take();
