@@ -4,15 +4,50 @@
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 #include "api/series_text.h"
+
+// A summary member that may be unknown (LineSummary::safety_factor without an MBL) is
+// written null; nlohmann 3.11 has no std::optional support of its own.
+namespace nlohmann {
+template <typename T>
+struct adl_serializer<std::optional<T>> {
+  static void to_json(json& j, const std::optional<T>& v) { j = v ? json(*v) : json(nullptr); }
+  static void from_json(const json& j, std::optional<T>& v) {
+    v = j.is_null() ? std::nullopt : std::optional<T>(j.get<T>());
+  }
+};
+}  // namespace nlohmann
+
+// The summary's objects whose JSON keys are their member names (docs/api.md, "Stable
+// names"); in the summary's types' own namespace, where nlohmann finds them.
+namespace icedem {
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OffsetSummary, max_m, max_x_m, min_x_m, max_y_m, min_y_m,
+                                   max_abs_yaw_rad)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(LineSummary, heading_deg, max_tension_n, max_anchor_horizontal_n,
+                                   max_anchor_vertical_n, safety_factor)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(MooringSummary, kx_n_m, ky_n_m, krot_nm_rad, natural_period_s,
+                                   damping_kx_n_m, damping_ky_n_m, damping_krot_nm_rad, lines)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FloeSizeBin, lo_m, hi_m, count)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(IceFieldSummary, floes, generators, concentration,
+                                   mean_floe_size_m, min_floe_size_m, max_floe_size_m,
+                                   removed_floes, size_histogram)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ImpactRecord, kinetic_energy_gj, peak_force_mn, impact_speed_m_s,
+                                   rebound_speed_m_s, size_m, thickness_m)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ImpactSummary, coefficient, exponent, impacts)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(NumericsSummary, time_step_s, steps, floe_steps,
+                                   invalid_contacts, capped_contacts, max_pressure_pa,
+                                   outflow_floes)
+}  // namespace icedem
 
 namespace icedem::api {
 
 using nlohmann::json;
 
 namespace {
+// LoadStatistics is the core's generic statistics: the unit is the summary's.
 json stats_json(const LoadStatistics& s) {
   return {{"max_n", s.max}, {"mean_n", s.mean}, {"std_n", s.std},
           {"p50_n", s.p50}, {"p90_n", s.p90},   {"p99_n", s.p99}};
@@ -24,73 +59,18 @@ json summary_to_json(const Summary& s, ScenarioType type, double wall_time_s) {
   if (s.ice_load) j["ice_load"] = stats_json(*s.ice_load);
   if (s.mooring_load) j["mooring_load"] = stats_json(*s.mooring_load);
   if (s.tow_load) j["tow_load"] = stats_json(*s.tow_load);
-  if (s.offset) {
-    const OffsetSummary& o = *s.offset;
-    j["offset"] = {{"max_m", o.max_m},     {"max_x_m", o.max_x_m},
-                   {"min_x_m", o.min_x_m}, {"max_y_m", o.max_y_m},
-                   {"min_y_m", o.min_y_m}, {"max_abs_yaw_rad", o.max_abs_yaw_rad}};
-  }
+  if (s.offset) j["offset"] = *s.offset;
   if (s.mooring) {
-    const MooringSummary& m = *s.mooring;
-    j["mooring"] = {{"kx_n_m", m.kx_n_m},
-                    {"ky_n_m", m.ky_n_m},
-                    {"krot_nm_rad", m.krot_nm_rad},
-                    {"natural_period_s", m.natural_period_s},
-                    {"damping_kx_n_m", m.damping_kx_n_m},
-                    {"damping_ky_n_m", m.damping_ky_n_m},
-                    {"damping_krot_nm_rad", m.damping_krot_nm_rad}};
-    if (!m.lines.empty()) {
-      json lines = json::array();
-      for (const LineSummary& l : m.lines) {
-        lines.push_back(
-            {{"heading_deg", l.heading_deg},
-             {"max_tension_n", l.max_tension_n},
-             {"max_anchor_horizontal_n", l.max_anchor_horizontal_n},
-             {"max_anchor_vertical_n", l.max_anchor_vertical_n},
-             {"safety_factor", l.safety_factor ? json(*l.safety_factor) : json(nullptr)}});
-      }
-      j["mooring"]["lines"] = std::move(lines);
-    }
+    j["mooring"] = *s.mooring;
+    // A mooring without lines of its own (a linear spring) has no per-line results.
+    if (s.mooring->lines.empty()) j["mooring"].erase("lines");
   }
-  if (s.ice_field) {
-    const IceFieldSummary& f = *s.ice_field;
-    json hist = json::array();
-    for (const auto& bin : f.histogram) {
-      hist.push_back({{"lo_m", bin.lo_m}, {"hi_m", bin.hi_m}, {"count", bin.count}});
-    }
-    j["ice_field"] = {{"floes", f.floes},
-                      {"generators", f.generators},
-                      {"concentration", f.concentration},
-                      {"mean_floe_size_m", f.mean_floe_size_m},
-                      {"min_floe_size_m", f.min_floe_size_m},
-                      {"max_floe_size_m", f.max_floe_size_m},
-                      {"removed_floes", f.removed_floes},
-                      {"size_histogram", hist}};
-  }
-  if (s.impact) {
-    json impacts = json::array();
-    for (const auto& r : s.impact->impacts) {
-      impacts.push_back({{"kinetic_energy_gj", r.kinetic_energy_gj},
-                         {"peak_force_mn", r.peak_force_mn},
-                         {"impact_speed_m_s", r.impact_speed_m_s},
-                         {"rebound_speed_m_s", r.rebound_speed_m_s},
-                         {"size_m", r.size_m},
-                         {"thickness_m", r.thickness_m}});
-    }
-    j["impact"] = {{"coefficient", s.impact->coefficient},
-                   {"exponent", s.impact->exponent},
-                   {"impacts", impacts}};
-  }
+  if (s.ice_field) j["ice_field"] = *s.ice_field;
+  if (s.impact) j["impact"] = *s.impact;
   const NumericsSummary& n = s.numerics;
-  j["numerics"] = {{"time_step_s", n.time_step_s},
-                   {"steps", n.steps},
-                   {"wall_time_s", wall_time_s},
-                   {"floe_steps_per_s", wall_time_s > 0.0 ? n.floe_steps / wall_time_s : 0.0},
-                   {"floe_steps", n.floe_steps},
-                   {"invalid_contacts", n.invalid_contacts},
-                   {"capped_contacts", n.capped_contacts},
-                   {"max_pressure_pa", n.max_pressure_pa},
-                   {"outflow_floes", n.outflow_floes}};
+  j["numerics"] = n;
+  j["numerics"]["wall_time_s"] = wall_time_s;
+  j["numerics"]["floe_steps_per_s"] = wall_time_s > 0.0 ? n.floe_steps / wall_time_s : 0.0;
   (void)type;
   return j;
 }

@@ -100,7 +100,7 @@ IceFieldSummary field_summary(const IceFieldReport& r) {
   out.max_floe_size_m = r.max_floe_size_m;
   out.removed_floes = r.removed_floes;
   for (size_t k = 0; k < r.histogram.counts.size(); ++k) {
-    out.histogram.push_back(
+    out.size_histogram.push_back(
         {r.histogram.edges_m[k], r.histogram.edges_m[k + 1], r.histogram.counts[k]});
   }
   return out;

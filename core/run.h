@@ -40,7 +40,7 @@ struct IceFieldSummary {
   double concentration = 0.0;  // achieved, before exclusion
   double mean_floe_size_m = 0.0, min_floe_size_m = 0.0, max_floe_size_m = 0.0;
   int removed_floes = 0;  // overlapping a structure or wall at t = 0
-  std::vector<FloeSizeBin> histogram;
+  std::vector<FloeSizeBin> size_histogram;
 };
 
 struct OffsetSummary {
