@@ -19,6 +19,7 @@ option(ICEDEM_FUZZ "Instrument everything for libFuzzer (clang) and build the fu
 
 include(cmake/IcedemWarnings.cmake)
 include(cmake/IcedemVersion.cmake)
+include(cmake/IcedemEmbedJson.cmake)
 
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)

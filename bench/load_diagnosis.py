@@ -24,7 +24,7 @@ import subprocess
 import sys
 import tempfile
 
-# The paper's numbers, from `icedem validate --list-references` (validation/references.cc,
+# The paper's numbers, from `icedem validate --list-references` (validation/references.json,
 # the one table): E (Pa) -> a, and cover -> (lo, hi) of the maximum global ice load, MN.
 PAPER_A = {}
 PAPER_PEAK_MN = {}

@@ -31,17 +31,10 @@ configure_file("${CMAKE_CURRENT_BINARY_DIR}/web_page_data.cc.new"
 list(APPEND ICEDEM_SERVER_SOURCES "${CMAKE_CURRENT_BINARY_DIR}/web_page_data.cc")
 # The static part of the OpenAPI document (server/openapi/*.json), embedded as the
 # presets are (server/openapi_files.h): nothing is installed for it.
-file(GLOB ICEDEM_OPENAPI_FILES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/openapi/*.json")
 set(ICEDEM_OPENAPI_SOURCE "${CMAKE_CURRENT_BINARY_DIR}/openapi_files.cc")
-add_custom_command(
-  OUTPUT "${ICEDEM_OPENAPI_SOURCE}"
-  COMMAND "${CMAKE_COMMAND}" -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/openapi
-          -DOUT=${ICEDEM_OPENAPI_SOURCE} -DFUNCTION=embedded_openapi_files
-          -DHEADER=server/openapi_files.h -DNAMESPACE=icedem::server
-          -P "${PROJECT_SOURCE_DIR}/cmake/EmbedPresets.cmake"
-  DEPENDS ${ICEDEM_OPENAPI_FILES} "${PROJECT_SOURCE_DIR}/cmake/EmbedPresets.cmake"
-  COMMENT "Embedding server/openapi/*.json"
-  VERBATIM)
+icedem_embed_json("${ICEDEM_OPENAPI_SOURCE}" "${CMAKE_CURRENT_SOURCE_DIR}/openapi"
+                  FUNCTION embedded_openapi_files HEADER server/openapi_files.h
+                  NAMESPACE icedem::server)
 list(APPEND ICEDEM_SERVER_SOURCES "${ICEDEM_OPENAPI_SOURCE}")
 
 add_library(icedem_server_lib STATIC ${ICEDEM_SERVER_SOURCES})

@@ -53,7 +53,7 @@ std::string join(const std::vector<std::string>& items, const std::string& sep,
 // The moduli of the impact references in MPa: {"1", "10", "100"}.
 std::vector<std::string> moduli_mpa() {
   std::vector<std::string> out;
-  for (const ImpactReference& r : references().impacts)
+  for (const ImpactReference& r : references().impact.moduli)
     out.push_back(fmt(r.elastic_modulus_pa / 1e6));
   return out;
 }
@@ -61,21 +61,21 @@ std::vector<std::string> moduli_mpa() {
 // "[1.8, 2.6]": the growth band.
 std::string growth_band_text() {
   const References& R = references();
-  return "[" + fixed(R.growth_lo, 1) + ", " + fixed(R.growth_hi, 1) + "]";
+  return "[" + fixed(R.impact.growth_band.lo, 1) + ", " + fixed(R.impact.growth_band.hi, 1) + "]";
 }
 
 // "h 1 m, drift 0.5 m/s, 50 m floes": the case study's ice.
 std::string case_study_ice() {
   const References& R = references();
-  return "h " + fmt(R.moored_thickness_m) + " m, drift " + fmt(R.moored_current_m_s) + " m/s, " +
-         fmt(R.moored_mean_floe_size_m) + " m floes";
+  return "h " + fmt(R.case_study.thickness_m) + " m, drift " + fmt(R.case_study.current_m_s) +
+         " m/s, " + fmt(R.case_study.mean_floe_size_m) + " m floes";
 }
 
 // "a 400 x 400 m field, 400 s": the --quick case study.
 std::string quick_field() {
   const References& R = references();
-  return "a " + fmt(R.moored_quick_field_m) + " x " + fmt(R.moored_quick_field_m) + " m field, " +
-         fmt(R.moored_quick_duration_s) + " s";
+  return "a " + fmt(R.case_study.quick_field_m) + " x " + fmt(R.case_study.quick_field_m) +
+         " m field, " + fmt(R.case_study.quick_duration_s) + " s";
 }
 
 // "20%": a concentration as the peaks' names write it.
@@ -142,12 +142,12 @@ std::string failure_line(const JobOutcome& o) {
   return "The run failed: `" + e + "`\n\n";
 }
 
-// The impact calibration at the moduli of references().impacts: `impacts[i]` is the
-// `timco` run at references().impacts[i].elastic_modulus_pa.
+// The impact calibration at the moduli of references().impact.moduli: `impacts[i]` is the
+// `timco` run at references().impact.moduli[i].elastic_modulus_pa.
 void impact_section(Report& rep, const std::vector<const JobOutcome*>& impacts) {
   const References& R = references();
-  const std::vector<ImpactReference>& refs = R.impacts;
-  const std::string exponent = fmt(R.timco_exponent);
+  const std::vector<ImpactReference>& refs = R.impact.moduli;
+  const std::string exponent = fmt(R.impact.exponent);
   std::ostringstream& md = rep.md;
   md << "## 1. Impact calibration (docs/model.md §6.1)\n\n";
   const size_t n = refs.size();
@@ -179,7 +179,7 @@ void impact_section(Report& rep, const std::vector<const JobOutcome*>& impacts) 
      << "E_k^" << exponent
      << " (MN, GJ), least squares in log space, exponent held, as the paper's Fig. 6 "
         "does at the same three moduli. Targets: each a within "
-     << pct(R.impact_tolerance) << " of the paper's, and the growth of a per decade of E in "
+     << pct(R.impact.tolerance) << " of the paper's, and the growth of a per decade of E in "
      << growth_band_text() << " (the paper's is ";
   {
     std::vector<double> paper_a;
@@ -195,14 +195,14 @@ void impact_section(Report& rep, const std::vector<const JobOutcome*>& impacts) 
   for (size_t i = 0; i < n; ++i) {
     const ImpactReference& ref = refs[i];
     const std::string mpa = fmt(ref.elastic_modulus_pa / 1e6);
-    Target t{"impact: a at " + mpa + " MPa within " + pct(R.impact_tolerance) + " of " +
+    Target t{"impact: a at " + mpa + " MPa within " + pct(R.impact.tolerance) + " of " +
                  fixed(ref.paper_coefficient, 1),
              a[i],
-             (1.0 - R.impact_tolerance) * ref.paper_coefficient,
-             (1.0 + R.impact_tolerance) * ref.paper_coefficient,
+             (1.0 - R.impact.tolerance) * ref.paper_coefficient,
+             (1.0 + R.impact.tolerance) * ref.paper_coefficient,
              "",
-             "[" + fixed((1.0 - R.impact_tolerance) * ref.paper_coefficient, 1) + ", " +
-                 fixed((1.0 + R.impact_tolerance) * ref.paper_coefficient, 1) + "]"};
+             "[" + fixed((1.0 - R.impact.tolerance) * ref.paper_coefficient, 1) + ", " +
+                 fixed((1.0 + R.impact.tolerance) * ref.paper_coefficient, 1) + "]"};
     md << "| " << mpa << " | " << (fits[i] != nullptr ? fits[i]->impacts.size() : 0) << " | "
        << fixed(a[i], 1) << " | " << fixed(ref.paper_coefficient, 1) << " | " << t.band_text
        << " | " << fixed(t.factor(), 3) << " | " << target_verdict(t) << " |\n";
@@ -239,8 +239,8 @@ void impact_section(Report& rep, const std::vector<const JobOutcome*>& impacts) 
     const double paper = hi.paper_coefficient / lo.paper_coefficient;
     Target t{"impact: growth of a per decade of E in " + growth_band_text() + ", " + span,
              g,
-             R.growth_lo,
-             R.growth_hi,
+             R.impact.growth_band.lo,
+             R.impact.growth_band.hi,
              "",
              growth_band_text()};
     md << "| " << span << " | x" << fixed(g, 2) << " | x" << fixed(paper, 2) << " | " << t.band_text
@@ -249,7 +249,7 @@ void impact_section(Report& rep, const std::vector<const JobOutcome*>& impacts) 
                       {"to_elastic_modulus_pa", hi.elastic_modulus_pa},
                       {"growth", number(g)},
                       {"paper_growth", paper},
-                      {"band", {R.growth_lo, R.growth_hi}},
+                      {"band", R.impact.growth_band},
                       {"factor", number(t.factor())},
                       {"met", t.met()}});
     rep.add_target(std::move(t));
@@ -278,7 +278,7 @@ void impact_section(Report& rep, const std::vector<const JobOutcome*>& impacts) 
   for (int k = 0; k <= 60; ++k) ex.push_back(emin * std::pow(emax / emin, k / 60.0));
   auto line = [&](double coefficient) {
     std::vector<double> f;
-    for (double x : ex) f.push_back(coefficient * std::pow(x, R.timco_exponent));
+    for (double x : ex) f.push_back(coefficient * std::pow(x, R.impact.exponent));
     return f;
   };
   for (size_t i = 0; i < n; ++i) {
@@ -296,8 +296,8 @@ void impact_section(Report& rep, const std::vector<const JobOutcome*>& impacts) 
                         line(refs[i].paper_coefficient), api::SeriesStyle::kDashedLine,
                         colors[i % colors.size()]});
   }
-  p.series.push_back({"Timco mean " + fmt(R.timco_mean_coefficient) + " E^" + exponent, ex,
-                      line(R.timco_mean_coefficient), api::SeriesStyle::kLine, "#7f7f7f"});
+  p.series.push_back({"Timco mean " + fmt(R.impact.timco_mean_coefficient) + " E^" + exponent, ex,
+                      line(R.impact.timco_mean_coefficient), api::SeriesStyle::kLine, "#7f7f7f"});
   rep.add_plot("impact.svg", p);
   md << "**Where we differ from the paper and why.** The paper reports its coefficients without "
         "saying how its floes met the wall. We drive every floe edge-on (its longest edge flat "
@@ -314,9 +314,9 @@ void impact_section(Report& rep, const std::vector<const JobOutcome*>& impacts) 
      << " the fitted a depends on where the energies lie. The 2-D contact sees the floe's "
         "thickness only through the contact area h x overlap length.\n\n";
   rep.doc["impact"] = {{"exponent", number(any != nullptr ? any->exponent : kNaN)},
-                       {"timco_mean_coefficient", R.timco_mean_coefficient},
-                       {"timco_upper_coefficient", R.timco_upper_coefficient},
-                       {"tolerance", R.impact_tolerance},
+                       {"timco_mean_coefficient", R.impact.timco_mean_coefficient},
+                       {"timco_upper_coefficient", R.impact.timco_upper_coefficient},
+                       {"tolerance", R.impact.tolerance},
                        {"moduli", moduli},
                        {"growth", growth},
                        {"coefficients_rise", rises}};
@@ -334,8 +334,8 @@ void towed_section(Report& rep, const std::vector<const JobOutcome*>& cases,
        << fmt(s0->tow.leg_angle_deg) << " deg, basin " << fmt(s0->tow.basin_width_m) << " x "
        << fmt(s0->tow.basin_length_m, 4) << " m, ice " << fmt(s0->ice.thickness_m) << " m, "
        << fmt(s0->duration_s, 4) << " s"
-       << (quick ? " (`--quick`: a " + fmt(R.towed_quick_basin_length_m) + " m basin and " +
-                       fmt(R.towed_quick_duration_s) + " s)"
+       << (quick ? " (`--quick`: a " + fmt(R.towed.quick_basin_length_m) + " m basin and " +
+                       fmt(R.towed.quick_duration_s) + " s)"
                  : "")
        << ". Statistics over every step of "
        << "the run, the carriage ramp-up included.\n\n";
@@ -414,58 +414,60 @@ void moored_section(Report& rep, const JobOutcome& decay, const OffsetCurve& cur
                     bool quick) {
   const References& R = references();
   const std::string period_name =
-      "free decay: period within " + pct(R.period_tolerance) + " of 2 pi sqrt(m/K_x)";
-  const std::string zeta_name = "free decay: damping ratio within " + pct(R.damping_tolerance) +
-                                " of " + fmt(R.paper_damping_ratio);
-  const std::string zeta_band = "[" + fmt(R.paper_damping_ratio * (1.0 - R.damping_tolerance)) +
-                                ", " + fmt(R.paper_damping_ratio * (1.0 + R.damping_tolerance)) +
-                                "]";
-  const std::string kx_pub = sci(R.published_kx_n_m);
+      "free decay: period within " + pct(R.free_decay.period_tolerance) + " of 2 pi sqrt(m/K_x)";
+  const std::string zeta_name = "free decay: damping ratio within " +
+                                pct(R.free_decay.damping_tolerance) + " of " +
+                                fmt(R.free_decay.paper_damping_ratio);
+  const std::string zeta_band =
+      "[" + fmt(R.free_decay.paper_damping_ratio * (1.0 - R.free_decay.damping_tolerance)) + ", " +
+      fmt(R.free_decay.paper_damping_ratio * (1.0 + R.free_decay.damping_tolerance)) + "]";
+  const std::string kx_pub = sci(R.free_decay.published_kx_n_m);
   std::ostringstream& md = rep.md;
   md << "## 3. Moored Kulluk-like floater (docs/model.md §6.3)\n\n";
   // a. Free decay.
   md << "### 3a. Open-water free decay\n\nThe `kulluk` preset without ice, released from a "
-     << fmt(R.decay_initial_offset_m) << " m offset in x, " << fmt(R.decay_duration_s)
-     << " s sampled every " << fmt(R.decay_interval_s)
+     << fmt(R.free_decay.initial_offset_m) << " m offset in x, " << fmt(R.free_decay.duration_s)
+     << " s sampled every " << fmt(R.free_decay.interval_s)
      << " s. Period: mean spacing of the successive positive "
         "peaks of offset_x (parabolic refinement); damping: logarithmic decrement over them.\n\n";
   json jd;
   if (!decay.ok() || !decay.run().summary.mooring) {
     md << failure_line(decay);
-    rep.add_check(period_name, kNaN, pct(R.period_tolerance), false);
+    rep.add_check(period_name, kNaN, pct(R.free_decay.period_tolerance), false);
     rep.add_check(zeta_name, kNaN, zeta_band, false);
     jd["error"] = decay.error;
   } else {
     const RunResult& r = decay.run();
     const MooringSummary& m = *r.summary.mooring;
     const Decay d =
-        analyse_decay(*channel(r, "t_s"), *channel(r, "offset_x_m"), R.decay_peak_floor);
+        analyse_decay(*channel(r, "t_s"), *channel(r, "offset_x_m"), R.free_decay.peak_floor);
     const double mass = decay.scenario.floater.mass_kg;
     const double expected = 2.0 * std::numbers::pi * std::sqrt(mass / m.kx_n_m);
     const double period_err = d.period_s / expected - 1.0;
-    const double zeta_err = d.damping_ratio / R.paper_damping_ratio - 1.0;
-    const double zeta_expected = R.paper_damping_ratio * std::sqrt(m.damping_kx_n_m / m.kx_n_m);
-    const bool period_ok = std::fabs(period_err) <= R.period_tolerance;
-    const bool zeta_ok = std::fabs(zeta_err) <= R.damping_tolerance;
-    rep.add_check(period_name, d.period_s, fixed(expected, 2) + " s +- " + pct(R.period_tolerance),
-                  period_ok);
+    const double zeta_err = d.damping_ratio / R.free_decay.paper_damping_ratio - 1.0;
+    const double zeta_expected =
+        R.free_decay.paper_damping_ratio * std::sqrt(m.damping_kx_n_m / m.kx_n_m);
+    const bool period_ok = std::fabs(period_err) <= R.free_decay.period_tolerance;
+    const bool zeta_ok = std::fabs(zeta_err) <= R.free_decay.damping_tolerance;
+    rep.add_check(period_name, d.period_s,
+                  fixed(expected, 2) + " s +- " + pct(R.free_decay.period_tolerance), period_ok);
     rep.add_check(zeta_name, d.damping_ratio, zeta_band, zeta_ok);
     md << "| quantity | value | reference | check |\n|---|---|---|---|\n"
        << "| K_x of the lines (N/m) | " << fmt(m.kx_n_m) << " | published " << kx_pub << " | |\n"
        << "| K_rot of the lines (N m/rad) | " << fmt(m.krot_nm_rad) << " | published "
-       << sci(R.published_krot_nm_rad) << " | |\n"
+       << sci(R.free_decay.published_krot_nm_rad) << " | |\n"
        << "| peaks used | " << d.peak_t.size() << " | | |\n"
        << "| period (s) | " << fixed(d.period_s, 3)
        << " | 2 pi sqrt(m/K_x) = " << fixed(expected, 3) << " s; paper "
-       << fixed(R.paper_period_s, 2) << " s | " << pass(period_ok) << " ("
+       << fixed(R.free_decay.paper_period_s, 2) << " s | " << pass(period_ok) << " ("
        << fixed(period_err * 100, 2) << " %) |\n"
-       << "| damping ratio | " << fixed(d.damping_ratio, 4) << " | " << fmt(R.paper_damping_ratio)
-       << " (Eq. 9 with the published "
+       << "| damping ratio | " << fixed(d.damping_ratio, 4) << " | "
+       << fmt(R.free_decay.paper_damping_ratio) << " (Eq. 9 with the published "
        << "K_x gives " << fixed(zeta_expected, 4) << ") | " << pass(zeta_ok) << " ("
        << fixed(zeta_err * 100, 1) << " %) |\n\n"
        << "![Free decay](free_decay.svg)\n\n";
     api::Plot p;
-    p.title = "Open-water free decay from " + fmt(R.decay_initial_offset_m) + " m";
+    p.title = "Open-water free decay from " + fmt(R.free_decay.initial_offset_m) + " m";
     p.x = {"time (s)", api::AxisScale::kLinear, 0.0, {}};
     p.y = {"offset x (m)", api::AxisScale::kLinear, {}, {}};
     p.series.push_back(
@@ -474,10 +476,10 @@ void moored_section(Report& rep, const JobOutcome& decay, const OffsetCurve& cur
     rep.add_plot("free_decay.svg", p);
     jd = {{"period_s", number(d.period_s)},
           {"expected_period_s", expected},
-          {"paper_period_s", R.paper_period_s},
+          {"paper_period_s", R.free_decay.paper_period_s},
           {"period_error", number(period_err)},
           {"damping_ratio", number(d.damping_ratio)},
-          {"paper_damping_ratio", R.paper_damping_ratio},
+          {"paper_damping_ratio", R.free_decay.paper_damping_ratio},
           {"expected_damping_ratio_eq9", zeta_expected},
           {"damping_error", number(zeta_err)},
           {"mass_kg", mass},
@@ -489,19 +491,19 @@ void moored_section(Report& rep, const JobOutcome& decay, const OffsetCurve& cur
           {"peak_x_m", d.peak_x},
           {"period_passed", period_ok},
           {"damping_passed", zeta_ok}};
-    md << "**Where we differ from the paper and why.** The paper's " << fixed(R.paper_period_s, 2)
-       << " s is 2 pi sqrt(m / " << kx_pub
+    md << "**Where we differ from the paper and why.** The paper's "
+       << fixed(R.free_decay.paper_period_s, 2) << " s is 2 pi sqrt(m / " << kx_pub
        << " N/m). Our lines are a quasi-static elastic catenary built from the published line data "
           "(the paper's per-line curve is a figure only), and they give K_x = "
        << fmt(m.kx_n_m) << " N/m, hence " << fixed(expected, 2)
        << " s; the run follows the lines, not the published stiffness. The damping of Eq. 9 uses "
           "the published K_x, so the effective ratio is "
-       << fmt(R.paper_damping_ratio) << " sqrt(" << kx_pub
+       << fmt(R.free_decay.paper_damping_ratio) << " sqrt(" << kx_pub
        << " / K_x_lines) = " << fixed(zeta_expected, 4)
        << ", and the catenary spread's mild nonlinearity (3b) makes the decay slightly "
           "amplitude dependent. The published K_rot ("
-       << sci(R.published_krot_nm_rad) << " N m/rad) and yaw inertia ("
-       << sci(R.published_yaw_inertia_kg_m2)
+       << sci(R.free_decay.published_krot_nm_rad) << " N m/rad) and yaw inertia ("
+       << sci(R.free_decay.published_yaw_inertia_kg_m2)
        << " kg "
           "m^2) do "
           "not follow from the lines and the hull (a 70 m disc of 2.8e7 kg has about ten times "
@@ -530,7 +532,7 @@ void moored_section(Report& rep, const JobOutcome& decay, const OffsetCurve& cur
       }
       fmn.push_back(f / 1e6);
       lin.push_back(curve.kx_lines_n_m * x / 1e6);
-      pub.push_back(R.published_kx_n_m * x / 1e6);
+      pub.push_back(R.free_decay.published_kx_n_m * x / 1e6);
     }
     md << "\nStiffness of the lines at zero offset: K_x = " << fmt(curve.kx_lines_n_m)
        << " N/m (published system stiffness " << kx_pub << " N/m).\n\n"
@@ -559,7 +561,7 @@ void moored_section(Report& rep, const JobOutcome& decay, const OffsetCurve& cur
     jc = {{"offset_m", curve.offset_m},
           {"restoring_force_n", curve.force_n},
           {"kx_lines_n_m", curve.kx_lines_n_m},
-          {"published_kx_n_m", R.published_kx_n_m}};
+          {"published_kx_n_m", R.free_decay.published_kx_n_m}};
   }
   rep.doc["static_offset"] = jc;
 
@@ -687,17 +689,17 @@ void moored_section(Report& rep, const JobOutcome& decay, const OffsetCurve& cur
      << kx_pub
      << " N/m), with the "
         "published K_rot and yaw inertia for the damping and the yaw motion."
-     << (quick ? " In `--quick` the field is " + fmt(R.moored_quick_field_m) + " x " +
-                     fmt(R.moored_quick_field_m) + " m and the run " +
-                     fmt(R.moored_quick_duration_s) +
+     << (quick ? " In `--quick` the field is " + fmt(R.case_study.quick_field_m) + " x " +
+                     fmt(R.case_study.quick_field_m) + " m and the run " +
+                     fmt(R.case_study.quick_duration_s) +
                      " s: the ice has not "
                      "passed the floater and the maxima are lower than a full run's."
                : "")
      << "\n\n";
 }
 
-// The case study's peaks: `runs[c][k]` is the kulluk case at references().peaks[c] and
-// seed references().peak_seeds[k]. In the full run the median maximum global ice load of
+// The case study's peaks: `runs[c][k]` is the kulluk case at references().peaks.cases[c] and
+// seed references().peaks.seeds[k]. In the full run the median maximum global ice load of
 // each cover is a paper target (its Fig. 15 band). In --quick the field is small and the
 // run short, so the ice has not passed the floater and the paper's band does not apply:
 // the numbers are reported, and the check is the trend only (the median at the highest
@@ -705,13 +707,13 @@ void moored_section(Report& rep, const JobOutcome& decay, const OffsetCurve& cur
 void peaks_section(Report& rep, const std::vector<std::vector<const JobOutcome*>>& runs,
                    bool quick) {
   const References& R = references();
-  const std::vector<PeakReference>& refs = R.peaks;
-  const std::vector<uint64_t>& seeds_used = R.peak_seeds;
+  const std::vector<PeakReference>& refs = R.peaks.cases;
+  const std::vector<uint64_t>& seeds_used = R.peaks.seeds;
   std::vector<std::string> covers, bands;
   for (const PeakReference& ref : refs) {
     covers.push_back(cover(ref.concentration));
-    bands.push_back(fmt(ref.lo_n / 1e6) + "-" + fmt(ref.hi_n / 1e6) + " MN at " +
-                    cover(ref.concentration));
+    bands.push_back(fmt(ref.paper_band_n.lo / 1e6) + "-" + fmt(ref.paper_band_n.hi / 1e6) +
+                    " MN at " + cover(ref.concentration));
   }
   const std::string lowest = covers.front(), highest = covers.back();
   std::ostringstream& md = rep.md;
@@ -767,13 +769,13 @@ void peaks_section(Report& rep, const std::vector<std::vector<const JobOutcome*>
     const double lo = maxima.empty() ? kNaN : *std::min_element(maxima.begin(), maxima.end());
     const double hi = maxima.empty() ? kNaN : *std::max_element(maxima.begin(), maxima.end());
     medians.push_back(med);
-    Target t{"peaks: median max ice load at " + pc + "% in the paper's " + fmt(ref.lo_n / 1e6) +
-                 "-" + fmt(ref.hi_n / 1e6) + " MN",
+    Target t{"peaks: median max ice load at " + pc + "% in the paper's " +
+                 fmt(ref.paper_band_n.lo / 1e6) + "-" + fmt(ref.paper_band_n.hi / 1e6) + " MN",
              med,
-             ref.lo_n,
-             ref.hi_n,
+             ref.paper_band_n.lo,
+             ref.paper_band_n.hi,
              "N",
-             fmt(ref.lo_n / 1e6) + "-" + fmt(ref.hi_n / 1e6) + " MN"};
+             fmt(ref.paper_band_n.lo / 1e6) + "-" + fmt(ref.paper_band_n.hi / 1e6) + " MN"};
     md << "| " << pc << " % | " << values << " | " << fmt(med / 1e6) << " | " << fmt(lo / 1e6)
        << "-" << fmt(hi / 1e6) << " | " << t.band_text << " | " << fixed(t.factor(), 2) << " | "
        << (quick ? "(band does not apply in --quick)" : target_verdict(t)) << " |\n";
@@ -783,7 +785,7 @@ void peaks_section(Report& rep, const std::vector<std::vector<const JobOutcome*>
                {"median_n", number(med)},
                {"min_n", number(lo)},
                {"max_n", number(hi)},
-               {"paper_band_n", {ref.lo_n, ref.hi_n}},
+               {"paper_band_n", ref.paper_band_n},
                {"factor", number(t.factor())},
                {"errors", errors}};
     if (!quick) jc["met"] = t.met();
@@ -792,7 +794,7 @@ void peaks_section(Report& rep, const std::vector<std::vector<const JobOutcome*>
     mx.push_back(ref.concentration * 100);
     my.push_back(med / 1e6);
     bx.insert(bx.end(), {ref.concentration * 100, ref.concentration * 100, kNaN});
-    by.insert(by.end(), {ref.lo_n / 1e6, ref.hi_n / 1e6, kNaN});
+    by.insert(by.end(), {ref.paper_band_n.lo / 1e6, ref.paper_band_n.hi / 1e6, kNaN});
   }
   const bool all_ran = medians.size() == refs.size() && medians.size() >= 2;
   const bool rises = all_ran && medians.back() > medians.front();
@@ -825,7 +827,7 @@ JobPlan validation_jobs(bool quick) {
   JobPlan plan;
   std::vector<Job>& jobs = plan.jobs;
   plan.impact_first = jobs.size();
-  for (const ImpactReference& ref : R.impacts) {
+  for (const ImpactReference& ref : R.impact.moduli) {
     jobs.push_back({"impact (timco, E = " + fmt(ref.elastic_modulus_pa / 1e6) + " MPa)",
                     {{"type", "impact"},
                      {"preset", "timco"},
@@ -833,25 +835,25 @@ JobPlan validation_jobs(bool quick) {
                     1.0});
   }
   plan.towed_first = jobs.size();
-  for (const TowedCase& c : R.towed) {
+  for (const TowedCase& c : R.towed.cases) {
     json r = {
         {"type", "towed"},
         {"preset", "hsva"},
         {"ice", {{"concentration", c.concentration}, {"mean_floe_size_m", c.mean_floe_size_m}}},
         {"output", {{"frames", 3}}}};
     if (quick) {
-      r["tow"] = {{"basin_length_m", whole(R.towed_quick_basin_length_m)}};
-      r["duration_s"] = whole(R.towed_quick_duration_s);
+      r["tow"] = {{"basin_length_m", whole(R.towed.quick_basin_length_m)}};
+      r["duration_s"] = whole(R.towed.quick_duration_s);
     }
     jobs.push_back({"towed c=" + fixed(c.concentration, 2), r, 2.0 + c.concentration});
   }
   jobs.push_back({"free decay",
                   {{"type", "moored"},
                    {"preset", "kulluk"},
-                   {"duration_s", whole(R.decay_duration_s)},
+                   {"duration_s", whole(R.free_decay.duration_s)},
                    {"ice", {{"concentration", 0.0}}},
-                   {"floater", {{"initial_offset_m", {R.decay_initial_offset_m, 0.0}}}},
-                   {"output", {{"interval_s", R.decay_interval_s}, {"frames", 2}}}},
+                   {"floater", {{"initial_offset_m", {R.free_decay.initial_offset_m, 0.0}}}},
+                   {"output", {{"interval_s", R.free_decay.interval_s}, {"frames", 2}}}},
                   0.5});
   plan.decay_index = jobs.size() - 1;
   // The case study's field; --quick shrinks it (and the run) the same way for the sweep
@@ -861,18 +863,19 @@ JobPlan validation_jobs(bool quick) {
               {"preset", "kulluk"},
               {"ice",
                {{"concentration", c},
-                {"thickness_m", R.moored_thickness_m},
-                {"mean_floe_size_m", whole(R.moored_mean_floe_size_m)}}},
-              {"water", {{"current_m_s", {R.moored_current_m_s, 0.0}}}}};
+                {"thickness_m", R.case_study.thickness_m},
+                {"mean_floe_size_m", whole(R.case_study.mean_floe_size_m)}}},
+              {"water", {{"current_m_s", {R.case_study.current_m_s, 0.0}}}}};
     if (quick) {
-      r["ice"]["field_length_m"] = whole(R.moored_quick_field_m);
-      r["ice"]["field_width_m"] = whole(R.moored_quick_field_m);
-      r["duration_s"] = whole(R.moored_quick_duration_s);
+      r["ice"]["field_length_m"] = whole(R.case_study.quick_field_m);
+      r["ice"]["field_width_m"] = whole(R.case_study.quick_field_m);
+      r["duration_s"] = whole(R.case_study.quick_duration_s);
     }
     return r;
   };
   plan.sweep_first = jobs.size();
-  for (double c : quick ? R.sweep_quick_concentrations : R.sweep_concentrations) {
+  for (double c :
+       quick ? R.case_study.quick_sweep_concentrations : R.case_study.sweep_concentrations) {
     json r = moored(c);
     r["output"] = {{"frames", 11}};
     jobs.push_back({"sweep c=" + fixed(c, 1), r, 3.0 + c});
@@ -880,8 +883,8 @@ JobPlan validation_jobs(bool quick) {
   // The peaks over seeds: the sweep's runs at the preset's seed are not reused, so that
   // the peaks are over the reference seeds alone.
   plan.peaks_first = jobs.size();
-  for (const PeakReference& ref : R.peaks) {
-    for (uint64_t seed : R.peak_seeds) {
+  for (const PeakReference& ref : R.peaks.cases) {
+    for (uint64_t seed : R.peaks.seeds) {
       json r = moored(ref.concentration);
       r["seed"] = seed;
       r["output"] = {{"frames", 0}};
@@ -897,26 +900,26 @@ ValidationReport build_report(const JobPlan& plan, const std::vector<JobOutcome>
   const References& R = references();
   const std::vector<Job>& jobs = plan.jobs;
   std::vector<double> tow_conc, tow_size;
-  for (const TowedCase& c : R.towed) {
+  for (const TowedCase& c : R.towed.cases) {
     tow_conc.push_back(c.concentration);
     tow_size.push_back(c.mean_floe_size_m);
   }
   const std::vector<double>& sweep_conc =
-      quick ? R.sweep_quick_concentrations : R.sweep_concentrations;
+      quick ? R.case_study.quick_sweep_concentrations : R.case_study.sweep_concentrations;
 
   // The static offset curve from the kulluk preset's lines (cheap, no run).
   OffsetCurve curve;
   {
     const api::ParsedScenario k = api::parse_scenario({{"type", "moored"}, {"preset", "kulluk"}});
     if (k.ok()) {
-      curve = static_offset_curve(k.scenario, R.offset_curve_step_m, R.offset_curve_points);
+      curve = static_offset_curve(k.scenario, R.static_offset.step_m, R.static_offset.points);
     } else {
       curve.error = api::invalid_scenario_problem(k.errors).to_string();
     }
   }
 
   std::vector<std::string> peak_covers;
-  for (const PeakReference& ref : R.peaks) peak_covers.push_back(cover(ref.concentration));
+  for (const PeakReference& ref : R.peaks.cases) peak_covers.push_back(cover(ref.concentration));
   Report rep;
   rep.md
       << "# icedem validation report\n\n"
@@ -945,13 +948,14 @@ ValidationReport build_report(const JobPlan& plan, const std::vector<JobOutcome>
          "missed target stays in the report, in report.json under \"targets\" with "
          "\"met\": false, until the model reaches it.\n\n";
   std::vector<const JobOutcome*> impacts, towed, sweep;
-  for (size_t i = 0; i < R.impacts.size(); ++i) impacts.push_back(&outcomes[plan.impact_first + i]);
+  for (size_t i = 0; i < R.impact.moduli.size(); ++i)
+    impacts.push_back(&outcomes[plan.impact_first + i]);
   for (size_t i = 0; i < tow_conc.size(); ++i) towed.push_back(&outcomes[plan.towed_first + i]);
   for (size_t i = 0; i < sweep_conc.size(); ++i) sweep.push_back(&outcomes[plan.sweep_first + i]);
-  std::vector<std::vector<const JobOutcome*>> peaks(R.peaks.size());
-  for (size_t c = 0; c < R.peaks.size(); ++c) {
-    for (size_t k = 0; k < R.peak_seeds.size(); ++k)
-      peaks[c].push_back(&outcomes[plan.peaks_first + c * R.peak_seeds.size() + k]);
+  std::vector<std::vector<const JobOutcome*>> peaks(R.peaks.cases.size());
+  for (size_t c = 0; c < R.peaks.cases.size(); ++c) {
+    for (size_t k = 0; k < R.peaks.seeds.size(); ++k)
+      peaks[c].push_back(&outcomes[plan.peaks_first + c * R.peaks.seeds.size() + k]);
   }
   impact_section(rep, impacts);
   towed_section(rep, towed, tow_conc, tow_size, quick);

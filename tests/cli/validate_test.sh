@@ -5,7 +5,7 @@
 # are: each recomputed here from the run's own numbers and the published values, its met
 # flag and remaining factor consistent with them, and the exit code 0 iff every check passed.
 # Every reference number, band and tolerance is read from `icedem validate
-# --list-references` (validation/references.cc, the one table), never repeated here; the
+# --list-references` (validation/references.json, the one table), never repeated here; the
 # thresholds docs/model.md §6 states are checked against it.
 set -euo pipefail
 icedem=$1

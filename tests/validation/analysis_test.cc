@@ -12,6 +12,7 @@
 
 #include "api/scenario_json.h"
 #include "core/run.h"
+#include "validation/reference_files.h"
 #include "validation/references.h"
 
 namespace icedem::validation {
@@ -192,41 +193,54 @@ TEST(StaticOffsetCurve, SameMooringAsTheMooredRun) {
 TEST(References, BandsHoldThePapersOwnNumbers) {
   // A target the paper itself misses would be a wrong band, not a model error.
   const References& r = references();
-  ASSERT_GE(r.impacts.size(), 2u);
+  ASSERT_GE(r.impact.moduli.size(), 2u);
   std::vector<double> paper;
-  for (const ImpactReference& m : r.impacts) paper.push_back(m.paper_coefficient);
+  for (const ImpactReference& m : r.impact.moduli) paper.push_back(m.paper_coefficient);
   for (double g : growth_ratios(paper)) {
-    EXPECT_GE(g, r.growth_lo);
-    EXPECT_LE(g, r.growth_hi);
+    EXPECT_GE(g, r.impact.growth_band.lo);
+    EXPECT_LE(g, r.impact.growth_band.hi);
   }
-  for (size_t i = 0; i + 1 < r.impacts.size(); ++i) {  // one decade of E apart
-    EXPECT_NEAR(r.impacts[i + 1].elastic_modulus_pa / r.impacts[i].elastic_modulus_pa, 10.0, 1e-12);
+  for (size_t i = 0; i + 1 < r.impact.moduli.size(); ++i) {  // one decade of E apart
+    EXPECT_NEAR(r.impact.moduli[i + 1].elastic_modulus_pa / r.impact.moduli[i].elastic_modulus_pa,
+                10.0, 1e-12);
   }
   // A level over seeds needs at least three distinct seeds (docs/model.md §6.3).
-  ASSERT_GE(r.peak_seeds.size(), 3u);
-  for (size_t i = 0; i + 1 < r.peak_seeds.size(); ++i)
-    EXPECT_LT(r.peak_seeds[i], r.peak_seeds[i + 1]);
-  for (const PeakReference& p : r.peaks) EXPECT_LT(p.lo_n, p.hi_n);
+  ASSERT_GE(r.peaks.seeds.size(), 3u);
+  for (size_t i = 0; i + 1 < r.peaks.seeds.size(); ++i)
+    EXPECT_LT(r.peaks.seeds[i], r.peaks.seeds[i + 1]);
+  for (const PeakReference& p : r.peaks.cases) EXPECT_LT(p.paper_band_n.lo, p.paper_band_n.hi);
 }
 
 TEST(References, JsonHoldsTheTable) {
   const References& r = references();
   const nlohmann::json j = references_json();
-  ASSERT_EQ(j["impact"]["moduli"].size(), r.impacts.size());
-  for (size_t i = 0; i < r.impacts.size(); ++i) {
-    EXPECT_EQ(j["impact"]["moduli"][i]["elastic_modulus_pa"], r.impacts[i].elastic_modulus_pa);
-    EXPECT_EQ(j["impact"]["moduli"][i]["paper_coefficient"], r.impacts[i].paper_coefficient);
+  ASSERT_EQ(j["impact"]["moduli"].size(), r.impact.moduli.size());
+  for (size_t i = 0; i < r.impact.moduli.size(); ++i) {
+    EXPECT_EQ(j["impact"]["moduli"][i]["elastic_modulus_pa"],
+              r.impact.moduli[i].elastic_modulus_pa);
+    EXPECT_EQ(j["impact"]["moduli"][i]["paper_coefficient"], r.impact.moduli[i].paper_coefficient);
   }
-  EXPECT_EQ(j["impact"]["tolerance"], r.impact_tolerance);
-  EXPECT_EQ(j["impact"]["growth_band"], nlohmann::json::array({r.growth_lo, r.growth_hi}));
-  EXPECT_EQ(j["free_decay"]["period_tolerance"], r.period_tolerance);
-  EXPECT_EQ(j["free_decay"]["damping_tolerance"], r.damping_tolerance);
-  EXPECT_EQ(j["peaks"]["seeds"], nlohmann::json(r.peak_seeds));
-  ASSERT_EQ(j["peaks"]["cases"].size(), r.peaks.size());
-  for (size_t i = 0; i < r.peaks.size(); ++i) {
+  EXPECT_EQ(j["impact"]["tolerance"], r.impact.tolerance);
+  EXPECT_EQ(j["impact"]["growth_band"],
+            nlohmann::json::array({r.impact.growth_band.lo, r.impact.growth_band.hi}));
+  EXPECT_EQ(j["free_decay"]["period_tolerance"], r.free_decay.period_tolerance);
+  EXPECT_EQ(j["free_decay"]["damping_tolerance"], r.free_decay.damping_tolerance);
+  EXPECT_EQ(j["peaks"]["seeds"], nlohmann::json(r.peaks.seeds));
+  ASSERT_EQ(j["peaks"]["cases"].size(), r.peaks.cases.size());
+  for (size_t i = 0; i < r.peaks.cases.size(); ++i) {
     EXPECT_EQ(j["peaks"]["cases"][i]["paper_band_n"],
-              nlohmann::json::array({r.peaks[i].lo_n, r.peaks[i].hi_n}));
+              nlohmann::json::array(
+                  {r.peaks.cases[i].paper_band_n.lo, r.peaks.cases[i].paper_band_n.hi}));
   }
+}
+
+TEST(References, FileHoldsExactlyTheTable) {
+  // A key of validation/references.json the table does not read (a typo, a number put in
+  // the wrong section) would be silently dropped: the table written back is the file.
+  const std::vector<EmbeddedFile>& files = embedded_reference_files();
+  ASSERT_EQ(files.size(), 1u);
+  EXPECT_EQ(files[0].name, "references.json");
+  EXPECT_EQ(references_json(), nlohmann::json::parse(files[0].text));
 }
 
 }  // namespace
