@@ -62,7 +62,8 @@ json summary_to_json(const Summary& s, ScenarioType type, double wall_time_s) {
   if (s.offset) j["offset"] = *s.offset;
   if (s.mooring) {
     j["mooring"] = *s.mooring;
-    // A mooring without lines of its own (a linear spring) has no per-line results.
+    // A mooring summary without per-line results has no "lines" key (a run always has
+    // results: every mooring has a line; a summary built by hand may not).
     if (s.mooring->lines.empty()) j["mooring"].erase("lines");
   }
   if (s.ice_field) j["ice_field"] = *s.ice_field;

@@ -36,7 +36,7 @@ TEST(ResultJson, SummaryHasTheContractNames) {
   for (const char* k : {"kx_n_m", "ky_n_m", "krot_nm_rad", "natural_period_s"}) {
     EXPECT_TRUE(j["mooring"].contains(k)) << k;
   }
-  EXPECT_FALSE(j["mooring"].contains("lines"));  // no lines of its own: no per-line results
+  EXPECT_FALSE(j["mooring"].contains("lines"));  // no per-line results: no key
   EXPECT_EQ(j["numerics"]["floe_steps_per_s"], 500.0);
   EXPECT_EQ(j["numerics"]["wall_time_s"], 2.0);
   EXPECT_FALSE(j.contains("impact"));  // objects that do not apply are absent
