@@ -2,8 +2,9 @@
 # the function FUNCTION (default embedded_preset_files) of NAMESPACE (default icedem::api)
 # that HEADER declares (default api/preset_files.h), so that the presets, and the static
 # part of the OpenAPI document (server/openapi_files.h), are data in the repository and
-# the binary reads no file at run time. Run by api/CMakeLists.txt whenever a preset
-# changes, and by server/CMakeLists.txt whenever a file of server/openapi/ does.
+# the binary reads no file at run time. Run through icedem_embed_json()
+# (cmake/IcedemEmbedJson.cmake) by api/, server/ and validation/ whenever one of their
+# embedded files changes.
 if(NOT FUNCTION)
   set(FUNCTION embedded_preset_files)
 endif()

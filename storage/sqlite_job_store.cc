@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "storage/schemas.h"
 #include "storage/sqlite_database.h"
 #include "storage/store_common.h"
 
@@ -32,129 +33,6 @@ using common::read_job;
 using common::read_study;
 using common::stored_tags;
 using common::study_name;
-
-// The columns of jobs that migration 3's rebuild keeps as migration 1 made them (all
-// but idempotency_key, whose column-level UNIQUE goes), and the table's lease rule:
-// written once, so that the rebuilt table cannot differ from the original by accident.
-// Part of released migrations: never edited (see below).
-const std::string kJobColumnsV1 = R"sql(  id              INTEGER PRIMARY KEY AUTOINCREMENT,
-  status          TEXT    NOT NULL
-                  CHECK (status IN ('accepted', 'running', 'successful', 'failed', 'dismissed')),
-  progress        REAL    NOT NULL DEFAULT 0 CHECK (progress >= 0 AND progress <= 1),
-  message         TEXT    NOT NULL DEFAULT '',
-  created         TEXT    NOT NULL,
-  started         TEXT,
-  finished        TEXT,
-  scenario_json   TEXT    NOT NULL,
-  problem_json    TEXT,
-  attempts        INTEGER NOT NULL DEFAULT 0,
-  lease_owner     TEXT,
-  lease_expiry    TEXT,
-)sql";
-const std::string kJobsRunningHoldsLease =
-    R"sql(  CHECK ((status = 'running') = (lease_owner IS NOT NULL AND lease_expiry IS NOT NULL)))sql";
-
-// The schema, one entry per version: entry k takes the file from user_version k to
-// k + 1 (SqliteDatabase::Open runs each in its own BEGIN IMMEDIATE transaction). A
-// released entry is never edited; a change of schema is a new entry appended here and
-// described in docs/storage.md.
-const std::vector<std::string>& migrations() {
-  static const std::vector<std::string> kMigrations = {
-      // 1: jobs, their results, the queue index.
-      R"sql(
-CREATE TABLE jobs (
-)sql" + kJobColumnsV1 +
-          R"sql(  idempotency_key TEXT UNIQUE,
-  request_hash    TEXT,
-)sql" + kJobsRunningHoldsLease +
-          R"sql(
-);
-CREATE INDEX jobs_status_id ON jobs (status, id);
-CREATE TABLE job_summaries (
-  job_id       INTEGER PRIMARY KEY REFERENCES jobs (id) ON DELETE CASCADE,
-  summary_json TEXT NOT NULL
-);
-CREATE TABLE job_series (
-  job_id        INTEGER NOT NULL REFERENCES jobs (id) ON DELETE CASCADE,
-  channel_index INTEGER NOT NULL,
-  name          TEXT    NOT NULL,
-  data          BLOB    NOT NULL CHECK (length(data) % 8 = 0),
-  PRIMARY KEY (job_id, channel_index)
-);
-CREATE TABLE job_frames (
-  job_id      INTEGER NOT NULL REFERENCES jobs (id) ON DELETE CASCADE,
-  frame_index INTEGER NOT NULL,
-  svg         TEXT    NOT NULL,
-  PRIMARY KEY (job_id, frame_index)
-)
-)sql",
-      // 2: retention (purge_finished) takes the oldest finished jobs straight off this
-      // partial index, in order, without sorting the whole backlog for every batch.
-      R"sql(
-CREATE INDEX jobs_finished ON jobs (finished)
-  WHERE status IN ('successful', 'failed', 'dismissed')
-)sql",
-      // 3: who submitted each job (bearer tokens), and idempotency keys scoped by it.
-      // The column-level UNIQUE of idempotency_key cannot be dropped in place, so the
-      // table is rebuilt (SQLite's documented procedure: SqliteDatabase runs
-      // migrations with foreign keys off, so dropping the old table cascades to no
-      // result). ids and the AUTOINCREMENT high-water mark are kept: a purged id is
-      // still never reused. "submitted_by", not "owner": the lease owner is another
-      // thing.
-      R"sql(
-CREATE TABLE jobs_v3 (
-)sql" + kJobColumnsV1 +
-          R"sql(  idempotency_key TEXT,
-  request_hash    TEXT,
-  submitted_by    TEXT    NOT NULL DEFAULT '',
-)sql" + kJobsRunningHoldsLease +
-          R"sql(,
-  UNIQUE (submitted_by, idempotency_key)
-);
-INSERT INTO jobs_v3 (id, status, progress, message, created, started, finished, scenario_json,
-                     problem_json, attempts, lease_owner, lease_expiry, idempotency_key,
-                     request_hash)
-  SELECT id, status, progress, message, created, started, finished, scenario_json,
-         problem_json, attempts, lease_owner, lease_expiry, idempotency_key, request_hash
-  FROM jobs;
-DELETE FROM sqlite_sequence WHERE name = 'jobs_v3';
-INSERT INTO sqlite_sequence (name, seq) SELECT 'jobs_v3', seq FROM sqlite_sequence WHERE name = 'jobs';
-DROP TABLE jobs;
-ALTER TABLE jobs_v3 RENAME TO jobs;
-CREATE INDEX jobs_status_id ON jobs (status, id);
-CREATE INDEX jobs_finished ON jobs (finished)
-  WHERE status IN ('successful', 'failed', 'dismissed');
--- A user's list (newest first), and its accepted + running count for the quota.
-CREATE INDEX jobs_submitted_by_id ON jobs (submitted_by, id);
-CREATE INDEX jobs_submitted_by_status ON jobs (submitted_by, status)
-)sql",
-      // 4: studies (many jobs submitted as one), and what each job is: a name, tags,
-      // its study and the index of its point there. A study's jobs are plain rows of
-      // jobs; the study row holds what was asked. No foreign key from jobs to studies:
-      // retention deletes jobs, never studies, and a study outlives its purged jobs.
-      R"sql(
-CREATE TABLE studies (
-  id              INTEGER PRIMARY KEY AUTOINCREMENT,
-  name            TEXT    NOT NULL DEFAULT '',
-  tags_json       TEXT    NOT NULL DEFAULT '[]',
-  request_json    TEXT    NOT NULL,
-  created         TEXT    NOT NULL,
-  submitted_by    TEXT    NOT NULL DEFAULT '',
-  idempotency_key TEXT,
-  request_hash    TEXT,
-  jobs            INTEGER NOT NULL CHECK (jobs >= 1),
-  UNIQUE (submitted_by, idempotency_key)
-);
-CREATE INDEX studies_submitted_by_id ON studies (submitted_by, id);
-ALTER TABLE jobs ADD COLUMN name TEXT NOT NULL DEFAULT '';
-ALTER TABLE jobs ADD COLUMN tags_json TEXT NOT NULL DEFAULT '[]';
-ALTER TABLE jobs ADD COLUMN study_id INTEGER;
-ALTER TABLE jobs ADD COLUMN study_point INTEGER;
-CREATE INDEX jobs_study ON jobs (study_id, study_point, id) WHERE study_id IS NOT NULL
-)sql",
-  };
-  return kMigrations;
-}
 
 // A failed SQLite call as a Status: environment trouble (busy, I/O, full disk, ...) is
 // Unavailable and worth retrying; a violated constraint or a misused API is our bug.
@@ -989,7 +867,7 @@ class SqliteStore final : public common::RequeueingJobStore {
 }  // namespace
 
 int SqliteJobStore::schema_version() {
-  return static_cast<int>(migrations().size());
+  return static_cast<int>(sqlite_migrations().size());
 }
 
 Result<std::unique_ptr<JobStore>> SqliteJobStore::Open(const std::string& path) {
@@ -1013,7 +891,8 @@ Result<std::unique_ptr<JobStore>> SqliteJobStore::Open(const std::string& path,
   // Every job call reads the jobs table (and its indexes): those are checked at open,
   // in tens of milliseconds. The results tables, the bulk of a store (series, frames),
   // are not: a check of the whole file costs seconds per GB (docs/storage.md).
-  Result<std::unique_ptr<SqliteDatabase>> db = SqliteDatabase::Open(path, migrations(), {"jobs"});
+  Result<std::unique_ptr<SqliteDatabase>> db =
+      SqliteDatabase::Open(path, sqlite_migrations(), {"jobs"});
   if (!db.ok()) {
     release();
     return db.status();
