@@ -201,8 +201,9 @@ template <bool kChecked>
 // no pair origin. See the separating-line shortcut in clip_convex for the margin.
 constexpr double kSeparationMargin = 1e-10;
 constexpr double kSeparationTilt = 1e-13;
+// `most`, when not null, receives the greatest side value (of a proof; else anything).
 [[gnu::always_inline]] inline bool wholly_outside(std::span<const Vec2> a, std::span<const Vec2> b,
-                                                  int j, double size) {
+                                                  int j, double size, double* most = nullptr) {
   const int na = static_cast<int>(a.size());
   const int nb = static_cast<int>(b.size());
   const V2 base = load2(&b[j].x);
@@ -220,6 +221,7 @@ constexpr double kSeparationTilt = 1e-13;
   if (pairs_end < na) side(na - 1, na - 1);  // an odd count takes the last vertex twice
   const double margin =
       size * (kSeparationMargin * (std::abs(dir[0]) + std::abs(dir[1])) + kSeparationTilt * size);
+  if (most != nullptr) *most = hi[1] > hi[0] ? hi[1] : hi[0];
   // A NaN side value fails the comparison: no shortcut.
   return lane_bits(hi < splat(-margin)) == 3u;
 }
@@ -246,10 +248,12 @@ inline double pair_size(const Aabb& a, const Aabb& b) {
 // dist (kMaxPolygonVertices + 2 elements) for clip_convex and returns true when the
 // overlap is empty for sure (the separating-line shortcut below). `size` is the pair's
 // (pair_size), the boxes meet. `separating_edge` is the caller's memory (clip.h), or null.
+// On a true return `*most` is the proof's greatest side value (wholly_outside).
 [[gnu::always_inline]] inline bool frame_distances(std::span<const Vec2> a, std::span<const Vec2> b,
                                                    double size, const PolygonFrame& frame_a,
                                                    const PolygonFrame& frame_b, bool try_separation,
-                                                   uint8_t* separating_edge, double* dist) {
+                                                   uint8_t* separating_edge, double* dist,
+                                                   double* most) {
   const int nb = static_cast<int>(b.size());
   // Warm start: the line that proved the pair apart at the previous call most likely
   // still does (neighbours in a pack move little in a step), and the test below is a
@@ -261,7 +265,7 @@ inline double pair_size(const Aabb& a, const Aabb& b) {
   if (try_separation && separating_edge != nullptr) {
     remembered = static_cast<int>(*separating_edge) - 1;
     if (remembered >= nb) remembered = -1;
-    if (remembered >= 0 && wholly_outside(a, b, remembered, size)) return true;
+    if (remembered >= 0 && wholly_outside(a, b, remembered, size, most)) return true;
   }
 
   // With frames: the signed distance from a's centre (its frame's origin) to each edge
@@ -319,7 +323,7 @@ inline double pair_size(const Aabb& a, const Aabb& b) {
       // least < 0 is one of dist[0 .. nb - 1]: the search stops there.
       int nearest = 0;
       while (!(dist[nearest] <= least)) ++nearest;
-      if (nearest != remembered && wholly_outside(a, b, nearest, size)) {
+      if (nearest != remembered && wholly_outside(a, b, nearest, size, most)) {
         if (separating_edge != nullptr) *separating_edge = static_cast<uint8_t>(nearest + 1);
         return true;
       }
@@ -341,13 +345,65 @@ static_assert(kMaxPolygonVertices < kNoEdgeOfB, "an edge's memory is 1 + its ind
 // edge of a only, or by less than the shortcut's margin) is marked so that it is not
 // searched again while the caller keeps the memory (World: until the next rebuild of
 // its candidate list).
+// `*most` is then the proof's greatest side value.
 [[gnu::noinline]] uint8_t separating_edge_of(std::span<const Vec2> a, std::span<const Vec2> b,
-                                             double size) {
+                                             double size, double* most) {
   const int nb = static_cast<int>(b.size());
   for (int j = 0; j < nb; ++j) {
-    if (wholly_outside(a, b, j, size)) return static_cast<uint8_t>(j + 1);
+    if (wholly_outside(a, b, j, size, most)) return static_cast<uint8_t>(j + 1);
   }
   return kNoEdgeOfB;
+}
+
+// The room for rounding in the slack of a pair proved apart (separation_slack), relative:
+// far above the dozen or so roundings of a few ulps each that it covers, far below
+// anything physical (1e-12 of the gap).
+constexpr double kSlackRounding = 0x1p-40;
+
+// The slack of a pair that wholly_outside proved apart by b's edge line j with greatest
+// side value `most` (< -its margin), for clip.h's SeparationSlack. Why a later call then
+// proves it apart by the same line. Write u = epsilon / 2, F(l) = origin + R l a frame's
+// exact placement (R = [c -s; s c] of the stored cos and sin, which are within an ulp of
+// a rotation: R^T R = sigma^2 I, |sigma^2 - 1| <= 6 u), and, in b's frame, q_k =
+// R_b^-1 (a_k - origin_b) for a's exact vertex a_k and l_j, l_j+1 for b's local edge
+// (length L). The exact side value of a_k is then cross(d, a_k - b_j) = sigma_b^2 L
+// delta_k, delta_k the signed distance of q_k from the local edge line (inside > 0),
+// and the computed side value (wholly_outside's, from world vertices each within ev of
+// their exact placement) differs from it by at most
+//   E = 16 (ev + u (D + W)) (W + D + ev)
+// where D bounds |d| and the computed |dir|, and W every |a_k - b_j| (the vertex errors
+// move both factors of the cross product, and its two products and sum round). So at
+// this call sigma_b^2 L delta_k <= most + E for every k. At the later call each q_k has
+// moved by less than the slack s (the caller's side of the contract), so its computed
+// side value is below
+//   (sigma'^2 / sigma^2) (most + E) + sigma'^2 L s + E,
+// which is below -margin' (its margin, at most M) whenever
+//   s <= (-most - 2 E - M - 13 u |most|) / ((1 + 6 u) L),
+// and wholly_outside of line j (the remembered line, tried first) returns true: the
+// empty overlap, the memory kept. With the hint the clipping finds the empty overlap all
+// the same (the shortcut's argument above), and leaves the memory too. The bounds hold
+// over the whole window because s is capped at r_a + r_b and both origins move by less
+// than s: every |origin|_inf + radius is below mag (so ev = 8 epsilon mag is twice the
+// contract's vertex error), the pair's size (and D) below S = 2.01 (r_a + r_b) + 3 ev, W
+// below 1.01 (lever + r_a + 2 r_b), and the margin below 1.5 S^2 kSeparationMargin +
+// 1.1 S^2 kSeparationTilt (|dir|_1 <= 1.415 |dir|). 1 / L is at most (1 + 5 u) times
+// the frame's inverse length; kSlackRounding covers the 13 u |most|, the (1 + 6 u) and
+// the rounding of the few operations here (each bound above also has a factor of
+// about 2 to spare). The lever is |origin_a - origin_b| + r_a with the same room.
+inline SeparationSlack separation_slack(const PolygonFrame& fa, const PolygonFrame& fb, int j,
+                                        double most) {
+  const double ra = fa.radius, rb = fb.radius;
+  const double lever = (norm(fa.origin - fb.origin) + ra) * (1.0 + kSlackRounding);
+  const double mag = std::max(std::abs(fa.origin.x), std::abs(fa.origin.y)) +
+                     std::max(std::abs(fb.origin.x), std::abs(fb.origin.y)) + 2.0 * (ra + rb);
+  const double ev = 8.0 * kEpsilon * mag;
+  const double size = 2.01 * (ra + rb) + 3.0 * ev;
+  const double reach = 1.01 * (lever + ra + 2.0 * rb);
+  const double rounding = 16.0 * (ev + 0.5 * kEpsilon * (size + reach)) * (reach + size + ev);
+  const double margin = size * size * (1.5 * kSeparationMargin + 1.1 * kSeparationTilt);
+  const double room = -most * (1.0 - kSlackRounding) - 2.0 * rounding - margin;
+  if (!(room > 0.0)) return {0.0, lever};
+  return {std::min(room * fb.inverse_length[j] * (1.0 - kSlackRounding), ra + rb), lever};
 }
 
 // The core: clips a by b using the two buffers `buf`, fills `*result` (which the caller
@@ -633,24 +689,31 @@ Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const
 
 Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a,
                          const Aabb& box_b, const PolygonFrame& frame_a,
-                         const PolygonFrame& frame_b, bool expect_contact,
-                         uint8_t* separating_edge) {
+                         const PolygonFrame& frame_b, bool expect_contact, uint8_t* separating_edge,
+                         SeparationSlack* slack) {
   return intersect_convex(FramedPolygon{a, &box_a, &frame_a}, FramedPolygon{b, &box_b, &frame_b},
-                          expect_contact, separating_edge);
+                          expect_contact, separating_edge, slack);
 }
 
 Overlap intersect_convex(const FramedPolygon& pa, const FramedPolygon& pb, bool expect_contact,
-                         uint8_t* separating_edge) {
+                         uint8_t* separating_edge, SeparationSlack* slack) {
   const std::span<const Vec2> a = pa.outline;
   const std::span<const Vec2> b = pb.outline;
   const Aabb& box_a = *pa.box;
   const Aabb& box_b = *pb.box;
   const PolygonFrame& frame_a = *pa.frame;
   const PolygonFrame& frame_b = *pb.frame;
+  if (slack != nullptr) slack->slack_m = 0.0;
   if (!valid_sizes(a, b) || !boxes_meet(box_a, box_b)) return {};
   const double size = pair_size(box_a, box_b);
   double dist[kMaxPolygonVertices + 2];
-  if (frame_distances(a, b, size, frame_a, frame_b, !expect_contact, separating_edge, dist)) {
+  double most;
+  if (frame_distances(a, b, size, frame_a, frame_b, !expect_contact, separating_edge, dist,
+                      &most)) {
+    // The line that proved it is the one remembered now (with a memory).
+    if (slack != nullptr && separating_edge != nullptr) {
+      *slack = separation_slack(frame_a, frame_b, *separating_edge - 1, most);
+    }
     return {};
   }
   const Overlap result = clip_framed(a, b, box_a, box_b, size, frame_a, frame_b, dist);
@@ -658,7 +721,10 @@ Overlap intersect_convex(const FramedPolygon& pa, const FramedPolygon& pb, bool 
   // searched before: find a line for the next call.
   if (!expect_contact && separating_edge != nullptr && *separating_edge == 0 &&
       !(result.area > 0.0)) {
-    *separating_edge = separating_edge_of(a, b, size);
+    *separating_edge = separating_edge_of(a, b, size, &most);
+    if (slack != nullptr && *separating_edge != kNoEdgeOfB) {
+      *slack = separation_slack(frame_a, frame_b, *separating_edge - 1, most);
+    }
   }
   return result;
 }

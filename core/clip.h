@@ -79,6 +79,30 @@ struct PolygonFrame {
 double polygon_frame_edges(std::span<const Vec2> local, double* normal_x, double* normal_y,
                            double* offset, double* inverse_length);
 
+// How far a pair that the framed clipper proved apart may move and stay so. When a call
+// leaves `*separating_edge` = 1 + j (an edge of b) having proved, at this call, that the
+// line of b's edge j has every vertex of a outside it (the separating-line test, with
+// its margin), it sets slack_m > 0 when the proof holds with room to spare. Then a
+// later call for the same pair (the same outlines and frames' local constants, the
+// memory left as this call left it) returns the empty overlap (without the hint, at its
+// first test, of the remembered line) and leaves the memory as it is, whatever its hint,
+// provided that between the two calls
+//  - every vertex of a, carried into b's frame (local = R_b^-1 (world - origin_b), R_b
+//    the frame's [cos -sin; sin cos] as stored, applied to each frame's exact
+//    placement origin + R (local vertex)), has moved by less than slack_m, and
+//  - each frame's origin has moved by less than slack_m,
+// and each world vertex is within 4 epsilon (|origin|_inf + radius) of its frame's
+// exact placement at both calls (epsilon = 2^-52; World places its bodies so, world.cc).
+// A caller may then skip the later call: it would have changed nothing. lever_m bounds,
+// at this call, the distance from b's frame origin to every vertex of a: the arm by
+// which a turn of either frame moves a's vertices in b's frame, per unit of |R' - R|.
+// slack_m is at most the sum of the frames' radii. The argument is in clip.cc
+// (separation_slack).
+struct SeparationSlack {
+  double slack_m = 0.0;  // 0: nothing proved with room to spare
+  double lever_m = 0.0;
+};
+
 // intersect_convex with the polygons' frames. REQUIRES: each world outline is its frame
 // applied to its local outline, up to a rounding of a few ulps of the coordinates (as
 // the engine computes them), and box_a, box_b are their bounds as above.
@@ -91,10 +115,12 @@ double polygon_frame_edges(std::span<const Vec2> local, double* normal_x, double
 // that does, else 0. That line is tried first, before the others are looked at, and
 // the memory is updated. The result is the same bits whatever it holds (a line is only
 // ever taken when it proves what the plain clipping finds).
+// `slack`, when not null (with `separating_edge`), receives what the call proved about a
+// pair it found apart by an edge line of b (SeparationSlack above), or a zero slack_m.
 Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a,
                          const Aabb& box_b, const PolygonFrame& frame_a,
                          const PolygonFrame& frame_b, bool expect_contact = false,
-                         uint8_t* separating_edge = nullptr);
+                         uint8_t* separating_edge = nullptr, SeparationSlack* slack = nullptr);
 
 // A polygon as the engine keeps it for the framed overload: its world outline, its
 // bounding box and its frame (REQUIRES as there).
@@ -108,7 +134,8 @@ struct FramedPolygon {
 // every candidate pair, and passing two pointers costs a fraction of passing the ten
 // words of the parts. The same result, bit for bit.
 Overlap intersect_convex(const FramedPolygon& a, const FramedPolygon& b,
-                         bool expect_contact = false, uint8_t* separating_edge = nullptr);
+                         bool expect_contact = false, uint8_t* separating_edge = nullptr,
+                         SeparationSlack* slack = nullptr);
 
 // As intersect_convex, and also writes the overlap polygon (counter-clockwise) into
 // `out`, returning its vertex count. REQUIRES: out.size() >= a.size() + b.size().

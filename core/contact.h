@@ -103,8 +103,10 @@ ContactResult evaluate_contact(const ContactBody& i, const ContactBody& j,
 // This form takes bodies with boxes and frames as the clipper's FramedPolygon (World
 // keeps one per body: the cheapest form to pass); the ContactBody form below calls it
 // when both bodies have them.
+// `slack` (with `separating_edge`) receives what the clipper proved (clip.h), or null.
 inline Overlap contact_overlap(const FramedPolygon& i, const FramedPolygon& j, bool expect_contact,
-                               uint8_t* separating_edge = nullptr) {
+                               uint8_t* separating_edge = nullptr,
+                               SeparationSlack* slack = nullptr) {
   // The clipper clips the first polygon by the edge lines of the second, skipping the
   // lines that cannot cut it: it is cheaper with the polygon of fewer vertices first
   // (the floe against a 64-gon structure). Putting a wall second whatever the counts
@@ -112,7 +114,7 @@ inline Overlap contact_overlap(const FramedPolygon& i, const FramedPolygon& j, b
   // rounding level, and with them every trajectory of a chaotic pack: not worth the
   // published numbers. The chord's orientation does not matter here, n is oriented below.
   const bool i_first = i.outline.size() <= j.outline.size();
-  return intersect_convex(i_first ? i : j, i_first ? j : i, expect_contact, separating_edge);
+  return intersect_convex(i_first ? i : j, i_first ? j : i, expect_contact, separating_edge, slack);
 }
 inline Overlap contact_overlap(const ContactBody& i, const ContactBody& j, bool expect_contact) {
   if (i.box != nullptr && j.box != nullptr && i.frame != nullptr && j.frame != nullptr) {

@@ -2,10 +2,17 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <new>
 #include <numbers>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace icedem {
 
@@ -14,6 +21,27 @@ namespace {
 // Two doubles processed together (a GNU vector extension: SSE2 on x86-64). Each lane
 // does what the scalar code would, so the results are the same bits.
 using V2 = double __attribute__((vector_size(16)));
+using M2 = int64_t __attribute__((vector_size(16)));
+
+inline V2 load2(const double* p) {
+  V2 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store2(double* p, V2 v) {
+  std::memcpy(p, &v, sizeof v);
+}
+inline V2 sqrt2(V2 v) {
+#if defined(__SSE2__)
+  return std::bit_cast<V2>(_mm_sqrt_pd(std::bit_cast<__m128d>(v)));
+#else
+  return V2{std::sqrt(v[0]), std::sqrt(v[1])};
+#endif
+}
+
+// The room for rounding in the skip of pairs proven apart (travel_bound), relative: as
+// the clipper's kSlackRounding (clip.cc), far above the few roundings it covers.
+constexpr double kTravelRounding = 0x1p-40;
 
 }  // namespace
 
@@ -59,6 +87,7 @@ Result<BodyId> World::add_body(BodyKind kind, std::span<const Vec2> outline, dou
       append_frame_edges({local_vertices_.data() + vertex_begin_[id], outline.size()});
   boxes_[id] = polygon_bounds(outline);
   is_large_[id] = kind == BodyKind::kFloe ? 0 : 1;
+  travel_[id] = {1.0, 1.0};
   // Drag, external load, forces and loads keep their value-initialised zero.
   assert(columns_have_body_count());
   return id;
@@ -272,9 +301,7 @@ void World::set_state(BodyId b, const Pose& pose, const Twist& twist) {
   needs_prime_ = true;
   if (motion_[b] == Motion::kDriven) driven_twist_[b] = twist;
   const double cs = std::cos(pose.yaw), sn = std::sin(pose.yaw);
-  frames_[b].origin = pose.position;
-  frames_[b].cos_yaw = cs;
-  frames_[b].sin_yaw = sn;
+  move_frame(b, pose.position, cs, sn);
   Aabb box{{HUGE_VAL, HUGE_VAL}, {-HUGE_VAL, -HUGE_VAL}};
   for (uint32_t k = 0; k < vertex_count_[b]; ++k) {
     const Vec2 v = pose.position + rotate(local_vertices_[vertex_begin_[b] + k], cs, sn);
@@ -324,6 +351,55 @@ void World::for_body_chunks(F&& f) {
   }
 }
 
+// The skip of pairs proven apart: why a pair passed over is one the clipper would have
+// found apart, its memory left as it is. At the call that proved it (time m) the clipper
+// gave a slack s and a lever (clip.h, SeparationSlack): it stays so while every vertex
+// of a, in b's frame, and each frame origin, move by less than s. Write u = epsilon / 2
+// and F(l) = origin + R l for a frame's exact placement (R from the stored cos and sin,
+// |R| = sigma within 3 u of 1, R^-1 = R^T / sigma^2). Between m and a later placement t,
+// a's vertex in b's frame, q = R_b^-1 (a_k - origin_b), moves by at most
+//   |R_b(t)^-1| (|a_k(t) - a_k(m)| + |origin_b(t) - origin_b(m)|)
+//     + |R_b(t)^-1 - R_b(m)^-1| |a_k(m) - origin_b(m)|
+//   <= (1 + 3 u) (P_a + P_b + (1 + 3 u) r_a C_a) + ((1 + 7 u) C_b + 14 u) lever_0,
+// where P and C are the sums of |origin' - origin| and |R' - R| over the placements in
+// between (|R(t) - R(m)| is at most their sum: a difference of two such matrices is a
+// scaled rotation, of norm sqrt(dcos^2 + dsin^2)) and lever_0 = |origin_a - origin_b| +
+// (1 + 3 u) r_a, below the clipper's lever / (1 + 2^-41). So with
+//   X = P_i + P_j + lever (C_i + C_j)
+// (both turns at the lever, which over-counts a's own turn, and needs no knowledge of
+// which body the clipper took as a) the move in b's frame is below (1 + 3 u) X + 14 u
+// lever and each origin's below X. travel_ holds each body's P and C summed with every
+// increment rounded up (times 1 + 2^-47, more than its four roundings) and every sum
+// stepped to the next double up, so the difference of two stored values bounds the true
+// sum in between. travel_bound is X's form from stored values, Y; at the proof the limit
+//   (Y(m) + s (1 - k) - lever k) (1 - k),   k = kTravelRounding,
+// is kept, and Y(t) < limit gives X < s (1 - k) - lever k <= (s - 14 u lever) / (1 + 3 u)
+// (k covers the four roundings of Y at each time and the limit's own): the move is below
+// s. Y is monotone in the stored sums, so a slack too small for the roundings never
+// skips. The world vertices are within 4 epsilon (|origin|_inf + radius) of F(l):
+// place_body rounds each coordinate to within u (2 |origin|_inf + 3.3 r), set_state to u
+// (|origin|_inf + 3 r), add_body's outline is within u r of its centroid plus the local
+// outline, and walls and fixed structures are never placed again.
+[[gnu::always_inline]] inline double World::travel_bound(BodyId i, BodyId j, double lever_m) const {
+  const V2 t = load2(&travel_[i].path_m) + load2(&travel_[j].path_m);
+  return t[0] + lever_m * t[1];
+}
+
+[[gnu::always_inline]] inline void World::move_frame(size_t b, Vec2 origin, double cos_yaw,
+                                                     double sin_yaw) {
+  PolygonFrame& f = frames_[b];
+  // (|origin' - origin|, |R' - R|) in two lanes, each rounded up (see travel_bound).
+  const V2 dx = V2{origin.x, cos_yaw} - V2{f.origin.x, f.cos_yaw};
+  const V2 dy = V2{origin.y, sin_yaw} - V2{f.origin.y, f.sin_yaw};
+  const V2 moved = sqrt2(dx * dx + dy * dy) * (1.0 + 0x1p-47);
+  const V2 sum = load2(&travel_[b].path_m) + moved;
+  // The next double up (both are positive, or NaN, which stays NaN: then no skip).
+  store2(&travel_[b].path_m, std::bit_cast<V2>(std::bit_cast<M2>(sum) + 1));
+  f.origin = origin;
+  f.cos_yaw = cos_yaw;
+  f.sin_yaw = sin_yaw;
+}
+
 [[gnu::always_inline]] inline void World::place_body(size_t b) {
   if (motion_[b] == Motion::kFixed) return;  // walls and fixed structures never move
   const double yaw = gyaw_[b].r[0];
@@ -335,9 +411,7 @@ void World::for_body_chunks(F&& f) {
   // as the scalar p + rotate(l, cs, sn); the box takes the first of equal values, as
   // std::min and std::max do.
   const V2 p{gx_[b].r[0], gy_[b].r[0]};
-  frames_[b].origin = {p[0], p[1]};
-  frames_[b].cos_yaw = cs;
-  frames_[b].sin_yaw = sn;
+  move_frame(b, {p[0], p[1]}, cs, sn);
   const V2 cs_sn{cs, sn};
   const V2 sn_mcs{sn, -cs};
   V2 lo{HUGE_VAL, HUGE_VAL};
@@ -419,6 +493,7 @@ void World::compute_contact_forces() {
   if (separating_edge_rebuilds_ != broad_phase_.rebuilds() ||
       separating_edge_.size() != candidates) {
     separating_edge_.assign(candidates, 0);
+    apart_.assign(candidates, {});
     separating_edge_rebuilds_ = broad_phase_.rebuilds();
   }
   if (pairs_.size() < candidates) {
@@ -456,7 +531,9 @@ void World::compute_contact_forces() {
     const size_t end = std::min(candidates, begin + kInterruptPairs);
     if (threads == 1) {
       const size_t kept = broad_phase_.filter(boxes_, begin, end, pairs + begin, places + begin);
-      count += evaluate_pairs<true>(begin, begin + kept, count);
+      uint64_t passed = 0;
+      count += evaluate_pairs<true>(begin, begin + kept, count, &passed);
+      pairs_passed_over_ += passed;
       continue;
     }
     // A few chunks a thread, so that one thread's dense corner does not leave the
@@ -465,15 +542,19 @@ void World::compute_contact_forces() {
     const size_t chunks =
         std::max<size_t>(1, std::min(4 * threads, (end - begin) / kMinChunkCandidates));
     const size_t chunk_candidates = (end - begin + chunks - 1) / chunks;
-    if (chunk_contacts_.size() < chunks) chunk_contacts_.resize(chunks);
+    if (chunk_contacts_.size() < chunks) {
+      chunk_contacts_.resize(chunks);
+      chunk_passed_over_.resize(chunks);
+    }
     task_runner_->run(chunks, [&](size_t c) {
       const size_t from = std::min(end, begin + c * chunk_candidates);
       const size_t kept = broad_phase_.filter(boxes_, from, std::min(end, from + chunk_candidates),
                                               pairs + from, places + from);
-      chunk_contacts_[c] = evaluate_pairs<false>(from, from + kept, from);
+      chunk_contacts_[c] = evaluate_pairs<false>(from, from + kept, from, &chunk_passed_over_[c]);
     });
     for (size_t c = 0; c < chunks; ++c) {
       const size_t from = std::min(end, begin + c * chunk_candidates);
+      pairs_passed_over_ += chunk_passed_over_[c];
       if (chunk_contacts_[c] == 0) continue;
       contact_runs_.push_back({from, chunk_contacts_[c]});
       for (size_t slot = from; slot < from + chunk_contacts_[c]; ++slot, ++count) {
@@ -509,7 +590,7 @@ std::span<const ContactRecord> World::contacts() const {
 }
 
 template <bool kAccumulate>
-size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot) {
+size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot, uint64_t* passed_over) {
   const ContactParams& cp = params_.contact;
   const uint64_t* const old_keys = history_keys_.data();
   const size_t old_count = history_count_;
@@ -520,9 +601,18 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot) {
                                                old_keys)
                          : old_count;
   size_t count = first_slot;
+  uint64_t passed = 0;
   for (size_t p = begin; p < end; ++p) {
     const BodyPair& pair = pairs_[p];
     const BodyId i = pair.first, j = pair.second;
+    // Proven apart at an earlier step with a slack the bodies have not moved through
+    // since: a call would find it apart by its remembered line and change nothing (see
+    // travel_bound). Most neighbours of a dense pack are passed over here.
+    ApartMemory& apart = apart_[pair_places_[p]];
+    if (travel_bound(i, j, apart.lever_m) < apart.limit_m) {
+      ++passed;
+      continue;
+    }
     // Boxes overlap but the bounding circles do not: no contact, and no clipping. In a
     // dense pack this rejects a good part of the candidates for one distance test.
     const ContactBody& bi = contact_bodies_[i];
@@ -537,9 +627,18 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot) {
     // evaluate_contact in its halves: most candidates that get this far do not touch,
     // and for them nothing more is computed or written (no pair constants, no history
     // copy, no zeroed result). A stored history always has area_prev > 0.
-    const Overlap o =
-        contact_overlap(framed_polygons_[i], framed_polygons_[j],
-                        old != nullptr && old->area_prev > 0.0, &separating_edge_[pair_places_[p]]);
+    SeparationSlack slack;
+    const Overlap o = contact_overlap(framed_polygons_[i], framed_polygons_[j],
+                                      old != nullptr && old->area_prev > 0.0,
+                                      &separating_edge_[pair_places_[p]], &slack);
+    apart.limit_m = 0.0;
+    if (slack.slack_m > 0.0 && skip_pairs_apart_) {
+      constexpr double k = kTravelRounding;
+      apart.lever_m = slack.lever_m;
+      apart.limit_m =
+          (travel_bound(i, j, slack.lever_m) + (slack.slack_m * (1.0 - k) - slack.lever_m * k)) *
+          (1.0 - k);
+    }
     if (!(o.area > 0.0)) continue;
 
     // Pair constants: i < j and large bodies come first, so a floe is always j
@@ -564,6 +663,7 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot) {
     if constexpr (kAccumulate) accumulate_contact(count);
     ++count;
   }
+  *passed_over = passed;
   return count - first_slot;
 }
 

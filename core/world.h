@@ -148,6 +148,17 @@ class World {
     min_threaded_bodies_ = min_bodies;
   }
 
+  // Whether a candidate pair proven apart at an earlier step, with a slack its bodies
+  // have not moved through since, is passed over without calling the clipper (true, the
+  // default). For tests and benchmarks, which compare the two: the bits are the same.
+  void set_skip_pairs_apart(bool skip) {
+    skip_pairs_apart_ = skip;
+    if (!skip) apart_.assign(apart_.size(), {});
+  }
+  // How many candidate pairs it has passed over since the world was built (a cost, not a
+  // result).
+  uint64_t pairs_passed_over() const { return pairs_passed_over_; }
+
   // --- Time step (docs/model.md §7).
   // dt = factor * pi * sqrt(min over floes of m / (E h)); 0 when there is no floe.
   double stable_time_step(double factor) const;
@@ -246,8 +257,9 @@ class World {
   // Evaluates the candidates pairs_[begin, end): the touching ones' records, histories
   // and keys go to the slots from `first_slot` (<= begin) on, in pair order; returns how
   // many. kAccumulate: also adds each to the sums (accumulate_contact) as it goes.
+  // `*passed_over` is how many of them the skip of pairs proven apart passed over.
   template <bool kAccumulate>
-  size_t evaluate_pairs(size_t begin, size_t end, size_t first_slot);
+  size_t evaluate_pairs(size_t begin, size_t end, size_t first_slot, uint64_t* passed_over);
   // Adds the contact in slot `slot` to the forces, moments, loads and stats_.
   void accumulate_contact(size_t slot);
   // Adds the water's drag force and moment to a free body's sums (inv_dt = 1 / dt_).
@@ -277,6 +289,15 @@ class World {
                ? task_runner_->concurrency()
                : 1;
   }
+
+  // How far a body has moved since it was added, bounded from above: the sums over its
+  // placements of |origin' - origin| (path_m) and of |R' - R| (turn, R its frame's
+  // rotation), both started at 1 (only differences are used; no subnormals) and each
+  // rounded up. Kept for the skip of pairs proven apart (world.cc, travel_bound).
+  struct Travel {
+    double path_m;
+    double turn;
+  };
 
   // Per body (index = BodyId): one std::vector column each, listed once here. Every
   // column is visited by for_each_body_column(): add_body() appends a value-initialised
@@ -314,7 +335,8 @@ class World {
   X(Vec2, external_force_)                                                              \
   X(double, contact_moment_)                                                            \
   X(double, external_moment_)                                                           \
-  X(StructureDrag, structure_drag_)
+  X(StructureDrag, structure_drag_)                                                     \
+  X(Travel, travel_)
 #define ICEDEM_WORLD_DECLARE_COLUMN(type, name) std::vector<type> name;
   ICEDEM_WORLD_BODY_COLUMNS(ICEDEM_WORLD_DECLARE_COLUMN)
 #undef ICEDEM_WORLD_DECLARE_COLUMN
@@ -349,6 +371,19 @@ class World {
   // It changes no bit of any result, only what the clipper tries first.
   std::vector<uint8_t> separating_edge_;
   uint64_t separating_edge_rebuilds_ = 0;
+  // Per place, kept and reset with separating_edge_: a pair the clipper last proved apart
+  // by the remembered line stays apart while its bodies' travel_bound stays below
+  // limit_m (0: not proven); lever_m is the clipper's (clip.h, SeparationSlack).
+  struct ApartMemory {
+    double limit_m = 0.0;
+    double lever_m = 0.0;
+  };
+  std::vector<ApartMemory> apart_;
+  bool skip_pairs_apart_ = true;
+  // The bound on the pair's travel that apart_ is compared with (world.cc).
+  double travel_bound(BodyId i, BodyId j, double lever_m) const;
+  // Moves body b's frame to a new pose, adding the move to its travel_.
+  void move_frame(size_t b, Vec2 origin, double cos_yaw, double sin_yaw);
   // A pair as one sortable key: first in the high half, second in the low half.
   static uint64_t pair_key(BodyPair p) {
     return uint64_t{p.first} << 32 | p.second;
@@ -369,7 +404,9 @@ class World {
   std::vector<SlotRun> contact_runs_;
   mutable std::vector<ContactRecord> gathered_contacts_;
   mutable bool contacts_gathered_ = false;
-  std::vector<size_t> chunk_contacts_;             // per chunk of a batch: touching pairs
+  std::vector<size_t> chunk_contacts_;       // per chunk of a batch: touching pairs
+  std::vector<uint64_t> chunk_passed_over_;  // and pairs passed over (evaluate_pairs)
+  uint64_t pairs_passed_over_ = 0;
   std::vector<ContactBody> contact_bodies_;        // per body, updated every step
   std::vector<FramedPolygon> framed_polygons_;     // per body, its outline, box and frame
   const Vec2* contact_bodies_vertices_ = nullptr;  // world_vertices_.data() they were set for

@@ -891,6 +891,114 @@ TEST(ClipOverloads, RememberedSeparatingEdgeAlongAPathThroughContact) {
   EXPECT_GT(touching, 3000);
 }
 
+// The slack of a pair proved apart (SeparationSlack): p and q placed a gap apart, the
+// slack of their first call, then moves of both frames whose sum |origin' - origin| +
+// lever |R' - R| over both (the bound World keeps) is below the slack, the first two
+// of them the worst (0.999 of the slack, all of it on the origins moving straight
+// towards each other across the proving line, then all on q turning): each later call, with and
+// without the hint, must give the plain result, which must be empty, and leave the memory as the
+// first call left it. The slack must also be close to the gap it was measured on (within 1% when
+// the gap is over 1e-4 of the size and the line's edge over 0.05 of it: the allowance for the
+// rounding of a short edge's direction grows as 1 / its length), or the skip would
+// rarely fire.
+TEST(ClipOverloads, SeparationSlackKeepsAPairApartWhileItMovesLessThanTheSlack) {
+  Rng rng(2117);
+  int proved = 0, moves = 0, tight = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const double sa = rng.log_uniform(0.5, 500.0);
+    const double sb = sa * rng.log_uniform(0.3, 3.0);
+    Poly la = RandomConvex(rng, {0.0, 0.0}, sa, 3, 16);
+    if (rng.below(4) == 0) {
+      for (Vec2& v : la) v.y *= std::pow(10.0, rng.uniform(-3.0, -1.0));
+    }
+    const Poly lb = rng.below(8) == 0 ? circle_polygon({0.0, 0.0}, sb, 64)
+                                      : RandomConvex(rng, {0.0, 0.0}, sb, 3, 16);
+    const uint64_t where = rng.below(3);
+    const double far = where == 0 ? 0.5 * (sa + sb) : where == 1 ? 1e3 : 1e5;
+    const Vec2 ca{rng.uniform(-far, far), rng.uniform(-far, far)};
+    const double yaw_a = rng.uniform(-4.0 * kPi, 4.0 * kPi);
+    const double yaw_b = rng.uniform(-4.0 * kPi, 4.0 * kPi);
+    const double ang = rng.uniform(0.0, 2.0 * kPi);
+    const double size = std::max(sa, sb);
+    const double gap = size * std::pow(10.0, rng.uniform(-15.0, -1.0));
+    const FramedBody a = Frame(la, ca, yaw_a);
+    const FramedBody b =
+        PlacedBeyond(a, lb, yaw_b, {std::cos(ang), std::sin(ang)}, gap, rng.below(2) == 0);
+    for (const bool swap : {false, true}) {
+      const FramedBody& p = swap ? b : a;
+      const FramedBody& q = swap ? a : b;
+      const double yaw_p = swap ? yaw_b : yaw_a, yaw_q = swap ? yaw_a : yaw_b;
+      uint8_t memory = 0;
+      SeparationSlack slack;
+      intersect_convex(p.world, q.world, p.box, q.box, p.frame, q.frame, false, &memory, &slack);
+      if (!(slack.slack_m > 0.0)) continue;
+      ++proved;
+      const int nq = static_cast<int>(q.world.size());
+      ASSERT_GE(memory, 1);
+      ASSERT_LE(memory, nq);
+      // The proving line's inward unit normal, and how far p's vertices are outside it.
+      const Vec2 q0 = q.world[memory - 1], q1 = q.world[memory % nq];
+      const Vec2 inward = perp(q1 - q0) / norm(q1 - q0);
+      double outside = HUGE_VAL;
+      for (const Vec2 v : p.world) outside = std::min(outside, -dot(v - q0, inward));
+      EXPECT_LE(slack.slack_m, outside) << i;
+      if (outside > 1e-4 * size && norm(q1 - q0) > 0.05 * size) {
+        EXPECT_GE(slack.slack_m, 0.99 * std::min(outside, p.frame.radius + q.frame.radius)) << i;
+        ++tight;
+      }
+      for (int trial = 0; trial < 4; ++trial) {
+        // The budget split between the two translations and the two turns: all of it on
+        // the translations, then all on q's turn, then at random.
+        double w[4] = {1.0, 1.0, 0.0, 0.0};
+        if (trial == 1) {
+          w[0] = w[1] = 0.0;
+          w[3] = 1.0;
+        }
+        if (trial >= 2) {
+          for (double& x : w) x = rng.uniform();
+        }
+        const double w_sum = w[0] + w[1] + w[2] + w[3];
+        const double budget = (trial <= 1 ? 0.999 : rng.uniform(0.0, 0.999)) * slack.slack_m;
+        const auto towards = [&](double sign) {
+          if (trial <= 1 || rng.below(4) != 0) return inward * sign;
+          const double t = rng.uniform(0.0, 2.0 * kPi);
+          return Vec2{std::cos(t), std::sin(t)};
+        };
+        const auto turn = [&](double share) {
+          const double chord = std::min(1.0, share * budget / slack.lever_m);
+          return (rng.below(2) == 0 ? 2.0 : -2.0) * std::asin(0.5 * chord);
+        };
+        const FramedBody p2 =
+            Frame(p.local, p.frame.origin + towards(1.0) * (w[0] / w_sum * budget),
+                  yaw_p + turn(w[2] / w_sum));
+        const FramedBody q2 =
+            Frame(q.local, q.frame.origin + towards(-1.0) * (w[1] / w_sum * budget),
+                  yaw_q + turn(w[3] / w_sum));
+        // The move as World bounds it, from the frames as placed (clip.h's contract).
+        const auto moved = [&](const FramedBody& from, const FramedBody& to) {
+          return norm(to.frame.origin - from.frame.origin) +
+                 slack.lever_m * std::hypot(to.frame.cos_yaw - from.frame.cos_yaw,
+                                            to.frame.sin_yaw - from.frame.sin_yaw);
+        };
+        if (!((moved(p, p2) + moved(q, q2)) * (1.0 + 1e-9) < slack.slack_m)) continue;
+        ++moves;
+        const Overlap plain = intersect_convex(p2.world, q2.world);
+        EXPECT_EQ(plain.area, 0.0) << i << " trial " << trial;
+        for (const bool hint : {false, true}) {
+          uint8_t later = memory;
+          ExpectSameBits(plain, intersect_convex(p2.world, q2.world, p2.box, q2.box, p2.frame,
+                                                 q2.frame, hint, &later));
+          EXPECT_EQ(later, memory) << i << " trial " << trial << " hint " << hint;
+        }
+        if (HasFailure()) return;
+      }
+    }
+  }
+  EXPECT_GT(proved, 2000);
+  EXPECT_GT(moves, 6000);
+  EXPECT_GT(tight, 1000);
+}
+
 // A corner of `p` cut off at a fraction t of its two edges: a short edge (t times the
 // neighbouring edges' lengths) whose direction is known to few digits when t is small.
 Poly CornerCut(const Poly& p, std::size_t k, double t) {

@@ -683,6 +683,138 @@ TEST(World, GoldenDeterminismHashIsTheSameOnOneTwoAndFourThreads) {
   }
 }
 
+// An outline given in a body frame placed at `centre`, turned by `yaw`.
+std::vector<Vec2> placed(const std::vector<Vec2>& local, Vec2 centre, double yaw) {
+  std::vector<Vec2> out;
+  for (const Vec2 v : local) out.push_back(centre + rotate(v, std::cos(yaw), std::sin(yaw)));
+  return out;
+}
+
+void add_moving_floe(World* world, const std::vector<Vec2>& outline, Vec2 velocity,
+                     double yaw_rate) {
+  FloeSpec f;
+  f.outline = outline;
+  f.twist = {velocity, yaw_rate};
+  world->add_floe(f).value();
+}
+
+// Where the skip of pairs proven apart is tightest, 1e5 m out in still water. Turning:
+// a driven 64-gon structure turning and moving among floes that close on it, some of
+// them turning, and thin rods spinning past squares that their tips just miss or strike
+// each half turn.
+World turning_world() {
+  World world(still_water());
+  const Vec2 o{1.0e5, -7.0e4};
+  StructureSpec s = test::disc_structure(o, 40.0, 2e6, 1e8, Motion::kDriven);
+  s.twist = {{0.02, 0.0}, 0.3};
+  world.add_structure(s).value();
+  const std::vector<Vec2> stick = rectangle_polygon({-6.0, -1.5}, {6.0, 1.5});
+  for (int k = 0; k < 8; ++k) {
+    const double angle = 2.0 * std::numbers::pi * k / 8.0;
+    const Vec2 radial{std::cos(angle), std::sin(angle)};
+    add_moving_floe(&world,
+                    placed(stick, o + radial * (21.55 + 0.05 * k), angle + 0.5 * std::numbers::pi),
+                    radial * (-0.01 * (1 + k % 3)), 0.05 * (k % 4 - 1.5));
+  }
+  const std::vector<Vec2> rod = rectangle_polygon({-10.0, -1.0}, {10.0, 1.0});
+  for (int k = 0; k < 2; ++k) {
+    // The rod's tips reach 10.05 m from its centre: the square's near edge is 10.5 m away
+    // (never touched) or 9.8 m (struck each half turn).
+    const Vec2 c = o + Vec2{-60.0 + 50.0 * k, -60.0};
+    add_moving_floe(&world, placed(rod, c, 0.3), {}, 0.2);
+    add_moving_floe(&world, square(c + Vec2{(k == 0 ? 10.5 : 9.8) + 3.0, 0.0}, 6.0), {}, 0.0);
+  }
+  EXPECT_TRUE(world.set_time_step(world.stable_time_step(0.1), 0.1, false).ok());
+  return world;
+}
+
+// Approaching: pairs of squares face to face (turned 30 degrees, so that their boxes
+// meet while they are apart) closing gaps of 1e-6 to 1 m at 1e-5 to 0.05 m/s, one of
+// each pair turning slowly; and two at rest 0.25 m apart, the second of which the test
+// moves by set_state 0.3 m into the first (within the broad phase's skin: no rebuild).
+World approaching_world() {
+  World world(still_water());
+  const Vec2 o{-1.0e5, 3.0e4};
+  const double yaw = std::numbers::pi / 6.0;
+  const Vec2 u{std::cos(yaw), std::sin(yaw)};
+  const std::vector<Vec2> side8 = square({0.0, 0.0}, 8.0);
+  const double gaps[] = {1e-6, 1e-4, 1e-2, 0.3, 1.0, 0.25};
+  const double closing[] = {1e-5, 1e-4, 1e-3, 0.01, 0.05, 0.0};
+  for (int k = 0; k < 6; ++k) {
+    const Vec2 c = o + Vec2{30.0 * k, 0.0};
+    add_moving_floe(&world, placed(side8, c, yaw), u * (0.5 * closing[k]), 0.0);
+    add_moving_floe(&world, placed(side8, c + u * (8.0 + gaps[k]), yaw), u * (-0.5 * closing[k]),
+                    k == 5 ? 0.0 : 2e-4 * (k - 2));
+  }
+  EXPECT_TRUE(world.set_time_step(world.stable_time_step(0.1), 0.1, false).ok());
+  return world;
+}
+
+// Steps a world with the skip of pairs proven apart and one without it `steps` times
+// (`setup` called on each at step n before it is taken) and expects the same bits after
+// every step: poses, contacts, loads and statistics. Returns the pairs passed over and
+// the contacts summed over the steps.
+struct SkipCounts {
+  uint64_t passed_over = 0;
+  int contacts = 0;
+};
+template <class Setup>
+SkipCounts expect_skip_changes_no_bit(World with, World without, int steps, const Setup& setup) {
+  without.set_skip_pairs_apart(false);
+  int contacts = 0;
+  for (int n = 0; n < steps; ++n) {
+    setup(with, n);
+    setup(without, n);
+    with.step();
+    without.step();
+    const bool same = hash_poses(with) == hash_poses(without) &&
+                      contact_list(with) == contact_list(without) &&
+                      with.contact_load(0).force.x == without.contact_load(0).force.x &&
+                      with.contact_load(0).moment == without.contact_load(0).moment &&
+                      with.stats().max_pressure_pa == without.stats().max_pressure_pa;
+    EXPECT_TRUE(same) << "step " << n;
+    if (!same) break;
+    contacts += with.stats().contacts;
+  }
+  EXPECT_EQ(without.pairs_passed_over(), 0u);
+  return {with.pairs_passed_over(), contacts};
+}
+
+// The skip of pairs proven apart (World::set_skip_pairs_apart) against the plain step,
+// bit for bit after every step, on the golden world, on a scene of turning bodies and
+// rods whose tips sweep past or into squares, and on one of slow approaches and a body
+// moved by set_state into one it was proven apart from; on one thread and on two.
+TEST(World, SkippingPairsProvenApartChangesNoBit) {
+  const auto none = [](World&, int) {};
+  // Each scene passes over pairs, and touches (the contacts summed over the steps).
+  const SkipCounts golden = expect_skip_changes_no_bit(golden_world(), golden_world(), 600, none);
+  EXPECT_GT(golden.passed_over, 500u);
+  EXPECT_GT(golden.contacts, 4000);
+  const SkipCounts turned =
+      expect_skip_changes_no_bit(turning_world(), turning_world(), 1500, none);
+  EXPECT_GT(turned.passed_over, 300u);
+  EXPECT_GT(turned.contacts, 200);
+
+  const auto teleport = [](World& w, int n) {
+    if (n != 300) return;
+    const BodyId last = static_cast<BodyId>(w.body_count() - 1);
+    Pose p = w.pose(last);
+    const double yaw = std::numbers::pi / 6.0;
+    p.position -= Vec2{std::cos(yaw), std::sin(yaw)} * 0.3;  // from 0.25 m apart to 0.05 m in
+    w.set_state(last, p, {});
+  };
+  const SkipCounts approached =
+      expect_skip_changes_no_bit(approaching_world(), approaching_world(), 1500, teleport);
+  EXPECT_GT(approached.passed_over, 5'000u);
+  EXPECT_GT(approached.contacts, 50);
+
+  ThreadPool pool(2);
+  World threaded = golden_world();
+  threaded.set_task_runner(&pool, 0);
+  EXPECT_GT(expect_skip_changes_no_bit(std::move(threaded), golden_world(), 200, none).contacts,
+            300);
+}
+
 // A runner that says it has two threads, runs every task on the caller's, and counts
 // the runs it was handed.
 class CountingRunner final : public TaskRunner {
