@@ -6,7 +6,6 @@
 #include <cassert>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <new>
 #include <numbers>
 
@@ -23,14 +22,6 @@ namespace {
 using V2 = double __attribute__((vector_size(16)));
 using M2 = int64_t __attribute__((vector_size(16)));
 
-inline V2 load2(const double* p) {
-  V2 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-inline void store2(double* p, V2 v) {
-  std::memcpy(p, &v, sizeof v);
-}
 inline V2 sqrt2(V2 v) {
 #if defined(__SSE2__)
   return std::bit_cast<V2>(_mm_sqrt_pd(std::bit_cast<__m128d>(v)));
@@ -381,7 +372,7 @@ void World::for_body_chunks(F&& f) {
 // (|origin|_inf + 3 r), add_body's outline is within u r of its centroid plus the local
 // outline, and walls and fixed structures are never placed again.
 [[gnu::always_inline]] inline double World::travel_bound(BodyId i, BodyId j, double lever_m) const {
-  const V2 t = load2(&travel_[i].path_m) + load2(&travel_[j].path_m);
+  const V2 t = V2{travel_[i].path_m, travel_[i].turn} + V2{travel_[j].path_m, travel_[j].turn};
   return t[0] + lever_m * t[1];
 }
 
@@ -389,12 +380,15 @@ void World::for_body_chunks(F&& f) {
                                                      double sin_yaw) {
   PolygonFrame& f = frames_[b];
   // (|origin' - origin|, |R' - R|) in two lanes, each rounded up (see travel_bound).
-  const V2 dx = V2{origin.x, cos_yaw} - V2{f.origin.x, f.cos_yaw};
-  const V2 dy = V2{origin.y, sin_yaw} - V2{f.origin.y, f.sin_yaw};
-  const V2 moved = sqrt2(dx * dx + dy * dy) * (1.0 + 0x1p-47);
-  const V2 sum = load2(&travel_[b].path_m) + moved;
+  const V2 d_origin = V2{origin.x, origin.y} - V2{f.origin.x, f.origin.y};
+  const V2 d_turn = V2{cos_yaw, sin_yaw} - V2{f.cos_yaw, f.sin_yaw};
+  const V2 so = d_origin * d_origin;
+  const V2 st = d_turn * d_turn;
+  const V2 moved = sqrt2(V2{so[0], st[0]} + V2{so[1], st[1]}) * (1.0 + 0x1p-47);
   // The next double up (both are positive, or NaN, which stays NaN: then no skip).
-  store2(&travel_[b].path_m, std::bit_cast<V2>(std::bit_cast<M2>(sum) + 1));
+  const V2 sum =
+      std::bit_cast<V2>(std::bit_cast<M2>(V2{travel_[b].path_m, travel_[b].turn} + moved) + 1);
+  travel_[b] = {sum[0], sum[1]};
   f.origin = origin;
   f.cos_yaw = cos_yaw;
   f.sin_yaw = sin_yaw;
