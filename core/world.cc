@@ -232,6 +232,7 @@ int World::remove_floes(std::span<const uint8_t> remove) {
   history_count_ = kept;
   contact_count_ = 0;
   contact_runs_.clear();
+  memory_bodies_ = 0;  // the pairs' memories name bodies by their old indices
   // The body arrays were rebuilt: the contact sides' pointers are set again at the next
   // evaluation (the new vertex array could sit where a freed one was).
   contact_bodies_vertices_ = nullptr;
@@ -486,8 +487,7 @@ void World::compute_contact_forces() {
   const size_t candidates = broad_phase_.candidate_count();
   if (separating_edge_rebuilds_ != broad_phase_.rebuilds() ||
       separating_edge_.size() != candidates) {
-    separating_edge_.assign(candidates, 0);
-    apart_.assign(candidates, {});
+    carry_pair_memories();
     separating_edge_rebuilds_ = broad_phase_.rebuilds();
   }
   if (pairs_.size() < candidates) {
@@ -565,6 +565,35 @@ void World::compute_contact_forces() {
   history_keys_.swap(next_history_keys_);
   history_.swap(next_history_);
   history_count_ = count;
+}
+
+void World::carry_pair_memories() {
+  // The candidate lists before and after a rebuild are both sorted by pair: one merge
+  // finds each new candidate's old place, if it had one. A memory is about its pair and
+  // bodies alone (the separating-line byte is only a line to try first; the limit is
+  // the travel the two bodies may reach, which goes on being summed whatever the broad
+  // phase does), so it holds across a rebuild; not across a change of the bodies
+  // (remove_floes renumbers them, add_body adds one), after which every memory starts
+  // at 0.
+  const std::span<const BodyPair> now = broad_phase_.candidates();
+  next_separating_edge_.assign(now.size(), 0);
+  next_apart_.assign(now.size(), {});
+  if (memory_bodies_ == kind_.size()) {
+    size_t o = 0;
+    const size_t old_count = memory_pairs_.size();
+    for (size_t k = 0; k < now.size(); ++k) {
+      const uint64_t key = pair_key(now[k]);
+      while (o < old_count && pair_key(memory_pairs_[o]) < key) ++o;
+      if (o < old_count && pair_key(memory_pairs_[o]) == key) {
+        next_separating_edge_[k] = separating_edge_[o];
+        next_apart_[k] = apart_[o];
+      }
+    }
+  }
+  separating_edge_.swap(next_separating_edge_);
+  apart_.swap(next_apart_);
+  memory_pairs_.assign(now.begin(), now.end());
+  memory_bodies_ = kind_.size();
 }
 
 std::span<const ContactRecord> World::contacts() const {

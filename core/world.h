@@ -366,19 +366,26 @@ class World {
   std::vector<BodyPair> pairs_;
   std::vector<uint32_t> pair_places_;
   // Per place in the broad phase's candidate list: the clipper's memory of the pair's
-  // separating line (clip.h), from one step to the next; set to 0 at each rebuild of
-  // the list (separating_edge_rebuilds_ is the broad phase's rebuilds() it was set for).
-  // It changes no bit of any result, only what the clipper tries first.
+  // separating line (clip.h), from one step to the next; carried to the pair's new place
+  // at each rebuild of the list (carry_pair_memories; separating_edge_rebuilds_ is the
+  // broad phase's rebuilds() it was placed for). It changes no bit of any result, only
+  // what the clipper tries first.
   std::vector<uint8_t> separating_edge_;
   uint64_t separating_edge_rebuilds_ = 0;
-  // Per place, kept and reset with separating_edge_: a pair the clipper last proved apart
+  // The candidate list the memories are placed for, and the body count they were made
+  // with (0 after remove_floes: then they start again at 0).
+  std::vector<BodyPair> memory_pairs_;
+  size_t memory_bodies_ = 0;
+  std::vector<uint8_t> next_separating_edge_;  // scratch of carry_pair_memories
+  void carry_pair_memories();
+  // Per place, kept and carried with separating_edge_: a pair the clipper last proved apart
   // by the remembered line stays apart while its bodies' travel_bound stays below
   // limit_m (0: not proven); lever_m is the clipper's (clip.h, SeparationSlack).
   struct ApartMemory {
     double limit_m = 0.0;
     double lever_m = 0.0;
   };
-  std::vector<ApartMemory> apart_;
+  std::vector<ApartMemory> apart_, next_apart_;
   bool skip_pairs_apart_ = true;
   // The bound on the pair's travel that apart_ is compared with (world.cc).
   double travel_bound(BodyId i, BodyId j, double lever_m) const;

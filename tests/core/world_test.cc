@@ -730,8 +730,9 @@ World turning_world() {
 
 // Approaching: pairs of squares face to face (turned 30 degrees, so that their boxes
 // meet while they are apart) closing gaps of 1e-6 to 1 m at 1e-5 to 0.05 m/s, one of
-// each pair turning slowly; and two at rest 0.25 m apart, the second of which the test
-// moves by set_state 0.3 m into the first (within the broad phase's skin: no rebuild).
+// each pair turning slowly; a row of three (below); and two at rest 0.25 m apart, the
+// second of which the test moves by set_state 0.3 m into the first (within the broad
+// phase's skin: no rebuild).
 World approaching_world() {
   World world(still_water());
   const Vec2 o{-1.0e5, 3.0e4};
@@ -742,6 +743,16 @@ World approaching_world() {
   const double closing[] = {1e-5, 1e-4, 1e-3, 0.01, 0.05, 0.0};
   for (int k = 0; k < 6; ++k) {
     const Vec2 c = o + Vec2{30.0 * k, 0.0};
+    if (k == 5) {
+      // A row of three: the first two 1 m apart at rest, the third 0.01 m beyond the
+      // second and closing at 1e-4 m/s (touching after 100 s). When the test removes the
+      // world's first floe, the second and third take the first two's numbers: a memory
+      // carried over by number would pass over their contact.
+      const Vec2 r = c + Vec2{0.0, -40.0};
+      add_moving_floe(&world, placed(side8, r, yaw), {}, 0.0);
+      add_moving_floe(&world, placed(side8, r + u * 9.0, yaw), {}, 0.0);
+      add_moving_floe(&world, placed(side8, r + u * 17.01, yaw), u * -1e-4, 0.0);
+    }
     add_moving_floe(&world, placed(side8, c, yaw), u * (0.5 * closing[k]), 0.0);
     add_moving_floe(&world, placed(side8, c + u * (8.0 + gaps[k]), yaw), u * (-0.5 * closing[k]),
                     k == 5 ? 0.0 : 2e-4 * (k - 2));
@@ -796,6 +807,12 @@ TEST(World, SkippingPairsProvenApartChangesNoBit) {
   EXPECT_GT(turned.contacts, 200);
 
   const auto teleport = [](World& w, int n) {
+    if (n == 600) {
+      // Renumbers the floes after the first: memories of their pairs must not survive.
+      std::vector<uint8_t> remove(w.floe_count(), 0);
+      remove[0] = 1;
+      w.remove_floes(remove);
+    }
     if (n != 300) return;
     const BodyId last = static_cast<BodyId>(w.body_count() - 1);
     Pose p = w.pose(last);
