@@ -811,6 +811,25 @@ void ExpectRememberedEdgeSameBits(const FramedBody& p, const FramedBody& q, int*
   }
 }
 
+// Two outlines about the origin for the memory tests: a of size 0.5 to 500 m, a sliver
+// (flattened 10 to 1000 times) one time in four, and b 0.3 to 3 times its size, a
+// 64-gon one time in eight.
+struct TwoOutlines {
+  Poly la, lb;
+  double sa, sb;
+};
+TwoOutlines SliverOrPolygonBeside64Gon(Rng& rng) {
+  const double sa = rng.log_uniform(0.5, 500.0);
+  const double sb = sa * rng.log_uniform(0.3, 3.0);
+  Poly la = RandomConvex(rng, {0.0, 0.0}, sa, 3, 16);
+  if (rng.below(4) == 0) {
+    for (Vec2& v : la) v.y *= std::pow(10.0, rng.uniform(-3.0, -1.0));
+  }
+  Poly lb = rng.below(8) == 0 ? circle_polygon({0.0, 0.0}, sb, 64)
+                              : RandomConvex(rng, {0.0, 0.0}, sb, 3, 16);
+  return {std::move(la), std::move(lb), sa, sb};
+}
+
 TEST(ClipOverloads, RememberedSeparatingEdgeGivesThePlainResultBitForBit) {
   // Neighbours a signed gap apart as in the tests above (slivers and 64-gons among
   // them), both argument orders, every memory value: a remembered line is only a line
@@ -818,14 +837,7 @@ TEST(ClipOverloads, RememberedSeparatingEdgeGivesThePlainResultBitForBit) {
   Rng rng(2115);
   int apart = 0, touching = 0, boxed_apart = 0, set = 0, edges = 0;
   for (int i = 0; i < 3000; ++i) {
-    const double sa = rng.log_uniform(0.5, 500.0);
-    const double sb = sa * rng.log_uniform(0.3, 3.0);
-    Poly la = RandomConvex(rng, {0.0, 0.0}, sa, 3, 16);
-    if (rng.below(4) == 0) {
-      for (Vec2& v : la) v.y *= std::pow(10.0, rng.uniform(-3.0, -1.0));
-    }
-    const Poly lb = rng.below(8) == 0 ? circle_polygon({0.0, 0.0}, sb, 64)
-                                      : RandomConvex(rng, {0.0, 0.0}, sb, 3, 16);
+    const auto [la, lb, sa, sb] = SliverOrPolygonBeside64Gon(rng);
     const double far = rng.below(4) == 0 ? 1e5 : 1e3;
     const Vec2 ca{rng.uniform(-far, far), rng.uniform(-far, far)};
     const double ang = rng.uniform(0.0, 2.0 * kPi);
@@ -905,14 +917,7 @@ TEST(ClipOverloads, SeparationSlackKeepsAPairApartWhileItMovesLessThanTheSlack) 
   Rng rng(2117);
   int proved = 0, moves = 0, tight = 0;
   for (int i = 0; i < 3000; ++i) {
-    const double sa = rng.log_uniform(0.5, 500.0);
-    const double sb = sa * rng.log_uniform(0.3, 3.0);
-    Poly la = RandomConvex(rng, {0.0, 0.0}, sa, 3, 16);
-    if (rng.below(4) == 0) {
-      for (Vec2& v : la) v.y *= std::pow(10.0, rng.uniform(-3.0, -1.0));
-    }
-    const Poly lb = rng.below(8) == 0 ? circle_polygon({0.0, 0.0}, sb, 64)
-                                      : RandomConvex(rng, {0.0, 0.0}, sb, 3, 16);
+    const auto [la, lb, sa, sb] = SliverOrPolygonBeside64Gon(rng);
     const uint64_t where = rng.below(3);
     const double far = where == 0 ? 0.5 * (sa + sb) : where == 1 ? 1e3 : 1e5;
     const Vec2 ca{rng.uniform(-far, far), rng.uniform(-far, far)};
