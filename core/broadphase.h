@@ -95,7 +95,7 @@ class SkinBroadPhase {
   // [from, to) whose boxes overlap to `out`, in order, with their places in the
   // candidate list to `out_place`, and returns how many. Joined in order over
   // consecutive ranges covering [0, candidate_count()), the filtered pieces are
-  // find_pairs' pairs and pair_candidates(). `out` and `out_place` need room for
+  // find_pairs' pairs, with their places. `out` and `out_place` need room for
   // to - from elements: each candidate is written there before the test decides
   // whether the next one overwrites it.
   // REQUIRES: as find_pairs, and filter's boxes are update's.

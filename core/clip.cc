@@ -201,9 +201,9 @@ template <bool kChecked>
 // no pair origin. See the separating-line shortcut in clip_convex for the margin.
 constexpr double kSeparationMargin = 1e-10;
 constexpr double kSeparationTilt = 1e-13;
-// `most`, when not null, receives the greatest side value (of a proof; else anything).
+// `*most` receives the greatest side value (of a proof; else anything).
 [[gnu::always_inline]] inline bool wholly_outside(std::span<const Vec2> a, std::span<const Vec2> b,
-                                                  int j, double size, double* most = nullptr) {
+                                                  int j, double size, double* most) {
   const int na = static_cast<int>(a.size());
   const int nb = static_cast<int>(b.size());
   const V2 base = load2(&b[j].x);
@@ -221,7 +221,7 @@ constexpr double kSeparationTilt = 1e-13;
   if (pairs_end < na) side(na - 1, na - 1);  // an odd count takes the last vertex twice
   const double margin =
       size * (kSeparationMargin * (std::abs(dir[0]) + std::abs(dir[1])) + kSeparationTilt * size);
-  if (most != nullptr) *most = hi[1] > hi[0] ? hi[1] : hi[0];
+  *most = hi[1] > hi[0] ? hi[1] : hi[0];
   // A NaN side value fails the comparison: no shortcut.
   return lane_bits(hi < splat(-margin)) == 3u;
 }
@@ -343,8 +343,9 @@ static_assert(kMaxPolygonVertices < kNoEdgeOfB, "an edge's memory is 1 + its ind
 // else kNoEdgeOfB. Such a pair cost a whole clipping at every call; with a line
 // remembered it costs one test. A pair that no line of b proves apart (apart along an
 // edge of a only, or by less than the shortcut's margin) is marked so that it is not
-// searched again while the caller keeps the memory (World: until the next rebuild of
-// its candidate list).
+// searched again while the caller keeps the memory (World: until a body is added or
+// removed; it carries the memory to the pair's new place when its candidate list is
+// rebuilt).
 // `*most` is then the proof's greatest side value.
 [[gnu::noinline]] uint8_t separating_edge_of(std::span<const Vec2> a, std::span<const Vec2> b,
                                              double size, double* most) {

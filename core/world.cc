@@ -650,12 +650,13 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot, uint64
     // evaluate_contact in its halves: most candidates that get this far do not touch,
     // and for them nothing more is computed or written (no pair constants, no history
     // copy, no zeroed result). A stored history always has area_prev > 0.
+    // The slack is measured only for the skip (with it off, nothing of it is computed).
     SeparationSlack slack;
-    const Overlap o = contact_overlap(framed_polygons_[i], framed_polygons_[j],
-                                      old != nullptr && old->area_prev > 0.0,
-                                      &separating_edge_[pair_places_[p]], &slack);
+    const Overlap o = contact_overlap(
+        framed_polygons_[i], framed_polygons_[j], old != nullptr && old->area_prev > 0.0,
+        &separating_edge_[pair_places_[p]], skip_pairs_apart_ ? &slack : nullptr);
     apart.limit_m = 0.0;
-    if (slack.slack_m > 0.0 && skip_pairs_apart_) {
+    if (slack.slack_m > 0.0) {
       constexpr double k = kTravelRounding;
       apart.lever_m = slack.lever_m;
       apart.limit_m =

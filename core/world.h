@@ -254,7 +254,8 @@ class World {
   void predict_body(size_t b);
   void place_body(size_t b);  // outline, frame and box at the body's (predicted) pose
   void compute_contact_forces();
-  // Evaluates the candidates pairs_[begin, end): the touching ones' records, histories
+  // Evaluates the pairs pairs_[begin, end) (filtered there from the candidates of the
+  // same places by the caller's chunk): the touching ones' records, histories
   // and keys go to the slots from `first_slot` (<= begin) on, in pair order; returns how
   // many. kAccumulate: also adds each to the sums (accumulate_contact) as it goes.
   // `*passed_over` is how many of them the skip of pairs proven apart passed over.

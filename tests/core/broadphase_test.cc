@@ -482,25 +482,28 @@ TEST(SkinBroadPhase, EqualsGridAndBruteForceOnEveryStepOfAMovingPack) {
 // ANDed, update() given the answer, filter() run over consecutive ranges of the
 // candidates and the pieces joined in order. Each step's pairs and places are the brute
 // force's, including a step where one body jumps (only its range's keeps() sees it), a
-// step where a mark changes while every box is kept, and one with fewer bodies.
+// step where a mark changes while every box is kept, and one with fewer bodies. The
+// pieces are filtered last first, each into its own slots, as threads may take them in
+// any order: a piece's result must not depend on which ran before it.
 std::vector<BodyPair> pieces(const SkinBroadPhase& skin, const Field& f, std::size_t piece,
                              std::vector<uint32_t>* places) {
   const std::size_t count = skin.candidate_count();
-  std::vector<BodyPair> pairs(count);
-  places->assign(count, 0);
-  std::size_t kept = 0;
-  for (std::size_t from = 0; from < count; from += piece) {
-    std::vector<BodyPair> part(piece);
-    std::vector<uint32_t> part_places(piece);
-    const std::size_t n =
-        skin.filter(f.boxes, from, std::min(count, from + piece), part.data(), part_places.data());
-    std::copy(part.begin(), part.begin() + static_cast<std::ptrdiff_t>(n), pairs.begin() + kept);
-    std::copy(part_places.begin(), part_places.begin() + static_cast<std::ptrdiff_t>(n),
-              places->begin() + kept);
-    kept += n;
+  const std::size_t parts = (count + piece - 1) / piece;
+  std::vector<std::vector<BodyPair>> part(parts, std::vector<BodyPair>(piece));
+  std::vector<std::vector<uint32_t>> part_places(parts, std::vector<uint32_t>(piece));
+  for (std::size_t p = parts; p-- > 0;) {
+    const std::size_t from = p * piece;
+    const std::size_t n = skin.filter(f.boxes, from, std::min(count, from + piece), part[p].data(),
+                                      part_places[p].data());
+    part[p].resize(n);
+    part_places[p].resize(n);
   }
-  pairs.resize(kept);
-  places->resize(kept);
+  std::vector<BodyPair> pairs;
+  places->clear();
+  for (std::size_t p = 0; p < parts; ++p) {
+    pairs.insert(pairs.end(), part[p].begin(), part[p].end());
+    places->insert(places->end(), part_places[p].begin(), part_places[p].end());
+  }
   return pairs;
 }
 
@@ -540,11 +543,14 @@ TEST(SkinBroadPhase, RangesOfKeepsAndFilterGiveTheBruteForcePairs) {
     for (std::size_t k = 0; k < got.size(); ++k) ASSERT_EQ(skin.candidates()[places[k]], got[k]);
   }
   EXPECT_GT(rebuilds_seen, 2u);
-  // Fewer bodies than at the last rebuild: a range past the kept boxes is not kept.
+  // A range past the boxes of the last rebuild is not kept.
+  EXPECT_FALSE(skin.keeps(moving.field.boxes, 0, moving.field.boxes.size() + 1));
+  // Fewer bodies than at the last rebuild: every box left is kept, and update() itself
+  // sees that the count changed.
   Field fewer = moving.field;
   fewer.boxes.pop_back();
   fewer.is_large.pop_back();
-  EXPECT_FALSE(skin.keeps(moving.field.boxes, 0, moving.field.boxes.size() + 1));
+  EXPECT_TRUE(kept_in_ranges(skin, fewer, 256));
   const uint64_t before = skin.rebuilds();
   skin.update(fewer.boxes, fewer.is_large, kept_in_ranges(skin, fewer, 256));
   EXPECT_EQ(skin.rebuilds(), before + 1);
@@ -569,6 +575,11 @@ TEST(SkinBroadPhase, APairKeepsItsPlaceUntilARebuild) {
     const std::vector<BodyPair> got = pieces(skin, f, skin.candidate_count() + 1, &places);
     ASSERT_EQ(pieces(skin, f, 8192, &other_places), got) << "step " << step;
     ASSERT_EQ(other_places, places) << "step " << step;
+    for (std::size_t k = 0; k < got.size(); ++k) ASSERT_EQ(skin.candidates()[places[k]], got[k]);
+    // The brute force on a few steps (it is quadratic in the 4,000 bodies).
+    if (step % 13 == 0) {
+      ASSERT_EQ(got, find_pairs_brute_force(f.boxes, f.is_large)) << "step " << step;
+    }
     if (skin.rebuilds() != rebuilds) {
       place_of.clear();
       rebuilds = skin.rebuilds();

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/parallel.h"
 #include "core/run.h"
 #include "core/threads/thread_pool.h"
+#include "core/world.h"
 #include "support/moored_scenarios.h"
 
 namespace icedem {
@@ -109,18 +111,41 @@ TEST(ScenarioMoored, ShortKullukRunHasLoadsAndOffsetsAndRepeatsExactly) {
   }
 }
 
+// A ThreadPool of two that counts the pieces of work handed to it: a world of fewer
+// than World::kMinThreadedBodies bodies steps on the calling thread whatever runner it
+// has, so a test of the threaded path must see that the run did spread.
+class CountingPool final : public TaskRunner {
+ public:
+  size_t concurrency() const override { return pool_.concurrency(); }
+  void run(size_t tasks, TaskFunction f) override {
+    ++runs;
+    pool_.run(tasks, f);
+  }
+  int runs = 0;
+
+ private:
+  ThreadPool pool_{2};
+};
+
 // numerics.threads changes how a run is computed, never what: a moored run in ice on
-// two threads has the one-thread run's summary and series, bit for bit.
+// two threads has the one-thread run's summary and series, bit for bit. The field is
+// large enough (about 14,800 floes of 15 m) for the step to spread, and short (4 s,
+// the ice starting 1 m from the floater) so that it still meets the floater.
 TEST(ScenarioMoored, TwoThreadsGiveTheOneThreadSummaryAndSeries) {
-  Scenario s = test::small_field_moored(400.0, 150.0);
+  Scenario s = test::small_field_moored(1500.0, 4.0);
   s.ice.concentration = 0.8;
+  s.ice.mean_floe_size_m = 15.0;
+  s.layout.upstream_gap_m = 1.0;
   s.output.frames = 0;
-  ThreadPool one(1), two(2);
+  ThreadPool one(1);
+  CountingPool two;
   Result<RunResult> a = run_scenario(s, nullptr, &one);
   Result<RunResult> b = run_scenario(s, nullptr, &two);
   ASSERT_TRUE(a.ok()) << a.status().ToString();
   ASSERT_TRUE(b.ok()) << b.status().ToString();
-  EXPECT_GT(a->summary.ice_load->max, 0.0);  // the floater met the ice
+  EXPECT_GE(a->summary.ice_field->floes, static_cast<int>(World::kMinThreadedBodies));
+  EXPECT_GT(two.runs, static_cast<int>(a->summary.numerics.steps));  // it did spread
+  EXPECT_GT(a->summary.ice_load->max, 0.0);                          // the floater met the ice
   EXPECT_EQ(a->summary.ice_load->max, b->summary.ice_load->max);
   EXPECT_EQ(a->summary.ice_load->mean, b->summary.ice_load->mean);
   EXPECT_EQ(a->summary.mooring_load->p99, b->summary.mooring_load->p99);

@@ -781,6 +781,7 @@ SkipCounts expect_skip_changes_no_bit(World with, World without, int steps, cons
     const bool same = hash_poses(with) == hash_poses(without) &&
                       contact_list(with) == contact_list(without) &&
                       with.contact_load(0).force.x == without.contact_load(0).force.x &&
+                      with.contact_load(0).force.y == without.contact_load(0).force.y &&
                       with.contact_load(0).moment == without.contact_load(0).moment &&
                       with.stats().max_pressure_pa == without.stats().max_pressure_pa;
     EXPECT_TRUE(same) << "step " << n;

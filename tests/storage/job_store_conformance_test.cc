@@ -949,12 +949,19 @@ TEST_P(JobStoreConformance, EmptyTagsAreStoredAsTheEmptyList) {
   ASSERT_EQ(rows->size(), 2u);
   for (const auto& row : *rows) EXPECT_EQ(get(row.job_id).tags_json, "[]");
 
+  // The filter by tag reads the stored lists as JSON: it finds the one job tagged "c"
+  // among them, and none of the untagged.
+  NewJob tagged = new_job(R"({"type":"moored"})");
+  tagged.tags_json = R"(["c"])";
+  auto t = store_->create(tagged);
+  ASSERT_TRUE(t.ok()) << t.status().message();
   ListQuery by_tag;
   by_tag.tag = "c";
   by_tag.limit = 100;
   auto page = store_->list(by_tag);
   ASSERT_TRUE(page.ok()) << page.status().message();
-  EXPECT_EQ(page->jobs.size(), 0u);
+  ASSERT_EQ(page->jobs.size(), 1u);
+  EXPECT_EQ(page->jobs[0].id, t->job.id);
 }
 
 TEST_P(JobStoreConformance, AStudyTheQueueCannotHoldIsRefusedWholeAndStoresNothing) {
