@@ -211,27 +211,39 @@ TEST(References, BandsHoldThePapersOwnNumbers) {
   for (const PeakReference& p : r.peaks.cases) EXPECT_LT(p.paper_band_n.lo, p.paper_band_n.hi);
 }
 
-TEST(References, JsonHoldsTheTable) {
+// The published numbers of docs/model.md §6, typed here from the paper and the Kulluk
+// data rather than read back from validation/references.json, so that a mistyped number
+// in the file fails. (The tolerances and bands of the checks are the project's own
+// choice, stated in docs/validation.md; FileHoldsExactlyTheTable covers their keys.)
+TEST(References, TheTableHoldsThePublishedNumbers) {
   const References& r = references();
-  const nlohmann::json j = references_json();
-  ASSERT_EQ(j["impact"]["moduli"].size(), r.impact.moduli.size());
-  for (size_t i = 0; i < r.impact.moduli.size(); ++i) {
-    EXPECT_EQ(j["impact"]["moduli"][i]["elastic_modulus_pa"],
-              r.impact.moduli[i].elastic_modulus_pa);
-    EXPECT_EQ(j["impact"]["moduli"][i]["paper_coefficient"], r.impact.moduli[i].paper_coefficient);
+  EXPECT_EQ(r.impact.timco_mean_coefficient, 61.7);  // Timco (2011)
+  EXPECT_EQ(r.impact.timco_upper_coefficient, 388.0);
+  EXPECT_EQ(r.impact.exponent, 0.532);
+  ASSERT_EQ(r.impact.moduli.size(), 3u);  // Fig. 6 at 1, 10 and 100 MPa
+  const double moduli_pa[] = {1e6, 1e7, 1e8}, fig6[] = {75.8, 165.7, 357.3};
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(r.impact.moduli[i].elastic_modulus_pa, moduli_pa[i]);
+    EXPECT_EQ(r.impact.moduli[i].paper_coefficient, fig6[i]);
   }
-  EXPECT_EQ(j["impact"]["tolerance"], r.impact.tolerance);
-  EXPECT_EQ(j["impact"]["growth_band"],
-            nlohmann::json::array({r.impact.growth_band.lo, r.impact.growth_band.hi}));
-  EXPECT_EQ(j["free_decay"]["period_tolerance"], r.free_decay.period_tolerance);
-  EXPECT_EQ(j["free_decay"]["damping_tolerance"], r.free_decay.damping_tolerance);
-  EXPECT_EQ(j["peaks"]["seeds"], nlohmann::json(r.peaks.seeds));
-  ASSERT_EQ(j["peaks"]["cases"].size(), r.peaks.cases.size());
-  for (size_t i = 0; i < r.peaks.cases.size(); ++i) {
-    EXPECT_EQ(j["peaks"]["cases"][i]["paper_band_n"],
-              nlohmann::json::array(
-                  {r.peaks.cases[i].paper_band_n.lo, r.peaks.cases[i].paper_band_n.hi}));
+  ASSERT_EQ(r.towed.cases.size(), 3u);  // the HSVA concentrations and mean floe sizes
+  const double c[] = {0.40, 0.71, 0.86}, size_m[] = {40.3, 41.8, 43.7};
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(r.towed.cases[i].concentration, c[i]);
+    EXPECT_EQ(r.towed.cases[i].mean_floe_size_m, size_m[i]);
   }
+  EXPECT_EQ(r.free_decay.paper_period_s, 18.78);
+  EXPECT_EQ(r.free_decay.paper_damping_ratio, 0.04);
+  EXPECT_EQ(r.free_decay.published_kx_n_m, 3.13e6);
+  EXPECT_EQ(r.free_decay.published_krot_nm_rad, 6.35e8);
+  EXPECT_EQ(r.free_decay.published_yaw_inertia_kg_m2, 1.64e9);
+  ASSERT_EQ(r.peaks.cases.size(), 2u);  // Fig. 15: 0.5-0.7 MN at 20%, 1.5-2 MN at 90%
+  EXPECT_EQ(r.peaks.cases[0].concentration, 0.2);
+  EXPECT_EQ(r.peaks.cases[0].paper_band_n.lo, 0.5e6);
+  EXPECT_EQ(r.peaks.cases[0].paper_band_n.hi, 0.7e6);
+  EXPECT_EQ(r.peaks.cases[1].concentration, 0.9);
+  EXPECT_EQ(r.peaks.cases[1].paper_band_n.lo, 1.5e6);
+  EXPECT_EQ(r.peaks.cases[1].paper_band_n.hi, 2.0e6);
 }
 
 TEST(References, FileHoldsExactlyTheTable) {
