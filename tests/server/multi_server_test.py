@@ -304,18 +304,27 @@ def main():
         def killer():
             # Once a third of the jobs are in and s2 has runs going (its workers are busy
             # while the queue is long): kill it, and read what it held from the store.
+            # s2 is stopped (SIGSTOP) before the store is read, so that what it holds
+            # cannot change between the read and the kill: a short job read as running
+            # could otherwise finish in between, and the server would die holding nothing
+            # (the CI run of 2aeac43 failed so). While it holds nothing it is let go on.
             while len(accepted) < JOBS // 3:
                 time.sleep(0.02)
+            s2 = servers[1].proc
             deadline = time.monotonic() + 20
             while True:
-                rows = pg.sql("SELECT count(*) FROM jobs WHERE status = 'running' "
+                s2.send_signal(signal.SIGSTOP)
+                held = pg.sql("SELECT count(*) FROM jobs WHERE status = 'running' "
                               "AND lease_owner LIKE 's2/%'")
-                if int(rows[0][0]) > 0 or time.monotonic() > deadline:
+                if int(held[0][0]) > 0 or time.monotonic() > deadline:
                     break
+                s2.send_signal(signal.SIGCONT)
                 time.sleep(0.05)
-            servers[1].proc.send_signal(signal.SIGKILL)
-            servers[1].proc.wait()
+            s2.send_signal(signal.SIGKILL)
+            s2.wait()
             killed["at"] = time.time()
+            # Read again after the kill: a commit s2 had already sent when it was stopped
+            # may still land, and only what stays running was stranded.
             killed["jobs"] = {int(r[0]): r[1] for r in pg.sql(
                 "SELECT id, lease_expiry FROM jobs WHERE status = 'running' "
                 "AND lease_owner LIKE 's2/%'")}
