@@ -87,7 +87,8 @@ Result<std::vector<int>> select_channels(const Series& series, const SeriesQuery
     if (c < 0) {
       std::string known;
       for (const auto& ch : series.channels) known += (known.empty() ? "" : ", ") + ch;
-      return Status::InvalidArgument("unknown channel \"" + name + "\" (channels: " + known + ")");
+      return Status::InvalidArgument("names an unknown channel \"" + name +
+                                     "\" (this job's channels: " + known + ")");
     }
     out.push_back(c);
   }

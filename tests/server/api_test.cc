@@ -78,7 +78,13 @@ TEST(JobApi, SubmitRunAndReadEveryResult) {
   EXPECT_EQ(frame->get_header_value("Content-Type"), "image/svg+xml");
   EXPECT_EQ(frame->body.rfind("<svg", 0), 0u);
   expect_problem(c.Get(("/v1/jobs/" + id + "/frames/7.svg").c_str()), 404, "not-found");
-  expect_problem(c.Get(("/v1/jobs/" + id + "/series?channels=nope").c_str()), 400, "invalid-query");
+  const auto unknown = c.Get(("/v1/jobs/" + id + "/series?channels=nope").c_str());
+  expect_problem(unknown, 400, "invalid-query");
+  // The detail reads as a sentence about the parameter: its name, then the rule.
+  EXPECT_EQ(json::parse(unknown->body)["detail"].get<std::string>().rfind(
+                "channels names an unknown channel \"nope\" (this job's channels: t_s, ", 0),
+            0u)
+      << unknown->body;
   expect_problem(c.Get(("/v1/jobs/" + id + "/series?every=0").c_str()), 400, "invalid-query");
   // A finished job cannot be dismissed.
   expect_problem(c.Delete(("/v1/jobs/" + id).c_str()), 409, "job-finished");
