@@ -20,29 +20,16 @@ inline void cpu_relax() {
 #endif
 }
 
-constexpr uint64_t kIndexBits = 20, kTaskBits = 20;
-constexpr uint64_t kFieldMask = (uint64_t{1} << kIndexBits) - 1;
-static_assert(kIndexBits == kTaskBits);
-
-uint64_t generation_of(uint64_t c) {
-  return c >> (kIndexBits + kTaskBits);
-}
-uint64_t tasks_of(uint64_t c) {
-  return (c >> kIndexBits) & kFieldMask;
-}
-uint64_t index_of(uint64_t c) {
-  return c & kFieldMask;
-}
-bool has_work(uint64_t c) {
-  return index_of(c) < tasks_of(c);
-}
+// Set in open_[t] once task t of the generation it holds has been claimed (generations
+// count runs and stay far below 2^63).
+constexpr uint64_t kTaken = uint64_t{1} << 63;
 
 }  // namespace
 
 ThreadPool::ThreadPool(size_t threads) {
   assert(threads >= 1);
   workers_.reserve(threads - 1);
-  for (size_t k = 1; k < threads; ++k) workers_.emplace_back([this] { worker_loop(); });
+  for (size_t k = 1; k < threads; ++k) workers_.emplace_back([this, k] { worker_loop(k); });
 }
 
 ThreadPool::~ThreadPool() {
@@ -51,26 +38,33 @@ ThreadPool::~ThreadPool() {
   for (std::thread& w : workers_) w.join();
 }
 
-// The cursor holds the generation, the task count and the next task of the current
-// run in one word, so that a task is claimed by one compare-and-swap that also proves
-// the run is still the one the claimer read the job of: a worker late from an old run
-// can never take a task of a new one. The job pointer of generation g lives in
-// jobs_[g % 2], written before the cursor publishes g and rewritten only by g + 2,
-// which cannot start before every task of g has been claimed.
-bool ThreadPool::claim_and_run() {
-  uint64_t c = cursor_.load(std::memory_order_acquire);
-  for (;;) {
-    if (!has_work(c)) return false;
-    const TaskFunction* job = jobs_[generation_of(c) & 1].load(std::memory_order_acquire);
-    if (cursor_.compare_exchange_weak(c, c + 1, std::memory_order_acq_rel,
-                                      std::memory_order_acquire)) {
-      (*job)(static_cast<size_t>(index_of(c)));
-      // The task's writes happen before run() sees the count (sequentially consistent,
-      // as the sleep protocol below needs).
-      done_.fetch_add(1);
-      if (waiting_.load() != 0) notify();
-      return true;
+// A task of run g is claimed by one compare-and-swap of its slot from g (open in g) to
+// g | kTaken, which also proves that g is still the current run: run() writes g into
+// the slots of g's tasks before it publishes g, and a run is over only when each of its
+// tasks has been claimed (and has returned). So a thread late from an old run, or one
+// that read a later run's job or count, can never take a task it did not read the job
+// of: its expected value is no longer (or never was) in the slot, and generations are
+// never reused. The job of g lives in jobs_[g % 2], rewritten only by g + 2, which
+// cannot start while a task of g is open.
+void ThreadPool::claim_and_run(uint64_t generation, size_t self) {
+  const size_t count = counts_[generation & 1].load(std::memory_order_acquire);
+  const TaskFunction* job = jobs_[generation & 1].load(std::memory_order_acquire);
+  // Own block first, then on round the others' (a thread that is done early helps the
+  // next block; one descheduled leaves its block to the rest).
+  const size_t first = self * count / concurrency();
+  for (size_t k = 0; k < count; ++k) {
+    const size_t t = first + k < count ? first + k : first + k - count;
+    uint64_t expected = generation;
+    if (open_[t].load(std::memory_order_relaxed) != expected ||
+        !open_[t].compare_exchange_strong(expected, generation | kTaken, std::memory_order_acq_rel,
+                                          std::memory_order_relaxed)) {
+      continue;
     }
+    (*job)(t);
+    // The task's writes happen before run() sees the count (sequentially consistent,
+    // as the sleep protocol below needs).
+    done_.fetch_add(1);
+    if (waiting_.load() != 0) notify();
   }
 }
 
@@ -79,29 +73,37 @@ void ThreadPool::notify() {
   wake_.notify_all();
 }
 
-void ThreadPool::worker_loop() {
+// No wake-up is lost: a sleeper counts itself in waiting_ before it looks at the
+// condition, and whoever changes it (run() publishing a generation, a task counting
+// itself done, the destructor) does so before it looks at waiting_ (both sequentially
+// consistent), so one of the two sees the other.
+template <class Ready>
+void ThreadPool::await(Ready ready) {
+  for (int k = 0; k < kSpinIterations + kYieldIterations; ++k) {
+    if (ready()) return;
+    if (k < kSpinIterations) {
+      cpu_relax();
+    } else {
+      std::this_thread::yield();
+    }
+  }
+  std::unique_lock<std::mutex> lock(mutex_);
+  waiting_.fetch_add(1);
+  while (!ready()) wake_.wait(lock);
+  waiting_.fetch_sub(1);
+}
+
+void ThreadPool::worker_loop(size_t self) {
+  uint64_t seen = 0;
   for (;;) {
-    if (claim_and_run()) continue;
-    // Nothing to take: wait for a new run (the cursor changes) or the stop.
-    const uint64_t seen = cursor_.load(std::memory_order_acquire);
-    bool changed = false;
-    for (int k = 0; k < kSpinIterations + kYieldIterations && !changed; ++k) {
-      if (k < kSpinIterations) {
-        cpu_relax();
-      } else {
-        std::this_thread::yield();
-      }
-      changed = cursor_.load(std::memory_order_acquire) != seen || stop_.load();
+    const uint64_t now = published_.load(std::memory_order_acquire);
+    if (now != seen) {
+      claim_and_run(now, self);
+      seen = now;
+      continue;
     }
-    if (!changed) {
-      // No wake-up is lost: a sleeper counts itself in waiting_ before it looks at the
-      // cursor, and run() moves the cursor before it looks at waiting_ (both
-      // sequentially consistent), so one of the two sees the other.
-      std::unique_lock<std::mutex> lock(mutex_);
-      waiting_.fetch_add(1);
-      while (cursor_.load() == seen && !stop_.load()) wake_.wait(lock);
-      waiting_.fetch_sub(1);
-    }
+    // Nothing to take: wait for a new run or the stop.
+    await([&] { return published_.load() != seen || stop_.load(); });
     if (stop_.load()) return;
   }
 }
@@ -111,30 +113,20 @@ void ThreadPool::run(size_t tasks, TaskFunction f) {
     for (size_t t = 0; t < tasks; ++t) f(t);
     return;
   }
-  // More tasks than the cursor's field holds: in several runs.
-  constexpr size_t kMaxTasks = kFieldMask;
   for (size_t first = 0; first < tasks; first += kMaxTasks) {
     const size_t count = std::min(kMaxTasks, tasks - first);
     auto shifted = [&](size_t t) { f(first + t); };
     const TaskFunction part = shifted;
-    ++generation_;
-    jobs_[generation_ & 1].store(&part, std::memory_order_release);
+    const uint64_t g = ++generation_;
+    jobs_[g & 1].store(&part, std::memory_order_relaxed);
+    counts_[g & 1].store(count, std::memory_order_relaxed);
+    for (size_t t = 0; t < count; ++t) open_[t].store(g, std::memory_order_relaxed);
     done_.store(0, std::memory_order_relaxed);
-    cursor_.store(((generation_ & kFieldMask) << (kIndexBits + kTaskBits)) |
-                  (uint64_t{count} << kIndexBits));
+    published_.store(g);
     if (waiting_.load() != 0) notify();
-    while (claim_and_run()) {
-    }
-    // The others' last tasks: spin, then sleep until the last one says it is done.
-    for (int k = 0; k < kSpinIterations && done_.load(std::memory_order_acquire) != count; ++k) {
-      cpu_relax();
-    }
-    if (done_.load(std::memory_order_acquire) != count) {
-      std::unique_lock<std::mutex> lock(mutex_);
-      waiting_.fetch_add(1);
-      while (done_.load() != count) wake_.wait(lock);
-      waiting_.fetch_sub(1);
-    }
+    claim_and_run(g, 0);
+    // The others' last tasks.
+    await([&] { return done_.load() == count; });
   }
 }
 

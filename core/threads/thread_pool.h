@@ -2,11 +2,19 @@
 // callers of World (icedem run, the service's workers); World itself never starts one.
 //
 // ThreadPool(n) runs tasks on n threads: the caller of run() and n - 1 workers started
-// by the constructor and joined by the destructor. Tasks are claimed one at a time
-// from a shared cursor, so a slow or descheduled thread takes fewer, and run() waits
-// only for tasks, never for a worker that has not woken up (on a loaded machine the
-// caller may well run every task itself). A step calls run() thousands of times a
-// second, so an idle worker first spins briefly, then yields, and only then sleeps.
+// by the constructor and joined by the destructor. Tasks are claimed one at a time, so
+// a slow or descheduled thread takes fewer, and run() waits only for tasks, never for
+// a worker that has not woken up (on a loaded machine the caller may well run every
+// task itself). A step calls run() thousands of times a second, so an idle worker
+// first spins briefly, then yields, and only then sleeps.
+//
+// Each thread first claims the tasks of its own block (thread k of n: tasks
+// [k * tasks / n, (k + 1) * tasks / n), the caller being thread 0), in order, and only
+// then what is left of the others' blocks. So when the runs of a step split the same
+// data the same way (bodies 0..N in chunks, and the contacts sorted by their first
+// body), each thread keeps working on the same part of it from one run to the next,
+// and the data stays in its core's cache instead of moving between the cores. Which
+// thread runs a task is still a matter of timing: results must not depend on it.
 //
 // Thread safety: run() from one thread at a time.
 #pragma once
@@ -35,20 +43,35 @@ class ThreadPool final : public TaskRunner {
   void run(size_t tasks, TaskFunction f) override;
 
  private:
-  // Takes and runs one task of the current run; false when none is left.
-  bool claim_and_run();
-  void worker_loop();
+  // Tasks of one run() at most; more are run in several.
+  static constexpr size_t kMaxTasks = 256;
+  // Takes and runs the tasks of run `generation` that are still open, its own block
+  // first (thread `self`); returns when none is left to take.
+  void claim_and_run(uint64_t generation, size_t self);
+  void worker_loop(size_t self);
+  // Returns once ready() holds: spins briefly, then yields, then sleeps until notify().
+  template <class Ready>
+  void await(Ready ready);
   void notify();
 
   std::vector<std::thread> workers_;
   uint64_t generation_ = 0;  // of the last run() (its caller's thread only)
-  // The current run: generation (top bits), task count, next task (claim_and_run).
-  std::atomic<uint64_t> cursor_{0};
-  std::atomic<const TaskFunction*> jobs_[2] = {nullptr, nullptr};
-  std::atomic<size_t> done_{0};  // tasks of the current run that have returned
+  // What a waiting worker reads in its spin loop, on a cache line of its own: a line
+  // that a run writes while workers spin on it moves between the cores at every write,
+  // and it cost the caller a third of its speed (measured, docs/performance.md).
+  // published_ is the current run's generation (never reused: 64 bits).
+  alignas(64) std::atomic<uint64_t> published_{0};
   std::atomic<bool> stop_{false};
+  // Per generation parity, the run's job and task count (written once a run).
+  alignas(64) std::atomic<const TaskFunction*> jobs_[2] = {nullptr, nullptr};
+  std::atomic<size_t> counts_[2] = {0, 0};
+  // Tasks of the current run that have returned (what the caller of run() waits on).
+  alignas(64) std::atomic<size_t> done_{0};
+  // Per task: the generation in which it is open, or that generation with kTaken set
+  // once a thread has claimed it (claim_and_run).
+  alignas(64) std::atomic<uint64_t> open_[kMaxTasks] = {};
   // Where a thread that has waited long enough sleeps, and how many do.
-  std::mutex mutex_;
+  alignas(64) std::mutex mutex_;
   std::condition_variable wake_;
   std::atomic<int> waiting_{0};
 };

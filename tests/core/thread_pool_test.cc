@@ -59,6 +59,40 @@ TEST(ThreadPool, TwoThreadsRunTasksAtTheSameTime) {
   EXPECT_EQ(met.load(), 2);
 }
 
+// Each thread takes its own block of a run's tasks first (thread k of n: tasks
+// [k * tasks / n, (k + 1) * tasks / n), the caller being thread 0), so that runs that
+// split the same data alike keep each part on one core. With as many tasks as threads,
+// each waiting until all have started, no thread can take a second task before every
+// thread has taken its first, and each one's first try is its own task: so task 0 runs
+// on the caller and tasks 1..3 on three different workers, every run alike. (A pool
+// that handed tasks out in claim order would give the caller whichever it reached.)
+TEST(ThreadPool, EachThreadTakesItsOwnBlockFirst) {
+  constexpr size_t kThreads = 4;
+  ThreadPool pool(kThreads);
+  const std::thread::id caller = std::this_thread::get_id();
+  std::vector<std::thread::id> first_runner;
+  for (int round = 0; round < 20; ++round) {
+    std::vector<std::thread::id> runner(kThreads);
+    std::atomic<size_t> started{0};
+    pool.run(kThreads, [&](size_t t) {
+      runner[t] = std::this_thread::get_id();
+      started.fetch_add(1);
+      const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+      while (started.load() < kThreads && std::chrono::steady_clock::now() < give_up) {
+        std::this_thread::yield();
+      }
+    });
+    ASSERT_EQ(started.load(), kThreads);
+    EXPECT_EQ(runner[0], caller) << "round " << round;
+    for (size_t a = 0; a < kThreads; ++a) {
+      for (size_t b = a + 1; b < kThreads; ++b) EXPECT_NE(runner[a], runner[b]) << a << " " << b;
+    }
+    // The same worker runs the same task in every round.
+    if (round == 0) first_runner = runner;
+    EXPECT_EQ(runner, first_runner) << "round " << round;
+  }
+}
+
 TEST(SerialTaskRunner, RunsTheTasksInOrderOnTheCallingThread) {
   SerialTaskRunner serial;
   EXPECT_EQ(serial.concurrency(), 1u);
