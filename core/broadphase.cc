@@ -385,8 +385,16 @@ template <bool kPlaces>
 std::size_t SkinBroadPhase::filter_into(std::span<const Aabb> boxes, std::size_t from,
                                         std::size_t to, BodyPair* out, uint32_t* out_place) const {
   std::size_t kept = 0;
+  // The second body of a pair is anywhere among the bodies (the first ones come in order):
+  // its box is asked for kPrefetchAhead candidates before it is tested, so that the
+  // loads of a large field overlap instead of waiting on memory one by one (a hint:
+  // nothing read or written changes).
+  constexpr std::size_t kPrefetchAhead = 24;
+  const std::size_t prefetch_to =
+      std::min(to, candidates_.size() - std::min(candidates_.size(), kPrefetchAhead));
   for (std::size_t k = from; k < to; ++k) {
     const BodyPair p = candidates_[k];
+    if (k < prefetch_to) __builtin_prefetch(&boxes[candidates_[k + kPrefetchAhead].second]);
     out[kept] = p;
     if constexpr (kPlaces) out_place[kept] = static_cast<uint32_t>(k);
     kept += overlap_flag(boxes[p.first], boxes[p.second]);

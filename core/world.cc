@@ -623,19 +623,39 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot, uint64
                                                                 pair_key(pairs_[begin])) -
                                                old_keys)
                          : old_count;
-  size_t count = first_slot;
-  uint64_t passed = 0;
+  // Two passes. The first drops the pairs the skip passes over, keeping the others in
+  // order in the same slots (pairs_, pair_places_ from `begin`): a pair's memory is
+  // changed only by its own evaluation, and the travels not at all during the contacts,
+  // so the test gives the same answer in a pass of its own. The second evaluates the
+  // rest. Apart, each pass asks for what it will read a few pairs ahead (a hint: the
+  // second bodies of a large field are anywhere in memory, and a pass that waited on
+  // each in turn, after a branch that is hard to predict, is bound by memory latency).
+  constexpr size_t kPrefetchAhead = 16;
+  size_t live_end = begin;
   for (size_t p = begin; p < end; ++p) {
-    const BodyPair& pair = pairs_[p];
-    const BodyId i = pair.first, j = pair.second;
+    if (p + kPrefetchAhead < end) __builtin_prefetch(&travel_[pairs_[p + kPrefetchAhead].second]);
+    const BodyPair pair = pairs_[p];
+    const uint32_t place = pair_places_[p];
     // Proven apart at an earlier step with a slack the bodies have not moved through
     // since: a call would find it apart by its remembered line and change nothing (see
     // travel_bound). Most neighbours of a dense pack are passed over here.
-    ApartMemory& apart = apart_[pair_places_[p]];
-    if (travel_bound(i, j, apart.lever_m) < apart.limit_m) {
-      ++passed;
-      continue;
+    const ApartMemory& apart = apart_[place];
+    pairs_[live_end] = pair;
+    pair_places_[live_end] = place;
+    live_end += travel_bound(pair.first, pair.second, apart.lever_m) < apart.limit_m ? 0 : 1;
+  }
+  const uint64_t passed = (end - begin) - (live_end - begin);
+  size_t count = first_slot;
+  for (size_t p = begin; p < live_end; ++p) {
+    if (p + kPrefetchAhead < live_end) {
+      const BodyPair ahead = pairs_[p + kPrefetchAhead];
+      __builtin_prefetch(&contact_bodies_[ahead.first].centroid);
+      __builtin_prefetch(&contact_bodies_[ahead.second].centroid);
+      __builtin_prefetch(&radius_[ahead.second]);
     }
+    const BodyPair& pair = pairs_[p];
+    const BodyId i = pair.first, j = pair.second;
+    ApartMemory& apart = apart_[pair_places_[p]];
     // Boxes overlap but the bounding circles do not: no contact, and no clipping. In a
     // dense pack this rejects a good part of the candidates for one distance test.
     const ContactBody& bi = contact_bodies_[i];
