@@ -454,22 +454,29 @@ void World::start_evaluation(bool predict) {
   // The broad phase's test that its candidate list still holds is made here too, on
   // each placed box: an AND over the bodies, the same whatever the chunks. It is the
   // one value the chunks share, a flag any of them may only clear.
-  const double inv_dt = 1.0 / dt_;
+  //
+  // What this pass writes is what the contacts cannot do without for every body: the
+  // world outline and box (the broad phase, the clipper), the frame. A body's side of a
+  // contact (centroid, velocity, yaw rate) is read only for the few pairs that touch, and
+  // is made for them from the Gear values (contact_side), not written here for all: in a
+  // field far larger than the caches, each byte a body pass writes is a byte carried to
+  // memory and back every step (docs/performance.md, "Large fields"). The boxes are
+  // tested in blocks right after they are placed, while they are still in the cache.
   std::atomic<bool> every_box_kept{true};
-  for_body_chunks([this, predict, inv_dt, &every_box_kept](size_t from, size_t to) {
-    for (size_t b = from; b < to; ++b) {
-      if (predict) predict_body(b);
-      place_body(b);
-      ContactBody& body = contact_bodies_[b];
-      body.centroid = {gx_[b].r[0], gy_[b].r[0]};
-      body.velocity = {gx_[b].r[1] * inv_dt, gy_[b].r[1] * inv_dt};
-      body.yaw_rate = gyaw_[b].r[1] * inv_dt;
-      force_[b] = {};
-      moment_[b] = 0.0;
+  for_body_chunks([this, predict, &every_box_kept](size_t from, size_t to) {
+    constexpr size_t kBlock = 256;
+    bool kept = true;
+    for (size_t block = from; block < to; block += kBlock) {
+      const size_t block_end = std::min(to, block + kBlock);
+      for (size_t b = block; b < block_end; ++b) {
+        if (predict) predict_body(b);
+        place_body(b);
+        force_[b] = {};
+        moment_[b] = 0.0;
+      }
+      kept = kept && broad_phase_.keeps(boxes_, block, block_end);
     }
-    if (!broad_phase_.keeps(boxes_, from, to)) {
-      every_box_kept.store(false, std::memory_order_relaxed);
-    }
+    if (!kept) every_box_kept.store(false, std::memory_order_relaxed);
   });
   every_box_kept_ = every_box_kept.load(std::memory_order_relaxed);
   for (size_t b = 0; b < first_floe_; ++b) {
@@ -612,6 +619,14 @@ std::span<const ContactRecord> World::contacts() const {
   return gathered_contacts_;
 }
 
+ContactBody World::contact_side(BodyId b, double inv_dt) const {
+  ContactBody side = contact_bodies_[b];
+  side.centroid = {gx_[b].r[0], gy_[b].r[0]};
+  side.velocity = {gx_[b].r[1] * inv_dt, gy_[b].r[1] * inv_dt};
+  side.yaw_rate = gyaw_[b].r[1] * inv_dt;
+  return side;
+}
+
 template <bool kAccumulate>
 size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot, uint64_t* passed_over) {
   const ContactParams& cp = params_.contact;
@@ -631,6 +646,7 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot, uint64
   // second bodies of a large field are anywhere in memory, and a pass that waited on
   // each in turn, after a branch that is hard to predict, is bound by memory latency).
   constexpr size_t kPrefetchAhead = 16;
+  const double inv_dt = 1.0 / dt_;
   size_t live_end = begin;
   for (size_t p = begin; p < end; ++p) {
     if (p + kPrefetchAhead < end) __builtin_prefetch(&travel_[pairs_[p + kPrefetchAhead].second]);
@@ -649,19 +665,23 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot, uint64
   for (size_t p = begin; p < live_end; ++p) {
     if (p + kPrefetchAhead < live_end) {
       const BodyPair ahead = pairs_[p + kPrefetchAhead];
-      __builtin_prefetch(&contact_bodies_[ahead.first].centroid);
-      __builtin_prefetch(&contact_bodies_[ahead.second].centroid);
-      __builtin_prefetch(&radius_[ahead.second]);
+      __builtin_prefetch(&frames_[ahead.first].origin);
+      __builtin_prefetch(&frames_[ahead.first].radius);
+      __builtin_prefetch(&frames_[ahead.second].origin);
+      __builtin_prefetch(&frames_[ahead.second].radius);
     }
     const BodyPair& pair = pairs_[p];
     const BodyId i = pair.first, j = pair.second;
     ApartMemory& apart = apart_[pair_places_[p]];
     // Boxes overlap but the bounding circles do not: no contact, and no clipping. In a
     // dense pack this rejects a good part of the candidates for one distance test.
-    const ContactBody& bi = contact_bodies_[i];
-    const ContactBody& bj = contact_bodies_[j];
-    const Vec2 ci = bi.centroid, cj = bj.centroid;
-    const double reach = radius_[i] + radius_[j];
+    // Each from the body's frame, whose origin is its centroid (body_centroid) and radius
+    // its radius_.
+    const PolygonFrame& fi = frames_[i];
+    const PolygonFrame& fj = frames_[j];
+    assert(fi.radius == radius_[i] && fj.radius == radius_[j]);
+    const Vec2 ci = body_centroid(i), cj = body_centroid(j);
+    const double reach = fi.radius + fj.radius;
     if (kind_[i] != BodyKind::kWall && norm_squared(cj - ci) > reach * reach) continue;
 
     const uint64_t key = pair_key(pair);
@@ -699,6 +719,7 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot, uint64
     } else {
       pc = {thickness_[j], mass_[j], cp.friction_ice_wall};
     }
+    const ContactBody bi = contact_side(i, inv_dt), bj = contact_side(j, inv_dt);
     ContactHistory* const history = &next_history_[count];
     *history = old != nullptr ? *old : ContactHistory{};
     // Constructed in place: the result is written straight into the record.
@@ -721,8 +742,8 @@ void World::accumulate_contact(size_t slot) {
   stats_.max_pressure_pa = std::max(stats_.max_pressure_pa, r.pressure_pa);
 
   const Vec2 f = r.force_on_j;
-  const double mi = -cross(r.point - contact_bodies_[i].centroid, f);
-  const double mj = cross(r.point - contact_bodies_[j].centroid, f);
+  const double mi = -cross(r.point - body_centroid(i), f);
+  const double mj = cross(r.point - body_centroid(j), f);
   force_[i] -= f;
   moment_[i] += mi;
   force_[j] += f;

@@ -22,6 +22,7 @@
 // Thread safety: a World is used by one thread at a time.
 #pragma once
 
+#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -261,6 +262,18 @@ class World {
   // `*passed_over` is how many of them the skip of pairs proven apart passed over.
   template <bool kAccumulate>
   size_t evaluate_pairs(size_t begin, size_t end, size_t first_slot, uint64_t* passed_over);
+  // Body b's side of a contact at its placed state (inv_dt = 1 / dt_): its part of
+  // contact_bodies_ (outline, area, kind, box, frame) with its centroid, velocity and yaw
+  // rate from the Gear values.
+  ContactBody contact_side(BodyId b, double inv_dt) const;
+  // Body b's centroid at its placed state, {gx_[b].r[0], gy_[b].r[0]}, read from its frame,
+  // which every placement (place_body, set_state, add_body; walls and fixed structures
+  // are never placed again, nor do they move) puts there: one load near the radius the
+  // circle test reads with it, in place of two arrays.
+  Vec2 body_centroid(BodyId b) const {
+    assert(frames_[b].origin.x == gx_[b].r[0] && frames_[b].origin.y == gy_[b].r[0]);
+    return frames_[b].origin;
+  }
   // Adds the contact in slot `slot` to the forces, moments, loads and stats_.
   void accumulate_contact(size_t slot);
   // Adds the water's drag force and moment to a free body's sums (inv_dt = 1 / dt_).
@@ -415,7 +428,8 @@ class World {
   std::vector<size_t> chunk_contacts_;       // per chunk of a batch: touching pairs
   std::vector<uint64_t> chunk_passed_over_;  // and pairs passed over (evaluate_pairs)
   uint64_t pairs_passed_over_ = 0;
-  std::vector<ContactBody> contact_bodies_;        // per body, updated every step
+  // Per body: its side of a contact but for the motion (contact_side adds it).
+  std::vector<ContactBody> contact_bodies_;
   std::vector<FramedPolygon> framed_polygons_;     // per body, its outline, box and frame
   const Vec2* contact_bodies_vertices_ = nullptr;  // world_vertices_.data() they were set for
   StepStats stats_;
