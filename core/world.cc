@@ -460,23 +460,20 @@ void World::start_evaluation(bool predict) {
   // contact (centroid, velocity, yaw rate) is read only for the few pairs that touch, and
   // is made for them from the Gear values (contact_side), not written here for all: in a
   // field far larger than the caches, each byte a body pass writes is a byte carried to
-  // memory and back every step (docs/performance.md, "Large fields"). The boxes are
-  // tested in blocks right after they are placed, while they are still in the cache.
+  // memory and back every step (docs/performance.md, "Large fields"). (Testing the boxes
+  // in blocks of 256 bodies right after placing them, while still in the cache, saved
+  // their second read but was slower, about 10% of this pass at 101,000 floes.)
   std::atomic<bool> every_box_kept{true};
   for_body_chunks([this, predict, &every_box_kept](size_t from, size_t to) {
-    constexpr size_t kBlock = 256;
-    bool kept = true;
-    for (size_t block = from; block < to; block += kBlock) {
-      const size_t block_end = std::min(to, block + kBlock);
-      for (size_t b = block; b < block_end; ++b) {
-        if (predict) predict_body(b);
-        place_body(b);
-        force_[b] = {};
-        moment_[b] = 0.0;
-      }
-      kept = kept && broad_phase_.keeps(boxes_, block, block_end);
+    for (size_t b = from; b < to; ++b) {
+      if (predict) predict_body(b);
+      place_body(b);
+      force_[b] = {};
+      moment_[b] = 0.0;
     }
-    if (!kept) every_box_kept.store(false, std::memory_order_relaxed);
+    if (!broad_phase_.keeps(boxes_, from, to)) {
+      every_box_kept.store(false, std::memory_order_relaxed);
+    }
   });
   every_box_kept_ = every_box_kept.load(std::memory_order_relaxed);
   for (size_t b = 0; b < first_floe_; ++b) {
