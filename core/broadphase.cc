@@ -389,7 +389,7 @@ std::size_t SkinBroadPhase::filter_into(std::span<const Aabb> boxes, std::size_t
   // its box is asked for kPrefetchAhead candidates before it is tested, so that the
   // loads of a large field overlap instead of waiting on memory one by one (a hint:
   // nothing read or written changes).
-  constexpr std::size_t kPrefetchAhead = 24;
+  constexpr std::size_t kPrefetchAhead = 48;
   const std::size_t prefetch_to =
       std::min(to, candidates_.size() - std::min(candidates_.size(), kPrefetchAhead));
   for (std::size_t k = from; k < to; ++k) {
