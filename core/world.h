@@ -241,8 +241,8 @@ class World {
                           double thickness, Motion motion, const Twist& twist);
   void prime();
   // Before a force evaluation, in one pass over the bodies: predicts them (`predict`:
-  // a step's, not the start-up evaluation's), places their outlines, frames and boxes,
-  // sets their side of a contact and clears their force sums.
+  // a step's, not the start-up evaluation's), places their outlines, frames and boxes
+  // and clears their force sums.
   void start_evaluation(bool predict);
   // The forces at the placed state: contacts, water, external loads.
   void evaluate_forces();
