@@ -639,7 +639,7 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot, uint64
   // order in the same slots (pairs_, pair_places_ from `begin`): a pair's memory is
   // changed only by its own evaluation, and the travels not at all during the contacts,
   // so the test gives the same answer in a pass of its own. The second evaluates the
-  // rest. Apart, each pass asks for what it will read 32 pairs ahead (a hint: the
+  // rest. Each pass also asks for what it will read 32 pairs ahead (a hint: the
   // second bodies of a large field are anywhere in memory, and a pass that waited on
   // each in turn, after a branch that is hard to predict, is bound by memory latency;
   // 16 ahead did about as well, the broad phase's 48 better than 24).
