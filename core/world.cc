@@ -454,16 +454,20 @@ void World::start_evaluation(bool predict) {
   // The broad phase's test that its candidate list still holds is made here too, on
   // each placed box: an AND over the bodies, the same whatever the chunks. It is the
   // one value the chunks share, a flag any of them may only clear.
-  const double inv_dt = 1.0 / dt_;
+  //
+  // What this pass writes is what the contacts cannot do without for every body: the
+  // world outline and box (the broad phase, the clipper), the frame. A body's side of a
+  // contact (centroid, velocity, yaw rate) is read only for the few pairs that touch, and
+  // is made for them from the Gear values (contact_side), not written here for all: in a
+  // field far larger than the caches, each byte a body pass writes is a byte carried to
+  // memory and back every step (docs/performance.md, "Large fields"). (Testing the boxes
+  // in blocks of 256 bodies right after placing them, while still in the cache, saved
+  // their second read but was slower, about 10% of this pass at 101,000 floes.)
   std::atomic<bool> every_box_kept{true};
-  for_body_chunks([this, predict, inv_dt, &every_box_kept](size_t from, size_t to) {
+  for_body_chunks([this, predict, &every_box_kept](size_t from, size_t to) {
     for (size_t b = from; b < to; ++b) {
       if (predict) predict_body(b);
       place_body(b);
-      ContactBody& body = contact_bodies_[b];
-      body.centroid = {gx_[b].r[0], gy_[b].r[0]};
-      body.velocity = {gx_[b].r[1] * inv_dt, gy_[b].r[1] * inv_dt};
-      body.yaw_rate = gyaw_[b].r[1] * inv_dt;
       force_[b] = {};
       moment_[b] = 0.0;
     }
@@ -612,6 +616,14 @@ std::span<const ContactRecord> World::contacts() const {
   return gathered_contacts_;
 }
 
+ContactBody World::contact_side(BodyId b, double inv_dt) const {
+  ContactBody side = contact_bodies_[b];
+  side.centroid = {gx_[b].r[0], gy_[b].r[0]};
+  side.velocity = {gx_[b].r[1] * inv_dt, gy_[b].r[1] * inv_dt};
+  side.yaw_rate = gyaw_[b].r[1] * inv_dt;
+  return side;
+}
+
 template <bool kAccumulate>
 size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot, uint64_t* passed_over) {
   const ContactParams& cp = params_.contact;
@@ -623,25 +635,51 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot, uint64
                                                                 pair_key(pairs_[begin])) -
                                                old_keys)
                          : old_count;
-  size_t count = first_slot;
-  uint64_t passed = 0;
+  // Two passes. The first drops the pairs the skip passes over, keeping the others in
+  // order in the same slots (pairs_, pair_places_ from `begin`): a pair's memory is
+  // changed only by its own evaluation, and the travels not at all during the contacts,
+  // so the test gives the same answer in a pass of its own. The second evaluates the
+  // rest. Each pass also asks for what it will read 32 pairs ahead (a hint: the
+  // second bodies of a large field are anywhere in memory, and a pass that waited on
+  // each in turn, after a branch that is hard to predict, is bound by memory latency;
+  // 16 ahead did about as well, the broad phase's 48 better than 24).
+  constexpr size_t kPrefetchAhead = 32;
+  const double inv_dt = 1.0 / dt_;
+  size_t live_end = begin;
   for (size_t p = begin; p < end; ++p) {
-    const BodyPair& pair = pairs_[p];
-    const BodyId i = pair.first, j = pair.second;
+    if (p + kPrefetchAhead < end) __builtin_prefetch(&travel_[pairs_[p + kPrefetchAhead].second]);
+    const BodyPair pair = pairs_[p];
+    const uint32_t place = pair_places_[p];
     // Proven apart at an earlier step with a slack the bodies have not moved through
     // since: a call would find it apart by its remembered line and change nothing (see
     // travel_bound). Most neighbours of a dense pack are passed over here.
-    ApartMemory& apart = apart_[pair_places_[p]];
-    if (travel_bound(i, j, apart.lever_m) < apart.limit_m) {
-      ++passed;
-      continue;
+    const ApartMemory& apart = apart_[place];
+    pairs_[live_end] = pair;
+    pair_places_[live_end] = place;
+    live_end += travel_bound(pair.first, pair.second, apart.lever_m) < apart.limit_m ? 0 : 1;
+  }
+  const uint64_t passed = (end - begin) - (live_end - begin);
+  size_t count = first_slot;
+  for (size_t p = begin; p < live_end; ++p) {
+    if (p + kPrefetchAhead < live_end) {
+      const BodyPair ahead = pairs_[p + kPrefetchAhead];
+      __builtin_prefetch(&frames_[ahead.first].origin);
+      __builtin_prefetch(&frames_[ahead.first].radius);
+      __builtin_prefetch(&frames_[ahead.second].origin);
+      __builtin_prefetch(&frames_[ahead.second].radius);
     }
+    const BodyPair& pair = pairs_[p];
+    const BodyId i = pair.first, j = pair.second;
+    ApartMemory& apart = apart_[pair_places_[p]];
     // Boxes overlap but the bounding circles do not: no contact, and no clipping. In a
     // dense pack this rejects a good part of the candidates for one distance test.
-    const ContactBody& bi = contact_bodies_[i];
-    const ContactBody& bj = contact_bodies_[j];
-    const Vec2 ci = bi.centroid, cj = bj.centroid;
-    const double reach = radius_[i] + radius_[j];
+    // Each from the body's frame, whose origin is its centroid (body_centroid) and radius
+    // its radius_.
+    const PolygonFrame& fi = frames_[i];
+    const PolygonFrame& fj = frames_[j];
+    assert(fi.radius == radius_[i] && fj.radius == radius_[j]);
+    const Vec2 ci = body_centroid(i), cj = body_centroid(j);
+    const double reach = fi.radius + fj.radius;
     if (kind_[i] != BodyKind::kWall && norm_squared(cj - ci) > reach * reach) continue;
 
     const uint64_t key = pair_key(pair);
@@ -679,6 +717,7 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot, uint64
     } else {
       pc = {thickness_[j], mass_[j], cp.friction_ice_wall};
     }
+    const ContactBody bi = contact_side(i, inv_dt), bj = contact_side(j, inv_dt);
     ContactHistory* const history = &next_history_[count];
     *history = old != nullptr ? *old : ContactHistory{};
     // Constructed in place: the result is written straight into the record.
@@ -701,8 +740,8 @@ void World::accumulate_contact(size_t slot) {
   stats_.max_pressure_pa = std::max(stats_.max_pressure_pa, r.pressure_pa);
 
   const Vec2 f = r.force_on_j;
-  const double mi = -cross(r.point - contact_bodies_[i].centroid, f);
-  const double mj = cross(r.point - contact_bodies_[j].centroid, f);
+  const double mi = -cross(r.point - body_centroid(i), f);
+  const double mj = cross(r.point - body_centroid(j), f);
   force_[i] -= f;
   moment_[i] += mi;
   force_[j] += f;
