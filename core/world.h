@@ -140,10 +140,16 @@ class World {
   // A world of fewer than `min_bodies` bodies is stepped on the calling thread all the
   // same. A step of a small field is short (about 150 us for 1,200 floes), and a thread
   // that works on bodies another core has just written waits on that core's cache:
-  // measured on two cores, 1,226 floes ran 1.8 times slower on two threads than on one,
-  // 10,100 floes as fast, 30,000 floes 1.45 times faster (docs/performance.md, "Threads
-  // inside a step"). Tests pass 0 to spread any world.
+  // measured on two cores with the generator's numbering, 1,226 floes ran 1.25 times
+  // slower on two threads than on one, 3,000 and 5,000 floes as fast, 10,100 floes 1.14
+  // times slower, 20,000 1.09 times faster, 30,000 1.45 times (docs/performance.md,
+  // "Threads inside a step"). Tests pass 0 to spread any world.
   static constexpr size_t kMinThreadedBodies = 10'000;
+  // The bound for floes numbered in spatial order (numerics.spatial_order), where each
+  // thread's part of the field is compact and so is what it reads of the other's: two
+  // threads ran 3,000 floes 1.21 times faster than one, 5,000 1.41 times, 10,100 1.29
+  // times (1,226: as fast).
+  static constexpr size_t kMinThreadedBodiesSpatialOrder = 3'000;
   void set_task_runner(TaskRunner* runner, size_t min_bodies = kMinThreadedBodies) {
     task_runner_ = runner;
     min_threaded_bodies_ = min_bodies;

@@ -158,6 +158,38 @@ TEST(ScenarioMoored, TwoThreadsGiveTheOneThreadSummaryAndSeries) {
   }
 }
 
+// The size from which a step spreads depends on the numbering (World's two bounds): a
+// field of about 5,000 floes, between them, spreads over two threads when its floes
+// are numbered in spatial order and not in the generator's order; either way two
+// threads give the one-thread series bit for bit.
+TEST(ScenarioMoored, ASpatiallyOrderedFieldSpreadsFromFewerBodies) {
+  Scenario s = test::small_field_moored(900.0, 2.0);
+  s.ice.concentration = 0.8;
+  s.ice.mean_floe_size_m = 15.0;
+  s.layout.upstream_gap_m = 1.0;
+  for (const bool spatial : {false, true}) {
+    s.numerics.spatial_order = spatial;
+    ThreadPool one(1);
+    CountingPool two;
+    Result<RunResult> a = run_scenario(s, nullptr, &one);
+    Result<RunResult> b = run_scenario(s, nullptr, &two);
+    ASSERT_TRUE(a.ok()) << a.status().ToString();
+    ASSERT_TRUE(b.ok()) << b.status().ToString();
+    const int floes = a->summary.ice_field->floes;
+    EXPECT_GE(floes, static_cast<int>(World::kMinThreadedBodiesSpatialOrder));
+    EXPECT_LT(floes + 1, static_cast<int>(World::kMinThreadedBodies));  // with the floater
+    if (spatial) {
+      EXPECT_GT(two.runs, static_cast<int>(a->summary.numerics.steps));
+    } else {
+      EXPECT_EQ(two.runs, 0);
+    }
+    ASSERT_EQ(a->series.samples(), b->series.samples());
+    for (size_t c = 0; c < a->series.columns.size(); ++c) {
+      EXPECT_EQ(a->series.columns[c], b->series.columns[c]) << a->series.channels[c] << spatial;
+    }
+  }
+}
+
 TEST(ScenarioMoored, DrivenModeMovesTheFloaterAtItsPrescribedVelocity) {
   const Scenario s = test::driven_open_water(100.0, 0.5);
   Result<RunResult> r = run_scenario(s, nullptr);
