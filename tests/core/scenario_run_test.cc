@@ -131,21 +131,38 @@ class CountingPool final : public TaskRunner {
 // two threads has the one-thread run's summary and series, bit for bit. The field is
 // large enough (about 14,800 floes of 15 m) for the step to spread, and short (4 s,
 // the ice starting 1 m from the floater) so that it still meets the floater.
-TEST(ScenarioMoored, TwoThreadsGiveTheOneThreadSummaryAndSeries) {
-  Scenario s = test::small_field_moored(1500.0, 4.0);
+// Many small floes (15 m, 80%) on a square field of `side_m`, the ice starting 1 m from
+// the floater so that it meets the floater within a few seconds.
+Scenario many_small_floes_moored(double side_m, double duration_s) {
+  Scenario s = test::small_field_moored(side_m, duration_s);
   s.ice.concentration = 0.8;
   s.ice.mean_floe_size_m = 15.0;
   s.layout.upstream_gap_m = 1.0;
-  s.output.frames = 0;
+  return s;
+}
+
+// A scenario run on a pool of one thread and on a CountingPool of two.
+struct OneAndTwoThreads {
+  Result<RunResult> one, two;
+  int two_runs = 0;  // pieces of work handed to the pool of two
+};
+OneAndTwoThreads run_on_one_and_two_threads(const Scenario& s) {
   ThreadPool one(1);
   CountingPool two;
-  Result<RunResult> a = run_scenario(s, nullptr, &one);
-  Result<RunResult> b = run_scenario(s, nullptr, &two);
+  OneAndTwoThreads r{run_scenario(s, nullptr, &one), run_scenario(s, nullptr, &two)};
+  r.two_runs = two.runs;
+  return r;
+}
+
+TEST(ScenarioMoored, TwoThreadsGiveTheOneThreadSummaryAndSeries) {
+  const OneAndTwoThreads r = run_on_one_and_two_threads(many_small_floes_moored(1500.0, 4.0));
+  const Result<RunResult>& a = r.one;
+  const Result<RunResult>& b = r.two;
   ASSERT_TRUE(a.ok()) << a.status().ToString();
   ASSERT_TRUE(b.ok()) << b.status().ToString();
   EXPECT_GE(a->summary.ice_field->floes, static_cast<int>(World::kMinThreadedBodies));
-  EXPECT_GT(two.runs, static_cast<int>(a->summary.numerics.steps));  // it did spread
-  EXPECT_GT(a->summary.ice_load->max, 0.0);                          // the floater met the ice
+  EXPECT_GT(r.two_runs, static_cast<int>(a->summary.numerics.steps));  // it did spread
+  EXPECT_GT(a->summary.ice_load->max, 0.0);                            // the floater met the ice
   EXPECT_EQ(a->summary.ice_load->max, b->summary.ice_load->max);
   EXPECT_EQ(a->summary.ice_load->mean, b->summary.ice_load->mean);
   EXPECT_EQ(a->summary.mooring_load->p99, b->summary.mooring_load->p99);
@@ -163,25 +180,21 @@ TEST(ScenarioMoored, TwoThreadsGiveTheOneThreadSummaryAndSeries) {
 // are numbered in spatial order and not in the generator's order; either way two
 // threads give the one-thread series bit for bit.
 TEST(ScenarioMoored, ASpatiallyOrderedFieldSpreadsFromFewerBodies) {
-  Scenario s = test::small_field_moored(900.0, 2.0);
-  s.ice.concentration = 0.8;
-  s.ice.mean_floe_size_m = 15.0;
-  s.layout.upstream_gap_m = 1.0;
+  Scenario s = many_small_floes_moored(900.0, 2.0);
   for (const bool spatial : {false, true}) {
     s.numerics.spatial_order = spatial;
-    ThreadPool one(1);
-    CountingPool two;
-    Result<RunResult> a = run_scenario(s, nullptr, &one);
-    Result<RunResult> b = run_scenario(s, nullptr, &two);
+    const OneAndTwoThreads r = run_on_one_and_two_threads(s);
+    const Result<RunResult>& a = r.one;
+    const Result<RunResult>& b = r.two;
     ASSERT_TRUE(a.ok()) << a.status().ToString();
     ASSERT_TRUE(b.ok()) << b.status().ToString();
     const int floes = a->summary.ice_field->floes;
     EXPECT_GE(floes, static_cast<int>(World::kMinThreadedBodiesSpatialOrder));
     EXPECT_LT(floes + 1, static_cast<int>(World::kMinThreadedBodies));  // with the floater
     if (spatial) {
-      EXPECT_GT(two.runs, static_cast<int>(a->summary.numerics.steps));
+      EXPECT_GT(r.two_runs, static_cast<int>(a->summary.numerics.steps));
     } else {
-      EXPECT_EQ(two.runs, 0);
+      EXPECT_EQ(r.two_runs, 0);
     }
     ASSERT_EQ(a->series.samples(), b->series.samples());
     for (size_t c = 0; c < a->series.columns.size(); ++c) {
