@@ -60,7 +60,6 @@ Result<BodyId> World::add_body(BodyKind kind, std::span<const Vec2> outline, dou
   size_[id] = polygon_mean_caliper_diameter(outline);
   double radius = 0.0;
   for (const Vec2& v : outline) radius = std::max(radius, norm(v - c));
-  radius_[id] = radius;
   gx_[id].reset(c.x, twist.velocity.x, gear_dt_);
   gy_[id].reset(c.y, twist.velocity.y, gear_dt_);
   gyaw_[id].reset(0.0, twist.yaw_rate, gear_dt_);
@@ -673,13 +672,10 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot, uint64
     ApartMemory& apart = apart_[pair_places_[p]];
     // Boxes overlap but the bounding circles do not: no contact, and no clipping. In a
     // dense pack this rejects a good part of the candidates for one distance test.
-    // Each from the body's frame, whose origin is its centroid (body_centroid) and radius
-    // its radius_.
-    const PolygonFrame& fi = frames_[i];
-    const PolygonFrame& fj = frames_[j];
-    assert(fi.radius == radius_[i] && fj.radius == radius_[j]);
+    // Both from the bodies' frames, whose origins are their centroids (body_centroid)
+    // and which hold their radii.
     const Vec2 ci = body_centroid(i), cj = body_centroid(j);
-    const double reach = fi.radius + fj.radius;
+    const double reach = frames_[i].radius + frames_[j].radius;
     if (kind_[i] != BodyKind::kWall && norm_squared(cj - ci) > reach * reach) continue;
 
     const uint64_t key = pair_key(pair);

@@ -334,7 +334,6 @@ class World {
   X(double, thickness_)                                                                 \
   X(double, area_)                                                                      \
   X(double, size_)                                                                      \
-  X(double, radius_)      /* largest centroid-to-vertex distance, m */                  \
   X(double, linear_drag_) /* k of F = k |u| u, kg/m (floes; structures with drag) */    \
   X(double, spin_drag_)   /* k of M = -k |w| w, kg m^2 (floes) */                       \
   X(Gear6, gx_)                                                                         \
