@@ -31,6 +31,15 @@ Result<RunResult> run_scenario(const Scenario& scenario, RunObserver* observer, 
 
 namespace internal {
 
+bool orders_floes_spatially(const Scenario& s) {
+  return s.numerics.spatial_order && s.ice.floes_m.empty();
+}
+
+void give_threads(World* world, const Scenario& s, TaskRunner* tasks) {
+  world->set_task_runner(tasks, orders_floes_spatially(s) ? World::kMinThreadedBodiesSpatialOrder
+                                                          : World::kMinThreadedBodies);
+}
+
 WorldParams world_params(const Scenario& s) {
   WorldParams p;
   p.contact = s.contact;

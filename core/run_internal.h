@@ -26,6 +26,13 @@ Result<IceField> make_field(const Scenario& s, Vec2 lo, Vec2 hi, RunObserver* ob
 
 IceFieldSummary field_summary(const IceFieldReport& report);
 
+// Whether the run numbers its floes in spatial order (numerics.spatial_order; a
+// generated field only: explicit floes keep the indices their errors name).
+bool orders_floes_spatially(const Scenario& s);
+// Hands `world` the caller's threads (may be null), with the size from which a step
+// spreads over them that the floes' numbering calls for (World's two bounds).
+void give_threads(World* world, const Scenario& s, TaskRunner* tasks);
+
 // The time step: the user's (checked against the bound unless forced) or the
 // automatic one, never above `dt_cap` (the structure's own dynamics).
 Status choose_time_step(const Scenario& s, World* world, double dt_cap);

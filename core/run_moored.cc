@@ -257,10 +257,7 @@ Result<RunResult> run_moored(const Scenario& s, RunObserver* observer, TaskRunne
   const bool moored = s.mooring.mode == MooringMode::kMoored;
 
   World world(world_params(s));
-  // A generated field only: explicit floes keep the indices their errors name.
-  const bool spatial_order = s.numerics.spatial_order && s.ice.floes_m.empty();
-  world.set_task_runner(
-      tasks, spatial_order ? World::kMinThreadedBodiesSpatialOrder : World::kMinThreadedBodies);
+  give_threads(&world, s, tasks);
   StructureSpec floater;
   for (const Vec2& v : body) floater.outline.push_back(v + fs.initial_offset_m);
   floater.mass_kg = fs.mass_kg;
@@ -285,7 +282,7 @@ Result<RunResult> run_moored(const Scenario& s, RunObserver* observer, TaskRunne
   if (!field.ok()) return field.status();
   const std::vector<std::vector<Vec2>> obstacles = {floater.outline};
   exclude_overlapping(&*field, obstacles);
-  if (spatial_order) sort_floes_spatially(&field->floes);
+  if (orders_floes_spatially(s)) sort_floes_spatially(&field->floes);
   if (Status st = add_floes(&world, field->floes, s.ice.thickness_m, s.ice.density_kg_m3,
                             s.added_mass, s.water.current_m_s, observer);
       !st.ok()) {

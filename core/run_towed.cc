@@ -39,10 +39,7 @@ Result<RunResult> run_towed(const Scenario& s, RunObserver* observer, TaskRunner
   const Vec2 start{radius + 10.0, 0.0};
 
   World world(world_params(s));
-  // A generated field only: explicit floes keep the indices their errors name.
-  const bool spatial_order = s.numerics.spatial_order && s.ice.floes_m.empty();
-  world.set_task_runner(
-      tasks, spatial_order ? World::kMinThreadedBodiesSpatialOrder : World::kMinThreadedBodies);
+  give_threads(&world, s, tasks);
   StructureSpec berg;
   berg.outline = circle_polygon(start, tw.iceberg_diameter_m);
   berg.mass_kg = towed_iceberg_mass_kg(s);
@@ -80,7 +77,7 @@ Result<RunResult> run_towed(const Scenario& s, RunObserver* observer, TaskRunner
   }
   Result<IceField> field = make_field(s, field_lo, field_hi, observer);
   if (!field.ok()) return field.status();
-  if (spatial_order) sort_floes_spatially(&field->floes);
+  if (orders_floes_spatially(s)) sort_floes_spatially(&field->floes);
   Status added = add_floes(&world, field->floes, s.ice.thickness_m, s.ice.density_kg_m3,
                            s.added_mass, {0.0, 0.0}, observer);
   if (!added.ok()) return added;
