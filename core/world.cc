@@ -444,8 +444,9 @@ void World::place_outline(size_t b) const {
   const PolygonFrame& f = frames_[b];
   Vec2* world = world_vertices_.data() + vertex_begin_[b];
   for_each_placed_vertex(local_vertices_.data() + vertex_begin_[b], vertex_count_[b],
-                         V2{f.origin.x, f.origin.y}, f.cos_yaw, f.sin_yaw,
-                         [&](uint32_t k, V2 v) { world[k] = {v[0], v[1]}; });
+                         V2{f.origin.x, f.origin.y}, f.cos_yaw, f.sin_yaw, [&](uint32_t k, V2 v) {
+                           world[k] = {v[0], v[1]};
+                         });
   outline_placed_[b] = placements_;
 }
 

@@ -365,8 +365,8 @@ class World {
   X(StructureDrag, structure_drag_)                                                     \
   X(Travel, travel_)
   // The columns a const call may write (outline() placing an outline).
-#define ICEDEM_WORLD_LAZY_BODY_COLUMNS(X)                                               \
-  /* The value of placements_ when the body's world outline was last written from its */ \
+#define ICEDEM_WORLD_LAZY_BODY_COLUMNS(X)                                                  \
+  /* The value of placements_ when the body's world outline was last written from its */   \
   /* frame; kPlacedForGood for the bodies never placed again (walls, fixed structures). */ \
   X(uint64_t, outline_placed_)
 #define ICEDEM_WORLD_DECLARE_COLUMN(type, name) std::vector<type> name;
