@@ -76,9 +76,6 @@ Result<BodyId> World::add_body(BodyKind kind, std::span<const Vec2> outline, dou
   frame.max_inverse_length =
       append_frame_edges({local_vertices_.data() + vertex_begin_[id], outline.size()});
   boxes_[id] = polygon_bounds(outline);
-  // The outline as given, not as placed from the frame: a body that moves is placed
-  // again (and so its outline) at the next evaluation.
-  outline_placed_[id] = motion == Motion::kFixed ? kPlacedForGood : placements_;
   is_large_[id] = kind == BodyKind::kFloe ? 0 : 1;
   travel_[id] = {1.0, 1.0};
   // Drag, external load, forces and loads keep their value-initialised zero.
@@ -304,7 +301,6 @@ void World::set_state(BodyId b, const Pose& pose, const Twist& twist) {
     box.hi = {std::max(box.hi.x, v.x), std::max(box.hi.y, v.y)};
   }
   boxes_[b] = box;
-  outline_placed_[b] = motion_[b] == Motion::kFixed ? kPlacedForGood : placements_;
 }
 
 Vec2 World::water_drag_force(BodyId b) const {
@@ -398,56 +394,32 @@ void World::for_body_chunks(F&& f) {
   f.sin_yaw = sin_yaw;
 }
 
-namespace {
-
-// Calls each(k, v) with world vertex k = p + rotate(local[k], cs, sn) of an outline,
-// both coordinates at once: x = p.x + cs lx - sn ly and y = p.y + sn lx - (-cs) ly, the
-// same operations in the same order (and y the same bits, a - (-b) being a + b) as the
-// scalar p + rotate(l, cs, sn). place_body and place_outline both place with it, so an
-// outline placed late has the bits of one placed with the box.
-template <class F>
-[[gnu::always_inline]] inline void for_each_placed_vertex(const Vec2* local, uint32_t count, V2 p,
-                                                          double cs, double sn, F&& each) {
-  const V2 cs_sn{cs, sn};
-  const V2 sn_mcs{sn, -cs};
-  for (uint32_t k = 0; k < count; ++k) {
-    const V2 lx{local[k].x, local[k].x};
-    const V2 ly{local[k].y, local[k].y};
-    each(k, (p + cs_sn * lx) - sn_mcs * ly);
-  }
-}
-
-}  // namespace
-
-template <bool kOutline>
 [[gnu::always_inline]] inline void World::place_body(size_t b) {
   if (motion_[b] == Motion::kFixed) return;  // walls and fixed structures never move
   const double yaw = gyaw_[b].r[0];
   const double cs = std::cos(yaw), sn = std::sin(yaw);
+  const Vec2* local = local_vertices_.data() + vertex_begin_[b];
+  Vec2* world = world_vertices_.data() + vertex_begin_[b];
+  // Both coordinates at once: x = p.x + cs lx - sn ly and y = p.y + sn lx - (-cs) ly,
+  // the same operations in the same order (and y the same bits, a - (-b) being a + b)
+  // as the scalar p + rotate(l, cs, sn); the box takes the first of equal values, as
+  // std::min and std::max do.
   const V2 p{gx_[b].r[0], gy_[b].r[0]};
   move_frame(b, {p[0], p[1]}, cs, sn);
-  Vec2* world = world_vertices_.data() + vertex_begin_[b];
-  // The box takes the first of equal values, as std::min and std::max do.
+  const V2 cs_sn{cs, sn};
+  const V2 sn_mcs{sn, -cs};
   V2 lo{HUGE_VAL, HUGE_VAL};
   V2 hi{-HUGE_VAL, -HUGE_VAL};
-  for_each_placed_vertex(local_vertices_.data() + vertex_begin_[b], vertex_count_[b], p, cs, sn,
-                         [&](uint32_t k, V2 v) {
-                           if constexpr (kOutline) world[k] = {v[0], v[1]};
-                           lo = v < lo ? v : lo;
-                           hi = hi < v ? v : hi;
-                         });
-  if constexpr (kOutline) outline_placed_[b] = placements_;
+  const uint32_t count = vertex_count_[b];
+  for (uint32_t k = 0; k < count; ++k) {
+    const V2 lx{local[k].x, local[k].x};
+    const V2 ly{local[k].y, local[k].y};
+    const V2 v = (p + cs_sn * lx) - sn_mcs * ly;
+    world[k] = {v[0], v[1]};
+    lo = v < lo ? v : lo;
+    hi = hi < v ? v : hi;
+  }
   boxes_[b] = {{lo[0], lo[1]}, {hi[0], hi[1]}};
-}
-
-void World::place_outline(size_t b) const {
-  const PolygonFrame& f = frames_[b];
-  Vec2* world = world_vertices_.data() + vertex_begin_[b];
-  for_each_placed_vertex(local_vertices_.data() + vertex_begin_[b], vertex_count_[b],
-                         V2{f.origin.x, f.origin.y}, f.cos_yaw, f.sin_yaw, [&](uint32_t k, V2 v) {
-                           world[k] = {v[0], v[1]};
-                         });
-  outline_placed_[b] = placements_;
 }
 
 void World::start_evaluation(bool predict) {
@@ -491,16 +463,10 @@ void World::start_evaluation(bool predict) {
   // in blocks of 256 bodies right after placing them, while still in the cache, saved
   // their second read but was slower, about 10% of this pass at 101,000 floes.)
   std::atomic<bool> every_box_kept{true};
-  ++placements_;
-  const bool outlines = step_threads() > 1;
-  for_body_chunks([this, predict, outlines, &every_box_kept](size_t from, size_t to) {
+  for_body_chunks([this, predict, &every_box_kept](size_t from, size_t to) {
     for (size_t b = from; b < to; ++b) {
       if (predict) predict_body(b);
-      if (outlines) {
-        place_body<true>(b);
-      } else {
-        place_body<false>(b);
-      }
+      place_body(b);
       force_[b] = {};
       moment_[b] = 0.0;
     }
@@ -720,10 +686,6 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot, uint64
     // copy, no zeroed result). A stored history always has area_prev > 0.
     // The slack is measured only for the skip (with it off, nothing of it is computed).
     SeparationSlack slack;
-    // On one thread the outlines are placed here, for the pairs that need them; on
-    // threads start_evaluation placed them all, so that this reads them only.
-    if (outline_placed_[i] < placements_) place_outline(i);
-    if (outline_placed_[j] < placements_) place_outline(j);
     const Overlap o = contact_overlap(
         framed_polygons_[i], framed_polygons_[j], old != nullptr && old->area_prev > 0.0,
         &separating_edge_[pair_places_[p]], skip_pairs_apart_ ? &slack : nullptr);

@@ -217,10 +217,7 @@ class World {
   // Mean caliper diameter D of the body's outline, m.
   double size(BodyId b) const { return size_[b]; }
   // World-frame outline at the last step's positions (predicted positions of that step).
-  // Placed when first asked for (see outline_placed_): const, but not to be called from
-  // two threads at once, nor during a step.
   std::span<const Vec2> outline(BodyId b) const {
-    if (outline_placed_[b] < placements_) place_outline(b);
     return {world_vertices_.data() + vertex_begin_[b], vertex_count_[b]};
   }
   // Outline in the body frame (centroid at the origin, yaw 0).
@@ -262,12 +259,7 @@ class World {
   void for_body_chunks(F&& f);
   // The per-body steps, of one body.
   void predict_body(size_t b);
-  // Frame and box at the body's (predicted) pose, and its world outline if kOutline
-  // (else left to place_outline, when a pair first needs it).
-  template <bool kOutline>
-  void place_body(size_t b);
-  // Writes body b's world outline from its frame: the same bits place_body<true> writes.
-  void place_outline(size_t b) const;
+  void place_body(size_t b);  // outline, frame and box at the body's (predicted) pose
   void compute_contact_forces();
   // Evaluates the pairs pairs_[begin, end) (filtered there from the candidates of the
   // same places by the caller's chunk): the touching ones' records, histories
@@ -364,42 +356,23 @@ class World {
   X(double, external_moment_)                                                           \
   X(StructureDrag, structure_drag_)                                                     \
   X(Travel, travel_)
-  // The columns a const call may write (outline() placing an outline).
-#define ICEDEM_WORLD_LAZY_BODY_COLUMNS(X)                                                  \
-  /* The value of placements_ when the body's world outline was last written from its */   \
-  /* frame; kPlacedForGood for the bodies never placed again (walls, fixed structures). */ \
-  X(uint64_t, outline_placed_)
 #define ICEDEM_WORLD_DECLARE_COLUMN(type, name) std::vector<type> name;
-#define ICEDEM_WORLD_DECLARE_LAZY_COLUMN(type, name) mutable std::vector<type> name;
   ICEDEM_WORLD_BODY_COLUMNS(ICEDEM_WORLD_DECLARE_COLUMN)
-  ICEDEM_WORLD_LAZY_BODY_COLUMNS(ICEDEM_WORLD_DECLARE_LAZY_COLUMN)
-#undef ICEDEM_WORLD_DECLARE_LAZY_COLUMN
 #undef ICEDEM_WORLD_DECLARE_COLUMN
   // Calls f(column) for every per-body column of `self` (a World, const or not).
   template <class Self, class F>
   static void for_each_body_column(Self& self, F&& f) {
 #define ICEDEM_WORLD_VISIT_COLUMN(type, name) f(self.name);
     ICEDEM_WORLD_BODY_COLUMNS(ICEDEM_WORLD_VISIT_COLUMN)
-    ICEDEM_WORLD_LAZY_BODY_COLUMNS(ICEDEM_WORLD_VISIT_COLUMN)
 #undef ICEDEM_WORLD_VISIT_COLUMN
   }
-  // How many times the bodies were placed (start_evaluation); an outline whose
-  // outline_placed_ is below it is not at the body's frame. A step places every body,
-  // but writes its world outline only on threads (where the contacts read the outlines
-  // from several threads and so must find them written) or when a pair needs it: in a
-  // large field, most bodies meet no pair that gets past the skip and the circle test,
-  // and an outline written each step is a stream of some 100 bytes a body written to
-  // memory and read back (docs/performance.md, "Large fields").
-  uint64_t placements_ = 0;
-  static constexpr uint64_t kPlacedForGood = UINT64_MAX;
   // Every column has one element per body (checked in debug builds).
   bool columns_have_body_count() const;
 
   // Per vertex, in the bodies' order (vertex_begin_, vertex_count_): the outline in the
   // body frame and in the world frame, and the constants of the edge from each vertex
   // in the body frame (with one element of padding at the end).
-  std::vector<Vec2> local_vertices_;
-  mutable std::vector<Vec2> world_vertices_;  // placed when needed (outline_placed_)
+  std::vector<Vec2> local_vertices_, world_vertices_;
   std::vector<double> edge_nx_, edge_ny_, edge_offset_, edge_inverse_length_;
   double append_frame_edges(std::span<const Vec2> local);  // returns max_inverse_length
 
@@ -467,6 +440,5 @@ class World {
   StepStats stats_;
 };
 #undef ICEDEM_WORLD_BODY_COLUMNS
-#undef ICEDEM_WORLD_LAZY_BODY_COLUMNS
 
 }  // namespace icedem

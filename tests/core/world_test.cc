@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <bit>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -878,59 +877,6 @@ TEST(World, StepsSpreadOverThreadsOnlyFromTheBodyCountSet) {
 // The dense pack has several batches of candidates (kInterruptPairs), each split in
 // chunks over the threads: an interruptible threaded step is still the plain serial
 // step bit for bit, asks its caller between batches, and stops when told to.
-// Every outline as bits, in body order.
-std::vector<uint64_t> outline_bits(const World& w) {
-  std::vector<uint64_t> out;
-  for (BodyId b = 0; b < w.body_count(); ++b) {
-    for (const Vec2 v : w.outline(b)) {
-      out.push_back(std::bit_cast<uint64_t>(v.x));
-      out.push_back(std::bit_cast<uint64_t>(v.y));
-    }
-  }
-  return out;
-}
-
-// On one thread a step writes a body's world outline only when a pair needs it (or
-// outline() asks); on threads every body pass writes them all. Both give the same bits:
-// here for floes that never touch (so only outline() places them on one thread), and
-// for the golden pack, where most outlines are placed by the contacts, step by step.
-TEST(World, OutlinesPlacedWhenNeededAreTheOnesPlacedEveryStep) {
-  const auto apart = [] {
-    World w{WorldParams{}};
-    add_moving_floe(&w, square({0, 0}, 10.0), {0.3, 0.1}, 0.02);
-    add_moving_floe(&w, square({40, 0}, 10.0), {-0.1, 0.2}, -0.03);
-    EXPECT_TRUE(w.set_time_step(0.01, 0.2, true).ok());
-    return w;
-  };
-  World lazy = apart(), eager = apart();
-  CountingRunner runner;
-  eager.set_task_runner(&runner, 0);
-  for (int n = 0; n < 50; ++n) {
-    lazy.step();
-    eager.step();
-    if (n % 10 == 0) {
-      EXPECT_EQ(outline_bits(lazy), outline_bits(eager)) << n;
-    }
-  }
-  EXPECT_EQ(outline_bits(lazy), outline_bits(eager));
-  // The outline moved with the floe (not the one given at the start).
-  EXPECT_NEAR(lazy.outline(0)[0].x - eager.pose(0).position.x, -5.0, 0.1);
-  EXPECT_GT(lazy.pose(0).position.x, 0.1);
-
-  World golden_lazy = golden_world(), golden_eager = golden_world();
-  CountingRunner golden_runner;
-  golden_eager.set_task_runner(&golden_runner, 0);
-  for (int n = 0; n < 300; ++n) {
-    golden_lazy.step();
-    golden_eager.step();
-    if (n % 50 == 0) {
-      EXPECT_EQ(outline_bits(golden_lazy), outline_bits(golden_eager)) << n;
-    }
-  }
-  EXPECT_GT(golden_lazy.stats().contacts, 0);
-  EXPECT_GT(golden_runner.runs, 0);
-}
-
 TEST(World, ThreadedInterruptibleStepsMatchThePlainSerialStep) {
   World plain = dense_pack();
   World threaded = dense_pack();
