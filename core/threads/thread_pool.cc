@@ -13,6 +13,10 @@ namespace {
 // thread that will call run() next), then sleeps.
 constexpr int kSpinIterations = 500;
 constexpr int kYieldIterations = 200;
+// How long a thread done with its own block waits for another thread to start its own
+// before it takes it over: some microseconds (a pause is 10 to 140 cycles, by the
+// processor), against well under one for a spinning thread to claim its first task.
+constexpr int kStealPatience = 256;
 
 inline void cpu_relax() {
 #if defined(__x86_64__) || defined(__i386__)
@@ -46,25 +50,45 @@ ThreadPool::~ThreadPool() {
 // of: its expected value is no longer (or never was) in the slot, and generations are
 // never reused. The job of g lives in jobs_[g % 2], rewritten only by g + 2, which
 // cannot start while a task of g is open.
+bool ThreadPool::try_run(uint64_t generation, size_t t, const TaskFunction& job) {
+  uint64_t expected = generation;
+  if (open_[t].load(std::memory_order_relaxed) != expected ||
+      !open_[t].compare_exchange_strong(expected, generation | kTaken, std::memory_order_acq_rel,
+                                        std::memory_order_relaxed)) {
+    return false;
+  }
+  job(t);
+  // The task's writes happen before run() sees the count (sequentially consistent,
+  // as the sleep protocol below needs).
+  done_.fetch_add(1);
+  if (waiting_.load() != 0) notify();
+  return true;
+}
+
 void ThreadPool::claim_and_run(uint64_t generation, size_t self) {
   const size_t count = counts_[generation & 1].load(std::memory_order_acquire);
   const TaskFunction* job = jobs_[generation & 1].load(std::memory_order_acquire);
-  // Own block first, then on round the others' (a thread that is done early helps the
-  // next block; one descheduled leaves its block to the rest).
-  const size_t first = self * count / concurrency();
-  for (size_t k = 0; k < count; ++k) {
-    const size_t t = first + k < count ? first + k : first + k - count;
-    uint64_t expected = generation;
-    if (open_[t].load(std::memory_order_relaxed) != expected ||
-        !open_[t].compare_exchange_strong(expected, generation | kTaken, std::memory_order_acq_rel,
-                                          std::memory_order_relaxed)) {
-      continue;
+  const size_t threads = concurrency();
+  const auto block_begin = [&](size_t k) { return k * count / threads; };
+  // Own block first.
+  for (size_t t = block_begin(self); t < block_begin(self + 1); ++t) try_run(generation, t, *job);
+  // Then, on round, the blocks of the threads that have not started theirs: a block
+  // whose first task is still open after a short wait belongs to a thread that is
+  // asleep or descheduled, and is taken over. A block whose owner has started is left
+  // to it, although a task of it may still be open: taking it would move the data that
+  // the owner's other runs of the step work on to this core, and back (measured in a
+  // dense pack on two cores: taking such tasks made each thread's share of the body pass
+  // slower than the whole pass on one thread; docs/performance.md, "Threads inside a
+  // step").
+  for (size_t k = 1; k < threads; ++k) {
+    const size_t other = (self + k) % threads;
+    const size_t first = block_begin(other), end = block_begin(other + 1);
+    if (first == end) continue;
+    for (int spin = 0; spin < kStealPatience && open_[first].load() == generation; ++spin) {
+      cpu_relax();
     }
-    (*job)(t);
-    // The task's writes happen before run() sees the count (sequentially consistent,
-    // as the sleep protocol below needs).
-    done_.fetch_add(1);
-    if (waiting_.load() != 0) notify();
+    if (open_[first].load() != generation) continue;
+    for (size_t t = first; t < end; ++t) try_run(generation, t, *job);
   }
 }
 

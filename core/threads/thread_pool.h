@@ -8,13 +8,16 @@
 // task itself). A step calls run() thousands of times a second, so an idle worker
 // first spins briefly, then yields, and only then sleeps.
 //
-// Each thread first claims the tasks of its own block (thread k of n: tasks
-// [k * tasks / n, (k + 1) * tasks / n), the caller being thread 0), in order, and only
-// then what is left of the others' blocks. So when the runs of a step split the same
-// data the same way (bodies 0..N in chunks, and the contacts sorted by their first
-// body), each thread keeps working on the same part of it from one run to the next,
-// and the data stays in its core's cache instead of moving between the cores. Which
-// thread runs a task is still a matter of timing: results must not depend on it.
+// Each thread claims the tasks of its own block (thread k of n: tasks
+// [k * tasks / n, (k + 1) * tasks / n), the caller being thread 0), in order, and then
+// takes over the blocks of the threads that have not started theirs after a short wait
+// (asleep, or descheduled on a loaded machine), never a task of a block its owner has
+// started. So when the runs of a step split the same data the same way (the bodies in
+// ranges, and the contacts by their first body), each thread keeps working on the same
+// part of it from one run to the next, and the data stays in its core's cache instead
+// of moving between the cores; balancing the work between the blocks is the caller's
+// (World balances its ranges by their cost). Which thread runs a task is still a matter
+// of timing: results must not depend on it.
 //
 // Thread safety: run() from one thread at a time.
 #pragma once
@@ -48,6 +51,8 @@ class ThreadPool final : public TaskRunner {
   // Takes and runs the tasks of run `generation` that are still open, its own block
   // first (thread `self`); returns when none is left to take.
   void claim_and_run(uint64_t generation, size_t self);
+  // Claims task t of run `generation` and runs it, if it is still open.
+  bool try_run(uint64_t generation, size_t t, const TaskFunction& job);
   void worker_loop(size_t self);
   // Returns once ready() holds: spins briefly, then yields, then sleeps until notify().
   template <class Ready>
