@@ -36,8 +36,11 @@ bool orders_floes_spatially(const Scenario& s) {
 }
 
 void give_threads(World* world, const Scenario& s, TaskRunner* tasks) {
-  world->set_task_runner(tasks, orders_floes_spatially(s) ? World::kMinThreadedBodiesSpatialOrder
-                                                          : World::kMinThreadedBodies);
+  if (orders_floes_spatially(s)) {
+    world->set_task_runner(tasks, 0, World::kMinThreadedCandidatesSpatialOrder);
+  } else {
+    world->set_task_runner(tasks);
+  }
 }
 
 WorldParams world_params(const Scenario& s) {

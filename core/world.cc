@@ -12,6 +12,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__)
+#include <cpuid.h>
+#endif
 
 namespace icedem {
 
@@ -27,6 +30,30 @@ inline V2 sqrt2(V2 v) {
   return std::bit_cast<V2>(_mm_sqrt_pd(std::bit_cast<__m128d>(v)));
 #else
   return V2{std::sqrt(v[0]), std::sqrt(v[1])};
+#endif
+}
+
+// Whether the processor can ask for a cache line with the intent to write it
+// (PREFETCHW), and the asking. A hint: nothing read or written changes.
+bool can_prefetch_for_write() {
+#if defined(__x86_64__)
+  unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+  return __get_cpuid(0x80000001, &eax, &ebx, &ecx, &edx) != 0 && (ecx & (1u << 8)) != 0;
+#else
+  return false;
+#endif
+}
+const bool kCanPrefetchForWrite = can_prefetch_for_write();
+
+// Asks for every line of [p, p + bytes).
+inline void prefetch_for_write(const void* p, size_t bytes) {
+#if defined(__x86_64__)
+  const auto* c = static_cast<const char*>(p);
+  for (size_t at = 0; at < bytes; at += 64) asm volatile("prefetchw %0" : : "m"(c[at]));
+  asm volatile("prefetchw %0" : : "m"(c[bytes - 1]));
+#else
+  (void)p;
+  (void)bytes;
 #endif
 }
 
@@ -319,9 +346,74 @@ void World::for_body_chunks(F&& f) {
     f(size_t{0}, n);
     return;
   }
-  const size_t per_chunk = (n + chunks - 1) / chunks;
-  task_runner_->run(
-      chunks, [&](size_t c) { f(std::min(n, c * per_chunk), std::min(n, (c + 1) * per_chunk)); });
+  // Each thread's range in one or two chunks, so that a thread takes (its own block
+  // first: core/threads/thread_pool.h) the bodies whose contacts it evaluates.
+  const std::span<const size_t> bounds = thread_bounds();
+  const size_t per_thread = std::max<size_t>(1, chunks / threads);
+  task_runner_->run(threads * per_thread, [&](size_t c) {
+    const size_t lo = bounds[c / per_thread], hi = bounds[c / per_thread + 1];
+    const size_t part = c % per_thread;
+    f(lo + (hi - lo) * part / per_thread, lo + (hi - lo) * (part + 1) / per_thread);
+  });
+}
+
+std::span<const size_t> World::thread_bounds() {
+  const size_t threads = step_threads(), n = kind_.size();
+  if (adopt_thread_bounds_) {
+    adopt_thread_bounds_ = false;
+    if (next_thread_bounds_.size() == threads + 1 && next_thread_bounds_.back() == n) {
+      thread_bounds_.swap(next_thread_bounds_);
+    }
+    next_thread_bounds_.clear();
+  }
+  if (thread_bounds_.size() != threads + 1 || thread_bounds_.back() != n) {
+    thread_bounds_.resize(threads + 1);
+    for (size_t t = 0; t <= threads; ++t) thread_bounds_[t] = n * t / threads;
+  }
+  return thread_bounds_;
+}
+
+void World::balance_threads(std::span<const size_t> task_bodies, std::span<const double> cost) {
+  // The cost of a task's range taken as spread evenly over its bodies: each thread's
+  // new bound is where the summed cost reaches its share. Which thread evaluates what
+  // changes no bit of any result, only how long the threads wait for each other.
+  //
+  // The bounds move at the next step's first body pass (not in this step's pass after
+  // the contacts, which would then find the sums of the bodies that changed threads on
+  // the other core), half way to the new ones, and only when one has moved by more than
+  // a 64th of the bodies: each move carries the bodies between the bounds from one
+  // core's cache to the other's, and bounds that followed every step's cost would move
+  // at every step.
+  const size_t threads = thread_bounds_.size() - 1;
+  std::vector<size_t>& bounds = next_thread_bounds_;
+  bounds = thread_bounds_;
+  double total = 0.0;
+  for (const double c : cost) total += c;
+  if (!(total > 0.0)) return;
+  size_t k = 0;
+  double before = 0.0;  // summed cost of the tasks before k
+  for (size_t t = 1; t < threads; ++t) {
+    const double target = total * static_cast<double>(t) / static_cast<double>(threads);
+    while (k + 1 < cost.size() && before + cost[k] < target) before += cost[k++];
+    const double into = cost[k] > 0.0 ? std::clamp((target - before) / cost[k], 0.0, 1.0) : 0.0;
+    bounds[t] =
+        task_bodies[k] +
+        static_cast<size_t>(into * static_cast<double>(task_bodies[k + 1] - task_bodies[k]));
+  }
+  const size_t deadband = bounds.back() / 64;
+  bool moves = false;
+  for (size_t t = 1; t < threads; ++t) {
+    const size_t now = thread_bounds_[t];
+    moves |= (bounds[t] > now ? bounds[t] - now : now - bounds[t]) > deadband;
+  }
+  if (!moves) {
+    bounds.clear();
+    return;
+  }
+  for (size_t t = 1; t < threads; ++t) {
+    bounds[t] = (thread_bounds_[t] + bounds[t]) / 2;
+    bounds[t] = std::max(bounds[t], bounds[t - 1]);
+  }
 }
 
 [[gnu::always_inline]] inline void World::predict_body(size_t b) {
@@ -422,6 +514,18 @@ void World::for_body_chunks(F&& f) {
   boxes_[b] = {{lo[0], lo[1]}, {hi[0], hi[1]}};
 }
 
+void World::claim_body_lines(size_t b) const {
+  prefetch_for_write(&gx_[b], sizeof(Gear6));
+  prefetch_for_write(&gy_[b], sizeof(Gear6));
+  prefetch_for_write(&gyaw_[b], sizeof(Gear6));
+  prefetch_for_write(&frames_[b], sizeof(PolygonFrame));
+  prefetch_for_write(&boxes_[b], sizeof(Aabb));
+  prefetch_for_write(&travel_[b], sizeof(Travel));
+  prefetch_for_write(&force_[b], sizeof(Vec2));
+  prefetch_for_write(&moment_[b], sizeof(double));
+  prefetch_for_write(&world_vertices_[vertex_begin_[b]], vertex_count_[b] * sizeof(Vec2));
+}
+
 void World::start_evaluation(bool predict) {
   // What a body's side of a contact keeps pointing at (outline, box, frame, ...) is
   // set again when the arrays may have moved: after bodies were added or removed, or
@@ -463,8 +567,19 @@ void World::start_evaluation(bool predict) {
   // in blocks of 256 bodies right after placing them, while still in the cache, saved
   // their second read but was slower, about 10% of this pass at 101,000 floes.)
   std::atomic<bool> every_box_kept{true};
-  for_body_chunks([this, predict, &every_box_kept](size_t from, size_t to) {
+  // On threads, the lines this pass writes of a body are asked for, with the intent to
+  // write them, some bodies ahead. The other thread read some of them in the last
+  // contacts (the pairs across the two ranges), and a write to a line another core
+  // holds waits for that core to give it up; one after the other, these waits made a
+  // thread's share of this pass on two threads slower than the whole pass on one
+  // (docs/performance.md, "Threads inside a step"). Asked ahead, they overlap.
+  step_threads_ = choose_step_threads();
+  const bool claim_lines = kCanPrefetchForWrite && step_threads() > 1;
+  adopt_thread_bounds_ = true;
+  for_body_chunks([this, predict, claim_lines, &every_box_kept](size_t from, size_t to) {
+    constexpr size_t kClaimAhead = 8;
     for (size_t b = from; b < to; ++b) {
+      if (claim_lines && b + kClaimAhead < to) claim_body_lines(b + kClaimAhead);
       if (predict) predict_body(b);
       place_body(b);
       force_[b] = {};
@@ -506,18 +621,14 @@ void World::compute_contact_forces() {
   contact_count_ = 0;  // an abandoned step leaves no contacts to read
   contact_runs_.clear();
   contacts_gathered_ = false;
-  size_t count = 0;
+  if (step_threads() > 1) {
+    evaluate_contacts_on_threads(candidates);
+    return;
+  }
   // In batches of candidates, so that an interruptible step asks its caller between
-  // two batches.
-  //
-  // On one thread each batch is filtered into its own pair slots and evaluated straight
-  // into the next free contact slots, summed as it goes. On threads each chunk of a
-  // batch filters its candidates into their own pair slots and evaluates those pairs
-  // into its own contact slots (from its first candidate's on); then one serial pass
-  // sums the contacts in the pairs' order and packs the histories (the next step
-  // searches them), leaving the records where they are. Every sum, and so every bit,
-  // is the one-thread loop's whatever the number of threads or chunks.
-  const size_t threads = step_threads();
+  // two batches: each batch is filtered into its own pair slots and evaluated straight
+  // into the next free contact slots, summed as it goes.
+  size_t count = 0;
   BodyPair* const pairs = pairs_.data();
   uint32_t* const places = pair_places_.data();
   for (size_t begin = 0; begin < candidates; begin += kInterruptPairs) {
@@ -526,48 +637,144 @@ void World::compute_contact_forces() {
       return;
     }
     const size_t end = std::min(candidates, begin + kInterruptPairs);
-    if (threads == 1) {
-      const size_t kept = broad_phase_.filter(boxes_, begin, end, pairs + begin, places + begin);
-      uint64_t passed = 0;
-      count += evaluate_pairs<true>(begin, begin + kept, count, &passed);
-      pairs_passed_over_ += passed;
-      continue;
-    }
-    // A few chunks a thread, so that one thread's dense corner does not leave the
-    // others idle; not so small that handing them out costs more than a contact.
-    constexpr size_t kMinChunkCandidates = 128;
-    const size_t chunks =
-        std::max<size_t>(1, std::min(4 * threads, (end - begin) / kMinChunkCandidates));
-    const size_t chunk_candidates = (end - begin + chunks - 1) / chunks;
-    if (chunk_contacts_.size() < chunks) {
-      chunk_contacts_.resize(chunks);
-      chunk_passed_over_.resize(chunks);
-    }
-    task_runner_->run(chunks, [&](size_t c) {
-      const size_t from = std::min(end, begin + c * chunk_candidates);
-      const size_t kept = broad_phase_.filter(boxes_, from, std::min(end, from + chunk_candidates),
-                                              pairs + from, places + from);
-      chunk_contacts_[c] = evaluate_pairs<false>(from, from + kept, from, &chunk_passed_over_[c]);
-    });
-    for (size_t c = 0; c < chunks; ++c) {
-      const size_t from = std::min(end, begin + c * chunk_candidates);
-      pairs_passed_over_ += chunk_passed_over_[c];
-      if (chunk_contacts_[c] == 0) continue;
-      contact_runs_.push_back({from, chunk_contacts_[c]});
-      for (size_t slot = from; slot < from + chunk_contacts_[c]; ++slot, ++count) {
-        if (slot != count) {
-          next_history_[count] = next_history_[slot];
-          next_history_keys_[count] = next_history_keys_[slot];
-        }
-        accumulate_contact(slot);
-      }
-    }
+    const size_t kept = broad_phase_.filter(boxes_, begin, end, pairs + begin, places + begin);
+    uint64_t passed = 0;
+    count += evaluate_pairs<true>(begin, begin + kept, count, &passed);
+    pairs_passed_over_ += passed;
   }
-  if (threads == 1 && count > 0) contact_runs_.push_back({0, count});
+  if (count > 0) contact_runs_.push_back({0, count});
   contact_count_ = count;
   history_keys_.swap(next_history_keys_);
   history_.swap(next_history_);
   history_count_ = count;
+}
+
+void World::evaluate_contacts_on_threads(size_t candidates) {
+  // The bodies are cut into `tasks` consecutive ranges, and task k owns the candidates
+  // whose first body is in its range k (a consecutive run of the sorted list). In a
+  // first run (one per batch, so that an interruptible step asks its caller between
+  // them) each task filters and evaluates a batch's share of its candidates into their
+  // own slots and notes, per range, the slots of its contacts whose second body lies in
+  // another range. In a second run task m sums the contacts of its range's bodies in
+  // the pairs' order: first those noted for it by the tasks before it (their first
+  // bodies are lower), then its own, slot by slot; and packs its histories (the next
+  // step searches them) after the lower tasks'. So a body's force is summed only by
+  // the task that owns it, in the one-thread loop's order (the same bits whatever the
+  // number of threads or tasks), and it is not carried from core to core to be summed:
+  // in a field numbered in spatial order the pairs across two ranges are few.
+  const size_t threads = step_threads();
+  // A few tasks a thread, so that one thread's dense corner does not leave the others
+  // idle; not so small that handing them out costs more than a contact.
+  // Each thread's range of bodies (thread_bounds) in as many tasks, so that each
+  // thread takes its own first.
+  constexpr size_t kMinTaskCandidates = 128;
+  const size_t per_thread = std::clamp<size_t>(candidates / (kMinTaskCandidates * threads), 1, 4);
+  const size_t tasks = threads * per_thread;
+  const std::span<const size_t> bounds = thread_bounds();
+  task_bodies_.resize(tasks + 1);
+  for (size_t k = 0; k < tasks; ++k) {
+    const size_t lo = bounds[k / per_thread], hi = bounds[k / per_thread + 1];
+    task_bodies_[k] = lo + (hi - lo) * (k % per_thread) / per_thread;
+  }
+  task_bodies_[tasks] = kind_.size();
+  const size_t rounds = std::max<size_t>(1, (candidates + kInterruptPairs - 1) / kInterruptPairs);
+  const std::span<const BodyPair> list = broad_phase_.candidates();
+  task_candidates_.resize(tasks + 1);
+  for (size_t k = 0; k < tasks; ++k) {
+    task_candidates_[k] = static_cast<size_t>(
+        std::lower_bound(list.begin(), list.end(), task_bodies_[k],
+                         [](const BodyPair& p, size_t b) { return p.first < b; }) -
+        list.begin());
+  }
+  task_candidates_[tasks] = candidates;
+  task_cost_.assign(tasks, 0.0);
+  task_runs_.assign(tasks * rounds, {0, 0});
+  task_passed_over_.assign(tasks * rounds, 0);
+  if (foreign_slots_.size() < tasks * tasks) foreign_slots_.resize(tasks * tasks);
+  for (size_t k = 0; k < tasks * tasks; ++k) foreign_slots_[k].clear();
+
+  BodyPair* const pairs = pairs_.data();
+  uint32_t* const places = pair_places_.data();
+  for (size_t r = 0; r < rounds; ++r) {
+    if (r > 0 && keep_going_ != nullptr && !(*keep_going_)()) {
+      abandoned_ = true;
+      return;
+    }
+    task_runner_->run(tasks, [&](size_t k) {
+      const size_t begin = task_candidates_[k], end = task_candidates_[k + 1];
+      const size_t per_round = (end - begin + rounds - 1) / rounds;
+      const size_t from = std::min(end, begin + r * per_round);
+      const size_t to = std::min(end, from + per_round);
+      const size_t kept = broad_phase_.filter(boxes_, from, to, pairs + from, places + from);
+      uint64_t& passed = task_passed_over_[k * rounds + r];
+      const size_t made = evaluate_pairs<false>(from, from + kept, from, &passed);
+      task_runs_[k * rounds + r] = {from, made};
+      // The cost in counts (a step reads no clock), weighted by what each costs, about
+      // (measured in a dense pack): a candidate filtered 4 ns, one past the skip 40 ns,
+      // a contact 400 ns.
+      task_cost_[k] += static_cast<double>((to - from) + 10 * (kept - passed) + 100 * made);
+      const size_t* const task_begin = task_bodies_.data();
+      for (size_t slot = from; slot < from + made; ++slot) {
+        const size_t j = contacts_[slot].j;
+        if (j < task_bodies_[k + 1]) continue;
+        const size_t owner = static_cast<size_t>(
+            std::upper_bound(task_begin, task_begin + tasks + 1, j) - task_begin - 1);
+        foreign_slots_[k * tasks + owner].push_back(static_cast<uint32_t>(slot));
+      }
+    });
+  }
+
+  // Where each task's histories go, and the records' runs in the pairs' order.
+  size_t count = 0;
+  task_first_history_.resize(tasks);
+  for (size_t k = 0; k < tasks; ++k) {
+    task_first_history_[k] = count;
+    for (size_t r = 0; r < rounds; ++r) {
+      const SlotRun& run = task_runs_[k * rounds + r];
+      pairs_passed_over_ += task_passed_over_[k * rounds + r];
+      if (run.count == 0) continue;
+      contact_runs_.push_back(run);
+      count += run.count;
+    }
+  }
+  // The last step's histories were read in the first run only: the packed ones go there.
+  if (history_.size() < count) {
+    history_.resize(count);
+    history_keys_.resize(count);
+  }
+  task_stats_.assign(tasks, {});
+  task_runner_->run(tasks, [&](size_t m) {
+    const size_t end = task_bodies_[m + 1];
+    for (size_t k = 0; k < m; ++k) {
+      for (const uint32_t slot : foreign_slots_[k * tasks + m]) add_to_second_body(slot);
+    }
+    StepStats& stats = task_stats_[m];
+    size_t packed = task_first_history_[m];
+    for (size_t r = 0; r < rounds; ++r) {
+      const SlotRun& run = task_runs_[m * rounds + r];
+      for (size_t slot = run.first; slot < run.first + run.count; ++slot, ++packed) {
+        add_to_first_body(slot);
+        if (contacts_[slot].j < end) add_to_second_body(slot);
+        count_contact(slot, &stats);
+        history_[packed] = next_history_[slot];
+        history_keys_[packed] = next_history_keys_[slot];
+      }
+    }
+  });
+  for (const StepStats& s : task_stats_) {
+    stats_.contacts += s.contacts;
+    stats_.invalid_contacts += s.invalid_contacts;
+    stats_.capped_contacts += s.capped_contacts;
+    stats_.max_pressure_pa = std::max(stats_.max_pressure_pa, s.max_pressure_pa);
+  }
+  contact_count_ = count;
+  history_count_ = count;
+  // The body passes cost about the same per body (60 ns a body-step, both, in the
+  // units above about 15).
+  for (size_t k = 0; k < tasks; ++k) {
+    task_cost_[k] += 15.0 * static_cast<double>(task_bodies_[k + 1] - task_bodies_[k]);
+  }
+  balance_threads(task_bodies_, task_cost_);
 }
 
 void World::carry_pair_memories() {
@@ -726,26 +933,39 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot, uint64
   return count - first_slot;
 }
 
-void World::accumulate_contact(size_t slot) {
-  const ContactRecord& record = contacts_[slot];
-  const BodyId i = record.i, j = record.j;
-  const ContactResult& r = record.result;
-  ++stats_.contacts;
-  stats_.invalid_contacts += r.valid ? 0 : 1;
-  stats_.capped_contacts += r.pressure_capped ? 1 : 0;
-  stats_.max_pressure_pa = std::max(stats_.max_pressure_pa, r.pressure_pa);
+void World::count_contact(size_t slot, StepStats* stats) const {
+  const ContactResult& r = contacts_[slot].result;
+  ++stats->contacts;
+  stats->invalid_contacts += r.valid ? 0 : 1;
+  stats->capped_contacts += r.pressure_capped ? 1 : 0;
+  stats->max_pressure_pa = std::max(stats->max_pressure_pa, r.pressure_pa);
+}
 
-  const Vec2 f = r.force_on_j;
-  const double mi = -cross(r.point - body_centroid(i), f);
-  const double mj = cross(r.point - body_centroid(j), f);
+void World::add_to_first_body(size_t slot) {
+  const ContactRecord& record = contacts_[slot];
+  const BodyId i = record.i;
+  const Vec2 f = record.result.force_on_j;
+  const double mi = -cross(record.result.point - body_centroid(i), f);
   force_[i] -= f;
   moment_[i] += mi;
-  force_[j] += f;
-  moment_[j] += mj;
   if (is_large_[i]) {
     contact_force_[i] -= f;
     contact_moment_[i] += mi;
   }
+}
+
+void World::add_to_second_body(size_t slot) {
+  const ContactRecord& record = contacts_[slot];
+  const BodyId j = record.j;
+  const Vec2 f = record.result.force_on_j;
+  force_[j] += f;
+  moment_[j] += cross(record.result.point - body_centroid(j), f);
+}
+
+void World::accumulate_contact(size_t slot) {
+  count_contact(slot, &stats_);
+  add_to_first_body(slot);
+  add_to_second_body(slot);
 }
 
 [[gnu::always_inline]] inline void World::add_water_force(size_t b, double inv_dt) {
@@ -792,8 +1012,17 @@ void World::finish_step() {
   for (size_t b = 0; b < first_floe_; ++b) add_water_force(b, inv_dt);
   compute_external_loads();
   for (size_t b = 0; b < first_floe_; ++b) correct_body(b);
-  for_body_chunks([this, inv_dt](size_t from, size_t to) {
+  // On threads the Gear values' lines are asked for ahead, as in start_evaluation: the
+  // contacts on the other thread read those of the bodies they touch.
+  const bool claim_lines = kCanPrefetchForWrite && step_threads() > 1;
+  for_body_chunks([this, inv_dt, claim_lines](size_t from, size_t to) {
+    constexpr size_t kClaimAhead = 8;
     for (size_t b = std::max(from, first_floe_); b < to; ++b) {
+      if (claim_lines && b + kClaimAhead < to) {
+        prefetch_for_write(&gx_[b + kClaimAhead], sizeof(Gear6));
+        prefetch_for_write(&gy_[b + kClaimAhead], sizeof(Gear6));
+        prefetch_for_write(&gyaw_[b + kClaimAhead], sizeof(Gear6));
+      }
       add_water_force(b, inv_dt);
       correct_body(b);
     }

@@ -15,9 +15,10 @@
 //
 // Threads: step() starts none, but it may spread the contact evaluation and the
 // per-body passes over a TaskRunner (core/parallel.h) its caller hands it with
-// set_task_runner() (fields of 10,000 bodies and more). Each task writes only its own
-// slots and one serial pass sums them in the pairs' order, so the result is the same
-// bits whatever the runner.
+// set_task_runner() (large enough fields: see there). Each thread has a range of the
+// bodies, the same in every pass, balanced by the cost of their contacts; each task
+// writes only its own slots, and each body's sums are made by the task that owns it, in
+// the pairs' order, so the result is the same bits whatever the runner.
 //
 // Thread safety: a World is used by one thread at a time.
 #pragma once
@@ -137,22 +138,26 @@ class World {
   // runner stays owned by the caller and must outlive the world's use of it. Changes
   // no bit of any result.
   //
-  // A world of fewer than `min_bodies` bodies is stepped on the calling thread all the
-  // same. A step of a small field is short (about 150 us for 1,200 floes), and a thread
-  // that works on bodies another core has just written waits on that core's cache:
-  // measured on two cores with the generator's numbering, 1,226 floes ran 1.25 times
-  // slower on two threads than on one, 3,000 and 5,000 floes as fast, 10,100 floes 1.14
-  // times slower, 20,000 1.09 times faster, 30,000 1.45 times (docs/performance.md,
-  // "Threads inside a step"). Tests pass 0 to spread any world.
-  static constexpr size_t kMinThreadedBodies = 10'000;
-  // The bound for floes numbered in spatial order (numerics.spatial_order), where each
-  // thread's part of the field is compact and so is what it reads of the other's: two
-  // threads ran 3,000 floes 1.21 times faster than one, 5,000 1.41 times, 10,100 1.29
-  // times (1,226: as fast).
-  static constexpr size_t kMinThreadedBodiesSpatialOrder = 3'000;
-  void set_task_runner(TaskRunner* runner, size_t min_bodies = kMinThreadedBodies) {
+  // A world of fewer than `min_bodies` bodies, or whose last step had fewer than
+  // `min_candidates` candidate pairs, is stepped on the calling thread all the same. A
+  // step of a small field is short (about 100 us for 1,200 floes in a dense pack), and
+  // a thread that works on bodies another core has just written waits on that core's
+  // cache. Measured on two cores (docs/performance.md, "Threads inside a step"), two
+  // threads against one: with the generator's numbering, 1,226 floes in a dense pack
+  // 1.25 times slower, 3,000 floes 0.89 of the time, 10,100 0.86. Tests pass 0 to spread
+  // any world.
+  static constexpr size_t kMinThreadedBodies = 3'000;
+  // For floes numbered in spatial order (numerics.spatial_order), where each thread's
+  // part of the field is compact and so is what it reads of the other's, what counts
+  // is the work of a step: 1,010 floes at half cover (about 1,200 candidate pairs a
+  // step) ran 1.39 times slower on two threads, 2,000 (2,400) 0.78 of the time, 1,226
+  // in a dense pack (about 4,000) 0.86, 3,000 at half cover 0.74.
+  static constexpr size_t kMinThreadedCandidatesSpatialOrder = 2'000;
+  void set_task_runner(TaskRunner* runner, size_t min_bodies = kMinThreadedBodies,
+                       size_t min_candidates = 0) {
     task_runner_ = runner;
     min_threaded_bodies_ = min_bodies;
+    min_threaded_candidates_ = min_candidates;
   }
 
   // Whether a candidate pair proven apart at an earlier step, with a slack its bodies
@@ -257,9 +262,21 @@ class World {
   // (each body's bits are then the same whichever range or thread computes it).
   template <class F>
   void for_body_chunks(F&& f);
+  // On threads: thread t's bodies are [bounds[t], bounds[t + 1]), in the body passes and
+  // (by their first body) in the contacts; equal ranges at first, then balanced by
+  // balance_threads after each step's contacts, from each task's cost (in counts) and
+  // range of bodies.
+  std::span<const size_t> thread_bounds();
+  void balance_threads(std::span<const size_t> task_bodies, std::span<const double> cost);
+  std::vector<size_t> thread_bounds_;
+  std::vector<size_t> next_thread_bounds_;  // balance_threads', empty: keep
+  bool adopt_thread_bounds_ = false;        // at the next thread_bounds() (start_evaluation)
   // The per-body steps, of one body.
   void predict_body(size_t b);
   void place_body(size_t b);  // outline, frame and box at the body's (predicted) pose
+  // Asks for the cache lines place_body and the sums' clearing write of body b, with the
+  // intent to write them (a hint).
+  void claim_body_lines(size_t b) const;
   void compute_contact_forces();
   // Evaluates the pairs pairs_[begin, end) (filtered there from the candidates of the
   // same places by the caller's chunk): the touching ones' records, histories
@@ -280,8 +297,16 @@ class World {
     assert(frames_[b].origin.x == gx_[b].r[0] && frames_[b].origin.y == gy_[b].r[0]);
     return frames_[b].origin;
   }
-  // Adds the contact in slot `slot` to the forces, moments, loads and stats_.
+  // The contacts of a step on threads, from the broad phase's `candidates` on (world.cc
+  // says how): the same records, sums, histories and stats_ as the one-thread loop.
+  void evaluate_contacts_on_threads(size_t candidates);
+  // Adds the contact in slot `slot` to the forces, moments, loads and stats_: its
+  // count to *stats, its force and moment to its first body's sums (and loads, for a
+  // large body), and to its second body's.
   void accumulate_contact(size_t slot);
+  void count_contact(size_t slot, StepStats* stats) const;
+  void add_to_first_body(size_t slot);
+  void add_to_second_body(size_t slot);
   // Adds the water's drag force and moment to a free body's sums (inv_dt = 1 / dt_).
   void add_water_force(size_t b, double inv_dt);
   void compute_external_loads();
@@ -302,10 +327,15 @@ class World {
   const KeepGoing* keep_going_ = nullptr;  // during an interruptible call, else null
   TaskRunner* task_runner_ = nullptr;      // the caller's, or null (serial)
   size_t min_threaded_bodies_ = kMinThreadedBodies;
-  // How many threads this step spreads its work over: 1 without a runner or below
-  // min_threaded_bodies_.
-  size_t step_threads() const {
-    return task_runner_ != nullptr && kind_.size() >= min_threaded_bodies_
+  size_t min_threaded_candidates_ = 0;
+  // How many threads this evaluation spreads its work over: 1 without a runner or below
+  // the bounds; chosen by start_evaluation (choose_step_threads), for the whole
+  // evaluation.
+  size_t step_threads_ = 1;
+  size_t step_threads() const { return step_threads_; }
+  size_t choose_step_threads() const {
+    return task_runner_ != nullptr && kind_.size() >= min_threaded_bodies_ &&
+                   broad_phase_.candidate_count() >= min_threaded_candidates_
                ? task_runner_->concurrency()
                : 1;
   }
@@ -430,8 +460,16 @@ class World {
   std::vector<SlotRun> contact_runs_;
   mutable std::vector<ContactRecord> gathered_contacts_;
   mutable bool contacts_gathered_ = false;
-  std::vector<size_t> chunk_contacts_;       // per chunk of a batch: touching pairs
-  std::vector<uint64_t> chunk_passed_over_;  // and pairs passed over (evaluate_pairs)
+  // evaluate_contacts_on_threads' scratch, per task k (and round r): its first candidate
+  // (k) and where its packed histories start; its records (k * rounds + r), and pairs
+  // passed over; the slots of its contacts whose second body is in task m's range
+  // (k * tasks + m); its contacts' statistics.
+  std::vector<size_t> task_candidates_, task_first_history_, task_bodies_;
+  std::vector<double> task_cost_;
+  std::vector<SlotRun> task_runs_;
+  std::vector<uint64_t> task_passed_over_;
+  std::vector<std::vector<uint32_t>> foreign_slots_;
+  std::vector<StepStats> task_stats_;
   uint64_t pairs_passed_over_ = 0;
   // Per body: its side of a contact but for the motion (contact_side adds it).
   std::vector<ContactBody> contact_bodies_;

@@ -176,11 +176,12 @@ TEST(ScenarioMoored, TwoThreadsGiveTheOneThreadSummaryAndSeries) {
 }
 
 // The size from which a step spreads depends on the numbering (World's two bounds): a
-// field of about 5,000 floes, between them, spreads over two threads when its floes
-// are numbered in spatial order and not in the generator's order; either way two
+// field of about 2,000 floes, below the generator's numbering's bound but with more
+// candidate pairs a step than the spatial order's, spreads over two threads when its
+// floes are numbered in spatial order and not in the generator's order; either way two
 // threads give the one-thread series bit for bit.
 TEST(ScenarioMoored, ASpatiallyOrderedFieldSpreadsFromFewerBodies) {
-  Scenario s = many_small_floes_moored(900.0, 2.0);
+  Scenario s = many_small_floes_moored(600.0, 2.0);
   for (const bool spatial : {false, true}) {
     s.numerics.spatial_order = spatial;
     const OneAndTwoThreads r = run_on_one_and_two_threads(s);
@@ -189,7 +190,7 @@ TEST(ScenarioMoored, ASpatiallyOrderedFieldSpreadsFromFewerBodies) {
     ASSERT_TRUE(a.ok()) << a.status().ToString();
     ASSERT_TRUE(b.ok()) << b.status().ToString();
     const int floes = a->summary.ice_field->floes;
-    EXPECT_GE(floes, static_cast<int>(World::kMinThreadedBodiesSpatialOrder));
+    EXPECT_GE(floes, static_cast<int>(World::kMinThreadedCandidatesSpatialOrder) / 2);
     EXPECT_LT(floes + 1, static_cast<int>(World::kMinThreadedBodies));  // with the floater
     if (spatial) {
       EXPECT_GT(r.two_runs, static_cast<int>(a->summary.numerics.steps));
