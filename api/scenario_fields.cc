@@ -431,8 +431,9 @@ std::vector<FieldDef> build_table() {
       "threads", kAll, "",
       "Threads the run may use, at least 1. Changes no result (not part of a result's "
       "identity); the service gives a job at most its --threads-per-job. A field of fewer "
-      "than 10,000 bodies (3,000 with spatial_order, with which threads pay much sooner) "
-      "steps on one thread all the same (two were slower there).",
+      "than 3,000 bodies steps on one thread all the same (two were slower there); with "
+      "spatial_order, with which threads pay much sooner, one with fewer than 2,000 "
+      "candidate pairs a step (about 1,700 floes at half cover).",
       closed(1, limits::kMaxThreads));
 
   b.plain("", "floater", FieldKind::kObject, kM, "", "The moored floater.");
