@@ -663,10 +663,9 @@ void World::evaluate_contacts_on_threads(size_t candidates) {
   // number of threads or tasks), and it is not carried from core to core to be summed:
   // in a field numbered in spatial order the pairs across two ranges are few.
   const size_t threads = step_threads();
-  // A few tasks a thread, so that one thread's dense corner does not leave the others
-  // idle; not so small that handing them out costs more than a contact.
-  // Each thread's range of bodies (thread_bounds) in as many tasks, so that each
-  // thread takes its own first.
+  // Each thread's range of bodies (thread_bounds) cut into up to four tasks (each
+  // thread takes its own first), none of fewer than kMinTaskCandidates candidates on
+  // average: handing out smaller ones would cost more than their contacts.
   constexpr size_t kMinTaskCandidates = 128;
   const size_t per_thread = std::clamp<size_t>(candidates / (kMinTaskCandidates * threads), 1, 4);
   const size_t tasks = threads * per_thread;
@@ -769,8 +768,8 @@ void World::evaluate_contacts_on_threads(size_t candidates) {
   }
   contact_count_ = count;
   history_count_ = count;
-  // The body passes cost about the same per body (60 ns a body-step, both, in the
-  // units above about 15).
+  // The body passes cost the same for every body: about 60 ns a body-step for the two,
+  // 15 in the units above.
   for (size_t k = 0; k < tasks; ++k) {
     task_cost_[k] += 15.0 * static_cast<double>(task_bodies_[k + 1] - task_bodies_[k]);
   }

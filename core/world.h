@@ -241,7 +241,7 @@ class World {
   // The broad phase: how often it rebuilt its candidate list (a cost, not a result).
   const SkinBroadPhase& broad_phase() const { return broad_phase_; }
   // The contacts of the last step, in the pairs' order. On threads a step leaves them
-  // where each chunk wrote them; the first call after such a step gathers them (into
+  // where each task wrote them; the first call after such a step gathers them (into
   // the World: const, but not to be called from two threads at once).
   std::span<const ContactRecord> contacts() const;
   const WorldParams& params() const { return params_; }
