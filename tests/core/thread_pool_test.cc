@@ -93,6 +93,40 @@ TEST(ThreadPool, EachThreadTakesItsOwnBlockFirst) {
   }
 }
 
+// A thread done with its own block does not take a task of a block whose owner has
+// started it: here the worker's block is tasks 2 and 3, task 2 holds the worker for
+// 50 ms once the caller's task 0 has seen it start, and task 3 must still be the
+// worker's (a pool that took the next open task would give it to the idle caller).
+TEST(ThreadPool, LeavesABlockToTheThreadThatStartedIt) {
+  ThreadPool pool(2);
+  const std::thread::id caller = std::this_thread::get_id();
+  for (int round = 0; round < 5; ++round) {
+    std::vector<std::thread::id> runner(4);
+    std::atomic<bool> worker_started{false};
+    pool.run(4, [&](size_t t) {
+      runner[t] = std::this_thread::get_id();
+      if (t == 0) {
+        const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+        while (!worker_started.load() && std::chrono::steady_clock::now() < give_up) {
+          std::this_thread::yield();
+        }
+      }
+      if (t == 2) {
+        worker_started.store(true);
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+    });
+    ASSERT_TRUE(worker_started.load());
+    EXPECT_EQ(runner[0], caller) << "round " << round;
+    EXPECT_EQ(runner[1], caller) << "round " << round;
+    // Task 2 may have been taken over if the worker was late to start (then the caller
+    // ran the whole block); once the worker has it, the rest of the block is its own.
+    if (runner[2] != caller) {
+      EXPECT_EQ(runner[3], runner[2]) << "round " << round;
+    }
+  }
+}
+
 TEST(SerialTaskRunner, RunsTheTasksInOrderOnTheCallingThread) {
   SerialTaskRunner serial;
   EXPECT_EQ(serial.concurrency(), 1u);
