@@ -45,6 +45,9 @@ bool can_prefetch_for_write() {
 }
 const bool kCanPrefetchForWrite = can_prefetch_for_write();
 
+// How many bodies ahead a body pass on threads asks for the lines it will write.
+constexpr size_t kClaimAhead = 8;
+
 // Asks for every line of [p, p + bytes).
 inline void prefetch_for_write(const void* p, size_t bytes) {
 #if defined(__x86_64__)
@@ -348,29 +351,29 @@ void World::for_body_chunks(F&& f) {
   }
   // Each thread's range in one or two chunks, so that a thread takes (its own block
   // first: core/threads/thread_pool.h) the bodies whose contacts it evaluates.
-  const std::span<const size_t> bounds = thread_bounds();
   const size_t per_thread = std::max<size_t>(1, chunks / threads);
   task_runner_->run(threads * per_thread, [&](size_t c) {
-    const size_t lo = bounds[c / per_thread], hi = bounds[c / per_thread + 1];
-    const size_t part = c % per_thread;
-    f(lo + (hi - lo) * part / per_thread, lo + (hi - lo) * (part + 1) / per_thread);
+    f(thread_part_begin(per_thread, c), thread_part_begin(per_thread, c + 1));
   });
 }
 
-std::span<const size_t> World::thread_bounds() {
+void World::adopt_thread_bounds() {
   const size_t threads = step_threads(), n = kind_.size();
-  if (adopt_thread_bounds_) {
-    adopt_thread_bounds_ = false;
-    if (next_thread_bounds_.size() == threads + 1 && next_thread_bounds_.back() == n) {
-      thread_bounds_.swap(next_thread_bounds_);
-    }
-    next_thread_bounds_.clear();
+  if (next_thread_bounds_.size() == threads + 1 && next_thread_bounds_.back() == n) {
+    thread_bounds_.swap(next_thread_bounds_);
   }
+  next_thread_bounds_.clear();
   if (thread_bounds_.size() != threads + 1 || thread_bounds_.back() != n) {
     thread_bounds_.resize(threads + 1);
     for (size_t t = 0; t <= threads; ++t) thread_bounds_[t] = n * t / threads;
   }
-  return thread_bounds_;
+}
+
+size_t World::thread_part_begin(size_t parts, size_t k) const {
+  const size_t thread = k / parts;
+  if (thread + 1 >= thread_bounds_.size()) return thread_bounds_.back();
+  const size_t lo = thread_bounds_[thread], hi = thread_bounds_[thread + 1];
+  return lo + (hi - lo) * (k % parts) / parts;
 }
 
 void World::balance_threads(std::span<const size_t> task_bodies, std::span<const double> cost) {
@@ -385,11 +388,11 @@ void World::balance_threads(std::span<const size_t> task_bodies, std::span<const
   // core's cache to the other's, and bounds that followed every step's cost would move
   // at every step.
   const size_t threads = thread_bounds_.size() - 1;
-  std::vector<size_t>& bounds = next_thread_bounds_;
-  bounds = thread_bounds_;
   double total = 0.0;
   for (const double c : cost) total += c;
   if (!(total > 0.0)) return;
+  std::vector<size_t>& bounds = next_thread_bounds_;
+  bounds = thread_bounds_;
   size_t k = 0;
   double before = 0.0;  // summed cost of the tasks before k
   for (size_t t = 1; t < threads; ++t) {
@@ -410,10 +413,8 @@ void World::balance_threads(std::span<const size_t> task_bodies, std::span<const
     bounds.clear();
     return;
   }
-  for (size_t t = 1; t < threads; ++t) {
-    bounds[t] = (thread_bounds_[t] + bounds[t]) / 2;
-    bounds[t] = std::max(bounds[t], bounds[t - 1]);
-  }
+  // Both sets of bounds rise with t, and so do their means.
+  for (size_t t = 1; t < threads; ++t) bounds[t] = (thread_bounds_[t] + bounds[t]) / 2;
 }
 
 [[gnu::always_inline]] inline void World::predict_body(size_t b) {
@@ -514,10 +515,18 @@ void World::balance_threads(std::span<const size_t> task_bodies, std::span<const
   boxes_[b] = {{lo[0], lo[1]}, {hi[0], hi[1]}};
 }
 
-void World::claim_body_lines(size_t b) const {
+bool World::claims_lines() const {
+  return kCanPrefetchForWrite && step_threads() > 1;
+}
+
+void World::claim_gear_lines(size_t b) const {
   prefetch_for_write(&gx_[b], sizeof(Gear6));
   prefetch_for_write(&gy_[b], sizeof(Gear6));
   prefetch_for_write(&gyaw_[b], sizeof(Gear6));
+}
+
+void World::claim_body_lines(size_t b) const {
+  claim_gear_lines(b);
   prefetch_for_write(&frames_[b], sizeof(PolygonFrame));
   prefetch_for_write(&boxes_[b], sizeof(Aabb));
   prefetch_for_write(&travel_[b], sizeof(Travel));
@@ -574,10 +583,9 @@ void World::start_evaluation(bool predict) {
   // thread's share of this pass on two threads slower than the whole pass on one
   // (docs/performance.md, "Threads inside a step"). Asked ahead, they overlap.
   step_threads_ = choose_step_threads();
-  const bool claim_lines = kCanPrefetchForWrite && step_threads() > 1;
-  adopt_thread_bounds_ = true;
+  adopt_thread_bounds();
+  const bool claim_lines = claims_lines();
   for_body_chunks([this, predict, claim_lines, &every_box_kept](size_t from, size_t to) {
-    constexpr size_t kClaimAhead = 8;
     for (size_t b = from; b < to; ++b) {
       if (claim_lines && b + kClaimAhead < to) claim_body_lines(b + kClaimAhead);
       if (predict) predict_body(b);
@@ -669,13 +677,8 @@ void World::evaluate_contacts_on_threads(size_t candidates) {
   constexpr size_t kMinTaskCandidates = 128;
   const size_t per_thread = std::clamp<size_t>(candidates / (kMinTaskCandidates * threads), 1, 4);
   const size_t tasks = threads * per_thread;
-  const std::span<const size_t> bounds = thread_bounds();
   task_bodies_.resize(tasks + 1);
-  for (size_t k = 0; k < tasks; ++k) {
-    const size_t lo = bounds[k / per_thread], hi = bounds[k / per_thread + 1];
-    task_bodies_[k] = lo + (hi - lo) * (k % per_thread) / per_thread;
-  }
-  task_bodies_[tasks] = kind_.size();
+  for (size_t k = 0; k <= tasks; ++k) task_bodies_[k] = thread_part_begin(per_thread, k);
   const size_t rounds = std::max<size_t>(1, (candidates + kInterruptPairs - 1) / kInterruptPairs);
   const std::span<const BodyPair> list = broad_phase_.candidates();
   task_candidates_.resize(tasks + 1);
@@ -1013,15 +1016,10 @@ void World::finish_step() {
   for (size_t b = 0; b < first_floe_; ++b) correct_body(b);
   // On threads the Gear values' lines are asked for ahead, as in start_evaluation: the
   // contacts on the other thread read those of the bodies they touch.
-  const bool claim_lines = kCanPrefetchForWrite && step_threads() > 1;
+  const bool claim_lines = claims_lines();
   for_body_chunks([this, inv_dt, claim_lines](size_t from, size_t to) {
-    constexpr size_t kClaimAhead = 8;
     for (size_t b = std::max(from, first_floe_); b < to; ++b) {
-      if (claim_lines && b + kClaimAhead < to) {
-        prefetch_for_write(&gx_[b + kClaimAhead], sizeof(Gear6));
-        prefetch_for_write(&gy_[b + kClaimAhead], sizeof(Gear6));
-        prefetch_for_write(&gyaw_[b + kClaimAhead], sizeof(Gear6));
-      }
+      if (claim_lines && b + kClaimAhead < to) claim_gear_lines(b + kClaimAhead);
       add_water_force(b, inv_dt);
       correct_body(b);
     }

@@ -262,21 +262,27 @@ class World {
   // (each body's bits are then the same whichever range or thread computes it).
   template <class F>
   void for_body_chunks(F&& f);
-  // On threads: thread t's bodies are [bounds[t], bounds[t + 1]), in the body passes and
-  // (by their first body) in the contacts; equal ranges at first, then balanced by
-  // balance_threads after each step's contacts, from each task's cost (in counts) and
-  // range of bodies.
-  std::span<const size_t> thread_bounds();
+  // On threads: thread t's bodies are [thread_bounds_[t], thread_bounds_[t + 1]), in the
+  // body passes and (by their first body) in the contacts; equal ranges at first, then
+  // balanced by balance_threads after each step's contacts, from each task's cost (in
+  // counts) and range of bodies, into next_thread_bounds_ (empty: keep), which
+  // adopt_thread_bounds (start_evaluation) takes on.
+  void adopt_thread_bounds();
   void balance_threads(std::span<const size_t> task_bodies, std::span<const double> cost);
+  // With each thread's range cut into `parts` equal parts, numbered in order, the first
+  // body of part k (k = threads * parts: the body count).
+  size_t thread_part_begin(size_t parts, size_t k) const;
   std::vector<size_t> thread_bounds_;
-  std::vector<size_t> next_thread_bounds_;  // balance_threads', empty: keep
-  bool adopt_thread_bounds_ = false;        // at the next thread_bounds() (start_evaluation)
+  std::vector<size_t> next_thread_bounds_;
   // The per-body steps, of one body.
   void predict_body(size_t b);
   void place_body(size_t b);  // outline, frame and box at the body's (predicted) pose
-  // Asks for the cache lines place_body and the sums' clearing write of body b, with the
-  // intent to write them (a hint).
+  // Asks for the cache lines place_body and the sums' clearing write of body b (and the
+  // corrector, of its Gear values), with the intent to write them (a hint), when
+  // claims_lines(): on threads, where the other core may hold them.
   void claim_body_lines(size_t b) const;
+  void claim_gear_lines(size_t b) const;
+  bool claims_lines() const;
   void compute_contact_forces();
   // Evaluates the pairs pairs_[begin, end) (filtered there from the candidates of the
   // same places by the caller's chunk): the touching ones' records, histories

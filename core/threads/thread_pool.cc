@@ -50,19 +50,18 @@ ThreadPool::~ThreadPool() {
 // of: its expected value is no longer (or never was) in the slot, and generations are
 // never reused. The job of g lives in jobs_[g % 2], rewritten only by g + 2, which
 // cannot start while a task of g is open.
-bool ThreadPool::try_run(uint64_t generation, size_t t, const TaskFunction& job) {
+void ThreadPool::try_run(uint64_t generation, size_t t, const TaskFunction& job) {
   uint64_t expected = generation;
   if (open_[t].load(std::memory_order_relaxed) != expected ||
       !open_[t].compare_exchange_strong(expected, generation | kTaken, std::memory_order_acq_rel,
                                         std::memory_order_relaxed)) {
-    return false;
+    return;
   }
   job(t);
   // The task's writes happen before run() sees the count (sequentially consistent,
   // as the sleep protocol below needs).
   done_.fetch_add(1);
   if (waiting_.load() != 0) notify();
-  return true;
 }
 
 void ThreadPool::claim_and_run(uint64_t generation, size_t self) {

@@ -48,11 +48,11 @@ class ThreadPool final : public TaskRunner {
  private:
   // Tasks of one run() at most; more are run in several.
   static constexpr size_t kMaxTasks = 256;
-  // Takes and runs the tasks of run `generation` that are still open, its own block
-  // first (thread `self`); returns when none is left to take.
+  // Takes and runs the tasks of run `generation` that are still open in its own block
+  // (thread `self`), then those of the blocks whose owners have not started theirs.
   void claim_and_run(uint64_t generation, size_t self);
   // Claims task t of run `generation` and runs it, if it is still open.
-  bool try_run(uint64_t generation, size_t t, const TaskFunction& job);
+  void try_run(uint64_t generation, size_t t, const TaskFunction& job);
   void worker_loop(size_t self);
   // Returns once ready() holds: spins briefly, then yields, then sleeps until notify().
   template <class Ready>

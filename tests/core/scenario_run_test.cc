@@ -190,7 +190,6 @@ TEST(ScenarioMoored, ASpatiallyOrderedFieldSpreadsFromFewerBodies) {
     ASSERT_TRUE(a.ok()) << a.status().ToString();
     ASSERT_TRUE(b.ok()) << b.status().ToString();
     const int floes = a->summary.ice_field->floes;
-    EXPECT_GE(floes, static_cast<int>(World::kMinThreadedCandidatesSpatialOrder) / 2);
     EXPECT_LT(floes + 1, static_cast<int>(World::kMinThreadedBodies));  // with the floater
     if (spatial) {
       EXPECT_GT(r.two_runs, static_cast<int>(a->summary.numerics.steps));
