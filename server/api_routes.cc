@@ -473,6 +473,9 @@ void handle_metrics(HttpService& http, JobService& jobs, HttpResponse& res) {
       << "\"} 1\n";
   out << "# HELP icedem_workers Simulation worker threads.\n# TYPE icedem_workers gauge\n"
       << "icedem_workers " << jobs.workers() << "\n";
+  out << "# HELP icedem_job_threads Threads the running jobs step on (their shares of "
+         "--cores).\n# TYPE icedem_job_threads gauge\n"
+      << "icedem_job_threads " << jobs.job_threads() << "\n";
   res.set_content(out.str(), "text/plain; version=0.0.4");
 }
 

@@ -56,6 +56,7 @@ struct ServeArgs {
   std::string store_url;  // --store: a PostgreSQL URL; "" = the SQLite file db_path
   int workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   int threads_per_job = 1;  // --threads-per-job: numerics.threads is capped at it
+  int cores = 0;            // --cores: the threads the running jobs share; 0 = the machine's
   double max_cost = JobServiceOptions{}.max_cost;
   int max_queue = JobServiceOptions{}.max_queue;
   double max_job_memory_bytes = JobServiceOptions{}.max_job_memory_bytes;
@@ -138,6 +139,10 @@ std::optional<ServeArgs> parse_serve(const std::vector<std::string>& args, std::
       auto v = int_value(1, api::limits::kMaxThreads);
       if (!v) return std::nullopt;
       a.threads_per_job = *v;
+    } else if (flag == "--cores") {
+      auto v = int_value(1, api::limits::kMaxThreads);
+      if (!v) return std::nullopt;
+      a.cores = *v;
     } else if (flag == "--db") {
       auto v = value();
       if (!v) return std::nullopt;
@@ -299,6 +304,7 @@ int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   JobServiceOptions job_options;
   job_options.workers = a->workers;
   job_options.threads_per_job = a->threads_per_job;
+  job_options.cores = a->cores;
   // No connection holds an io thread (the server is event-driven), but handlers run on
   // them and read the store while the workers write it: keep one more io thread than
   // workers so that answers never wait behind every worker's result write.
@@ -371,10 +377,11 @@ std::string usage_text() {
          "               [--retain-days DAYS] [--tokens FILE] [--insecure-no-auth]\n"
          "               [--allowed-hosts H1,H2] [--max-job-memory-bytes N]\n"
          "               [--max-samples N] [--max-attempts N] [--server-id ID]\n"
-         "               [--lease-seconds S] [--threads-per-job N]\n"
+         "               [--lease-seconds S] [--threads-per-job N] [--cores N]\n"
          "      HTTP service (default 127.0.0.1:8080, SQLite store icedem.db,\n"
          "      one worker per core; a job steps on min(numerics.threads,\n"
-         "      --threads-per-job) threads, default 1). --store postgresql://USER@HOST/DB\n"
+         "      --threads-per-job) threads, default 1, and the running jobs share\n"
+         "      --cores threads, default one per core). --store postgresql://USER@HOST/DB\n"
          "      keeps the jobs in PostgreSQL instead, shared by any number of servers\n"
          "      (docs/storage.md); without --db or --store, the environment's\n"
          "      ICEDEM_STORE gives the URL. SIGINT/SIGTERM stop it cleanly; jobs that were\n"

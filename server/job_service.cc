@@ -156,7 +156,11 @@ class StoreObserver : public RunObserver {
 }  // namespace
 
 JobService::JobService(storage::JobStore* store, Clock* clock, JobServiceOptions options)
-    : store_(store), clock_(clock), options_(std::move(options)) {
+    : store_(store),
+      clock_(clock),
+      options_(std::move(options)),
+      shares_(options_.cores > 0 ? static_cast<size_t>(options_.cores)
+                                 : std::max(1u, std::thread::hardware_concurrency())) {
   if (options_.owner.empty()) {
     options_.owner = "icedem-" + std::to_string(clock_->now().time_since_epoch().count());
   }
@@ -421,7 +425,11 @@ void JobService::run_job(const storage::JobRecord& job) {
                          options_.lease_s, cancel);
   ThreadPool pool(static_cast<size_t>(
       std::clamp(parsed.scenario.numerics.threads, 1, std::max(1, options_.threads_per_job))));
-  Result<RunResult> result = run_scenario(parsed.scenario, &observer, &pool);
+  // The pool steps on its share of the cores while the run lasts (none after it).
+  Result<RunResult> result = [&] {
+    const ThreadShares::Member share = shares_.join(&pool);
+    return run_scenario(parsed.scenario, &observer, &pool);
+  }();
   const double wall = clock_->monotonic_s() - start;
   if (!result.ok()) {
     if (result.status().code() == StatusCode::kCancelled) {

@@ -32,6 +32,7 @@
 #include "server/auth.h"
 #include "server/clock.h"
 #include "server/cost_check.h"
+#include "server/thread_shares.h"
 #include "storage/job_store.h"
 
 namespace icedem::server {
@@ -42,6 +43,10 @@ struct JobServiceOptions {
   // so up to workers x threads_per_job threads simulate at once. Results do not depend
   // on it (core/parallel.h).
   int threads_per_job = 1;
+  // The threads the running jobs share (server/thread_shares.h), >= 1; 0: one per core
+  // of the machine. A job that runs alone may step on min(numerics.threads,
+  // threads_per_job) of them; jobs running at once get them between them.
+  int cores = 0;
   double lease_s = 120.0;            // a claimed job's lease, renewed with every progress write
   double progress_interval_s = 0.5;  // how often progress goes to the store
   double max_cost = 2.0e10;          // refuse jobs above this estimate (floes x steps)
@@ -128,6 +133,9 @@ class JobService {
   storage::JobStore* store() { return store_; }
   JobMetrics metrics();
   int workers() const { return options_.workers; }
+  // Threads the running jobs step on now (their shares of options_.cores).
+  size_t job_threads() const { return shares_.threads_in_use(); }
+  size_t jobs_sharing_threads() const { return shares_.members(); }
 
  private:
   void worker_loop();
@@ -152,6 +160,7 @@ class JobService {
   bool stopping_ = false;
   std::map<int64_t, std::shared_ptr<std::atomic<bool>>> running_;  // cancel flags
   JobMetrics metrics_;
+  ThreadShares shares_;
 };
 
 }  // namespace icedem::server

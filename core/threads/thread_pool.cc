@@ -30,7 +30,7 @@ constexpr uint64_t kTaken = uint64_t{1} << 63;
 
 }  // namespace
 
-ThreadPool::ThreadPool(size_t threads) {
+ThreadPool::ThreadPool(size_t threads) : active_(threads) {
   assert(threads >= 1);
   workers_.reserve(threads - 1);
   for (size_t k = 1; k < threads; ++k) workers_.emplace_back([this, k] { worker_loop(k); });
@@ -39,7 +39,14 @@ ThreadPool::ThreadPool(size_t threads) {
 ThreadPool::~ThreadPool() {
   stop_.store(true);
   notify();
+  parked_.notify_all();  // (notify() took the mutex after the store: none can miss it)
   for (std::thread& w : workers_) w.join();
+}
+
+void ThreadPool::set_active(size_t threads) {
+  active_.store(std::clamp<size_t>(threads, 1, size()));
+  { std::lock_guard<std::mutex> lock(mutex_); }
+  parked_.notify_all();
 }
 
 // A task of run g is claimed by one compare-and-swap of its slot from g (open in g) to
@@ -67,7 +74,9 @@ void ThreadPool::try_run(uint64_t generation, size_t t, const TaskFunction& job)
 void ThreadPool::claim_and_run(uint64_t generation, size_t self) {
   const size_t count = counts_[generation & 1].load(std::memory_order_acquire);
   const TaskFunction* job = jobs_[generation & 1].load(std::memory_order_acquire);
-  const size_t threads = concurrency();
+  // The threads of this run (a worker left out by set_active takes none of its tasks).
+  const size_t threads = actives_[generation & 1].load(std::memory_order_acquire);
+  if (self >= threads) return;
   const auto block_begin = [&](size_t k) { return k * count / threads; };
   // Own block first.
   for (size_t t = block_begin(self); t < block_begin(self + 1); ++t) try_run(generation, t, *job);
@@ -119,6 +128,14 @@ void ThreadPool::await(Ready ready) {
 void ThreadPool::worker_loop(size_t self) {
   uint64_t seen = 0;
   for (;;) {
+    if (!takes_tasks(self)) {
+      // Left out: asleep until set_active takes this worker in again (a run published
+      // meanwhile is looked at below, and claim_and_run leaves it if it is not ours).
+      std::unique_lock<std::mutex> lock(mutex_);
+      parked_.wait(lock, [&] { return takes_tasks(self) || stop_.load(); });
+      if (stop_.load()) return;
+      continue;
+    }
     const uint64_t now = published_.load(std::memory_order_acquire);
     if (now != seen) {
       claim_and_run(now, self);
@@ -126,13 +143,14 @@ void ThreadPool::worker_loop(size_t self) {
       continue;
     }
     // Nothing to take: wait for a new run or the stop.
-    await([&] { return published_.load() != seen || stop_.load(); });
+    await([&] { return published_.load() != seen || stop_.load() || !takes_tasks(self); });
     if (stop_.load()) return;
   }
 }
 
 void ThreadPool::run(size_t tasks, TaskFunction f) {
-  if (workers_.empty() || tasks <= 1) {
+  const size_t active = concurrency();
+  if (active <= 1 || tasks <= 1) {
     for (size_t t = 0; t < tasks; ++t) f(t);
     return;
   }
@@ -143,6 +161,7 @@ void ThreadPool::run(size_t tasks, TaskFunction f) {
     const uint64_t g = ++generation_;
     jobs_[g & 1].store(&part, std::memory_order_relaxed);
     counts_[g & 1].store(count, std::memory_order_relaxed);
+    actives_[g & 1].store(active, std::memory_order_relaxed);
     for (size_t t = 0; t < count; ++t) open_[t].store(g, std::memory_order_relaxed);
     done_.store(0, std::memory_order_relaxed);
     published_.store(g);

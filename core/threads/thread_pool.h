@@ -42,8 +42,13 @@ class ThreadPool final : public TaskRunner {
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;
 
-  size_t concurrency() const override { return workers_.size() + 1; }
+  // The threads that take tasks now (set_active): at most size().
+  size_t concurrency() const override { return active_.load(std::memory_order_relaxed); }
   void run(size_t tasks, TaskFunction f) override;
+  // The threads this pool has, the caller of run() included.
+  size_t size() const { return workers_.size() + 1; }
+  // From the next run() on, tasks go to `threads` of them (clamped to [1, size()]).
+  void set_active(size_t threads);
 
  private:
   // Tasks of one run() at most; more are run in several.
@@ -54,6 +59,8 @@ class ThreadPool final : public TaskRunner {
   // Claims task t of run `generation` and runs it, if it is still open.
   void try_run(uint64_t generation, size_t t, const TaskFunction& job);
   void worker_loop(size_t self);
+  // Whether worker `self` may take tasks of the runs to come (self < active_).
+  bool takes_tasks(size_t self) const { return self < active_.load(); }
   // Returns once ready() holds: spins briefly, then yields, then sleeps until notify().
   template <class Ready>
   void await(Ready ready);
@@ -67,9 +74,11 @@ class ThreadPool final : public TaskRunner {
   // published_ is the current run's generation (never reused: 64 bits).
   alignas(64) std::atomic<uint64_t> published_{0};
   std::atomic<bool> stop_{false};
-  // Per generation parity, the run's job and task count (written once a run).
+  std::atomic<size_t> active_{1};  // set_active's; the constructor sets size()
+  // Per generation parity, the run's job, task count and threads (written once a run).
   alignas(64) std::atomic<const TaskFunction*> jobs_[2] = {nullptr, nullptr};
   std::atomic<size_t> counts_[2] = {0, 0};
+  std::atomic<size_t> actives_[2] = {0, 0};
   // Tasks of the current run that have returned (what the caller of run() waits on).
   alignas(64) std::atomic<size_t> done_{0};
   // Per task: the generation in which it is open, or that generation with kTaken set
@@ -79,6 +88,9 @@ class ThreadPool final : public TaskRunner {
   alignas(64) std::mutex mutex_;
   std::condition_variable wake_;
   std::atomic<int> waiting_{0};
+  // Where the workers set_active has left out sleep (under mutex_), woken only by
+  // set_active and the destructor, so that run() never wakes them for nothing.
+  std::condition_variable parked_;
 };
 
 }  // namespace icedem

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -125,6 +126,51 @@ TEST(ThreadPool, LeavesABlockToTheThreadThatStartedIt) {
       EXPECT_EQ(runner[3], runner[2]) << "round " << round;
     }
   }
+}
+
+// set_active(k) gives the runs after it to k threads (the caller and the first k - 1
+// workers), clamped to [1, size()], and concurrency() says k. With 2 of 4, many runs of
+// many tasks see at most two threads (a pool whose other workers still took tasks, or
+// took over blocks, shows more); raised again, the parked workers come back: four tasks
+// that each wait for all four to have started can only finish on four threads; with 1,
+// the caller runs every task.
+TEST(ThreadPool, SetActiveLimitsTheThreadsThatTakeTasks) {
+  ThreadPool pool(4);
+  EXPECT_EQ(pool.size(), 4u);
+  const std::thread::id caller = std::this_thread::get_id();
+  pool.set_active(2);
+  EXPECT_EQ(pool.concurrency(), 2u);
+  std::vector<std::thread::id> seen;
+  std::mutex seen_mutex;
+  for (int round = 0; round < 200; ++round) {
+    pool.run(64, [&](size_t) {
+      const std::lock_guard<std::mutex> lock(seen_mutex);
+      if (std::find(seen.begin(), seen.end(), std::this_thread::get_id()) == seen.end()) {
+        seen.push_back(std::this_thread::get_id());
+      }
+    });
+  }
+  EXPECT_LE(seen.size(), 2u);
+
+  pool.set_active(9);
+  EXPECT_EQ(pool.concurrency(), 4u);
+  std::atomic<size_t> started{0};
+  std::atomic<int> met{0};
+  pool.run(4, [&](size_t) {
+    started.fetch_add(1);
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (started.load() < 4 && std::chrono::steady_clock::now() < give_up) {
+      std::this_thread::yield();
+    }
+    if (started.load() == 4) met.fetch_add(1);
+  });
+  EXPECT_EQ(met.load(), 4);
+
+  pool.set_active(0);
+  EXPECT_EQ(pool.concurrency(), 1u);
+  std::vector<std::thread::id> runner(16);
+  pool.run(16, [&](size_t t) { runner[t] = std::this_thread::get_id(); });
+  for (const std::thread::id& id : runner) EXPECT_EQ(id, caller);
 }
 
 TEST(SerialTaskRunner, RunsTheTasksInOrderOnTheCallingThread) {

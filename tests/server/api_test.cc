@@ -495,7 +495,8 @@ TEST(JobApi, MetricsOpenApiPresetsAndHealth) {
   ASSERT_TRUE(metrics && metrics->status == 200);
   for (const char* name : {"icedem_jobs{state=\"accepted\"}", "icedem_job_run_seconds_count",
                            "icedem_server_info{server_id=\"api-test-7\",version=\"",
-                           "icedem_http_requests_total{route=\"/v1/health\",code=\"200\"}"}) {
+                           "icedem_http_requests_total{route=\"/v1/health\",code=\"200\"}",
+                           "\nicedem_job_threads 0\n"}) {
     EXPECT_NE(metrics->body.find(name), std::string::npos) << name;
   }
   auto openapi = c.Get("/v1/openapi.json");

@@ -324,6 +324,38 @@ TEST_F(JobServiceFaults, DismissingAJobDuringFieldGenerationFreesTheWorkerWithin
   EXPECT_TRUE(wait_for(real_.get(), next.job->id, storage::kSuccessful, 120.0));
 }
 
+// Jobs running at once share --cores threads: with two cores, a job that may step on
+// two gets both while it runs alone, and one each while two run (four threads on two
+// cores would make both slower than one thread each; server/thread_shares.h).
+TEST_F(JobServiceFaults, RunningJobsShareTheCores) {
+  JobServiceOptions options;
+  options.workers = 2;
+  options.threads_per_job = 2;
+  options.cores = 2;
+  JobService jobs(faulty_.get(), &clock_, options);
+  ASSERT_TRUE(jobs.start().ok());
+  std::string two_threads = kSlowFieldJob;
+  two_threads.insert(1, R"("numerics":{"threads":2},)");
+  SubmitResult first = jobs.submit(two_threads, "");
+  ASSERT_TRUE(first.job.has_value()) << (first.problem ? first.problem->detail : "");
+  // A job is running (in the store) a moment before its pool joins the sharing.
+  const auto sharing = [&](size_t running) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (jobs.jobs_sharing_threads() != running && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return jobs.jobs_sharing_threads() == running;
+  };
+  ASSERT_TRUE(sharing(1));
+  EXPECT_EQ(jobs.job_threads(), 2u);
+  SubmitResult second = jobs.submit(two_threads, "");
+  ASSERT_TRUE(second.job.has_value());
+  ASSERT_TRUE(sharing(2));
+  EXPECT_EQ(jobs.job_threads(), 2u);  // one each (not 2 + 2)
+  ASSERT_TRUE(jobs.cancel(first.job->id).ok());
+  ASSERT_TRUE(jobs.cancel(second.job->id).ok());
+}
+
 TEST_F(JobServiceFaults, StopDuringFieldGenerationReturnsWithinASecondAndCountsNoAttempt) {
   JobServiceOptions options;
   options.workers = 1;
