@@ -131,7 +131,12 @@ std::string PgResult::bytea_at(int row, int col) const {
   return out;
 }
 
-PgConnection::PgConnection(std::string url) : url_(std::move(url)) {}
+PgConnection::PgConnection(std::string url, PgSessionLimits limits)
+    : url_(std::move(url)),
+      session_options_("-c lock_timeout=" + std::to_string(limits.lock_timeout_ms) +
+                       " -c statement_timeout=" + std::to_string(limits.statement_timeout_ms) +
+                       " -c idle_in_transaction_session_timeout=" +
+                       std::to_string(limits.idle_in_transaction_timeout_ms)) {}
 
 PgConnection::~PgConnection() {
   if (conn_) PQfinish(conn_);
@@ -160,11 +165,19 @@ Status PgConnection::ensure_connected() {
     // own settings win. Without these a database host that vanished without closing
     // its connections (a network cut, a failover) would hold a caller for the kernel's
     // TCP timeouts (minutes to hours): 5 s to connect, and an open connection found
-    // dead within about 30 s (keepalives, and unacknowledged data after 30 s).
-    const char* keys[] = {
-        "connect_timeout",  "application_name", "keepalives_idle", "keepalives_interval",
-        "keepalives_count", "tcp_user_timeout", "dbname",          nullptr};
-    const char* values[] = {"5", "icedem", "10", "5", "3", "30000", url_.c_str(), nullptr};
+    // dead within about 30 s (keepalives, and unacknowledged data after 30 s). The
+    // session's limits (PgSessionLimits) go in `options`.
+    const char* keys[] = {"connect_timeout",
+                          "application_name",
+                          "keepalives_idle",
+                          "keepalives_interval",
+                          "keepalives_count",
+                          "tcp_user_timeout",
+                          "options",
+                          "dbname",
+                          nullptr};
+    const char* values[] = {
+        "5", "icedem", "10", "5", "3", "30000", session_options_.c_str(), url_.c_str(), nullptr};
     conn_ = PQconnectdbParams(keys, values, 1);
   }
   if (!conn_) return Status::Unavailable("cannot connect to PostgreSQL: out of memory");
@@ -246,8 +259,8 @@ Status PgTransaction::commit() {
   return s;
 }
 
-PgPool::PgPool(std::string url, int size) {
-  for (int i = 0; i < size; ++i) idle_.push_back(std::make_unique<PgConnection>(url));
+PgPool::PgPool(std::string url, int size, PgSessionLimits limits) {
+  for (int i = 0; i < size; ++i) idle_.push_back(std::make_unique<PgConnection>(url, limits));
 }
 
 PgPool::Lease PgPool::acquire() {

@@ -279,7 +279,10 @@ Result<int> changed_rows(const Result<PgResult>& r) {
 class PostgresStore final : public common::RequeueingJobStore {
  public:
   PostgresStore(const std::string& url, const PostgresJobStoreOptions& options)
-      : pool_(url, options.pool_size), chunk_bytes_(options.read_chunk_bytes) {}
+      : pool_(url, options.pool_size,
+              {options.lock_timeout_ms, options.statement_timeout_ms,
+               options.idle_in_transaction_timeout_ms}),
+        chunk_bytes_(options.read_chunk_bytes) {}
 
   // Migrates the schema to schema_version() (PostgresJobStore::Open, once).
   Status migrate() {
@@ -290,6 +293,13 @@ class PostgresStore final : public common::RequeueingJobStore {
     // migration leaves the previous version whole.
     PgTransaction txn(*c);
     if (Status s = txn.begin(); !s.ok()) return s;
+    // Waiting for another server's migration, and a migration of a large table, may
+    // take longer than a store call may: this transaction is held to neither limit.
+    if (Status s = c->exec_script("SET LOCAL lock_timeout = 0; SET LOCAL statement_timeout = 0",
+                                  "cannot lift the migration's time limits");
+        !s.ok()) {
+      return s;
+    }
     if (Result<PgResult> r =
             c->exec("SELECT pg_advisory_xact_lock($1)", {PgValue::int8(kMigrationLock)},
                     "cannot take the migration lock");

@@ -42,6 +42,13 @@ struct PostgresJobStoreOptions {
   int pool_size = 4;
   // Bytes read per statement from one series channel or frame.
   int read_chunk_bytes = 1 << 20;
+  // What a statement may wait for a lock and run, and how long a session may sit idle
+  // in a transaction, ms (0: no limit): past them a call fails (Unavailable for a lock)
+  // instead of holding its caller (storage/pg_connection.h, PgSessionLimits). The
+  // migration at Open is not held to the first two.
+  int lock_timeout_ms = 5'000;
+  int statement_timeout_ms = 60'000;
+  int idle_in_transaction_timeout_ms = 60'000;
 };
 
 // The PostgreSQL backend: the store is a JobStore defined in postgres_job_store.cc,

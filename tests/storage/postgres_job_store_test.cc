@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "storage/pg_connection.h"
 #include "support/store_backends.h"
 #include "support/store_requests.h"
 #include "support/store_time.h"
@@ -103,6 +104,32 @@ TEST_F(PostgresJobStoreTest, ADroppedIdleConnectionIsReplacedBeforeUse) {
   ASSERT_TRUE(after.ok()) << after.status().message();
   EXPECT_EQ(after->status, kAccepted);
   EXPECT_TRUE(store->create(new_job("{}")).ok());
+}
+
+TEST_F(PostgresJobStoreTest, AStatementWaitsForALockNoLongerThanTheLockTimeout) {
+  // Another session locks the jobs table and keeps it (a maintenance shell, a stuck
+  // server's transaction): a store call gives up after the lock timeout with
+  // Unavailable (a 503 the client may retry) instead of holding its caller, and works
+  // again once the lock is gone.
+  auto store = open({.pool_size = 1, .lock_timeout_ms = 300});
+  ASSERT_NE(store, nullptr);
+  const int64_t id = store->create(new_job("{}"))->job.id;
+  PgConnection locker(backend_->url());
+  ASSERT_TRUE(locker.exec_script("BEGIN; LOCK TABLE jobs IN ACCESS EXCLUSIVE MODE", "lock").ok());
+  const auto start = std::chrono::steady_clock::now();
+  auto held = store->get(id);
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_FALSE(held.ok());
+  EXPECT_EQ(held.status().code(), StatusCode::kUnavailable) << held.status().message();
+  EXPECT_NE(held.status().message().find("lock timeout"), std::string::npos)
+      << held.status().message();
+  EXPECT_GE(waited, 0.25);
+  EXPECT_LT(waited, 5.0);
+  ASSERT_TRUE(locker.exec_script("ROLLBACK", "unlock").ok());
+  auto after = store->get(id);
+  ASSERT_TRUE(after.ok()) << after.status().message();
+  EXPECT_EQ(after->status, kAccepted);
 }
 
 TEST_F(PostgresJobStoreTest, LongSeriesAndFramesAreReadInSlicesBitForBit) {
