@@ -430,10 +430,11 @@ std::vector<FieldDef> build_table() {
   numerics.field<&NumericsSpec::threads>(
       "threads", kAll, "",
       "Threads the run may use, at least 1. Changes no result (not part of a result's "
-      "identity); the service gives a job at most its --threads-per-job. A field of fewer "
-      "than 3,000 bodies steps on one thread all the same (two were slower there); with "
-      "spatial_order, with which threads pay much sooner, one with fewer than 2,000 "
-      "candidate pairs a step (about 1,700 floes at half cover).",
+      "identity); the service gives a job at most its --threads-per-job, and less while "
+      "other jobs share the cores. With more than one, the floes are laid out in spatial "
+      "order in memory (their results still those of their own numbering, bit for bit), "
+      "and a step with fewer than 2,000 candidate pairs (about 1,700 floes at half "
+      "cover) runs on one thread all the same (two were slower there).",
       closed(1, limits::kMaxThreads));
 
   b.plain("", "floater", FieldKind::kObject, kM, "", "The moored floater.");

@@ -39,6 +39,9 @@ class TaskRunner {
   // How many threads run tasks at once (1 for the serial runner): callers size their
   // chunks by it, never their results.
   virtual size_t concurrency() const = 0;
+  // The most threads it may ever run tasks on (concurrency() may be fewer at times: a
+  // pool sharing the machine's cores with other jobs).
+  virtual size_t capacity() const { return concurrency(); }
   virtual void run(size_t tasks, TaskFunction f) = 0;
 };
 

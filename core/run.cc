@@ -7,6 +7,7 @@
 
 #include "core/polygon.h"
 #include "core/run_internal.h"
+#include "core/spatial_order.h"
 
 namespace icedem {
 
@@ -35,8 +36,12 @@ bool orders_floes_spatially(const Scenario& s) {
   return s.numerics.spatial_order && s.ice.floes_m.empty();
 }
 
+bool ranks_floes(const Scenario& s, const TaskRunner* tasks) {
+  return !orders_floes_spatially(s) && tasks != nullptr && tasks->capacity() > 1;
+}
+
 void give_threads(World* world, const Scenario& s, TaskRunner* tasks) {
-  if (orders_floes_spatially(s)) {
+  if (orders_floes_spatially(s) || ranks_floes(s, tasks)) {
     world->set_task_runner(tasks, 0, World::kMinThreadedCandidatesSpatialOrder);
   } else {
     world->set_task_runner(tasks);
@@ -52,11 +57,15 @@ WorldParams world_params(const Scenario& s) {
 }
 
 Status add_floes(World* world, const std::vector<std::vector<Vec2>>& floes, double thickness_m,
-                 double density_kg_m3, double added_mass, Vec2 velocity, RunObserver* observer) {
-  for (size_t k = 0; k < floes.size(); ++k) {
-    if (k % 4096 == 4095 && !report_progress(observer, 0.0, "setting up the floes")) {
+                 double density_kg_m3, double added_mass, Vec2 velocity, RunObserver* observer,
+                 bool ranked) {
+  std::vector<size_t> order;
+  if (ranked) order = spatial_order(floes);
+  for (size_t n = 0; n < floes.size(); ++n) {
+    if (n % 4096 == 4095 && !report_progress(observer, 0.0, "setting up the floes")) {
       return Status::Cancelled("the run was cancelled");
     }
+    const size_t k = ranked ? order[n] : n;
     FloeSpec f;
     f.outline = floes[k];
     f.thickness_m = thickness_m;
@@ -67,6 +76,10 @@ Status add_floes(World* world, const std::vector<std::vector<Vec2>>& floes, doub
     if (!id.ok()) {
       return Status::InvalidArgument(id.status().message(), FieldRef{FieldId::kIceFloesM, k});
     }
+  }
+  if (ranked) {
+    std::vector<uint32_t> ranks(order.begin(), order.end());
+    if (Status s = world->set_floe_ranks(ranks); !s.ok()) return s;
   }
   return Status::Ok();
 }
@@ -226,10 +239,16 @@ void Recorder::add_frame(Frame frame) {
 Frame snapshot(const World& world, double t, std::vector<std::pair<Vec2, Vec2>> lines) {
   Frame f;
   f.t_s = t;
-  for (BodyId b = 0; b < world.body_count(); ++b) {
+  for (BodyId b = 0; b < world.first_floe(); ++b) {
     const auto outline = world.outline(b);
-    std::vector<Vec2> poly(outline.begin(), outline.end());
-    (world.kind(b) == BodyKind::kFloe ? f.floes : f.structures).push_back(std::move(poly));
+    f.structures.emplace_back(outline.begin(), outline.end());
+  }
+  // The floes in their ranks' order (the field's own, when the World lays them out in
+  // another).
+  f.floes.resize(world.floe_count());
+  for (BodyId b = world.first_floe(); b < world.body_count(); ++b) {
+    const auto outline = world.outline(b);
+    f.floes[world.floe_rank(b)].assign(outline.begin(), outline.end());
   }
   f.lines = std::move(lines);
   return f;

@@ -16,9 +16,12 @@ namespace icedem::internal {
 WorldParams world_params(const Scenario& s);
 
 // Adds the floes of a field to the world, each moving at `velocity`; polls `observer`
-// every few thousand floes (kCancelled when it says stop).
+// every few thousand floes (kCancelled when it says stop). `ranked`: added in spatial
+// order and ranked in the given one (World::set_floe_ranks), for the threads: the same
+// bits as added in the given order.
 Status add_floes(World* world, const std::vector<std::vector<Vec2>>& floes, double thickness_m,
-                 double density_kg_m3, double added_mass, Vec2 velocity, RunObserver* observer);
+                 double density_kg_m3, double added_mass, Vec2 velocity, RunObserver* observer,
+                 bool ranked = false);
 
 // The generated or explicit ice field of a scenario over the rectangle [lo, hi]. The
 // generator polls `observer` as it goes (kCancelled when it says stop).
@@ -29,8 +32,15 @@ IceFieldSummary field_summary(const IceFieldReport& report);
 // Whether the run numbers its floes in spatial order (numerics.spatial_order; a
 // generated field only: explicit floes keep the indices their errors name).
 bool orders_floes_spatially(const Scenario& s);
+// Whether the run lays its floes out in spatial order in the World, ranked in their own
+// order (add_floes' `ranked`): when it may step on more than one thread and does not
+// number them spatially anyway. Each thread's range of bodies is then a compact part
+// of the field, so that few of its contacts read bodies the other threads write
+// (docs/performance.md, "Threads inside a step"), with the results of the floes' own
+// numbering, bit for bit.
+bool ranks_floes(const Scenario& s, const TaskRunner* tasks);
 // Hands `world` the caller's threads (may be null), with the size from which a step
-// spreads over them that the floes' numbering calls for (World's two bounds).
+// spreads over them that the floes' layout calls for (World's two bounds).
 void give_threads(World* world, const Scenario& s, TaskRunner* tasks);
 
 // The time step: the user's (checked against the bound unless forced) or the

@@ -284,7 +284,7 @@ Result<RunResult> run_moored(const Scenario& s, RunObserver* observer, TaskRunne
   exclude_overlapping(&*field, obstacles);
   if (orders_floes_spatially(s)) sort_floes_spatially(&field->floes);
   if (Status st = add_floes(&world, field->floes, s.ice.thickness_m, s.ice.density_kg_m3,
-                            s.added_mass, s.water.current_m_s, observer);
+                            s.added_mass, s.water.current_m_s, observer, ranks_floes(s, tasks));
       !st.ok()) {
     return st;
   }

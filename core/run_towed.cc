@@ -79,7 +79,7 @@ Result<RunResult> run_towed(const Scenario& s, RunObserver* observer, TaskRunner
   if (!field.ok()) return field.status();
   if (orders_floes_spatially(s)) sort_floes_spatially(&field->floes);
   Status added = add_floes(&world, field->floes, s.ice.thickness_m, s.ice.density_kg_m3,
-                           s.added_mass, {0.0, 0.0}, observer);
+                           s.added_mass, {0.0, 0.0}, observer, ranks_floes(s, tasks));
   if (!added.ok()) return added;
   result.summary.ice_field = field_summary(field->report);
   result.summary.ice_field->floes = static_cast<int>(world.floe_count());

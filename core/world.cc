@@ -82,6 +82,7 @@ Result<BodyId> World::add_body(BodyKind kind, std::span<const Vec2> outline, dou
   motion_[id] = motion;
   mass_[id] = mass;
   inertia_[id] = inertia;
+  rank_[id] = id;
   const bool moves = kind != BodyKind::kWall;
   inv_mass_[id] = moves && std::isfinite(mass) ? 1.0 / mass : 0.0;
   inv_inertia_[id] = moves && std::isfinite(inertia) ? 1.0 / inertia : 0.0;
@@ -209,9 +210,34 @@ Status World::set_driven_twist(BodyId id, const Twist& twist) {
   return Status::Ok();
 }
 
+Status World::set_floe_ranks(std::span<const uint32_t> ranks) {
+  const size_t floes = floe_count();
+  if (ranks.size() != floes) return Status::InvalidArgument("one rank per floe");
+  if (steps_ > 0 || !needs_prime_) return Status::FailedPrecondition("ranks before the first step");
+  std::vector<uint8_t> seen(floes, 0);
+  for (const uint32_t r : ranks) {
+    if (r >= floes || seen[r] != 0) return Status::InvalidArgument("ranks: not a permutation");
+    seen[r] = 1;
+  }
+  ranked_ = false;
+  for (size_t k = 0; k < floes; ++k) {
+    rank_[first_floe_ + k] = static_cast<uint32_t>(first_floe_ + ranks[k]);
+    ranked_ = ranked_ || ranks[k] != k;
+  }
+  return Status::Ok();
+}
+
 int World::remove_floes(std::span<const uint8_t> remove) {
   assert(remove.size() == floe_count());
   const size_t n = kind_.size();
+  // The ranks of the floes that stay, made consecutive again in their order: each less
+  // the floes removed below it.
+  std::vector<uint32_t> removed_below(n - first_floe_ + 1, 0);
+  for (size_t b = first_floe_; b < n; ++b) {
+    if (remove[b - first_floe_]) removed_below[rank_[b] - first_floe_ + 1] = 1;
+  }
+  for (size_t r = 1; r < removed_below.size(); ++r) removed_below[r] += removed_below[r - 1];
+  for (size_t b = first_floe_; b < n; ++b) rank_[b] -= removed_below[rank_[b] - first_floe_];
   std::vector<uint32_t> new_index(n);
   size_t write = first_floe_;
   for (size_t b = 0; b < first_floe_; ++b) new_index[b] = static_cast<uint32_t>(b);
@@ -647,11 +673,23 @@ void World::compute_contact_forces() {
     const size_t end = std::min(candidates, begin + kInterruptPairs);
     const size_t kept = broad_phase_.filter(boxes_, begin, end, pairs + begin, places + begin);
     uint64_t passed = 0;
-    count += evaluate_pairs<true>(begin, begin + kept, count, &passed);
+    count += ranked_ ? evaluate_pairs<false>(begin, begin + kept, count, &passed)
+                     : evaluate_pairs<true>(begin, begin + kept, count, &passed);
     pairs_passed_over_ += passed;
   }
   if (count > 0) contact_runs_.push_back({0, count});
   contact_count_ = count;
+  if (ranked_) {
+    // Evaluated but not summed (evaluate_pairs<false>): summed now in rank order.
+    ranked_sides_.resize(1);
+    std::vector<RankedSide>& sides = ranked_sides_[0];
+    sides.clear();
+    for (size_t slot = 0; slot < count; ++slot) {
+      count_contact(slot, &stats_);
+      add_ranked_sides(slot, 0, kind_.size(), &sides);
+    }
+    sum_ranked_sides(&sides);
+  }
   history_keys_.swap(next_history_keys_);
   history_.swap(next_history_);
   history_count_ = count;
@@ -717,7 +755,9 @@ void World::evaluate_contacts_on_threads(size_t candidates) {
       task_cost_[k] += static_cast<double>((to - from) + 10 * (kept - passed) + 100 * made);
       const size_t* const task_begin = task_bodies_.data();
       for (size_t slot = from; slot < from + made; ++slot) {
-        const size_t j = contacts_[slot].j;
+        // The pair's second body in this world's numbering (the record's j, but with
+        // ranks the two may be the other way round).
+        const size_t j = std::max(contacts_[slot].i, contacts_[slot].j);
         if (j < task_bodies_[k + 1]) continue;
         const size_t owner = static_cast<size_t>(
             std::upper_bound(task_begin, task_begin + tasks + 1, j) - task_begin - 1);
@@ -745,8 +785,33 @@ void World::evaluate_contacts_on_threads(size_t candidates) {
     history_keys_.resize(count);
   }
   task_stats_.assign(tasks, {});
+  if (ranked_sides_.size() < tasks) ranked_sides_.resize(tasks);
   task_runner_->run(tasks, [&](size_t m) {
     const size_t end = task_bodies_[m + 1];
+    if (ranked_) {
+      // The same contacts as below, each body's summed in its partners' rank order.
+      const size_t lo = task_bodies_[m];
+      std::vector<RankedSide>& sides = ranked_sides_[m];
+      sides.clear();
+      for (size_t k = 0; k < m; ++k) {
+        for (const uint32_t slot : foreign_slots_[k * tasks + m]) {
+          add_ranked_sides(slot, lo, end, &sides);
+        }
+      }
+      StepStats& stats = task_stats_[m];
+      size_t packed = task_first_history_[m];
+      for (size_t r = 0; r < rounds; ++r) {
+        const SlotRun& run = task_runs_[m * rounds + r];
+        for (size_t slot = run.first; slot < run.first + run.count; ++slot, ++packed) {
+          add_ranked_sides(slot, lo, end, &sides);
+          count_contact(slot, &stats);
+          history_[packed] = next_history_[slot];
+          history_keys_[packed] = next_history_keys_[slot];
+        }
+      }
+      sum_ranked_sides(&sides);
+      return;
+    }
     for (size_t k = 0; k < m; ++k) {
       for (const uint32_t slot : foreign_slots_[k * tasks + m]) add_to_second_body(slot);
     }
@@ -809,7 +874,7 @@ void World::carry_pair_memories() {
 }
 
 std::span<const ContactRecord> World::contacts() const {
-  if (contact_runs_.size() <= 1) {
+  if (contact_runs_.size() <= 1 && !ranked_) {
     return {contacts_.data() + (contact_runs_.empty() ? 0 : contact_runs_[0].first),
             contact_count_};
   }
@@ -818,6 +883,15 @@ std::span<const ContactRecord> World::contacts() const {
     for (const SlotRun& run : contact_runs_) {
       gathered_contacts_.insert(gathered_contacts_.end(), contacts_.begin() + run.first,
                                 contacts_.begin() + run.first + run.count);
+    }
+    if (ranked_) {
+      // In the order of the world built in rank order (by its pairs: the records' i and
+      // j are already that world's first and second).
+      std::sort(gathered_contacts_.begin(), gathered_contacts_.end(),
+                [this](const ContactRecord& a, const ContactRecord& b) {
+                  return rank_[a.i] != rank_[b.i] ? rank_[a.i] < rank_[b.i]
+                                                  : rank_[a.j] < rank_[b.j];
+                });
     }
     contacts_gathered_ = true;
   }
@@ -877,7 +951,7 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot, uint64
       __builtin_prefetch(&frames_[ahead.second].radius);
     }
     const BodyPair& pair = pairs_[p];
-    const BodyId i = pair.first, j = pair.second;
+    BodyId i = pair.first, j = pair.second;
     ApartMemory& apart = apart_[pair_places_[p]];
     // Boxes overlap but the bounding circles do not: no contact, and no clipping. In a
     // dense pack this rejects a good part of the candidates for one distance test.
@@ -886,6 +960,11 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot, uint64
     const Vec2 ci = body_centroid(i), cj = body_centroid(j);
     const double reach = frames_[i].radius + frames_[j].radius;
     if (kind_[i] != BodyKind::kWall && norm_squared(cj - ci) > reach * reach) continue;
+    // With ranks, the pair as the world built in rank order has it (the first body the
+    // lower rank: a large body still, when there is one). Everything below but the
+    // history's key (this world's pair) follows the order: the clipper and the law
+    // take the bodies in it, and the separating line remembered is of the second one.
+    if (ranked_ && rank_[i] > rank_[j]) std::swap(i, j);
 
     const uint64_t key = pair_key(pair);
     while (h < old_count && old_keys[h] < key) ++h;
@@ -962,6 +1041,29 @@ void World::add_to_second_body(size_t slot) {
   const Vec2 f = record.result.force_on_j;
   force_[j] += f;
   moment_[j] += cross(record.result.point - body_centroid(j), f);
+}
+
+void World::add_ranked_sides(size_t slot, size_t lo, size_t hi,
+                             std::vector<RankedSide>* sides) const {
+  const ContactRecord& record = contacts_[slot];
+  const auto s = static_cast<uint32_t>(slot);
+  if (record.i >= lo && record.i < hi) sides->push_back({record.i, rank_[record.j], s, true});
+  if (record.j >= lo && record.j < hi) sides->push_back({record.j, rank_[record.i], s, false});
+}
+
+void World::sum_ranked_sides(std::vector<RankedSide>* sides) {
+  // A body's contacts in its partners' rank order are the one-thread loop's order in the
+  // world built in rank order: there a body's pairs come sorted by their other body.
+  std::sort(sides->begin(), sides->end(), [](const RankedSide& a, const RankedSide& b) {
+    return a.body != b.body ? a.body < b.body : a.partner_rank < b.partner_rank;
+  });
+  for (const RankedSide& side : *sides) {
+    if (side.first) {
+      add_to_first_body(side.slot);
+    } else {
+      add_to_second_body(side.slot);
+    }
+  }
 }
 
 void World::accumulate_contact(size_t slot) {

@@ -129,6 +129,18 @@ class World {
   // Prescribed velocity of a driven structure from the next step on.
   Status set_driven_twist(BodyId id, const Twist& twist);
 
+  // The floes' ranks: ranks[k] is floe first_floe() + k's place in the numbering whose
+  // results this world is to give. Contacts are then oriented (the first body the lower
+  // rank) and each body's contacts summed in its partners' rank order, so a world whose
+  // floes were added in another order (the spatial order, for the threads: see
+  // core/run.cc) gives the bits of the world built in rank order (tested). The ranks
+  // follow the floes through remove_floes. Without a call, a floe's rank is its index.
+  // REQUIRES: ranks a permutation of 0 .. floe_count() - 1; before the first step.
+  Status set_floe_ranks(std::span<const uint32_t> ranks);
+  bool ranked() const { return ranked_; }
+  // Floe b's rank, 0 .. floe_count() - 1 (b - first_floe() without set_floe_ranks).
+  uint32_t floe_rank(BodyId b) const { return rank_[b] - static_cast<uint32_t>(first_floe_); }
+
   // Removes the floes for which remove[k - first_floe()] is non-zero (k a floe index).
   // Contact history of the surviving pairs is kept. Returns the number removed.
   // REQUIRES: remove.size() == floe_count().
@@ -143,15 +155,17 @@ class World {
   // step of a small field is short (about 100 us for 1,200 floes in a dense pack), and
   // a thread that works on bodies another core has just written waits on that core's
   // cache. Measured on two cores (docs/performance.md, "Threads inside a step"), two
-  // threads against one: with the generator's numbering, 1,226 floes in a dense pack
-  // 1.25 times slower, 3,000 floes 0.89 of the time, 10,100 0.86. Tests pass 0 to spread
-  // any world.
+  // threads against one: with the floes laid out in the generator's (random) order,
+  // 1,226 floes in a dense pack 1.25 times slower, 3,000 floes 0.89 of the time, 10,100
+  // 0.86. Tests pass 0 to spread any world.
   static constexpr size_t kMinThreadedBodies = 3'000;
-  // For floes numbered in spatial order (numerics.spatial_order), where each thread's
-  // part of the field is compact and so is what it reads of the other's, what counts
-  // is the work of a step: 1,010 floes at half cover (about 1,200 candidate pairs a
-  // step) ran 1.39 times slower on two threads, 2,000 (2,400) 0.78 of the time, 1,226
-  // in a dense pack (about 4,000) 0.86, 3,000 at half cover 0.74.
+  // For floes laid out in spatial order (numerics.spatial_order, or ranked:
+  // set_floe_ranks; the runs do one or the other on threads), where each thread's part
+  // of the field is compact and so is what it reads of the other's, what counts is the
+  // work of a step: 1,010 floes at half cover (about 1,200 candidate pairs a step) ran
+  // 1.39 times slower on two threads, 2,000 (2,400) 0.78 of the time, 1,226 in a dense
+  // pack (about 4,000) 0.72-0.86 (by the VM's period; ranked the same), 3,000 at half
+  // cover 0.74.
   static constexpr size_t kMinThreadedCandidatesSpatialOrder = 2'000;
   void set_task_runner(TaskRunner* runner, size_t min_bodies = kMinThreadedBodies,
                        size_t min_candidates = 0) {
@@ -240,9 +254,10 @@ class World {
   const StepStats& stats() const { return stats_; }
   // The broad phase: how often it rebuilt its candidate list (a cost, not a result).
   const SkinBroadPhase& broad_phase() const { return broad_phase_; }
-  // The contacts of the last step, in the pairs' order. On threads a step leaves them
-  // where each task wrote them; the first call after such a step gathers them (into
-  // the World: const, but not to be called from two threads at once).
+  // The contacts of the last step, in the pairs' order (with ranks, the order and the
+  // bodies' roles of the world built in rank order). On threads, or with ranks, a step
+  // leaves them where each task wrote them; the first call after such a step gathers
+  // them (into the World: const, but not to be called from two threads at once).
   std::span<const ContactRecord> contacts() const;
   const WorldParams& params() const { return params_; }
   Vec2 water_drag_force(BodyId b) const;
@@ -310,6 +325,19 @@ class World {
   // count to *stats, its force and moment to its first body's sums (and loads, for a
   // large body), and to its second body's.
   void accumulate_contact(size_t slot);
+  // With ranks (set_floe_ranks): the sides of contacts to add to their bodies, sorted by
+  // body and partner's rank, then added in that order (sum_ranked_sides). `slot`'s
+  // sides whose body is in [lo, hi) are appended by add_ranked_sides.
+  struct RankedSide {
+    uint32_t body;
+    uint32_t partner_rank;
+    uint32_t slot;
+    bool first;  // the record's i (else its j)
+  };
+  void add_ranked_sides(size_t slot, size_t lo, size_t hi, std::vector<RankedSide>* sides) const;
+  void sum_ranked_sides(std::vector<RankedSide>* sides);
+  std::vector<std::vector<RankedSide>> ranked_sides_;  // per task (scratch)
+  bool ranked_ = false;  // set_floe_ranks gave ranks other than the indices
   void count_contact(size_t slot, StepStats* stats) const;
   void add_to_first_body(size_t slot);
   void add_to_second_body(size_t slot);
@@ -391,7 +419,8 @@ class World {
   X(double, contact_moment_)                                                            \
   X(double, external_moment_)                                                           \
   X(StructureDrag, structure_drag_)                                                     \
-  X(Travel, travel_)
+  X(Travel, travel_)                                                                    \
+  X(uint32_t, rank_) /* set_floe_ranks: large bodies first, then floes by rank */
 #define ICEDEM_WORLD_DECLARE_COLUMN(type, name) std::vector<type> name;
   ICEDEM_WORLD_BODY_COLUMNS(ICEDEM_WORLD_DECLARE_COLUMN)
 #undef ICEDEM_WORLD_DECLARE_COLUMN

@@ -47,6 +47,7 @@ class ThreadPool final : public TaskRunner {
   void run(size_t tasks, TaskFunction f) override;
   // The threads this pool has, the caller of run() included.
   size_t size() const { return workers_.size() + 1; }
+  size_t capacity() const override { return size(); }
   // From the next run() on, tasks go to `threads` of them (clamped to [1, size()]).
   void set_active(size_t threads);
 

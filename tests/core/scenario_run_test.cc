@@ -175,13 +175,16 @@ TEST(ScenarioMoored, TwoThreadsGiveTheOneThreadSummaryAndSeries) {
   }
 }
 
-// The size from which a step spreads depends on the numbering (World's two bounds): a
-// field of about 2,000 floes, below the generator's numbering's bound but with more
-// candidate pairs a step than the spatial order's, spreads over two threads when its
-// floes are numbered in spatial order and not in the generator's order; either way two
-// threads give the one-thread series bit for bit.
-TEST(ScenarioMoored, ASpatiallyOrderedFieldSpreadsFromFewerBodies) {
+// A run that may step on two threads lays its floes out in spatial order (ranked in the
+// generator's, core/run.cc ranks_floes), or numbers them so (numerics.spatial_order),
+// and spreads from the spatial order's bound: a field of about 2,000 floes, below the
+// 3,000 bodies from which the generator's numbering would spread, but with more
+// candidate pairs a step than that bound, spreads over two threads either way; and two
+// threads give the one-thread run's series and frames bit for bit (the one-thread run
+// adding its floes in the generator's order, the two-thread run in spatial order).
+TEST(ScenarioMoored, AFieldLaidOutInSpatialOrderSpreadsFromFewerBodies) {
   Scenario s = many_small_floes_moored(600.0, 2.0);
+  s.output.frames = 3;
   for (const bool spatial : {false, true}) {
     s.numerics.spatial_order = spatial;
     const OneAndTwoThreads r = run_on_one_and_two_threads(s);
@@ -191,14 +194,16 @@ TEST(ScenarioMoored, ASpatiallyOrderedFieldSpreadsFromFewerBodies) {
     ASSERT_TRUE(b.ok()) << b.status().ToString();
     const int floes = a->summary.ice_field->floes;
     EXPECT_LT(floes + 1, static_cast<int>(World::kMinThreadedBodies));  // with the floater
-    if (spatial) {
-      EXPECT_GT(r.two_runs, static_cast<int>(a->summary.numerics.steps));
-    } else {
-      EXPECT_EQ(r.two_runs, 0);
-    }
+    EXPECT_GT(r.two_runs, static_cast<int>(a->summary.numerics.steps));
     ASSERT_EQ(a->series.samples(), b->series.samples());
     for (size_t c = 0; c < a->series.columns.size(); ++c) {
       EXPECT_EQ(a->series.columns[c], b->series.columns[c]) << a->series.channels[c] << spatial;
+    }
+    ASSERT_EQ(a->frames.size(), b->frames.size());
+    ASSERT_GE(a->frames.size(), 2u);
+    for (size_t f = 0; f < a->frames.size(); ++f) {
+      EXPECT_EQ(a->frames[f].floes, b->frames[f].floes) << "frame " << f << " " << spatial;
+      EXPECT_EQ(a->frames[f].structures, b->frames[f].structures) << "frame " << f;
     }
   }
 }

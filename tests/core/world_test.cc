@@ -12,6 +12,7 @@
 #include "core/grid_field.h"
 #include "core/ice_field.h"
 #include "core/polygon.h"
+#include "core/spatial_order.h"
 #include "core/threads/thread_pool.h"
 #include "support/world_bodies.h"
 
@@ -681,6 +682,101 @@ TEST(World, GoldenDeterminismHashIsTheSameOnOneTwoAndFourThreads) {
     EXPECT_EQ(w.stats().contacts, serial.stats().contacts);
     EXPECT_EQ(w.stats().max_pressure_pa, serial.stats().max_pressure_pa);
   }
+}
+
+// The golden world with its floes added in spatial order and ranked by the order they
+// have in golden_world(): `*original` says, for each floe of it (k), which floe of the
+// golden world it is.
+World ranked_golden_world(std::vector<uint32_t>* original) {
+  World plain = golden_world();
+  std::vector<std::vector<Vec2>> outlines;
+  for (BodyId b = plain.first_floe(); b < plain.body_count(); ++b) {
+    const auto outline = plain.outline(b);
+    outlines.emplace_back(outline.begin(), outline.end());
+  }
+  const std::vector<size_t> order = spatial_order(outlines);
+  WorldParams p;
+  p.water.current_m_s = {0.5, 0.0};
+  p.water.field_concentration = 0.5;
+  World world(p);
+  world.add_structure(test::disc_structure({490, 200}, 70.0, 2.8e7, 1.64e9, Motion::kFixed))
+      .value();
+  world.add_wall({-10, -10}, {610, 0}).value();
+  world.add_wall({-10, 400}, {610, 410}).value();
+  world.add_wall({600, 0}, {610, 400}).value();
+  std::vector<std::vector<Vec2>> sorted;
+  original->clear();
+  for (const size_t k : order) {
+    sorted.push_back(outlines[k]);
+    original->push_back(static_cast<uint32_t>(k));
+  }
+  add_drifting_floes(&world, sorted);
+  EXPECT_TRUE(world.set_floe_ranks(*original).ok());
+  return world;
+}
+
+// Floes added in another order and ranked by the golden world's give the golden world's
+// bits, on 1, 2 and 4 threads: its poses (taken in its order, the golden hash), its
+// contacts (the same pairs, roles and order once the floes are named as there), the
+// structure's load. So the runs may lay the floes out in spatial order for the threads
+// and still give the results of the generator's numbering.
+TEST(World, RankedFloesAddedInAnotherOrderGiveTheGoldenBits) {
+  World serial = golden_world();
+  for (int n = 0; n < 600; ++n) serial.step();
+  for (size_t threads : {1u, 2u, 4u}) {
+    ThreadPool pool(threads);
+    std::vector<uint32_t> original;
+    World w = ranked_golden_world(&original);
+    ASSERT_TRUE(w.ranked());
+    if (threads > 1) w.set_task_runner(&pool, 0);
+    for (int n = 0; n < 600; ++n) w.step();
+    const BodyId first = w.first_floe();
+    std::vector<BodyId> in_golden(w.body_count());  // this world's body -> the golden one's
+    for (BodyId b = 0; b < first; ++b) in_golden[b] = b;
+    for (size_t k = 0; k < original.size(); ++k) in_golden[first + k] = first + original[k];
+    // The poses in the golden world's order.
+    std::vector<BodyId> by_golden(w.body_count());
+    for (BodyId b = 0; b < w.body_count(); ++b) by_golden[in_golden[b]] = b;
+    uint64_t h = 0xcbf29ce484222325ULL;
+    for (const BodyId b : by_golden) {
+      const Pose pose = w.pose(b);
+      for (const double v : {pose.position.x, pose.position.y, pose.yaw}) {
+        uint64_t bits;
+        std::memcpy(&bits, &v, sizeof bits);
+        for (int k = 0; k < 8; ++k) {
+          h ^= (bits >> (8 * k)) & 0xff;
+          h *= 0x100000001b3ULL;
+        }
+      }
+    }
+    EXPECT_EQ(h, hash_poses(serial)) << threads << " threads";
+    EXPECT_EQ(h, 0xe53687228c3a2729ULL) << threads << " threads";
+    auto contacts = contact_list(w);
+    for (auto& c : contacts) {
+      std::get<0>(c) = in_golden[std::get<0>(c)];
+      std::get<1>(c) = in_golden[std::get<1>(c)];
+    }
+    EXPECT_EQ(contacts, contact_list(serial)) << threads << " threads";
+    EXPECT_EQ(w.contact_load(0).force.x, serial.contact_load(0).force.x);
+    EXPECT_EQ(w.contact_load(0).moment, serial.contact_load(0).moment);
+    EXPECT_EQ(w.stats().contacts, serial.stats().contacts);
+  }
+}
+
+// set_floe_ranks takes a permutation of the floes, before the first step only.
+TEST(World, FloeRanksMustBeAPermutationGivenBeforeTheFirstStep) {
+  World w = golden_world();
+  const auto n = static_cast<uint32_t>(w.floe_count());
+  std::vector<uint32_t> ranks(n);
+  for (uint32_t k = 0; k < n; ++k) ranks[k] = n - 1 - k;
+  EXPECT_FALSE(w.set_floe_ranks(std::vector<uint32_t>(n - 1, 0)).ok());
+  std::vector<uint32_t> twice = ranks;
+  twice[0] = twice[1];
+  EXPECT_FALSE(w.set_floe_ranks(twice).ok());
+  EXPECT_TRUE(w.set_floe_ranks(ranks).ok());
+  EXPECT_TRUE(w.ranked());
+  w.step();
+  EXPECT_FALSE(w.set_floe_ranks(ranks).ok());
 }
 
 // An outline given in a body frame placed at `centre`, turned by `yaw`.
