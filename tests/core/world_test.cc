@@ -525,7 +525,8 @@ TEST(WorldStructures, ExternalSpringGivesTheNaturalPeriod) {
 }
 
 // FNV-1a over the bit patterns of every pose component.
-uint64_t hash_poses(const World& w) {
+// FNV-1a over the poses' bits of `bodies` (every body, in order, when empty).
+uint64_t hash_poses(const World& w, const std::vector<BodyId>& bodies = {}) {
   uint64_t h = 0xcbf29ce484222325ULL;
   auto mix = [&](double v) {
     uint64_t bits;
@@ -535,8 +536,8 @@ uint64_t hash_poses(const World& w) {
       h *= 0x100000001b3ULL;
     }
   };
-  for (BodyId b = 0; b < w.body_count(); ++b) {
-    const Pose p = w.pose(b);
+  for (size_t k = 0; k < (bodies.empty() ? w.body_count() : bodies.size()); ++k) {
+    const Pose p = w.pose(bodies.empty() ? static_cast<BodyId>(k) : bodies[k]);
     mix(p.position.x);
     mix(p.position.y);
     mix(p.yaw);
@@ -556,7 +557,14 @@ void add_drifting_floes(World* world, const std::vector<std::vector<Vec2>>& outl
   EXPECT_TRUE(world->set_time_step(world->stable_time_step(0.1), 0.1, false).ok());
 }
 
-World golden_world() {
+std::vector<std::vector<Vec2>> golden_floes() {
+  Rng rng(2024);
+  GridFieldSpec g{{0, 0}, {450, 400}, 300, 0.55, 5, 9};
+  return grid_field(g, rng);
+}
+
+// The golden scene (a fixed disc in a walled basin) with `floes` drifting in it.
+World golden_world_of(const std::vector<std::vector<Vec2>>& floes) {
   WorldParams p;
   p.water.current_m_s = {0.5, 0.0};
   p.water.field_concentration = 0.5;
@@ -566,10 +574,12 @@ World golden_world() {
   world.add_wall({-10, -10}, {610, 0}).value();
   world.add_wall({-10, 400}, {610, 410}).value();
   world.add_wall({600, 0}, {610, 400}).value();
-  Rng rng(2024);
-  GridFieldSpec g{{0, 0}, {450, 400}, 300, 0.55, 5, 9};
-  add_drifting_floes(&world, grid_field(g, rng));
+  add_drifting_floes(&world, floes);
   return world;
+}
+
+World golden_world() {
+  return golden_world_of(golden_floes());
 }
 
 // The same world stepped the same way gives the same bits, on every run of this
@@ -688,29 +698,14 @@ TEST(World, GoldenDeterminismHashIsTheSameOnOneTwoAndFourThreads) {
 // have in golden_world(): `*original` says, for each floe of it (k), which floe of the
 // golden world it is.
 World ranked_golden_world(std::vector<uint32_t>* original) {
-  World plain = golden_world();
-  std::vector<std::vector<Vec2>> outlines;
-  for (BodyId b = plain.first_floe(); b < plain.body_count(); ++b) {
-    const auto outline = plain.outline(b);
-    outlines.emplace_back(outline.begin(), outline.end());
-  }
-  const std::vector<size_t> order = spatial_order(outlines);
-  WorldParams p;
-  p.water.current_m_s = {0.5, 0.0};
-  p.water.field_concentration = 0.5;
-  World world(p);
-  world.add_structure(test::disc_structure({490, 200}, 70.0, 2.8e7, 1.64e9, Motion::kFixed))
-      .value();
-  world.add_wall({-10, -10}, {610, 0}).value();
-  world.add_wall({-10, 400}, {610, 410}).value();
-  world.add_wall({600, 0}, {610, 400}).value();
+  const std::vector<std::vector<Vec2>> floes = golden_floes();
   std::vector<std::vector<Vec2>> sorted;
   original->clear();
-  for (const size_t k : order) {
-    sorted.push_back(outlines[k]);
+  for (const size_t k : spatial_order(floes)) {
+    sorted.push_back(floes[k]);
     original->push_back(static_cast<uint32_t>(k));
   }
-  add_drifting_floes(&world, sorted);
+  World world = golden_world_of(sorted);
   EXPECT_TRUE(world.set_floe_ranks(*original).ok());
   return world;
 }
@@ -737,18 +732,7 @@ TEST(World, RankedFloesAddedInAnotherOrderGiveTheGoldenBits) {
     // The poses in the golden world's order.
     std::vector<BodyId> by_golden(w.body_count());
     for (BodyId b = 0; b < w.body_count(); ++b) by_golden[in_golden[b]] = b;
-    uint64_t h = 0xcbf29ce484222325ULL;
-    for (const BodyId b : by_golden) {
-      const Pose pose = w.pose(b);
-      for (const double v : {pose.position.x, pose.position.y, pose.yaw}) {
-        uint64_t bits;
-        std::memcpy(&bits, &v, sizeof bits);
-        for (int k = 0; k < 8; ++k) {
-          h ^= (bits >> (8 * k)) & 0xff;
-          h *= 0x100000001b3ULL;
-        }
-      }
-    }
+    const uint64_t h = hash_poses(w, by_golden);
     EXPECT_EQ(h, hash_poses(serial)) << threads << " threads";
     EXPECT_EQ(h, 0xe53687228c3a2729ULL) << threads << " threads";
     auto contacts = contact_list(w);
