@@ -703,7 +703,8 @@ void World::evaluate_contacts_on_threads(size_t candidates) {
   // own slots and notes, per range, the slots of its contacts whose second body lies in
   // another range. In a second run task m sums the contacts of its range's bodies in
   // the pairs' order: first those noted for it by the tasks before it (their first
-  // bodies are lower), then its own, slot by slot; and packs its histories (the next
+  // bodies are lower), then its own, slot by slot (with floe ranks, each body's in its
+  // partners' rank order: sum_ranked_sides); and packs its histories (the next
   // step searches them) after the lower tasks'. So a body's force is summed only by
   // the task that owns it, in the one-thread loop's order (the same bits whatever the
   // number of threads or tasks), and it is not carried from core to core to be summed:
@@ -787,46 +788,37 @@ void World::evaluate_contacts_on_threads(size_t candidates) {
   task_stats_.assign(tasks, {});
   if (ranked_sides_.size() < tasks) ranked_sides_.resize(tasks);
   task_runner_->run(tasks, [&](size_t m) {
-    const size_t end = task_bodies_[m + 1];
-    if (ranked_) {
-      // The same contacts as below, each body's summed in its partners' rank order.
-      const size_t lo = task_bodies_[m];
-      std::vector<RankedSide>& sides = ranked_sides_[m];
-      sides.clear();
-      for (size_t k = 0; k < m; ++k) {
-        for (const uint32_t slot : foreign_slots_[k * tasks + m]) {
-          add_ranked_sides(slot, lo, end, &sides);
-        }
-      }
-      StepStats& stats = task_stats_[m];
-      size_t packed = task_first_history_[m];
-      for (size_t r = 0; r < rounds; ++r) {
-        const SlotRun& run = task_runs_[m * rounds + r];
-        for (size_t slot = run.first; slot < run.first + run.count; ++slot, ++packed) {
-          add_ranked_sides(slot, lo, end, &sides);
-          count_contact(slot, &stats);
-          history_[packed] = next_history_[slot];
-          history_keys_[packed] = next_history_keys_[slot];
-        }
-      }
-      sum_ranked_sides(&sides);
-      return;
-    }
+    // With ranks, each body's sides are gathered and summed in its partners' rank order
+    // at the end instead (sum_ranked_sides).
+    const size_t lo = task_bodies_[m], end = task_bodies_[m + 1];
+    std::vector<RankedSide>& sides = ranked_sides_[m];
+    sides.clear();
     for (size_t k = 0; k < m; ++k) {
-      for (const uint32_t slot : foreign_slots_[k * tasks + m]) add_to_second_body(slot);
+      for (const uint32_t slot : foreign_slots_[k * tasks + m]) {
+        if (ranked_) {
+          add_ranked_sides(slot, lo, end, &sides);
+        } else {
+          add_to_second_body(slot);
+        }
+      }
     }
     StepStats& stats = task_stats_[m];
     size_t packed = task_first_history_[m];
     for (size_t r = 0; r < rounds; ++r) {
       const SlotRun& run = task_runs_[m * rounds + r];
       for (size_t slot = run.first; slot < run.first + run.count; ++slot, ++packed) {
-        add_to_first_body(slot);
-        if (contacts_[slot].j < end) add_to_second_body(slot);
+        if (ranked_) {
+          add_ranked_sides(slot, lo, end, &sides);
+        } else {
+          add_to_first_body(slot);
+          if (contacts_[slot].j < end) add_to_second_body(slot);
+        }
         count_contact(slot, &stats);
         history_[packed] = next_history_[slot];
         history_keys_[packed] = next_history_keys_[slot];
       }
     }
+    if (ranked_) sum_ranked_sides(&sides);
   });
   for (const StepStats& s : task_stats_) {
     stats_.contacts += s.contacts;
