@@ -131,12 +131,8 @@ std::string PgResult::bytea_at(int row, int col) const {
   return out;
 }
 
-PgConnection::PgConnection(std::string url, PgSessionLimits limits)
-    : url_(std::move(url)),
-      session_options_("-c lock_timeout=" + std::to_string(limits.lock_timeout_ms) +
-                       " -c statement_timeout=" + std::to_string(limits.statement_timeout_ms) +
-                       " -c idle_in_transaction_session_timeout=" +
-                       std::to_string(limits.idle_in_transaction_timeout_ms)) {}
+PgConnection::PgConnection(std::string url, std::string session_options)
+    : url_(std::move(url)), session_options_(std::move(session_options)) {}
 
 PgConnection::~PgConnection() {
   if (conn_) PQfinish(conn_);
@@ -166,7 +162,7 @@ Status PgConnection::ensure_connected() {
     // its connections (a network cut, a failover) would hold a caller for the kernel's
     // TCP timeouts (minutes to hours): 5 s to connect, and an open connection found
     // dead within about 30 s (keepalives, and unacknowledged data after 30 s). The
-    // session's limits (PgSessionLimits) go in `options`.
+    // caller's session settings go in `options`.
     const char* keys[] = {"connect_timeout",
                           "application_name",
                           "keepalives_idle",
@@ -259,8 +255,10 @@ Status PgTransaction::commit() {
   return s;
 }
 
-PgPool::PgPool(std::string url, int size, PgSessionLimits limits) {
-  for (int i = 0; i < size; ++i) idle_.push_back(std::make_unique<PgConnection>(url, limits));
+PgPool::PgPool(std::string url, int size, const std::string& session_options) {
+  for (int i = 0; i < size; ++i) {
+    idle_.push_back(std::make_unique<PgConnection>(url, session_options));
+  }
 }
 
 PgPool::Lease PgPool::acquire() {

@@ -71,25 +71,12 @@ class PgResult {
   PGresult* r_ = nullptr;
 };
 
-// What one statement may wait for, set on every session this process opens (the URL's
-// own `options` parameter, when it has one, replaces all three). A lock another session
-// holds (a table locked by hand, a row a stuck server updated and never committed) or a
-// statement that runs away would otherwise hold the caller, and the HTTP request or
-// the worker behind it, for as long as it lasts: past these the statement fails with
-// Unavailable (lock_timeout: SQLSTATE 55P03; statement_timeout: 57014), and a session
-// left idle inside a transaction is closed by the server, its locks released. 0 turns
-// one off.
-struct PgSessionLimits {
-  int lock_timeout_ms = 5'000;
-  int statement_timeout_ms = 60'000;
-  int idle_in_transaction_timeout_ms = 60'000;
-};
-
 class PgConnection {
  public:
   // `url`: a postgres:// or postgresql:// URL or a libpq key=value string. Nothing is
-  // connected until the first statement.
-  explicit PgConnection(std::string url, PgSessionLimits limits = {});
+  // connected until the first statement. `session_options`: libpq's `options` for the
+  // session (server settings as "-c name=value ..."; the URL's own `options` wins).
+  explicit PgConnection(std::string url, std::string session_options = "");
   ~PgConnection();
   PgConnection(const PgConnection&) = delete;
   PgConnection& operator=(const PgConnection&) = delete;
@@ -107,7 +94,7 @@ class PgConnection {
  private:
   Status result_status(PGresult* r, const std::string& what);
   std::string url_;
-  std::string session_options_;  // libpq's `options`: the limits as -c settings
+  std::string session_options_;
   PGconn* conn_ = nullptr;
   bool said_goodbye_ = false;  // the server sent FATAL while idle (see ensure_connected)
 };
@@ -133,7 +120,7 @@ class PgTransaction {
 // every connection is in use, so at most `size` statements run at once per process.
 class PgPool {
  public:
-  PgPool(std::string url, int size, PgSessionLimits limits = {});
+  PgPool(std::string url, int size, const std::string& session_options = "");
 
   class Lease {
    public:

@@ -280,8 +280,10 @@ class PostgresStore final : public common::RequeueingJobStore {
  public:
   PostgresStore(const std::string& url, const PostgresJobStoreOptions& options)
       : pool_(url, options.pool_size,
-              {options.lock_timeout_ms, options.statement_timeout_ms,
-               options.idle_in_transaction_timeout_ms}),
+              "-c lock_timeout=" + std::to_string(options.lock_timeout_ms) +
+                  " -c statement_timeout=" + std::to_string(options.statement_timeout_ms) +
+                  " -c idle_in_transaction_session_timeout=" +
+                  std::to_string(options.idle_in_transaction_timeout_ms)),
         chunk_bytes_(options.read_chunk_bytes) {}
 
   // Migrates the schema to schema_version() (PostgresJobStore::Open, once).

@@ -43,9 +43,13 @@ struct PostgresJobStoreOptions {
   // Bytes read per statement from one series channel or frame.
   int read_chunk_bytes = 1 << 20;
   // What a statement may wait for a lock and run, and how long a session may sit idle
-  // in a transaction, ms (0: no limit): past them a call fails (Unavailable for a lock)
-  // instead of holding its caller (storage/pg_connection.h, PgSessionLimits). The
-  // migration at Open is not held to the first two.
+  // in a transaction, ms (0: no limit), set on every session the store opens (a URL
+  // with its own `options` parameter replaces all three). A lock another session keeps
+  // (a table locked by hand, rows a stuck server updated and never committed) or a
+  // statement that runs away would otherwise hold the caller, and the request or worker
+  // behind it, for as long as it lasts: past these the call fails with Unavailable
+  // (SQLSTATE 55P03, 57014), and a session left idle in a transaction is closed by the
+  // server, its locks released. The migration at Open is not held to the first two.
   int lock_timeout_ms = 5'000;
   int statement_timeout_ms = 60'000;
   int idle_in_transaction_timeout_ms = 60'000;
