@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <optional>
+#include <thread>
 #include <vector>
 
 #include "core/threads/thread_pool.h"
@@ -41,10 +42,12 @@ TEST(ThreadShares, APoolsThreadsFollowTheJobsThatRun) {
     EXPECT_EQ(second.concurrency(), 1u);
     EXPECT_EQ(shares.threads_in_use(), 2u);
     EXPECT_EQ(shares.members(), 2u);
-    // A pool that is stepped meanwhile runs its tasks on its share alone.
-    std::vector<size_t> ran(8, 0);
-    first.run(8, [&](size_t t) { ran[t] += 1; });
-    EXPECT_EQ(ran, Counts(8, 1));
+    // A pool that is stepped meanwhile runs its tasks on its share alone: one thread,
+    // the caller's.
+    const std::thread::id caller = std::this_thread::get_id();
+    std::vector<std::thread::id> runner(64);
+    first.run(runner.size(), [&](size_t t) { runner[t] = std::this_thread::get_id(); });
+    for (const std::thread::id& id : runner) EXPECT_EQ(id, caller);
   }
   EXPECT_EQ(first.concurrency(), 2u);
   EXPECT_EQ(shares.members(), 1u);
