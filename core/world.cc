@@ -642,6 +642,12 @@ void World::compute_contact_forces() {
     carry_pair_memories();
     separating_edge_rebuilds_ = broad_phase_.rebuilds();
   }
+  if (ranked_ &&
+      (sides_rebuilds_ != broad_phase_.rebuilds() || side_start_.size() != kind_.size() + 1)) {
+    rank_candidate_sides();
+    sides_rebuilds_ = broad_phase_.rebuilds();
+  }
+  if (ranked_ && contact_slot_.size() < candidates) contact_slot_.resize(candidates);
   if (pairs_.size() < candidates) {
     pairs_.resize(candidates);
     pair_places_.resize(candidates);
@@ -665,6 +671,7 @@ void World::compute_contact_forces() {
   size_t count = 0;
   BodyPair* const pairs = pairs_.data();
   uint32_t* const places = pair_places_.data();
+  if (ranked_) std::fill_n(contact_slot_.begin(), candidates, kNoContact);
   for (size_t begin = 0; begin < candidates; begin += kInterruptPairs) {
     if (begin > 0 && keep_going_ != nullptr && !(*keep_going_)()) {
       abandoned_ = true;
@@ -681,14 +688,8 @@ void World::compute_contact_forces() {
   contact_count_ = count;
   if (ranked_) {
     // Evaluated but not summed (evaluate_pairs<false>): summed now in rank order.
-    ranked_sides_.resize(1);
-    std::vector<RankedSide>& sides = ranked_sides_[0];
-    sides.clear();
-    for (size_t slot = 0; slot < count; ++slot) {
-      count_contact(slot, &stats_);
-      add_ranked_sides(slot, 0, kind_.size(), &sides);
-    }
-    sum_ranked_sides(&sides);
+    for (size_t slot = 0; slot < count; ++slot) count_contact(slot, &stats_);
+    sum_ranked_sides(0, kind_.size());
   }
   history_keys_.swap(next_history_keys_);
   history_.swap(next_history_);
@@ -743,6 +744,8 @@ void World::evaluate_contacts_on_threads(size_t candidates) {
     }
     task_runner_->run(tasks, [&](size_t k) {
       const size_t begin = task_candidates_[k], end = task_candidates_[k + 1];
+      if (ranked_ && r == 0)
+        std::fill(contact_slot_.begin() + begin, contact_slot_.begin() + end, kNoContact);
       const size_t per_round = (end - begin + rounds - 1) / rounds;
       const size_t from = std::min(end, begin + r * per_round);
       const size_t to = std::min(end, from + per_round);
@@ -755,7 +758,8 @@ void World::evaluate_contacts_on_threads(size_t candidates) {
       // a contact 400 ns.
       task_cost_[k] += static_cast<double>((to - from) + 10 * (kept - passed) + 100 * made);
       const size_t* const task_begin = task_bodies_.data();
-      for (size_t slot = from; slot < from + made; ++slot) {
+      // With ranks the sums follow candidate_sides_ instead: no slots to note.
+      for (size_t slot = from; !ranked_ && slot < from + made; ++slot) {
         // The pair's second body in this world's numbering (the record's j, but with
         // ranks the two may be the other way round).
         const size_t j = std::max(contacts_[slot].i, contacts_[slot].j);
@@ -786,30 +790,19 @@ void World::evaluate_contacts_on_threads(size_t candidates) {
     history_keys_.resize(count);
   }
   task_stats_.assign(tasks, {});
-  if (ranked_sides_.size() < tasks) ranked_sides_.resize(tasks);
   task_runner_->run(tasks, [&](size_t m) {
-    // With ranks, each body's sides are gathered and summed in its partners' rank order
-    // at the end instead (sum_ranked_sides).
+    // With ranks, each body's sides are summed in its partners' rank order at the end
+    // instead (sum_ranked_sides).
     const size_t lo = task_bodies_[m], end = task_bodies_[m + 1];
-    std::vector<RankedSide>& sides = ranked_sides_[m];
-    sides.clear();
     for (size_t k = 0; k < m; ++k) {
-      for (const uint32_t slot : foreign_slots_[k * tasks + m]) {
-        if (ranked_) {
-          add_ranked_sides(slot, lo, end, &sides);
-        } else {
-          add_to_second_body(slot);
-        }
-      }
+      for (const uint32_t slot : foreign_slots_[k * tasks + m]) add_to_second_body(slot);
     }
     StepStats& stats = task_stats_[m];
     size_t packed = task_first_history_[m];
     for (size_t r = 0; r < rounds; ++r) {
       const SlotRun& run = task_runs_[m * rounds + r];
       for (size_t slot = run.first; slot < run.first + run.count; ++slot, ++packed) {
-        if (ranked_) {
-          add_ranked_sides(slot, lo, end, &sides);
-        } else {
+        if (!ranked_) {
           add_to_first_body(slot);
           if (contacts_[slot].j < end) add_to_second_body(slot);
         }
@@ -818,7 +811,7 @@ void World::evaluate_contacts_on_threads(size_t candidates) {
         history_keys_[packed] = next_history_keys_[slot];
       }
     }
-    if (ranked_) sum_ranked_sides(&sides);
+    if (ranked_) sum_ranked_sides(lo, end);
   });
   for (const StepStats& s : task_stats_) {
     stats_.contacts += s.contacts;
@@ -998,6 +991,7 @@ size_t World::evaluate_pairs(size_t begin, size_t end, size_t first_slot, uint64
     *history = old != nullptr ? *old : ContactHistory{};
     // Constructed in place: the result is written straight into the record.
     ::new (&contacts_[count]) ContactRecord{i, j, contact_law(bi, bj, o, pc, law_, dt_, history)};
+    if (ranked_) contact_slot_[pair_places_[p]] = static_cast<uint32_t>(count);
     next_history_keys_[count] = key;
     if constexpr (kAccumulate) accumulate_contact(count);
     ++count;
@@ -1035,25 +1029,49 @@ void World::add_to_second_body(size_t slot) {
   moment_[j] += cross(record.result.point - body_centroid(j), f);
 }
 
-void World::add_ranked_sides(size_t slot, size_t lo, size_t hi,
-                             std::vector<RankedSide>* sides) const {
-  const ContactRecord& record = contacts_[slot];
-  const auto s = static_cast<uint32_t>(slot);
-  if (record.i >= lo && record.i < hi) sides->push_back({record.i, rank_[record.j], s, true});
-  if (record.j >= lo && record.j < hi) sides->push_back({record.j, rank_[record.i], s, false});
+void World::rank_candidate_sides() {
+  const std::span<const BodyPair> list = broad_phase_.candidates();
+  const size_t bodies = kind_.size();
+  // Counted by body, placed by body, then each body's few sides sorted by partner rank.
+  side_start_.assign(bodies + 1, 0);
+  for (const BodyPair& p : list) {
+    ++side_start_[p.first + 1];
+    ++side_start_[p.second + 1];
+  }
+  for (size_t b = 0; b < bodies; ++b) side_start_[b + 1] += side_start_[b];
+  candidate_sides_.resize(2 * list.size());
+  std::vector<uint32_t>& next = contact_slot_;  // scratch here: each step fills it anew
+  next.assign(side_start_.begin(), side_start_.end() - 1);
+  for (size_t k = 0; k < list.size(); ++k) {
+    const BodyPair& p = list[k];
+    const uint32_t first_is_i = rank_[p.first] < rank_[p.second] ? 1 : 0;
+    candidate_sides_[next[p.first]++] = static_cast<uint32_t>(2 * k) + first_is_i;
+    candidate_sides_[next[p.second]++] = static_cast<uint32_t>(2 * k) + (1 - first_is_i);
+  }
+  const auto partner_rank = [this, list](uint32_t side) {
+    const BodyPair& p = list[side >> 1];
+    // The record's i is the lower rank: side & 1 says whether this side's body is it.
+    const uint32_t a = rank_[p.first], b = rank_[p.second];
+    return (side & 1) != 0 ? std::max(a, b) : std::min(a, b);
+  };
+  for (size_t b = 0; b < bodies; ++b) {
+    uint32_t* const first = candidate_sides_.data() + side_start_[b];
+    uint32_t* const last = candidate_sides_.data() + side_start_[b + 1];
+    std::sort(first, last,
+              [&](uint32_t x, uint32_t y) { return partner_rank(x) < partner_rank(y); });
+  }
 }
 
-void World::sum_ranked_sides(std::vector<RankedSide>* sides) {
-  // A body's contacts in its partners' rank order are the one-thread loop's order in the
-  // world built in rank order: there a body's pairs come sorted by their other body.
-  std::sort(sides->begin(), sides->end(), [](const RankedSide& a, const RankedSide& b) {
-    return a.body != b.body ? a.body < b.body : a.partner_rank < b.partner_rank;
-  });
-  for (const RankedSide& side : *sides) {
-    if (side.first) {
-      add_to_first_body(side.slot);
+void World::sum_ranked_sides(size_t lo, size_t hi) {
+  const uint32_t* const slots = contact_slot_.data();
+  for (size_t e = side_start_[lo]; e < side_start_[hi]; ++e) {
+    const uint32_t side = candidate_sides_[e];
+    const uint32_t slot = slots[side >> 1];
+    if (slot == kNoContact) continue;
+    if ((side & 1) != 0) {
+      add_to_first_body(slot);
     } else {
-      add_to_second_body(side.slot);
+      add_to_second_body(slot);
     }
   }
 }

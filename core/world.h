@@ -325,18 +325,20 @@ class World {
   // count to *stats, its force and moment to its first body's sums (and loads, for a
   // large body), and to its second body's.
   void accumulate_contact(size_t slot);
-  // With ranks (set_floe_ranks): the sides of contacts to add to their bodies, sorted by
-  // body and partner's rank, then added in that order (sum_ranked_sides). `slot`'s
-  // sides whose body is in [lo, hi) are appended by add_ranked_sides.
-  struct RankedSide {
-    uint32_t body;
-    uint32_t partner_rank;
-    uint32_t slot;
-    bool first;  // the record's i (else its j)
-  };
-  void add_ranked_sides(size_t slot, size_t lo, size_t hi, std::vector<RankedSide>* sides) const;
-  void sum_ranked_sides(std::vector<RankedSide>* sides);
-  std::vector<std::vector<RankedSide>> ranked_sides_;  // per task (scratch)
+  // With ranks (set_floe_ranks), a body's contacts are summed in its partners' rank
+  // order, the one-thread loop's order in the world built in rank order. That order is
+  // fixed with the candidate list: at each rebuild rank_candidate_sides lists every
+  // candidate's two sides, body by body (side_start_[b] to side_start_[b + 1]), each
+  // body's in its partners' rank order, as 2 * the pair's place + 1 when the body is the
+  // contact record's i (the lower rank), + 0 when it is its j. A step notes each touching
+  // pair's slot at its place (contact_slot_; kNoContact for the others) and
+  // sum_ranked_sides adds the bodies [lo, hi)'s sides whose pair touched, in that order:
+  // no sort per step (which cost a tenth of a dense pack's run on one thread).
+  static constexpr uint32_t kNoContact = UINT32_MAX;
+  std::vector<uint32_t> candidate_sides_, side_start_, contact_slot_;
+  uint64_t sides_rebuilds_ = 0;  // the broad phase's rebuilds() candidate_sides_ is for
+  void rank_candidate_sides();
+  void sum_ranked_sides(size_t lo, size_t hi);
   bool ranked_ = false;  // set_floe_ranks gave ranks other than the indices
   void count_contact(size_t slot, StepStats* stats) const;
   void add_to_first_body(size_t slot);
