@@ -62,4 +62,18 @@ inline Vec2 rotate(Vec2 a, double cos_t, double sin_t) {
   return {cos_t * a.x - sin_t * a.y, sin_t * a.x + cos_t * a.y};
 }
 
+// std::cos(angle) and std::sin(angle), bit for bit, for less at an angle of zero: there
+// cos is exactly 1 and sin the angle itself (+0 or -0), which is what the library
+// returns (tested). A body that has never turned keeps a yaw of exactly zero (its yaw
+// rate and every higher Gear value stay 0): most floes of a half-covered field away
+// from the structure, for which the sine and cosine were a tenth of their step.
+struct CosSin {
+  double cos;
+  double sin;
+};
+inline CosSin cos_sin(double angle_rad) {
+  if (angle_rad == 0.0) return {1.0, angle_rad};
+  return {std::cos(angle_rad), std::sin(angle_rad)};
+}
+
 }  // namespace icedem

@@ -347,7 +347,7 @@ void World::set_state(BodyId b, const Pose& pose, const Twist& twist) {
   gyaw_[b].reset(pose.yaw, twist.yaw_rate, gear_dt_);
   needs_prime_ = true;
   if (motion_[b] == Motion::kDriven) driven_twist_[b] = twist;
-  const double cs = std::cos(pose.yaw), sn = std::sin(pose.yaw);
+  const auto [cs, sn] = cos_sin(pose.yaw);
   move_frame(b, pose.position, cs, sn);
   Aabb box{{HUGE_VAL, HUGE_VAL}, {-HUGE_VAL, -HUGE_VAL}};
   for (uint32_t k = 0; k < vertex_count_[b]; ++k) {
@@ -516,7 +516,7 @@ void World::balance_threads(std::span<const size_t> task_bodies, std::span<const
 [[gnu::always_inline]] inline void World::place_body(size_t b) {
   if (motion_[b] == Motion::kFixed) return;  // walls and fixed structures never move
   const double yaw = gyaw_[b].r[0];
-  const double cs = std::cos(yaw), sn = std::sin(yaw);
+  const auto [cs, sn] = cos_sin(yaw);
   const Vec2* local = local_vertices_.data() + vertex_begin_[b];
   Vec2* world = world_vertices_.data() + vertex_begin_[b];
   // Both coordinates at once: x = p.x + cs lx - sn ly and y = p.y + sn lx - (-cs) ly,

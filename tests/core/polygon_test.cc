@@ -1,10 +1,12 @@
 // Tests for core/polygon.h: closed forms for area, centroid and polar moment, and the
-// validation messages.
+// validation messages; and core/vec2.h's cos_sin.
 #include "core/polygon.h"
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -261,6 +263,20 @@ TEST(Polygon, CheckConvexPolygonNamesTheFaultAndTheVertex) {
       std::vector<Vec2>{{0, 0}, {1, std::numeric_limits<double>::quiet_NaN()}, {0, 1}});
   EXPECT_EQ(nan.fault, PolygonFault::kNotFinite);
   EXPECT_EQ(nan.vertex, 1u);
+}
+
+// cos_sin is the library's cos and sin to the bit: at +0 and -0 (its shortcut: the sign
+// of the sine kept) and at angles about them (the smallest subnormal, a body's turn of a
+// step, whole turns).
+TEST(CosSin, TheLibrarysBitsAtZeroAndAboutIt) {
+  const double tiny = std::numeric_limits<double>::denorm_min();
+  for (const double a : {0.0, -0.0, tiny, -tiny, 1e-300, -1e-12, 3e-7, 0.5, -2.0, kPi, 1e5}) {
+    const CosSin cs = cos_sin(a);
+    EXPECT_EQ(std::bit_cast<uint64_t>(cs.cos), std::bit_cast<uint64_t>(std::cos(a))) << a;
+    EXPECT_EQ(std::bit_cast<uint64_t>(cs.sin), std::bit_cast<uint64_t>(std::sin(a))) << a;
+  }
+  EXPECT_TRUE(std::signbit(cos_sin(-0.0).sin));
+  EXPECT_FALSE(std::signbit(cos_sin(0.0).sin));
 }
 
 }  // namespace
