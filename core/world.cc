@@ -790,6 +790,7 @@ void World::evaluate_contacts_on_threads(size_t candidates) {
     history_keys_.resize(count);
   }
   task_stats_.assign(tasks, {});
+  const bool claim_lines = claims_lines();
   task_runner_->run(tasks, [&](size_t m) {
     // With ranks, each body's sides are summed in its partners' rank order at the end
     // instead (sum_ranked_sides).
@@ -812,7 +813,12 @@ void World::evaluate_contacts_on_threads(size_t candidates) {
       }
     }
     if (ranked_) sum_ranked_sides(lo, end);
+    // The task's floes have their contact sums now (no other task adds to them): in a
+    // step, their water force and correction follow here, while their lines are in this
+    // core's cache, instead of in a pass of finish_step's after one more hand-over.
+    if (correct_in_sums_) correct_floes(lo, end, claim_lines);
   });
+  floes_corrected_ = correct_in_sums_;
   for (const StepStats& s : task_stats_) {
     stats_.contacts += s.contacts;
     stats_.invalid_contacts += s.invalid_contacts;
@@ -1121,21 +1127,32 @@ void World::finish_step() {
   // A body's force is its contact sum, then the water's, then (structures) the
   // external load's, added in that order as in evaluate_forces(); the structures come
   // first, on this thread (the external loads are the caller's objects), and the floes,
-  // which have no external load, then get their water force and correction in one pass.
+  // which have no external load, then get their water force and correction in one pass
+  // (on threads already done with their sums: the order of two bodies' steps is not in
+  // either's bits).
   const double inv_dt = 1.0 / dt_;
   for (size_t b = 0; b < first_floe_; ++b) add_water_force(b, inv_dt);
   compute_external_loads();
   for (size_t b = 0; b < first_floe_; ++b) correct_body(b);
   // On threads the Gear values' lines are asked for ahead, as in start_evaluation: the
-  // contacts on the other thread read those of the bodies they touch.
+  // contacts on the other thread read those of the bodies they touch. (The contacts on
+  // threads may have done the floes already: evaluate_contacts_on_threads.)
+  if (floes_corrected_) {
+    floes_corrected_ = false;
+    return;
+  }
   const bool claim_lines = claims_lines();
-  for_body_chunks([this, inv_dt, claim_lines](size_t from, size_t to) {
-    for (size_t b = std::max(from, first_floe_); b < to; ++b) {
-      if (claim_lines && b + kClaimAhead < to) claim_gear_lines(b + kClaimAhead);
-      add_water_force(b, inv_dt);
-      correct_body(b);
-    }
-  });
+  for_body_chunks(
+      [this, claim_lines](size_t from, size_t to) { correct_floes(from, to, claim_lines); });
+}
+
+void World::correct_floes(size_t from, size_t to, bool claim_lines) {
+  const double inv_dt = 1.0 / dt_;
+  for (size_t b = std::max(from, first_floe_); b < to; ++b) {
+    if (claim_lines && b + kClaimAhead < to) claim_gear_lines(b + kClaimAhead);
+    add_water_force(b, inv_dt);
+    correct_body(b);
+  }
 }
 
 void World::evaluate_forces() {
@@ -1192,7 +1209,9 @@ bool World::step(const KeepGoing& keep_going) {
   if (needs_prime_) prime();
   if (!abandoned_) {
     start_evaluation(true);
+    correct_in_sums_ = true;
     compute_contact_forces();
+    correct_in_sums_ = false;
   }
   keep_going_ = nullptr;
   if (abandoned_) return false;

@@ -343,6 +343,13 @@ class World {
   void count_contact(size_t slot, StepStats* stats) const;
   void add_to_first_body(size_t slot);
   void add_to_second_body(size_t slot);
+  // The floes among the bodies [from, to): water force added to their sums, then Gear's
+  // correction (finish_step's per-body part); claim_lines as in start_evaluation.
+  void correct_floes(size_t from, size_t to, bool claim_lines);
+  // Set by step() around its contacts: on threads, each task then corrects its floes
+  // right after their sums (floes_corrected_ tells finish_step so).
+  bool correct_in_sums_ = false;
+  bool floes_corrected_ = false;
   // Adds the water's drag force and moment to a free body's sums (inv_dt = 1 / dt_).
   void add_water_force(size_t b, double inv_dt);
   void compute_external_loads();
