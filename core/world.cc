@@ -9,9 +9,6 @@
 #include <new>
 #include <numbers>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 #if defined(__x86_64__)
 #include <cpuid.h>
 #endif
@@ -25,13 +22,13 @@ namespace {
 using V2 = double __attribute__((vector_size(16)));
 using M2 = int64_t __attribute__((vector_size(16)));
 
-inline V2 sqrt2(V2 v) {
-#if defined(__SSE2__)
-  return std::bit_cast<V2>(_mm_sqrt_pd(std::bit_cast<__m128d>(v)));
-#else
-  return V2{std::sqrt(v[0]), std::sqrt(v[1])};
-#endif
+// |v| of each lane (the sign bit cleared: a NaN stays NaN).
+inline V2 abs2(V2 v) {
+  return std::bit_cast<V2>(std::bit_cast<M2>(v) & M2{INT64_MAX, INT64_MAX});
 }
+
+// Below 2 - sqrt 2 = 0.5857864...: see move_frame.
+constexpr double kTravelChord = 0.5857;
 
 // Whether the processor can ask for a cache line with the intent to write it
 // (PREFETCHW), and the asking. A hint: nothing read or written changes.
@@ -498,12 +495,21 @@ void World::balance_threads(std::span<const size_t> task_bodies, std::span<const
 [[gnu::always_inline]] inline void World::move_frame(size_t b, Vec2 origin, double cos_yaw,
                                                      double sin_yaw) {
   PolygonFrame& f = frames_[b];
-  // (|origin' - origin|, |R' - R|) in two lanes, each rounded up (see travel_bound).
+  // (|origin' - origin|, |R' - R|) in two lanes, each bounded above (see travel_bound)
+  // without a square root, which was a quarter of this pass: with a >= b >= 0 the two
+  // components' sizes, |(a, b)| <= a + (sqrt 2 - 1) b (the norm is convex in b/a, and
+  // equal to that line at b = 0 and b = a), which is (a + b) - kTravelChord min(a, b)
+  // for kTravelChord below 2 - sqrt 2; at most 8% above the norm. In that form a NaN in
+  // either component stays NaN (then no skip), whatever min does with it. Its four
+  // roundings (the difference, the sum, the product, the subtraction) change it by less
+  // than 6 u relative (the subtraction leaves at least 0.41 of the sum), which the
+  // factor 1 + 2^-47 covers as it covered the square root's.
   const V2 d_origin = V2{origin.x, origin.y} - V2{f.origin.x, f.origin.y};
   const V2 d_turn = V2{cos_yaw, sin_yaw} - V2{f.cos_yaw, f.sin_yaw};
-  const V2 so = d_origin * d_origin;
-  const V2 st = d_turn * d_turn;
-  const V2 moved = sqrt2(V2{so[0], st[0]} + V2{so[1], st[1]}) * (1.0 + 0x1p-47);
+  const V2 along_x = abs2(V2{d_origin[0], d_turn[0]});
+  const V2 along_y = abs2(V2{d_origin[1], d_turn[1]});
+  const V2 moved = ((along_x + along_y) - kTravelChord * (along_x < along_y ? along_x : along_y)) *
+                   (1.0 + 0x1p-47);
   // The next double up (both are positive, or NaN, which stays NaN: then no skip).
   const V2 sum =
       std::bit_cast<V2>(std::bit_cast<M2>(V2{travel_[b].path_m, travel_[b].turn} + moved) + 1);
