@@ -106,12 +106,10 @@ ContactResult contact_law(const ContactBody& i, const ContactBody& j, const Over
   }
   double fn = std::max(f_spring + f_damp, 0.0);    // Eq. 1a
   const double contact_area = h * contact_length;  // A_c
-  // With 1 + D_P in (0, 1], A_c >= 1 m^2 implies a cap of at least C_P: the pow()
-  // is only needed below that, or for forces above C_P (rare at E = 1 MPa).
-  const bool cap_possible = contact_area < 1.0 || fn > params.pressure_cp_pa ||
-                            !(params.pressure_dp <= 0.0 && params.pressure_dp > -1.0);
+  // pow() only where the cap could bind (rare at E = 1 MPa): pressure_cap_may_bind.
   bool capped = false;
-  if (params.pressure_cap && contact_area > 0.0 && cap_possible) {
+  if (params.pressure_cap && contact_area > 0.0 &&
+      pressure_cap_may_bind(fn, contact_area, params)) {
     const double f_max = params.pressure_cp_pa * std::pow(contact_area, 1.0 + params.pressure_dp);
     if (fn > f_max) {  // Eq. 7
       fn = f_max;

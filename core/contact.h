@@ -8,6 +8,7 @@
 // Thread safety: pure function.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <span>
@@ -130,6 +131,20 @@ inline Overlap contact_overlap(const ContactBody& i, const ContactBody& j, bool 
   }
   return intersect_convex(first.outline, second.outline, *first.box, *second.box);
 }
+// Whether the pressure cap of Eq. 7 could bind a normal force of `normal_force_n` on a
+// contact area of `contact_area_m2` (h l_c, > 0): false only when that force is sure to
+// be at most C_P A_c^(1 + D_P) as std::pow computes it, so that contact_law need not
+// call pow. With 1 + D_P in (0, 1] the cap is at least C_P min(A_c, 1) (A_c^e >= A_c
+// below 1 m^2, >= 1 above), and std::pow is within an ulp of the power: the bound is
+// taken 2^-48 lower than that to be below the computed cap whatever its rounding.
+inline bool pressure_cap_may_bind(double normal_force_n, double contact_area_m2,
+                                  const ContactParams& params) {
+  if (!(params.pressure_dp <= 0.0 && params.pressure_dp > -1.0)) return true;
+  constexpr double kBelowRounding = 1.0 - 0x1p-48;
+  return !(normal_force_n <=
+           params.pressure_cp_pa * std::min(contact_area_m2, 1.0) * kBelowRounding);
+}
+
 // The law given that overlap, updating `history` in place. REQUIRES: o.area > 0.
 ContactResult contact_law(const ContactBody& i, const ContactBody& j, const Overlap& o,
                           const PairConstants& pair, const ContactLaw& law, double dt,

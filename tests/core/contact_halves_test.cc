@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <random>
@@ -161,6 +162,39 @@ TEST(ContactHalves, OverlapThenLawIsEvaluateContactToTheBit) {
   // Both branches well exercised: touching pairs and pairs apart.
   EXPECT_GT(touching, kPairs / 5);
   EXPECT_LT(touching, kPairs * 4 / 5);
+}
+
+// contact_law calls pow() for the cap only where pressure_cap_may_bind says it could
+// bind: wherever it says not, the force is at most the cap as std::pow computes it. Over
+// areas about 1 m^2 and far from it, exponents down to a rounding below 1 (where the
+// power is within an ulp of the area itself), and forces at the bound and an ulp on
+// either side of it.
+TEST(ContactHalves, ThePressureCapIsSkippedOnlyWhereItCannotBind) {
+  std::mt19937_64 g(20261221);
+  ContactParams p;
+  int skipped = 0, binding = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const double area =
+        k % 4 == 0 ? std::nextafter(1.0, k % 8 == 0 ? 0.0 : 2.0) * uniform(g, 0.999999, 1.000001)
+                   : std::exp(uniform(g, -20.0, 5.0));
+    const double dps[] = {-0.4, -0x1p-60, -1e-9, uniform(g, -0.999, 0.0), 0.0};
+    p.pressure_dp = dps[k % 5];
+    p.pressure_cp_pa = uniform(g, 1e5, 1e7);
+    const double edge = p.pressure_cp_pa * std::min(area, 1.0);
+    const double forces[] = {edge, std::nextafter(edge, 0.0), std::nextafter(edge, 1e300),
+                             uniform(g, 0.0, 2.0) * edge};
+    for (const double fn : forces) {
+      const double cap = p.pressure_cp_pa * std::pow(area, 1.0 + p.pressure_dp);
+      if (pressure_cap_may_bind(fn, area, p)) {
+        binding += fn > cap ? 1 : 0;
+        continue;
+      }
+      ++skipped;
+      ASSERT_LE(fn, cap) << "area " << area << " dp " << p.pressure_dp;
+    }
+  }
+  EXPECT_GT(skipped, 100000);  // most forces below the bound are skipped
+  EXPECT_GT(binding, 50000);   // and the cases above it do reach the cap
 }
 
 }  // namespace
