@@ -766,9 +766,7 @@ void World::evaluate_contacts_on_threads(size_t candidates) {
       const size_t* const task_begin = task_bodies_.data();
       // With ranks the sums follow candidate_sides_ instead: no slots to note.
       for (size_t slot = from; !ranked_ && slot < from + made; ++slot) {
-        // The pair's second body in this world's numbering (the record's j, but with
-        // ranks the two may be the other way round).
-        const size_t j = std::max(contacts_[slot].i, contacts_[slot].j);
+        const size_t j = contacts_[slot].j;  // unranked: the pair's second body
         if (j < task_bodies_[k + 1]) continue;
         const size_t owner = static_cast<size_t>(
             std::upper_bound(task_begin, task_begin + tasks + 1, j) - task_begin - 1);
