@@ -636,7 +636,7 @@ void World::start_evaluation(bool predict) {
   }
 }
 
-void World::compute_contact_forces() {
+bool World::compute_contact_forces(bool with_correction) {
   broad_phase_.update(boxes_, is_large_, every_box_kept_);
   // Room for every candidate to be a pair and a contact: pairs, records and histories
   // are written in place, and the slot of one that is dropped is reused by the next.
@@ -667,10 +667,7 @@ void World::compute_contact_forces() {
   contact_count_ = 0;  // an abandoned step leaves no contacts to read
   contact_runs_.clear();
   contacts_gathered_ = false;
-  if (step_threads() > 1) {
-    evaluate_contacts_on_threads(candidates);
-    return;
-  }
+  if (step_threads() > 1) return evaluate_contacts_on_threads(candidates, with_correction);
   // In batches of candidates, so that an interruptible step asks its caller between
   // two batches: each batch is filtered into its own pair slots and evaluated straight
   // into the next free contact slots, summed as it goes.
@@ -681,7 +678,7 @@ void World::compute_contact_forces() {
   for (size_t begin = 0; begin < candidates; begin += kInterruptPairs) {
     if (begin > 0 && keep_going_ != nullptr && !(*keep_going_)()) {
       abandoned_ = true;
-      return;
+      return false;
     }
     const size_t end = std::min(candidates, begin + kInterruptPairs);
     const size_t kept = broad_phase_.filter(boxes_, begin, end, pairs + begin, places + begin);
@@ -700,9 +697,10 @@ void World::compute_contact_forces() {
   history_keys_.swap(next_history_keys_);
   history_.swap(next_history_);
   history_count_ = count;
+  return false;  // the floes are corrected by finish_step
 }
 
-void World::evaluate_contacts_on_threads(size_t candidates) {
+bool World::evaluate_contacts_on_threads(size_t candidates, bool with_correction) {
   // The bodies are cut into `tasks` consecutive ranges, and task k owns the candidates
   // whose first body is in its range k (a consecutive run of the sorted list). In a
   // first run (one per batch, so that an interruptible step asks its caller between
@@ -746,7 +744,7 @@ void World::evaluate_contacts_on_threads(size_t candidates) {
   for (size_t r = 0; r < rounds; ++r) {
     if (r > 0 && keep_going_ != nullptr && !(*keep_going_)()) {
       abandoned_ = true;
-      return;
+      return false;
     }
     task_runner_->run(tasks, [&](size_t k) {
       const size_t begin = task_candidates_[k], end = task_candidates_[k + 1];
@@ -820,9 +818,8 @@ void World::evaluate_contacts_on_threads(size_t candidates) {
     // The task's floes have their contact sums now (no other task adds to them): in a
     // step, their water force and correction follow here, while their lines are in this
     // core's cache, instead of in a pass of finish_step's after one more hand-over.
-    if (correct_in_sums_) correct_floes(lo, end, claim_lines);
+    if (with_correction) correct_floes(lo, end, claim_lines);
   });
-  floes_corrected_ = correct_in_sums_;
   for (const StepStats& s : task_stats_) {
     stats_.contacts += s.contacts;
     stats_.invalid_contacts += s.invalid_contacts;
@@ -837,6 +834,7 @@ void World::evaluate_contacts_on_threads(size_t candidates) {
     task_cost_[k] += 15.0 * static_cast<double>(task_bodies_[k + 1] - task_bodies_[k]);
   }
   balance_threads(task_bodies_, task_cost_);
+  return with_correction;
 }
 
 void World::carry_pair_memories() {
@@ -1127,7 +1125,7 @@ void World::compute_external_loads() {
   gyaw_[b].correct(moment_[b] * inv_inertia_[b], dt_);
 }
 
-void World::finish_step() {
+void World::finish_step(bool floes_corrected) {
   // A body's force is its contact sum, then the water's, then (structures) the
   // external load's, added in that order as in evaluate_forces(); the structures come
   // first, on this thread (the external loads are the caller's objects), and the floes,
@@ -1141,10 +1139,7 @@ void World::finish_step() {
   // On threads the Gear values' lines are asked for ahead, as in start_evaluation: the
   // contacts on the other thread read those of the bodies they touch. (The contacts on
   // threads may have done the floes already: evaluate_contacts_on_threads.)
-  if (floes_corrected_) {
-    floes_corrected_ = false;
-    return;
-  }
+  if (floes_corrected) return;
   const bool claim_lines = claims_lines();
   for_body_chunks(
       [this, claim_lines](size_t from, size_t to) { correct_floes(from, to, claim_lines); });
@@ -1211,15 +1206,14 @@ bool World::step(const KeepGoing& keep_going) {
   if (abandoned_) return false;
   keep_going_ = keep_going ? &keep_going : nullptr;
   if (needs_prime_) prime();
+  bool floes_corrected = false;
   if (!abandoned_) {
     start_evaluation(true);
-    correct_in_sums_ = true;
-    compute_contact_forces();
-    correct_in_sums_ = false;
+    floes_corrected = compute_contact_forces(/*with_correction=*/true);
   }
   keep_going_ = nullptr;
   if (abandoned_) return false;
-  finish_step();
+  finish_step(floes_corrected);
   time_ += dt_;
   ++steps_;
   return true;

@@ -298,7 +298,9 @@ class World {
   void claim_body_lines(size_t b) const;
   void claim_gear_lines(size_t b) const;
   bool claims_lines() const;
-  void compute_contact_forces();
+  // `with_correction` (a step's): on threads, each task corrects its floes right after
+  // their sums (correct_floes); returns whether it did, which finish_step is told.
+  bool compute_contact_forces(bool with_correction = false);
   // Evaluates the pairs pairs_[begin, end) (filtered there from the candidates of the
   // same places by the caller's chunk): the touching ones' records, histories
   // and keys go to the slots from `first_slot` (<= begin) on, in pair order; returns how
@@ -320,7 +322,7 @@ class World {
   }
   // The contacts of a step on threads, from the broad phase's `candidates` on (world.cc
   // says how): the same records, sums, histories and stats_ as the one-thread loop.
-  void evaluate_contacts_on_threads(size_t candidates);
+  bool evaluate_contacts_on_threads(size_t candidates, bool with_correction);
   // Adds the contact in slot `slot` to the forces, moments, loads and stats_: its
   // count to *stats, its force and moment to its first body's sums (and loads, for a
   // large body), and to its second body's.
@@ -346,17 +348,14 @@ class World {
   // The floes among the bodies [from, to): water force added to their sums, then Gear's
   // correction (finish_step's per-body part); claim_lines as in start_evaluation.
   void correct_floes(size_t from, size_t to, bool claim_lines);
-  // Set by step() around its contacts: on threads, each task then corrects its floes
-  // right after their sums (floes_corrected_ tells finish_step so).
-  bool correct_in_sums_ = false;
-  bool floes_corrected_ = false;
   // Adds the water's drag force and moment to a free body's sums (inv_dt = 1 / dt_).
   void add_water_force(size_t b, double inv_dt);
   void compute_external_loads();
   void correct_body(size_t b);
   // After a step's contact forces: the water's and the external loads, and the
-  // correction of every free body.
-  void finish_step();
+  // correction of every free body (of the structures alone when `floes_corrected`: the
+  // contacts on threads did the floes, compute_contact_forces).
+  void finish_step(bool floes_corrected);
 
   WorldParams params_;
   ContactLaw law_;
