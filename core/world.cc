@@ -1040,21 +1040,21 @@ void World::add_to_second_body(size_t slot) {
 void World::rank_candidate_sides() {
   const std::span<const BodyPair> list = broad_phase_.candidates();
   const size_t bodies = kind_.size();
-  // Counted by body, placed by body, then each body's few sides sorted by partner rank.
+  // Counted by body (side_start_[b] the end of b's block after the sums), placed by body
+  // from each block's end down (which leaves side_start_[b] its start), then each body's
+  // few sides sorted by partner rank.
   side_start_.assign(bodies + 1, 0);
   for (const BodyPair& p : list) {
-    ++side_start_[p.first + 1];
-    ++side_start_[p.second + 1];
+    ++side_start_[p.first];
+    ++side_start_[p.second];
   }
-  for (size_t b = 0; b < bodies; ++b) side_start_[b + 1] += side_start_[b];
+  for (size_t b = 1; b <= bodies; ++b) side_start_[b] += side_start_[b - 1];
   candidate_sides_.resize(2 * list.size());
-  std::vector<uint32_t>& next = contact_slot_;  // scratch here: each step fills it anew
-  next.assign(side_start_.begin(), side_start_.end() - 1);
   for (size_t k = 0; k < list.size(); ++k) {
     const BodyPair& p = list[k];
     const uint32_t first_is_i = rank_[p.first] < rank_[p.second] ? 1 : 0;
-    candidate_sides_[next[p.first]++] = static_cast<uint32_t>(2 * k) + first_is_i;
-    candidate_sides_[next[p.second]++] = static_cast<uint32_t>(2 * k) + (1 - first_is_i);
+    candidate_sides_[--side_start_[p.first]] = static_cast<uint32_t>(2 * k) + first_is_i;
+    candidate_sides_[--side_start_[p.second]] = static_cast<uint32_t>(2 * k) + (1 - first_is_i);
   }
   const auto partner_rank = [this, list](uint32_t side) {
     const BodyPair& p = list[side >> 1];
