@@ -34,6 +34,14 @@ inline void pascal_predict(T* r) {
   r[4] += 5.0 * r[5];
 }
 
+// Gear's corrector on six scaled values r[0..5] of type T as above (a vector's lanes each
+// with its own acceleration), in one form for both for the same reason.
+template <class T>
+inline void gear_correct(T* r, T acceleration, double dt) {
+  const T delta = 0.5 * dt * dt * acceleration - r[2];
+  for (int k = 0; k < 6; ++k) r[k] += kGearCorrector[k] * delta;
+}
+
 struct Gear6 {
   std::array<double, 6> r{};  // scaled derivatives; r[0] is the coordinate itself
 
@@ -42,10 +50,7 @@ struct Gear6 {
   // instructions (docs/architecture.md, "Libraries").
   void predict() { pascal_predict(r.data()); }
   // `acceleration` evaluated at the predicted state; REQUIRES: predict() just ran.
-  void correct(double acceleration, double dt) {
-    const double delta = 0.5 * dt * dt * acceleration - r[2];
-    for (int k = 0; k < 6; ++k) r[k] += kGearCorrector[k] * delta;
-  }
+  void correct(double acceleration, double dt) { gear_correct(r.data(), acceleration, dt); }
   double position() const { return r[0]; }
   double velocity(double dt) const { return r[1] / dt; }
   double acceleration(double dt) const { return 2.0 * r[2] / (dt * dt); }
@@ -73,6 +78,20 @@ inline void predict_pair(Gear6& x, Gear6& y) {
   for (int k = 0; k < 6; ++k) r[k] = V2{x.r[k], y.r[k]};
   pascal_predict(r);
   for (int k = 0; k < 5; ++k) {
+    x.r[k] = r[k][0];
+    y.r[k] = r[k][1];
+  }
+}
+
+// correct() of two coordinates at once (a body's x and y, with their accelerations), as
+// predict_pair is two predict() calls: the same bits as two calls of correct().
+inline void correct_pair(Gear6& x, Gear6& y, double acceleration_x, double acceleration_y,
+                         double dt) {
+  using V2 = double __attribute__((vector_size(16)));
+  V2 r[6];
+  for (int k = 0; k < 6; ++k) r[k] = V2{x.r[k], y.r[k]};
+  gear_correct(r, V2{acceleration_x, acceleration_y}, dt);
+  for (int k = 0; k < 6; ++k) {
     x.r[k] = r[k][0];
     y.r[k] = r[k][1];
   }

@@ -1120,8 +1120,7 @@ void World::compute_external_loads() {
 
 [[gnu::always_inline]] inline void World::correct_body(size_t b) {
   if (motion_[b] != Motion::kFree) return;
-  gx_[b].correct(force_[b].x * inv_mass_[b], dt_);
-  gy_[b].correct(force_[b].y * inv_mass_[b], dt_);
+  correct_pair(gx_[b], gy_[b], force_[b].x * inv_mass_[b], force_[b].y * inv_mass_[b], dt_);
   gyaw_[b].correct(moment_[b] * inv_inertia_[b], dt_);
 }
 
@@ -1147,10 +1146,18 @@ void World::finish_step(bool floes_corrected) {
 
 void World::correct_floes(size_t from, size_t to, bool claim_lines) {
   const double inv_dt = 1.0 / dt_;
-  for (size_t b = std::max(from, first_floe_); b < to; ++b) {
-    if (claim_lines && b + kClaimAhead < to) claim_gear_lines(b + kClaimAhead);
-    add_water_force(b, inv_dt);
-    correct_body(b);
+  // In blocks: a block's water forces, then its corrections. Each correction waits on
+  // its force's square root; with a body's whole step after it in the loop, that wait
+  // held up the next bodies too (a fifth of this pass's samples). A body's operations
+  // and their order are the same either way.
+  constexpr size_t kBlock = 16;
+  for (size_t first = std::max(from, first_floe_); first < to; first += kBlock) {
+    const size_t last = std::min(first + kBlock, to);
+    for (size_t b = first; b < last; ++b) add_water_force(b, inv_dt);
+    for (size_t b = first; b < last; ++b) {
+      if (claim_lines && b + kClaimAhead < to) claim_gear_lines(b + kClaimAhead);
+      correct_body(b);
+    }
   }
 }
 

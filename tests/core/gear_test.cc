@@ -110,5 +110,44 @@ TEST(Gear, PredictPairIsTwoPredictsBitForBit) {
   }
 }
 
+// correct_pair is World's form of two correct() calls, each coordinate with its own
+// acceleration: the same bits, on the same kinds of values (and time steps of every scale).
+TEST(Gear, CorrectPairIsTwoCorrectsBitForBit) {
+  std::mt19937_64 g(1516);
+  const double special[] = {0.0,
+                            -0.0,
+                            5e-324,
+                            -5e-324,
+                            1e308,
+                            -1e308,
+                            std::numeric_limits<double>::infinity(),
+                            std::numeric_limits<double>::quiet_NaN()};
+  const auto value = [&] {
+    if (g() % 8 == 0) return special[g() % 8];
+    const double mantissa = static_cast<double>(g() >> 11) * 0x1p-53 - 0.5;
+    return std::ldexp(mantissa, static_cast<int>(g() % 120) - 60);
+  };
+  for (int k = 0; k < 20000; ++k) {
+    Gear6 x, y;
+    for (int i = 0; i < 6; ++i) {
+      x.r[static_cast<std::size_t>(i)] = value();
+      y.r[static_cast<std::size_t>(i)] = value();
+    }
+    const double ax = value(), ay = value();
+    const double dt =
+        std::ldexp(static_cast<double>(g() >> 11) * 0x1p-53 + 0.5, static_cast<int>(g() % 20) - 12);
+    Gear6 px = x, py = y;
+    x.correct(ax, dt);
+    y.correct(ay, dt);
+    correct_pair(px, py, ax, ay, dt);
+    for (std::size_t i = 0; i < 6; ++i) {
+      ASSERT_TRUE(SameValue(x.r[i], px.r[i]))
+          << k << " x " << i << ": " << x.r[i] << " vs " << px.r[i];
+      ASSERT_TRUE(SameValue(y.r[i], py.r[i]))
+          << k << " y " << i << ": " << y.r[i] << " vs " << py.r[i];
+    }
+  }
+}
+
 }  // namespace
 }  // namespace icedem
