@@ -196,14 +196,17 @@ template <bool kChecked>
 }
 
 // Whether every vertex of a is outside the edge line of b from b[j] to b[j + 1] by more
-// than size * (kSeparationMargin * |dir|_1 + kSeparationTilt * size), the side values
-// computed as clip_by_line computes them but from the world coordinates directly, with
-// no pair origin. See the separating-line shortcut in clip_convex for the margin.
+// than size * (kSeparationMargin * |dir|_1 * widen + kSeparationTilt * (size + tilt *
+// |dir|_1)), the side values computed as clip_by_line computes them but from the world
+// coordinates directly, with no pair origin. widen = 1 and tilt = 0 for the separating-line
+// shortcut in clip_convex (see there); the proof by an edge line of the other polygon
+// widens them (outside_edge_of_a).
 constexpr double kSeparationMargin = 1e-10;
 constexpr double kSeparationTilt = 1e-13;
 // `*most` receives the greatest side value (of a proof; else anything).
 [[gnu::always_inline]] inline bool wholly_outside(std::span<const Vec2> a, std::span<const Vec2> b,
-                                                  int j, double size, double* most) {
+                                                  int j, double size, double widen, double tilt,
+                                                  double* most) {
   const int na = static_cast<int>(a.size());
   const int nb = static_cast<int>(b.size());
   const V2 base = load2(&b[j].x);
@@ -219,11 +222,49 @@ constexpr double kSeparationTilt = 1e-13;
   const int pairs_end = na & ~1;
   for (int k = 0; k < pairs_end; k += 2) side(k, k + 1);
   if (pairs_end < na) side(na - 1, na - 1);  // an odd count takes the last vertex twice
+  const double dir_1 = std::abs(dir[0]) + std::abs(dir[1]);
   const double margin =
-      size * (kSeparationMargin * (std::abs(dir[0]) + std::abs(dir[1])) + kSeparationTilt * size);
+      size * (kSeparationMargin * dir_1 * widen + kSeparationTilt * (size + tilt * dir_1));
   *most = hi[1] > hi[0] ? hi[1] : hi[0];
   // A NaN side value fails the comparison: no shortcut.
   return lane_bits(hi < splat(-margin)) == 3u;
+}
+[[gnu::always_inline]] inline bool wholly_outside(std::span<const Vec2> a, std::span<const Vec2> b,
+                                                  int j, double size, double* most) {
+  return wholly_outside(a, b, j, size, 1.0, 0.0, most);
+}
+
+// The proof by an edge line of a: whether every vertex of b is outside the line of a's
+// edge j, from a[j] to a[j + 1], by wholly_outside's margin widened for b's corners. Then
+// the plain clipping of a by b finds nothing either, though no pass need find a wholly
+// outside: were anything left of it, a vertex p of the last working polygon (such a
+// polygon has three), p would be inside a's hull up to d = 2e-13 size (the rounding of
+// the interpolated points, as in the shortcut's argument in frame_distances) and,
+// having passed every edge line of b, inside each up to e = 2e-13 size + 1e-14 size^2 /
+// |edge| (its side value off by that times |edge|, the same argument). The points inside
+// every edge line of b up to e are the polygon with b's edges moved out by e, whose
+// corners are b's moved by e / sin(theta / 2), theta the interior angle there: so p is
+// within e F / 2.02 of b, F = frame_b.corner_factor (2.02 over the least sin(theta / 2)
+// of the local outline, polygon_corner_factor). Its distance inside a's line would then
+// be at least -d and at most b's greatest plus e F, the side values here being off by a
+// few ulps of size |dir|; the margin, size |dir|_1 (kSeparationMargin (1 + F) +
+// kSeparationTilt F size / |shortest edge of b|) + kSeparationTilt size^2, is 100 times
+// those bounds or more, and no p exists. F holds for the world outline, whose vertices
+// are within 16 epsilon (|origin|_inf + radius) = u of the frame's placement of the local
+// ones (clip.h's REQUIRES), when u / |shortest edge| F <= 0.5: each interior angle is then
+// within 4.04 u / |shortest edge| <= the least sin(theta / 2) of the local one, and
+// sin(theta / 2) at least half the local least. (The tests catch the proof taken with a
+// margin of -1e-12 size |dir|_1, tried; thinner overlaps than that the clipper's merging
+// of near vertices leaves empty anyway. None here needs F: it is the argument's bound.)
+[[gnu::always_inline]] inline bool outside_edge_of_a(std::span<const Vec2> a,
+                                                     std::span<const Vec2> b, int j, double size,
+                                                     const PolygonFrame& frame_b, double* most) {
+  const double f = frame_b.corner_factor;
+  const double u =
+      16.0 * kEpsilon *
+      (std::max(std::abs(frame_b.origin.x), std::abs(frame_b.origin.y)) + frame_b.radius);
+  if (!(f > 0.0 && u * frame_b.max_inverse_length * f <= 0.5)) return false;
+  return wholly_outside(b, a, j, size, 1.0 + f, f * size * frame_b.max_inverse_length, most);
 }
 
 // Whether the boxes overlap or touch (a NaN bound: no). The four comparisons two at a
@@ -243,6 +284,13 @@ inline double pair_size(const Aabb& a, const Aabb& b) {
   return std::max({a.hi.x - a.lo.x, a.hi.y - a.lo.y, b.hi.x - b.lo.x, b.hi.y - b.lo.y});
 }
 
+// The separating-edge memory (clip.h): 1 + j for edge j of b, kFirstEdgeOfA + j for edge j
+// of a (j < kEdgesOfA), kNoEdge for a pair that the search found no edge line for.
+constexpr uint8_t kNoEdge = 255;
+constexpr int kFirstEdgeOfA = kMaxPolygonVertices + 1;
+constexpr int kEdgesOfA = kNoEdge - kFirstEdgeOfA;
+static_assert(kFirstEdgeOfA < kNoEdge, "an edge's memory is 1 + its index, or above b's");
+
 // The first stage of the framed clipper, on its own so that the pairs it settles (most
 // candidates of a dense pack) do not pay for the set-up of the clipping proper: fills
 // dist (kMaxPolygonVertices + 2 elements) for clip_convex and returns true when the
@@ -258,14 +306,24 @@ inline double pair_size(const Aabb& a, const Aabb& b) {
   // Warm start: the line that proved the pair apart at the previous call most likely
   // still does (neighbours in a pack move little in a step), and the test below is a
   // proof whichever line it is given (see the shortcut), so it is tried before the
-  // distances that choose a line are computed. A memory past b's edges (kNoEdgeOfB, or
+  // distances that choose a line are computed. A memory past b's edges (kNoEdge, or
   // one of another pair) is not tried; one that no longer proves anything costs only
   // this test, and is forgotten below.
+  // An edge of a remembered is tried the same way (outside_edge_of_a).
   int remembered = -1;
   if (try_separation && separating_edge != nullptr) {
-    remembered = static_cast<int>(*separating_edge) - 1;
-    if (remembered >= nb) remembered = -1;
-    if (remembered >= 0 && wholly_outside(a, b, remembered, size, most)) return true;
+    const int memory = *separating_edge;
+    if (memory >= kFirstEdgeOfA && memory < kNoEdge) {
+      const int j = memory - kFirstEdgeOfA;
+      if (j < static_cast<int>(a.size())) {
+        if (outside_edge_of_a(a, b, j, size, frame_b, most)) return true;
+        *separating_edge = 0;
+      }
+    } else {
+      remembered = memory - 1;
+      if (remembered >= nb) remembered = -1;
+      if (remembered >= 0 && wholly_outside(a, b, remembered, size, most)) return true;
+    }
   }
 
   // With frames: the signed distance from a's centre (its frame's origin) to each edge
@@ -333,27 +391,31 @@ inline double pair_size(const Aabb& a, const Aabb& b) {
   return false;
 }
 
-// The separating-edge memory (clip.h) of a pair that the search found no edge of b for.
-constexpr uint8_t kNoEdgeOfB = 255;
-static_assert(kMaxPolygonVertices < kNoEdgeOfB, "an edge's memory is 1 + its index");
-
 // For a pair that the plain clipping finds apart although the line a's centre is
 // farthest outside of did not prove it (a vertex of a reaches past that line, the pair
-// being apart along another): 1 + the first edge of b whose line does (wholly_outside),
-// else kNoEdgeOfB. Such a pair cost a whole clipping at every call; with a line
-// remembered it costs one test. A pair that no line of b proves apart (apart along an
-// edge of a only, or by less than the shortcut's margin) is marked so that it is not
-// searched again while the caller keeps the memory (World: until a body is added or
-// removed; it carries the memory to the pair's new place when its candidate list is
-// rebuilt).
+// being apart along another, or along an edge of a): 1 + the first edge of b whose line
+// does (wholly_outside), else kFirstEdgeOfA + the first edge of a whose line does
+// (outside_edge_of_a: two convex polygons apart are apart along an edge of one of them),
+// else kNoEdge. Such a pair cost a whole clipping at every call; with a line remembered
+// it costs one test. A pair that no line proves apart (by less than the margins, or along
+// an edge of a past kEdgesOfA) is marked so that it is not searched again while the caller
+// keeps the memory (World: until a body is added or removed; it carries the memory to the
+// pair's new place when its candidate list is rebuilt).
 // `*most` is then the proof's greatest side value.
 [[gnu::noinline]] uint8_t separating_edge_of(std::span<const Vec2> a, std::span<const Vec2> b,
-                                             double size, double* most) {
+                                             double size, const PolygonFrame& frame_b,
+                                             double* most) {
   const int nb = static_cast<int>(b.size());
   for (int j = 0; j < nb; ++j) {
     if (wholly_outside(a, b, j, size, most)) return static_cast<uint8_t>(j + 1);
   }
-  return kNoEdgeOfB;
+  const int na = std::min(static_cast<int>(a.size()), kEdgesOfA);
+  for (int j = 0; j < na; ++j) {
+    if (outside_edge_of_a(a, b, j, size, frame_b, most)) {
+      return static_cast<uint8_t>(kFirstEdgeOfA + j);
+    }
+  }
+  return kNoEdge;
 }
 
 // The room for rounding in the slack of a pair proved apart (separation_slack), relative:
@@ -391,8 +453,13 @@ constexpr double kSlackRounding = 0x1p-40;
 // the frame's inverse length; kSlackRounding covers the 13 u |most|, the (1 + 6 u) and
 // the rounding of the few operations here (each bound above also has a factor of
 // about 2 to spare). The lever is |origin_a - origin_b| + r_a with the same room.
+// A proof by an edge line of a (outside_edge_of_a) is the same with the roles swapped:
+// fa is then b's frame, the polygon whose vertices were tested, and fb a's; its margin is
+// below S^2 (1.5 kSeparationMargin (1 + F) + kSeparationTilt (1.1 + 1.5 F S / |shortest
+// edge|)), F and the edge of fa's polygon, and the proof holds at the later call too when
+// 16 epsilon mag / |shortest edge| F <= 0.5 (else no slack).
 inline SeparationSlack separation_slack(const PolygonFrame& fa, const PolygonFrame& fb, int j,
-                                        double most) {
+                                        double most, bool widened) {
   const double ra = fa.radius, rb = fb.radius;
   const double lever = (norm(fa.origin - fb.origin) + ra) * (1.0 + kSlackRounding);
   const double mag = std::max(std::abs(fa.origin.x), std::abs(fa.origin.y)) +
@@ -401,10 +468,25 @@ inline SeparationSlack separation_slack(const PolygonFrame& fa, const PolygonFra
   const double size = 2.01 * (ra + rb) + 3.0 * ev;
   const double reach = 1.01 * (lever + ra + 2.0 * rb);
   const double rounding = 16.0 * (ev + 0.5 * kEpsilon * (size + reach)) * (reach + size + ev);
-  const double margin = size * size * (1.5 * kSeparationMargin + 1.1 * kSeparationTilt);
+  const double f = widened ? fa.corner_factor : 0.0;
+  const double f_short = f * fa.max_inverse_length;
+  if (widened && !(16.0 * kEpsilon * mag * f_short <= 0.5)) return {0.0, lever};
+  const double margin =
+      size * size *
+      (1.5 * kSeparationMargin * (1.0 + f) + kSeparationTilt * (1.1 + 1.5 * f_short * size));
   const double room = -most * (1.0 - kSlackRounding) - 2.0 * rounding - margin;
   if (!(room > 0.0)) return {0.0, lever};
   return {std::min(room * fb.inverse_length[j] * (1.0 - kSlackRounding), ra + rb), lever};
+}
+
+// The slack of a pair proved apart by the line that `memory` (clip.h) names, an edge of
+// b or of a.
+SeparationSlack slack_of(const PolygonFrame& frame_a, const PolygonFrame& frame_b, uint8_t memory,
+                         double most) {
+  if (memory >= kFirstEdgeOfA) {
+    return separation_slack(frame_b, frame_a, memory - kFirstEdgeOfA, most, true);
+  }
+  return separation_slack(frame_a, frame_b, memory - 1, most, false);
 }
 
 // The core: clips a by b using the two buffers `buf`, fills `*result` (which the caller
@@ -713,7 +795,7 @@ Overlap intersect_convex(const FramedPolygon& pa, const FramedPolygon& pb, bool 
                       &most)) {
     // The line that proved it is the one remembered now (with a memory).
     if (slack != nullptr && separating_edge != nullptr) {
-      *slack = separation_slack(frame_a, frame_b, *separating_edge - 1, most);
+      *slack = slack_of(frame_a, frame_b, *separating_edge, most);
     }
     return {};
   }
@@ -722,9 +804,9 @@ Overlap intersect_convex(const FramedPolygon& pa, const FramedPolygon& pb, bool 
   // searched before: find a line for the next call.
   if (!expect_contact && separating_edge != nullptr && *separating_edge == 0 &&
       !(result.area > 0.0)) {
-    *separating_edge = separating_edge_of(a, b, size, &most);
-    if (slack != nullptr && *separating_edge != kNoEdgeOfB) {
-      *slack = separation_slack(frame_a, frame_b, *separating_edge - 1, most);
+    *separating_edge = separating_edge_of(a, b, size, frame_b, &most);
+    if (slack != nullptr && *separating_edge != kNoEdge) {
+      *slack = slack_of(frame_a, frame_b, *separating_edge, most);
     }
   }
   return result;
@@ -745,6 +827,21 @@ double polygon_frame_edges(std::span<const Vec2> local, double* normal_x, double
     largest = std::max(largest, inverse_length[k]);
   }
   return largest;
+}
+
+double polygon_corner_factor(std::span<const Vec2> local) {
+  // sin(theta / 2) = sqrt((1 + cos turn) / 2) at each vertex, turn the angle between the
+  // edges in and out; the cosine's rounding (a few ulps) moves it by up to about 1e-8
+  // near a cusp, which the 1e-7 taken off covers.
+  const std::size_t n = local.size();
+  double least = 1.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 in = local[k] - local[(k + n - 1) % n];
+    const Vec2 out = local[(k + 1) % n] - local[k];
+    const double cos_turn = dot(in, out) / (norm(in) * norm(out));
+    least = std::min(least, std::sqrt(std::max(0.0, 0.5 * (1.0 + cos_turn))) - 1e-7);
+  }
+  return least > 0.0 ? 2.02 / least : 0.0;
 }
 
 int intersect_convex_polygon(std::span<const Vec2> a, std::span<const Vec2> b, Overlap* overlap,

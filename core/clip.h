@@ -71,6 +71,9 @@ struct PolygonFrame {
   const double* offset = nullptr;
   const double* inverse_length = nullptr;
   double max_inverse_length = 0.0;  // of all edges (1 / the shortest edge's length)
+  // polygon_corner_factor of the local outline; 0 (unknown) leaves out the proofs that
+  // need it (a pair proved apart by an edge line of the other polygon).
+  double corner_factor = 0.0;
 };
 
 // Fills the per-edge arrays of a PolygonFrame (each of local.size() elements) for the
@@ -79,10 +82,16 @@ struct PolygonFrame {
 double polygon_frame_edges(std::span<const Vec2> local, double* normal_x, double* normal_y,
                            double* offset, double* inverse_length);
 
+// 2.02 over the least sin(theta / 2) of the outline's interior angles theta, less a
+// rounding allowance (how far past a corner the outline moves when each edge line is
+// moved out by one unit, twice over); 0 for an outline with a corner too sharp to tell.
+double polygon_corner_factor(std::span<const Vec2> local);
+
 // How far a pair that the framed clipper proved apart may move and stay so. When a call
 // leaves `*separating_edge` = 1 + j (an edge of b) having proved, at this call, that the
 // line of b's edge j has every vertex of a outside it (the separating-line test, with
-// its margin), it sets slack_m > 0 when the proof holds with room to spare. Then a
+// its margin), it sets slack_m > 0 when the proof holds with room to spare; and so too
+// for a memory of an edge of a (129 + j), with a and b swapped in all that follows. Then a
 // later call for the same pair (the same outlines and frames' local constants, the
 // memory left as this call left it) returns the empty overlap (without the hint, at its
 // first test, of the remembered line) and leaves the memory as it is, whatever its hint,
@@ -105,18 +114,21 @@ struct SeparationSlack {
 
 // intersect_convex with the polygons' frames. REQUIRES: each world outline is its frame
 // applied to its local outline, up to a rounding of a few ulps of the coordinates (as
-// the engine computes them), and box_a, box_b are their bounds as above.
+// the engine computes them; at most 16 epsilon (|origin|_inf + radius)), and box_a, box_b
+// are their bounds as above.
 // `expect_contact` is a hint: true (the pair touched at the previous step, say) skips
 // the test for a separating line that pays off only for pairs a little apart. The
 // result is the same bits either way; only the cost differs.
 // `separating_edge`, when not null, is the caller's memory of the pair from one call to
 // the next (the same a and b, in the same order; start it at 0): 1 + the index of the
-// edge of b whose line last proved the pair apart, 255 when a search found no edge of b
-// that does, else 0. That line is tried first, before the others are looked at, and
+// edge of b whose line last proved the pair apart (b wholly outside it), 129 + the index
+// of such an edge of a (b wholly outside it; only for the first 126 edges of a, and only
+// where frame_b's corner_factor is known), 255 when a search found no such edge of either,
+// else 0. That line is tried first, before the others are looked at, and
 // the memory is updated. The result is the same bits whatever it holds (a line is only
 // ever taken when it proves what the plain clipping finds).
 // `slack`, when not null (with `separating_edge`), receives what the call proved about a
-// pair it found apart by an edge line of b (SeparationSlack above), or a zero slack_m.
+// pair it found apart by an edge line (SeparationSlack above), or a zero slack_m.
 Overlap intersect_convex(std::span<const Vec2> a, std::span<const Vec2> b, const Aabb& box_a,
                          const Aabb& box_b, const PolygonFrame& frame_a,
                          const PolygonFrame& frame_b, bool expect_contact = false,

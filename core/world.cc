@@ -101,8 +101,9 @@ Result<BodyId> World::add_body(BodyKind kind, std::span<const Vec2> outline, dou
   PolygonFrame& frame = frames_[id];
   frame.origin = c;
   frame.radius = radius;
-  frame.max_inverse_length =
-      append_frame_edges({local_vertices_.data() + vertex_begin_[id], outline.size()});
+  const std::span<const Vec2> local{local_vertices_.data() + vertex_begin_[id], outline.size()};
+  frame.max_inverse_length = append_frame_edges(local);
+  frame.corner_factor = polygon_corner_factor(local);
   boxes_[id] = polygon_bounds(outline);
   is_large_[id] = kind == BodyKind::kFloe ? 0 : 1;
   travel_[id] = {1.0, 1.0};
@@ -461,7 +462,9 @@ void World::balance_threads(std::span<const size_t> task_bodies, std::span<const
 // The skip of pairs proven apart: why a pair passed over is one the clipper would have
 // found apart, its memory left as it is. At the call that proved it (time m) the clipper
 // gave a slack s and a lever (clip.h, SeparationSlack): it stays so while every vertex
-// of a, in b's frame, and each frame origin, move by less than s. Write u = epsilon / 2
+// of a, in b's frame, and each frame origin, move by less than s (a and b the clipper's
+// arguments, swapped for a proof by an edge line of its first: below, b is the polygon
+// whose line proved it). Write u = epsilon / 2
 // and F(l) = origin + R l for a frame's exact placement (R from the stored cos and sin,
 // |R| = sigma within 3 u of 1, R^-1 = R^T / sigma^2). Between m and a later placement t,
 // a's vertex in b's frame, q = R_b^-1 (a_k - origin_b), moves by at most

@@ -610,6 +610,7 @@ FramedBody Frame(const Poly& local, Vec2 origin, double yaw) {
   for (const Vec2 l : local) f.frame.radius = std::max(f.frame.radius, norm(l));
   f.frame.max_inverse_length = polygon_frame_edges(local, f.nx.data(), f.ny.data(), f.offset.data(),
                                                    f.inverse_length.data());
+  f.frame.corner_factor = polygon_corner_factor(local);
   f.frame.normal_x = f.nx.data();
   f.frame.normal_y = f.ny.data();
   f.frame.offset = f.offset.data();
@@ -630,6 +631,36 @@ void ExpectSameBits(const Overlap& want, const Overlap& got) {
   EXPECT_EQ(want.crossings, got.crossings);
   EXPECT_TRUE(SameBits(want.p1.x, got.p1.x) && SameBits(want.p1.y, got.p1.y));
   EXPECT_TRUE(SameBits(want.p2.x, got.p2.x) && SameBits(want.p2.y, got.p2.y));
+}
+
+// polygon_corner_factor against the interior angles from atan2: 2.02 over the least
+// sin(theta / 2), and 0 when a corner is too sharp to tell (below the allowance of 1e-7).
+TEST(ClipOverloads, CornerFactorIsTheSharpestCornersHalfAngle) {
+  const auto expected = [](const Poly& p) {
+    double least = 1.0;
+    const std::size_t n = p.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec2 in = p[k] - p[(k + n - 1) % n], out = p[(k + 1) % n] - p[k];
+      const double turn = std::atan2(cross(in, out), dot(in, out));
+      least = std::min(least, std::sin(0.5 * (kPi - turn)));
+    }
+    return 2.02 / least;
+  };
+  const Poly square{{0.0, 0.0}, {2.0, 0.0}, {2.0, 2.0}, {0.0, 2.0}};
+  EXPECT_NEAR(polygon_corner_factor(square), 2.02 / std::sqrt(0.5), 1e-5);
+  Rng rng(31);
+  for (int i = 0; i < 1000; ++i) {
+    const Poly p = RandomConvex(rng, {rng.uniform(-1e3, 1e3), 0.0}, rng.log_uniform(0.1, 100.0));
+    const double want = expected(p);
+    EXPECT_GE(polygon_corner_factor(p), want);  // never below: the allowance is added
+    EXPECT_NEAR(polygon_corner_factor(p), want, 1e-5 * want * want);
+  }
+  // A needle: its tip's half angle 1e-4 rad, then 1e-8 rad (below the allowance).
+  for (const double half : {1e-4, 1e-8}) {
+    const Poly needle{{0.0, 0.0}, {1.0, -std::tan(half)}, {1.0, std::tan(half)}};
+    EXPECT_NEAR(polygon_corner_factor(needle), half > 1e-7 ? 2.02 / (std::sin(half) - 1e-7) : 0.0,
+                1e-6 * polygon_corner_factor(needle));
+  }
 }
 
 TEST(ClipOverloads, BoxesAndFramesGiveThePlainResultBitForBit) {
@@ -704,8 +735,9 @@ FramedBody PlacedBeyond(const FramedBody& a, const Poly& lb, double yaw_b, Vec2 
 }
 
 // The framed clipper against the plain one, both argument orders, with and without the
-// hint that skips the separating-line test (it changes no bit either); counts the
-// outcomes.
+// hint that skips the separating-line test (it changes no bit either), and twice with a
+// memory as World keeps one (the second call tries first the line that the first found,
+// of either polygon); counts the outcomes.
 void ExpectFramedSameBits(const FramedBody& a, const FramedBody& b, int* apart, int* touching) {
   for (const bool swap : {false, true}) {
     const FramedBody& p = swap ? b : a;
@@ -713,6 +745,11 @@ void ExpectFramedSameBits(const FramedBody& a, const FramedBody& b, int* apart, 
     const Overlap plain = intersect_convex(p.world, q.world);
     ExpectSameBits(plain, intersect_convex(p.world, q.world, p.box, q.box, p.frame, q.frame));
     ExpectSameBits(plain, intersect_convex(p.world, q.world, p.box, q.box, p.frame, q.frame, true));
+    uint8_t memory = 0;
+    for (int call = 0; call < 2; ++call) {
+      ExpectSameBits(plain, intersect_convex(p.world, q.world, p.box, q.box, p.frame, q.frame,
+                                             false, &memory));
+    }
     ++*(plain.area > 0.0 ? touching : apart);
   }
 }
@@ -789,12 +826,16 @@ TEST(ClipOverloads, NeighboursALittleApartGiveThePlainResultBitForBit) {
 // left, with and without the contact hint: every result is the plain one bit for bit.
 // Counts the pairs apart with boxes that meet (`boxed_apart`), those whose first call
 // from an empty memory left one set (`set`) and, of those, to an edge of q (`edges`).
+// An edge of p is remembered as 129 + its index (clip.h): those are tried too, with one
+// past p's edges; `p_edges` counts the memories left at an edge of p.
 void ExpectRememberedEdgeSameBits(const FramedBody& p, const FramedBody& q, int* boxed_apart,
-                                  int* set, int* edges) {
+                                  int* set, int* edges, int* p_edges) {
   const Overlap plain = intersect_convex(p.world, q.world);
   const int nq = static_cast<int>(q.world.size());
-  std::vector<int> values{0, 255, nq + 1};
+  const int np = static_cast<int>(p.world.size());
+  std::vector<int> values{0, 255, nq + 1, 129 + np};
   for (int j = 1; j <= nq; ++j) values.push_back(j);
+  for (int j = 0; j < np; ++j) values.push_back(129 + j);
   for (const bool hint : {false, true}) {
     for (const int value : values) {
       uint8_t memory = static_cast<uint8_t>(value);
@@ -805,6 +846,7 @@ void ExpectRememberedEdgeSameBits(const FramedBody& p, const FramedBody& q, int*
           ++*boxed_apart;
           *set += memory != 0 ? 1 : 0;
           *edges += memory >= 1 && memory <= nq ? 1 : 0;
+          *p_edges += memory >= 129 && memory < 129 + np ? 1 : 0;
         }
       }
     }
@@ -823,7 +865,10 @@ TwoOutlines SliverOrPolygonBeside64Gon(Rng& rng) {
   const double sb = sa * rng.log_uniform(0.3, 3.0);
   Poly la = RandomConvex(rng, {0.0, 0.0}, sa, 3, 16);
   if (rng.below(4) == 0) {
-    for (Vec2& v : la) v.y *= std::pow(10.0, rng.uniform(-3.0, -1.0));
+    // One factor for the whole outline: a factor per vertex (as this once drew) made
+    // outlines that are not convex.
+    const double squash = std::pow(10.0, rng.uniform(-3.0, -1.0));
+    for (Vec2& v : la) v.y *= squash;
   }
   Poly lb = rng.below(8) == 0 ? circle_polygon({0.0, 0.0}, sb, 64)
                               : RandomConvex(rng, {0.0, 0.0}, sb, 3, 16);
@@ -835,7 +880,7 @@ TEST(ClipOverloads, RememberedSeparatingEdgeGivesThePlainResultBitForBit) {
   // them), both argument orders, every memory value: a remembered line is only a line
   // to try first, so no value may change a bit.
   Rng rng(2115);
-  int apart = 0, touching = 0, boxed_apart = 0, set = 0, edges = 0;
+  int apart = 0, touching = 0, boxed_apart = 0, set = 0, edges = 0, p_edges = 0;
   for (int i = 0; i < 3000; ++i) {
     const auto [la, lb, sa, sb] = SliverOrPolygonBeside64Gon(rng);
     const double far = rng.below(4) == 0 ? 1e5 : 1e3;
@@ -851,7 +896,7 @@ TEST(ClipOverloads, RememberedSeparatingEdgeGivesThePlainResultBitForBit) {
     for (const bool swap : {false, true}) {
       const FramedBody& p = swap ? b : a;
       const FramedBody& q = swap ? a : b;
-      ExpectRememberedEdgeSameBits(p, q, &boxed_apart, &set, &edges);
+      ExpectRememberedEdgeSameBits(p, q, &boxed_apart, &set, &edges, &p_edges);
       ++*(intersect_convex(p.world, q.world).area > 0.0 ? &touching : &apart);
       if (HasFailure()) return;
     }
@@ -859,10 +904,14 @@ TEST(ClipOverloads, RememberedSeparatingEdgeGivesThePlainResultBitForBit) {
   EXPECT_GT(apart, 2000);
   EXPECT_GT(touching, 1000);
   // Every pair apart whose boxes meet leaves its memory set, by the shortcut or by the
-  // search after the clipping, to an edge of q or to "no edge of q"; most to an edge
-  // (the rest are apart by less than the shortcut's margin, or along an edge of p).
+  // search after the clipping, to an edge of q, of p or to "no edge"; most to an edge of
+  // q, many of the others to one of p. The rest are apart by less than the margins: the
+  // gaps are log-uniform from 1e-15 to 0.1 of the size, the margins about 1e-10 of it,
+  // so about 5 in 14 are not proved.
   EXPECT_EQ(set, boxed_apart);
   EXPECT_GT(edges, boxed_apart / 2);
+  EXPECT_GT(p_edges, boxed_apart / 10);
+  EXPECT_GT(edges + p_edges, boxed_apart * 6 / 10);
 }
 
 TEST(ClipOverloads, RememberedSeparatingEdgeAlongAPathThroughContact) {
@@ -911,11 +960,12 @@ TEST(ClipOverloads, RememberedSeparatingEdgeAlongAPathThroughContact) {
 // without the hint, must give the plain result, which must be empty, and leave the memory as the
 // first call left it. The slack must also be close to the gap it was measured on (within 1% when
 // the gap is over 1e-4 of the size and the line's edge over 0.05 of it: the allowance for the
-// rounding of a short edge's direction grows as 1 / its length), or the skip would
-// rarely fire.
+// rounding of a short edge's direction grows as 1 / its length; for a line of p, over 1e-4 of
+// the size times q's widening), or the skip would rarely fire. Proofs by a line of either
+// polygon are among them (memories 1 + j and 129 + j).
 TEST(ClipOverloads, SeparationSlackKeepsAPairApartWhileItMovesLessThanTheSlack) {
   Rng rng(2117);
-  int proved = 0, moves = 0, tight = 0;
+  int proved = 0, moves = 0, tight = 0, of_p_lines = 0;
   for (int i = 0; i < 3000; ++i) {
     const auto [la, lb, sa, sb] = SliverOrPolygonBeside64Gon(rng);
     const uint64_t where = rng.below(3);
@@ -938,26 +988,37 @@ TEST(ClipOverloads, SeparationSlackKeepsAPairApartWhileItMovesLessThanTheSlack) 
       intersect_convex(p.world, q.world, p.box, q.box, p.frame, q.frame, false, &memory, &slack);
       if (!(slack.slack_m > 0.0)) continue;
       ++proved;
+      // The line of an edge of q (memory 1 + j) or of p (129 + j): `line` is the polygon
+      // with the edge, `vertices` the other.
       const int nq = static_cast<int>(q.world.size());
-      ASSERT_GE(memory, 1);
-      ASSERT_LE(memory, nq);
-      // The proving line's inward unit normal, and how far p's vertices are outside it.
-      const Vec2 q0 = q.world[memory - 1], q1 = q.world[memory % nq];
+      const int np = static_cast<int>(p.world.size());
+      const bool of_p = memory >= 129;
+      ASSERT_TRUE(of_p ? memory < 129 + np : memory >= 1 && memory <= nq) << int{memory};
+      of_p_lines += of_p ? 1 : 0;
+      const FramedBody& line = of_p ? p : q;
+      const FramedBody& vertices = of_p ? q : p;
+      const std::size_t edge = of_p ? memory - 129u : memory - 1u;
+      const Vec2 q0 = line.world[edge], q1 = line.world[(edge + 1) % line.world.size()];
+      // The proving line's inward unit normal, and how far the other's vertices are
+      // outside it.
       const Vec2 inward = perp(q1 - q0) / norm(q1 - q0);
       double outside = HUGE_VAL;
-      for (const Vec2 v : p.world) outside = std::min(outside, -dot(v - q0, inward));
+      for (const Vec2 v : vertices.world) outside = std::min(outside, -dot(v - q0, inward));
       EXPECT_LE(slack.slack_m, outside) << i;
-      if (outside > 1e-4 * size && norm(q1 - q0) > 0.05 * size) {
+      // A proof by a line of p has its margin widened for q's corners and short edges.
+      const double widen =
+          of_p ? 1.0 + q.frame.corner_factor * (1.0 + size * q.frame.max_inverse_length) : 1.0;
+      if (outside > 1e-4 * size * widen && norm(q1 - q0) > 0.05 * size) {
         EXPECT_GE(slack.slack_m, 0.99 * std::min(outside, p.frame.radius + q.frame.radius)) << i;
         ++tight;
       }
       for (int trial = 0; trial < 4; ++trial) {
         // The budget split between the two translations and the two turns: all of it on
-        // the translations, then all on q's turn, then at random.
+        // the translations, then all on the turn of the line's polygon, then at random.
         double w[4] = {1.0, 1.0, 0.0, 0.0};
         if (trial == 1) {
           w[0] = w[1] = 0.0;
-          w[3] = 1.0;
+          w[of_p ? 2 : 3] = 1.0;  // the line's polygon turns
         }
         if (trial >= 2) {
           for (double& x : w) x = rng.uniform();
@@ -965,7 +1026,7 @@ TEST(ClipOverloads, SeparationSlackKeepsAPairApartWhileItMovesLessThanTheSlack) 
         const double w_sum = w[0] + w[1] + w[2] + w[3];
         const double budget = (trial <= 1 ? 0.999 : rng.uniform(0.0, 0.999)) * slack.slack_m;
         const auto towards = [&](double sign) {
-          if (trial <= 1 || rng.below(4) != 0) return inward * sign;
+          if (trial <= 1 || rng.below(4) != 0) return inward * (of_p ? -sign : sign);
           const double t = rng.uniform(0.0, 2.0 * kPi);
           return Vec2{std::cos(t), std::sin(t)};
         };
@@ -1002,6 +1063,7 @@ TEST(ClipOverloads, SeparationSlackKeepsAPairApartWhileItMovesLessThanTheSlack) 
   EXPECT_GT(proved, 2000);
   EXPECT_GT(moves, 6000);
   EXPECT_GT(tight, 1000);
+  EXPECT_GT(of_p_lines, 100) << "of " << proved;  // proofs by a line of p among them
 }
 
 // A corner of `p` cut off at a fraction t of its two edges: a short edge (t times the
