@@ -121,7 +121,7 @@ struct SeparationSlack {
 // result is the same bits either way; only the cost differs.
 // `separating_edge`, when not null, is the caller's memory of the pair from one call to
 // the next (the same a and b, in the same order; start it at 0): 1 + the index of the
-// edge of b whose line last proved the pair apart (b wholly outside it), 129 + the index
+// edge of b whose line last proved the pair apart (a wholly outside it), 129 + the index
 // of such an edge of a (b wholly outside it; only for the first 126 edges of a, and only
 // where frame_b's corner_factor is known), 255 when a search found no such edge of either,
 // else 0. That line is tried first, before the others are looked at, and
