@@ -76,8 +76,9 @@ bool SameValue(double a, double b) {
          std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b);
 }
 
-TEST(Gear, PredictPairIsTwoPredictsBitForBit) {
-  std::mt19937_64 g(1515);
+// A state value of any scale and sign, one in eight a special one (zeros of both signs,
+// subnormals, the largest finite values, an infinity, NaN).
+double GearValue(std::mt19937_64& g) {
   const double special[] = {0.0,
                             -0.0,
                             5e-324,
@@ -86,21 +87,24 @@ TEST(Gear, PredictPairIsTwoPredictsBitForBit) {
                             -1e308,
                             std::numeric_limits<double>::infinity(),
                             std::numeric_limits<double>::quiet_NaN()};
-  const auto value = [&] {
-    if (g() % 8 == 0) return special[g() % 8];
-    const double mantissa = static_cast<double>(g() >> 11) * 0x1p-53 - 0.5;
-    return std::ldexp(mantissa, static_cast<int>(g() % 120) - 60);
-  };
+  if (g() % 8 == 0) return special[g() % 8];
+  const double mantissa = static_cast<double>(g() >> 11) * 0x1p-53 - 0.5;
+  return std::ldexp(mantissa, static_cast<int>(g() % 120) - 60);
+}
+
+// 20000 pairs of Gear states of GearValue's: `pair(g, x, y, px, py)` steps x and y one by
+// one and px, py (copies of them) as a pair; every value must come out the same.
+template <class Step>
+void ExpectPairIsTwoSingles(uint64_t seed, Step pair) {
+  std::mt19937_64 g(seed);
   for (int k = 0; k < 20000; ++k) {
     Gear6 x, y;
-    for (int i = 0; i < 6; ++i) {
-      x.r[static_cast<std::size_t>(i)] = value();
-      y.r[static_cast<std::size_t>(i)] = value();
+    for (std::size_t i = 0; i < 6; ++i) {
+      x.r[i] = GearValue(g);
+      y.r[i] = GearValue(g);
     }
     Gear6 px = x, py = y;
-    x.predict();
-    y.predict();
-    predict_pair(px, py);
+    pair(g, x, y, px, py);
     for (std::size_t i = 0; i < 6; ++i) {
       ASSERT_TRUE(SameValue(x.r[i], px.r[i]))
           << k << " x " << i << ": " << x.r[i] << " vs " << px.r[i];
@@ -110,43 +114,25 @@ TEST(Gear, PredictPairIsTwoPredictsBitForBit) {
   }
 }
 
+TEST(Gear, PredictPairIsTwoPredictsBitForBit) {
+  ExpectPairIsTwoSingles(1515, [](std::mt19937_64&, Gear6& x, Gear6& y, Gear6& px, Gear6& py) {
+    x.predict();
+    y.predict();
+    predict_pair(px, py);
+  });
+}
+
 // correct_pair is World's form of two correct() calls, each coordinate with its own
 // acceleration: the same bits, on the same kinds of values (and time steps of every scale).
 TEST(Gear, CorrectPairIsTwoCorrectsBitForBit) {
-  std::mt19937_64 g(1516);
-  const double special[] = {0.0,
-                            -0.0,
-                            5e-324,
-                            -5e-324,
-                            1e308,
-                            -1e308,
-                            std::numeric_limits<double>::infinity(),
-                            std::numeric_limits<double>::quiet_NaN()};
-  const auto value = [&] {
-    if (g() % 8 == 0) return special[g() % 8];
-    const double mantissa = static_cast<double>(g() >> 11) * 0x1p-53 - 0.5;
-    return std::ldexp(mantissa, static_cast<int>(g() % 120) - 60);
-  };
-  for (int k = 0; k < 20000; ++k) {
-    Gear6 x, y;
-    for (int i = 0; i < 6; ++i) {
-      x.r[static_cast<std::size_t>(i)] = value();
-      y.r[static_cast<std::size_t>(i)] = value();
-    }
-    const double ax = value(), ay = value();
+  ExpectPairIsTwoSingles(1516, [](std::mt19937_64& g, Gear6& x, Gear6& y, Gear6& px, Gear6& py) {
+    const double ax = GearValue(g), ay = GearValue(g);
     const double dt =
         std::ldexp(static_cast<double>(g() >> 11) * 0x1p-53 + 0.5, static_cast<int>(g() % 20) - 12);
-    Gear6 px = x, py = y;
     x.correct(ax, dt);
     y.correct(ay, dt);
     correct_pair(px, py, ax, ay, dt);
-    for (std::size_t i = 0; i < 6; ++i) {
-      ASSERT_TRUE(SameValue(x.r[i], px.r[i]))
-          << k << " x " << i << ": " << x.r[i] << " vs " << px.r[i];
-      ASSERT_TRUE(SameValue(y.r[i], py.r[i]))
-          << k << " y " << i << ": " << y.r[i] << " vs " << py.r[i];
-    }
-  }
+  });
 }
 
 }  // namespace
