@@ -205,8 +205,8 @@ constexpr double kSeparationMargin = 1e-10;
 constexpr double kSeparationTilt = 1e-13;
 // `*most` receives the greatest side value (of a proof; else anything).
 [[gnu::always_inline]] inline bool wholly_outside(std::span<const Vec2> a, std::span<const Vec2> b,
-                                                  int j, double size, double widen, double tilt,
-                                                  double* most) {
+                                                  int j, double size, double* most,
+                                                  double widen = 1.0, double tilt = 0.0) {
   const int na = static_cast<int>(a.size());
   const int nb = static_cast<int>(b.size());
   const V2 base = load2(&b[j].x);
@@ -229,9 +229,12 @@ constexpr double kSeparationTilt = 1e-13;
   // A NaN side value fails the comparison: no shortcut.
   return lane_bits(hi < splat(-margin)) == 3u;
 }
-[[gnu::always_inline]] inline bool wholly_outside(std::span<const Vec2> a, std::span<const Vec2> b,
-                                                  int j, double size, double* most) {
-  return wholly_outside(a, b, j, size, 1.0, 0.0, most);
+// Whether `frame`'s corner factor holds for a world outline placed with coordinates of
+// magnitude (|origin|_inf + radius) at most `magnitude`: u = 16 epsilon magnitude
+// and u / |shortest edge| F <= 0.5 (outside_edge_of_a says why).
+inline bool corner_factor_holds(const PolygonFrame& frame, double magnitude) {
+  const double f = frame.corner_factor;
+  return f > 0.0 && 16.0 * kEpsilon * magnitude * frame.max_inverse_length * f <= 0.5;
 }
 
 // The proof by an edge line of a: whether every vertex of b is outside the line of a's
@@ -259,12 +262,11 @@ constexpr double kSeparationTilt = 1e-13;
 [[gnu::always_inline]] inline bool outside_edge_of_a(std::span<const Vec2> a,
                                                      std::span<const Vec2> b, int j, double size,
                                                      const PolygonFrame& frame_b, double* most) {
+  const double magnitude =
+      std::max(std::abs(frame_b.origin.x), std::abs(frame_b.origin.y)) + frame_b.radius;
+  if (!corner_factor_holds(frame_b, magnitude)) return false;
   const double f = frame_b.corner_factor;
-  const double u =
-      16.0 * kEpsilon *
-      (std::max(std::abs(frame_b.origin.x), std::abs(frame_b.origin.y)) + frame_b.radius);
-  if (!(f > 0.0 && u * frame_b.max_inverse_length * f <= 0.5)) return false;
-  return wholly_outside(b, a, j, size, 1.0 + f, f * size * frame_b.max_inverse_length, most);
+  return wholly_outside(b, a, j, size, most, 1.0 + f, f * size * frame_b.max_inverse_length);
 }
 
 // Whether the boxes overlap or touch (a NaN bound: no). The four comparisons two at a
@@ -457,7 +459,7 @@ constexpr double kSlackRounding = 0x1p-40;
 // fa is then b's frame, the polygon whose vertices were tested, and fb a's; its margin is
 // below S^2 (1.5 kSeparationMargin (1 + F) + kSeparationTilt (1.1 + 1.5 F S / |shortest
 // edge|)), F and the edge of fa's polygon, and the proof holds at the later call too when
-// 16 epsilon mag / |shortest edge| F <= 0.5 (else no slack).
+// corner_factor_holds(fa, mag) (else no slack).
 inline SeparationSlack separation_slack(const PolygonFrame& fa, const PolygonFrame& fb, int j,
                                         double most, bool widened) {
   const double ra = fa.radius, rb = fb.radius;
@@ -468,9 +470,9 @@ inline SeparationSlack separation_slack(const PolygonFrame& fa, const PolygonFra
   const double size = 2.01 * (ra + rb) + 3.0 * ev;
   const double reach = 1.01 * (lever + ra + 2.0 * rb);
   const double rounding = 16.0 * (ev + 0.5 * kEpsilon * (size + reach)) * (reach + size + ev);
+  if (widened && !corner_factor_holds(fa, mag)) return {0.0, lever};
   const double f = widened ? fa.corner_factor : 0.0;
   const double f_short = f * fa.max_inverse_length;
-  if (widened && !(16.0 * kEpsilon * mag * f_short <= 0.5)) return {0.0, lever};
   const double margin =
       size * size *
       (1.5 * kSeparationMargin * (1.0 + f) + kSeparationTilt * (1.1 + 1.5 * f_short * size));
