@@ -1156,11 +1156,12 @@ void World::correct_floes(size_t from, size_t to, bool claim_lines) {
   constexpr size_t kBlock = 16;
   for (size_t first = std::max(from, first_floe_); first < to; first += kBlock) {
     const size_t last = std::min(first + kBlock, to);
-    for (size_t b = first; b < last; ++b) add_water_force(b, inv_dt);
+    // The lines are asked for in the first loop, which is the first to touch them.
     for (size_t b = first; b < last; ++b) {
       if (claim_lines && b + kClaimAhead < to) claim_gear_lines(b + kClaimAhead);
-      correct_body(b);
+      add_water_force(b, inv_dt);
     }
+    for (size_t b = first; b < last; ++b) correct_body(b);
   }
 }
 
