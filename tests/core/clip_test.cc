@@ -653,7 +653,8 @@ TEST(ClipOverloads, CornerFactorIsTheSharpestCornersHalfAngle) {
     const Poly p = RandomConvex(rng, {rng.uniform(-1e3, 1e3), 0.0}, rng.log_uniform(0.1, 100.0));
     const double want = expected(p);
     EXPECT_GE(polygon_corner_factor(p), want);  // never below: the allowance is added
-    EXPECT_NEAR(polygon_corner_factor(p), want, 1e-5 * want * want);
+    // The allowance of 1e-7 on sin(theta / 2) adds about 5e-8 want^2.
+    EXPECT_NEAR(polygon_corner_factor(p), want, 1e-6 * want * want);
   }
   // A needle: its tip's half angle 1e-4 rad, then 1e-8 rad (below the allowance).
   for (const double half : {1e-4, 1e-8}) {
